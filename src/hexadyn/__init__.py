@@ -1,0 +1,47 @@
+"""hexadyn: dynamics of Stewart–Gough platforms and other six-legged parallel mechanisms.
+
+Import as ``import hexadyn as hd``. The public API:
+
+* geometry and kinematics: :class:`Platform`, :class:`Pose`, :func:`preset`, :func:`presets`
+* leg types: :class:`UPSLegs`, :class:`PSSLegs`
+* errors: :class:`HexadynError` and its subclasses
+"""
+
+from .errors import (
+    ConfigError,
+    GeometryError,
+    HexadynError,
+    KinematicsError,
+    ParameterError,
+    SimulationError,
+    SingularityError,
+    StateError,
+    WorkspaceError,
+)
+from .geometry import Platform, Violation
+from .kinematics import LegState
+from .legs import PSSLegs, UPSLegs
+from .pose import Pose
+from .presets import preset, presets
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "ConfigError",
+    "GeometryError",
+    "HexadynError",
+    "KinematicsError",
+    "LegState",
+    "PSSLegs",
+    "ParameterError",
+    "Platform",
+    "Pose",
+    "SimulationError",
+    "SingularityError",
+    "StateError",
+    "UPSLegs",
+    "Violation",
+    "WorkspaceError",
+    "preset",
+    "presets",
+]

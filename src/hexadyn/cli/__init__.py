@@ -1,0 +1,74 @@
+"""The ``hexadyn`` command line: argument parsing and one-line errors; no physics here.
+
+Each sub-command lives in a module of this package that defines ``register(subparsers)``;
+:data:`COMMAND_MODULES` lists them. Errors are printed as one line and exit with code 2
+(``--traceback`` shows the Python traceback for bug reports).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from ..errors import HexadynError
+
+#: sub-command modules, in help order; each has ``register(subparsers)``
+COMMAND_MODULES = [
+    "hexadyn.cli.geometry_cmds",
+    "hexadyn.cli.reproduce_cmd",
+]
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):  # argparse's own usage errors: one line, exit 2
+        self.exit(2, f"hexadyn: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="hexadyn",
+        description="Dynamics of Stewart-Gough platforms and six-legged parallel mechanisms.",
+    )
+    parser.add_argument("--traceback", action="store_true", help="show tracebacks on errors")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for name in COMMAND_MODULES:
+        importlib.import_module(name).register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``hexadyn`` script; returns the exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except HexadynError as exc:
+        if args.traceback:
+            raise
+        print(f"hexadyn: error: {exc}", file=sys.stderr)
+        return 2
+    except (OSError, ValueError) as exc:
+        if args.traceback:
+            raise
+        print(f"hexadyn: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("hexadyn: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # a bug: still one line, with a hint
+        if args.traceback:
+            raise
+        print(
+            f"hexadyn: internal error: {type(exc).__name__}: {exc} (rerun with --traceback)",
+            file=sys.stderr,
+        )
+        return 1
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

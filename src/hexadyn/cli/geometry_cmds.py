@@ -1,0 +1,113 @@
+"""``hexadyn presets | info | ik | fk``."""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from ..errors import KinematicsError
+from ..pose import Pose
+from ..presets import presets
+from .common import load_platform_arg, read_csv_columns, write_csv
+
+POSE_COLUMNS = ["x", "y", "z", "a", "b", "c"]
+LEG_COLUMNS = [f"L{i}" for i in range(1, 7)]
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("presets", help="list the shipped presets")
+    p.set_defaults(func=_presets)
+
+    p = sub.add_parser("info", help="geometry summary of a preset or TOML file")
+    p.add_argument("platform", help="preset name or TOML file")
+    p.set_defaults(func=_info)
+
+    p = sub.add_parser("ik", help="inverse kinematics: pose -> actuator coordinates")
+    p.add_argument("platform", help="preset name or TOML file")
+    g = p.add_mutually_exclusive_group(required=True)
+    g.add_argument("--pose", nargs=6, type=float, metavar=("X", "Y", "Z", "G", "T", "U"),
+                   help="position (m) and angles (rad unless --deg)")
+    g.add_argument("--csv", help=f"input CSV with columns {','.join(POSE_COLUMNS)}")
+    p.add_argument("--deg", action="store_true", help="angles in degrees")
+    p.add_argument("--convention", default="xyz", choices=["xyz", "paper", "zyx"])
+    p.add_argument("--strict", action="store_true", help="fail if a limit is broken")
+    p.add_argument("--out", help="output CSV (with --csv)")
+    p.set_defaults(func=_ik)
+
+    p = sub.add_parser("fk", help="forward kinematics: actuator coordinates -> pose")
+    p.add_argument("platform", help="preset name or TOML file")
+    g = p.add_mutually_exclusive_group(required=True)
+    g.add_argument("--lengths", nargs=6, type=float, metavar="L", help="six coordinates, m")
+    g.add_argument("--csv", help=f"input CSV with columns {','.join(LEG_COLUMNS)}")
+    p.add_argument("--deg", action="store_true", help="print angles in degrees")
+    p.add_argument("--convention", default="xyz", choices=["xyz", "paper", "zyx"])
+    p.add_argument("--continuation", action="store_true", help="branch-safe continuation")
+    p.add_argument("--out", help="output CSV (with --csv)")
+    p.set_defaults(func=_fk)
+
+
+def _presets(args) -> int:
+    for name in presets():
+        from ..presets import preset
+
+        print(f"{name:20s} {preset(name).description}")
+    return 0
+
+
+def _info(args) -> int:
+    print(load_platform_arg(args.platform).summary())
+    return 0
+
+
+def _ik(args) -> int:
+    plat = load_platform_arg(args.platform)
+    if args.pose is not None:
+        rows = np.array([args.pose])
+    else:
+        rows = read_csv_columns(args.csv, POSE_COLUMNS)
+    pose = Pose.from_angles(rows[:, :3], rows[:, 3:], args.convention, degrees=args.deg)
+    st = plat.inverse_kinematics(pose, strict=args.strict)
+    coords = st.coordinates
+    if args.pose is not None:
+        print("leg  coordinate (m)")
+        for i, c in enumerate(coords[0]):
+            print(f"{i + 1:>3}  {c:.9f}")
+        v = plat.violations(pose[0])
+        for item in v:
+            print(f"warning: {item}")
+        return 0
+    if args.out:
+        write_csv(args.out, POSE_COLUMNS + LEG_COLUMNS, np.c_[rows, coords])
+        print(f"wrote {len(rows)} rows to {args.out}")
+    else:
+        print(",".join(POSE_COLUMNS + LEG_COLUMNS))
+        for r in np.c_[rows, coords]:
+            print(",".join(f"{v:.12g}" for v in r))
+    return 0
+
+
+def _fk(args) -> int:
+    plat = load_platform_arg(args.platform)
+    rows = np.array([args.lengths]) if args.lengths is not None else read_csv_columns(
+        args.csv, LEG_COLUMNS
+    )
+    if plat.home is None:
+        raise KinematicsError("this platform has no home pose to start forward kinematics from")
+    poses = plat.forward_kinematics(rows, continuation=args.continuation)
+    ang = poses.angles(args.convention, degrees=args.deg)
+    out = np.c_[poses.position, ang]
+    unit = "deg" if args.deg else "rad"
+    if args.lengths is not None:
+        x = out[0]
+        print(f"position (m): x = {x[0]:.9f}, y = {x[1]:.9f}, z = {x[2]:.9f}")
+        print(f"angles ({args.convention}, {unit}): {x[3]:.9f} {x[4]:.9f} {x[5]:.9f}")
+        return 0
+    if args.out:
+        write_csv(args.out, LEG_COLUMNS + POSE_COLUMNS, np.c_[rows, out])
+        print(f"wrote {len(rows)} rows to {args.out}")
+    else:
+        print(",".join(LEG_COLUMNS + POSE_COLUMNS))
+        for r in np.c_[rows, out]:
+            print(",".join(f"{v:.12g}" for v in r))
+    return 0

@@ -1,0 +1,249 @@
+"""Kinematics of six-legged platforms: inverse kinematics, leg Jacobians, forward kinematics,
+workspace and singularity checks (seed [Y08] eqs. 1–12 = [Y12] eqs. 1–10; spec §2).
+
+This is the functional core: functions on arrays and leg-type objects, vectorised over a
+leading batch axis of poses. :class:`hexadyn.Platform` wraps them as methods.
+
+Twist convention: v = [ω, ṫ] with ω the platform angular velocity in the **base** frame
+(dR/dt = [ω]× R); Ṡ_i = ω × q_i + ṫ ([Y08] eq. 9).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .errors import KinematicsError, SingularityError
+from .legs import LegSet, UPSLegs
+from .pose import Pose
+from .rotations import cross
+
+#: default condition-number threshold of K^L above which a pose is reported near-singular
+SINGULAR_CONDITION = 1e6
+
+
+@dataclass(frozen=True, eq=False)
+class LegState:
+    """Inverse-kinematics result for one pose (arrays (6, ...)) or a batch (N, 6, ...).
+
+    Attributes
+    ----------
+    coordinates : (..., 6)  actuator coordinates (UPS: leg lengths L_i; PSS: slider Δl_i), m
+    lengths : (..., 6)  leg lengths |S_i| (UPS) or rod lengths (PSS), m
+    unit_vectors : (..., 6, 3)  s_i = S_i / L_i (UPS, [Y08] eq. 7) or rod unit vectors u_i (PSS)
+    leg_vectors : (..., 6, 3)  S_i = q_i + t − b_i ([Y08] eq. 5), base-joint → platform-joint
+    arms : (..., 6, 3)  q_i = R p_i ([Y08] eq. 4), base-frame vectors COM → platform joint
+    platform_joints : (..., 6, 3)  t + q_i, base frame, m
+    base_joints : (..., 6, 3)  b_i (UPS) or the slider hinges C_i (PSS), base frame, m
+    gradients : (..., 6, 3)  a_i with ρ̇_i = a_i · Ṗ_i (UPS: s_i)
+    reachable : (..., 6) bool
+    """
+
+    coordinates: NDArray[np.float64]
+    lengths: NDArray[np.float64]
+    unit_vectors: NDArray[np.float64]
+    leg_vectors: NDArray[np.float64]
+    arms: NDArray[np.float64]
+    platform_joints: NDArray[np.float64]
+    base_joints: NDArray[np.float64]
+    gradients: NDArray[np.float64]
+    reachable: NDArray[np.bool_]
+
+
+def leg_state(
+    legs: LegSet,
+    base_points: NDArray[np.float64],
+    platform_points: NDArray[np.float64],
+    position: NDArray[np.float64],
+    rotation: NDArray[np.float64],
+) -> LegState:
+    """Inverse kinematics on arrays: q_i = R p_i, S_i = q_i + t − b_i, L_i = |S_i|, s_i = S_i/L_i.
+
+    Parameters
+    ----------
+    legs : UPSLegs or PSSLegs
+    base_points, platform_points : (6, 3), m
+    position : (3,) or (N, 3), m
+    rotation : (3, 3) or (N, 3, 3)
+    """
+    q = platform_points @ np.swapaxes(rotation, -1, -2)  # (..., 6, 3): R p_i
+    P = q + position[..., None, :]
+    coords, grad, u, ok = legs.actuator(base_points, P)
+    if isinstance(legs, UPSLegs):
+        base = np.broadcast_to(base_points, P.shape)
+        lengths = coords
+    else:
+        base = base_points + coords[..., None] * legs.axes
+        lengths = np.broadcast_to(legs.rod_lengths, coords.shape)
+    return LegState(coords, lengths, u, P - base, q, P, base, grad, ok)
+
+
+def jacobian_rows(state: LegState) -> NDArray[np.float64]:
+    """Actuator Jacobian, rows [(q_i × a_i)ᵀ, a_iᵀ] so that ρ̇ = K [ω; ṫ].
+
+    For UPS legs this is K^L of [Y08] eq. (11) / [Y12] eq. (9): K^L_i = [(q_i × s_i)ᵀ, s_iᵀ].
+    Returns (..., 6, 6).
+    """
+    a = state.gradients
+    return np.concatenate([cross(state.arms, a), a], axis=-1)
+
+
+def angular_jacobian(state: LegState) -> NDArray[np.float64]:
+    """Leg angular-velocity Jacobian K^θ (..., 6, 3, 6), θ̇_i = K^θ_i [ω; ṫ].
+
+    K^θ_i = (1/L_i) [(s_i·q_i) E − q_i s_iᵀ, [s_i]×] ([Y08] eq. 12, [Y12] eq. 10; spec §2.1),
+    i.e. θ̇_i = s_i × Ṡ_i / L_i, the leg's angular velocity perpendicular to its axis.
+    """
+    s, q, L = state.unit_vectors, state.arms, state.lengths
+    sq = np.einsum("...i,...i->...", s, q)
+    K = np.zeros(s.shape[:-1] + (3, 6))
+    K[..., :, :3] = sq[..., None, None] * np.eye(3) - q[..., :, None] * s[..., None, :]
+    K[..., 0, 4] = -s[..., 2]
+    K[..., 0, 5] = s[..., 1]
+    K[..., 1, 3] = s[..., 2]
+    K[..., 1, 5] = -s[..., 0]
+    K[..., 2, 3] = -s[..., 1]
+    K[..., 2, 4] = s[..., 0]
+    return K / L[..., None, None]
+
+
+def singularity_measures(K: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
+    """(condition number, smallest singular value) of Jacobians (..., 6, 6)."""
+    sv = np.linalg.svd(K, compute_uv=False)
+    smin = sv[..., -1]
+    with np.errstate(divide="ignore"):
+        cond = np.where(smin > 0, sv[..., 0] / np.where(smin > 0, smin, 1.0), np.inf)
+    return cond, smin
+
+
+def _rodrigues(phi: NDArray[np.float64]) -> NDArray[np.float64]:
+    th = np.sqrt(phi @ phi)
+    K = np.array([[0.0, -phi[2], phi[1]], [phi[2], 0.0, -phi[0]], [-phi[1], phi[0], 0.0]])
+    if th < 1e-8:
+        return np.eye(3) + K + 0.5 * K @ K
+    return np.eye(3) + (np.sin(th) / th) * K + ((1.0 - np.cos(th)) / th**2) * (K @ K)
+
+
+def _reorthonormalise(R: NDArray[np.float64]) -> NDArray[np.float64]:
+    u, _, vt = np.linalg.svd(R)
+    return u @ vt
+
+
+def newton_fk(
+    legs: LegSet,
+    base_points: NDArray[np.float64],
+    platform_points: NDArray[np.float64],
+    target: NDArray[np.float64],
+    guess: Pose,
+    *,
+    tol: float = 1e-12,
+    max_iter: int = 50,
+) -> tuple[Pose, int, float]:
+    """Damped Newton–Raphson for the pose with actuator coordinates ``target`` (6,).
+
+    Update on SE(3): R ← exp([δφ]×) R, t ← t + δt with K [δφ; δt] = −(ρ(pose) − target).
+    The step is halved while it makes a leg unreachable or does not reduce the residual.
+    Stops at max|ρ − target| < ``tol`` (m).
+
+    Returns
+    -------
+    pose, iterations, residual (m)
+
+    Raises
+    ------
+    KinematicsError
+        No convergence in ``max_iter`` iterations (the message gives residual and count),
+        or a singular Jacobian on the way.
+    """
+    t = np.array(guess.position, dtype=float)
+    R = np.array(guess.rotation, dtype=float)
+
+    def residual(t, R):
+        st = leg_state(legs, base_points, platform_points, t, R)
+        if not np.all(st.reachable):
+            return None, np.inf
+        r = st.coordinates - target
+        return st, float(np.max(np.abs(r)))
+
+    st, res = residual(t, R)
+    if st is None:
+        raise KinematicsError("forward kinematics: the initial guess is not reachable by every leg")
+    for it in range(max_iter + 1):
+        if res < tol:
+            return Pose(t, _reorthonormalise(R)), it, res
+        if it == max_iter:
+            break
+        K = jacobian_rows(st)
+        try:
+            dx = np.linalg.solve(K, -(st.coordinates - target))
+        except np.linalg.LinAlgError as exc:
+            raise SingularityError(
+                f"forward kinematics hit a singular leg Jacobian after {it} iterations "
+                f"(residual {res:.3e} m)"
+            ) from exc
+        lam = 1.0
+        while True:
+            R_new = _rodrigues(lam * dx[:3]) @ R
+            t_new = t + lam * dx[3:]
+            st_new, res_new = residual(t_new, R_new)
+            if st_new is not None and (res_new < res or res < 1e-9):
+                break
+            lam *= 0.5
+            if lam < 1e-6:
+                raise KinematicsError(
+                    f"forward kinematics did not converge: residual {res:.3e} m after {it} "
+                    "iterations (line search failed; the lengths may be unreachable)"
+                )
+        t, R, st, res = t_new, R_new, st_new, res_new
+    raise KinematicsError(
+        f"forward kinematics did not converge: residual {res:.3e} m > {tol:.1e} m after "
+        f"{max_iter} iterations"
+    )
+
+
+def continuation_fk(
+    legs: LegSet,
+    base_points: NDArray[np.float64],
+    platform_points: NDArray[np.float64],
+    target: NDArray[np.float64],
+    start: Pose,
+    *,
+    tol: float = 1e-12,
+    max_iter: int = 50,
+) -> tuple[Pose, int, float]:
+    """Forward kinematics by continuation from ``start`` that never changes assembly branch.
+
+    The coordinates are moved from ρ(start) to ``target`` in N = 1, 4, 16, 64, 256 equal
+    steps, each solved by Newton from the previous pose; a step that changes the sign of
+    det K (a type-II singularity crossed, i.e. a jump to another assembly mode) rejects that
+    N and tries a finer one (liu321.md §4; issue "Foundation").
+    """
+    st0 = leg_state(legs, base_points, platform_points, start.position, start.rotation)
+    rho0 = st0.coordinates
+    sign0 = np.sign(np.linalg.det(jacobian_rows(st0)))
+    total = 0
+    last = "no attempt"
+    for n in (1, 4, 16, 64, 256):
+        pose = start
+        ok = True
+        for k in range(1, n + 1):
+            rho_k = rho0 + (k / n) * (target - rho0)
+            try:
+                pose, it, res = newton_fk(
+                    legs, base_points, platform_points, rho_k, pose, tol=tol, max_iter=max_iter
+                )
+            except KinematicsError as exc:
+                ok, last = False, str(exc)
+                break
+            total += it
+            st = leg_state(legs, base_points, platform_points, pose.position, pose.rotation)
+            if np.sign(np.linalg.det(jacobian_rows(st))) != sign0:
+                ok, last = False, f"det K changed sign at step {k}/{n} (branch jump)"
+                break
+        if ok:
+            return pose, total, res
+    raise KinematicsError(
+        f"forward kinematics by continuation failed to stay on the start branch ({last})"
+    )
