@@ -84,9 +84,20 @@ EXTRA_SECTIONS: dict[str, dict[str, str]] = {}
 
 _TOP = {"version", "name", "description", "geometry", "stroke", "home", "limits", "model"}
 _GEOM = {
-    "legs", "base_points", "platform_points", "base_radius", "platform_radius",
-    "base_angles_deg", "platform_angles_deg", "base_pair_centres_deg", "base_pair_chord",
-    "platform_pair_centres_deg", "platform_pair_chord", "base_z", "platform_z", "axes",
+    "legs",
+    "base_points",
+    "platform_points",
+    "base_radius",
+    "platform_radius",
+    "base_angles_deg",
+    "platform_angles_deg",
+    "base_pair_centres_deg",
+    "base_pair_chord",
+    "platform_pair_centres_deg",
+    "platform_pair_chord",
+    "base_z",
+    "platform_z",
+    "axes",
     "rod_length",
 }
 
@@ -161,7 +172,11 @@ def _read_value(kind: str, v: Any, key: str, where: str) -> Any:
 
 
 def _angles6(g: Mapping, prefix: str, radius: float, where: str) -> np.ndarray:
-    k_ang, k_cen, k_chd = f"{prefix}_angles_deg", f"{prefix}_pair_centres_deg", f"{prefix}_pair_chord"
+    k_ang, k_cen, k_chd = (
+        f"{prefix}_angles_deg",
+        f"{prefix}_pair_centres_deg",
+        f"{prefix}_pair_chord",
+    )
     if k_ang in g:
         if k_cen in g or k_chd in g:
             raise _err(where, f"give either {k_ang!r} or {k_cen!r} + {k_chd!r}, not both")
@@ -170,7 +185,9 @@ def _angles6(g: Mapping, prefix: str, radius: float, where: str) -> np.ndarray:
         cen = np.deg2rad(_vector(g[k_cen], k_cen, where, 3))
         chord = _number(g[k_chd], k_chd, where)
         if not 0 <= chord < 2 * radius:
-            raise _err(where, f"key {k_chd!r} = {chord} m must be in [0, 2 × radius = {2 * radius}) m")
+            raise _err(
+                where, f"key {k_chd!r} = {chord} m must be in [0, 2 × radius = {2 * radius}) m"
+            )
         half = np.arcsin(chord / (2 * radius))
         return np.ravel(np.c_[cen - half, cen + half])
     raise _err(where, f"missing key {k_ang!r} (or {k_cen!r} with {k_chd!r})")
@@ -229,7 +246,9 @@ def platform_from_dict(data: Mapping[str, Any], source: str = "<dict>"):
         for k in ("axes", "rod_length"):
             if k not in g:
                 raise _err(where, f"missing key {k!r} (required for legs = 'pss')")
-        legs = PSSLegs(_points6(g["axes"], "axes", where), _scalar_or_six(g["rod_length"], "rod_length", where))
+        legs = PSSLegs(
+            _points6(g["axes"], "axes", where), _scalar_or_six(g["rod_length"], "rod_length", where)
+        )
     else:
         for k in ("axes", "rod_length"):
             if k in g:
@@ -296,8 +315,15 @@ def platform_from_dict(data: Mapping[str, Any], source: str = "<dict>"):
 
     try:
         return Platform.from_points(
-            b, p, legs=legs, stroke=stroke, home=home, joint_limits=limits,
-            name=name, description=desc, params=params,
+            b,
+            p,
+            legs=legs,
+            stroke=stroke,
+            home=home,
+            joint_limits=limits,
+            name=name,
+            description=desc,
+            params=params,
         )
     except HexadynError as exc:
         raise ConfigError(f"{source}: {exc}") from exc

@@ -44,9 +44,13 @@ class Violation:
         if self.kind == "unreachable":
             return f"leg {self.leg} cannot reach its platform joint"
         if self.kind == "stroke_min":
-            return f"leg {self.leg} coordinate {self.value:.6g} m < stroke minimum {self.limit:.6g} m"
+            return (
+                f"leg {self.leg} coordinate {self.value:.6g} m < stroke minimum {self.limit:.6g} m"
+            )
         if self.kind == "stroke_max":
-            return f"leg {self.leg} coordinate {self.value:.6g} m > stroke maximum {self.limit:.6g} m"
+            return (
+                f"leg {self.leg} coordinate {self.value:.6g} m > stroke maximum {self.limit:.6g} m"
+            )
         name = "base" if self.kind == "base_joint" else "platform"
         return (
             f"leg {self.leg} {name} joint angle {self.value:.6g} {unit} > limit "
@@ -228,12 +232,13 @@ class Platform:
         Examples
         --------
         >>> import hexadyn as hd
-        >>> ang = np.deg2rad(np.arange(6) * 60.0)
-        >>> b = np.c_[np.cos(ang), np.sin(ang), np.zeros(6)]
-        >>> p = 0.5 * np.c_[np.cos(ang + 0.5), np.sin(ang + 0.5), np.zeros(6)]
-        >>> plat = hd.Platform.from_points(b, p, home=hd.Pose.identity([0, 0, 1.0]))
+        >>> A = np.deg2rad([-15, 15, 105, 135, 225, 255])   # base joints, pairs
+        >>> a = np.deg2rad([315, 45, 75, 165, 195, 285])    # platform joints, crossed pairs
+        >>> b = 0.5 * np.c_[np.cos(A), np.sin(A), np.zeros(6)]
+        >>> p = 0.3 * np.c_[np.cos(a), np.sin(a), np.zeros(6)]
+        >>> plat = hd.Platform.from_points(b, p, home=hd.Pose.identity([0, 0, 0.6]))
         >>> plat.inverse_kinematics(plat.home).lengths.round(4)
-        array([1.0705, 1.0705, 1.0705, 1.0705, 1.0705, 1.0705])
+        array([0.6635, 0.6635, 0.6635, 0.6635, 0.6635, 0.6635])
         """
         return cls(
             np.asarray(base_points, dtype=float),
@@ -372,7 +377,11 @@ class Platform:
             g = guess
             for row in rho:
                 g = self.forward_kinematics(
-                    row, g, continuation=continuation, tol=tol, max_iter=max_iter,
+                    row,
+                    g,
+                    continuation=continuation,
+                    tol=tol,
+                    max_iter=max_iter,
                     check_stroke=check_stroke,
                 )
                 poses.append(g)
@@ -387,8 +396,13 @@ class Platform:
                     )
         solver = kin.continuation_fk if continuation else kin.newton_fk
         pose, _, _ = solver(
-            self.legs, self.base_points, self.platform_points, rho, guess,
-            tol=tol, max_iter=max_iter,
+            self.legs,
+            self.base_points,
+            self.platform_points,
+            rho,
+            guess,
+            tol=tol,
+            max_iter=max_iter,
         )
         return pose
 
@@ -396,9 +410,15 @@ class Platform:
     def violations(self, pose: Pose, *, _state: kin.LegState | None = None) -> list[Violation]:
         """Every stroke and joint-angle limit broken at a single pose."""
         if pose.is_batch:
-            raise KinematicsError("violations() takes a single pose; use in_workspace() for batches")
-        st = _state if _state is not None else kin.leg_state(
-            self.legs, self.base_points, self.platform_points, pose.position, pose.rotation
+            raise KinematicsError(
+                "violations() takes a single pose; use in_workspace() for batches"
+            )
+        st = (
+            _state
+            if _state is not None
+            else kin.leg_state(
+                self.legs, self.base_points, self.platform_points, pose.position, pose.rotation
+            )
         )
         out: list[Violation] = []
         for i in range(6):

@@ -26,8 +26,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("ik", help="inverse kinematics: pose -> actuator coordinates")
     p.add_argument("platform", help="preset name or TOML file")
     g = p.add_mutually_exclusive_group(required=True)
-    g.add_argument("--pose", nargs=6, type=float, metavar=("X", "Y", "Z", "G", "T", "U"),
-                   help="position (m) and angles (rad unless --deg)")
+    g.add_argument(
+        "--pose",
+        nargs=6,
+        type=float,
+        metavar=("X", "Y", "Z", "G", "T", "U"),
+        help="position (m) and angles (rad unless --deg)",
+    )
     g.add_argument("--csv", help=f"input CSV with columns {','.join(POSE_COLUMNS)}")
     p.add_argument("--deg", action="store_true", help="angles in degrees")
     p.add_argument("--convention", default="xyz", choices=["xyz", "paper", "zyx"])
@@ -89,8 +94,10 @@ def _ik(args) -> int:
 
 def _fk(args) -> int:
     plat = load_platform_arg(args.platform)
-    rows = np.array([args.lengths]) if args.lengths is not None else read_csv_columns(
-        args.csv, LEG_COLUMNS
+    rows = (
+        np.array([args.lengths])
+        if args.lengths is not None
+        else read_csv_columns(args.csv, LEG_COLUMNS)
     )
     if plat.home is None:
         raise KinematicsError("this platform has no home pose to start forward kinematics from")

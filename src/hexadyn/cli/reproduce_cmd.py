@@ -30,7 +30,9 @@ def _reproduce(args) -> int:
     pose = Pose.from_angles([0.01, -0.02, 0.42], [0.05, -0.03, 0.1])
     L = plat.inverse_kinematics(pose, strict=True).lengths
     back = plat.forward_kinematics(L)
-    lines.append("worked example: IK then FK at t = (0.01, -0.02, 0.42) m, angles (0.05, -0.03, 0.1) rad")
+    lines.append(
+        "worked example: IK then FK at t = (0.01, -0.02, 0.42) m, angles (0.05, -0.03, 0.1) rad"
+    )
     lines.append(f"  leg lengths (m): {np.array2string(L, precision=6)}")
     lines.append(
         f"  FK error: {np.max(np.abs(back.position - pose.position)):.2e} m, "
