@@ -80,7 +80,11 @@ MODEL_KEYS: dict[str, str] = {
 
 #: further optional sections other layers may register: name -> {key: kind}; a kind is
 #: "scalar", "scalar6" (scalar or six values), "str", "bool", "I" or "points6"
-EXTRA_SECTIONS: dict[str, dict[str, str]] = {}
+EXTRA_SECTIONS: dict[str, dict[str, str]] = {
+    # rigid-platform model of the 3-2-1 PSS platform (hexadyn.orthogonal, liu321.md §5):
+    # mass M (kg), principal central inertia (kg m², 3 values or 3×3), gravity g (m/s²)
+    "rigid_body": {"mass": "scalar", "inertia": "I", "g": "scalar"},
+}
 
 _TOP = {"version", "name", "description", "geometry", "stroke", "home", "limits", "model"}
 _GEOM = {

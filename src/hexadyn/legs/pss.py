@@ -72,7 +72,7 @@ class PSSLegs:
         e = self.axes
         c = self.rod_lengths
         w = joints - base_points
-        ew = np.einsum("...i,i->...", w, e) if w.ndim == 2 else np.einsum("...ki,ki->...k", w, e)
+        ew = np.einsum("...ki,ki->...k", w, e)  # e_i · w_i, single (6, 3) or batched (N, 6, 3)
         D = c**2 - (np.einsum("...i,...i->...", w, w) - ew**2)
         ok = D > 0
         root = np.sqrt(np.where(ok, D, np.nan))
