@@ -435,10 +435,14 @@ class Platform:
             ab, ap = self._joint_angles(st, pose.rotation)
             for i in range(6):
                 if ab[i] > self.joint_limits[0]:
-                    out.append(Violation(i + 1, "base_joint", float(ab[i]), self.joint_limits[0]))
+                    out.append(
+                        Violation(i + 1, "base_joint", float(ab[i]), float(self.joint_limits[0]))
+                    )
                 if ap[i] > self.joint_limits[1]:
                     out.append(
-                        Violation(i + 1, "platform_joint", float(ap[i]), self.joint_limits[1])
+                        Violation(
+                            i + 1, "platform_joint", float(ap[i]), float(self.joint_limits[1])
+                        )
                     )
         return out
 

@@ -1,0 +1,166 @@
+"""Rotation conventions (spec yildiz-model.md §0–§1, errata "Angle conventions")."""
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from scipy.spatial.transform import Rotation
+
+import hexadyn as hd
+from hexadyn import rotations as rot
+
+ang = st.floats(-1.2, 1.2, allow_nan=False)
+angles3 = st.tuples(ang, ang, ang)
+
+
+def Rx(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+
+
+def Ry(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+
+
+def Rz(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
+
+def printed_eq3(g, t, u):
+    """Literal transcription of [Y08] eq. (3) / spec §1.1, row by row (independent of the
+    package's paper_matrix)."""
+    from math import cos, sin
+
+    return np.array(
+        [
+            [cos(u) * cos(t), cos(u) * sin(t) * sin(g) + sin(u) * cos(g),
+             sin(u) * sin(g) - cos(g) * sin(t) * cos(u)],
+            [-sin(u) * cos(t), cos(u) * cos(g) - sin(u) * sin(t) * sin(g),
+             sin(u) * sin(t) * cos(g) + cos(u) * sin(g)],
+            [sin(t), -cos(t) * sin(g), cos(t) * cos(g)],
+        ]
+    )  # fmt: skip
+
+
+@given(angles3)
+def test_paper_convention_equals_printed_eq3_entry_by_entry(a):
+    R = hd.Pose.from_angles([0, 0, 0], a, convention="paper").rotation
+    lit = printed_eq3(*a)
+    np.testing.assert_allclose(R, lit, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(rot.paper_matrix(*a), lit, rtol=0, atol=1e-15)
+
+
+@given(angles3)
+def test_default_equals_scipy_XYZ_and_RxRyRz(a):
+    R = hd.Pose.from_angles([0, 0, 0], a).rotation
+    np.testing.assert_allclose(R, Rotation.from_euler("XYZ", a).as_matrix(), atol=1e-15)
+    np.testing.assert_allclose(R, Rx(a[0]) @ Ry(a[1]) @ Rz(a[2]), atol=1e-15)
+    # paper = transpose of default (spec §1.1)
+    np.testing.assert_allclose(rot.matrix_from_angles(a, "paper"), R.T, atol=1e-15)
+
+
+@given(angles3)
+def test_zyx_is_aerospace_roll_pitch_yaw(a):
+    roll, pitch, yaw = a
+    R = rot.matrix_from_angles(a, "zyx")
+    np.testing.assert_allclose(R, Rz(yaw) @ Ry(pitch) @ Rx(roll), atol=1e-15)
+
+
+@pytest.mark.parametrize("conv", rot.CONVENTIONS)
+@given(a=angles3)
+def test_angle_round_trip(conv, a):
+    R = rot.matrix_from_angles(a, conv)
+    back = rot.angles_from_matrix(R, conv)
+    np.testing.assert_allclose(back, a, atol=1e-12)
+    pose = hd.Pose.from_angles([0.1, 0.2, 0.3], np.rad2deg(a), conv, degrees=True)
+    np.testing.assert_allclose(pose.angles(conv), a, atol=1e-12)
+    np.testing.assert_allclose(pose.angles(conv, degrees=True), np.rad2deg(a), atol=1e-10)
+
+
+def _omega_fd(a, adot, conv, h=1e-6):
+    """ω from central differences: [ω]× = Ṙ Rᵀ (ω in the base frame)."""
+    a, adot = np.asarray(a), np.asarray(adot)
+    Rp = rot.matrix_from_angles(a + h * adot, conv)
+    Rm = rot.matrix_from_angles(a - h * adot, conv)
+    W = (Rp - Rm) / (2 * h) @ rot.matrix_from_angles(a, conv).T
+    return np.array([W[2, 1], W[0, 2], W[1, 0]]), W
+
+
+@pytest.mark.parametrize("conv", rot.CONVENTIONS)
+@given(a=angles3, adot=angles3)
+def test_angle_rate_map_against_finite_differences(conv, a, adot):
+    w_fd, W = _omega_fd(a, adot, conv)
+    np.testing.assert_allclose(W, -W.T, atol=1e-8)  # skew
+    w = rot.angle_rate_matrix(a, conv) @ np.asarray(adot)
+    np.testing.assert_allclose(w, w_fd, atol=1e-8)
+
+
+def test_angle_rate_map_printed_forms():
+    g, t, u = 0.3, -0.4, 0.7
+    c, s = np.cos, np.sin
+    E = np.array([[1, 0, s(t)], [0, c(g), -s(g) * c(t)], [0, s(g), c(g) * c(t)]])
+    np.testing.assert_allclose(rot.angle_rate_matrix([g, t, u]), E, atol=1e-15)
+    Ep = -np.array([[c(t) * c(u), s(u), 0], [-c(t) * s(u), c(u), 0], [s(t), 0, 1]])
+    np.testing.assert_allclose(rot.angle_rate_matrix([g, t, u], "paper"), Ep, atol=1e-15)
+
+
+def test_batched_matrices_and_rate_maps():
+    rng = np.random.default_rng(1)
+    a = rng.uniform(-1, 1, (7, 3))
+    for conv in rot.CONVENTIONS:
+        R = rot.matrix_from_angles(a, conv)
+        assert R.shape == (7, 3, 3)
+        for k in range(7):
+            np.testing.assert_allclose(R[k], rot.matrix_from_angles(a[k], conv), atol=1e-15)
+        E = rot.angle_rate_matrix(a, conv)
+        np.testing.assert_allclose(E[3], rot.angle_rate_matrix(a[3], conv), atol=1e-15)
+        np.testing.assert_allclose(rot.angles_from_matrix(R, conv), a, atol=1e-12)
+
+
+def test_quaternion_and_rotation_conversions():
+    rng = np.random.default_rng(2)
+    a = rng.uniform(-1, 1, 3)
+    pose = hd.Pose.from_angles([0.1, 0.0, 0.4], a)
+    q = pose.quaternion()  # scalar-last
+    np.testing.assert_allclose(Rotation.from_quat(q).as_matrix(), pose.rotation, atol=1e-15)
+    qw = pose.quaternion(scalar_first=True)
+    np.testing.assert_allclose(qw, np.r_[q[3], q[:3]])
+    for p2 in (
+        hd.Pose.from_quaternion(pose.position, q),
+        hd.Pose.from_quaternion(pose.position, qw, scalar_first=True),
+        hd.Pose.from_rotation(pose.position, pose.as_rotation()),
+        hd.Pose.from_matrix(pose.position, pose.rotation),
+    ):
+        np.testing.assert_allclose(p2.rotation, pose.rotation, atol=1e-14)
+        np.testing.assert_allclose(p2.position, pose.position)
+    # wxyz helpers: matrix <-> quaternion, and the Hamilton product composes rotations
+    q1 = rot.quat_wxyz_from_matrix(pose.rotation)
+    assert q1[0] >= 0
+    np.testing.assert_allclose(rot.matrix_from_quat_wxyz(q1), pose.rotation, atol=1e-14)
+    np.testing.assert_allclose(rot.matrix_from_quat_wxyz(3.0 * q1), pose.rotation, atol=1e-14)
+    R2 = rot.matrix_from_angles([0.2, -0.5, 0.9])
+    q2 = rot.quat_wxyz_from_matrix(R2)
+    np.testing.assert_allclose(
+        rot.matrix_from_quat_wxyz(rot.quat_multiply_wxyz(q1, q2)), pose.rotation @ R2, atol=1e-14
+    )
+
+
+def test_skew_cross_exp():
+    rng = np.random.default_rng(3)
+    a, b = rng.normal(size=(2, 5, 3))
+    np.testing.assert_allclose(rot.cross(a, b), np.cross(a, b), atol=1e-15)
+    np.testing.assert_allclose(rot.skew(a) @ b[..., None], np.cross(a, b)[..., None], atol=1e-15)
+    from scipy.linalg import expm
+
+    np.testing.assert_allclose(rot.exp_so3(a[0]), expm(rot.skew(a[0])), atol=1e-13)
+
+
+def test_bad_convention_and_angles():
+    with pytest.raises(hd.KinematicsError, match="unknown angle convention 'rpy'"):
+        rot.matrix_from_angles([0, 0, 0], "rpy")
+    with pytest.raises(hd.KinematicsError, match=r"shape \(3,\)"):
+        rot.matrix_from_angles([0, 0], "xyz")
+    with pytest.raises(hd.KinematicsError, match="finite"):
+        hd.Pose.from_angles([0, 0, 0], [np.nan, 0, 0])
