@@ -241,8 +241,8 @@ class Platform:
         array([0.6635, 0.6635, 0.6635, 0.6635, 0.6635, 0.6635])
         """
         return cls(
-            np.asarray(base_points, dtype=float),
-            np.asarray(platform_points, dtype=float),
+            base_points,  # validated (shape, finiteness) in __post_init__
+            platform_points,
             legs=UPSLegs() if legs is None else legs,
             stroke=stroke,
             home=home,

@@ -1,0 +1,139 @@
+"""TOML geometry files: schema validation naming the key (issue "Foundation")."""
+
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import hexadyn as hd
+from hexadyn import files
+from hexadyn.presets import preset_path
+
+GOOD = """
+version = 1
+name = "t66"
+[geometry]
+base_radius = 0.5
+platform_radius = 0.3
+base_angles_deg = [-15.0, 15.0, 105.0, 135.0, 225.0, 255.0]
+platform_angles_deg = [315.0, 45.0, 75.0, 165.0, 195.0, 285.0]
+[stroke]
+min = 0.55
+max = 0.85
+[home]
+position = [0.0, 0.0, 0.6]
+"""
+
+
+def _write(tmp_path, text, name="g.toml"):
+    p = tmp_path / name
+    p.write_text(text, encoding="utf-8")
+    return p
+
+
+def test_good_file_equals_generic66(tmp_path):
+    plat = hd.Platform.from_toml(_write(tmp_path, GOOD))
+    g = hd.preset("generic66")
+    np.testing.assert_allclose(plat.base_points, g.base_points, atol=1e-15)
+    np.testing.assert_allclose(plat.platform_points, g.platform_points, atol=1e-15)
+    assert plat.name == "t66"
+
+
+def test_explicit_points_file(tmp_path):
+    g = hd.preset("generic66")
+    text = (
+        "version = 1\n[geometry]\n"
+        f"base_points = {g.base_points.tolist()}\nplatform_points = {g.platform_points.tolist()}\n"
+        "[home]\nposition = [0, 0, 0.6]\nangles_deg = [1, 2, 3]\nconvention = 'zyx'\n"
+        "[limits]\nbase_joint_deg = 60\n"
+    )
+    plat = hd.Platform.from_toml(_write(tmp_path, text))
+    np.testing.assert_allclose(plat.base_points, g.base_points)
+    np.testing.assert_allclose(plat.home.angles("zyx", degrees=True), [1, 2, 3], atol=1e-12)
+    np.testing.assert_allclose(plat.joint_limits, np.deg2rad([60, 180]))
+    assert plat.name == "g"
+
+
+@pytest.mark.parametrize("name", hd.presets())
+def test_presets_load_and_round_trip(name):
+    plat = hd.preset(name)
+    data = tomllib.loads(preset_path(name).read_text())
+    assert data["version"] == 1
+    L = plat.inverse_kinematics(plat.home, strict=True).coordinates
+    np.testing.assert_allclose(plat.forward_kinematics(L).position, plat.home.position, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "edit, match",
+    [
+        (("version = 1", ""), "missing key 'version'"),
+        (("version = 1", "version = 2"), "key 'version' = 2; this hexadyn reads version 1"),
+        (("version = 1", 'version = "1"'), "key 'version' = '1'"),
+        (("version = 1", "version = 1\ncolour = 'red'"), "unknown key 'colour'"),
+        (("base_radius = 0.5", "base_radius = 0.5\nradius = 1"), r"\[geometry\]: unknown key 'radius'"),
+        (("base_radius = 0.5\n", ""), "missing key 'base_radius'"),
+        (("base_radius = 0.5", 'base_radius = "big"'), "key 'base_radius' must be a number, got str"),
+        (("base_radius = 0.5", "base_radius = true"), "key 'base_radius' must be a number, got bool"),
+        (("base_radius = 0.5", "base_radius = -0.5"), "key 'base_radius' = -0.5 m must be > 0"),
+        (("max = 0.85", ""), r"\[stroke\]: missing key 'max'"),
+        (("max = 0.85", "max = 0.85\nmid = 0.7"), r"\[stroke\]: unknown key 'mid'"),
+        (("max = 0.85", "max = 0.45"), "stroke of leg 1 is empty or inverted: min 0.55 m >= max 0.45 m"),
+        (("max = 0.85", "max = [0.85, 0.85]"), "key 'max' must have 6 entries, got 2"),
+        (("position = [0.0, 0.0, 0.6]", "position = [0.0, 0.6]"), "key 'position' must have 3 entries"),
+        (("position = [0.0, 0.0, 0.6]", "position = [0.0, 'a', 0.6]"), r"key 'position\[1\]' must be a number"),
+        (("position = [0.0, 0.0, 0.6]", "pos = [0.0, 0.0, 0.6]"), r"\[home\]: unknown key 'pos'"),
+        (("[home]", "[home]\nconvention = 'rpy'"), "key 'convention' = 'rpy'"),
+        (
+            ("platform_angles_deg = [315.0, 45.0, 75.0, 165.0, 195.0, 285.0]", ""),
+            "missing key 'platform_angles_deg'",
+        ),
+        (("[geometry]", "[geometry]\nlegs = 'rps'"), "key 'legs' = 'rps'; expected 'ups' or 'pss'"),
+        (("[geometry]", "[geometry]\nrod_length = 0.3"), "key 'rod_length' is only for legs = 'pss'"),
+        (("[geometry]", "[geometry]\nlegs = 'pss'"), "missing key 'axes'"),
+        (("[home]", "[model]\nmass = 1.0\n[home]"), r"\[model\]: unknown key 'mass'"),
+        (("[home]", "[model]\nm_p = 'heavy'\n[home]"), "key 'm_p' must be a number"),
+    ],
+)  # fmt: skip
+def test_bad_files_name_the_key(tmp_path, edit, match):
+    old, new = edit
+    assert old in GOOD
+    with pytest.raises(hd.ConfigError, match=match):
+        hd.Platform.from_toml(_write(tmp_path, GOOD.replace(old, new, 1)))
+
+
+def test_missing_geometry_table_and_bad_toml(tmp_path):
+    with pytest.raises(hd.ConfigError, match=r"missing table \[geometry\]"):
+        hd.Platform.from_toml(_write(tmp_path, "version = 1\n"))
+    with pytest.raises(hd.ConfigError, match="not valid TOML"):
+        hd.Platform.from_toml(_write(tmp_path, "version = = 1\n"))
+    with pytest.raises(hd.ConfigError, match="cannot read geometry file"):
+        hd.Platform.from_toml(tmp_path / "absent.toml")
+
+
+def test_geometry_errors_become_config_errors_with_path(tmp_path):
+    text = GOOD.replace(
+        "base_angles_deg = [-15.0, 15.0, 105.0, 135.0, 225.0, 255.0]",
+        "base_angles_deg = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]",
+    )
+    p = _write(tmp_path, text)
+    with pytest.raises(hd.ConfigError, match=rf"{p}: .*collinear"):
+        hd.Platform.from_toml(p)
+
+
+def test_pair_chord_description(tmp_path):
+    text = GOOD.replace(
+        "base_angles_deg = [-15.0, 15.0, 105.0, 135.0, 225.0, 255.0]",
+        "base_pair_centres_deg = [0, 120, 240]\nbase_pair_chord = 0.2",
+    )
+    plat = hd.Platform.from_toml(_write(tmp_path, text))
+    np.testing.assert_allclose(np.linalg.norm(plat.base_points[0] - plat.base_points[1]), 0.2)
+    bad = text.replace("base_pair_chord = 0.2", "base_pair_chord = 1.2")
+    with pytest.raises(hd.ConfigError, match=r"'base_pair_chord' = 1.2 m must be in \[0, 2"):
+        hd.Platform.from_toml(_write(tmp_path, bad))
+
+
+def test_platform_from_dict_direct():
+    data = tomllib.loads(GOOD)
+    assert files.platform_from_dict(data, "mem").name == "t66"
+    assert Path(files.__file__).name == "files.py"
