@@ -163,11 +163,11 @@ def newton_fk(
     def residual(t, R):
         st = leg_state(legs, base_points, platform_points, t, R)
         if not np.all(st.reachable):
-            return None, np.inf
+            return None, np.inf, np.inf
         r = st.coordinates - target
-        return st, float(np.max(np.abs(r)))
+        return st, float(np.max(np.abs(r))), float(r @ r)
 
-    st, res = residual(t, R)
+    st, res, merit = residual(t, R)
     if st is None:
         raise KinematicsError("forward kinematics: the initial guess is not reachable by every leg")
     for it in range(max_iter + 1):
@@ -187,8 +187,10 @@ def newton_fk(
         while True:
             R_new = _rodrigues(lam * dx[:3]) @ R
             t_new = t + lam * dx[3:]
-            st_new, res_new = residual(t_new, R_new)
-            if st_new is not None and (res_new < res or res < 1e-9):
+            st_new, res_new, merit_new = residual(t_new, R_new)
+            # accept on a decrease of the 2-norm merit |ρ − target|² (a max-norm test can
+            # stall near singular postures); near convergence take the full Newton step
+            if st_new is not None and (merit_new < merit or res < 1e-9):
                 break
             lam *= 0.5
             if lam < 1e-6:
@@ -196,7 +198,7 @@ def newton_fk(
                     f"forward kinematics did not converge: residual {res:.3e} m after {it} "
                     "iterations (line search failed; the lengths may be unreachable)"
                 )
-        t, R, st, res = t_new, R_new, st_new, res_new
+        t, R, st, res, merit = t_new, R_new, st_new, res_new, merit_new
     raise KinematicsError(
         f"forward kinematics did not converge: residual {res:.3e} m > {tol:.1e} m after "
         f"{max_iter} iterations"

@@ -1,0 +1,188 @@
+"""Outside kinematics test vectors (/work/shared/data/external-kinematics-vectors.{json,md}).
+
+Four sources (conroy-cheers/hexapod_kinematics, LinuxCNC genhexkins, Flamisell's notebook,
+martyushev/fkSGP with Dietmaier's 40-posture 6-6 platform), normalised to L_i = |t + R p_i − b_i|
+with angles (roll, pitch, yaw), R = Rz(yaw) Ry(pitch) Rx(roll): hexadyn's ``"zyx"``.
+The file lives in ../shared/data beside the repository; the tests skip if it is absent.
+"""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+import hexadyn as hd
+from hexadyn import rotations as rot
+
+DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "external-kinematics-vectors.json"
+
+
+def _load():
+    if not DATA.is_file():
+        return None
+    return {s["id"]: s for s in json.loads(DATA.read_text(encoding="utf-8"))["sources"]}
+
+
+SOURCES = _load()
+needs_data = pytest.mark.skipif(
+    SOURCES is None, reason=f"external vectors not found at {DATA} (../shared/data beside the repo)"
+)
+
+
+def _platform(src):
+    return hd.Platform.from_points(src["base_points"], src["platform_points"], name=src["id"])
+
+
+def _angles(case):
+    a = np.asarray(case["angles"], dtype=float)
+    return np.deg2rad(a) if case.get("angles_unit") == "deg" else a
+
+
+def _pose(case):
+    if "rotation_matrix" in case:
+        return hd.Pose.from_matrix(case["position"], case["rotation_matrix"])
+    return hd.Pose.from_angles(case["position"], _angles(case), "zyx")
+
+
+def _tolerance(case):
+    if case.get("status") == "approximate":
+        return max(5e-4, case.get("source_tolerance", 0.0))
+    return case.get("source_tolerance", 1e-6)
+
+
+def _ik_cases():
+    if SOURCES is None:
+        return [pytest.param(None, None, id="no-data")]
+    return [
+        pytest.param(sid, k, id=f"{sid}-{k}")
+        for sid, s in SOURCES.items()
+        for k in range(len(s["ik_cases"]))
+    ]
+
+
+@needs_data
+@pytest.mark.parametrize("sid, k", _ik_cases())
+def test_ik_cases(sid, k):
+    src = SOURCES[sid]
+    case = src["ik_cases"][k]
+    plat = _platform(src)
+    st = plat.inverse_kinematics(_pose(case))
+    tol = _tolerance(case)
+    np.testing.assert_allclose(st.lengths, case["lengths"], rtol=0, atol=tol)
+    if "leg_vectors" in case:
+        np.testing.assert_allclose(st.leg_vectors, case["leg_vectors"], rtol=0, atol=1e-6)
+    if "computed_lengths_from_geometry" in case:  # LinuxCNC: the un-rounded true legs
+        np.testing.assert_allclose(
+            st.lengths, case["computed_lengths_from_geometry"], rtol=0, atol=1e-5
+        )
+    if "rotation_matrix" in case and "angles" in case:  # derived zyx angles, same matrix
+        R = rot.matrix_from_angles(_angles(case), "zyx")
+        np.testing.assert_allclose(R, case["rotation_matrix"], atol=1e-12)
+
+
+@needs_data
+def test_rotation_checks_quaternions_wxyz():
+    checks = SOURCES["conroy-cheers-hexapod_kinematics"]["rotation_checks"]
+    assert len(checks) == 8
+    for c in checks:
+        pose = hd.Pose.from_angles([0, 0, 0], c["angles"], "zyx")
+        q = pose.quaternion(scalar_first=True)
+        q = q * np.sign(q[0])
+        np.testing.assert_allclose(q, c["quaternion_wxyz"], rtol=0, atol=c["source_tolerance"])
+        np.testing.assert_allclose(rot.quat_wxyz_from_matrix(pose.rotation), q, rtol=0, atol=1e-15)
+        # and the default convention is a different matrix once two angles are combined
+        if np.count_nonzero(c["angles"]) >= 2:
+            other = rot.matrix_from_angles(c["angles"], "xyz")
+            assert np.abs(other - pose.rotation).max() > 1e-3
+
+
+@needs_data
+def test_flamisell_fk():
+    src = SOURCES["flamisell-stewartplatformclass-py"]
+    plat = _platform(src)
+    case = src["fk_cases"][0]
+    sol = case["solutions"][0]
+    seed = hd.Pose.from_angles(case["seed"]["position"], _angles(case["seed"]), "zyx")
+    pose = plat.forward_kinematics(case["lengths"], guess=seed)
+    # lengths are printed to 8 decimals: the pose matches the ground truth to ~1e-7
+    np.testing.assert_allclose(pose.position, sol["position"], rtol=0, atol=1e-6)
+    np.testing.assert_allclose(pose.angles("zyx"), _angles(sol), rtol=0, atol=1e-6)
+    np.testing.assert_allclose(plat.inverse_kinematics(pose).lengths, case["lengths"], atol=1e-12)
+    # the source's own estimate is flagged approximate (~5e-4 off); ours is much closer
+    est = case["source_fk_estimate"]
+    assert np.abs(np.asarray(est["position"]) - sol["position"]).max() < 1e-3
+    assert np.abs(pose.position - sol["position"]).max() < 1e-2 * 5.4e-4
+
+
+def _dietmaier():
+    src = SOURCES["martyushev-fkSGP-dietmaier"]
+    return _platform(src), src["fk_cases"][0]
+
+
+def _perturbed(sol, size, rng):
+    R = Rotation.from_rotvec(rng.normal(size=3) * size).as_matrix() @ np.asarray(
+        sol["rotation_matrix"]
+    )
+    return hd.Pose.from_matrix(np.asarray(sol["position"]) + rng.normal(size=3) * size, R)
+
+
+def _same(pose, sol, tol):
+    np.testing.assert_allclose(pose.position, sol["position"], rtol=0, atol=tol)
+    np.testing.assert_allclose(pose.rotation, sol["rotation_matrix"], rtol=0, atol=tol)
+
+
+@needs_data
+def test_dietmaier_all_40_solutions():
+    plat, case = _dietmaier()
+    sols = case["solutions"]
+    assert len(sols) == 40
+    L = np.asarray(case["lengths"])
+    rng = np.random.default_rng(40)
+    for sol in sols:
+        exact = hd.Pose.from_matrix(sol["position"], sol["rotation_matrix"])
+        np.testing.assert_allclose(plat.inverse_kinematics(exact).lengths, L, atol=1e-12)
+        np.testing.assert_allclose(
+            rot.matrix_from_angles(sol["angles"], "zyx"), sol["rotation_matrix"], atol=1e-12
+        )
+        pose = plat.forward_kinematics(L, guess=_perturbed(sol, 1e-3, rng))
+        _same(pose, sol, 1e-9)
+        np.testing.assert_allclose(plat.inverse_kinematics(pose).lengths, L, rtol=0, atol=1e-12)
+
+
+@needs_data
+def test_dietmaier_from_moderately_far_guess():
+    """From a guess about 0.01 away per coordinate (position units and rad; the closest two
+    postures are 0.25 apart, some have cond(K^L) up to 7e4), Newton returns one of the 40
+    known postures to 1e-9, mostly the one it started near, or raises a KinematicsError that
+    names residual and iterations: never a wrong pose."""
+    plat, case = _dietmaier()
+    sols = case["solutions"]
+    rng = np.random.default_rng(41)
+    same = 0
+    for k, sol in enumerate(sols):
+        try:
+            pose = plat.forward_kinematics(case["lengths"], guess=_perturbed(sol, 0.01, rng))
+        except hd.KinematicsError as exc:
+            assert "residual" in str(exc) and "iterations" in str(exc)
+            continue
+        d = [
+            max(
+                np.abs(pose.position - np.asarray(s["position"])).max(),
+                np.abs(pose.rotation - np.asarray(s["rotation_matrix"])).max(),
+            )
+            for s in sols
+        ]
+        assert min(d) <= 1e-9, f"posture {k}: FK returned a pose that is none of the 40"
+        same += int(np.argmin(d) == k)
+    assert same >= 36, f"only {same} of 40 came back to the posture they started near"
+
+
+@needs_data
+def test_dietmaier_ground_truth_is_index_14():
+    plat, case = _dietmaier()
+    gt = case["source_given"]
+    sol = case["solutions"][14]
+    np.testing.assert_allclose(sol["position"], gt["position"], atol=1e-9)
+    np.testing.assert_allclose(sol["rotation_matrix"], gt["rotation_matrix"], atol=1e-9)
