@@ -4,9 +4,20 @@ Import as ``import hexadyn as hd``. The public API:
 
 * geometry and kinematics: :class:`Platform`, :class:`Pose`, :func:`preset`, :func:`presets`
 * leg types: :class:`UPSLegs`, :class:`PSSLegs`
+* dynamics: :class:`BondGraphModel`, :class:`ModelParams`, :class:`PaperLegs`,
+  :class:`LegInertiaModel`
 * errors: :class:`HexadynError` and its subclasses
 """
 
+from .dynamics import (
+    BondGraphModel,
+    Energy,
+    InverseDynamics,
+    LegInertiaModel,
+    ModelParams,
+    PaperLegs,
+    Power,
+)
 from .errors import (
     ConfigError,
     GeometryError,
@@ -27,6 +38,13 @@ from .presets import preset, presets
 __version__ = "0.1.0"
 
 __all__ = [
+    "BondGraphModel",
+    "Energy",
+    "InverseDynamics",
+    "LegInertiaModel",
+    "ModelParams",
+    "PaperLegs",
+    "Power",
     "ConfigError",
     "GeometryError",
     "HexadynError",
