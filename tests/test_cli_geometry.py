@@ -1,0 +1,199 @@
+"""``hexadyn presets | info | ik | fk`` run in-process, plus one console-script subprocess."""
+
+import csv
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import hexadyn as hd
+from hexadyn.cli import main
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_presets_and_info(capsys):
+    code, out, _ = run(capsys, "presets")
+    assert code == 0
+    for name in hd.presets():
+        assert name in out
+    code, out, _ = run(capsys, "info", "yildiz2012")
+    assert code == 0 and "yildiz2012" in out and "stroke: [0.3500, 0.4500] m" in out
+
+
+def test_info_from_toml_file(capsys, tmp_path):
+    from hexadyn.presets import preset_path
+
+    p = tmp_path / "rig.toml"
+    shutil.copy(preset_path("generic66"), p)
+    code, out, _ = run(capsys, "info", str(p))
+    assert code == 0 and "generic66" in out
+
+
+def _lengths(out):
+    return np.array([float(line.split()[1]) for line in out.splitlines()[1:7]])
+
+
+def test_ik_single_rad_and_deg(capsys):
+    plat = hd.preset("yildiz2012")
+    pose = hd.Pose.from_angles([0.01, 0.0, 0.42], np.deg2rad([2.0, -1.0, 3.0]))
+    L = plat.inverse_kinematics(pose).lengths
+    code, out, _ = run(
+        capsys, "ik", "yildiz2012", "--pose", "0.01", "0", "0.42", "2", "-1", "3", "--deg"
+    )
+    assert code == 0
+    np.testing.assert_allclose(_lengths(out), L, atol=1e-9)
+    a = np.deg2rad([2.0, -1.0, 3.0])
+    code, out, _ = run(capsys, "ik", "yildiz2012", "--pose", "0.01", "0", "0.42", *map(str, a))
+    np.testing.assert_allclose(_lengths(out), L, atol=1e-9)
+    # paper convention is a different matrix
+    code, out, _ = run(
+        capsys, "ik", "yildiz2012", "--pose", "0.01", "0", "0.42", "2", "-1", "3", "--deg",
+        "--convention", "paper",
+    )  # fmt: skip
+    Lp = plat.inverse_kinematics(
+        hd.Pose.from_angles([0.01, 0, 0.42], [2.0, -1.0, 3.0], "paper", degrees=True)
+    ).lengths
+    np.testing.assert_allclose(_lengths(out), Lp, atol=1e-9)
+
+
+def test_ik_warns_outside_workspace_and_strict_fails(capsys):
+    code, out, _ = run(capsys, "ik", "yildiz2012", "--pose", "0", "0", "0.3", "0", "0", "0")
+    assert code == 0 and "warning: leg 1 coordinate" in out and "stroke minimum 0.35" in out
+    code, out, err = run(
+        capsys, "ik", "yildiz2012", "--pose", "0", "0", "0.3", "0", "0", "0", "--strict"
+    )
+    assert code == 2 and err.count("\n") == 1 and "Traceback" not in err
+    assert err.startswith("hexadyn: error: pose outside the workspace") and "leg 1" in err
+
+
+def _write_csv(path, header, rows):
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(header)
+        w.writerows(rows)
+
+
+def _read_csv(path):
+    with open(path, newline="") as fh:
+        r = list(csv.reader(fh))
+    return r[0], np.array(r[1:], dtype=float)
+
+
+def test_ik_then_fk_batch_csv(capsys, tmp_path):
+    plat = hd.preset("yildiz2012")
+    rng = np.random.default_rng(5)
+    rows = np.c_[
+        rng.uniform(-0.02, 0.02, (6, 2)), rng.uniform(0.38, 0.42, 6), rng.uniform(-3, 3, (6, 3))
+    ]
+    poses = tmp_path / "poses.csv"
+    _write_csv(poses, ["x", "y", "z", "a", "b", "c"], rows)
+    legs = tmp_path / "legs.csv"
+    code, out, _ = run(capsys, "ik", "yildiz2012", "--csv", str(poses), "--deg", "--out", str(legs))
+    assert code == 0 and "wrote 6 rows" in out
+    header, data = _read_csv(legs)
+    assert header == ["x", "y", "z", "a", "b", "c", "L1", "L2", "L3", "L4", "L5", "L6"]
+    ref = plat.inverse_kinematics(hd.Pose.from_angles(rows[:, :3], rows[:, 3:], degrees=True))
+    np.testing.assert_allclose(data[:, 6:], ref.lengths, rtol=1e-11)
+    # stdout variant is CSV too
+    code, out, _ = run(capsys, "ik", "yildiz2012", "--csv", str(poses), "--deg")
+    assert out.splitlines()[0] == ",".join(header) and len(out.splitlines()) == 7
+    # fk batch back (reads L1..L6, ignores the other columns)
+    back = tmp_path / "back.csv"
+    code, out, _ = run(capsys, "fk", "yildiz2012", "--csv", str(legs), "--deg", "--out", str(back))
+    assert code == 0
+    header2, data2 = _read_csv(back)
+    assert header2 == ["L1", "L2", "L3", "L4", "L5", "L6", "x", "y", "z", "a", "b", "c"]
+    np.testing.assert_allclose(data2[:, 6:9], rows[:, :3], atol=1e-10)
+    np.testing.assert_allclose(data2[:, 9:], rows[:, 3:], atol=1e-8)
+
+
+def test_fk_single(capsys):
+    plat = hd.preset("yildiz2012")
+    pose = hd.Pose.from_angles([0.01, -0.005, 0.41], [0.02, 0.03, -0.04])
+    L = plat.inverse_kinematics(pose).lengths
+    code, out, _ = run(capsys, "fk", "yildiz2012", "--lengths", *[f"{v:.15g}" for v in L])
+    assert code == 0
+    pos_line, ang_line = out.splitlines()
+    xyz = [float(s.split("=")[1]) for s in pos_line.split(":")[1].split(",")]
+    np.testing.assert_allclose(xyz, pose.position, atol=1e-9)
+    np.testing.assert_allclose(
+        [float(v) for v in ang_line.split(":")[1].split()], pose.angles(), atol=1e-9
+    )
+    code, out, _ = run(capsys, "fk", "yildiz2012", "--lengths", *map(str, L), "--continuation")
+    assert code == 0 and "angles (xyz, rad)" in out
+
+
+@pytest.mark.parametrize(
+    "argv, match",
+    [
+        (["info", "nope"], "unknown preset or file 'nope'"),
+        (["info", "missing.toml"], "cannot read geometry file 'missing.toml'"),
+        (["fk", "yildiz2012", "--lengths", "0.3", "0.4", "0.4", "0.4", "0.4", "0.4"],
+         r"leg 1 coordinate 0.3 m is outside its stroke \[0.35, 0.45\] m"),
+        (["ik", "yildiz2012", "--pose", "0", "0", "nan", "0", "0", "0"], "pose must be finite"),
+        (["ik", "yildiz2012", "--pose", "0", "0"], "expected 6 arguments"),
+        (["frobnicate"], "invalid choice"),
+    ],
+)  # fmt: skip
+def test_errors_one_line_exit_2(capsys, argv, match):
+    import re
+
+    code, out, err = run_exit(capsys, argv)
+    assert code == 2
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert re.search(match, err), err
+
+
+def run_exit(capsys, argv):
+    try:
+        code = main(argv)
+    except SystemExit as exc:  # argparse usage errors
+        code = exc.code
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_csv_missing_columns_and_bad_values(capsys, tmp_path):
+    p = tmp_path / "p.csv"
+    _write_csv(p, ["x", "y", "z", "a"], [[0, 0, 0.4, 0]])
+    code, _, err = run_exit(capsys, ["ik", "yildiz2012", "--csv", str(p)])
+    assert code == 2 and "missing column(s) b, c (header: x, y, z, a)" in err
+    _write_csv(p, ["L1", "L2", "L3", "L4", "L5", "L6"], [[0.4, 0.4, "x", 0.4, 0.4, 0.4]])
+    code, _, err = run_exit(capsys, ["fk", "yildiz2012", "--csv", str(p)])
+    assert code == 2 and "line 2: not a number" in err
+    _write_csv(p, ["L1", "L2", "L3", "L4", "L5", "L6"], [])
+    code, _, err = run_exit(capsys, ["fk", "yildiz2012", "--csv", str(p)])
+    assert code == 2 and "no data rows" in err
+    code, _, err = run_exit(capsys, ["fk", "yildiz2012", "--csv", str(tmp_path / "none.csv")])
+    assert code == 2 and "cannot read" in err
+
+
+def test_console_script_subprocess():
+    exe = Path(sys.executable).with_name("hexadyn")
+    script = "import sys; from hexadyn.cli import main; sys.exit(main())"
+    cmd = [str(exe)] if exe.exists() else [sys.executable, "-c", script]
+    ok = subprocess.run(cmd + ["ik", "yildiz2012", "--pose", "0", "0", "0.4", "0", "0", "0"],
+                        capture_output=True, text=True, timeout=60)  # fmt: skip
+    assert ok.returncode == 0 and "0.396578920" in ok.stdout
+    bad = subprocess.run(cmd + ["info", "nope"], capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 2 and "Traceback" not in bad.stderr
+    assert bad.stderr.strip().count("\n") == 0 and "unknown preset or file 'nope'" in bad.stderr
+
+
+def test_readme_worked_example_runs(capsys):
+    """The first ```python block of README.md is executed as written."""
+    readme = Path(__file__).resolve().parents[1] / "README.md"
+    text = readme.read_text(encoding="utf-8")
+    start = text.index("```python\n") + len("```python\n")
+    code = text[start : text.index("```", start)]
+    assert "hd.preset" in code
+    exec(compile(code, str(readme), "exec"), {"__name__": "__readme__"})
+    assert capsys.readouterr().out.strip()
