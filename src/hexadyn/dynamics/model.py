@@ -492,7 +492,8 @@ class BondGraphModel:
         Over v = [ω, ṫ]: kg·m² (ω–ω), kg·m (cross), kg (ṫ–ṫ).
         """
         pos, R = self._pose(pose)
-        return self._mass(bg.leg_kinematics(self._b, self._p, pos, R))
+        M = self._mass(bg.leg_kinematics(self._b, self._p, pos, R))
+        return 0.5 * (M + np.swapaxes(M, -1, -2))  # exactly symmetric (round-off of R I_P Rᵀ)
 
     def gyristor(self, pose: Pose, twist: ArrayLike) -> NDArray[np.float64]:
         """G_full = T_Iᵀ I Ṫ_I + blockdiag([ω]× I_P,world, 0) (6, 6), [Y12] eqs. (18)–(21).
