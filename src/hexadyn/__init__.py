@@ -6,6 +6,8 @@ Import as ``import hexadyn as hd``. The public API:
 * leg types: :class:`UPSLegs`, :class:`PSSLegs`
 * dynamics: :class:`BondGraphModel`, :class:`ModelParams`, :class:`PaperLegs`,
   :class:`LegInertiaModel`
+* stability: :func:`eigen_analysis`, :func:`stability_scan`, :func:`stability_grid`,
+  :func:`to_statespace`, :func:`table1_points`
 * errors: :class:`HexadynError` and its subclasses
 """
 
@@ -34,6 +36,15 @@ from .kinematics import LegState
 from .legs import PSSLegs, UPSLegs
 from .pose import Pose
 from .presets import preset, presets
+from .stability import (
+    EigenAnalysis,
+    StabilityScan,
+    eigen_analysis,
+    stability_grid,
+    stability_scan,
+    table1_points,
+    to_statespace,
+)
 
 __version__ = "0.1.0"
 
@@ -62,4 +73,11 @@ __all__ = [
     "WorkspaceError",
     "preset",
     "presets",
+    "EigenAnalysis",
+    "StabilityScan",
+    "eigen_analysis",
+    "stability_grid",
+    "stability_scan",
+    "table1_points",
+    "to_statespace",
 ]
