@@ -327,6 +327,13 @@ class Platform:
 
     def jacobian(self, pose: Pose) -> NDArray[np.float64]:
         """K^L (..., 6, 6) with ρ̇ = K^L [ω; ṫ], ω in the base frame ([Y08] eq. 11)."""
+        if type(pose) is Pose and pose.position.ndim == 1 and isinstance(self.legs, UPSLegs):
+            # lean single-pose path (same formulas, no batch machinery)
+            q, L, s = kin.ups_single(
+                self.base_points, self.platform_points, pose.position, pose.rotation
+            )
+            if L.min() > 0.0:
+                return kin.ups_jacobian_single(q, s)
         return kin.jacobian_rows(self.inverse_kinematics(pose))
 
     def leg_angular_jacobian(self, pose: Pose) -> NDArray[np.float64]:
@@ -388,12 +395,13 @@ class Platform:
             return Pose.stack(poses)
         if check_stroke and self.stroke is not None:
             lo, hi = self.stroke[:, 0], self.stroke[:, 1]
-            for i in range(6):
-                if rho[i] < lo[i] or rho[i] > hi[i]:
-                    raise WorkspaceError(
-                        f"leg {i + 1} coordinate {rho[i]:.6g} m is outside its stroke "
-                        f"[{lo[i]:.6g}, {hi[i]:.6g}] m"
-                    )
+            outside = (rho < lo) | (rho > hi)
+            if outside.any():
+                i = int(np.flatnonzero(outside)[0])
+                raise WorkspaceError(
+                    f"leg {i + 1} coordinate {rho[i]:.6g} m is outside its stroke "
+                    f"[{lo[i]:.6g}, {hi[i]:.6g}] m"
+                )
         solver = kin.continuation_fk if continuation else kin.newton_fk
         pose, _, _ = solver(
             self.legs,

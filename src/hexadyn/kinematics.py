@@ -11,9 +11,11 @@ Twist convention: v = [ω, ṫ] with ω the platform angular velocity in the **b
 from __future__ import annotations
 
 from dataclasses import dataclass
+from math import cos, isfinite, sin, sqrt
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.linalg.lapack import dgesv as _dgesv
 
 from .errors import KinematicsError, SingularityError
 from .legs import LegSet, UPSLegs
@@ -118,17 +120,84 @@ def singularity_measures(K: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
     return cond, smin
 
 
+# ---------------------------------------------------------------- lean single-pose path
+# One pose of extensible (UPS) legs, arrays (6, 3): the same formulas as leg_state /
+# jacobian_rows without the batch machinery, for the per-call cost of FK and one Jacobian.
+_CA = np.array([1, 2, 0, 2, 0, 1])  # (q × s)_k = q_a s_b − q_b s_a, (a, b) cyclic after k
+_CB = np.array([2, 0, 1, 1, 2, 0])
+
+
+def ups_single(
+    base_points: NDArray[np.float64],
+    platform_points: NDArray[np.float64],
+    position: NDArray[np.float64],
+    rotation: NDArray[np.float64],
+) -> tuple[NDArray, NDArray, NDArray]:
+    """Single-pose UPS inverse kinematics ([Y08] eqs. 4–7).
+
+    Returns q (6, 3) = R p_i, L (6,) = |q_i + t − b_i| (m) and s (6, 3) = S_i / L_i.
+    The caller checks L > 0.
+    """
+    q = np.dot(platform_points, rotation.T)
+    S = q + (position - base_points)
+    L = np.sqrt(np.add.reduce(S * S, axis=1))
+    return q, L, S / L[:, None]
+
+
+def ups_jacobian_single(q: NDArray[np.float64], s: NDArray[np.float64]) -> NDArray[np.float64]:
+    """K^L (6, 6) = rows [(q_i × s_i)ᵀ, s_iᵀ] ([Y08] eq. 11) from q, s (6, 3)."""
+    C = q.take(_CA, axis=1) * s.take(_CB, axis=1)  # (6, 6): [q_y s_z, q_z s_x, q_x s_y, ...]
+    K = np.empty((6, 6))
+    np.subtract(C[:, :3], C[:, 3:], out=K[:, :3])  # q × s
+    K[:, 3:] = s
+    return K
+
+
 def _rodrigues(phi: NDArray[np.float64]) -> NDArray[np.float64]:
-    th = np.sqrt(phi @ phi)
-    K = np.array([[0.0, -phi[2], phi[1]], [phi[2], 0.0, -phi[0]], [-phi[1], phi[0], 0.0]])
-    if th < 1e-8:
-        return np.eye(3) + K + 0.5 * K @ K
-    return np.eye(3) + (np.sin(th) / th) * K + ((1.0 - np.cos(th)) / th**2) * (K @ K)
+    """exp([φ]×) = E + a[φ]× + b(φφᵀ − θ²E), a = sin θ/θ, b = (1 − cos θ)/θ², θ = |φ|."""
+    x, y, z = phi.tolist()
+    th2 = x * x + y * y + z * z
+    if th2 < 1e-8:  # Taylor series; the next terms are below 1e-18
+        a, b = 1.0 - th2 / 6.0, 0.5 - th2 / 24.0
+    else:
+        th = sqrt(th2)
+        a, b = sin(th) / th, (1.0 - cos(th)) / th2
+    return np.array(
+        [
+            [1.0 - b * (y * y + z * z), b * x * y - a * z, b * x * z + a * y],
+            [b * x * y + a * z, 1.0 - b * (x * x + z * z), b * y * z - a * x],
+            [b * x * z - a * y, b * y * z + a * x, 1.0 - b * (x * x + y * y)],
+        ]
+    )
 
 
 def _reorthonormalise(R: NDArray[np.float64]) -> NDArray[np.float64]:
-    u, _, vt = np.linalg.svd(R)
-    return u @ vt
+    """One Newton step of the polar decomposition, R ← (3R − R RᵀR)/2: for R orthonormal to
+    ε it returns R orthonormal to O(ε²) (R here is a product of exact rotations)."""
+    return 1.5 * R - 0.5 * (R @ (R.T @ R))
+
+
+def _evaluator(legs: LegSet, base_points: NDArray, platform_points: NDArray):
+    """f(t, R) -> (coordinates (6,), Jacobian thunk) or None where a leg cannot reach."""
+    if isinstance(legs, UPSLegs):
+
+        def f(t, R):  # ups_single with s formed only when the Jacobian is needed
+            q = np.dot(platform_points, R.T)
+            S = q + (t - base_points)
+            L = np.sqrt(np.add.reduce(S * S, axis=1))
+            if not L.min() > 0.0:
+                return None
+            return L, lambda: ups_jacobian_single(q, S / L[:, None])
+
+    else:
+
+        def f(t, R):
+            st = leg_state(legs, base_points, platform_points, t, R)
+            if not np.all(st.reachable):
+                return None
+            return st.coordinates, lambda: jacobian_rows(st)
+
+    return f
 
 
 def newton_fk(
@@ -159,46 +228,47 @@ def newton_fk(
     """
     t = np.array(guess.position, dtype=float)
     R = np.array(guess.rotation, dtype=float)
+    evaluate = _evaluator(legs, base_points, platform_points)
 
-    def residual(t, R):
-        st = leg_state(legs, base_points, platform_points, t, R)
-        if not np.all(st.reachable):
-            return None, np.inf, np.inf
-        r = st.coordinates - target
-        return st, float(np.max(np.abs(r))), float(r @ r)
-
-    st, res, merit = residual(t, R)
-    if st is None:
+    ev = evaluate(t, R)
+    if ev is None:
         raise KinematicsError("forward kinematics: the initial guess is not reachable by every leg")
+    rho, jac = ev
+    r = rho - target
+    res, merit = float(np.abs(r).max()), float(r @ r)
     for it in range(max_iter + 1):
         if res < tol:
-            return Pose(t, _reorthonormalise(R)), it, res
+            return Pose._trusted(t, _reorthonormalise(R)), it, res
         if it == max_iter:
             break
-        K = jacobian_rows(st)
-        try:
-            dx = np.linalg.solve(K, -(st.coordinates - target))
-        except np.linalg.LinAlgError as exc:
+        _, _, dx, info = _dgesv(jac(), -r)
+        if info != 0 or not isfinite(float(dx @ dx)):
             raise SingularityError(
                 f"forward kinematics hit a singular leg Jacobian after {it} iterations "
                 f"(residual {res:.3e} m)"
-            ) from exc
+            )
         lam = 1.0
         while True:
             R_new = _rodrigues(lam * dx[:3]) @ R
             t_new = t + lam * dx[3:]
-            st_new, res_new, merit_new = residual(t_new, R_new)
-            # accept on a decrease of the 2-norm merit |ρ − target|² (a max-norm test can
-            # stall near singular postures); near convergence take the full Newton step
-            if st_new is not None and (merit_new < merit or res < 1e-9):
-                break
+            ev = evaluate(t_new, R_new)
+            if ev is not None:
+                r_new = ev[0] - target
+                merit_new = float(r_new @ r_new)
+                # accept on a decrease of the 2-norm merit |ρ − target|² (a max-norm test can
+                # stall near singular postures); near convergence take the full Newton step
+                if merit_new < merit or res < 1e-9:
+                    break
             lam *= 0.5
             if lam < 1e-6:
                 raise KinematicsError(
                     f"forward kinematics did not converge: residual {res:.3e} m after {it} "
                     "iterations (line search failed; the lengths may be unreachable)"
                 )
-        t, R, st, res, merit = t_new, R_new, st_new, res_new, merit_new
+        t, R = t_new, R_new
+        rho, jac = ev
+        r, merit = r_new, merit_new
+        res = float(np.abs(r).max())
     raise KinematicsError(
         f"forward kinematics did not converge: residual {res:.3e} m > {tol:.1e} m after "
         f"{max_iter} iterations"

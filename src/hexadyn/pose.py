@@ -130,6 +130,20 @@ class Pose:
         return cls(t, np.broadcast_to(np.eye(3), t.shape[:-1] + (3, 3)))
 
     @classmethod
+    def _trusted(cls, position: NDArray[np.float64], rotation: NDArray[np.float64]) -> Pose:
+        """Internal: a Pose from arrays hexadyn computed itself (finite, R orthonormal to
+        rounding), skipping the validation of :meth:`__post_init__` (its cost dominates a
+        single forward-kinematics solve). Never for user input."""
+        self = object.__new__(cls)
+        t = np.array(position, dtype=float)
+        R = np.array(rotation, dtype=float)
+        t.setflags(write=False)
+        R.setflags(write=False)
+        object.__setattr__(self, "position", t)
+        object.__setattr__(self, "rotation", R)
+        return self
+
+    @classmethod
     def stack(cls, poses: list[Pose]) -> Pose:
         """Batch a list of single poses into one batched pose."""
         return cls(np.stack([p.position for p in poses]), np.stack([p.rotation for p in poses]))

@@ -1,0 +1,53 @@
+"""Kinematics benchmarks (issue "Foundation"): batched IK, one FK solve, one Jacobian.
+
+Numpy path, on the ``yildiz2012`` preset at the README's worked-example pose
+t = (0.01, −0.02, 0.42) m, angles (0.05, −0.03, 0.1) rad; FK starts from home (4 Newton
+iterations to 1e-12 m). Medians of repeated timings; a few seconds in all.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+import hexadyn as hd
+
+
+def _median_us(fn, number: int, repeat: int = 7) -> float:
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for _ in range(number):
+            fn()
+        times.append((time.perf_counter() - t0) / number)
+    return float(np.median(times)) * 1e6
+
+
+def run() -> list[tuple[str, str, str]]:
+    plat = hd.preset("yildiz2012")
+    rng = np.random.default_rng(0)
+    n = 100_000
+    poses = hd.Pose.from_angles(
+        plat.home.position + rng.uniform(-0.03, 0.03, (n, 3)), rng.uniform(-0.1, 0.1, (n, 3))
+    )
+    plat.inverse_kinematics(poses)  # warm-up
+    t_ik = _median_us(lambda: plat.inverse_kinematics(poses), number=1, repeat=7) * 1e-6
+    pose = hd.Pose.from_angles([0.01, -0.02, 0.42], [0.05, -0.03, 0.1])
+    L = plat.inverse_kinematics(pose).lengths
+    back = plat.forward_kinematics(L)
+    assert np.abs(back.position - pose.position).max() < 1e-10
+    t_fk = _median_us(lambda: plat.forward_kinematics(L), number=300)
+    t_j = _median_us(lambda: plat.jacobian(pose), number=3000)
+    t_jt = _median_us(lambda: plat.leg_angular_jacobian(pose), number=3000)
+    return [
+        (f"batched IK ({n} poses)", f"{n / t_ik:.3g} poses/s", ">= 1e6 poses/s"),
+        ("one FK solve (Newton from home)", f"{t_fk:.1f} us", "<= 50 us"),
+        ("one Jacobian K^L", f"{t_j:.1f} us", "<= 10 us"),
+        ("one K^theta (6, 3, 6)", f"{t_jt:.1f} us", "(no target)"),
+    ]
+
+
+if __name__ == "__main__":
+    for row in run():
+        print(*row, sep="  |  ")
