@@ -34,6 +34,7 @@ from .errors import (
 from .geometry import Platform, Violation
 from .kinematics import LegState
 from .legs import PSSLegs, UPSLegs
+from .orthogonal import OrthogonalModel, PlanarModel
 from .pose import Pose
 from .presets import preset, presets
 from .stability import (
@@ -61,8 +62,10 @@ __all__ = [
     "HexadynError",
     "KinematicsError",
     "LegState",
+    "OrthogonalModel",
     "PSSLegs",
     "ParameterError",
+    "PlanarModel",
     "Platform",
     "Pose",
     "SimulationError",

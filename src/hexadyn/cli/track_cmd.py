@@ -1,0 +1,215 @@
+"""``hexadyn track PRESET``: closed-loop trajectory tracking, one command for every mechanism.
+
+::
+
+    hexadyn track PRESET [--trajectory circle|sine|step|ellipse|FILE]
+                         [--controller pd|ctc|lqr] [--model full|planar|planar-on-full]
+                         [--scale s] [--rate Hz] [--duration T] [--out DIR]
+
+Defaults depend on the preset (errata "Control and the 3-2-1 tracking"): ``liu2012``
+ellipse, ctc, full; ``yildiz2012`` circle, ctc. The run is dispatched on the platform's leg
+kind (:data:`TRACKERS`): PSS legs → the 3-2-1 platform (:mod:`hexadyn.control.liu321`);
+UPS legs → the Stewart platform (added by the Stewart-control work).
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import HexadynError, ParameterError
+from ..geometry import Platform
+from .common import load_platform_arg
+
+TRAJECTORIES = ("circle", "sine", "step", "ellipse")
+CONTROLLERS = ("pd", "ctc", "lqr")
+
+#: per-preset defaults; platforms not named here use :data:`KIND_DEFAULTS` by leg kind
+DEFAULTS: dict[str, dict[str, object]] = {
+    "liu2012": {"trajectory": "ellipse", "controller": "ctc", "model": "full", "duration": 20.0},
+    "yildiz2012": {"trajectory": "circle", "controller": "ctc"},
+}
+KIND_DEFAULTS: dict[str, dict[str, object]] = {
+    "pss": DEFAULTS["liu2012"],
+    "ups": DEFAULTS["yildiz2012"],
+}
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "track",
+        help="closed-loop trajectory tracking (summary, CSV and plots)",
+        description=__doc__.split("\n\n")[0],
+    )
+    p.add_argument("platform", help="preset name (liu2012, yildiz2012, ...) or TOML file")
+    p.add_argument(
+        "--trajectory",
+        default=None,
+        help="circle | sine | step | ellipse | a CSV file (columns t,x,y,z,gamma,beta,alpha); "
+        "default per preset",
+    )
+    p.add_argument("--controller", choices=CONTROLLERS, default=None, help="default per preset")
+    p.add_argument(
+        "--model",
+        choices=("full", "planar", "planar-on-full"),
+        default=None,
+        help="3-2-1 only: 6-DOF model, the planar model (liu321.md §6), or the planar "
+        "controller on the 6-DOF plant (§9.5, unstable)",
+    )
+    p.add_argument("--scale", type=float, default=None, help="trajectory scale s (3-2-1: 0.05)")
+    p.add_argument("--rate", type=float, default=None, help="zero-order-hold control rate, Hz")
+    p.add_argument("--duration", type=float, default=None, help="run length, s")
+    p.add_argument("--out", default=None, help="folder for tracking.csv and the plots")
+    p.add_argument("--omega-n", type=float, default=10.0, help="gain design ω_n, rad/s")
+    p.add_argument("--zeta", type=float, default=1.0, help="gain design damping ratio")
+    p.add_argument("--pid", action="store_true", help="PID outer loop (triple pole at -ω_n)")
+    p.add_argument("--noise", type=float, default=0.0, help="position noise σ (m, rad); --rate")
+    p.add_argument(
+        "--plant-error",
+        type=float,
+        default=0.0,
+        help="relative plant mass/inertia error, e.g. 0.2 for a 20 %% heavier plant",
+    )
+    p.add_argument(
+        "--perturb",
+        type=float,
+        default=None,
+        help="planar-on-full: initial out-of-plane offset in X, beta, alpha (m, rad); "
+        "default 1e-3 (liu321.md §9.5 F2)",
+    )
+    p.set_defaults(func=_track)
+
+
+def defaults_for(plat: Platform) -> dict[str, object]:
+    """The defaults of a platform: by preset name, else by leg kind."""
+    return dict(DEFAULTS.get(plat.name, KIND_DEFAULTS.get(plat.legs.kind, {})))
+
+
+def _track(args) -> int:
+    plat = load_platform_arg(args.platform)
+    runner = TRACKERS.get(plat.legs.kind)
+    if runner is None:
+        raise HexadynError(f"tracking is not available for {plat.legs.kind!r} legs")
+    return runner(plat, args, defaults_for(plat))
+
+
+# --------------------------------------------------------------------------- 3-2-1 (PSS)
+def _pss_trajectory(name: str, scale: float):
+    from ..control.liu321 import scaled_ellipse
+    from ..control.trajectories import Sampled, Sinusoid, Step, circle
+
+    if name == "ellipse":
+        return scaled_ellipse(scale), True
+    if name == "circle":
+        return circle(np.zeros(6), scale, 1 / (2 * np.pi), plane=(1, 2)), False
+    if name == "sine":
+        return Sinusoid([0, 2 * scale, 0, 0, 0, 0], 1.0), False
+    if name == "step":
+        return Step(np.zeros(6), [0, scale, scale, 0, 0, 0], t0=0.5, rise=1.0), False
+    path = Path(name)
+    if not path.exists():
+        raise ParameterError(
+            f"--trajectory {name!r} is neither one of {', '.join(TRAJECTORIES)} nor a file"
+        )
+    return Sampled.from_csv(path), False
+
+
+def _track_pss(plat: Platform, args, defaults: dict) -> int:
+    from ..control.liu321 import NOMINAL_SCALE, run_tracking
+
+    traj_name = args.trajectory or defaults.get("trajectory", "ellipse")
+    controller = args.controller or defaults.get("controller", "ctc")
+    model = args.model or defaults.get("model", "full")
+    scale = NOMINAL_SCALE if args.scale is None else args.scale
+    duration = float(args.duration or defaults.get("duration", 20.0))
+    if controller == "lqr":
+        raise ParameterError(
+            "controller 'lqr' is not available for the 3-2-1 platform; use ctc (computed "
+            "torque, liu321.md §7) or pd (drive-space PD with gravity compensation)"
+        )
+    traj, is_ellipse = _pss_trajectory(traj_name, scale)
+    q0 = None
+    if model == "planar-on-full":
+        from ..control.liu321 import initial_coordinates
+
+        d = 1e-3 if args.perturb is None else args.perturb
+        q0 = initial_coordinates(scale) if is_ellipse else traj.coordinates(0.0).copy()
+        q0[[0, 4, 5]] = d
+    res = run_tracking(
+        plat,
+        model=model,
+        controller=controller,
+        trajectory=None if is_ellipse else traj,
+        scale=scale,
+        duration=duration,
+        q0=q0,
+        omega_n=args.omega_n,
+        zeta=args.zeta,
+        integral=args.pid,
+        rate=args.rate,
+        noise=args.noise,
+        plant_error=args.plant_error,
+    )
+    setup = res.info["setup"]
+    print(
+        f"hexadyn track {plat.name}: trajectory {traj_name} (scale s = {scale:g}), model "
+        f"{model}, controller {controller}, {setup.gains.describe()}"
+    )
+    sampling = f"zero-order hold at {args.rate:g} Hz" if args.rate else "continuous"
+    print(
+        f"  {sampling}; position noise {args.noise:g}; plant mass/inertia error "
+        f"{100 * args.plant_error:+g} %; duration {duration:g} s"
+    )
+    t_from = res.t[-1] - 2 * np.pi if res.t[-1] > 4 * np.pi else 0.7
+    t_from = min(t_from, float(res.t[-1]))
+    print(f"  errors over t >= {t_from:.3g} s (settle: last exit from a 1 mm / 1 mrad band):")
+    for line in res.summary(t_from).splitlines():
+        print("  " + line)
+    print(f"  max rod tilt {res.info['max_tilt_deg']:.1f} deg")
+    if "out_of_plane" in res.info:
+        print("  " + res.info["out_of_plane"].summary())
+        if "measured_growth_rate" in res.info:
+            print(
+                f"  measured growth of max|X, beta, alpha| in this run: "
+                f"{res.info['measured_growth_rate']:.3g} 1/s"
+            )
+    if args.out:
+        _write_outputs(res, Path(args.out), f"{plat.name}: {traj_name}, {model}, {controller}")
+    return 0
+
+
+def _write_outputs(res, out: Path, title: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..control.tracking import plot_errors, plot_tracking
+
+    out.mkdir(parents=True, exist_ok=True)
+    res.to_csv(out / "tracking.csv")
+    fig = plot_tracking(res, title=f"tracking ({title})")
+    fig.savefig(out / "tracking.png", dpi=120)
+    plt.close(fig)
+    fig = plot_errors(res, title=f"tracking error ({title})")
+    fig.savefig(out / "errors.png", dpi=120)
+    plt.close(fig)
+    print(f"  wrote {out / 'tracking.csv'}, {out / 'tracking.png'}, {out / 'errors.png'}")
+
+
+# --------------------------------------------------------------------------- Stewart (UPS)
+def _track_ups(plat: Platform, args, defaults: dict) -> int:
+    raise HexadynError(
+        f"tracking for Stewart platforms is not available yet (platform {plat.name!r}); "
+        "try 'hexadyn track liu2012'"
+    )
+
+
+#: leg kind -> runner(platform, args, defaults) -> exit code
+TRACKERS: dict[str, Callable[[Platform, argparse.Namespace, dict], int]] = {
+    "pss": _track_pss,
+    "ups": _track_ups,
+}
