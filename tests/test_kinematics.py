@@ -242,3 +242,40 @@ def test_singularity_measures():
     # is impossible, but at zero height every leg lies in one plane -> no z stiffness)
     flat = hd.Pose.identity([0.0, 0.0, G66.base_points[0, 2]])
     assert G66.is_near_singular(flat)
+
+
+def test_pss_legs_round_trip_and_jacobian():
+    """The generic (non-UPS) path: slider-rod legs of the liu2012 preset."""
+    if "liu2012" not in hd.presets():
+        pytest.skip("liu2012 preset (PSS legs) not present")
+    plat = hd.preset("liu2012")
+    assert isinstance(plat.legs, hd.PSSLegs)
+    rng = np.random.default_rng(12)
+    h = 1e-6
+    for _ in range(5):
+        pose = hd.Pose.from_angles(
+            plat.home.position + rng.uniform(-0.01, 0.01, 3), rng.uniform(-0.05, 0.05, 3)
+        )
+        rho = plat.actuator_coordinates(pose)
+        back = plat.forward_kinematics(rho, check_stroke=False)
+        np.testing.assert_allclose(back.position, pose.position, rtol=0, atol=1e-10)
+        np.testing.assert_allclose(back.rotation, pose.rotation, rtol=0, atol=1e-10)
+        twist = rng.normal(size=6)
+        fd = (
+            plat.actuator_coordinates(_moved(pose, twist, h))
+            - plat.actuator_coordinates(_moved(pose, twist, -h))
+        ) / (2 * h)
+        K = plat.jacobian(pose)
+        assert np.linalg.norm(K @ twist - fd) <= 1e-7 * np.linalg.norm(fd)
+
+
+def test_lean_jacobian_path_falls_back_on_unreachable_pose():
+    b = G66.base_points.copy()
+    p = G66.platform_points.copy()
+    b[0], p[0] = [0.5, 0.0, 0.0], [0.25, 0.0, 0.0]  # exact in binary: L_1 = 0 at t below
+    plat = hd.Platform.from_points(b, p)
+    pose = hd.Pose.identity([0.25, 0.0, 0.0])
+    with pytest.raises(hd.WorkspaceError, match="leg 1 cannot reach"):
+        plat.jacobian(pose)
+    with pytest.raises(hd.WorkspaceError, match="leg 1 cannot reach"):
+        plat.inverse_kinematics(pose)

@@ -329,11 +329,11 @@ class Platform:
         """K^L (..., 6, 6) with ρ̇ = K^L [ω; ṫ], ω in the base frame ([Y08] eq. 11)."""
         if type(pose) is Pose and pose.position.ndim == 1 and isinstance(self.legs, UPSLegs):
             # lean single-pose path (same formulas, no batch machinery)
-            q, L, s = kin.ups_single(
+            q, S, L = kin.ups_single(
                 self.base_points, self.platform_points, pose.position, pose.rotation
             )
             if L.min() > 0.0:
-                return kin.ups_jacobian_single(q, s)
+                return kin.ups_jacobian_single(q, S, L)
         return kin.jacobian_rows(self.inverse_kinematics(pose))
 
     def leg_angular_jacobian(self, pose: Pose) -> NDArray[np.float64]:

@@ -133,19 +133,21 @@ def ups_single(
     position: NDArray[np.float64],
     rotation: NDArray[np.float64],
 ) -> tuple[NDArray, NDArray, NDArray]:
-    """Single-pose UPS inverse kinematics ([Y08] eqs. 4–7).
+    """Single-pose UPS inverse kinematics ([Y08] eqs. 4–6).
 
-    Returns q (6, 3) = R p_i, L (6,) = |q_i + t − b_i| (m) and s (6, 3) = S_i / L_i.
-    The caller checks L > 0.
+    Returns q (6, 3) = R p_i, S (6, 3) = q_i + t − b_i and L (6,) = |S_i| (m).
+    The caller checks L > 0 before forming s_i = S_i / L_i.
     """
     q = np.dot(platform_points, rotation.T)
     S = q + (position - base_points)
-    L = np.sqrt(np.add.reduce(S * S, axis=1))
-    return q, L, S / L[:, None]
+    return q, S, np.sqrt(np.add.reduce(S * S, axis=1))
 
 
-def ups_jacobian_single(q: NDArray[np.float64], s: NDArray[np.float64]) -> NDArray[np.float64]:
-    """K^L (6, 6) = rows [(q_i × s_i)ᵀ, s_iᵀ] ([Y08] eq. 11) from q, s (6, 3)."""
+def ups_jacobian_single(
+    q: NDArray[np.float64], S: NDArray[np.float64], L: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """K^L (6, 6) = rows [(q_i × s_i)ᵀ, s_iᵀ], s_i = S_i / L_i ([Y08] eqs. 7, 11); L > 0."""
+    s = S / L[:, None]
     C = q.take(_CA, axis=1) * s.take(_CB, axis=1)  # (6, 6): [q_y s_z, q_z s_x, q_x s_y, ...]
     K = np.empty((6, 6))
     np.subtract(C[:, :3], C[:, 3:], out=K[:, :3])  # q × s
@@ -181,13 +183,11 @@ def _evaluator(legs: LegSet, base_points: NDArray, platform_points: NDArray):
     """f(t, R) -> (coordinates (6,), Jacobian thunk) or None where a leg cannot reach."""
     if isinstance(legs, UPSLegs):
 
-        def f(t, R):  # ups_single with s formed only when the Jacobian is needed
-            q = np.dot(platform_points, R.T)
-            S = q + (t - base_points)
-            L = np.sqrt(np.add.reduce(S * S, axis=1))
+        def f(t, R):
+            q, S, L = ups_single(base_points, platform_points, t, R)
             if not L.min() > 0.0:
                 return None
-            return L, lambda: ups_jacobian_single(q, S / L[:, None])
+            return L, lambda: ups_jacobian_single(q, S, L)
 
     else:
 
