@@ -213,6 +213,8 @@ class BondGraph:
         self.elements: dict[str, Element] = {}
         self.bonds: dict[str, Bond] = {}
         self.notes: list[str] = []
+        #: builder facts (``drive``, ``reduced``, ``legs``) that evaluation reads
+        self.meta: dict[str, Any] = {}
 
     # ------------------------------------------------------------------ building
     def add(self, kind: str, name: str, **attrs: Any) -> Element:
@@ -355,6 +357,7 @@ class BondGraph:
         if missing:
             raise BondGraphError(f"subgraph: unknown elements {sorted(missing)}")
         g = BondGraph(name or self.name, view=view or self.view, figure=figure or self.figure)
+        g.meta = copy.deepcopy(self.meta)
         for n, el in self.elements.items():
             if n in keep:
                 g.elements[n] = copy.deepcopy(el)
