@@ -35,23 +35,30 @@ Array = NDArray  # float64 or complex128
 
 def cross(a: Array, b: Array) -> Array:
     """a × b over the last axis (complex-safe, broadcasting)."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape), dtype=np.result_type(a, b))
     a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
     b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+    out[..., 0] = a1 * b2 - a2 * b1
+    out[..., 1] = a2 * b0 - a0 * b2
+    out[..., 2] = a0 * b1 - a1 * b0
+    return out
 
 
 def skew(v: Array) -> Array:
     """[v]× (..., 3, 3) of v (..., 3), complex-safe."""
-    z = np.zeros_like(v[..., 0])
-    v0, v1, v2 = v[..., 0], v[..., 1], v[..., 2]
-    return np.stack(
-        [
-            np.stack([z, -v2, v1], axis=-1),
-            np.stack([v2, z, -v0], axis=-1),
-            np.stack([-v1, v0, z], axis=-1),
-        ],
-        axis=-2,
-    )
+    S = np.zeros(v.shape[:-1] + (3, 3), dtype=v.dtype)
+    _fill_skew(S, v)
+    return S
+
+
+def _fill_skew(S: Array, v: Array) -> None:
+    """Write [v]× into the (..., 3, 3) view S (off-diagonal entries only)."""
+    S[..., 0, 1] = -v[..., 2]
+    S[..., 0, 2] = v[..., 1]
+    S[..., 1, 0] = v[..., 2]
+    S[..., 1, 2] = -v[..., 0]
+    S[..., 2, 0] = -v[..., 1]
+    S[..., 2, 1] = v[..., 0]
 
 
 def dot(a: Array, b: Array) -> Array:
@@ -59,22 +66,29 @@ def dot(a: Array, b: Array) -> Array:
     return np.sum(a * b, axis=-1)
 
 
+def transpose_times(K: Array, f: Array) -> Array:
+    """Kᵀ f for K (..., m, n), f (..., m) → (..., n) (batched; complex-safe)."""
+    return (f[..., None, :] @ K)[..., 0, :]
+
+
 def rotation_from_quaternion(q: Array) -> Array:
     """R (..., 3, 3) from a scalar-first quaternion (w, x, y, z) (..., 4), using q/|q|.
 
     |q| is taken as sqrt(q·q) (analytic), so complex-step derivatives pass through.
     """
-    n2 = dot(q, q)
+    s = 2.0 / dot(q, q)
     w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    s = 2.0 / n2
-    return np.stack(
-        [
-            np.stack([1 - s * (y * y + z * z), s * (x * y - w * z), s * (x * z + w * y)], -1),
-            np.stack([s * (x * y + w * z), 1 - s * (x * x + z * z), s * (y * z - w * x)], -1),
-            np.stack([s * (x * z - w * y), s * (y * z + w * x), 1 - s * (x * x + y * y)], -1),
-        ],
-        axis=-2,
-    )
+    R = np.empty(q.shape[:-1] + (3, 3), dtype=q.dtype)
+    R[..., 0, 0] = 1 - s * (y * y + z * z)
+    R[..., 0, 1] = s * (x * y - w * z)
+    R[..., 0, 2] = s * (x * z + w * y)
+    R[..., 1, 0] = s * (x * y + w * z)
+    R[..., 1, 1] = 1 - s * (x * x + z * z)
+    R[..., 1, 2] = s * (y * z - w * x)
+    R[..., 2, 0] = s * (x * z - w * y)
+    R[..., 2, 1] = s * (y * z + w * x)
+    R[..., 2, 2] = 1 - s * (x * x + y * y)
+    return R
 
 
 def quaternion_rate(q: Array, omega: Array) -> Array:
@@ -89,10 +103,11 @@ def quaternion_rate(q: Array, omega: Array) -> Array:
     -------
     (..., 4) dq/dt, 1/s
     """
-    w, v = q[..., :1], q[..., 1:]
-    qw = -dot(omega, v)[..., None]
-    qv = w * omega + cross(omega, v)
-    return 0.5 * np.concatenate([qw, qv], axis=-1)
+    shape = np.broadcast_shapes(q.shape, omega.shape[:-1] + (4,))
+    out = np.empty(shape, dtype=np.result_type(q, omega))
+    out[..., 0] = -0.5 * dot(omega, q[..., 1:])
+    out[..., 1:] = 0.5 * (q[..., :1] * omega + cross(omega, q[..., 1:]))
+    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -182,16 +197,19 @@ class LegKinematics:
     def KL_dot_v(self) -> Array:
         """(dK^L/dt) v (..., 6), m/s²: ṡ·Ṡ + s·(ω × (ω × q)) = (|Ṡ|² − L̇²)/L + s·(ω×q̇)."""
         self.require_twist()
-        w = self.omega[..., None, :]
-        a = cross(w, cross(w, self.q))
+        a = self.centripetal()
         return (dot(self.Sdot, self.Sdot) - self.Ldot**2) / self.L + dot(self.s, a)
 
     def Ktheta_dot_v(self) -> Array:
         """(dK^θ_i/dt) v (..., 6, 3), rad/s²: (s × (ω × (ω × q)) − 2 L̇ θ̇)/L."""
+        a = self.centripetal()
+        return (cross(self.s, a) - 2.0 * self.Ldot[..., None] * self.thetadot) / self.L[..., None]
+
+    def centripetal(self) -> Array:
+        """ω × (ω × q_i) = ω (ω·q_i) − q_i |ω|² (..., 6, 3), m/s²."""
         self.require_twist()
         w = self.omega[..., None, :]
-        a = cross(w, cross(w, self.q))
-        return (cross(self.s, a) - 2.0 * self.Ldot[..., None] * self.thetadot) / self.L[..., None]
+        return w * dot(w, self.q)[..., None] - self.q * dot(w, w)[..., None]
 
 
 def leg_kinematics(
@@ -223,11 +241,16 @@ def leg_kinematics(
     S = q + position[..., None, :] - base_points
     L = np.sqrt(dot(S, S))
     s = S / L[..., None]
-    KL = np.concatenate([cross(q, s), s], axis=-1)
+    KL = np.empty(s.shape[:-1] + (6,), dtype=s.dtype)
+    KL[..., :3] = cross(q, s)
+    KL[..., 3:] = s
     sq = dot(s, q)
-    eye = np.eye(3)
-    M1 = sq[..., None, None] * eye - q[..., :, None] * s[..., None, :]
-    Kth = np.concatenate([M1, skew(s)], axis=-1) / L[..., None, None]
+    Kth = np.zeros(s.shape[:-1] + (3, 6), dtype=s.dtype)
+    Kth[..., :3] = -q[..., :, None] * s[..., None, :]
+    for k in range(3):
+        Kth[..., k, k] += sq
+    _fill_skew(Kth[..., 3:], s)
+    Kth /= L[..., None, None]
     if twist is None:
         return LegKinematics(rotation, position, base_points, platform_points, q, S, L, s, KL, Kth)
     w = twist[..., None, :3]

@@ -32,9 +32,18 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import ParameterError
-from .bondgraph import LegKinematics
+from .bondgraph import LegKinematics, transpose_times
 
 Array = NDArray
+
+
+def _T(a: Array) -> Array:
+    return np.swapaxes(a, -1, -2)
+
+
+def _flat(Kth: Array) -> Array:
+    """K^θ (..., 6, 3, 6) stacked as (..., 18, 6)."""
+    return Kth.reshape(Kth.shape[:-3] + (18, 6))
 
 
 @runtime_checkable
@@ -114,21 +123,21 @@ class PaperLegs:
     # ------------------------------------------------------------------ inertia
     def virtual_inertia(self, kin: LegKinematics) -> Array:
         """Σ_i m_u K^L_iᵀ K^L_i + I_b K^θ_iᵀ K^θ_i (..., 6, 6), the legs' part of [Y12] eq. (17)."""
-        KL, Kt = kin.KL, kin.Ktheta
-        return self.m_u * np.einsum("...ki,...kj->...ij", KL, KL) + self.I_b * np.einsum(
-            "...kai,...kaj->...ij", Kt, Kt
-        )
+        KL, Kt = kin.KL, _flat(kin.Ktheta)
+        return self.m_u * (_T(KL) @ KL) + self.I_b * (_T(Kt) @ Kt)
 
     def gyristor(self, kin: LegKinematics) -> Array:
         """Σ_i m_u K^L_iᵀ K̇^L_i + I_b K^θ_iᵀ K̇^θ_i (..., 6, 6), the legs' part of [Y12] eq. (18)."""
-        return self.m_u * np.einsum("...ki,...kj->...ij", kin.KL, kin.KL_dot()) + (
-            self.I_b * np.einsum("...kai,...kaj->...ij", kin.Ktheta, kin.Ktheta_dot())
+        return self.m_u * (_T(kin.KL) @ kin.KL_dot()) + self.I_b * (
+            _T(_flat(kin.Ktheta)) @ _flat(kin.Ktheta_dot())
         )
 
     def bias(self, kin: LegKinematics) -> Array:
         """G_legs v = Σ_i m_u K^L_iᵀ (K̇^L_i v) + I_b K^θ_iᵀ (K̇^θ_i v) (..., 6)."""
-        return self.m_u * np.einsum("...ki,...k->...i", kin.KL, kin.KL_dot_v()) + (
-            self.I_b * np.einsum("...kai,...ka->...i", kin.Ktheta, kin.Ktheta_dot_v())
+        aL = kin.KL_dot_v()
+        ath = kin.Ktheta_dot_v()
+        return self.m_u * transpose_times(kin.KL, aL) + self.I_b * transpose_times(
+            _flat(kin.Ktheta), ath.reshape(ath.shape[:-2] + (18,))
         )
 
     # ------------------------------------------------------------------ gravity, energy

@@ -332,15 +332,19 @@ class BondGraphModel:
     def _friction(self, kin: bg.LegKinematics) -> NDArray:
         """Generalised friction force (..., 6): −R_L K^Lᵀ L̇ − R_θ Σ K^θᵀ θ̇."""
         p = self._params
-        Q = -p.R_L * np.einsum("...ki,...k->...i", kin.KL, kin.Ldot)
+        Q = -p.R_L * bg.transpose_times(kin.KL, kin.Ldot)
         if p.R_theta != 0.0:
-            Q = Q - p.R_theta * np.einsum("...kai,...ka->...i", kin.Ktheta, kin.thetadot)
+            th = kin.thetadot
+            Kth = kin.Ktheta
+            Q = Q - p.R_theta * bg.transpose_times(
+                Kth.reshape(Kth.shape[:-3] + (18, 6)), th.reshape(th.shape[:-2] + (18,))
+            )
         return Q
 
     def _accel(self, kin: bg.LegKinematics, F: NDArray) -> NDArray:
         """v̇ (..., 6) from Ĩ v̇ = K^Lᵀ F + Q_fric + Q_grav − G v."""
         rhs = (
-            np.einsum("...ki,...k->...i", kin.KL, F)
+            bg.transpose_times(kin.KL, F)
             + self._friction(kin)
             + self._gravity(kin)
             - self._bias(kin)
