@@ -19,6 +19,7 @@ COMMAND_MODULES = [
     "hexadyn.cli.geometry_cmds",
     "hexadyn.cli.reproduce_cmd",
     "hexadyn.cli.track_cmd",
+    "hexadyn.cli.eig_cmd",
 ]
 
 
