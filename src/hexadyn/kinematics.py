@@ -155,22 +155,25 @@ def ups_jacobian_single(
     return K
 
 
-def _rodrigues(phi: NDArray[np.float64]) -> NDArray[np.float64]:
-    """exp([φ]×) = E + a[φ]× + b(φφᵀ − θ²E), a = sin θ/θ, b = (1 − cos θ)/θ², θ = |φ|."""
+def _rodrigues(phi: NDArray[np.float64], scale: float = 1.0) -> NDArray[np.float64]:
+    """exp([cφ]×) = E + a[cφ]× + b(c²φφᵀ − θ²E), θ = |cφ|, a = sin θ/θ, b = (1 − cos θ)/θ²,
+    for a rotation vector φ (3,) scaled by c = ``scale``."""
     x, y, z = phi.tolist()
+    x, y, z = scale * x, scale * y, scale * z
     th2 = x * x + y * y + z * z
     if th2 < 1e-8:  # Taylor series; the next terms are below 1e-18
         a, b = 1.0 - th2 / 6.0, 0.5 - th2 / 24.0
     else:
         th = sqrt(th2)
         a, b = sin(th) / th, (1.0 - cos(th)) / th2
+    bxy, bxz, byz = b * x * y, b * x * z, b * y * z
     return np.array(
-        [
-            [1.0 - b * (y * y + z * z), b * x * y - a * z, b * x * z + a * y],
-            [b * x * y + a * z, 1.0 - b * (x * x + z * z), b * y * z - a * x],
-            [b * x * z - a * y, b * y * z + a * x, 1.0 - b * (x * x + y * y)],
-        ]
-    )
+        (
+            1.0 - b * (y * y + z * z), bxy - a * z, bxz + a * y,
+            bxy + a * z, 1.0 - b * (x * x + z * z), byz - a * x,
+            bxz - a * y, byz + a * x, 1.0 - b * (x * x + y * y),
+        )
+    ).reshape(3, 3)  # fmt: skip
 
 
 def _reorthonormalise(R: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -212,66 +215,69 @@ def newton_fk(
 ) -> tuple[Pose, int, float]:
     """Damped Newton–Raphson for the pose with actuator coordinates ``target`` (6,).
 
-    Update on SE(3): R ← exp([δφ]×) R, t ← t + δt with K [δφ; δt] = −(ρ(pose) − target).
-    The step is halved while it makes a leg unreachable or does not reduce the residual.
-    Stops at max|ρ − target| < ``tol`` (m).
+    Update on SE(3): R ← exp([δφ]×) R, t ← t + δt with K [δφ; δt] = −(ρ(pose) − target)
+    ([Y08] eq. 11 as the Newton matrix). The step is halved while it makes a leg unreachable
+    or does not reduce |ρ − target|₂ (below 1e-9 m the full step is taken). Stops at
+    |ρ − target|₂ < ``tol`` (m), which bounds every leg's error.
 
     Returns
     -------
-    pose, iterations, residual (m)
+    pose, iterations, residual |ρ − target|₂ (m)
 
     Raises
     ------
     KinematicsError
         No convergence in ``max_iter`` iterations (the message gives residual and count),
-        or a singular Jacobian on the way.
+        or a line search that cannot reduce the residual.
+    SingularityError
+        An exactly singular Jacobian on the way.
     """
     t = np.array(guess.position, dtype=float)
     R = np.array(guess.rotation, dtype=float)
     evaluate = _evaluator(legs, base_points, platform_points)
+    tol2 = tol * tol
 
     ev = evaluate(t, R)
     if ev is None:
         raise KinematicsError("forward kinematics: the initial guess is not reachable by every leg")
     rho, jac = ev
     r = rho - target
-    res, merit = float(np.abs(r).max()), float(r @ r)
+    merit = float(r @ r)  # |ρ − target|₂²
     for it in range(max_iter + 1):
-        if res < tol:
-            return Pose._trusted(t, _reorthonormalise(R)), it, res
+        if merit < tol2:
+            return Pose._trusted(t, _reorthonormalise(R)), it, sqrt(merit)
         if it == max_iter:
             break
-        _, _, dx, info = _dgesv(jac(), -r)
+        _, _, dx, info = _dgesv(jac(), r)  # K dx = r; the Newton step is −dx
         if info != 0 or not isfinite(float(dx @ dx)):
             raise SingularityError(
                 f"forward kinematics hit a singular leg Jacobian after {it} iterations "
-                f"(residual {res:.3e} m)"
+                f"(residual {sqrt(merit):.3e} m)"
             )
         lam = 1.0
         while True:
-            R_new = _rodrigues(lam * dx[:3]) @ R
-            t_new = t + lam * dx[3:]
+            R_new = _rodrigues(dx[:3], -lam) @ R
+            t_new = t - lam * dx[3:]
             ev = evaluate(t_new, R_new)
             if ev is not None:
                 r_new = ev[0] - target
                 merit_new = float(r_new @ r_new)
-                # accept on a decrease of the 2-norm merit |ρ − target|² (a max-norm test can
-                # stall near singular postures); near convergence take the full Newton step
-                if merit_new < merit or res < 1e-9:
+                # accept on a decrease of the 2-norm merit (a max-norm test can stall near
+                # singular postures); near convergence take the full Newton step
+                if merit_new < merit or merit < 1e-18:
                     break
             lam *= 0.5
             if lam < 1e-6:
                 raise KinematicsError(
-                    f"forward kinematics did not converge: residual {res:.3e} m after {it} "
-                    "iterations (line search failed; the lengths may be unreachable)"
+                    f"forward kinematics did not converge: residual {sqrt(merit):.3e} m after "
+                    f"{it} iterations (line search failed; the lengths may be unreachable)"
                 )
         t, R = t_new, R_new
-        rho, jac = ev
+        jac = ev[1]
         r, merit = r_new, merit_new
-        res = float(np.abs(r).max())
     raise KinematicsError(
-        f"forward kinematics did not converge: residual {res:.3e} m > {tol:.1e} m after "
-        f"{max_iter} iterations"
+        f"forward kinematics did not converge: residual {sqrt(merit):.3e} m > {tol:.1e} m "
+        f"after {max_iter} iterations"
     )
 
 
