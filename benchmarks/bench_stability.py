@@ -1,0 +1,50 @@
+"""Stability benchmarks (issue 5): poses per second of a stability scan on `yildiz2012`.
+
+20 000 random poses in the workspace around home (±30 mm, z 0.37–0.43 m, angles ±0.1 rad).
+Φ-only scans assemble Φ for 4096 poses at a time (batched K^L, K^θ, Ĩ) and run
+``numpy.linalg.eigvals`` on the (4096, 12, 12) stack; ``full=True`` adds the analytic
+18 × 18 linearisation. Best of 3 runs (the machine is shared), a few seconds in all.
+Single-pose ``eigen_analysis`` (eigenvectors, mode shapes, full linearisation) is timed too.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+import hexadyn as hd
+
+
+def _best(fn, repeat: int = 3) -> float:
+    best = np.inf
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def run() -> list[tuple[str, str, str]]:
+    model = hd.BondGraphModel(hd.preset("yildiz2012"))
+    rng = np.random.default_rng(0)
+    n = 20_000
+    pos = np.c_[rng.uniform(-0.03, 0.03, (n, 2)), rng.uniform(0.37, 0.43, n)]
+    poses = hd.Pose.from_angles(pos, rng.uniform(-0.1, 0.1, (n, 3)))
+    hd.stability_scan(model, poses[:100])  # warm-up
+    t_phi = _best(lambda: hd.stability_scan(model, poses))
+    t_full = _best(lambda: hd.stability_scan(model, poses, full=True))
+    pose = poses[0]
+    hd.eigen_analysis(model, pose)
+    t_one = _best(lambda: [hd.eigen_analysis(model, pose) for _ in range(200)]) / 200
+    return [
+        (f"stability_scan Φ eigenvalues ({n} poses)", f"{n / t_phi:,.0f} poses/s",
+         ">= 10,000 poses/s"),
+        (f"stability_scan full=True, Φ + 18x18 ({n} poses)", f"{n / t_full:,.0f} poses/s", "-"),
+        ("eigen_analysis, one pose (eig + modes + full)", f"{t_one * 1e6:,.0f} µs", "-"),
+    ]  # fmt: skip
+
+
+if __name__ == "__main__":
+    for row in run():
+        print(" | ".join(row))
