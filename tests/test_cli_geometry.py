@@ -141,6 +141,9 @@ def test_fk_single(capsys):
         (["ik", "yildiz2012", "--pose", "0", "0", "nan", "0", "0", "0"], "pose must be finite"),
         (["ik", "yildiz2012", "--pose", "0", "0"], "expected 6 arguments"),
         (["frobnicate"], "invalid choice"),
+        (["ik", "yildiz2012", "--pose", "0", "0", "0.4", "0", "0", "0", "--out", "o.csv"],
+         "--out o.csv needs --csv INPUT"),
+        (["fk", "yildiz2012", "--lengths", *["0.4"] * 6, "--out", "o.csv"], "needs --csv"),
     ],
 )  # fmt: skip
 def test_errors_one_line_exit_2(capsys, argv, match):

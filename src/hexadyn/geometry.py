@@ -354,7 +354,8 @@ class Platform:
     ) -> Pose:
         """The pose with the given actuator coordinates (leg lengths for UPS legs), m.
 
-        Newton–Raphson from ``guess`` (default: :attr:`home`) to max|Δρ| < ``tol``.
+        Newton–Raphson from ``guess`` (default: :attr:`home`) to |Δρ|₂ < ``tol`` (m; this
+        bounds every leg's error).
         ``continuation=True`` walks from the guess to the target without ever changing the
         sign of det K (no jump to another assembly branch). A batch (N, 6) of coordinates is
         solved one by one, each from the previous solution.

@@ -6,7 +6,7 @@ import argparse
 
 import numpy as np
 
-from ..errors import KinematicsError
+from ..errors import ConfigError, KinematicsError
 from ..pose import Pose
 from ..presets import presets
 from .common import load_platform_arg, read_csv_columns, write_csv
@@ -65,7 +65,13 @@ def _info(args) -> int:
     return 0
 
 
+def _check_out(args) -> None:
+    if args.out and args.csv is None:
+        raise ConfigError(f"--out {args.out} needs --csv INPUT (batch mode)")
+
+
 def _ik(args) -> int:
+    _check_out(args)
     plat = load_platform_arg(args.platform)
     if args.pose is not None:
         rows = np.array([args.pose])
@@ -93,6 +99,7 @@ def _ik(args) -> int:
 
 
 def _fk(args) -> int:
+    _check_out(args)
     plat = load_platform_arg(args.platform)
     rows = (
         np.array([args.lengths])
