@@ -349,7 +349,13 @@ class BondGraphModel:
             + self._gravity(kin)
             - self._bias(kin)
         )
-        return np.linalg.solve(self._mass(kin), rhs[..., None])[..., 0]
+        try:
+            return np.linalg.solve(self._mass(kin), rhs[..., None])[..., 0]
+        except np.linalg.LinAlgError as exc:
+            raise SingularityError(
+                "the virtual inertia Ĩ is singular at this state (the leg model's inertia "
+                "is not positive definite)"
+            ) from exc
 
     def _rhs_raw(self, x: NDArray, u: NDArray, force_mode: bool = False):
         """dx/dt (..., 19) without checks; complex-safe and batchable. Returns (dx, kin)."""
