@@ -701,10 +701,14 @@ def eigen_analysis(model: Any, pose: Pose | ArrayLike) -> EigenAnalysis:
     Examples
     --------
     >>> import hexadyn as hd
-    >>> model = hd.BondGraphModel(hd.preset("yildiz2012"))          # doctest: +SKIP
-    >>> res = hd.eigen_analysis(model, [0.0, 0.0, 0.45])            # doctest: +SKIP
-    >>> res.stable, res.open_loop_stable                            # doctest: +SKIP
+    >>> model = hd.BondGraphModel(hd.preset("yildiz2012"))
+    >>> res = hd.eigen_analysis(model, [0.0, 0.0, 0.45])      # the papers' P5
+    >>> res.stable, res.open_loop_stable
     (True, False)
+    >>> np.round(res.mechanical_eigenvalues.real, 2)
+    array([ -2.28,  -2.28, -11.14, -27.4 , -27.4 , -30.62])
+    >>> res.mode_labels[2], res.mode_labels[5]                # yaw, heave
+    ('rz', 'z')
     """
     pose = _as_pose(pose)
     if pose.is_batch:
@@ -1010,6 +1014,14 @@ def stability_scan(
     -------
     StabilityScan
         One result per pose, ``.to_csv(path)``.
+
+    Examples
+    --------
+    >>> import hexadyn as hd
+    >>> model = hd.BondGraphModel(hd.preset("yildiz2012"))
+    >>> scan = hd.stability_scan(model, hd.table1_points(), full=True)
+    >>> len(scan), bool(scan.stable.all()), bool(scan.open_loop_stable.any())
+    (14, True, False)
     """
     pose = _batched(_as_pose(poses))
     n = len(pose)
@@ -1329,6 +1341,16 @@ def to_statespace(model: Any, pose: Pose | ArrayLike, *, raw: bool | None = None
     ------
     ImportError
         ``raw=False`` and python-control is not installed.
+
+    Examples
+    --------
+    >>> import hexadyn as hd
+    >>> model = hd.BondGraphModel(hd.preset("yildiz2012"))
+    >>> lin = hd.to_statespace(model, model.platform.home, raw=True)
+    >>> lin.A.shape, lin.B.shape, lin.C.shape, lin.inputs[0], lin.outputs[6]
+    ((18, 18), (18, 6), (12, 18), 'V1', 'L1')
+    >>> float(np.round(lin.u0[0], 3))                          # holding voltage, V
+    3.357
     """
     lin = linearization(model, pose)
     if raw:
