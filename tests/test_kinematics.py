@@ -279,3 +279,23 @@ def test_lean_jacobian_path_falls_back_on_unreachable_pose():
         plat.jacobian(pose)
     with pytest.raises(hd.WorkspaceError, match="leg 1 cannot reach"):
         plat.inverse_kinematics(pose)
+
+
+TABLE1_POINTS = [
+    (0.05, 0, 0.40), (0, 0.05, 0.40), (-0.05, 0, 0.40), (0, -0.05, 0.40), (0, 0, 0.45),
+    (0, 0, 0.35), (0.025, 0.025, 0.435), (-0.025, 0.025, 0.435), (-0.025, -0.025, 0.435),
+    (0.025, -0.025, 0.435), (0.025, 0.025, 0.365), (-0.025, 0.025, 0.365),
+    (-0.025, -0.025, 0.365), (0.025, -0.025, 0.365),
+]  # fmt: skip
+
+
+def test_table1_workspace_points_round_trip():
+    """The 14 workspace points of [Y12] Table 1 (spec §7) lie inside the strokes at R = E
+    and come back from FK to 1e-12 m, also through the batch path."""
+    poses = hd.Pose.identity(np.array(TABLE1_POINTS, dtype=float))
+    assert np.all(Y12.in_workspace(poses))
+    L = Y12.inverse_kinematics(poses, strict=True).lengths
+    assert L.min() >= 0.35 and L.max() <= 0.45
+    back = Y12.forward_kinematics(L)
+    np.testing.assert_allclose(back.position, poses.position, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(back.rotation, poses.rotation, rtol=0, atol=1e-12)
