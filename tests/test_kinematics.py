@@ -128,9 +128,9 @@ def test_fk_batch_and_continuation_keep_branch():
         assert np.sign(np.linalg.det(Y12.jacobian(pc))) == sign_home
 
 
-def test_continuation_refuses_a_branch_jump():
-    """Dietmaier-like general 6-6: a target on another assembly mode reached by plain Newton
-    from a far start must not be reached by continuation when it needs det K to flip."""
+def test_continuation_stays_on_the_start_branch():
+    """Same six lengths, two assembly modes (the platform mirrored through the base plane,
+    det K^L of opposite sign): continuation from each side returns that side's pose."""
     plat = G66
     home = plat.home
     # mirror pose below the base: same lengths, det K of opposite sign (reflection z -> -z)
@@ -140,11 +140,14 @@ def test_continuation_refuses_a_branch_jump():
     d_home = np.linalg.det(plat.jacobian(home))
     d_mirror = np.linalg.det(plat.jacobian(mirror))
     assert np.sign(d_home) != np.sign(d_mirror)
-    # continuation from a pose near the mirror keeps the mirror's branch, plain Newton too
     near = hd.Pose.from_angles([0.01, 0.0, -0.58], [0.02, 0.0, 0.0])
     pc = plat.forward_kinematics(L, near, continuation=True, check_stroke=False)
     np.testing.assert_allclose(pc.position, mirror.position, atol=1e-10)
     assert np.sign(np.linalg.det(plat.jacobian(pc))) == np.sign(d_mirror)
+    above = hd.Pose.from_angles([0.01, 0.0, 0.58], [0.02, 0.0, 0.0])
+    pa = plat.forward_kinematics(L, above, continuation=True)
+    np.testing.assert_allclose(pa.position, home.position, atol=1e-10)
+    assert np.sign(np.linalg.det(plat.jacobian(pa))) == np.sign(d_home)
 
 
 def test_continuation_steps_sign_checked(monkeypatch):
