@@ -137,3 +137,14 @@ def test_cli_eig_errors(capsys, argv, match):
     assert main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and match in err[0]
+
+
+def test_report_section(tmp_path):
+    text = st.report_section(tmp_path)
+    assert text.startswith("## Stability")
+    assert "pose is frozen" in text and "saddle" in text and "P14" in text
+    for f in ("stability_roots.png", "stability_map_xy.png", "stability_map_xz.png",
+              "stability_table1.csv"):  # fmt: skip
+        assert (tmp_path / f).stat().st_size > 0
+        assert f in text
+    plt.close("all")
