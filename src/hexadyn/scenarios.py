@@ -1,0 +1,137 @@
+"""The papers' four open-loop voltage scenarios ([Y12] §3.1, Fig. 13; spec yildiz-model.md §6).
+
+==========  ==========================  ==========================================
+scenario    legs at 3.662 V (extend)    the others at 3.357 V (the paper's hold)
+==========  ==========================  ==========================================
+1           1, 2, 3, 4, 5, 6            –                       (Fig. 13a, Fig. 14)
+2           1, 6                        2, 3, 4, 5              (Fig. 13b, Fig. 15)
+3           2, 3                        1, 4, 5, 6              (Fig. 13c, Fig. 16)
+4           4, 5                        1, 2, 3, 6              (Fig. 13d, Fig. 17)
+==========  ==========================  ==========================================
+
+Each pair shares one platform joint (legs 1–6 at 300°, 2–3 at 60°, 4–5 at 180°, spec §3.4).
+Runs start at home, at rest, with the holding currents of the start pose
+(:func:`initial_state`). Scenario 3 is scenario 2 mirrored in the x–z plane: y, A_x and A_z
+change sign and legs 1…6 map to 2, 1, 6, 5, 4, 3 (errata "Simulation"; :data:`MIRROR_Y`).
+
+The paper's reported responses (Figs. 14–17, text of [Y12] §3.1) are in :data:`PAPER`, with
+the tilts in the papers' printed-matrix angle convention (``"paper"``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .errors import SimulationError
+from .simulate import Constant, SimulationResult, simulate
+
+#: the paper's extension and holding voltages, V ([Y12] §3.1)
+V_EXTEND = 3.662
+V_HOLD = 3.357
+
+#: legs (1-based) driven at V_EXTEND in each scenario
+EXTENDED_LEGS: dict[int, tuple[int, ...]] = {
+    1: (1, 2, 3, 4, 5, 6),
+    2: (1, 6),
+    3: (2, 3),
+    4: (4, 5),
+}
+
+#: mirror y → −y of the yildiz2012 layout: leg k ↔ MIRROR_Y[k − 1] (1-based)
+MIRROR_Y: tuple[int, ...] = (2, 1, 6, 5, 4, 3)
+
+#: the paper's reported responses ([Y12] §3.1, Figs. 14–17): rise in z (m) and tilts (rad)
+#: about x and y in the papers' printed-matrix convention; None where the paper gives none
+PAPER: dict[int, dict[str, float | None]] = {
+    1: {"dz": None, "A_x": 0.0, "A_y": 0.0},  # "pure z": elevates only on the z axis
+    2: {"dz": 0.027, "A_x": 0.3, "A_y": 0.2},
+    3: {"dz": 0.030, "A_x": -0.4, "A_y": 0.2},
+    4: {"dz": 0.038, "A_x": None, "A_y": -0.4},
+}
+
+FIGURE = {1: "Fig. 14", 2: "Fig. 15", 3: "Fig. 16", 4: "Fig. 17"}
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One of the papers' scenarios.
+
+    Attributes
+    ----------
+    number : 1..4
+    voltages : (6,) V, constant armature voltages
+    extended : the legs (1-based) at 3.662 V
+    figure : the paper's figure of the response
+    """
+
+    number: int
+    voltages: NDArray[np.float64]
+    extended: tuple[int, ...]
+    figure: str
+
+    @property
+    def name(self) -> str:
+        return f"scenario {self.number}"
+
+    @property
+    def inputs(self) -> Constant:
+        """The constant voltage schedule for :func:`~hexadyn.simulate`."""
+        return Constant(self.voltages, kind="voltage")
+
+    def describe(self) -> str:
+        legs = ", ".join(map(str, self.extended))
+        held = [k for k in range(1, 7) if k not in self.extended]
+        rest = f", legs {', '.join(map(str, held))} at {V_HOLD} V" if held else ""
+        return f"scenario {self.number} ({self.figure}): legs {legs} at {V_EXTEND} V{rest}"
+
+
+def scenario(n: int) -> Scenario:
+    """The papers' scenario ``n`` (1–4) as named constant voltage inputs ([Y12] Fig. 13).
+
+    Examples
+    --------
+    >>> scenario(2).voltages
+    array([3.662, 3.357, 3.357, 3.357, 3.357, 3.662])
+    """
+    if n not in EXTENDED_LEGS:
+        raise SimulationError(f"scenario must be 1, 2, 3 or 4 ([Y12] Fig. 13), got {n!r}")
+    v = np.full(6, V_HOLD)
+    for k in EXTENDED_LEGS[n]:
+        v[k - 1] = V_EXTEND
+    v.setflags(write=False)
+    return Scenario(n, v, EXTENDED_LEGS[n], FIGURE[n])
+
+
+def initial_state(model) -> NDArray[np.float64]:
+    """The scenarios' start (19,): home pose, at rest, holding currents (spec §6)."""
+    home = model.platform.home
+    if home is None:
+        raise SimulationError("the scenarios start at home, but this platform has no home pose")
+    return model.state(home)
+
+
+def run_scenario(model, n: int, duration: float = 2.0, **kwargs) -> SimulationResult:
+    """Simulate scenario ``n`` from :func:`initial_state` for ``duration`` s.
+
+    Keyword arguments go to :func:`~hexadyn.simulate` (method, rtol, stop_at_stroke, ...).
+    """
+    sc = scenario(n)
+    kwargs.setdefault("description", f"{sc.describe()} on {model.platform.name}")
+    return simulate(model, initial_state(model), sc.inputs, duration, **kwargs)
+
+
+def mirror_y(pose: NDArray[np.float64], legs: NDArray[np.float64] | None = None):
+    """Mirror time-first signals y → −y: pose (N, 6) [x, y, z, A_x, A_y, A_z] (xyz or paper
+    convention) flips y, A_x and A_z; leg signals (N, 6) are permuted by :data:`MIRROR_Y`.
+
+    Returns the mirrored pose, or (pose, legs) when ``legs`` is given.
+    """
+    p = np.array(pose, dtype=float)
+    p[..., [1, 3, 5]] *= -1.0
+    if legs is None:
+        return p
+    perm = [k - 1 for k in MIRROR_Y]
+    return p, np.asarray(legs)[..., perm]
