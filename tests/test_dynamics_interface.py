@@ -123,6 +123,40 @@ def test_force_mode_holds_with_holding_forces(plat):
     assert np.abs(dx[TWIST]).max() < 1e-12 and np.all(dx[CURRENT] == 0)
 
 
+def test_force_mode_power_balance(plat):
+    m = hd.BondGraphModel(plat)
+    x = m.state(
+        hd.Pose.from_angles([0.01, 0.0, 0.41], [0.02, -0.01, 0.03]), [1, -2, 1.5, 0.1, 0, 0]
+    )
+    F = m.holding_forces(plat.home) + np.arange(6.0)
+    f = m.rhs_force(0.0, x, F)
+    h = 1e-6
+    dE = (m.energy(x + h * f).total - m.energy(x - h * f).total) / (2 * h)
+    P = m.power_force(x, F)
+    assert P.resistive == 0.0
+    assert abs(dE - (P.input - P.dissipation)) < 1e-8 * max(abs(P.input), P.dissipation)
+
+
+def test_scenario1_dz_at_1s():
+    """spec §9.3: S1 (all legs 3.662 V) from home, `yildiz2012`: dz(1 s) = 30.1209 mm,
+    integrated with the exact Jacobian."""
+    from scipy.integrate import solve_ivp
+
+    m = hd.BondGraphModel(hd.preset("yildiz2012"))
+    u = np.full(6, 3.662)
+    sol = solve_ivp(
+        lambda t, x: m.rhs(t, x, u),
+        (0.0, 1.0),
+        m.state(m.platform.home),
+        method="Radau",
+        rtol=1e-8,
+        atol=1e-10,
+        jac=lambda t, x: m.jacobian(t, x, u),
+    )
+    assert sol.success
+    assert (sol.y[2, -1] - 0.4) * 1e3 == pytest.approx(30.1209, abs=2e-4)
+
+
 @pytest.mark.parametrize("mod", [params, bondgraph, leg_inertia, model, linearize])
 def test_doctests(mod):
     res = doctest.testmod(mod, optionflags=doctest.NORMALIZE_WHITESPACE | doctest.ELLIPSIS)

@@ -556,6 +556,18 @@ class BondGraphModel:
         fric = p.R_L * float(kin.Ldot @ kin.Ldot) + p.R_theta * float(np.sum(kin.thetadot**2))
         return Power(float(u @ i), float(p.Ra * i @ i), fric)
 
+    def power_force(self, x: ArrayLike, F: ArrayLike) -> Power:
+        """Powers in force mode (:meth:`rhs_force`), W: input = Σ F_i L̇_i (mechanical),
+        resistive = 0, friction as in :meth:`power`. Then d(kinetic + potential)/dt =
+        input − dissipation (the currents, hence the magnetic energy, stay constant)."""
+        x = self._check_state(x)
+        F = _vector("leg forces F", F, N_INPUT)
+        R = bg.rotation_from_quaternion(x[QUAT])
+        kin = bg.leg_kinematics(self._b, self._p, x[POS], R, x[TWIST])
+        p = self._params
+        fric = p.R_L * float(kin.Ldot @ kin.Ldot) + p.R_theta * float(np.sum(kin.thetadot**2))
+        return Power(float(F @ kin.Ldot), 0.0, fric)
+
     # ------------------------------------------------------------------ linearisation
     def state_matrix(self, pose: Pose) -> NDArray[np.float64]:
         """The papers' Φ (12, 12) over [ω, ṫ, i] at rest at ``pose`` ([Y12] eq. 52, spec §5)."""
