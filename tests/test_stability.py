@@ -15,7 +15,7 @@ import pytest
 
 import hexadyn as hd
 from hexadyn import stability as st
-from hexadyn.errors import HexadynError, KinematicsError, WorkspaceError
+from hexadyn.errors import HexadynError, KinematicsError, SingularityError, WorkspaceError
 
 
 @pytest.fixture(scope="module")
@@ -258,6 +258,7 @@ def test_mode_shapes_at_p5(model):
     np.testing.assert_allclose(res.natural_frequencies, np.abs(res.phi_eigenvalues))
     np.testing.assert_allclose(res.damping_ratios, 1.0)
     np.testing.assert_allclose(res.holding_voltages, 3.3042, atol=1e-4)
+    assert 200 < res.cluster_separation < 230
     assert "Φ" in res.summary()
 
 
@@ -359,6 +360,14 @@ def test_errors(model):
         hd.eigen_analysis(object(), [0, 0, 0.4])
     with pytest.raises(KinematicsError, match="shape"):
         hd.eigen_analysis(model, [0.0, 0.4])
+    # the flat singularity: platform joints in the plane of the base joints (z = b_z)
+    with pytest.raises(SingularityError, match="cond"):
+        hd.eigen_analysis(model, [0.0, 0.0, 0.032])
+    poses = hd.Pose.identity(np.array([[0, 0, 0.4], [0, 0, 0.41], [0, 0, 0.032]]))
+    with pytest.raises(SingularityError, match="pose 2 of the batch"):
+        hd.stability_scan(model, poses, full=True, chunk=2)
+    # Φ alone is defined there: a zero root, so not stable
+    np.testing.assert_array_equal(hd.stability_scan(model, poses).stable, [True, True, False])
 
 
 # --------------------------------------------------------------------------- export
@@ -371,7 +380,8 @@ def test_statespace_round_trip(model):
     assert isinstance(sys_, control.StateSpace)
     assert sys_.input_labels == [f"V{k}" for k in range(1, 7)]
     assert sys_.output_labels[:3] == ["x", "y", "z"] and sys_.output_labels[-1] == "L6"
-    assert sys_.state_labels[12] == "i1" and len(sys_.state_labels) == 18
+    assert sys_.state_labels[12] == "i_1" and len(sys_.state_labels) == 18
+    assert sys_.state_labels[:4] == ["dt_x", "dt_y", "dt_z", "dphi_x"]
     poles = np.sort_complex(sys_.poles())
     ev = np.sort_complex(hd.eigen_analysis(model, pose).full_eigenvalues)
     np.testing.assert_allclose(poles, ev, rtol=1e-9, atol=1e-9)

@@ -56,11 +56,14 @@ __all__ = [
     "StabilityScan",
     "Table1Row",
     "TABLE1_NAMES",
+    "Table1Comparison",
     "eigen_analysis",
     "full_matrices",
     "holding_currents",
+    "linearization",
     "phi_matrices",
     "potential_hessian",
+    "report_section",
     "stability_grid",
     "stability_scan",
     "stability_statement",
@@ -343,7 +346,15 @@ def _gravity_force(p: Any, k: _Kin) -> NDArray:
     return Q
 
 
-def _holding_from_kin(p: Any, k: _Kin) -> NDArray:
+def _holding_from_kin(p: Any, k: _Kin, offset: int = 0) -> NDArray:
+    cond = np.linalg.cond(k.K)
+    bad = ~np.isfinite(cond) | (cond > 1e12)
+    if np.any(bad):
+        j = int(np.argmax(bad))
+        raise SingularityError(
+            f"holding currents undefined at pose {offset + j} of the batch: cond(K^L) = "
+            f"{cond[j]:.3e} > 1e12 (a singular configuration)"
+        )
     Q = _gravity_force(p, k)
     try:
         F = np.linalg.solve(np.swapaxes(k.K, -1, -2), -Q[..., None])[..., 0]
@@ -351,12 +362,6 @@ def _holding_from_kin(p: Any, k: _Kin) -> NDArray:
         raise SingularityError(
             "holding currents undefined: the leg Jacobian K^L is singular at a pose of the batch"
         ) from exc
-    cond = np.linalg.cond(k.K)
-    if np.any(~np.isfinite(cond)) or np.any(cond > 1e12):
-        j = int(np.argmax(np.where(np.isfinite(cond), cond, np.inf)))
-        raise SingularityError(
-            f"holding currents undefined at pose {j} of the batch: cond(K^L) = {cond[j]:.3e} > 1e12"
-        )
     return F / p.Kt
 
 
@@ -429,10 +434,10 @@ def potential_hessian(model: Any, poses: Pose | ArrayLike) -> NDArray[np.float64
     return H[0] if not pose.is_batch else H
 
 
-def _full_from_kin(p: Any, k: _Kin) -> tuple[NDArray, NDArray, NDArray]:
+def _full_from_kin(p: Any, k: _Kin, offset: int = 0) -> tuple[NDArray, NDArray, NDArray]:
     n = k.K.shape[0]
     phi, M = _phi_from_kin(p, k)
-    i0 = _holding_from_kin(p, k)
+    i0 = _holding_from_kin(p, k, offset)
     H = _hessian_from_kin(p, k, i0)
     G = -np.linalg.solve(M, H)  # ∂v̇/∂ξ, columns [δφ, δt]
     A = np.zeros((n, 18, 18))
@@ -606,6 +611,14 @@ class EigenAnalysis:
     def slowest_mechanical(self) -> float:
         """Largest real part in the mechanical cluster, s⁻¹ (the slowest pole)."""
         return float(self.mechanical_eigenvalues.real.max())
+
+    @property
+    def cluster_separation(self) -> float:
+        """min |λ_electrical| / max |λ_mechanical|: how cleanly the two clusters separate
+        (≈ 217 for `yildiz2012`; near 1 the split into clusters loses its meaning)."""
+        return float(
+            np.abs(self.electrical_eigenvalues).min() / np.abs(self.mechanical_eigenvalues).max()
+        )
 
     @property
     def damping_ratios(self) -> NDArray[np.float64]:
@@ -1039,7 +1052,7 @@ def stability_scan(
             if paper:
                 k = _kin(model, sub)
                 if full:
-                    A, phi, _ = _full_from_kin(p, k)
+                    A, phi, _ = _full_from_kin(p, k, a)
                 else:
                     phi, _ = _phi_from_kin(p, k)
             else:
@@ -1266,8 +1279,9 @@ class Linearization(NamedTuple):
     Attributes
     ----------
     A : (18, 18), B : (18, 6), C : (12, 18), D : (12, 6)
-    states : 18 names [dx, dy, dz, phi_x, phi_y, phi_z, wx, wy, wz, vx, vy, vz, i1…i6]
-        (m, rad, rad/s, m/s, A; phi the base-frame rotation vector)
+    states : 18 names [dt_x, dt_y, dt_z, dphi_x, dphi_y, dphi_z, omega_x, omega_y, omega_z,
+        v_x, v_y, v_z, i_1…i_6] (m, rad, rad/s, m/s, A; dphi the base-frame rotation vector;
+        the names of :data:`hexadyn.dynamics.linearize.MINIMAL_STATE_NAMES`)
     inputs : 6 names V1…V6 (V)
     outputs : 12 names [x, y, z, phi_x, phi_y, phi_z, L1…L6] (m, rad, m)
     x0 : (18,) operating point (zeros except the holding currents)
@@ -1287,10 +1301,12 @@ class Linearization(NamedTuple):
     y0: NDArray[np.float64]
 
 
-STATE_NAMES = (
-    ["dx", "dy", "dz", "phi_x", "phi_y", "phi_z", "wx", "wy", "wz", "vx", "vy", "vz"]
-    + [f"i{k}" for k in range(1, 7)]
-)  # fmt: skip
+def _state_names() -> list[str]:
+    from .dynamics.linearize import MINIMAL_STATE_NAMES
+
+    return list(MINIMAL_STATE_NAMES)
+
+
 INPUT_NAMES = [f"V{k}" for k in range(1, 7)]
 OUTPUT_NAMES = ["x", "y", "z", "phi_x", "phi_y", "phi_z"] + [f"L{k}" for k in range(1, 7)]
 
@@ -1316,7 +1332,7 @@ def linearization(model: Any, pose: Pose | ArrayLike) -> Linearization:
     x0[12:] = i0
     y0 = np.r_[pose.position, pose.as_rotation().as_rotvec(), plat.actuator_coordinates(pose)]
     return Linearization(
-        A, B, C, D, list(STATE_NAMES), list(INPUT_NAMES), list(OUTPUT_NAMES), x0, p.Ra * i0, y0
+        A, B, C, D, _state_names(), list(INPUT_NAMES), list(OUTPUT_NAMES), x0, p.Ra * i0, y0
     )
 
 
@@ -1324,7 +1340,8 @@ def to_statespace(model: Any, pose: Pose | ArrayLike, *, raw: bool | None = None
     """The full linearisation at the holding equilibrium of ``pose`` as a python-control
     ``StateSpace`` with named signals, for control design.
 
-    States (18) [dx, dy, dz, phi_x, phi_y, phi_z, wx, wy, wz, vx, vy, vz, i1…i6], inputs
+    States (18) [dt_x, dt_y, dt_z, dphi_x, dphi_y, dphi_z, omega_x, omega_y, omega_z, v_x,
+    v_y, v_z, i_1…i_6] (as ``BondGraphModel.linearize``), inputs
     V1…V6, outputs [x, y, z, phi_x, phi_y, phi_z, L1…L6]; all **deviations** from the
     operating point (rest, holding currents, holding voltages). Its poles are
     ``eigen_analysis(model, pose).full_eigenvalues``: the system is open-loop unstable for
