@@ -26,6 +26,7 @@ Frames and signs::
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -205,11 +206,15 @@ class LegKinematics:
         a = self.centripetal()
         return (cross(self.s, a) - 2.0 * self.Ldot[..., None] * self.thetadot) / self.L[..., None]
 
-    def centripetal(self) -> Array:
-        """ω × (ω × q_i) = ω (ω·q_i) − q_i |ω|² (..., 6, 3), m/s²."""
+    @cached_property
+    def _centripetal(self) -> Array:
         self.require_twist()
         w = self.omega[..., None, :]
         return w * dot(w, self.q)[..., None] - self.q * dot(w, w)[..., None]
+
+    def centripetal(self) -> Array:
+        """ω × (ω × q_i) = ω (ω·q_i) − q_i |ω|² (..., 6, 3), m/s² (computed once)."""
+        return self._centripetal
 
 
 def leg_kinematics(

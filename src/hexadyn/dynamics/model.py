@@ -321,13 +321,26 @@ class BondGraphModel:
         Q[..., 5] = Q[..., 5] - self._params.m_p * self._params.g
         return Q
 
-    def _mass(self, kin: bg.LegKinematics) -> NDArray:
+    def _mass(self, kin: bg.LegKinematics, Iw: NDArray | None = None) -> NDArray:
+        """Ĩ (..., 6, 6) = blockdiag(I_P,world, m_p E) + Ĩ_legs ([Y12] eq. 17, blockwise)."""
         p = self._params
-        return bg.platform_virtual_inertia(kin.R, p.I_P, p.m_p) + self._legs.virtual_inertia(kin)
+        if Iw is None:
+            Iw = bg.platform_inertia_world(kin.R, p.I_P)
+        M = self._legs.virtual_inertia(kin) + 0.0  # a fresh array
+        M[..., :3, :3] += Iw
+        for k in range(3, 6):
+            M[..., k, k] += p.m_p
+        return M
 
-    def _bias(self, kin: bg.LegKinematics) -> NDArray:
+    def _bias(self, kin: bg.LegKinematics, Iw: NDArray | None = None) -> NDArray:
+        """G_full v (..., 6): [ω × I_P,world ω; 0] + G_legs v."""
         p = self._params
-        return bg.platform_bias(kin.R, p.I_P, kin.omega) + self._legs.bias(kin)
+        if Iw is None:
+            Iw = bg.platform_inertia_world(kin.R, p.I_P)
+        w = kin.omega
+        b = self._legs.bias(kin) + 0.0
+        b[..., :3] += bg.cross(w, (Iw @ w[..., None])[..., 0])
+        return b
 
     def _friction(self, kin: bg.LegKinematics) -> NDArray:
         """Generalised friction force (..., 6): −R_L K^Lᵀ L̇ − R_θ Σ K^θᵀ θ̇."""
@@ -343,14 +356,15 @@ class BondGraphModel:
 
     def _accel(self, kin: bg.LegKinematics, F: NDArray) -> NDArray:
         """v̇ (..., 6) from Ĩ v̇ = K^Lᵀ F + Q_fric + Q_grav − G v."""
+        Iw = bg.platform_inertia_world(kin.R, self._params.I_P)
         rhs = (
             bg.transpose_times(kin.KL, F)
             + self._friction(kin)
             + self._gravity(kin)
-            - self._bias(kin)
+            - self._bias(kin, Iw)
         )
         try:
-            return np.linalg.solve(self._mass(kin), rhs[..., None])[..., 0]
+            return np.linalg.solve(self._mass(kin, Iw), rhs[..., None])[..., 0]
         except np.linalg.LinAlgError as exc:
             raise SingularityError(
                 "the virtual inertia Ĩ is singular at this state (the leg model's inertia "
