@@ -42,3 +42,36 @@ def test_open_loop_saddle_at_home(model):
     assert len(unstable) == 4
     np.testing.assert_allclose(unstable[:3], [4.4, 4.4, 2.8], atol=0.05)
     assert abs(unstable[3] - 0.12) < 0.01
+
+
+def test_geometric_stiffness_is_the_hessian_of_the_potential(model):
+    """spec §5's dynamics-free check: at home under constant (holding) leg forces, the
+    Hessian of U = V_grav − Σ F_i L_i in (δφ, δt) has eigenvalues −52 (×2, lateral),
+    −7.8 (heave), −0.72 (yaw), +0.11 (×2, tilt); and the linearisation's pose block is
+    −Ĩ⁻¹ times that Hessian."""
+    from hexadyn.rotations import exp_so3
+
+    home = model.platform.home
+    F = model.holding_forces(home)
+
+    def U(z):
+        pose = hd.Pose.from_matrix(home.position + z[3:], exp_so3(z[:3]) @ home.rotation)
+        x = model.state(pose, currents=np.zeros(6))
+        return model.energy(x).potential - F @ model.platform.actuator_coordinates(pose)
+
+    h = 1e-4
+    E = np.eye(6) * h
+    H = np.array(
+        [
+            [
+                (U(E[i] + E[j]) - U(E[i] - E[j]) - U(E[j] - E[i]) + U(-E[i] - E[j])) / (4 * h * h)
+                for j in range(6)
+            ]
+            for i in range(6)
+        ]
+    )
+    lam = np.linalg.eigvalsh(H)
+    np.testing.assert_allclose(lam, [-52.0, -52.0, -7.8, -0.72, 0.11, 0.11], rtol=0.02)
+    A, _ = model.linearize(model.state(home), model.holding_voltages(home))
+    K = -model.virtual_inertia(home) @ A[6:12, 0:6][:, [3, 4, 5, 0, 1, 2]]
+    np.testing.assert_allclose(K, H, rtol=0, atol=1e-6 * np.abs(H).max())
