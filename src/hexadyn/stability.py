@@ -1214,6 +1214,9 @@ class Table1Comparison:
             f"{self.max_abs_log_ratio:.4f} (84 roots); electrical: max relative error "
             f"{float(el.max()):.2e} ({int(el.count())} roots with paper values)"
         )
+        out = [r.name for r, ok in zip(self.rows, self.scan.in_workspace, strict=True) if not ok]
+        if out:
+            lines.append(f"outside this platform's workspace (strokes): {', '.join(out)}")
         lines.append(stability_statement(self.scan))
         return "\n".join(lines)
 

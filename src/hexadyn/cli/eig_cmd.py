@@ -173,6 +173,16 @@ def _run(args) -> int:
                 print("(map.png needs two grid axes with more than one value)")
     else:
         comp = table1_comparison(model)
+        if not plat.name.startswith("yildiz2012"):
+            print(
+                f"note: the papers' Table 1 belongs to the yildiz2012 rig; for {plat.name!r} the "
+                "paper columns are for reference only"
+            )
+        elif plat.name != "yildiz2012":
+            print(
+                f"note: {plat.name!r} is not the Table 1 parameter set (spec §3.6: only "
+                "'yildiz2012' reproduces Table 1)"
+            )
         print(comp.table())
         if out is not None:
             import matplotlib
