@@ -340,6 +340,12 @@ class Platform:
         """K^θ (..., 6, 3, 6) with θ̇_i = K^θ_i [ω; ṫ] ([Y08] eq. 12). UPS legs only."""
         if not isinstance(self.legs, UPSLegs):
             raise KinematicsError("leg_angular_jacobian is defined for extensible (UPS) legs")
+        if type(pose) is Pose and pose.position.ndim == 1:  # lean single-pose path
+            q, S, L = kin.ups_single(
+                self.base_points, self.platform_points, pose.position, pose.rotation
+            )
+            if L.min() > 0.0:
+                return kin.ups_angular_jacobian_single(q, S, L)
         return kin.angular_jacobian(self.inverse_kinematics(pose))
 
     def forward_kinematics(

@@ -155,6 +155,27 @@ def ups_jacobian_single(
     return K
 
 
+def ups_angular_jacobian_single(
+    q: NDArray[np.float64], S: NDArray[np.float64], L: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """K^θ (6, 3, 6) = (1/L_i)[(s_i·q_i)E − q_i s_iᵀ, [s_i]×] ([Y08] eq. 12) from
+    ups_single's q, S, L (L > 0); the single-pose twin of :func:`angular_jacobian`."""
+    s = S / L[:, None]
+    K = np.zeros((6, 3, 6))
+    K[:, :, :3] = q[:, :, None] * s[:, None, :]
+    np.negative(K[:, :, :3], out=K[:, :, :3])
+    K[:, _I3, _I3] += np.add.reduce(s * q, axis=1)[:, None]
+    sx, sy, sz = s.T
+    K[:, 0, 4], K[:, 0, 5] = -sz, sy
+    K[:, 1, 3], K[:, 1, 5] = sz, -sx
+    K[:, 2, 3], K[:, 2, 4] = -sy, sx
+    K /= L[:, None, None]
+    return K
+
+
+_I3 = np.arange(3)
+
+
 def _rodrigues(phi: NDArray[np.float64], scale: float = 1.0) -> NDArray[np.float64]:
     """exp([cφ]×) = E + a[cφ]× + b(c²φφᵀ − θ²E), θ = |cφ|, a = sin θ/θ, b = (1 − cos θ)/θ²,
     for a rotation vector φ (3,) scaled by c = ``scale``."""
