@@ -411,3 +411,19 @@ def test_statespace_without_control(model, monkeypatch):
     assert A.shape == (18, 18) and B.shape == (18, 6) and C.shape == (12, 18) and D.shape == (12, 6)
     with pytest.raises(ImportError, match="python-control"):
         hd.to_statespace(model, model.platform.home, raw=False)
+
+
+def test_zero_gravity_full_linearisation_is_phi_plus_free_pose(model):
+    """With g = 0 nothing loads the legs: H_U = 0 and the full linearisation's spectrum is Φ's
+    plus six zeros (the pose is neutrally free), at any pose."""
+    m0 = model.with_params(g=0.0)
+    poses = _random_poses(4, seed=7)
+    scan = hd.stability_scan(m0, poses, full=True)
+    for k in range(4):
+        fev = scan.full_eigenvalues[k]
+        zero = np.abs(fev) < 1e-9
+        assert zero.sum() == 6
+        np.testing.assert_allclose(
+            np.sort_complex(fev[~zero]), np.sort_complex(scan.phi_eigenvalues[k]), rtol=1e-10
+        )
+    assert np.abs(st.potential_hessian(m0, poses)).max() == 0.0
