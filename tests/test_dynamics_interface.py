@@ -161,3 +161,27 @@ def test_scenario1_dz_at_1s():
 def test_doctests(mod):
     res = doctest.testmod(mod, optionflags=doctest.NORMALIZE_WHITESPACE | doctest.ELLIPSIS)
     assert res.failed == 0
+
+
+def test_property_forward_inverse_roundtrip_and_gyristor_identity():
+    from hypothesis import given
+    from hypothesis import strategies as st
+
+    m = hd.BondGraphModel(hd.preset("yildiz2012_damped"), I_P=[0.02, 0.015, 0.01], R_L=0.3)
+    f = st.floats(-1.0, 1.0)
+
+    @given(st.tuples(*[f] * 6), st.tuples(*[f] * 6), st.tuples(*[f] * 6))
+    def check(a, b, c):
+        pose = hd.Pose.from_angles(
+            np.array([0.0, 0.0, 0.4]) + 0.04 * np.array(a[:3]), 0.15 * np.array(a[3:])
+        )
+        v = 2.0 * np.array(b)
+        F = m.holding_forces(pose) + 5.0 * np.array(c)
+        acc = m.forward_dynamics(pose, v, F)
+        np.testing.assert_allclose(m.inverse_dynamics(pose, v, acc), F, rtol=1e-9, atol=1e-9)
+        # the platform's gyroscopic block does no work: vᵀ G_full v = vᵀ G_legs v
+        G = m.gyristor(pose, v)
+        G_legs = m.legs.gyristor(m.leg_kinematics(pose, v))
+        assert abs(v @ G @ v - v @ G_legs @ v) < 1e-12
+
+    check()

@@ -21,6 +21,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import bondgraph as bg
 from .model import CURRENT, N_INPUT, N_STATE, POS, QUAT, TWIST, BondGraphModel, _vector
+from .motors import current_rate
 
 #: complex-step size
 H_CS = 1e-30
@@ -113,7 +114,7 @@ def minimal_rhs(model: BondGraphModel, z: NDArray, u: NDArray, R0: NDArray, t0: 
     dz[..., 0:3] = z[..., 9:12]
     dz[..., 3:6] = _dexp_inv(z[..., 3:6], z[..., 6:9])
     dz[..., 6:12] = model._accel(kin, p.Kt * i)
-    dz[..., 12:18] = (u - p.Ra * i - p.Kt * kin.Ldot) / p.La
+    dz[..., 12:18] = current_rate(u, i, kin.Ldot, p.La, p.Ra, p.Kt)
     return dz
 
 

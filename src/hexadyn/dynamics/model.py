@@ -204,6 +204,10 @@ class BondGraphModel:
             )
         table: Mapping[str, Any] = platform.params.get("model", {}) or {}
         params = ModelParams.from_mapping(table, **param_overrides)
+        if legs is None and "two_body_legs" in platform.params:  # issue 8: file picks the legs
+            from .two_body import TwoBodyLegs
+
+            legs = TwoBodyLegs.from_table(platform.params["two_body_legs"])
         self._init(platform, params, legs)
 
     def _init(self, platform: Platform, params: ModelParams, legs: LegInertiaModel | None):
@@ -212,6 +216,8 @@ class BondGraphModel:
         self._platform = platform
         self._params = params
         self._custom_legs = legs
+        if legs is not None and hasattr(legs, "bind"):  # issue 8: geometry-dependent legs
+            legs = legs.bind(platform)
         self._legs: LegInertiaModel = legs if legs is not None else PaperLegs.from_params(params)
         self._b = np.array(platform.base_points, dtype=float)
         self._p = np.array(platform.platform_points, dtype=float)

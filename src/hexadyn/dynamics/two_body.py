@@ -1,0 +1,576 @@
+"""The two-body UPS leg: cylinder on the base universal joint, piston on the platform joint.
+
+Spec two-body-leg.md (all); it plugs into :class:`hexadyn.BondGraphModel` through the
+:class:`~hexadyn.dynamics.leg_inertia.LegInertiaModel` interface (yildiz-model.md §4.2)::
+
+    legs = hd.TwoBodyLegs(cyl_mass=0.44, cyl_com=0.12, cyl_inertia_perp=3.4e-3,
+                          cyl_inertia_axial=1.4e-4, pis_mass=0.135, pis_com=0.125,
+                          pis_inertia_perp=7.1e-4, pis_inertia_axial=4.3e-6)
+    model = hd.BondGraphModel(plat, legs=legs)
+
+Frames and signs (index i of the leg dropped; base frame {B}, z up)::
+
+                         a = t + q   ● platform (spherical) joint
+                                    ╱│  piston: COM at d_p from a, towards b
+                                   ╱ │
+                       u = l / L  ╱  │  l = a − b, L = |l|; F > 0 pushes the piston
+                                 ╱   │  out along +u and the cylinder back along −u
+                      cylinder  ╱    │
+           COM at d_c from b   ╱     │
+                    b ● ──── e₁: first universal-joint axis, fixed in {B}
+                        e₂ ⊥ e₁, e₂ ⊥ u: second axis, turns with the cylinder
+
+Reduction used here (exact; it follows from the spec's per-body formulas): every leg
+velocity is linear in the platform-joint velocity ȧ = A ν, A = [−[q]×, I₃], so each leg is
+a 3-DOF holonomic system in a with kinetic energy ½ ȧᵀ M_a ȧ,
+
+    M_a = m_p u uᵀ + (J / L²) P + I_ax r rᵀ,       P = I₃ − u uᵀ,
+    J   = m_c d_c² + m_p (L − d_p)² + I⊥,c + I⊥,p,  I_ax = I_ax,c + I_ax,p,
+    r   = k (e₁ × u) / L,  k = c / (1 − c²),  c = u · e₁,  leg spin σ = r · ȧ,
+
+i.e. T_leg = ½ m_p L̇² + ½ J |ω_⊥|² + ½ I_ax σ² (spec: v_c = d_c u̇, v_p = L̇ u + (L − d_p) u̇,
+ω_L = ω_⊥ + σ u, slender bodies I = I⊥ P + I_ax u uᵀ). The legs' share of the equation of
+motion is Σ_i A_iᵀ (M_a ä_i + C_a ȧ_i + ∇_a V_i) with ä = A ν̇ + ω × (ω × q) and C_a the
+Christoffel matrix of M_a (C_a + C_aᵀ = Ṁ_a), so that
+
+    Ĩ_legs = Σ_i m_p K^L_iᵀK^L_i + J_i K^θ_iᵀK^θ_i + I_ax ρ_iᵀρ_i,   ρ_i = r_iᵀ A_i,
+    G_legs = Σ_i A_iᵀ (M_a Ȧ_i + C_a A_i),   dĨ_legs/dt = G_legs + G_legsᵀ,
+
+the same bookkeeping as the papers' leg ([Y12] eqs. 17–18: m_u → m_p, I_b → J(L)) plus the
+spin term. With ``spin=False`` (the textbook no-spin leg, ω_L = ω_⊥) the I_ax terms vanish.
+
+Every method is complex-analytic (complex-step linearisation) and accepts leading batch axes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import ParameterError, SingularityError
+from .bondgraph import LegKinematics, cross, dot, skew
+
+Array = NDArray
+
+#: the spin is singular where the leg is parallel to its first universal-joint axis; the
+#: models raise where 1 − (u·e₁)² = sin²∠(u, e₁) falls below this (∠ < 0.057°)
+SPIN_SINGULAR = 1e-6
+
+#: the keyword names of :class:`TwoBodyLegs` that take a scalar or six values (SI)
+PARAMETER_NAMES: tuple[str, ...] = (
+    "cyl_mass",
+    "cyl_com",
+    "cyl_inertia_perp",
+    "cyl_inertia_axial",
+    "pis_mass",
+    "pis_com",
+    "pis_inertia_perp",
+    "pis_inertia_axial",
+)
+
+_UNITS = {
+    "cyl_mass": "kg",
+    "pis_mass": "kg",
+    "cyl_com": "m",
+    "pis_com": "m",
+    "cyl_length": "m",
+    "pis_length": "m",
+    "cyl_inertia_perp": "kg m^2",
+    "cyl_inertia_axial": "kg m^2",
+    "pis_inertia_perp": "kg m^2",
+    "pis_inertia_axial": "kg m^2",
+}
+
+
+def _six(name: str, value: ArrayLike) -> NDArray[np.float64]:
+    try:
+        a = np.array(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(f"leg parameter {name} = {value!r} is not numeric") from exc
+    if a.ndim == 0:
+        a = np.full(6, float(a))
+    if a.shape != (6,):
+        raise ParameterError(
+            f"leg parameter {name} must be a scalar or six values (one per leg), got shape "
+            f"{a.shape}"
+        )
+    if not np.all(np.isfinite(a)):
+        k = int(np.flatnonzero(~np.isfinite(a))[0])
+        raise ParameterError(f"leg parameter {name}[{k}] = {a[k]} is not finite")
+    a.setflags(write=False)
+    return a
+
+
+def _nonneg(name: str, a: NDArray) -> None:
+    if np.any(a < 0.0):
+        k = int(np.flatnonzero(a < 0.0)[0])
+        raise ParameterError(
+            f"leg parameter {name}[{k}] (leg {k + 1}) = {a[k]:g} {_UNITS[name]} must be >= 0"
+        )
+
+
+def _unit_axes(value: ArrayLike) -> NDArray[np.float64]:
+    try:
+        e = np.array(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(f"ujoint_axis = {value!r} is not numeric") from exc
+    if e.shape == (3,):
+        e = np.tile(e, (6, 1))
+    if e.shape != (6, 3):
+        raise ParameterError(
+            f"ujoint_axis must be six 3-vectors (6, 3) (or one 3-vector), got shape {e.shape}"
+        )
+    if not np.all(np.isfinite(e)):
+        raise ParameterError(f"ujoint_axis = {e.tolist()} is not finite")
+    n = np.linalg.norm(e, axis=1)
+    if np.any(n < 1e-12):
+        k = int(np.argmin(n))
+        raise ParameterError(f"ujoint_axis[{k}] (leg {k + 1}) = {e[k].tolist()} is zero")
+    e = e / n[:, None]
+    e.setflags(write=False)
+    return e
+
+
+def default_ujoint_axes(base_points: ArrayLike, home_leg_vectors: ArrayLike) -> NDArray:
+    """The spec's default first universal-joint axes e₁ (6, 3) (two-body-leg.md, errata).
+
+    e₁ = normalize(u_home × e_z): horizontal and perpendicular to the home leg; e_x where the
+    home leg is vertical (|u_home × e_z| < 1e-9).
+
+    Parameters
+    ----------
+    base_points : (6, 3)  b_i, m (unused; kept for a uniform signature)
+    home_leg_vectors : (6, 3)  l_i = a_i − b_i at the home pose, m
+    """
+    del base_points
+    lvec = np.asarray(home_leg_vectors, dtype=float)
+    u = lvec / np.linalg.norm(lvec, axis=1)[:, None]
+    e = np.cross(u, [0.0, 0.0, 1.0])
+    n = np.linalg.norm(e, axis=1)
+    out = np.where(n[:, None] > 1e-9, e / np.where(n > 1e-9, n, 1.0)[:, None], [1.0, 0.0, 0.0])
+    return out
+
+
+class TwoBodyLegs:
+    """Two rigid bodies per UPS leg (spec two-body-leg.md): the leg-inertia model of issue 8.
+
+    Parameters
+    ----------
+    cyl_mass, pis_mass : float or (6,)
+        Cylinder (hinged to the base) and piston (on the platform joint) masses, kg (≥ 0).
+    cyl_com : float or (6,)
+        Distance of the cylinder COM from the base joint along the leg, m.
+    pis_com : float or (6,)
+        Distance of the piston COM from the platform joint along the leg (towards the base), m.
+    cyl_inertia_perp, cyl_inertia_axial, pis_inertia_perp, pis_inertia_axial : float or (6,)
+        Slender-body central inertias, perpendicular and about the leg axis, kg·m² (≥ 0):
+        I_k = I⊥ (I₃ − u uᵀ) + I_ax u uᵀ in {B}.
+    ujoint_axis : (6, 3) or (3,) or None
+        First universal-joint axis e₁ per leg in {B} (normalised here). None: the spec
+        default normalize(u_home × e_z), e_x for a vertical home leg, resolved when the legs
+        are given to a model (:meth:`bind`).
+    spin : bool
+        True (default): the leg spin σ imposed by the universal joint; False: ω_L = ω_⊥
+        (the textbook assumption, exact when the axial inertias vanish).
+    cyl_length, pis_length : float or (6,) or None
+        Optional body lengths, m (> 0); when given, the COM distances must lie in
+        [0, length] (errata "Two-body legs").
+
+    Raises
+    ------
+    ParameterError
+        A negative mass or inertia, a non-finite value, a COM outside its body, a bad axis.
+    SingularityError
+        (from the model methods) a leg parallel to its first universal-joint axis.
+
+    Examples
+    --------
+    >>> import hexadyn as hd
+    >>> legs = hd.TwoBodyLegs(cyl_mass=0.44, cyl_com=0.12, cyl_inertia_perp=3.4e-3,
+    ...     cyl_inertia_axial=1.4e-4, pis_mass=0.135, pis_com=0.125, pis_inertia_perp=7.1e-4,
+    ...     pis_inertia_axial=4.3e-6)
+    >>> model = hd.BondGraphModel(hd.preset("yildiz2012"), legs=legs)
+    >>> float(np.round(model.holding_forces(model.platform.home)[0], 3))
+    4.196
+    """
+
+    def __init__(
+        self,
+        *,
+        cyl_mass: ArrayLike,
+        cyl_com: ArrayLike,
+        cyl_inertia_perp: ArrayLike,
+        cyl_inertia_axial: ArrayLike,
+        pis_mass: ArrayLike,
+        pis_com: ArrayLike,
+        pis_inertia_perp: ArrayLike,
+        pis_inertia_axial: ArrayLike,
+        ujoint_axis: ArrayLike | None = None,
+        spin: bool = True,
+        cyl_length: ArrayLike | None = None,
+        pis_length: ArrayLike | None = None,
+    ) -> None:
+        vals = dict(
+            cyl_mass=cyl_mass,
+            cyl_com=cyl_com,
+            cyl_inertia_perp=cyl_inertia_perp,
+            cyl_inertia_axial=cyl_inertia_axial,
+            pis_mass=pis_mass,
+            pis_com=pis_com,
+            pis_inertia_perp=pis_inertia_perp,
+            pis_inertia_axial=pis_inertia_axial,
+        )
+        for name, v in vals.items():
+            a = _six(name, v)
+            if name not in ("cyl_com", "pis_com"):
+                _nonneg(name, a)
+            setattr(self, "_" + name, a)
+        for body, length in (("cyl", cyl_length), ("pis", pis_length)):
+            name = f"{body}_length"
+            if length is None:
+                setattr(self, "_" + name, None)
+                continue
+            ln = _six(name, length)
+            if np.any(ln <= 0.0):
+                k = int(np.flatnonzero(ln <= 0.0)[0])
+                raise ParameterError(f"leg parameter {name}[{k}] = {ln[k]:g} m must be > 0")
+            d = getattr(self, f"_{body}_com")
+            bad = (d < 0.0) | (d > ln)
+            if np.any(bad):
+                k = int(np.flatnonzero(bad)[0])
+                frm = "base joint" if body == "cyl" else "platform joint"
+                raise ParameterError(
+                    f"leg parameter {body}_com[{k}] (leg {k + 1}) = {d[k]:g} m lies outside "
+                    f"the {'cylinder' if body == 'cyl' else 'piston'}: it must be in "
+                    f"[0, {name} = {ln[k]:g}] m from the {frm}"
+                )
+            setattr(self, "_" + name, ln)
+        if not isinstance(spin, (bool, np.bool_)):
+            raise ParameterError(f"spin must be True or False, got {spin!r}")
+        self._spin = bool(spin)
+        self._axes = None if ujoint_axis is None else _unit_axes(ujoint_axis)
+        self._derive()
+
+    def _derive(self) -> None:
+        # per-leg constants (6,)
+        self._m_p = self._pis_mass
+        self._Iperp = self._cyl_inertia_perp + self._pis_inertia_perp
+        self._Iax = self._cyl_inertia_axial + self._pis_inertia_axial if self._spin else np.zeros(6)
+        self._has_spin = bool(self._spin and np.any(self._Iax != 0.0))
+        self._mcdc = self._cyl_mass * self._cyl_com  # first moments, kg m
+        self._mpdp = self._pis_mass * self._pis_com
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def from_table(cls, table: Mapping[str, Any]) -> TwoBodyLegs:
+        """From a ``[two_body_legs]`` TOML table (keys: the keyword arguments)."""
+        allowed = set(PARAMETER_NAMES) | {"ujoint_axis", "spin", "cyl_length", "pis_length"}
+        unknown = sorted(set(table) - allowed)
+        if unknown:
+            raise ParameterError(
+                f"unknown [two_body_legs] key(s) {unknown}; valid: {sorted(allowed)}"
+            )
+        missing = [k for k in PARAMETER_NAMES if k not in table]
+        if missing:
+            raise ParameterError(f"[two_body_legs] is missing key(s) {missing}")
+        return cls(**dict(table))
+
+    def bind(self, platform) -> TwoBodyLegs:
+        """The legs with their universal-joint axes resolved for ``platform`` (a copy).
+
+        :class:`hexadyn.BondGraphModel` calls this. With ``ujoint_axis=None`` the spec default
+        is taken at ``platform.home``; the spin is checked non-singular there.
+
+        Raises
+        ------
+        ParameterError
+            ``ujoint_axis=None`` and a platform without a home pose.
+        SingularityError
+            A home leg (nearly) parallel to its first axis.
+        """
+        new = object.__new__(TwoBodyLegs)
+        new.__dict__.update(self.__dict__)
+        home = platform.home
+        if home is None:
+            if self._axes is None:
+                raise ParameterError(
+                    "TwoBodyLegs(ujoint_axis=None) takes its default axes at the platform's "
+                    "home pose, and this platform has none: give ujoint_axis (6, 3)"
+                )
+            return new
+        if home.is_batch:
+            raise ParameterError("platform home must be a single pose")
+        a = home.position + np.asarray(platform.platform_points) @ home.rotation.T
+        lvec = a - np.asarray(platform.base_points)
+        if new._axes is None:
+            new._axes = default_ujoint_axes(platform.base_points, lvec)
+            new._axes.setflags(write=False)
+        u = lvec / np.linalg.norm(lvec, axis=1)[:, None]
+        new._check_spin(np.sum(u * new._axes, axis=1))
+        return new
+
+    # ------------------------------------------------------------------ properties
+    @property
+    def ujoint_axis(self) -> NDArray[np.float64] | None:
+        """First universal-joint axes e₁ (6, 3), unit, {B}; None until bound (default)."""
+        return self._axes
+
+    @property
+    def spin(self) -> bool:
+        """Whether the universal joint's leg spin is modelled."""
+        return self._spin
+
+    def parameters(self) -> dict[str, Any]:
+        """All parameters as a dict of (6,) arrays (plus spin, lengths, ujoint_axis)."""
+        out: dict[str, Any] = {k: np.array(getattr(self, "_" + k)) for k in PARAMETER_NAMES}
+        out["cyl_length"] = None if self._cyl_length is None else np.array(self._cyl_length)
+        out["pis_length"] = None if self._pis_length is None else np.array(self._pis_length)
+        out["ujoint_axis"] = None if self._axes is None else np.array(self._axes)
+        out["spin"] = self._spin
+        return out
+
+    def with_masses_scaled(self, factor: float) -> TwoBodyLegs:
+        """A copy with every mass and inertia multiplied by ``factor`` (≥ 0) (e.g. 0)."""
+        p = self.parameters()
+        for k in PARAMETER_NAMES:
+            if k not in ("cyl_com", "pis_com"):
+                p[k] = p[k] * float(factor)
+        return TwoBodyLegs(**p)
+
+    def __repr__(self) -> str:
+        def f(a):
+            a = np.asarray(a)
+            return f"{a[0]:g}" if np.all(a == a[0]) else str(a.tolist())
+
+        body = ", ".join(f"{k}={f(getattr(self, '_' + k))}" for k in PARAMETER_NAMES)
+        return f"TwoBodyLegs({body}, spin={self._spin})"
+
+    # ------------------------------------------------------------------ per-leg helpers
+    def _e1(self) -> NDArray:
+        if self._axes is None:
+            raise ParameterError(
+                "TwoBodyLegs(ujoint_axis=None) is not bound to a platform yet: use it through "
+                "hd.BondGraphModel(platform, legs=legs) or call legs.bind(platform)"
+            )
+        return self._axes
+
+    @staticmethod
+    def _check_spin(c: Array) -> None:
+        den = 1.0 - np.real(c) ** 2
+        if np.any(den < SPIN_SINGULAR):
+            flat = np.reshape(den, (-1, 6))
+            k = int(np.argmin(np.min(flat, axis=0)))
+            ang = float(np.degrees(np.arcsin(np.sqrt(max(float(np.min(flat[:, k])), 0.0)))))
+            raise SingularityError(
+                f"leg {k + 1} is (nearly) parallel to its first universal-joint axis "
+                f"(angle {ang:.3g} deg, sin^2 = {float(np.min(flat[:, k])):.3g} < "
+                f"{SPIN_SINGULAR:g}): the leg spin is singular there"
+            )
+
+    def _spin_terms(self, kin: LegKinematics):
+        """(e₁, c, 1 − c², k, e₁ × u, r) per leg, shapes (6,3), (...,6), ..., (...,6,3)."""
+        e1 = self._e1()
+        u = kin.s
+        c = dot(u, e1)
+        self._check_spin(c)
+        den = 1.0 - c * c
+        k = c / den
+        ex = cross(e1, u)
+        r = k[..., None] * ex / kin.L[..., None]
+        return e1, c, den, k, ex, r
+
+    def _J(self, L: Array) -> Array:
+        """J(L) = m_c d_c² + m_p (L − d_p)² + I⊥,c + I⊥,p (..., 6), kg·m²."""
+        return (
+            self._cyl_mass * self._cyl_com**2 + self._m_p * (L - self._pis_com) ** 2 + self._Iperp
+        )
+
+    def spin_rate(self, kin: LegKinematics) -> Array:
+        """Leg spin σ_i (..., 6), rad/s: ω_L = ω_⊥ + σ u (spec "Leg spin"); 0 if spin=False."""
+        kin.require_twist()
+        if not self._spin:
+            return np.zeros_like(kin.L * kin.Ldot)
+        _, _, _, k, ex, _ = self._spin_terms(kin)
+        return k * dot(ex, kin.Sdot) / kin.L
+
+    def leg_angular_velocity(self, kin: LegKinematics) -> Array:
+        """ω_L,i (..., 6, 3), rad/s, {B}: the common angular velocity of cylinder and piston."""
+        return kin.thetadot + self.spin_rate(kin)[..., None] * kin.s
+
+    def body_com_velocities(self, kin: LegKinematics) -> tuple[Array, Array]:
+        """(v_c, v_p) (..., 6, 3), m/s: cylinder and piston COM velocities (spec)."""
+        kin.require_twist()
+        ud = kin.sdot()
+        vc = self._cyl_com[:, None] * ud
+        vp = kin.Ldot[..., None] * kin.s + (kin.L - self._pis_com)[..., None] * ud
+        return vc, vp
+
+    # ------------------------------------------------------------------ the interface
+    def virtual_inertia(self, kin: LegKinematics) -> Array:
+        """Σ_i m_p K^L_iᵀK^L_i + J_i K^θ_iᵀK^θ_i + I_ax ρ_iᵀρ_i (..., 6, 6) (module docstring;
+        the legs' part of [Y12] eq. (17) for two-body legs), kg / kg·m / kg·m²."""
+        KL, Kt = kin.KL, kin.Ktheta
+        out = np.einsum("...k,...ki,...kj->...ij", self._m_p + 0.0 * kin.L, KL, KL)
+        out = out + np.einsum("...k,...kai,...kaj->...ij", self._J(kin.L), Kt, Kt)
+        if self._has_spin:
+            _, _, _, _, _, r = self._spin_terms(kin)
+            rho = np.concatenate([cross(kin.q, r), r], axis=-1)
+            out = out + np.einsum("k,...ki,...kj->...ij", self._Iax, rho, rho)
+        return out
+
+    def _leg_mass(self, kin: LegKinematics):
+        """M_a (..., 6, 3, 3) and its parts (φ, r)."""
+        u, L = kin.s, kin.L
+        phi = self._J(L) / L**2
+        uu = u[..., :, None] * u[..., None, :]
+        P = np.eye(3) - uu
+        M = self._m_p[:, None, None] * uu + phi[..., None, None] * P
+        r = None
+        if self._has_spin:
+            r = self._spin_terms(kin)[5]
+            M = M + self._Iax[:, None, None] * r[..., :, None] * r[..., None, :]
+        return M, phi, P, r
+
+    def _phi_prime(self, L: Array) -> Array:
+        """dφ/dL, φ = J/L² (..., 6), kg."""
+        J = self._J(L)
+        return 2.0 * self._m_p * (L - self._pis_com) / L**2 - 2.0 * J / L**3
+
+    def _Jr(self, kin: LegKinematics, P: Array) -> Array:
+        """∂r/∂a (..., 6, 3, 3), 1/m²."""
+        e1, c, den, k, ex, r = self._spin_terms(kin)
+        L = kin.L
+        kp = (1.0 + c * c) / den**2
+        Pe1 = np.einsum("...kij,kj->...ki", P, e1)
+        E1P = skew(e1) @ P
+        L2 = (L**2)[..., None, None]
+        return (
+            kp[..., None, None] * ex[..., :, None] * Pe1[..., None, :]
+            + k[..., None, None] * E1P
+            - k[..., None, None] * ex[..., :, None] * kin.s[..., None, :]
+        ) / L2
+
+    def gyristor(self, kin: LegKinematics) -> Array:
+        """G_legs = Σ_i A_iᵀ (M_a Ȧ_i + C_a A_i) (..., 6, 6), C_a = ½ (Ṁ_a + N − Nᵀ),
+        N = ∂(M_a ȧ)/∂a at fixed ȧ (the Christoffel form; module docstring).
+
+        G_legs v = :meth:`bias` and dĨ_legs/dt = G_legs + G_legsᵀ.
+        """
+        kin.require_twist()
+        u, L = kin.s, kin.L
+        ad = kin.Sdot
+        M, phi, P, r = self._leg_mass(kin)
+        phip = self._phi_prime(L)
+        Linv = 1.0 / L
+        # D_ijk = ∂M_ij/∂a_k
+        w = ((self._m_p - phi) * Linv)[..., None, None, None]
+        D = w * (
+            P[..., :, None, :] * u[..., None, :, None] + u[..., :, None, None] * P[..., None, :, :]
+        )
+        D = D + phip[..., None, None, None] * P[..., :, :, None] * u[..., None, None, :]
+        if r is not None:
+            Jr = self._Jr(kin, P)
+            D = D + self._Iax[:, None, None, None] * (
+                Jr[..., :, None, :] * r[..., None, :, None]
+                + r[..., :, None, None] * Jr[..., None, :, :]
+            )
+        Mdot = np.einsum("...ijk,...k->...ij", D, ad)
+        N = np.einsum("...ikj,...k->...ij", D, ad)
+        C = 0.5 * (Mdot + N - np.swapaxes(N, -1, -2))
+        A = np.concatenate([-skew(kin.q), np.broadcast_to(np.eye(3), kin.q.shape + (3,))], -1)
+        qd = kin.qdot()
+        Ad = np.concatenate([-skew(qd), np.zeros(qd.shape + (3,), dtype=qd.dtype)], -1)
+        inner = M @ Ad + C @ A
+        return np.einsum("...kai,...kaj->...ij", A, inner)
+
+    def _bias_force(self, kin: LegKinematics) -> Array:
+        """f_i = M_a α_i + C_a ȧ_i (..., 6, 3), N: the legs' velocity-product force at a_i."""
+        u, L, Ld = kin.s, kin.L, kin.Ldot
+        ud = kin.sdot()
+        ad = kin.Sdot
+        wv = kin.omega[..., None, :]
+        alpha = cross(wv, cross(wv, kin.q))
+        phi = self._J(L) / L**2
+        phip = self._phi_prime(L)
+        ud2 = dot(ud, ud)
+        ua = dot(u, alpha)
+        mp = self._m_p
+        # M_a α + c1 + c2  (c1 + c2 = (m_p − φ) L |u̇|² u + φ' L (L̇ u̇ − ½ L |u̇|² u))
+        f = (
+            (mp * ua + (mp - phi) * L * ud2 - 0.5 * phip * L**2 * ud2)[..., None] * u
+            + phi[..., None] * (alpha - ua[..., None] * u)
+            + (phip * L * Ld)[..., None] * ud
+        )
+        if self._has_spin:
+            e1, c, den, k, ex, r = self._spin_terms(kin)
+            kp = (1.0 + c * c) / den**2
+            wsp = dot(ex, ad) / L  # e₁·ω_⊥
+            sig = k * wsp
+            cdot = dot(ud, e1)
+            rdot = (
+                (kp * cdot)[..., None] * ex / L[..., None]
+                + k[..., None] * cross(np.broadcast_to(e1, ud.shape), ud) / L[..., None]
+                - r * (Ld / L)[..., None]
+            )
+
+            def proj(x):
+                return x - dot(u, x)[..., None] * u
+
+            axe = cross(ad, np.broadcast_to(e1, ad.shape))
+            JrT_ad = (
+                (kp * wsp)[..., None] * proj(np.broadcast_to(e1, u.shape))
+                + (k / L)[..., None] * proj(axe)
+                - (k * wsp)[..., None] * u
+            ) / L[..., None]
+            Iax = self._Iax
+            f = f + Iax[..., None] * (
+                dot(r, alpha)[..., None] * r
+                + sig[..., None] * rdot
+                + dot(rdot, ad)[..., None] * r
+                - sig[..., None] * JrT_ad
+            )
+        return f
+
+    def bias(self, kin: LegKinematics) -> Array:
+        """G_legs v = Σ_i [q_i × f_i; f_i] (..., 6), f_i = M_a ω×(ω×q_i) + C_a ȧ_i, N·m | N."""
+        kin.require_twist()
+        f = self._bias_force(kin)
+        return np.concatenate([np.sum(cross(kin.q, f), axis=-2), np.sum(f, axis=-2)], axis=-1)
+
+    def gravity(self, kin: LegKinematics, g: float) -> Array:
+        """−∂V_legs/∂pose on the twist = −Σ_i [q_i × ∇_a V_i; ∇_a V_i] (..., 6), N·m | N."""
+        f = self._grad_potential(kin, g)
+        return -np.concatenate([np.sum(cross(kin.q, f), axis=-2), np.sum(f, axis=-2)], axis=-1)
+
+    def _grad_potential(self, kin: LegKinematics, g: float) -> Array:
+        """∇_a V_i (..., 6, 3), N: g [m_p e_z + w (e_z − u_z u)], w = (m_c d_c − m_p d_p)/L."""
+        u, L = kin.s, kin.L
+        w = (self._mcdc - self._mpdp) / L
+        f = (w[..., None] * (-u[..., 2:3] * u)) * g
+        f = f + 0.0
+        f[..., 2] = f[..., 2] + g * (self._m_p + w)
+        return f
+
+    def potential_energy(self, kin: LegKinematics, g: float) -> Array:
+        """Σ_i g [(m_c + m_p) b_iz + m_c d_c u_iz + m_p (L_i − d_p) u_iz] (...), J (zero at
+        z = 0)."""
+        bz = kin.base_points[:, 2]
+        uz = kin.s[..., 2]
+        mc, mp = self._cyl_mass, self._m_p
+        return g * np.sum(
+            (mc + mp) * bz + self._mcdc * uz + mp * (kin.L - self._pis_com) * uz, axis=-1
+        )
+
+    def kinetic_energy(self, kin: LegKinematics) -> Array:
+        """Σ_i ½ m_p L̇_i² + ½ J_i |ω_⊥,i|² + ½ I_ax σ_i² (...), J."""
+        kin.require_twist()
+        T = 0.5 * np.sum(
+            self._m_p * kin.Ldot**2 + self._J(kin.L) * dot(kin.thetadot, kin.thetadot), axis=-1
+        )
+        if self._has_spin:
+            sig = self.spin_rate(kin)
+            T = T + 0.5 * np.sum(self._Iax * sig**2, axis=-1)
+        return T
