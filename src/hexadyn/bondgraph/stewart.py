@@ -172,13 +172,13 @@ def mechanism_graph(
     g.meta.update(drive=drive, reduced=reduced, legs=tuple(legs), kind="mechanism")
     all_legs = len(legs) == 6
     ncol = len(legs)
-    width = 6.0
+    width = 7.0
     xw, xt = (
         width * (ncol - 1) / 2 - width * max(ncol, 2) / 4,
         width * (ncol - 1) / 2 + width * max(ncol, 2) / 4,
     )
     if ncol == 1:
-        xw, xt = -1.0, 1.0
+        xw, xt = -1.6, 1.6
     xm = 0.5 * (xw + xt)
     yp = 1.2
     partial = {} if all_legs else {"partial": True}
@@ -197,7 +197,7 @@ def mechanism_graph(
         modulation=Modulation(
             "−[H]×, H = R I_P Rᵀ ω ([Y08] eqs. 21–23)", ("pose", "twist"), lambda c: c.ejs_modulus
         ),
-        pos=(xw + 1.1, yp + 1.2),
+        pos=(xw - 0.4, yp + 1.8),
     )
     g.connect("1_w", "EJS", effort="M_ω", flow="ω")
     if reduced:
@@ -209,7 +209,7 @@ def mechanism_graph(
             role="virtual inertia",
             parameter="I~",
             modulation=Modulation("Ĩ(pose) ([Y08] eq. 19)", ("pose",), lambda c: c.Itilde),
-            pos=(xm, yp + 1.0),
+            pos=(xm, yp + 1.2),
         )
         g.add(
             "MGY",
@@ -222,7 +222,7 @@ def mechanism_graph(
             modulation=Modulation(
                 "G(pose, twist) ([Y08] eq. 20)", ("pose", "twist"), lambda c: c.G_legs
             ),
-            pos=(xm, yp + 2.2),
+            pos=(xm, yp + 2.4),
         )
         g.connect("1_w", "I~", dim=3, effort="M_I", flow="ω")
         g.connect("1_t", "I~", dim=3, effort="F_I", flow="ṫ")
@@ -237,7 +237,7 @@ def mechanism_graph(
             parameter="I_P",
             group="platform",
             modulation=Modulation("R I_P Rᵀ (pose)", ("pose",), lambda c: c.Iw),
-            pos=(xw - 1.1, yp + 1.2),
+            pos=(xw - 1.4, yp + 0.9),
         )
         g.add(
             "I",
@@ -246,7 +246,7 @@ def mechanism_graph(
             label="I: " + _fmt(P, "m_p", "kg"),
             parameter="m_p",
             group="platform",
-            pos=(xt - 1.1, yp + 1.2),
+            pos=(xt + 0.4, yp + 1.8),
         )
         g.connect("1_w", "I_P", effort="I_P ω̇", flow="ω")
         g.connect("1_t", "m_p", effort="m_p ẗ", flow="ṫ")
@@ -259,7 +259,7 @@ def mechanism_graph(
             role="gravity",
             parameter="m_p",
             group="platform",
-            pos=(xt + 1.1, yp + 1.2),
+            pos=(xt + 1.4, yp + 0.9),
         )
         g.connect("Se_gp", "1_t", effort="−m_p g e_z", flow="ṫ")
 

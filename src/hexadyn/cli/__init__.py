@@ -20,6 +20,7 @@ COMMAND_MODULES = [
     "hexadyn.cli.reproduce_cmd",
     "hexadyn.cli.track_cmd",
     "hexadyn.cli.eig_cmd",
+    "hexadyn.cli.bondgraph_cmd",
 ]
 
 

@@ -1,0 +1,134 @@
+"""``hexadyn bondgraph``: draw one of the papers' bond-graph views, with SCAP causality and,
+at a state, the effort and flow on every bond (hexadyn.bondgraph)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import StateError
+from .common import load_platform_arg
+
+_STATE_HELP = (
+    "state to annotate: 'rest' (home, at rest, holding currents), 'random[:SEED]', a file "
+    "(.npy or text with 19 numbers) or 19 comma-separated numbers [t | q wxyz | ω | ṫ | i]"
+)
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    from ..bondgraph.stewart import VIEWS
+
+    p = sub.add_parser(
+        "bondgraph",
+        help="draw the model's vector bond graph (papers' Figs. 2–9) to SVG/PNG",
+        description="Draw a view of the Stewart platform's bond graph; print its structure "
+        "counts, the SCAP causality result and, with --state, the junction-law and power checks.",
+    )
+    p.add_argument("preset", metavar="PRESET", help="preset name or TOML geometry file")
+    p.add_argument(
+        "--view", choices=list(VIEWS), default="full", help="which figure (default full)"
+    )
+    p.add_argument("--state", default=None, help=_STATE_HELP)
+    p.add_argument(
+        "--input",
+        default="hold",
+        help="6 comma-separated voltages (V; N with --drive force), or 'hold' (default)",
+    )
+    p.add_argument("--leg", type=int, default=1, help="leg of the one-leg views (1…6)")
+    p.add_argument("--drive", choices=["voltage", "force"], default="voltage")
+    p.add_argument("--out", default="bondgraph.svg", help="output file .svg/.png/.pdf")
+    p.add_argument("--png", action="store_true", help="also write a PNG beside the output")
+    p.add_argument("--no-causality", action="store_true", help="do not draw causal strokes")
+    p.set_defaults(func=_run)
+
+
+def _numbers(text: str, n: int, what: str) -> np.ndarray:
+    try:
+        a = np.array([float(s) for s in text.replace(";", ",").split(",") if s.strip()])
+    except ValueError as exc:
+        raise StateError(f"{what}: not a list of numbers ({exc})") from exc
+    if a.shape != (n,):
+        raise StateError(f"{what}: expected {n} numbers, got {a.size}")
+    if not np.all(np.isfinite(a)):
+        raise StateError(f"{what}: non-finite values {a.tolist()}")
+    return a
+
+
+def parse_state(model, spec: str) -> np.ndarray:
+    """A 19-entry state from the ``--state`` text (see the option's help)."""
+    from ..pose import Pose
+
+    plat = model.platform
+    if spec == "rest":
+        if plat.home is None:
+            raise StateError("--state rest needs a platform with a home pose")
+        return model.state(plat.home)
+    if spec.startswith("random"):
+        _, _, seed = spec.partition(":")
+        try:
+            rng = np.random.default_rng(int(seed) if seed else 0)
+        except ValueError as exc:
+            raise StateError(f"--state {spec!r}: the seed must be an integer") from exc
+        if plat.home is None:
+            raise StateError("--state random needs a platform with a home pose")
+        pose = Pose.from_angles(
+            plat.home.position + rng.uniform(-0.02, 0.02, 3), rng.uniform(-0.1, 0.1, 3)
+        )
+        return model.state(pose, rng.normal(0, 0.2, 6), rng.normal(0, 0.5, 6))
+    path = Path(spec)
+    if path.exists():
+        try:
+            a = np.load(path) if path.suffix == ".npy" else np.loadtxt(path, delimiter=None)
+        except (OSError, ValueError) as exc:
+            raise StateError(f"--state file {spec!r}: {exc}") from exc
+        a = np.asarray(a, dtype=float).ravel()
+        if a.shape != (19,) or not np.all(np.isfinite(a)):
+            raise StateError(f"--state file {spec!r}: expected 19 finite numbers, got {a.size}")
+        return a
+    return _numbers(spec, 19, "--state")
+
+
+def _run(args) -> int:
+    from ..bondgraph import assign_causality
+    from ..bondgraph.evaluate import evaluate
+    from ..bondgraph.render import render, save
+    from ..bondgraph.stewart import VIEWS, stewart_graph
+
+    plat = load_platform_arg(args.preset)
+    model = x = u = None
+    g = stewart_graph(plat, args.view, leg=args.leg, drive=args.drive)  # structure errors first
+    if args.state is not None:
+        from ..dynamics import BondGraphModel
+
+        model = BondGraphModel(plat)
+        x = parse_state(model, args.state)
+        u = None if args.input == "hold" else _numbers(args.input, 6, "--input")
+        g = stewart_graph(model, args.view, leg=args.leg, drive=args.drive)
+    c = g.counts()
+    print(f"{g.name}: {VIEWS[args.view].figure}")
+    print(
+        f"  {c['elements']} elements, {c['junctions']} junctions, {c['bonds']} bonds "
+        f"({c['scalar_bonds']} scalar); "
+        + ", ".join(
+            f"{k} {c[k]}" for k in ("Se", "Sf", "I", "C", "R", "TF", "MTF", "GY", "MGY") if k in c
+        )
+    )
+    res = assign_causality(g, apply=not args.no_causality)
+    print("  SCAP: " + res.summary().replace("\n", "\n  "))
+    values = None
+    if model is not None:
+        values = evaluate(g, model, x, u)
+        s = values.power_summary()
+        print(
+            f"  at the state: worst junction/two-port/power residual {values.worst():.2e} "
+            f"(relative); supplied {s['supplied']:.6g} W, stored {s['stored']:.6g} W, "
+            f"dissipated {s['dissipated']:.6g} W"
+        )
+    fig = render(g, values=values, causality=not args.no_causality)
+    out = save(fig, args.out)
+    print(f"  written: {out}")
+    if args.png and out.suffix.lower() != ".png":
+        print(f"  written: {save(fig, out.with_suffix('.png'))}")
+    return 0
