@@ -227,8 +227,10 @@ def test_cli_track_liu(tmp_path, capsys):
 def test_cli_track_errors(capsys):
     assert main(["track", "liu2012", "--scale", "1"]) == 2
     assert "outside the workspace at t = 0 s: drive 1" in capsys.readouterr().err
-    assert main(["track", "yildiz2012"]) == 2
-    assert "tracking for Stewart platforms is not available yet" in capsys.readouterr().err
+    from hexadyn.cli import track_cmd
+
+    assert set(track_cmd.TRACKERS) >= {"pss", "ups"}  # one command, dispatch on leg kind
+    assert track_cmd.defaults_for(hd.preset("liu2012"))["trajectory"] == "ellipse"
     assert main(["track", "liu2012", "--controller", "lqr"]) == 2
     assert "lqr" in capsys.readouterr().err
 
@@ -237,3 +239,20 @@ def test_cli_track_planar(capsys):
     rc = main(["track", "liu2012", "--model", "planar", "--duration", "1.0"])
     out = capsys.readouterr().out
     assert rc == 0 and "UNSTABLE" in out and "5.745" in out
+
+
+def test_pose_noise_and_tilt_of_state(plat):
+    from hexadyn.control.liu321 import pose_noise
+    from hexadyn.rotations import exp_so3, matrix_from_quat_wxyz
+
+    model = hd.OrthogonalModel(plat)
+    x = model.state_from_coordinates([0.01, 0.02, -0.01, 0.05, -0.03, 0.04], np.ones(6))
+    y = pose_noise(1e-3, 2e-3)(np.random.default_rng(0), x)
+    rng = np.random.default_rng(0)
+    dt, phi = rng.normal(0, 1e-3, 3), rng.normal(0, 2e-3, 3)
+    np.testing.assert_allclose(y[:3], x[:3] + dt, atol=1e-16)
+    R = exp_so3(phi) @ matrix_from_quat_wxyz(x[3:7])
+    np.testing.assert_allclose(matrix_from_quat_wxyz(y[3:7]), R, atol=1e-15)
+    np.testing.assert_array_equal(y[7:], x[7:])
+    pose, _ = model.unpack(x)
+    np.testing.assert_allclose(model.rod_tilt_of_state(x), model.rod_tilt(pose), atol=1e-12)

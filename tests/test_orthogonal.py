@@ -215,3 +215,18 @@ def test_translational_generalised_forces_match_paper(model):
     QY += sum(F[j] * (C[j, 1] - B[j, 1]) / (C[j, 2] - B[j, 2]) for j in (3, 4, 5))
     Q = model.coordinate_jacobian(q).T @ F
     assert Q[1] == pytest.approx(QY, rel=1e-13)
+
+
+def test_lean_path_matches_generic_kinematics(model):
+    """The model's written-out K and rotations against kinematics.leg_state/jacobian_rows."""
+    from hexadyn import kinematics as kin
+    from hexadyn.orthogonal import rotation_xyz
+
+    plat = model.platform
+    rng = np.random.default_rng(12)
+    for _ in range(20):
+        q, _ = _random_state(rng, model)
+        R = matrix_from_angles(q[3:])
+        np.testing.assert_allclose(rotation_xyz(q[3:]), R, atol=1e-15)
+        st = kin.leg_state(plat.legs, plat.base_points, plat.platform_points, q[:3], R)
+        np.testing.assert_allclose(model._K(q[:3], R), kin.jacobian_rows(st), atol=1e-14)

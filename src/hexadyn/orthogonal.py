@@ -38,7 +38,7 @@ from .errors import GeometryError, ParameterError, SingularityError, StateError,
 from .geometry import Platform
 from .legs import PSSLegs
 from .pose import Pose
-from .rotations import cross, matrix_from_angles, matrix_from_quat_wxyz, quat_wxyz_from_matrix
+from .rotations import matrix_from_quat_wxyz, quat_wxyz_from_matrix
 
 E_Z = np.array([0.0, 0.0, 1.0])
 
@@ -80,6 +80,38 @@ def rate_matrix_dot(theta: NDArray[np.float64], theta_dot: NDArray[np.float64]):
             [0.0, -sg * gd, -cg * cb * gd + sg * sb * bd],
             [0.0, cg * gd, -sg * cb * gd - cg * sb * bd],
         ]
+    )
+
+
+def rotation_xyz(theta: NDArray[np.float64]) -> NDArray[np.float64]:
+    """A = Rx(γ) Ry(β) Rz(α) written out (spec §1.1), (3,) → (3, 3); single pose, fast."""
+    cg, sg = np.cos(theta[0]), np.sin(theta[0])
+    cb, sb = np.cos(theta[1]), np.sin(theta[1])
+    ca, sa = np.cos(theta[2]), np.sin(theta[2])
+    return np.array(
+        [
+            [cb * ca, -cb * sa, sb],
+            [cg * sa + sg * sb * ca, cg * ca - sg * sb * sa, -sg * cb],
+            [sg * sa - cg * sb * ca, sg * ca + cg * sb * sa, cg * cb],
+        ]
+    )
+
+
+def _quat_matrix(q: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Rotation matrix of a scalar-first quaternion (normalised here), single, fast."""
+    w, x, y, z = q / np.sqrt(q @ q)
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def _cross3(a: NDArray, b: NDArray) -> NDArray:
+    return np.array(
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
     )
 
 
@@ -178,7 +210,11 @@ class OrthogonalModel:
         self._b = platform.base_points
         self._p = platform.platform_points
         self._legs = platform.legs
+        self._e = platform.legs.axes
+        self._c = platform.legs.rod_lengths
+        self._c2 = self._c**2
         self._Minv = 1.0 / self.mass
+        self._Iinv = np.linalg.inv(self.inertia)
 
     def with_params(self, **changes: Any) -> OrthogonalModel:
         """A copy with changed ``mass``, ``inertia`` or ``g``."""
@@ -205,9 +241,33 @@ class OrthogonalModel:
             )
         return st
 
+    def _K(self, t: NDArray, R: NDArray) -> NDArray[np.float64]:
+        """K (6, 6) at one pose, written out (the lean twin of kinematics.leg_state +
+        jacobian_rows, which tests compare it against)."""
+        e, c = self._e, self._c
+        q = self._p @ R.T
+        w = q + t - self._b
+        ew = (w * e).sum(axis=1)
+        D = self._c2 - ((w * w).sum(axis=1) - ew * ew)
+        if not D.min() > 0:
+            i = int(np.argmin(D)) + 1
+            raise WorkspaceError(
+                f"pose outside the workspace: rod {i} cannot reach its platform joint (rod "
+                f"perpendicular to drive {i}, a leg singularity)"
+            )
+        root = np.sqrt(D)
+        u = (w - (ew - root)[:, None] * e) / c[:, None]
+        a = u * (c / root)[:, None]
+        K = np.empty((6, 6))
+        K[:, 0] = q[:, 1] * a[:, 2] - q[:, 2] * a[:, 1]
+        K[:, 1] = q[:, 2] * a[:, 0] - q[:, 0] * a[:, 2]
+        K[:, 2] = q[:, 0] * a[:, 1] - q[:, 1] * a[:, 0]
+        K[:, 3:] = a
+        return K
+
     def jacobian(self, pose: Pose) -> NDArray[np.float64]:
         """K (6, 6): Δl̇ = K [ω; ṫ] (errata "The orthogonal 3-2-1 platform"; spec §3)."""
-        return kin.jacobian_rows(self._state(pose.position, pose.rotation))
+        return self._K(pose.position, pose.rotation)
 
     def wrench(self, pose: Pose, forces: ArrayLike) -> NDArray[np.float64]:
         """[moment about the COM; force] (6,), base frame, N m and N: Kᵀ F (spec §5)."""
@@ -218,10 +278,9 @@ class OrthogonalModel:
         return R @ self.inertia @ R.T
 
     def _accel(self, t, R, w, td, F) -> NDArray[np.float64]:
-        K = kin.jacobian_rows(self._state(t, R))
-        W = K.T @ F
-        Iw = self._inertia_world(R)
-        wd = np.linalg.solve(Iw, W[:3] - cross(w, Iw @ w))
+        W = self._K(t, R).T @ F
+        # I_w⁻¹ = R I⁻¹ Rᵀ
+        wd = R @ (self._Iinv @ (R.T @ (W[:3] - _cross3(w, R @ (self.inertia @ (R.T @ w))))))
         tdd = W[3:] * self._Minv - self.g * E_Z
         return np.concatenate([wd, tdd])
 
@@ -249,9 +308,9 @@ class OrthogonalModel:
         return self._inverse(pose.position, pose.rotation, v[:3], a)
 
     def _inverse(self, t, R, w, a) -> NDArray[np.float64]:
-        K = kin.jacobian_rows(self._state(t, R))
+        K = self._K(t, R)
         Iw = self._inertia_world(R)
-        W = np.concatenate([Iw @ a[:3] + cross(w, Iw @ w), self.mass * (a[3:] + self.g * E_Z)])
+        W = np.concatenate([Iw @ a[:3] + _cross3(w, Iw @ w), self.mass * (a[3:] + self.g * E_Z)])
         try:
             return np.linalg.solve(K.T, W)
         except np.linalg.LinAlgError as exc:
@@ -299,11 +358,11 @@ class OrthogonalModel:
             raise StateError(f"rhs got a non-finite state or force at t = {t} s")
         qu = x[3:7]
         w = x[7:10]
-        R = matrix_from_quat_wxyz(qu)
+        R = _quat_matrix(qu)
         acc = self._accel(x[:3], R, w, x[10:13], F)
         dq = np.empty(4)
         dq[0] = -0.5 * (w @ qu[1:])
-        dq[1:] = 0.5 * (qu[0] * w + cross(w, qu[1:]))
+        dq[1:] = 0.5 * (qu[0] * w + _cross3(w, qu[1:]))
         out = np.empty(13)
         out[:3] = x[10:13]
         out[3:7] = dq
@@ -340,12 +399,12 @@ class OrthogonalModel:
     def pose_from_coordinates(q: ArrayLike) -> Pose:
         """Pose of q = (X_C, Y_C, Z_C, γ, β, α) (m, rad; spec §1.1)."""
         q = _check_vec("q", q, 6)
-        return Pose(q[:3], matrix_from_angles(q[3:]))
+        return Pose(q[:3], rotation_xyz(q[3:]))
 
     def coordinates(self, x: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """(q, q̇) (6,), (6,) of a packed state; θ̇ = E(θ)⁻¹ ω (valid for |β| < π/2)."""
         x = _check_vec("state", x, 13)
-        R = matrix_from_quat_wxyz(x[3:7])
+        R = _quat_matrix(x[3:7])
         th = angles_xyz(R)
         thd = np.linalg.solve(rate_matrix(th), x[7:10])
         return np.concatenate([x[:3], th]), np.concatenate([x[10:13], thd])
@@ -366,7 +425,7 @@ class OrthogonalModel:
     def mass_matrix_q(self, q: ArrayLike) -> NDArray[np.float64]:
         """M_q (6, 6) = blockdiag(M I₃, Eᵀ I_w E) of the Lagrange form (spec §5)."""
         q = _check_vec("q", q, 6)
-        R = matrix_from_angles(q[3:])
+        R = rotation_xyz(q[3:])
         E = rate_matrix(q[3:])
         Mq = np.zeros((6, 6))
         Mq[:3, :3] = self.mass * np.eye(3)
@@ -380,7 +439,7 @@ class OrthogonalModel:
         F = _check_vec("forces", forces, 6)
         th, thd = q[3:], qd[3:]
         E = rate_matrix(th)
-        R = matrix_from_angles(th)
+        R = rotation_xyz(th)
         a = self._accel(q[:3], R, E @ thd, qd[:3], F)
         thdd = np.linalg.solve(E, a[:3] - rate_matrix_dot(th, thd) @ thd)
         return np.concatenate([a[3:], thdd])
@@ -395,11 +454,20 @@ class OrthogonalModel:
         qdd = _check_vec("qdd", qdd, 6)
         th, thd = q[3:], qd[3:]
         E = rate_matrix(th)
-        R = matrix_from_angles(th)
+        R = rotation_xyz(th)
         wd = E @ qdd[3:] + rate_matrix_dot(th, thd) @ thd
         return self._inverse(q[:3], R, E @ thd, np.concatenate([wd, qdd[:3]]))
 
     # ------------------------------------------------------------------ reporting
+    def rod_tilt_of_state(self, x: ArrayLike) -> NDArray[np.float64]:
+        """:meth:`rod_tilt` (6,) rad of a packed state (13,); π/2 where a rod cannot reach."""
+        x = np.asarray(x, dtype=float)
+        R = _quat_matrix(x[3:7])
+        w = self._p @ R.T + x[:3] - self._b
+        ew = (w * self._e).sum(axis=1)
+        D = self._c2 - ((w * w).sum(axis=1) - ew * ew)
+        return np.arccos(np.clip(np.sqrt(np.maximum(D, 0.0)) / self._c, -1.0, 1.0))
+
     def rod_tilt(self, pose: Pose) -> NDArray[np.float64]:
         """Angle between each rod and its drive axis, rad (…, 6); π/2 is the leg singularity."""
         st = self._state(pose.position, pose.rotation)
@@ -697,4 +765,5 @@ __all__ = [
     "out_of_plane_growth_rates",
     "rate_matrix",
     "rate_matrix_dot",
+    "rotation_xyz",
 ]

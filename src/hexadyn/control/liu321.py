@@ -36,8 +36,7 @@ from ..orthogonal import (
     PlanarModel,
     out_of_plane_growth_rates,
 )
-from ..pose import Pose
-from ..rotations import exp_so3, matrix_from_quat_wxyz, quat_wxyz_from_matrix
+from ..rotations import quat_multiply_wxyz
 from .tracking import (
     Gains,
     TrackingResult,
@@ -215,8 +214,10 @@ def pose_noise(std_position: float, std_rotation: float):
     def apply(rng: np.random.Generator, y: NDArray) -> NDArray:
         y = np.array(y, dtype=float)
         y[:3] += rng.normal(0.0, std_position, 3)
-        R = exp_so3(rng.normal(0.0, std_rotation, 3)) @ matrix_from_quat_wxyz(y[3:7])
-        y[3:7] = quat_wxyz_from_matrix(R)
+        phi = rng.normal(0.0, std_rotation, 3)
+        th = float(np.sqrt(phi @ phi))
+        dq = np.r_[np.cos(th / 2), np.sinc(th / (2 * np.pi)) * 0.5 * phi]  # exp(φ) as wxyz
+        y[3:7] = quat_multiply_wxyz(dq, y[3:7])  # A ← exp([φ]×) A
         return y
 
     return apply
@@ -416,8 +417,7 @@ def run_tracking(
             ctl = ComputedTorque(full, traj, g)
         x0 = full.state_from_coordinates(q_init)
 
-        def tilt_of(x):
-            return full.rod_tilt(Pose(x[:3], matrix_from_quat_wxyz(x[3:7])))
+        tilt_of = full.rod_tilt_of_state
 
         noise_fn = pose_noise(noise, noise) if noise else None
 
