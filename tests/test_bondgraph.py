@@ -365,3 +365,31 @@ def test_cli_pss_platform_and_unknown_view(capsys):
         main(["bondgraph", "yildiz2012", "--view", "side"])
     assert exc.value.code == 2
     assert "invalid choice: 'side'" in capsys.readouterr().err
+
+
+def test_docs_table_matches_code(plat):
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "bondgraph.md").read_text("utf-8")
+    rows = {}
+    for line in text.splitlines():
+        if line.startswith("| `"):
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            if len(cells) == 8:
+                rows[cells[0].strip("`")] = cells
+    assert set(rows) == set(VIEWS)
+    for view, cells in rows.items():
+        g = stewart_graph(plat, view)
+        c = g.counts()
+        r = assign_causality(g)
+        assert cells[1] == VIEWS[view].figure
+        assert [int(v) for v in cells[2:6]] == [
+            c["elements"], c["junctions"], c["bonds"], c["scalar_bonds"],
+        ]  # fmt: skip
+        kinds = ", ".join(
+            f"{k} {c[k]}"
+            for k in ("Se", "Sf", "I", "C", "R", "TF", "MTF", "GY", "MGY", "0", "1")
+            if k in c
+        )
+        assert cells[6] == kinds
+        assert cells[7] == f"{len(r.integral)} / {len(r.derivative)}"

@@ -9,15 +9,29 @@
 """
 
 from .causality import CausalConflict, CausalityResult, assign_causality
+from .evaluate import BondValues, evaluate
 from .graph import Bond, BondGraph, BondGraphError, Element, Modulation
+from .render import render, render_all_views, render_view, save
+from .stewart import VIEWS, all_views, mechanism_graph, mgy_graph, stewart_graph
 
 __all__ = [
+    "VIEWS",
     "Bond",
     "BondGraph",
     "BondGraphError",
+    "BondValues",
     "CausalConflict",
     "CausalityResult",
     "Element",
     "Modulation",
+    "all_views",
     "assign_causality",
+    "evaluate",
+    "mechanism_graph",
+    "mgy_graph",
+    "render",
+    "render_all_views",
+    "render_view",
+    "save",
+    "stewart_graph",
 ]

@@ -98,9 +98,11 @@ def _fmt(params: Mapping[str, Any] | None, key: str, unit: str) -> str:
     v = np.asarray(params[key], dtype=float)
     if v.ndim == 0:
         return f"{key} = {float(v):.4g} {unit}".rstrip()
+    if v.ndim == 2 and np.count_nonzero(v - np.diag(np.diag(v))) == 0:
+        v = np.diag(v)
     if v.ndim == 1:
         return f"{key} = diag({', '.join(f'{x:.4g}' for x in v)}) {unit}"
-    return f"{key} (3×3) {unit}"
+    return f"{key} (full 3×3) {unit}"
 
 
 def _check_platform(plat: Any) -> None:
@@ -439,10 +441,15 @@ def mgy_graph(source: Any) -> BondGraph:
     g = BondGraph("Euler junction structure", view="mgy", figure=VIEWS["mgy"].figure)
     g.meta.update(kind="mgy", reduced=False, drive="voltage", legs=())
     pos = {"x": (0.0, 0.0), "y": (4.0, 0.0), "z": (2.0, -3.2)}
-    out = {"x": (-1.4, 0.0), "y": (1.4, 0.0), "z": (0.0, -1.2)}
+    # offsets of (I, Se) from their junction
+    out = {
+        "x": ((-1.4, 0.7), (-1.4, -0.7)),
+        "y": ((1.4, 0.7), (1.4, -0.7)),
+        "z": ((-1.1, -1.0), (1.1, -1.0)),
+    }
     for a in "xyz":
         x, y = pos[a]
-        ox, oy = out[a]
+        (ix, iy), (sx, sy) = out[a]
         k = "xyz".index(a)
         g.add("1", f"1_w{a}", dim=1, label=f"1 (ω_{a})", group="platform", pos=(x, y))
         g.add(
@@ -453,7 +460,7 @@ def mgy_graph(source: Any) -> BondGraph:
             parameter="I_P",
             group="platform",
             modulation=Modulation(f"principal inertia I_{a}", (), lambda c, k=k: c.Ip[k]),
-            pos=(x + ox, y + oy + 0.7),
+            pos=(x + ix, y + iy),
         )
         g.add(
             "Se",
@@ -462,7 +469,7 @@ def mgy_graph(source: Any) -> BondGraph:
             label=f"Se: M_{a} (legs)",
             role="moment",
             group="platform",
-            pos=(x + ox, y + oy - 0.7),
+            pos=(x + sx, y + sy),
         )
         g.connect(f"M_{a}", f"1_w{a}", effort=f"M_{a}", flow=f"ω_{a}")
         g.connect(f"1_w{a}", f"I_{a}", effort=f"I_{a} ω̇_{a}", flow=f"ω_{a}")
