@@ -6,7 +6,11 @@
   zero-order hold, measurement noise), metrics, CSV and plots.
 * :mod:`hexadyn.control.liu321` — the orthogonal 3-2-1 platform's scenario and computed-torque
   controllers (liu321.md §7–§9).
+* :mod:`hexadyn.control.stewart` — the Stewart platform's voltage-limited controllers
+  (joint PD with gravity compensation, task-space computed torque, LQR) and :func:`track`.
 """
+
+from .stewart import LQR, ComputedTorque, JointPD, Saturation, StewartTracking, track
 
 from .tracking import (
     Gains,
@@ -20,7 +24,13 @@ from .tracking import (
 from .trajectories import Ellipse, Hold, Sampled, Sinusoid, Step, Trajectory, check_workspace
 
 __all__ = [
+    "LQR",
+    "ComputedTorque",
     "Ellipse",
+    "JointPD",
+    "Saturation",
+    "StewartTracking",
+    "track",
     "Gains",
     "Hold",
     "Sampled",
