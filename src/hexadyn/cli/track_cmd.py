@@ -201,11 +201,71 @@ def _write_outputs(res, out: Path, title: str) -> None:
 
 
 # --------------------------------------------------------------------------- Stewart (UPS)
+def _ups_trajectory(name: str, plat: Platform, scale: float, model):
+    from ..control.stewart import default_circle
+    from ..control.trajectories import Ellipse, Sampled, Sinusoid, Step
+
+    home = plat.home
+    q0 = np.r_[home.position, home.angles()]
+    if name == "circle":
+        return default_circle(model, radius=0.02 * scale, frequency=0.5)
+    if name == "ellipse":
+        return Ellipse(q0, [0, 0.01 * scale, 0, 0, 0, 0], [0.02 * scale, 0, 0, 0, 0, 0], np.pi)
+    if name == "sine":
+        return Sinusoid([0, 0, 0.01 * scale, 0, 0, 0], 2 * np.pi * 0.5, offset=q0)
+    if name == "step":
+        return Step(q0, q0 + [0, 0, 0.005 * scale, 0, 0, 0], t0=0.2, rise=0.5)
+    path = Path(name)
+    if not path.exists():
+        raise ParameterError(
+            f"--trajectory {name!r} is neither one of {', '.join(TRAJECTORIES)} nor a file"
+        )
+    return Sampled.from_csv(path)
+
+
 def _track_ups(plat: Platform, args, defaults: dict) -> int:
-    raise HexadynError(
-        f"tracking for Stewart platforms is not available yet (platform {plat.name!r}); "
-        "try 'hexadyn track liu2012'"
+    """The Stewart platform (issue 7): :func:`hexadyn.control.stewart.track`."""
+    from ..control.stewart import plot_voltages, track
+    from ..control.tracking import design_gains
+    from ..dynamics import BondGraphModel
+
+    if args.model not in (None, "full"):
+        raise ParameterError(f"--model {args.model} is for the 3-2-1 platform only")
+    if plat.home is None:
+        raise ParameterError(f"platform {plat.name!r} has no home pose to track around")
+    model = BondGraphModel(plat)
+    traj_name = args.trajectory or defaults.get("trajectory", "circle")
+    controller = args.controller or defaults.get("controller", "ctc")
+    scale = 1.0 if args.scale is None else float(args.scale)
+    traj = _ups_trajectory(traj_name, plat, scale, model)
+    duration = float(args.duration or traj.duration or 2.0)
+    if traj_name == "circle" and args.duration is None:
+        duration = 4.0
+    kw = {}
+    if controller == "ctc":
+        kw["gains"] = design_gains(args.omega_n, args.zeta, integral=args.pid)
+    elif controller == "pd":
+        kw = {"omega_n": args.omega_n, "zeta": args.zeta}
+    res = track(model, traj, controller, duration=duration, rate=args.rate, noise=args.noise, **kw)
+    print(
+        f"hexadyn track {plat.name}: trajectory {traj_name} (scale {scale:g}), controller "
+        f"{controller}, duration {duration:g} s, "
+        + (f"zero-order hold at {args.rate:g} Hz" if args.rate else "continuous")
+        + (f", leg-length noise {args.noise:g} m" if args.noise else "")
     )
+    t_from = min(1.0, 0.5 * duration)
+    print(f"  errors over t >= {t_from:.3g} s (settle: last exit from a 0.1 mm / 0.1 mrad band):")
+    for line in res.summary(t_from).splitlines():
+        print("  " + line)
+    if args.out:
+        import matplotlib.pyplot as plt
+
+        out = Path(args.out)
+        _write_outputs(res, out, f"{plat.name}: {traj_name}, {controller}")
+        fig = plot_voltages(res)
+        fig.savefig(out / "voltages.png", dpi=120)
+        plt.close(fig)
+    return 0
 
 
 #: leg kind -> runner(platform, args, defaults) -> exit code

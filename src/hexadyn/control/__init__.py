@@ -11,7 +11,6 @@
 """
 
 from .stewart import LQR, ComputedTorque, JointPD, Saturation, StewartTracking, track
-
 from .tracking import (
     Gains,
     TrackingResult,
