@@ -1,0 +1,89 @@
+"""Batched, threaded kernels over a leading axis of poses: IK with K^L, and the papers' Φ.
+
+Both take a platform (or a model) and a batched :class:`~hexadyn.Pose`; with numba they run
+the compiled kernels (``prange`` over the poses, both cores), without it (or with
+``backend="numpy"``) the numpy functions of :mod:`hexadyn.kinematics` and
+:mod:`hexadyn.stability`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..errors import KinematicsError, SingularityError
+from ..pose import Pose
+from .model import BackendError, _kernels, _params_vector, numba_available, supports
+
+
+def _use_numba(backend: str) -> bool:
+    if backend not in ("auto", "numba", "numpy"):
+        raise BackendError(f"backend must be 'auto', 'numba' or 'numpy', got {backend!r}")
+    if backend == "numpy":
+        return False
+    ok = numba_available()
+    if backend == "numba" and not ok:
+        raise BackendError("backend='numba' needs numba: pip install 'hexadyn[fast]'")
+    return ok
+
+
+def _batch_pose(poses: Pose) -> tuple[NDArray, NDArray]:
+    if not isinstance(poses, Pose):
+        raise KinematicsError(f"expected a hexadyn.Pose, got {type(poses).__name__}")
+    T = np.ascontiguousarray(np.atleast_2d(poses.position), dtype=float)
+    R = np.ascontiguousarray(poses.rotation.reshape(-1, 3, 3), dtype=float)
+    return T, R
+
+
+def inverse_kinematics_batch(
+    platform, poses: Pose, *, backend: str = "auto"
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Leg lengths L (N, 6), m, and K^L (N, 6, 6) of N poses of a UPS platform.
+
+    The same numbers as ``platform.inverse_kinematics(poses).lengths`` and
+    ``platform.jacobian(poses)`` ([Y08] eqs. 4–7, 11); no stroke checks.
+    """
+    from ..legs import UPSLegs
+
+    if not isinstance(platform.legs, UPSLegs):
+        raise KinematicsError("inverse_kinematics_batch covers extensible (UPS) legs")
+    T, R = _batch_pose(poses)
+    if not _use_numba(backend):
+        st = platform.inverse_kinematics(Pose(T, R))
+        from .. import kinematics as kin
+
+        return st.lengths, kin.jacobian_rows(st)
+    b = np.ascontiguousarray(platform.base_points, dtype=float)
+    p = np.ascontiguousarray(platform.platform_points, dtype=float)
+    n = T.shape[0]
+    L = np.empty((n, 6))
+    KL = np.empty((n, 6, 6))
+    _kernels().inverse_kinematics_batch(T, R, b, p, L, KL)
+    if not np.all(L > 0):
+        k = int(np.argwhere(~(L > 0))[0, 0])
+        raise KinematicsError(f"pose {k} of the batch: a leg has zero length")
+    return L, KL
+
+
+def phi_batch(model, poses: Pose, *, backend: str = "auto") -> NDArray[np.float64]:
+    """The papers' state matrix Φ (N, 12, 12) at rest at N poses ([Y12] eq. 52, spec §5).
+
+    Equals :func:`hexadyn.stability.phi_matrices` (the numpy twin, also the fallback).
+    """
+    T, R = _batch_pose(poses)
+    if not (_use_numba(backend) and supports(model)):
+        from ..stability import phi_matrices
+
+        return np.asarray(phi_matrices(model, Pose(T, R)))
+    n = T.shape[0]
+    PHI = np.empty((n, 12, 12))
+    status = np.empty(n, dtype=np.int64)
+    b = np.ascontiguousarray(model.platform.base_points, dtype=float)
+    p = np.ascontiguousarray(model.platform.platform_points, dtype=float)
+    _kernels().phi_batch(T, R, b, p, _params_vector(model), PHI, status)
+    bad = np.flatnonzero(status)
+    if bad.size:
+        raise SingularityError(
+            f"pose {int(bad[0])} of the batch: Ĩ not positive definite or a zero-length leg"
+        )
+    return PHI

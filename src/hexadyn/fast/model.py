@@ -1,0 +1,322 @@
+"""The compiled twin of :class:`hexadyn.BondGraphModel`: :class:`FastModel`.
+
+``compile_model(model)`` returns an object with the model's ``rhs``, ``rhs_force``,
+``jacobian``, ``forward_dynamics`` and ``power`` — same arguments, same results (≤ 1e-12
+relative, tests/test_fast.py), same errors — computed by the numba kernels of
+:mod:`hexadyn.fast._kernels`, plus batched versions over a leading axis. Everything else
+(``platform``, ``params``, ``energy``, ``state``, ``pose_of``, ``linearize``, ...) is
+delegated to the numpy model, so a ``FastModel`` can stand wherever the model stands (e.g.
+``hd.simulate(fast, ...)``).
+
+Only the papers' leg model (:class:`~hexadyn.dynamics.PaperLegs`) has compiled kernels; for
+any other leg model, or without numba, ``compile_model(model, backend="auto")`` returns a
+:class:`NumpyModel` that calls the numpy model itself (identical results by construction).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import HexadynError, SingularityError, StateError
+from ..pose import Pose
+
+#: the state and input sizes (mirrors hexadyn.dynamics.model)
+N_STATE, N_INPUT = 19, 6
+
+_MISSING = (
+    "the compiled backend needs numba: pip install 'hexadyn[fast]' "
+    "(or use backend='numpy', the plain numpy model)"
+)
+
+
+class BackendError(HexadynError, ImportError):
+    """A requested backend is not available (numba missing, or no kernel for this model)."""
+
+
+def numba_available() -> bool:
+    """True if numba imports (the compiled backend can be used)."""
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _kernels():
+    try:
+        from . import _kernels as k
+    except ImportError as exc:  # numba missing or broken
+        raise BackendError(f"{_MISSING} ({exc})") from exc
+    return k
+
+
+def _params_vector(model) -> NDArray[np.float64]:
+    p = model.params
+    legs = model.legs
+    prm = np.empty(20)
+    prm[:11] = [
+        p.m_p,
+        legs.m_u,
+        legs.I_b,
+        legs.m_g,
+        legs.c_g,
+        p.R_L,
+        p.R_theta,
+        p.La,
+        p.Ra,
+        p.Kt,
+        p.g,
+    ]
+    prm[11:] = np.asarray(p.I_P, dtype=float).reshape(9)
+    return prm
+
+
+def supports(model) -> bool:
+    """True if ``model`` has compiled kernels: a BondGraphModel with the papers' legs."""
+    from ..dynamics import BondGraphModel, PaperLegs
+
+    return isinstance(model, BondGraphModel) and type(model.legs) is PaperLegs
+
+
+class _Delegating:
+    """Forward every attribute not defined here to the numpy model."""
+
+    def __init__(self, model) -> None:
+        self._model = model
+
+    @property
+    def model(self):
+        """The numpy model (the twin)."""
+        return self._model
+
+    def __getattr__(self, name: str) -> Any:
+        if name.startswith("__") or name == "_model":
+            raise AttributeError(name)
+        return getattr(self._model, name)
+
+    # batched defaults (loops over the single-state methods)
+    def rhs_batch(self, X: ArrayLike, U: ArrayLike) -> NDArray[np.float64]:
+        """dx/dt (N, 19) for states X (N, 19) and voltages U (N, 6) or (6,)."""
+        X = np.asarray(X, dtype=float)
+        U = np.broadcast_to(np.asarray(U, dtype=float), (X.shape[0], N_INPUT))
+        return np.array([self.rhs(0.0, x, u) for x, u in zip(X, U, strict=True)])
+
+
+class NumpyModel(_Delegating):
+    """The numpy path behind the same interface as :class:`FastModel` (``backend`` "numpy")."""
+
+    backend = "numpy"
+
+    def __repr__(self) -> str:
+        return f"NumpyModel({self._model!r})"
+
+
+class FastModel(_Delegating):
+    """Compiled rhs, Jacobian, forward dynamics and power of a papers'-legs BondGraphModel.
+
+    Parameters are copied at construction (a BondGraphModel is immutable: ``with_params``
+    returns a new model, so compile that one again).
+
+    Attributes
+    ----------
+    backend : "numba"
+    """
+
+    backend = "numba"
+
+    def __init__(self, model) -> None:
+        if not supports(model):
+            raise BackendError(
+                f"no compiled kernels for {type(model).__name__} with "
+                f"{type(getattr(model, 'legs', None)).__name__}; compiled kernels cover the "
+                "papers' legs (PaperLegs); use backend='numpy'"
+            )
+        super().__init__(model)
+        self._k = _kernels()
+        self._b = np.ascontiguousarray(model.platform.base_points, dtype=float)
+        self._p = np.ascontiguousarray(model.platform.platform_points, dtype=float)
+        self._prm = _params_vector(model)
+        self._info = np.zeros(1)
+
+    def __repr__(self) -> str:
+        return f"FastModel({self._model!r})"
+
+    @property
+    def kernel_args(self) -> tuple[NDArray, NDArray, NDArray]:
+        """(base_points (6, 3), platform_points (6, 3), parameter vector (20,)) for the
+        kernels of :mod:`hexadyn.fast._kernels` (e.g. inside other numba code)."""
+        return self._b, self._p, self._prm
+
+    # ------------------------------------------------------------------ errors
+    def _raise(self, status: int, info: float, what: str = "state x") -> None:
+        k = self._k
+        if status == k.BAD_STATE:
+            raise StateError(f"{what}[{int(info)}] is not finite")
+        if status == k.BAD_INPUT:
+            raise StateError(f"input u[{int(info)}] is not finite")
+        if status == k.ZERO_QUAT:
+            raise StateError("state quaternion is zero")
+        if status == k.SINGULAR_KL:
+            raise SingularityError(
+                f"leg Jacobian K^L is singular at this state (|det K^L|/Π|K^L_i| = {info:.3e} "
+                f"< {k.SINGULAR_HADAMARD:.0e})"
+            )
+        if status == k.NOT_PD:
+            raise SingularityError(
+                "the virtual inertia Ĩ is singular at this state (the leg model's inertia "
+                "is not positive definite)"
+            )
+        if status == k.ZERO_LEG:
+            raise SingularityError("a leg has zero length at this state")
+        raise HexadynError(f"compiled kernel failed with status {status}")  # pragma: no cover
+
+    @staticmethod
+    def _vec(name: str, a: ArrayLike, n: int) -> NDArray[np.float64]:
+        if type(a) is not np.ndarray or a.dtype != np.float64 or not a.flags.c_contiguous:
+            try:
+                a = np.ascontiguousarray(a, dtype=float)
+            except (TypeError, ValueError) as exc:
+                raise StateError(f"{name} must be numeric with shape ({n},): {exc}") from exc
+        if a.shape != (n,):
+            raise StateError(f"{name} must have shape ({n},), got {a.shape}")
+        return a
+
+    # ------------------------------------------------------------------ single state
+    def rhs(self, t: float, x: ArrayLike, u: ArrayLike) -> NDArray[np.float64]:
+        """dx/dt (19,) for voltages u (6,), V — :meth:`BondGraphModel.rhs`, compiled."""
+        return self._rhs(x, u, 0)
+
+    def rhs_force(self, t: float, x: ArrayLike, F: ArrayLike) -> NDArray[np.float64]:
+        """dx/dt (19,) in force mode (leg forces F (6,), N) — :meth:`BondGraphModel.rhs_force`."""
+        return self._rhs(x, F, 1)
+
+    def _rhs(self, x, u, mode: int) -> NDArray[np.float64]:
+        x = self._vec("state x", x, N_STATE)
+        u = self._vec("input u (voltages)" if mode == 0 else "leg forces F", u, N_INPUT)
+        dx = np.empty(N_STATE)
+        st = self._k.rhs(x, u, self._b, self._p, self._prm, mode, dx, self._info)
+        if st:
+            self._raise(st, self._info[0])
+        return dx
+
+    def jacobian(self, t: float, x: ArrayLike, u: ArrayLike) -> NDArray[np.float64]:
+        """∂rhs/∂x (19, 19), exact (complex step + the analytic current columns)."""
+        return self._jac(x, u, 0)
+
+    def jacobian_force(self, t: float, x: ArrayLike, F: ArrayLike) -> NDArray[np.float64]:
+        """∂rhs_force/∂x (19, 19) in force mode, exact."""
+        return self._jac(x, F, 1)
+
+    def _jac(self, x, u, mode: int) -> NDArray[np.float64]:
+        x = self._vec("state x", x, N_STATE)
+        u = self._vec("input u (voltages)", u, N_INPUT)
+        J = np.empty((N_STATE, N_STATE))
+        st = self._k.jacobian(x, u, self._b, self._p, self._prm, mode, J, self._info)
+        if st:
+            self._raise(st, self._info[0])
+        return J
+
+    def forward_dynamics(
+        self, pose: Pose, twist: ArrayLike, leg_forces: ArrayLike
+    ) -> NDArray[np.float64]:
+        """[ω̇, ẗ] (6,) under motor leg forces (6,), N — :meth:`BondGraphModel.forward_dynamics`."""
+        if not isinstance(pose, Pose):
+            raise StateError(f"expected a hexadyn.Pose, got {type(pose).__name__}")
+        v = self._vec("twist", twist, 6)
+        F = self._vec("leg_forces", leg_forces, 6)
+        if not (np.all(np.isfinite(v)) and np.all(np.isfinite(F))):
+            name = "twist" if not np.all(np.isfinite(v)) else "leg_forces"
+            a = v if name == "twist" else F
+            k = int(np.flatnonzero(~np.isfinite(a))[0])
+            raise StateError(f"{name}[{k}] = {a[k]} is not finite")
+        t = np.ascontiguousarray(pose.position, dtype=float)
+        R = np.ascontiguousarray(pose.rotation, dtype=float)
+        out = np.empty(6)
+        st = self._k.forward_dynamics(t, R, v, F, self._b, self._p, self._prm, out, self._info)
+        if st:
+            self._raise(st, self._info[0])
+        return out
+
+    def power(self, x: ArrayLike, u: ArrayLike):
+        """:class:`~hexadyn.dynamics.Power` (W) at (x, u) — :meth:`BondGraphModel.power`."""
+        from ..dynamics.model import Power
+
+        x = self._vec("state x", x, N_STATE)
+        u = self._vec("input u (voltages)", u, N_INPUT)
+        out = np.empty(3)
+        self._k.power(x, u, self._b, self._p, self._prm, out)
+        return Power(float(out[0]), float(out[1]), float(out[2]))
+
+    def rhs_aug(self, x: ArrayLike, u: ArrayLike, mode: int = 0) -> NDArray[np.float64]:
+        """[dx/dt (19), P_in, P_diss] (21,): the rhs plus the energy rates that
+        :func:`hexadyn.simulate` integrates (mode 0 voltages, 1 forces)."""
+        x = self._vec("state x", x, N_STATE)
+        u = self._vec("input u", u, N_INPUT)
+        dx = np.empty(N_STATE + 2)
+        st = self._k.rhs_aug(x, u, self._b, self._p, self._prm, mode, dx, self._info)
+        if st:
+            self._raise(st, self._info[0])
+        return dx
+
+    # ------------------------------------------------------------------ batched
+    def rhs_batch(self, X: ArrayLike, U: ArrayLike, *, mode: str = "voltage") -> NDArray:
+        """dx/dt (N, 19) for states X (N, 19) and inputs U (N, 6) or (6,), threaded over N.
+
+        Raises the error of the first bad row (its index in the message).
+        """
+        X = np.ascontiguousarray(X, dtype=float)
+        if X.ndim != 2 or X.shape[1] != N_STATE:
+            raise StateError(f"X must have shape (N, {N_STATE}), got {X.shape}")
+        U = np.ascontiguousarray(np.broadcast_to(np.asarray(U, dtype=float), (X.shape[0], N_INPUT)))
+        DX = np.empty_like(X)
+        status = np.empty(X.shape[0], dtype=np.int64)
+        info = np.empty(X.shape[0])
+        self._k.rhs_batch(X, U, self._b, self._p, self._prm, int(mode == "force"), DX, status, info)
+        bad = np.flatnonzero(status)
+        if bad.size:
+            k = int(bad[0])
+            try:
+                self._raise(int(status[k]), float(info[k]), what=f"X[{k}]")
+            except HexadynError as exc:
+                raise type(exc)(f"row {k} of the batch: {exc}") from exc
+        return DX
+
+
+def compile_model(model, backend: str = "auto") -> FastModel | NumpyModel:
+    """The fast twin of a dynamic model.
+
+    Parameters
+    ----------
+    model : hexadyn.BondGraphModel
+    backend : {"auto", "numba", "numpy"}
+        "auto": compiled kernels where numba is installed and the model has them (the
+        papers' legs), else the numpy model behind the same interface; "numba": compiled or
+        :class:`BackendError`; "numpy": always the numpy model.
+
+    Examples
+    --------
+    >>> import hexadyn as hd
+    >>> from hexadyn.fast import compile_model
+    >>> model = hd.BondGraphModel(hd.preset("yildiz2012"))
+    >>> fast = compile_model(model)
+    >>> x = model.state(model.platform.home)
+    >>> u = model.holding_voltages(model.platform.home)
+    >>> bool(np.allclose(fast.rhs(0.0, x, u), model.rhs(0.0, x, u), rtol=0, atol=1e-12))
+    True
+    """
+    if backend not in ("auto", "numba", "numpy"):
+        raise BackendError(f"backend must be 'auto', 'numba' or 'numpy', got {backend!r}")
+    if isinstance(model, (FastModel, NumpyModel)):
+        model = model.model
+    if backend == "numpy":
+        return NumpyModel(model)
+    if backend == "numba":
+        if not numba_available():
+            raise BackendError(_MISSING)
+        return FastModel(model)
+    if numba_available() and supports(model):
+        return FastModel(model)
+    return NumpyModel(model)
