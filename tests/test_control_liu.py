@@ -130,7 +130,7 @@ def test_paper_trajectory_is_rejected(plat):
         check_scenario(plat, scaled_ellipse(0.16), 20.0, dt=0.01)
     msg = str(info.value)
     t_msg = float(msg.split("t = ")[1].split(" s")[0])
-    assert t_exit <= t_msg < t_exit + 0.01 and "drive 1" in msg
+    assert t_msg == pytest.approx(t_exit, abs=1e-5) and "drive 1" in msg
     check_scenario(plat, scaled_ellipse(0.14), 20.0, initial_coordinates(0.14))
 
 

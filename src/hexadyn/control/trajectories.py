@@ -278,7 +278,8 @@ def check_workspace(
     t0: float = 0.0,
     what: str = "trajectory",
 ) -> None:
-    """Sample ``trajectory`` on [t0, t0 + duration] every ``dt`` s and check every pose.
+    """Sample ``trajectory`` on [t0, t0 + duration] every ``dt`` s and check every pose; the
+    first infeasible time is then refined by bisection between its sample and the one before.
 
     Raises
     ------
@@ -297,9 +298,19 @@ def check_workspace(
     if np.all(ok):
         return
     k = int(np.flatnonzero(~ok)[0])
+    t_bad = float(times[k])
+    if k > 0:  # refine the first infeasible time by bisection (to ~1e-9 dt)
+        lo, hi = float(times[k - 1]), t_bad
+        for _ in range(30):
+            mid = 0.5 * (lo + hi)
+            if platform.in_workspace(trajectory.pose(mid)):
+                lo = mid
+            else:
+                hi = mid
+        t_bad = hi
     raise WorkspaceError(
-        f"{what} is outside the workspace at t = {times[k]:.6g} s: "
-        + describe_violation(platform, poses[k])
+        f"{what} is outside the workspace at t = {t_bad:.6g} s: "
+        + describe_violation(platform, trajectory.pose(t_bad))
     )
 
 
