@@ -142,6 +142,17 @@ def test_scap_unreduced_has_derivative_causality_on_leg_inertias(plat):
     assert all(b.stroke is not None for b in g.bonds.values())
 
 
+def test_scap_result_does_not_depend_on_the_storage_order(plat):
+    g = stewart_graph(plat, "full")
+    names = [e.name for e in g.storage()]
+    base = sorted(assign_causality(g).derivative)
+    for order in (names[::-1], sorted(names), names[5:] + names[:5]):
+        g.clear_causality()
+        assert sorted(assign_causality(g, storage_order=order).derivative) == base
+    with pytest.raises(BondGraphError, match="not storage elements"):
+        assign_causality(g, storage_order=["RL_1"])
+
+
 def test_scap_reduced_is_all_integral(plat):
     g = stewart_graph(plat, "reduced")
     r = assign_causality(g)
@@ -356,6 +367,23 @@ def test_cli_bad_input_one_line(tmp_path, capsys, monkeypatch, args, message):
     err = capsys.readouterr().err
     assert rc == 2
     assert message in err and err.count("\n") == 1
+
+
+def test_cli_state_file_and_structure_only_views(model, tmp_path, capsys):
+    x = model.state(model.platform.home, [0.02, 0.0, -0.01, 0.0, 0.01, 0.0])
+    np.save(tmp_path / "x.npy", x)
+    np.savetxt(tmp_path / "x.txt", x)
+    for f in ("x.npy", "x.txt"):
+        out = tmp_path / f"{f}.svg"
+        assert main(["bondgraph", "yildiz2012", "--view", "reduced", "--state",
+                     str(tmp_path / f), "--out", str(out)]) == 0  # fmt: skip
+        assert "worst junction/two-port/power residual" in capsys.readouterr().out
+    np.savetxt(tmp_path / "short.txt", x[:10])
+    assert main(["bondgraph", "yildiz2012", "--state", str(tmp_path / "short.txt")]) == 2
+    assert "expected 19 finite numbers, got 10" in capsys.readouterr().err
+    # a Platform alone (no model) draws the structure
+    paths = render_all_views(model.platform, tmp_path / "s", formats=("svg",), views=["mgy"])
+    assert [p.name for p in paths] == ["bondgraph_mgy.svg"]
 
 
 def test_cli_pss_platform_and_unknown_view(capsys):

@@ -36,6 +36,7 @@ the platform's; the reduced graph (Ĩ and G at the platform's velocity ports) ha
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from .graph import STORAGE, Bond, BondGraph, BondGraphError, Element
@@ -190,8 +191,13 @@ class _State:
         return True
 
 
-def assign_causality(graph: BondGraph, *, apply: bool = True) -> CausalityResult:
+def assign_causality(
+    graph: BondGraph, *, apply: bool = True, storage_order: Sequence[str] | None = None
+) -> CausalityResult:
     """Run SCAP on ``graph``; with ``apply`` write the strokes into its bonds.
+
+    ``storage_order`` (names of storage elements) sets the order in which step 2 tries
+    integral causality (default: insertion order); a structural result does not depend on it.
 
     Returns
     -------
@@ -230,7 +236,15 @@ def assign_causality(graph: BondGraph, *, apply: bool = True) -> CausalityResult
         except CausalConflict as exc:
             res.conflicts.append(f"{el.name}: {exc}")
     # 2. storage: integral causality first
-    for el in graph.storage():
+    storage = graph.storage()
+    if storage_order is not None:
+        names = list(storage_order)
+        unknown = set(names) - {e.name for e in storage}
+        if unknown:
+            raise BondGraphError(f"storage_order: not storage elements: {sorted(unknown)}")
+        rank = {n: k for k, n in enumerate(names)}
+        storage = sorted(storage, key=lambda e: rank.get(e.name, len(rank)))
+    for el in storage:
         if done(el):
             res.steps.append(f"forced by propagation: {el.name}")
             continue
