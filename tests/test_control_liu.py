@@ -256,3 +256,18 @@ def test_pose_noise_and_tilt_of_state(plat):
     np.testing.assert_array_equal(y[7:], x[7:])
     pose, _ = model.unpack(x)
     np.testing.assert_allclose(model.rod_tilt_of_state(x), model.rod_tilt(pose), atol=1e-12)
+
+
+def test_planar_controller_with_the_printed_matrix(plat):
+    """Spec §9.3 P2: the paper's γ = 0 matrix in the law; γ error grows to 0.058 rad first."""
+    from hexadyn.control.liu321 import PlanarComputedTorque
+
+    pm = hd.PlanarModel(plat)
+    tr = scaled_ellipse()
+    ctl = PlanarComputedTorque(pm, tr, design_gains(), printed=True)
+    x0 = np.r_[initial_coordinates(planar=True), 0.0, 0.0, 0.0]
+    run = simulate_closed_loop(pm.rhs, ctl, x0, 2.0)
+    e = tr.coordinates(run.t)[:, [1, 2, 3]] - run.x[:, :3]
+    assert np.abs(e[:, 2]).max() == pytest.approx(0.058, abs=0.001)
+    assert np.abs(run.u).max() == pytest.approx(61.0, abs=0.1)
+    assert np.abs(e[run.t >= 1.5]).max() < 1e-4
