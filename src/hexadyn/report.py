@@ -57,6 +57,8 @@ SPEC_REFERENCE = {
 }
 #: output sampling of the scenario runs, s
 SCENARIO_DT = 0.005
+#: resolution of the report's figures, dots per inch
+FIGURE_DPI = 80
 #: solver settings of the report's runs (spec §6.2: Radau, rtol 1e-8, atol 1e-10)
 SCENARIO_SOLVER = {"method": "Radau", "rtol": 1e-8, "atol": 1e-10}
 
@@ -294,7 +296,7 @@ def scenarios_section(out_dir: Path) -> str:
     from .plotting import plot_compare, plot_result
     from .scenarios import PAPER, scenario
 
-    runs = run_scenarios()
+    runs = run_scenarios(SCENARIO_PRESETS, SCENARIO_DURATION, dt=SCENARIO_DT)
     figs = []
     for (name, n), res in runs.items():
         fig = plot_result(
@@ -304,7 +306,7 @@ def scenarios_section(out_dir: Path) -> str:
             "convention",
         )
         fn = f"scenario{n}_{name}.png"
-        fig.savefig(out_dir / fn, dpi=80)
+        fig.savefig(out_dir / fn, dpi=FIGURE_DPI)
         figs.append((name, n, fn))
     for n in (1, 2, 3, 4):
         fig = plot_compare(
@@ -313,7 +315,7 @@ def scenarios_section(out_dir: Path) -> str:
         fig.suptitle(
             f"{scenario(n).describe()}: dz and tilts (paper convention)", fontsize="medium"
         )
-        fig.savefig(out_dir / f"scenario{n}_compare.png", dpi=80)
+        fig.savefig(out_dir / f"scenario{n}_compare.png", dpi=FIGURE_DPI)
 
     rows = []
     for n in (1, 2, 3, 4):

@@ -701,7 +701,13 @@ class _Problem:
         self._cache: tuple | None = None
         self.stroke = self.plat.stroke
 
+    #: end of the current integration segment: at it the schedule is evaluated just before
+    #: (its left limit), so a step at a breakpoint never leaks into the segment before it
+    seg_end = math.inf
+
     def u(self, t, x):
+        if t >= self.seg_end:
+            t = math.nextafter(self.seg_end, -math.inf)
         u = np.asarray(self.schedule(t, x[:N_STATE]), dtype=float)
         if u.shape != (6,):
             raise _Stop(
@@ -959,7 +965,12 @@ def simulate(
         except ImportError:  # pragma: no cover
             tqdm = None
         if tqdm is not None:
-            bar = tqdm(total=round(t1 - t0, 9), unit="s", desc="simulating", leave=False)
+            bar = tqdm(
+                total=int(round(1e3 * (t1 - t0))),
+                unit="ms",
+                desc="simulating (simulated ms)",
+                leave=False,
+            )
 
     bps = sorted(b for b in schedule.breakpoints if t0 < b < t1)
     segments = list(zip([t0, *bps], [*bps, t1], strict=True))
@@ -980,6 +991,7 @@ def simulate(
     y = y0
     try:
         for a, b in segments:
+            prob.seg_end = b if b < t1 else math.inf
             for t_old, y_old, t_new, y_new, interp in stepper(a, y, b, state):
                 # events
                 hit = None
@@ -1012,7 +1024,9 @@ def simulate(
                 ts.append(t_new)
                 ys.append(y_new)
                 if bar is not None:
-                    bar.update(round(t_new - t_old, 9))
+                    done = int(1e3 * (t_new - t0))
+                    if done > bar.n:
+                        bar.update(done - bar.n)
             if terminal_hit:
                 break
             y = ys[-1]

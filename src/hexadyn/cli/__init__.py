@@ -18,6 +18,7 @@ from ..errors import HexadynError
 COMMAND_MODULES = [
     "hexadyn.cli.geometry_cmds",
     "hexadyn.cli.reproduce_cmd",
+    "hexadyn.cli.simulate_cmd",
     "hexadyn.cli.track_cmd",
     "hexadyn.cli.eig_cmd",
     "hexadyn.cli.bondgraph_cmd",

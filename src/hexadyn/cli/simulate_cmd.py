@@ -1,0 +1,106 @@
+"""``hexadyn simulate``: one open-loop run of a preset or geometry file, CSV + PNG out.
+
+::
+
+    hexadyn simulate PRESET|FILE (--scenario N | --voltages V1..V6 | --forces F1..F6 |
+                     --inputs file.csv) [--duration T] [--out DIR] [--method Radau]
+                     [--rtol R] [--atol A] [--fixed-step H] [--no-stop] [--no-progress]
+
+The run starts at the platform's home pose, at rest, with the holding currents. It writes
+``DIR/simulation.csv`` (every signal, :meth:`SimulationResult.to_csv`) and
+``DIR/simulation.png`` (the papers' Fig. 14–17 layout) and prints a one-screen summary.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from ..errors import SimulationError
+from .common import load_platform_arg
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "simulate",
+        help="simulate a run (a paper scenario, constant voltages/forces or a CSV series)",
+        description="Open-loop simulation from home at rest with the holding currents; writes "
+        "simulation.csv and simulation.png into --out and prints a summary.",
+    )
+    p.add_argument("platform", help="preset name or TOML file (needs a [model] section)")
+    g = p.add_mutually_exclusive_group(required=True)
+    g.add_argument("--scenario", type=int, choices=[1, 2, 3, 4], help="the papers' scenario")
+    g.add_argument("--voltages", nargs=6, type=float, metavar="V", help="six constant voltages, V")
+    g.add_argument("--forces", nargs=6, type=float, metavar="F", help="six leg forces, N")
+    g.add_argument("--inputs", metavar="CSV", help="time series: columns t,V1..V6 or t,F1..F6")
+    p.add_argument("--duration", type=float, help="simulated time, s (default 2, or the CSV's)")
+    p.add_argument("--out", default="simulation", help="output folder (default: simulation)")
+    p.add_argument("--method", default="Radau", help="solve_ivp method (default Radau)")
+    p.add_argument("--rtol", type=float, default=1e-8)
+    p.add_argument("--atol", type=float, default=1e-10)
+    p.add_argument("--fixed-step", type=float, metavar="H", help="fixed step, s (e.g. 1e-4)")
+    p.add_argument("--fixed-method", default="radau5", choices=["radau5", "rk4"])
+    p.add_argument("--dt", type=float, default=0.005, help="output sampling, s (default 0.005)")
+    p.add_argument("--no-stop", action="store_true", help="do not stop at the stroke ends")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument(
+        "--convention", default="xyz", choices=["xyz", "paper", "zyx"], help="plotted angles"
+    )
+    p.set_defaults(func=_simulate)
+
+
+def _simulate(args) -> int:
+    import numpy as np
+
+    from ..dynamics import BondGraphModel
+    from ..plotting import plot_result
+    from ..scenarios import initial_state, scenario
+    from ..simulate import TimeSeries, simulate
+
+    plat = load_platform_arg(args.platform)
+    model = BondGraphModel(plat)
+    mode = "voltage"
+    if args.scenario is not None:
+        sc = scenario(args.scenario)
+        inputs, desc = sc.inputs, f"{sc.describe()} on {plat.name}"
+    elif args.voltages is not None:
+        inputs, desc = np.array(args.voltages), f"constant voltages on {plat.name}"
+    elif args.forces is not None:
+        inputs, desc, mode = np.array(args.forces), f"constant leg forces on {plat.name}", "force"
+    else:
+        inputs = TimeSeries.from_csv(args.inputs)
+        mode = inputs.kind
+        desc = f"{args.inputs} on {plat.name}"
+    duration = args.duration
+    if duration is None:
+        duration = float(inputs.times[-1]) if isinstance(inputs, TimeSeries) else 2.0
+    if not (np.isfinite(duration) and duration > 0):
+        raise SimulationError(f"--duration must be a positive time in s, got {duration}")
+    if not (np.isfinite(args.dt) and args.dt > 0):
+        raise SimulationError(f"--dt must be a positive time in s, got {args.dt}")
+    t0 = float(inputs.times[0]) if isinstance(inputs, TimeSeries) else 0.0
+    res = simulate(
+        model,
+        initial_state(model),
+        inputs,
+        (t0, t0 + duration),
+        mode=mode,
+        method=args.method,
+        rtol=args.rtol,
+        atol=args.atol,
+        fixed_step=args.fixed_step,
+        fixed_method=args.fixed_method,
+        n_points=max(2, int(round(duration / args.dt)) + 1),
+        stop_at_stroke=not args.no_stop,
+        progress=duration > 1.0 and not args.no_progress,
+        description=desc,
+    )
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    csv_path = res.to_csv(out / "simulation.csv")
+    fig = plot_result(res, convention=args.convention)
+    png = out / "simulation.png"
+    fig.savefig(png, dpi=90)
+    print(res.summary())
+    print(f"wrote {csv_path} and {png}")
+    return 0 if res.success else 1
