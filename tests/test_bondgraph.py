@@ -421,3 +421,14 @@ def test_docs_table_matches_code(plat):
         )
         assert cells[6] == kinds
         assert cells[7] == f"{len(r.integral)} / {len(r.derivative)}"
+
+
+def test_docs_example_runs(tmp_path, monkeypatch):
+    """The python block of docs/bondgraph.md runs as written."""
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "bondgraph.md").read_text("utf-8")
+    code = text.split("```python\n", 1)[1].split("```", 1)[0]
+    monkeypatch.chdir(tmp_path)
+    exec(compile(code, "docs/bondgraph.md", "exec"), {})
+    assert (tmp_path / "full.svg").exists()

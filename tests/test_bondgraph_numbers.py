@@ -155,6 +155,8 @@ def test_bad_states_and_graphs():
         evaluate(g, model, x, np.ones(5))
     with pytest.raises(StateError):
         evaluate(g, model, x, np.array([1, 2, np.inf, 4, 5, 6.0]))
+    with pytest.raises(BondGraphError, match="built for platform 'generic66'"):
+        evaluate(stewart_graph(hd.preset("generic66"), "full"), model, x)
     with pytest.raises(BondGraphError, match="no builder facts"):
         evaluate(BondGraph("hand-made"), model, x)
     with pytest.raises(BondGraphError, match="whole-mechanism"):

@@ -38,7 +38,9 @@ TOLERANCE = 1e-12
 class Context:
     """What the modulated elements and the bond values read at one state.
 
-    Attributes (SI; legs along the first axis, 0-based)
+    SI units; leg arrays along the first axis, legs 0-based.
+
+    Attributes
     ----------
     pose : Pose
     x : (19,) state; u : (6,) input; dx : (19,) the model's dx/dt
@@ -409,6 +411,12 @@ def evaluate(graph: BondGraph, model: Any, x: ArrayLike, u: ArrayLike | None = N
         raise BondGraphError(
             f"evaluate needs a Stewart graph from hexadyn.bondgraph.stewart (view "
             f"{graph.view!r} has no builder facts)"
+        )
+    name = graph.meta.get("platform")
+    mname = getattr(getattr(model, "platform", None), "name", None)
+    if name is not None and mname is not None and name != mname:
+        raise BondGraphError(
+            f"the graph was built for platform {name!r}, the model is of {mname!r}"
         )
     drive = graph.meta.get("drive", "voltage")
     c = context(model, x, u, drive="force" if drive == "force" else "voltage")

@@ -171,7 +171,9 @@ def mechanism_graph(
     if bad or not legs or len(set(legs)) != len(legs):
         raise BondGraphError(f"legs must be distinct numbers 1…6, got {legs}")
     g = BondGraph(name, view=view, figure=figure)
-    g.meta.update(drive=drive, reduced=reduced, legs=tuple(legs), kind="mechanism")
+    g.meta.update(
+        drive=drive, reduced=reduced, legs=tuple(legs), kind="mechanism", platform=plat.name
+    )
     all_legs = len(legs) == 6
     ncol = len(legs)
     width = 7.0
@@ -439,7 +441,7 @@ def mgy_graph(source: Any) -> BondGraph:
     plat, P = _params_of(source)
     _check_platform(plat)
     g = BondGraph("Euler junction structure", view="mgy", figure=VIEWS["mgy"].figure)
-    g.meta.update(kind="mgy", reduced=False, drive="voltage", legs=())
+    g.meta.update(kind="mgy", reduced=False, drive="voltage", legs=(), platform=plat.name)
     pos = {"x": (0.0, 0.0), "y": (4.0, 0.0), "z": (2.0, -3.2)}
     # offsets of (I, Se) from their junction
     out = {
