@@ -6,8 +6,13 @@ Import as ``import hexadyn as hd``. The public API:
 * leg types: :class:`UPSLegs`, :class:`PSSLegs`
 * dynamics: :class:`BondGraphModel`, :class:`ModelParams`, :class:`PaperLegs`,
   :class:`LegInertiaModel`
+* two-body legs and MuJoCo export: :class:`TwoBodyLegs`, :func:`to_mjcf`
+  (checks: ``hexadyn verify``)
 * stability: :func:`eigen_analysis`, :func:`stability_scan`, :func:`stability_grid`,
   :func:`to_statespace`, :func:`table1_points`
+* simulation: :func:`simulate`, :class:`SimulationResult`, input schedules
+  :class:`Constant`, :class:`Step`, :class:`Ramp`, :class:`Piecewise`, :class:`TimeSeries`;
+  the papers' scenarios :func:`scenario`, :func:`run_scenario`
 * errors: :class:`HexadynError` and its subclasses
 """
 
@@ -20,6 +25,7 @@ from .dynamics import (
     PaperLegs,
     Power,
 )
+from .dynamics.two_body import TwoBodyLegs
 from .errors import (
     ConfigError,
     GeometryError,
@@ -34,9 +40,21 @@ from .errors import (
 from .geometry import Platform, Violation
 from .kinematics import LegState
 from .legs import PSSLegs, UPSLegs
+from .mjcf import to_mjcf
 from .orthogonal import OrthogonalModel, PlanarModel
 from .pose import Pose
 from .presets import preset, presets
+from .scenarios import Scenario, run_scenario, scenario
+from .simulate import (
+    Constant,
+    Piecewise,
+    Ramp,
+    SimulationResult,
+    Step,
+    StopEvent,
+    TimeSeries,
+    simulate,
+)
 from .stability import (
     EigenAnalysis,
     StabilityScan,
@@ -50,6 +68,8 @@ from .stability import (
 __version__ = "0.1.0"
 
 __all__ = [
+    "TwoBodyLegs",
+    "to_mjcf",
     "BondGraphModel",
     "Energy",
     "InverseDynamics",
@@ -83,4 +103,15 @@ __all__ = [
     "stability_scan",
     "table1_points",
     "to_statespace",
+    "Constant",
+    "Piecewise",
+    "Ramp",
+    "Scenario",
+    "SimulationResult",
+    "Step",
+    "StopEvent",
+    "TimeSeries",
+    "run_scenario",
+    "scenario",
+    "simulate",
 ]

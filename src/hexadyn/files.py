@@ -84,6 +84,27 @@ EXTRA_SECTIONS: dict[str, dict[str, str]] = {
     # rigid-platform model of the 3-2-1 PSS platform (hexadyn.orthogonal, liu321.md §5):
     # mass M (kg), principal central inertia (kg m², 3 values or 3×3), gravity g (m/s²)
     "rigid_body": {"mass": "scalar", "inertia": "I", "g": "scalar"},
+    # two-body UPS legs (hexadyn.TwoBodyLegs, spec two-body-leg.md): SI, scalar or six values;
+    # BondGraphModel(platform) then uses these legs instead of the papers' ones
+    "two_body_legs": {
+        **{
+            k: "scalar6"
+            for k in (
+                "cyl_mass",
+                "cyl_com",
+                "cyl_inertia_perp",
+                "cyl_inertia_axial",
+                "pis_mass",
+                "pis_com",
+                "pis_inertia_perp",
+                "pis_inertia_axial",
+                "cyl_length",
+                "pis_length",
+            )
+        },
+        "spin": "bool",
+        "ujoint_axis": "points6",
+    },
 }
 
 _TOP = {"version", "name", "description", "geometry", "stroke", "home", "limits", "model"}

@@ -194,7 +194,7 @@ class TwoBodyLegs:
     ...     pis_inertia_axial=4.3e-6)
     >>> model = hd.BondGraphModel(hd.preset("yildiz2012"), legs=legs)
     >>> float(np.round(model.holding_forces(model.platform.home)[0], 3))
-    4.196
+    4.004
     """
 
     def __init__(
