@@ -218,7 +218,7 @@ def test_cli_track_liu(tmp_path, capsys):
     out = capsys.readouterr().out
     assert rc == 0
     assert "RMS error" in out and "gamma" in out and "peak |input|" in out
-    for f in ("tracking.csv", "tracking.png", "errors.png"):
+    for f in ("tracking.csv", "tracking.png", "errors.png", "forces.png"):
         assert (tmp_path / f).stat().st_size > 0
     header = (tmp_path / "tracking.csv").read_text().splitlines()[0]
     assert header.startswith("t,X,Y,Z,gamma,beta,alpha,X_des") and header.endswith("F6")

@@ -177,7 +177,15 @@ def _track_pss(plat: Platform, args, defaults: dict) -> int:
                 f"{res.info['measured_growth_rate']:.3g} 1/s"
             )
     if args.out:
-        _write_outputs(res, Path(args.out), f"{plat.name}: {traj_name}, {model}, {controller}")
+        title = f"{plat.name}: {traj_name}, {model}, {controller}"
+        _write_outputs(res, Path(args.out), title)
+        import matplotlib.pyplot as plt
+
+        from ..control.tracking import plot_inputs
+
+        fig = plot_inputs(res, title=f"drive forces ({title})")
+        fig.savefig(Path(args.out) / "forces.png", dpi=120)
+        plt.close(fig)
     return 0
 
 

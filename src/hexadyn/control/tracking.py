@@ -456,6 +456,26 @@ def plot_errors(result: TrackingResult, *, axes=None, title: str | None = None, 
     return fig
 
 
+def plot_inputs(result: TrackingResult, *, ax=None, title: str | None = None):
+    """The inputs (drive forces, pair sums, ...) against time on one axes; returns the figure."""
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(7, 3))
+    else:
+        fig = ax.figure
+    for j, name in enumerate(result.input_labels):
+        ax.plot(result.t, result.u[:, j], lw=1.0, label=name)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel(f"input [{result.input_unit}]")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper right", fontsize=8, ncol=min(len(result.input_labels), 6))
+    if title:
+        ax.set_title(title)
+    fig.tight_layout()
+    return fig
+
+
 def _axes(result: TrackingResult, axes):
     import matplotlib.pyplot as plt
 
@@ -482,6 +502,7 @@ __all__ = [
     "gaussian_noise",
     "pd_error_response",
     "plot_errors",
+    "plot_inputs",
     "plot_tracking",
     "simulate_closed_loop",
     "tracking_metrics",
