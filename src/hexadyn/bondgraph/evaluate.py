@@ -268,7 +268,9 @@ class BondValues:
         return out
 
     def two_port_residuals(self) -> dict[str, float]:
-        """Per TF/MTF/GY (and MGY ring element): |P_in − P_out| / max(|P|) and its law."""
+        """Per two-port, the relative loss |P_in − P_out| / max |P| (TF/MTF also their laws
+        f_out = M f_in, e_in = Mᵀ e_out); the EJS |ω·(ω × H)| / (‖e‖ ‖f‖); the MGY ring alike.
+        """
         out: dict[str, float] = {}
         g = self.graph
         for el in g.of_kind("TF", "MTF", "GY"):
@@ -285,6 +287,19 @@ class BondValues:
                     _rel(float(np.linalg.norm(ei - M.T @ eo)), float(np.linalg.norm(ei)) or 1.0),
                 )
             out[el.name] = r
+        for el in g.of_kind("MGY"):
+            if el.role == "gyristor":
+                continue  # G is not power conserving: it is part of dT/dt (stored power)
+            bs = g.bonds_of(el.name)
+            pw = [b.sign_at(el.name) * self.power(b.name) for b in bs]
+            if len(bs) == 1:  # EJS: ω · (ω × H) = 0, relative to ‖e‖ ‖f‖
+                b = bs[0]
+                scale = float(
+                    np.linalg.norm(self.effort[b.name]) * np.linalg.norm(self.flow[b.name])
+                )
+                out[el.name] = _rel(pw[0], scale)
+            else:
+                out[el.name] = _rel(sum(pw), max(abs(q) for q in pw))
         return out
 
     # ------------------------------------------------------------------ element powers
