@@ -1,0 +1,74 @@
+"""Simulation benchmarks (issue 4): wall time and real-time factor of the papers' scenarios.
+
+2 s of each scenario on ``yildiz2012`` from home (holding currents), ``simulate`` with Radau
+at rtol 1e-8, atol 1e-10, the model's exact (complex-step) Jacobian and the two energy
+states; no end stops, so every run covers the full 2 s. Real-time factor = simulated time /
+wall time. Also the cost of one rhs and one power evaluation (what each solver call spends)
+and the papers' fixed 1e-4 s step over 0.1 s. About 10 s in all on the 2-core machine.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+import hexadyn as hd
+from hexadyn.scenarios import initial_state, scenario
+from hexadyn.simulate import simulate
+
+TARGET = ">= 200x (compiled integrator, performance issue); solve_ivp: errata expects 50-100x"
+
+
+def _median_us(fn, number: int, repeat: int = 5) -> float:
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for _ in range(number):
+            fn()
+        times.append((time.perf_counter() - t0) / number)
+    return float(np.median(times)) * 1e6
+
+
+def run() -> list[tuple[str, str, str]]:
+    model = hd.BondGraphModel(hd.preset("yildiz2012"))
+    x0 = initial_state(model)
+    rows = []
+    u = scenario(1).voltages
+    t_rhs = _median_us(lambda: model.rhs(0.0, x0, u), number=300)
+    t_pow = _median_us(lambda: model.power(x0, u), number=300)
+    t_jac = _median_us(lambda: model.jacobian(0.0, x0, u), number=50)
+    rows.append(("one model.rhs call", f"{t_rhs:.0f} us", "(no target)"))
+    rows.append(("one model.power call (energy states)", f"{t_pow:.0f} us", "(no target)"))
+    rows.append(("one model.jacobian (complex step)", f"{t_jac:.0f} us", "(no target)"))
+    simulate(model, x0, u, 0.01)  # warm-up
+    for n in (1, 2, 3, 4):
+        t0 = time.perf_counter()
+        res = simulate(
+            model, x0, scenario(n).inputs, 2.0, rtol=1e-8, atol=1e-10, stop_at_stroke=False
+        )
+        wall = time.perf_counter() - t0
+        rows.append(
+            (
+                f"scenario {n}, 2 s, Radau rtol 1e-8",
+                f"{wall:.2f} s wall = {res.duration / wall:.1f}x real time "
+                f"({res.nfev} rhs, {res.njev} Jacobians, {res.nlu} LU)",
+                TARGET,
+            )
+        )
+    t0 = time.perf_counter()
+    res = simulate(model, x0, u, 0.1, fixed_step=1e-4, fixed_method="rk4")
+    wall = time.perf_counter() - t0
+    rows.append(
+        (
+            "scenario 1, 0.1 s, fixed step 1e-4 s (rk4)",
+            f"{wall:.2f} s wall = {res.duration / wall:.2f}x real time",
+            "(papers' sampling; no target)",
+        )
+    )
+    return rows
+
+
+if __name__ == "__main__":
+    for r in run():
+        print(" | ".join(r))
