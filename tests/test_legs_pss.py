@@ -258,3 +258,21 @@ def test_toml_pss_platform(tmp_path):
     p.write_text(text.replace("mass = 4.0", "mass = 4.0\nbogus = 1"))
     with pytest.raises(hd.ConfigError, match="bogus"):
         hd.Platform.from_toml(p)
+
+
+def test_foundation_cli_works_for_liu2012(capsys):
+    from hexadyn.cli import main
+
+    assert main(["info", "liu2012"]) == 0
+    assert "PSS" in capsys.readouterr().out
+    assert main(["ik", "liu2012", "--pose", "0.01", "0.02", "0.03", "0.05", "0.04", "0.03"]) == 0
+    out = capsys.readouterr().out
+    dl = [float(line.split()[1]) for line in out.splitlines()[1:7]]
+    plat = hd.preset("liu2012")
+    pose = hd.Pose.from_angles([0.01, 0.02, 0.03], [0.05, 0.04, 0.03])
+    np.testing.assert_allclose(dl, plat.actuator_coordinates(pose), atol=1e-9)
+    args = ["fk", "liu2012", "--continuation", "--lengths", *[f"{v:.15g}" for v in dl]]
+    assert main(args) == 0
+    assert "0.01" in capsys.readouterr().out
+    assert main(["ik", "liu2012", "--pose", "0", "0.4", "0", "0", "0", "0"]) == 2
+    assert "cannot reach" in capsys.readouterr().err
