@@ -373,3 +373,15 @@ def test_bad_inputs_raise_clear_errors(model, x0, tmp_path):
         simulate(model, x0, str(short), 1.0)
     with pytest.raises(StateError, match="cannot read input file"):
         TimeSeries.from_csv(tmp_path / "nope.csv")
+
+
+def test_readme_simulation_example(tmp_path, monkeypatch):
+    """The README's ### Simulation python block runs as written."""
+    from pathlib import Path
+
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
+    section = readme.split("### Simulation", 1)[1]
+    code = section.split("```python", 1)[1].split("```", 1)[0]
+    monkeypatch.chdir(tmp_path)
+    exec(compile(code, "README.md", "exec"), {})
+    assert (tmp_path / "run.csv").exists()
