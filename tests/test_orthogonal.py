@@ -230,3 +230,17 @@ def test_lean_path_matches_generic_kinematics(model):
         np.testing.assert_allclose(rotation_xyz(q[3:]), R, atol=1e-15)
         st = kin.leg_state(plat.legs, plat.base_points, plat.platform_points, q[:3], R)
         np.testing.assert_allclose(model._K(q[:3], R), kin.jacobian_rows(st), atol=1e-14)
+
+
+def test_inverse_dynamics_at_a_direct_singularity():
+    """All three Z rods parallel to one horizontal line: the platform can roll freely about
+    it (det K = 0); inverse dynamics must refuse rather than return huge forces."""
+    plat = hd.preset("liu2012")
+    p = plat.platform_points.copy()
+    b = plat.base_points.copy()
+    p[[3, 4, 5], 1] = 0.0  # B4, B5, B6 on the x axis
+    b[[3, 4, 5], 1] = 0.0
+    sing = plat.replace(platform_points=p, base_points=b, home=None)
+    model = hd.OrthogonalModel(sing)
+    with pytest.raises(hd.SingularityError, match="det K"):
+        model.inverse_dynamics(hd.Pose.identity(), np.zeros(6), np.zeros(6))

@@ -41,6 +41,8 @@ from .pose import Pose
 from .rotations import matrix_from_quat_wxyz, quat_wxyz_from_matrix
 
 E_Z = np.array([0.0, 0.0, 1.0])
+#: |det K| at or below which inverse dynamics reports a direct (type-II) singularity
+DET_SINGULAR = 1e-10
 
 #: names and units of the generalised coordinates q = (X_C, Y_C, Z_C, γ, β, α)
 COORDINATE_LABELS = ("X", "Y", "Z", "gamma", "beta", "alpha")
@@ -311,12 +313,13 @@ class OrthogonalModel:
         K = self._K(t, R)
         Iw = self._inertia_world(R)
         W = np.concatenate([Iw @ a[:3] + _cross3(w, Iw @ w), self.mass * (a[3:] + self.g * E_Z)])
-        try:
-            return np.linalg.solve(K.T, W)
-        except np.linalg.LinAlgError as exc:
+        det = np.linalg.det(K)
+        if not abs(det) > DET_SINGULAR:
             raise SingularityError(
-                "inverse dynamics at a direct singularity: the actuator Jacobian K is singular"
-            ) from exc
+                f"inverse dynamics at a direct (type-II) singularity: |det K| = {abs(det):.3e} "
+                f"<= {DET_SINGULAR:.0e} (at home |det K| = 4de(m + n) = 0.0603 for liu2012)"
+            )
+        return np.linalg.solve(K.T, W)
 
     def equilibrium_forces(self, pose: Pose) -> NDArray[np.float64]:
         """Static drive forces (6,) N holding the platform at rest at ``pose`` (spec §5).
