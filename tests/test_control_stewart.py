@@ -93,9 +93,10 @@ def test_lqr_holds_a_5mm_step_as_designed(model):
 def test_joint_pd_with_gravity_compensation_holds_and_tracks(model):
     home = model.platform.home
     q0 = np.r_[home.position, 0, 0, 0]
-    step = Step(q0, q0 + [0, 0, 0.005, 0, 0, 0], t0=0.0, rise=0.5)
-    res = cs.track(model, step, "pd", duration=1.5)
+    step = Step(q0, q0 + [0, 0, 0.005, 0, 0, 0], t0=0.0, rise=0.3)
+    res = cs.track(model, step, "pd", duration=0.8, dt_out=0.01)
     assert res.status == "completed"
+    assert abs(res.q[-1, 2] - res.q[0, 2] - 0.005) < 1e-4  # it moved up by 5 mm
     assert np.max(np.abs(res.error[-1])) < 1e-4
 
 
