@@ -405,12 +405,12 @@ def test_statespace_round_trip(model):
 def test_statespace_without_control(model, monkeypatch):
     monkeypatch.setitem(sys.modules, "control", None)
     with pytest.warns(UserWarning, match="python-control"):
-        lin = hd.to_statespace(model, model.platform.home)
+        lin = st.to_statespace(model, model.platform.home)
     assert isinstance(lin, st.Linearization)
     A, B, C, D = lin[:4]
     assert A.shape == (18, 18) and B.shape == (18, 6) and C.shape == (12, 18) and D.shape == (12, 6)
     with pytest.raises(ImportError, match="python-control"):
-        hd.to_statespace(model, model.platform.home, raw=False)
+        st.to_statespace(model, model.platform.home, raw=False)
 
 
 def test_zero_gravity_full_linearisation_is_phi_plus_free_pose(model):

@@ -251,6 +251,8 @@ def _paper_params(model: Any) -> SimpleNamespace:
 def _as_pose(pose: Pose | ArrayLike) -> Pose:
     if isinstance(pose, Pose):
         return pose
+    if hasattr(pose, "position") and hasattr(pose, "rotation"):  # a Pose of a module copy
+        return Pose(pose.position, pose.rotation)
     a = np.asarray(pose, dtype=float)
     if a.shape[-1:] != (3,):
         raise KinematicsError(
@@ -779,7 +781,7 @@ def stability_statement(res: EigenAnalysis | StabilityScan) -> str:
     The papers call the mechanism stable because Φ's eigenvalues are negative; Φ freezes the
     pose. The statement reports Φ and the full linearisation side by side.
     """
-    if isinstance(res, StabilityScan):
+    if np.ndim(res.phi_eigenvalues) == 2:  # a scan (duck-typed: module copies in tests)
         n = len(res)
         ns = int(np.sum(res.stable))
         s = (

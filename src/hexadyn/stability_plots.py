@@ -16,36 +16,47 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .errors import HexadynError
-from .stability import EigenAnalysis, StabilityScan, Table1Comparison
+from .stability import StabilityScan, _electrical_mask
 
 __all__ = ["plot_roots", "plot_stability_map", "plot_workspace_maps"]
 
 
+def _is_comparison(obj: Any) -> bool:
+    return hasattr(obj, "paper_mechanical") and hasattr(obj, "scan")
+
+
 def _roots_of(results: Any) -> tuple[NDArray, NDArray | None, NDArray]:
-    """(Φ eigenvalues (N, 12), full eigenvalues (N, 18) or None, electrical mask (N, 12))."""
-    if isinstance(results, Table1Comparison):
+    """(Φ eigenvalues (N, 12), full eigenvalues (N, 18) or None, electrical mask (N, 12)).
+
+    Duck-typed (an EigenAnalysis has 1-D ``phi_eigenvalues``, a StabilityScan 2-D ones), so
+    results from a re-imported module copy still plot."""
+    if _is_comparison(results):
         results = results.scan
-    if isinstance(results, EigenAnalysis):
-        return (
-            results.phi_eigenvalues[None],
-            results.full_eigenvalues[None],
-            results.electrical[None],
-        )
-    if isinstance(results, StabilityScan):
-        return results.phi_eigenvalues, results.full_eigenvalues, results.electrical
-    if isinstance(results, Sequence) and results and isinstance(results[0], EigenAnalysis):
+    if hasattr(results, "phi_eigenvalues") and hasattr(results, "electrical"):
+        phi = np.asarray(results.phi_eigenvalues)
+        fev = results.full_eigenvalues
+        if phi.ndim == 1:
+            return (
+                phi[None],
+                None if fev is None else np.asarray(fev)[None],
+                results.electrical[None],
+            )
+        return phi, None if fev is None else np.asarray(fev), np.asarray(results.electrical)
+    if (
+        isinstance(results, Sequence)
+        and results
+        and all(hasattr(r, "phi_eigenvalues") for r in results)
+    ):
         return (
             np.stack([r.phi_eigenvalues for r in results]),
             np.stack([r.full_eigenvalues for r in results]),
             np.stack([r.electrical for r in results]),
         )
     ev = np.atleast_2d(np.asarray(results, dtype=complex))
-    if ev.shape[-1] != 12:
+    if ev.ndim != 2 or ev.shape[-1] != 12:
         raise HexadynError(
             f"plot_roots takes eigen-analysis results or Φ eigenvalues (N, 12), got {ev.shape}"
         )
-    from .stability import _electrical_mask
-
     return ev, None, _electrical_mask(ev)
 
 
@@ -84,7 +95,7 @@ def plot_roots(
     import matplotlib.pyplot as plt
 
     if paper is True:
-        paper = results if isinstance(results, Table1Comparison) else None
+        paper = results if _is_comparison(results) else None
         if paper is None:
             raise HexadynError("paper=True needs a Table1Comparison as results")
     phi, fev, elec = _roots_of(results)
