@@ -22,6 +22,7 @@ COMMAND_MODULES = [
     "hexadyn.cli.track_cmd",
     "hexadyn.cli.eig_cmd",
     "hexadyn.cli.bondgraph_cmd",
+    "hexadyn.cli.verify_cmd",
 ]
 
 

@@ -1,0 +1,54 @@
+"""``hexadyn verify PRESET|FILE``: cross-checks of the dynamic model (issue 8).
+
+Prints a table of residuals, each with what it compares and its bound (power balance along
+a short run, the papers' leg against massless two-body legs, the two-body leg against
+MuJoCo's rigid solve and plain ``mj_forward``, the loop closure) and exits 1 when a residual
+exceeds its bound (2 for bad input, as every command). See :func:`hexadyn.verify.verify`.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "verify",
+        help="cross-check the dynamic model (energy, zero-mass limit, MuJoCo) and print residuals",
+        description=(
+            "Cross-check the dynamic model of a preset or geometry file: power balance along a "
+            "short voltage run, the papers' leg vs two-body legs with zero masses, two-body legs "
+            "vs MuJoCo (rigid KKT solve from MuJoCo's mass matrix, bias forces and constraint "
+            "Jacobian; plain mj_forward for scale), loop closure. Exit code 1 when a residual "
+            "exceeds its bound."
+        ),
+    )
+    p.add_argument("platform", metavar="PRESET|FILE", help="preset name or TOML geometry file")
+    p.add_argument("--states", type=int, default=50, help="random workspace states (default 50)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument(
+        "--duration", type=float, default=0.3, help="power-balance run length, s (default 0.3)"
+    )
+    p.add_argument("--no-mujoco", action="store_true", help="skip the MuJoCo comparisons")
+    p.set_defaults(func=_verify)
+
+
+def _verify(args) -> int:
+    from ..errors import ParameterError
+    from ..verify import verify
+    from .common import load_platform_arg
+
+    if args.states < 1:
+        raise ParameterError(f"--states {args.states} must be >= 1")
+    if not args.duration > 0:
+        raise ParameterError(f"--duration {args.duration} s must be > 0")
+    plat = load_platform_arg(args.platform)
+    report = verify(
+        plat,
+        n_states=args.states,
+        seed=args.seed,
+        duration=args.duration,
+        use_mujoco=not args.no_mujoco,
+    )
+    print(report.table())
+    return 0 if report.passed else 1

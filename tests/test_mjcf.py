@@ -1,0 +1,143 @@
+"""MJCF export (issue 8): structure, MuJoCo loading, and the two-body leg against MuJoCo's
+rigid solve on random workspace states."""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+
+import hexadyn as hd
+from hexadyn.verify import MujocoMechanism, compare_with_mujoco, random_states
+
+
+@pytest.fixture(scope="module")
+def model():
+    return hd.BondGraphModel(hd.preset("yildiz2012_twobody"))
+
+
+def per_leg_legs(seed=0):
+    rng = np.random.default_rng(seed)
+    return hd.TwoBodyLegs(
+        cyl_mass=rng.uniform(0.2, 0.6, 6),
+        cyl_com=rng.uniform(0.05, 0.2, 6),
+        cyl_inertia_perp=rng.uniform(2e-3, 5e-3, 6),
+        cyl_inertia_axial=rng.uniform(1e-3, 2e-3, 6),
+        pis_mass=rng.uniform(0.05, 0.2, 6),
+        pis_com=rng.uniform(0.05, 0.2, 6),
+        pis_inertia_perp=rng.uniform(3e-4, 1e-3, 6),
+        pis_inertia_axial=rng.uniform(1e-4, 5e-4, 6),
+    )
+
+
+# ---------------------------------------------------------------------- without mujoco
+def test_structure(model):
+    root = ET.fromstring(hd.to_mjcf(model))
+    assert root.tag == "mujoco" and root.get("model") == "yildiz2012_twobody"
+    opt = root.find("option")
+    assert [float(x) for x in opt.get("gravity").split()] == [0.0, 0.0, -9.81]
+    plat = root.find("worldbody/body[@name='platform']")
+    assert plat.find("freejoint") is not None
+    assert float(plat.find("inertial").get("mass")) == model.params.m_p
+    assert np.allclose([float(x) for x in plat.get("pos").split()], model.platform.home.position)
+    assert len(plat.findall("site")) == 6
+    hinges = root.findall(".//joint[@type='hinge']")
+    slides = root.findall(".//joint[@type='slide']")
+    assert len(hinges) == 12 and len(slides) == 6
+    assert all(float(s.get("damping")) == model.params.R_L for s in slides)
+    assert len(root.findall("equality/connect")) == 6
+    motors = root.findall("actuator/motor")
+    assert [m.get("joint") for m in motors] == [f"s{k}" for k in range(1, 7)]
+    cyl = root.find("worldbody/body[@name='cyl1']")
+    assert float(cyl.find("inertial").get("mass")) == 0.44
+    assert float(cyl.find("body/inertial").get("mass")) == 0.135
+    # first hinge axis = the legs' e₁
+    e1 = [float(x) for x in cyl.find("joint").get("axis").split()]
+    assert np.allclose(e1, model.legs.ujoint_axis[0], atol=0, rtol=1e-15)
+    assert root.find("keyframe/key[@name='hold']") is not None
+
+
+def test_bad_input(model):
+    with pytest.raises(hd.ParameterError, match="papers' sliding-mass leg"):
+        hd.to_mjcf(hd.BondGraphModel(hd.preset("yildiz2012")))
+    legs = per_leg_legs()
+    p = legs.parameters()
+    p["pis_mass"] = np.r_[p["pis_mass"][:5], 0.0]
+    with pytest.raises(hd.ParameterError, match="pis_mass of leg 6 is 0 kg"):
+        hd.to_mjcf(model.with_legs(hd.TwoBodyLegs(**p)))
+    p = legs.parameters()
+    p["cyl_inertia_axial"] = p["cyl_inertia_perp"] * 3
+    with pytest.raises(hd.ParameterError, match="triangle inequality"):
+        hd.to_mjcf(model.with_legs(hd.TwoBodyLegs(**p)))
+    with pytest.raises(hd.ParameterError, match="spin=True"):
+        hd.to_mjcf(model.with_legs(hd.TwoBodyLegs(**dict(legs.parameters(), spin=False))))
+    with pytest.raises(hd.ParameterError, match="timestep"):
+        hd.to_mjcf(model, timestep=0.0)
+    with pytest.raises(hd.ParameterError, match="BondGraphModel"):
+        hd.to_mjcf("model")
+
+
+# ---------------------------------------------------------------------- with mujoco
+def test_loads_home_and_hold(model):
+    mujoco = pytest.importorskip("mujoco")
+    m = mujoco.MjModel.from_xml_string(hd.to_mjcf(model))
+    assert (m.nq, m.nv, m.neq, m.nu) == (25, 24, 6, 6)
+    assert np.isclose(m.body("platform").mass[0], model.params.m_p)
+    assert np.allclose(m.opt.gravity, [0, 0, -model.params.g])
+    mech = MujocoMechanism(model.with_params(R_theta=0.0))
+    home = model.platform.home
+    F = model.holding_forces(home)
+    mech.set_state(home, np.zeros(6), F)
+    pos_err, vel_err = mech.closure()
+    assert pos_err < 1e-15 and vel_err == 0.0
+    rigid, soft = mech.accelerations()
+    assert np.abs(rigid).max() < 1e-12  # the model's holding forces hold MuJoCo's mechanism
+    # the keyframe carries the same holding forces
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, 0)
+    assert np.allclose(d.ctrl, F, rtol=1e-12)
+
+
+@pytest.mark.parametrize("which", ["preset", "per_leg"])
+def test_rigid_solve_agrees(model, which):
+    """≥ 50 random workspace states: forward dynamics = MuJoCo's rigid solve to ≤ 1e-9 rel."""
+    pytest.importorskip("mujoco")
+    m = model if which == "preset" else model.with_legs(per_leg_legs(3))
+    m = m.with_params(R_theta=0.0)  # R_L maps exactly to slide damping, R_θ does not
+    states = random_states(m.platform, 50, seed=1, twist_scale=2.0)
+    res = compare_with_mujoco(m, states)
+    assert res["rigid"] <= 1e-9
+    assert res["closure_pos"] <= 1e-14 and res["closure_vel"] <= 1e-14
+    # plain mj_forward (soft constraints) agrees only to its softness: for scale
+    assert 1e-7 < res["soft"] < 1e-3
+
+
+def test_leg_spin_matches_mujoco(model):
+    """ω_L = ω_⊥ + σ u (spec "Leg spin") equals MuJoCo's cylinder angular velocity."""
+    pytest.importorskip("mujoco")
+    m = model.with_legs(per_leg_legs(5))
+    mech = MujocoMechanism(m)
+    for pose, tw, F in random_states(m.platform, 10, seed=2, twist_scale=3.0):
+        mech.set_state(pose, tw, F)
+        wl = m.legs.leg_angular_velocity(m.leg_kinematics(pose, tw))
+        assert np.abs(wl - mech.leg_angular_velocities()).max() <= 1e-13 * np.abs(wl).max()
+        sig = m.legs.spin_rate(m.leg_kinematics(pose, tw))
+        assert np.abs(sig).max() > 1e-3  # the spin is really exercised
+
+
+def test_no_spin_model_disagrees_with_mujoco(model):
+    """The rigid comparison can fail: the no-spin leg with axial inertia is not MuJoCo's."""
+    pytest.importorskip("mujoco")
+    legs = per_leg_legs(6)
+    m = model.with_legs(legs).with_params(R_theta=0.0)
+    states = random_states(m.platform, 5, seed=4, twist_scale=3.0)
+    mech = MujocoMechanism(m)
+    nospin = m.with_legs(hd.TwoBodyLegs(**dict(legs.parameters(), spin=False)))
+    worst = 0.0
+    for pose, tw, F in states:
+        mech.set_state(pose, tw, F)
+        ref, _ = mech.accelerations()
+        a = nospin.forward_dynamics(pose, tw, F)
+        worst = max(worst, np.abs(a - ref).max() / np.abs(ref).max())
+    assert worst > 1e-6

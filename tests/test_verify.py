@@ -1,0 +1,82 @@
+"""``hexadyn verify`` and :func:`hexadyn.verify.verify` (issue 8)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import hexadyn as hd
+from hexadyn import verify as V
+from hexadyn.cli import main
+
+NAMES = [
+    "power balance (run)",
+    "energy drift (free)",
+    "paper vs two-body, m = 0",
+    "two-body vs MuJoCo (rigid)",
+    "two-body vs mj_forward",
+    "loop closure (position)",
+    "loop closure (velocity)",
+]
+
+
+def test_verify_twobody_preset_passes():
+    pytest.importorskip("mujoco")
+    rep = V.verify(hd.preset("yildiz2012_twobody"), n_states=8, duration=0.05)
+    assert [r.name for r in rep.rows] == NAMES
+    assert rep.passed and all(r.value is not None for r in rep.rows)
+    by = {r.name: r for r in rep.rows}
+    assert by["two-body vs MuJoCo (rigid)"].value <= 1e-12
+    assert 1e-7 < by["two-body vs mj_forward"].value < 1e-3
+    assert by["power balance (run)"].value <= 1e-9
+    text = rep.table()
+    assert "all residuals within bounds" in text and "mj_fullM" in text
+
+
+def test_verify_without_mujoco_rows_skip():
+    rep = V.verify(hd.preset("yildiz2012"), n_states=3, duration=0.02, use_mujoco=False)
+    skipped = [r for r in rep.rows if r.value is None]
+    assert len(skipped) == 4 and all(r.passed for r in skipped)
+    assert "skipped" in rep.table() and "--no-mujoco" in rep.table()
+
+
+def test_residual_bound_logic():
+    assert V.Residual("a", "b", 1e-3, 1e-2).passed
+    assert not V.Residual("a", "b", 1e-1, 1e-2).passed
+    assert not V.Residual("a", "b", float("nan"), 1e-2).passed
+    rep = V.VerifyReport("h", [V.Residual("a", "b", 1.0, 0.5)])
+    assert not rep.passed and "FAIL" in rep.table() and "SOME RESIDUALS FAIL" in rep.table()
+
+
+def test_random_states_in_workspace():
+    plat = hd.preset("yildiz2012")
+    st = V.random_states(plat, 20, seed=3)
+    assert len(st) == 20
+    assert all(bool(plat.in_workspace(p)) for p, _, _ in st)
+    assert np.std([tw for _, tw, _ in st]) > 0
+
+
+def test_cli_verify_exit_codes(capsys, monkeypatch):
+    pytest.importorskip("mujoco")
+    rc = main(["verify", "yildiz2012_twobody", "--states", "3", "--duration", "0.02"])
+    out = capsys.readouterr().out
+    assert rc == 0 and "two-body vs MuJoCo (rigid)" in out and "all residuals" in out
+    # a residual over its bound: exit 1
+    real = V.compare_with_mujoco
+
+    def broken(model, states):
+        res = real(model, states)
+        res["rigid"] = 1.0
+        return res
+
+    monkeypatch.setattr(V, "compare_with_mujoco", broken)
+    rc = main(["verify", "yildiz2012_twobody", "--states", "3", "--duration", "0.02"])
+    out = capsys.readouterr().out
+    assert rc == 1 and "FAIL" in out
+
+
+def test_cli_verify_bad_input(capsys):
+    assert main(["verify", "nosuchpreset"]) == 2
+    assert "unknown preset or file" in capsys.readouterr().err
+    assert main(["verify", "yildiz2012", "--states", "0"]) == 2
+    assert "--states 0 must be >= 1" in capsys.readouterr().err
