@@ -385,3 +385,37 @@ def test_readme_simulation_example(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     exec(compile(code, "README.md", "exec"), {})
     assert (tmp_path / "run.csv").exists()
+
+
+def test_solver_failure_is_reported(model, x0, monkeypatch):
+    """A scipy solver that gives up ends the run with status −1 and its message."""
+    import importlib
+
+    import scipy.integrate
+
+    sim = importlib.import_module("hexadyn.simulate")  # (hd.simulate is the function)
+
+    class Failing(scipy.integrate.Radau):
+        def _step_impl(self):
+            if self.t > 0.01:
+                return False, "Required step size is less than spacing between numbers."
+            return super()._step_impl()
+
+    monkeypatch.setitem(sim.SOLVERS, "Failing", Failing)
+    res = simulate(model, x0, [3.5] * 6, 0.1, method="Failing")
+    assert res.status == -1 and not res.success
+    assert "the Failing solver stopped at t = 0.01" in res.message
+    assert "Required step size" in res.message
+    assert 0.01 < res.t[-1] < 0.05
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(
+    not __import__("os").environ.get("HEXADYN_SLOW"), reason="≈ 20 s; set HEXADYN_SLOW=1"
+)
+def test_fixed_step_one_second(model, x0):
+    """The issue's check as filed: 1 s of scenario 1, fixed 1e-4 s vs adaptive, ≤ 1e-6 m."""
+    t_eval = np.linspace(0.0, 1.0, 11)
+    ref = simulate(model, x0, [3.662] * 6, 1.0, rtol=1e-11, atol=1e-13, t_eval=t_eval)
+    fix = simulate(model, x0, [3.662] * 6, 1.0, fixed_step=1e-4, fixed_method="rk4", t_eval=t_eval)
+    assert np.max(np.abs(fix.leg_lengths - ref.leg_lengths)) <= 1e-6

@@ -877,10 +877,16 @@ def simulate(
 
     Examples
     --------
-    >>> import hexadyn as hd                                     # doctest: +SKIP
-    >>> model = hd.BondGraphModel(hd.preset("yildiz2012"))       # doctest: +SKIP
-    >>> res = hd.simulate(model, model.state(model.platform.home), [3.662] * 6, 1.0)
-    ... # doctest: +SKIP
+    >>> import hexadyn as hd
+    >>> model = hd.BondGraphModel(hd.preset("yildiz2012"))
+    >>> x0 = model.state(model.platform.home)      # at rest, holding currents
+    >>> res = simulate(model, x0, [3.662] * 6, 0.05, n_points=6)
+    >>> res.message
+    'reached the end of the run at t = 0.050000 s'
+    >>> res.t.shape, res.leg_lengths.shape
+    ((6,), (6, 6))
+    >>> bool(res.energy_balance() < 1e-9)
+    True
     """
     wall0 = _time.perf_counter()
     if mode not in MODES:
