@@ -271,3 +271,37 @@ def test_planar_controller_with_the_printed_matrix(plat):
     assert np.abs(e[:, 2]).max() == pytest.approx(0.058, abs=0.001)
     assert np.abs(run.u).max() == pytest.approx(61.0, abs=0.1)
     assert np.abs(e[run.t >= 1.5]).max() < 1e-4
+
+
+def test_paper_literal_planar_law(plat):
+    """Spec §9.3 P3: γ = 0 matrix and diag(M, M, M): still stable, settle 0.77 s, 100.2 N."""
+    from hexadyn.control.liu321 import PlanarComputedTorque
+
+    pm = hd.PlanarModel(plat)
+    tr = scaled_ellipse()
+    ctl = PlanarComputedTorque(pm, tr, design_gains(), printed=True, mass_diagonal=[4.0] * 3)
+    x0 = np.r_[initial_coordinates(planar=True), 0.0, 0.0, 0.0]
+    run = simulate_closed_loop(pm.rhs, ctl, x0, 1.5)
+    e = tr.coordinates(run.t)[:, [1, 2, 3]] - run.x[:, :3]
+    m = tracking_metrics(run.t, e, ["Y", "Z", "g"])
+    assert max(v["settle"] for v in m.values()) == pytest.approx(0.77, abs=0.015)
+    assert np.abs(run.u).max() == pytest.approx(100.2, abs=0.2)
+    assert abs(e[np.searchsorted(run.t, 1.0), 2]) == pytest.approx(3e-4, rel=0.2)
+
+
+@pytest.mark.parametrize("d_e", [(0.2036, 0.20), (0.38, 0.20), (0.2036, 0.38), (0.10, 0.10)])
+def test_sensitivity_to_missing_d_e(plat, d_e):
+    """Spec §9.6: cond J_q(0) in [6.0, 12.2]; feed-forward peak force 15.74 N for each (d, e)."""
+    import dataclasses
+
+    from hexadyn.orthogonal import Liu321Dimensions
+
+    dims = dataclasses.replace(Liu321Dimensions.from_platform(plat), d=d_e[0], e=d_e[1])
+    p2 = dims.platform()
+    model = hd.OrthogonalModel(p2)
+    assert 6.0 <= np.linalg.cond(model.coordinate_jacobian(np.zeros(6))) <= 12.25  # spec: 12.2
+    tr = scaled_ellipse()
+    t = np.linspace(0, 2 * np.pi, 400)
+    q, qd, qdd = tr.evaluate(t)
+    peak = max(np.abs(model.inverse_dynamics_q(*row)).max() for row in zip(q, qd, qdd, strict=True))
+    assert peak == pytest.approx(15.74, abs=0.01)

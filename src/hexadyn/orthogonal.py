@@ -519,10 +519,45 @@ class Liu321Dimensions:
         return dims
 
     def platform_points(self) -> NDArray[np.float64]:
+        """B_i in body coordinates (6, 3), m (spec §1.3 table)."""
         a, b, e, h, m, n, d = self.a, self.b, self.e, self.h, self.m, self.n, self.d
         return np.array(
             [[-a, 0, 0], [-e, -b, 0], [e, -b, 0], [d, m, -h], [-d, m, -h], [0, -n, -h]],
             dtype=float,
+        )
+
+    def platform(
+        self,
+        *,
+        mass: float = 4.0,
+        inertia: ArrayLike | None = None,
+        g: float = 9.81,
+        name: str = "liu321-custom",
+    ) -> Platform:
+        """A 3-2-1 :class:`~hexadyn.Platform` with these dimensions (slider hinges
+        C_i⁰ = B_i − c e_i, home q = 0). Default inertia: the uniform cuboid 2a × 2b × 2h of
+        ``mass`` (assumption A5).
+
+        Examples
+        --------
+        >>> import dataclasses
+        >>> import hexadyn as hd
+        >>> dims = Liu321Dimensions.from_platform(hd.preset("liu2012"))
+        >>> plat = dataclasses.replace(dims, d=0.38).platform()   # spec §9.6 variant
+        """
+        axes = np.array([[1, 0, 0], [0, 1, 0], [0, 1, 0], [0, 0, 1], [0, 0, 1], [0, 0, 1.0]])
+        p = self.platform_points()
+        if inertia is None:
+            a, b, h = self.a, self.b, self.h
+            inertia = mass / 3 * np.array([b * b + h * h, a * a + h * h, a * a + b * b])
+        return Platform.from_points(
+            p - self.c * axes,
+            p,
+            legs=PSSLegs(axes, self.c),
+            home=Pose.identity(),
+            name=name,
+            description=f"3-2-1 PSS platform {self}",
+            params={"rigid_body": {"mass": mass, "inertia": np.asarray(inertia), "g": g}},
         )
 
 

@@ -114,16 +114,27 @@ class PlanarComputedTorque:
 
     On the planar state [Y, Z, γ, Ẏ, Ż, γ̇]; returns the pair sums u (3,) N. The trajectory
     is a 6-coordinate one; its (Y, Z, γ) entries are used. ``printed=True`` uses the paper's
-    γ = 0 matrix form (spec §9.3 case P2).
+    γ = 0 matrix form (spec §9.3 case P2); ``mass_diagonal=(M, M, M)`` the paper's printed
+    mass matrix (case P3).
     """
 
     def __init__(
-        self, model: PlanarModel, trajectory: Trajectory, gains: Gains, *, printed: bool = False
+        self,
+        model: PlanarModel,
+        trajectory: Trajectory,
+        gains: Gains,
+        *,
+        printed: bool = False,
+        mass_diagonal: ArrayLike | None = None,
     ) -> None:
         self.model, self.trajectory, self.gains = model, trajectory, gains
         self.n_integral = 3 if gains.integral else 0
         self.printed = printed
         self._ip = list(PLANAR_INDEX)
+        #: diag(M, M, J_x) of the law; the paper prints (M, M, M) (S9, spec §9.3 P3)
+        self.mass_diagonal = (
+            model._Mdiag.copy() if mass_diagonal is None else np.asarray(mass_diagonal, float)
+        )
 
     def _ref(self, t):
         qr, qrd, qrdd = self.trajectory.evaluate(t)
@@ -136,11 +147,10 @@ class PlanarComputedTorque:
         if self.n_integral:
             v = v + g.ki * z
         m = self.model
-        if self.printed:
-            rhs = m._Mdiag * v
-            rhs[1] += m.mass * m.g
-            return np.linalg.solve(m.printed_input_matrix(qp), rhs)
-        return m.inverse_dynamics(qp, qpd, v)
+        rhs = self.mass_diagonal * v
+        rhs[1] += m.mass * m.g
+        B = m.printed_input_matrix(qp) if self.printed else m.input_matrix(qp)
+        return np.linalg.solve(B, rhs)
 
     def output(self, t: float, y: NDArray, z: NDArray | None = None) -> NDArray:
         return self.law(t, y[:3], y[3:6], z)
