@@ -288,6 +288,10 @@ def test_scan_matches_single_pose_analysis(model, tmp_path):
     )
     np.testing.assert_allclose([float(r["gamma_xyz"]) for r in rows], poses.angles()[:, 0])
     assert "saddle" in scan.statement()
+    sub = scan.select([3, 5])
+    np.testing.assert_array_equal(sub.phi_eigenvalues, scan.phi_eigenvalues[[3, 5]])
+    np.testing.assert_array_equal(sub.poses.position, poses.position[[3, 5]])
+    assert len(scan.select(scan.stable)) == 40
 
 
 def test_scan_progress_bar(model, capsys):

@@ -873,6 +873,21 @@ class StabilityScan:
         for k in range(len(self)):
             yield self[k]
 
+    def select(self, index: ArrayLike) -> StabilityScan:
+        """The scan restricted to some poses (integer indices or a boolean mask (N,))."""
+        idx = np.arange(len(self))[np.asarray(index)]
+        return StabilityScan(
+            model=self.model,
+            poses=self.poses[idx],
+            phi_eigenvalues=self.phi_eigenvalues[idx],
+            full_eigenvalues=None if self.full_eigenvalues is None else self.full_eigenvalues[idx],
+            electrical=self.electrical[idx],
+            in_workspace=self.in_workspace[idx],
+            grid=self.grid,
+            grid_index=None if self.grid_index is None else self.grid_index[idx],
+            angle_convention=self.angle_convention,
+        )
+
     @property
     def grid_shape(self) -> tuple[int, ...] | None:
         """Shape (nx, ny, nz, nγ, nϑ, nυ) of the grid, or None."""

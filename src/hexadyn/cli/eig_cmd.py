@@ -155,8 +155,12 @@ def _run(args) -> int:
             matplotlib.use("Agg")
             written.append(scan.to_csv(out / "scan.csv"))
             sub = np.linspace(0, len(scan) - 1, min(len(scan), 200)).astype(int)
-            fig, _ = plot_roots(scan.phi_eigenvalues[sub], title=f"Roots of Φ at {len(sub)} "
-                                "grid poses (pose frozen)")  # fmt: skip
+            fig, _ = plot_roots(
+                scan.select(sub),
+                full=full,
+                title=f"Roots of Φ (pose frozen) at {len(sub)} of the grid poses"
+                + (" and the full linearisation's pose modes (x)" if full else ""),
+            )
             written.append(out / "roots.png")
             fig.savefig(written[-1], dpi=120)
             varying = [k for k, v in scan.grid.items() if len(v) > 1]
