@@ -4,6 +4,8 @@ Import as ``import hexadyn as hd``. The public API:
 
 * geometry and kinematics: :class:`Platform`, :class:`Pose`, :func:`preset`, :func:`presets`
 * leg types: :class:`UPSLegs`, :class:`PSSLegs`
+* the orthogonal 3-2-1 PSS platform (``preset("liu2012")``): :class:`OrthogonalModel`
+  (6-DOF), :class:`PlanarModel`; its tracking control in :mod:`hexadyn.control.liu321`
 * dynamics: :class:`BondGraphModel`, :class:`ModelParams`, :class:`PaperLegs`,
   :class:`LegInertiaModel`
 * two-body legs and MuJoCo export: :class:`TwoBodyLegs`, :func:`to_mjcf`
