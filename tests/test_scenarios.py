@@ -13,7 +13,9 @@ from hexadyn.scenarios import (
     PAPER,
     V_EXTEND,
     V_HOLD,
+    calibrate_leg_gravity,
     initial_state,
+    minimum_length_pose,
     mirror_y,
     scenario,
 )
@@ -80,3 +82,21 @@ def test_paper_values_recorded():
     assert PAPER[2] == {"dz": 0.027, "A_x": 0.3, "A_y": 0.2}
     assert PAPER[3] == {"dz": 0.030, "A_x": -0.4, "A_y": 0.2}
     assert PAPER[4]["dz"] == 0.038 and PAPER[4]["A_y"] == -0.4
+
+
+def test_minimum_length_start_and_gravity_calibration():
+    """Spec §6.2 cases B/D: all legs at 350 mm (z = 0.349253 m), m_g = 0.1651 holds 3.357 V."""
+    model = hd.BondGraphModel(hd.preset("yildiz2012_damped"))
+    pose = minimum_length_pose(model.platform)
+    np.testing.assert_allclose(model.platform.inverse_kinematics(pose).lengths, 0.35, atol=1e-12)
+    assert pose.position[2] == pytest.approx(0.349253, abs=1e-6)
+    cal = calibrate_leg_gravity(model, pose)
+    assert cal.params.m_g == pytest.approx(0.1651, abs=1e-4)
+    np.testing.assert_allclose(cal.holding_voltages(pose), V_HOLD, rtol=1e-12)
+    x0 = initial_state(cal, "minimum")
+    assert np.max(np.abs(cal.rhs(0.0, x0, np.full(6, V_HOLD)))) < 1e-9
+    with pytest.raises(SimulationError, match="start must be one of home, minimum"):
+        initial_state(cal, "top")
+    # the home calibration of the preset itself is reproduced
+    home = calibrate_leg_gravity(model, model.platform.home)
+    assert home.params.m_g == pytest.approx(model.params.m_g, abs=5e-4)

@@ -23,7 +23,7 @@ from __future__ import annotations
 import importlib
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -37,24 +37,85 @@ REPORT_SECTIONS: list[str] = [
     "hexadyn.report:scenarios_section",
 ]
 
-#: presets the scenarios run on (spec yildiz-model.md §3.6, §6.2)
+#: presets of the holding-voltage table (spec yildiz-model.md §3.6)
 SCENARIO_PRESETS = ("yildiz2012", "yildiz2012_damped")
 #: simulated time per scenario, s (the paper's amplitudes are reached at 2.7–3.9 s, §6.2)
 SCENARIO_DURATION = 4.0
-#: stop at the stroke ends? ``yildiz2012`` tips over and, with no end stops, falls through
-#: the base (a meaningless trajectory); ``yildiz2012_damped`` runs as spec §6.2 (no end stops,
-#: the first stroke exit recorded)
-SCENARIO_STOP_AT_STROKE = {"yildiz2012": True, "yildiz2012_damped": False}
-#: the spec's independent reference implementation (yildiz-model.md §6.2): (dz m, t s,
-#: A_x, A_y) in the paper convention; case A (yildiz2012) and case C (damped), from home
-SPEC_REFERENCE = {
-    ("yildiz2012", 1): "dz 30.1 mm at 1 s",
-    ("yildiz2012", 2): "tips over: dz_max 17.1 mm at 1.72 s, tilt 0.23 rad",
-    ("yildiz2012_damped", 1): "dz 26.7 mm at 1 s",
-    ("yildiz2012_damped", 2): "27 mm at 2.70 s: (+0.231, +0.131)",
-    ("yildiz2012_damped", 3): "30 mm at 2.96 s: (−0.250, +0.142)",
-    ("yildiz2012_damped", 4): "38 mm at 3.61 s: A_y −0.341",
-}
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """One configuration the four scenarios run in.
+
+    Attributes
+    ----------
+    label : name in tables and figure files
+    preset : preset name
+    start : "home" or "minimum" (every leg at 350 mm), :func:`hexadyn.scenarios.initial_state`
+    calibrate : recalibrate m_g so that 3.357 V holds the start pose (spec §6.2, case D)
+    stop_at_stroke : end stops on (``yildiz2012`` tips over and would otherwise fall through
+        the base) or off (spec §6.2's reference runs; the first crossing is listed)
+    reference : the spec's reference-implementation values (§6.2) per scenario, paper angles
+    """
+
+    label: str
+    preset: str
+    start: str = "home"
+    calibrate: bool = False
+    stop_at_stroke: bool = False
+    reference: dict[int, str] = field(default_factory=dict)
+
+    def model(self):
+        from .dynamics import BondGraphModel
+        from .presets import preset
+        from .scenarios import calibrate_leg_gravity, minimum_length_pose
+
+        m = BondGraphModel(preset(self.preset))
+        if self.calibrate:
+            pose = m.platform.home if self.start == "home" else minimum_length_pose(m.platform)
+            m = calibrate_leg_gravity(m, pose)
+        return m
+
+    def describe(self) -> str:
+        where = "from home" if self.start == "home" else "from all legs at 350 mm"
+        cal = ", m_g recalibrated so 3.357 V holds there" if self.calibrate else ""
+        stops = "end stops" if self.stop_at_stroke else "no end stops"
+        return f"`{self.preset}` {where}{cal}, {stops}"
+
+
+_TIPS = "tips over: dz_max 17.1 mm at 1.72 s, tilt 0.23 rad"
+#: the configurations of the scenario section, with the spec's reference values
+#: (yildiz-model.md §6.2 cases A, C and D)
+SCENARIO_RUNS: tuple[RunConfig, ...] = (
+    RunConfig(
+        "yildiz2012",
+        "yildiz2012",
+        stop_at_stroke=True,
+        reference={1: "dz 30.1 mm at 1 s", 2: _TIPS, 3: _TIPS + " (mirrored)", 4: _TIPS},
+    ),
+    RunConfig(
+        "yildiz2012_damped",
+        "yildiz2012_damped",
+        reference={
+            1: "dz 26.7 mm at 1 s",
+            2: "27 mm at 2.70 s: (+0.231, +0.131)",
+            3: "30 mm at 2.96 s: (−0.250, +0.142)",
+            4: "38 mm at 3.61 s: A_y −0.341",
+        },
+    ),
+    RunConfig(
+        "yildiz2012_damped_min",
+        "yildiz2012_damped",
+        start="minimum",
+        calibrate=True,
+        reference={
+            1: "dz 25.8 mm at 1 s",
+            2: "27 mm at 2.69 s: (+0.223, +0.127)",
+            3: "30 mm at 2.93 s: (−0.241, +0.137)",
+            4: "38 mm at 3.54 s: A_y −0.327",
+        },
+    ),
+)
 #: output sampling of the scenario runs, s
 SCENARIO_DT = 0.005
 #: resolution of the report's figures, dots per inch
@@ -233,33 +294,32 @@ def compare_at_dz(result, target: float | None, *, convention: str = "paper"):
 
 
 def run_scenarios(
-    presets_: Sequence[str] = SCENARIO_PRESETS,
+    configs: Sequence[RunConfig] = SCENARIO_RUNS,
     duration: float = SCENARIO_DURATION,
     *,
     dt: float = SCENARIO_DT,
     **solver,
 ) -> dict[tuple[str, int], object]:
-    """The four scenarios on each preset: {(preset, n): SimulationResult}.
+    """The four scenarios in each configuration: {(label, n): SimulationResult}.
 
-    From home at rest with holding currents; end stops per :data:`SCENARIO_STOP_AT_STROKE`
+    At rest with the holding currents of the start pose; end stops per configuration
     (without them the first stroke crossing is recorded in ``result.events``); stop near a
-    singularity.
+    singularity (cond K^L > 1e6).
     """
-    from .dynamics import BondGraphModel
-    from .presets import preset
     from .scenarios import run_scenario
 
     kw = dict(SCENARIO_SOLVER)
     kw.update(solver)
     out = {}
-    for name in presets_:
-        model = BondGraphModel(preset(name))
+    for cfg in configs:
+        model = cfg.model()
         for n in (1, 2, 3, 4):
-            out[(name, n)] = run_scenario(
+            out[(cfg.label, n)] = run_scenario(
                 model,
                 n,
                 duration,
-                stop_at_stroke=SCENARIO_STOP_AT_STROKE.get(name, False),
+                start=cfg.start,
+                stop_at_stroke=cfg.stop_at_stroke,
                 n_points=int(round(duration / dt)) + 1,
                 **kw,
             )
@@ -296,7 +356,9 @@ def scenarios_section(out_dir: Path) -> str:
     from .plotting import plot_compare, plot_result
     from .scenarios import PAPER, scenario
 
-    runs = run_scenarios(SCENARIO_PRESETS, SCENARIO_DURATION, dt=SCENARIO_DT)
+    configs = SCENARIO_RUNS
+    labels = [c.label for c in configs]
+    runs = run_scenarios(configs, SCENARIO_DURATION, dt=SCENARIO_DT)
     figs = []
     for (name, n), res in runs.items():
         fig = plot_result(
@@ -309,9 +371,7 @@ def scenarios_section(out_dir: Path) -> str:
         fig.savefig(out_dir / fn, dpi=FIGURE_DPI)
         figs.append((name, n, fn))
     for n in (1, 2, 3, 4):
-        fig = plot_compare(
-            [runs[(p, n)] for p in SCENARIO_PRESETS], list(SCENARIO_PRESETS), convention="paper"
-        )
+        fig = plot_compare([runs[(p, n)] for p in labels], labels, convention="paper")
         fig.suptitle(
             f"{scenario(n).describe()}: dz and tilts (paper convention)", fontsize="medium"
         )
@@ -344,15 +404,10 @@ def scenarios_section(out_dir: Path) -> str:
                     "–",
                 ]
             )
-        for p in SCENARIO_PRESETS:
-            ref_txt = SPEC_REFERENCE.get((p, n)) or (
-                SPEC_REFERENCE.get((p, 2)) + " (mirrored/rotated)"
-                if (p, 2) in SPEC_REFERENCE and p == "yildiz2012"
-                else None
-            )
-            if ref_txt:
-                rows.append(["", f"spec §6.2 ref., `{p}`", ref_txt, "", "", "", ""])
-        for p in SCENARIO_PRESETS:
+        for cfg in configs:
+            if n in cfg.reference:
+                rows.append(["", f"spec §6.2 ref., {cfg.label}", cfg.reference[n], "", "", "", ""])
+        for p in labels:
             res = runs[(p, n)]
             if n == 1:
                 k = res.at(1.0)
@@ -368,7 +423,7 @@ def scenarios_section(out_dir: Path) -> str:
                 rows.append(
                     [
                         "",
-                        f"`{p}`",
+                        f"**{p}**",
                         f"{1e3 * (res.position[k, 2] - res.position[0, 2]):.1f} at 1 s",
                         f"{a[k, 0]:+.1e}",
                         f"{a[k, 1]:+.1e}",
@@ -382,7 +437,7 @@ def scenarios_section(out_dir: Path) -> str:
             rows.append(
                 [
                     "",
-                    f"`{p}`",
+                    f"**{p}**",
                     f"{1e3 * c.dz:.1f}",
                     f"{c.A_x:+.3f}",
                     f"{c.A_y:+.3f}",
@@ -405,15 +460,21 @@ def scenarios_section(out_dir: Path) -> str:
         rows,
     )
     bal = max(r.energy_balance() for r in runs.values())
+    low = min(float(r.leg_lengths.min()) for (p, _), r in runs.items() if p == labels[-1])
     text = [
         "## The four voltage scenarios ([Y12] Figs. 13–17)",
         "",
         "Scenario 1: all legs at 3.662 V; scenarios 2–4: legs (1, 6), (2, 3), (4, 5) at 3.662 V, "
-        "the others at 3.357 V. Start at home, at rest, holding currents. "
-        f"Radau, rtol {SCENARIO_SOLVER['rtol']:g}, atol {SCENARIO_SOLVER['atol']:g}, "
-        f"{SCENARIO_DURATION:g} s; stop where cond(K^L) > 1e6. `yildiz2012_damped` runs with no "
-        "end stops, as spec §6.2 (the first stroke exit is listed); `yildiz2012` stops at the "
-        "stroke ends, because once it has tipped over it would otherwise fall through the base.",
+        "the others at 3.357 V. Every run starts at rest with the holding currents of its start "
+        f"pose. Radau, rtol {SCENARIO_SOLVER['rtol']:g}, atol {SCENARIO_SOLVER['atol']:g}, "
+        f"{SCENARIO_DURATION:g} s; stop where cond(K^L) > 1e6. Configurations:",
+        "",
+        *[f"* **{c.label}**: {c.describe()}" for c in configs],
+        "",
+        "`yildiz2012` stops at the stroke ends because once it has tipped over it would "
+        "otherwise fall through the base; the damped runs have no end stops, as spec §6.2 (the "
+        "first stroke exit is listed). The rows *spec §6.2 ref.* are the spec's independent "
+        "reference implementation (cases A, C, D).",
         "",
         "Angles are compared in the **paper convention** (the papers' printed rotation matrix, "
         "[Y12] eq. (6), the transpose of hexadyn's default x-y′-z″ matrix; for small tilts "
@@ -429,17 +490,20 @@ def scenarios_section(out_dir: Path) -> str:
         "before the paper's rises are reached, so they are compared at their largest dz. "
         "`yildiz2012_damped` (Table 2's joint damping taken literally, R_θ = 1.719 N·m·s/rad) "
         "slows the instability and is the better time-domain match (spec §6.2), but its tilts "
-        "stay below the paper's. Neither preset runs inside the stroke all the way; the paper's "
-        "runs probably started nearer minimum leg length (spec §6.2, case D).",
+        "stay below the paper's (about 60–85 %). Started from all legs at 350 mm "
+        "(yildiz2012_damped_min, spec §6.2 case D, the paper's probable start) the runs reach "
+        "the paper's rises with the extended legs inside the stroke; the held legs dip to "
+        f"{1e3 * low:.2f} mm in the first 0.1 s (just under the 350 mm stroke end, which this "
+        "configuration does not enforce).",
         "",
-        f"Power balance |ΔE_stored − E_in + E_diss| / max(E_in, E_diss, |ΔE|) over all eight "
-        f"runs: ≤ {bal:.1e}.",
+        f"Power balance |ΔE_stored − E_in + E_diss| / max(E_in, E_diss, |ΔE|) over all "
+        f"{len(runs)} runs: ≤ {bal:.1e}.",
         "",
     ]
     for n in (1, 2, 3, 4):
         text.append(f"### {scenario(n).describe()}")
         text.append("")
-        text.append(f"![scenario {n}, both presets](scenario{n}_compare.png)")
+        text.append(f"![scenario {n}, all configurations](scenario{n}_compare.png)")
         text.append("")
         for name, m, fn in figs:
             if m == n:

@@ -26,6 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .errors import SimulationError
+from .pose import Pose
 from .simulate import Constant, SimulationResult, simulate
 
 #: the paper's extension and holding voltages, V ([Y12] §3.1)
@@ -105,22 +106,64 @@ def scenario(n: int) -> Scenario:
     return Scenario(n, v, EXTENDED_LEGS[n], FIGURE[n])
 
 
-def initial_state(model) -> NDArray[np.float64]:
-    """The scenarios' start (19,): home pose, at rest, holding currents (spec §6)."""
+START_POSES = ("home", "minimum")
+
+
+def minimum_length_pose(platform) -> Pose:
+    """The pose with every leg at its stroke minimum (forward kinematics from home); for the
+    ``yildiz2012`` rig t = (0, 0, 0.349253) m, R = E, the unpowered rest position (spec §6.2)."""
+    if platform.stroke is None:
+        raise SimulationError("start='minimum' needs leg strokes; this platform has none")
+    return platform.forward_kinematics(platform.stroke[:, 0].copy())
+
+
+def initial_state(model, start: str = "home") -> NDArray[np.float64]:
+    """The scenarios' start (19,): at rest with the holding currents of the start pose.
+
+    Parameters
+    ----------
+    start : "home" (default, spec §6) or "minimum" (every leg at its stroke minimum, the
+        paper's probable start, spec §6.2 cases B and D)
+    """
+    if start == "minimum":
+        return model.state(minimum_length_pose(model.platform))
+    if start != "home":
+        raise SimulationError(f"start must be one of {', '.join(START_POSES)}, got {start!r}")
     home = model.platform.home
     if home is None:
         raise SimulationError("the scenarios start at home, but this platform has no home pose")
     return model.state(home)
 
 
-def run_scenario(model, n: int, duration: float = 2.0, **kwargs) -> SimulationResult:
-    """Simulate scenario ``n`` from :func:`initial_state` for ``duration`` s.
+def calibrate_leg_gravity(model, pose: Pose, voltage: float = V_HOLD):
+    """A copy of ``model`` whose gravitating leg mass m_g makes ``voltage`` (V, mean over the
+    legs) hold ``pose`` at rest, as the ``yildiz2012`` preset is calibrated at home (spec
+    §3.5). The holding voltage is affine in m_g, so two evaluations solve it exactly. At the
+    minimum-length pose of ``yildiz2012`` this gives m_g ≈ 0.1651 kg (spec §6.2, case D).
+    """
+    m0 = float(model.params.m_g)
+    m1 = m0 + 0.1
+    v0 = float(np.mean(model.holding_voltages(pose)))
+    v1 = float(np.mean(model.with_params(m_g=m1).holding_voltages(pose)))
+    mg = m0 + (voltage - v0) * (m1 - m0) / (v1 - v0)
+    if not mg >= 0.0:
+        raise SimulationError(
+            f"no non-negative leg mass makes {voltage} V hold this pose (m_g would be {mg:.4g} kg)"
+        )
+    return model.with_params(m_g=mg)
+
+
+def run_scenario(
+    model, n: int, duration: float = 2.0, *, start: str = "home", **kwargs
+) -> SimulationResult:
+    """Simulate scenario ``n`` from :func:`initial_state` (``start``) for ``duration`` s.
 
     Keyword arguments go to :func:`~hexadyn.simulate` (method, rtol, stop_at_stroke, ...).
     """
     sc = scenario(n)
-    kwargs.setdefault("description", f"{sc.describe()} on {model.platform.name}")
-    return simulate(model, initial_state(model), sc.inputs, duration, **kwargs)
+    where = "" if start == "home" else f", from the {start}-length pose"
+    kwargs.setdefault("description", f"{sc.describe()} on {model.platform.name}{where}")
+    return simulate(model, initial_state(model, start), sc.inputs, duration, **kwargs)
 
 
 def mirror_y(pose: NDArray[np.float64], legs: NDArray[np.float64] | None = None):
