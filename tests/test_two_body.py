@@ -127,7 +127,8 @@ def test_batched_kinematics_match_single(plat):
     batch = hd.Pose.stack(poses)
     Mb = model.virtual_inertia(batch)
     for k, ps in enumerate(poses):
-        assert np.abs(Mb[k] - model.virtual_inertia(ps)).max() <= 1e-16
+        # the batch runs the numpy formulas, a single state the compiled kernel (if numba)
+        assert np.abs(Mb[k] - model.virtual_inertia(ps)).max() <= 1e-14 * np.abs(Mb[k]).max()
     Qb = model.generalized_gravity(batch)
     for k, ps in enumerate(poses):
         assert np.abs(Qb[k] - model.generalized_gravity(ps)).max() <= 1e-14

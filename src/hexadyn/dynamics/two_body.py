@@ -55,6 +55,16 @@ from .bondgraph import LegKinematics, cross, dot, skew
 
 Array = NDArray
 
+
+def _kernels():
+    """The numba kernels module, or None without numba."""
+    try:
+        from . import _two_body_kernels as k
+    except ImportError:
+        return None
+    return k
+
+
 #: the spin is singular where the leg is parallel to its first universal-joint axis; the
 #: models raise where 1 − (u·e₁)² = sin²∠(u, e₁) falls below this (∠ < 0.057°)
 SPIN_SINGULAR = 1e-6
@@ -178,6 +188,10 @@ class TwoBodyLegs:
     cyl_length, pis_length : float or (6,) or None
         Optional body lengths, m (> 0); when given, the COM distances must lie in
         [0, length] (errata "Two-body legs").
+    backend : {"auto", "numpy", "numba"}
+        "auto": compiled kernels (:mod:`hexadyn.dynamics._two_body_kernels`) for single real
+        states when numba imports, numpy otherwise (batches, the complex step); "numpy":
+        always the numpy formulas (the reference); "numba": require numba.
 
     Raises
     ------
@@ -212,6 +226,7 @@ class TwoBodyLegs:
         spin: bool = True,
         cyl_length: ArrayLike | None = None,
         pis_length: ArrayLike | None = None,
+        backend: str = "auto",
     ) -> None:
         vals = dict(
             cyl_mass=cyl_mass,
@@ -252,6 +267,11 @@ class TwoBodyLegs:
             raise ParameterError(f"spin must be True or False, got {spin!r}")
         self._spin = bool(spin)
         self._axes = None if ujoint_axis is None else _unit_axes(ujoint_axis)
+        if backend not in ("auto", "numpy", "numba"):
+            raise ParameterError(f"backend = {backend!r}; expected 'auto', 'numpy' or 'numba'")
+        if backend == "numba" and _kernels() is None:
+            raise ParameterError("backend='numba' needs numba: pip install 'hexadyn[fast]'")
+        self._backend = backend
         self._derive()
 
     def _derive(self) -> None:
@@ -262,6 +282,8 @@ class TwoBodyLegs:
         self._has_spin = bool(self._spin and np.any(self._Iax != 0.0))
         self._mcdc = self._cyl_mass * self._cyl_com  # first moments, kg m
         self._mpdp = self._pis_mass * self._pis_com
+        self._cache: tuple | None = None  # (kin, (Ĩ, bias, unit-g gravity)) of the last state
+        self._lp: NDArray | None = None  # the kernels' per-leg table (after binding)
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -293,6 +315,8 @@ class TwoBodyLegs:
         """
         new = object.__new__(TwoBodyLegs)
         new.__dict__.update(self.__dict__)
+        new._cache = None
+        new._lp = None
         home = platform.home
         if home is None:
             if self._axes is None:
@@ -332,13 +356,19 @@ class TwoBodyLegs:
         out["spin"] = self._spin
         return out
 
+    @property
+    def backend(self) -> str:
+        """ "auto" (compiled kernels for single real states when numba imports), "numpy" or
+        "numba"."""
+        return self._backend
+
     def with_masses_scaled(self, factor: float) -> TwoBodyLegs:
         """A copy with every mass and inertia multiplied by ``factor`` (≥ 0) (e.g. 0)."""
         p = self.parameters()
         for k in PARAMETER_NAMES:
             if k not in ("cyl_com", "pis_com"):
                 p[k] = p[k] * float(factor)
-        return TwoBodyLegs(**p)
+        return TwoBodyLegs(**p, backend=self._backend)
 
     def __repr__(self) -> str:
         def f(a):
@@ -409,9 +439,60 @@ class TwoBodyLegs:
         return vc, vp
 
     # ------------------------------------------------------------------ the interface
+    def _compiled(self, kin: LegKinematics):
+        """(Ĩ, bias or None, unit-g gravity) from the numba kernel for one real state, cached
+        per kinematics bundle; None where the numpy path applies (batch, complex, no numba,
+        backend="numpy")."""
+        if self._backend == "numpy" or kin.L.ndim != 1 or kin.L.dtype != np.float64:
+            return None
+        c = self._cache
+        if c is not None and c[0] is kin:
+            return c[1]
+        K = _kernels()
+        if K is None:
+            return None
+        if self._lp is None:
+            e1 = self._e1()
+            lp = np.empty((6, 8))
+            lp[:, 0] = self._m_p
+            lp[:, 1] = self._pis_com
+            lp[:, 2] = self._cyl_mass * self._cyl_com**2 + self._Iperp
+            lp[:, 3] = self._Iax
+            lp[:, 4] = self._mcdc - self._mpdp
+            lp[:, 5:] = e1
+            self._lp = lp
+        tw = kin.v is not None
+        M = np.empty((6, 6))
+        h = np.empty(6)
+        Qg = np.empty(6)
+        info = np.zeros(2)
+        z = np.zeros((6, 3))
+        st = K.leg_terms(
+            np.ascontiguousarray(kin.q),
+            np.ascontiguousarray(kin.S),
+            np.ascontiguousarray(kin.Sdot) if tw else z,
+            np.ascontiguousarray(kin.v[:3]) if tw else z[0],
+            self._lp,
+            SPIN_SINGULAR if self._has_spin else -1.0,
+            tw,
+            M,
+            h,
+            Qg,
+            info,
+        )
+        if st != K.OK:
+            self._spin_terms(kin)  # raises the numpy path's error message
+            raise SingularityError(f"two-body leg kernel failed at this state (status {st})")
+        out = (M, h if tw else None, Qg)
+        self._cache = (kin, out)
+        return out
+
     def virtual_inertia(self, kin: LegKinematics) -> Array:
         """Σ_i m_p K^L_iᵀK^L_i + J_i K^θ_iᵀK^θ_i + I_ax ρ_iᵀρ_i (..., 6, 6) (module docstring;
         the legs' part of [Y12] eq. (17) for two-body legs), kg / kg·m / kg·m²."""
+        c = self._compiled(kin)
+        if c is not None:
+            return c[0].copy()
         KL, Kt = kin.KL, kin.Ktheta
         out = np.einsum("...k,...ki,...kj->...ij", self._m_p + 0.0 * kin.L, KL, KL)
         out = out + np.einsum("...k,...kai,...kaj->...ij", self._J(kin.L), Kt, Kt)
@@ -537,11 +618,17 @@ class TwoBodyLegs:
     def bias(self, kin: LegKinematics) -> Array:
         """G_legs v = Σ_i [q_i × f_i; f_i] (..., 6), f_i = M_a ω×(ω×q_i) + C_a ȧ_i, N·m | N."""
         kin.require_twist()
+        c = self._compiled(kin)
+        if c is not None:
+            return c[1].copy()
         f = self._bias_force(kin)
         return np.concatenate([np.sum(cross(kin.q, f), axis=-2), np.sum(f, axis=-2)], axis=-1)
 
     def gravity(self, kin: LegKinematics, g: float) -> Array:
         """−∂V_legs/∂pose on the twist = −Σ_i [q_i × ∇_a V_i; ∇_a V_i] (..., 6), N·m | N."""
+        c = self._compiled(kin)
+        if c is not None:
+            return g * c[2]
         f = self._grad_potential(kin, g)
         return -np.concatenate([np.sum(cross(kin.q, f), axis=-2), np.sum(f, axis=-2)], axis=-1)
 
@@ -574,3 +661,91 @@ class TwoBodyLegs:
             sig = self.spin_rate(kin)
             T = T + 0.5 * np.sum(self._Iax * sig**2, axis=-1)
         return T
+
+
+class CompiledForwardDynamics:
+    """``model.forward_dynamics`` for a model with :class:`TwoBodyLegs`, in one numba kernel.
+
+    The leg kinematics, the legs' and the platform's inertia, bias and gravity, the friction
+    (R_L on L̇, R_θ on θ̇), the K^L singularity test and the Cholesky solve of
+    :meth:`hexadyn.BondGraphModel.forward_dynamics` for one state, compiled
+    (:func:`hexadyn.dynamics._two_body_kernels.forward_dynamics`); the same results to
+    round-off (tests/test_two_body_fast.py). Parameters are copied at construction.
+
+    Parameters
+    ----------
+    model : hexadyn.BondGraphModel with TwoBodyLegs
+
+    Raises
+    ------
+    ParameterError
+        numba missing, or legs that are not two-body legs.
+
+    Examples
+    --------
+    >>> import hexadyn as hd
+    >>> model = hd.BondGraphModel(hd.preset("yildiz2012_twobody"))
+    >>> fd = CompiledForwardDynamics(model)
+    >>> h = model.platform.home
+    >>> F = model.holding_forces(h)
+    >>> bool(np.abs(fd(h, np.zeros(6), F)).max() < 1e-12)
+    True
+    """
+
+    def __init__(self, model) -> None:
+        from .model import SINGULAR_HADAMARD
+
+        K = _kernels()
+        if K is None:
+            raise ParameterError("CompiledForwardDynamics needs numba: pip install 'hexadyn[fast]'")
+        legs = model.legs
+        if not isinstance(legs, TwoBodyLegs):
+            raise ParameterError(
+                f"CompiledForwardDynamics needs TwoBodyLegs, got {type(legs).__name__}"
+            )
+        self._K = K
+        self._model = model
+        p = model.params
+        self._prm = np.r_[p.m_p, p.R_L, p.R_theta, p.g, np.asarray(p.I_P, float).reshape(9)]
+        e1 = legs._e1()
+        lp = np.empty((6, 8))
+        lp[:, 0] = legs._m_p
+        lp[:, 1] = legs._pis_com
+        lp[:, 2] = legs._cyl_mass * legs._cyl_com**2 + legs._Iperp
+        lp[:, 3] = legs._Iax
+        lp[:, 4] = legs._mcdc - legs._mpdp
+        lp[:, 5:] = e1
+        self._lp = lp
+        self._spin_tol = SPIN_SINGULAR if legs._has_spin else -1.0
+        self._had = SINGULAR_HADAMARD
+        self._b = np.ascontiguousarray(model.platform.base_points, dtype=float)
+        self._p = np.ascontiguousarray(model.platform.platform_points, dtype=float)
+        self._out = np.empty(6)
+        self._info = np.zeros(2)
+
+    def __call__(self, pose, twist: ArrayLike, leg_forces: ArrayLike) -> NDArray[np.float64]:
+        """[ω̇, ẗ] (6,), rad/s² and m/s², under motor leg forces (6,), N (as the model)."""
+        v = np.asarray(twist, dtype=float)
+        F = np.asarray(leg_forces, dtype=float)
+        if v.shape != (6,) or F.shape != (6,):
+            raise ParameterError("twist and leg_forces must have shape (6,)")
+        out = np.empty(6)
+        st = self._K.forward_dynamics(
+            pose.position,
+            pose.rotation,
+            v,
+            F,
+            self._b,
+            self._p,
+            self._prm,
+            self._lp,
+            self._spin_tol,
+            self._had,
+            out,
+            self._info,
+        )
+        if st != self._K.OK:
+            # the numpy model raises the detailed error (singular K^L, spin, ...)
+            self._model.forward_dynamics(pose, v, F)
+            raise SingularityError(f"two-body forward dynamics failed (status {st})")
+        return out
