@@ -76,6 +76,10 @@ def test_bad_input(model):
         hd.to_mjcf(model, timestep=0.0)
     with pytest.raises(hd.ParameterError, match="BondGraphModel"):
         hd.to_mjcf("model")
+    with pytest.raises(hd.ParameterError, match="I_P .*triangle"):
+        hd.to_mjcf(model.with_params(I_P=[0.01, 0.01, 0.05]))
+    # names are escaped
+    assert ET.fromstring(hd.to_mjcf(model, name='a "<b>"')).get("model") == 'a "<b>"'
 
 
 # ---------------------------------------------------------------------- with mujoco

@@ -91,3 +91,20 @@ def test_readme_two_body_example_runs(capsys):
     code = sec.split("```python", 1)[1].split("```", 1)[0]
     exec(compile(code, "README.md", "exec"), {})
     assert "3.64" in capsys.readouterr().out
+
+
+def test_cli_verify_file_and_unexportable_legs(tmp_path, capsys):
+    pytest.importorskip("mujoco")
+    from hexadyn.presets import preset_path
+
+    src = preset_path("yildiz2012_twobody").read_text(encoding="utf-8")
+    f = tmp_path / "rig.toml"
+    f.write_text(src.replace("cyl_mass = 0.44", "cyl_mass = [0.40, 0.41, 0.42, 0.43, 0.44, 0.45]"))
+    assert main(["verify", str(f), "--states", "3", "--duration", "0.02"]) == 0
+    out = capsys.readouterr().out
+    assert "cyl_mass=[0.4, 0.41" in out and "all residuals within bounds" in out
+    # massless pistons cannot go to MuJoCo: those rows are skipped, with the reason
+    f.write_text(src.replace("pis_mass = 0.135", "pis_mass = 0.0"))
+    assert main(["verify", str(f), "--states", "3", "--duration", "0.02"]) == 0
+    out = capsys.readouterr().out
+    assert "not exportable to MuJoCo" in out and "skipped" in out

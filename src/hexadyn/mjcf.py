@@ -25,6 +25,8 @@ exported: the motors take forces. Geoms are visual only (no contacts).
 
 from __future__ import annotations
 
+from xml.sax.saxutils import escape
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -128,7 +130,13 @@ def to_mjcf(model, *, name: str | None = None, timestep: float = 1e-4) -> str:
         raise ParameterError(
             "to_mjcf writes universal joints, which impose the leg spin: use spin=True"
         )
-    nm = name if name is not None else plat.name
+    lam = np.linalg.eigvalsh(np.asarray(p.I_P, dtype=float))
+    if lam[2] > (lam[0] + lam[1]) * (1 + 1e-12):
+        raise ParameterError(
+            f"platform inertia I_P (principal {lam.tolist()} kg m^2) breaks the triangle "
+            "inequality; MuJoCo rejects it"
+        )
+    nm = escape(name if name is not None else plat.name, {'"': "&quot;"})
     R_th, R_L = p.R_theta, p.R_L
     out: list[str] = []
     w = out.append

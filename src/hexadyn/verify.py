@@ -513,9 +513,13 @@ def verify(
             note = "mujoco not installed"
         else:
             mj_model = model.with_legs(tb).with_params(R_theta=0.0)
-            res = compare_with_mujoco(mj_model, states)
-            if not file_two_body:
-                note = "generic two-body test legs (the file has the papers' legs)"
+            try:
+                res = compare_with_mujoco(mj_model, states)
+            except ParameterError as exc:  # legs MuJoCo cannot take (e.g. a massless body)
+                note = f"not exportable to MuJoCo: {exc}"
+            else:
+                if not file_two_body:
+                    note = "generic two-body test legs (the file has the papers' legs)"
     else:
         note = "--no-mujoco"
     for nm, what, key, bound in names:
