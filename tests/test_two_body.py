@@ -71,9 +71,7 @@ def moved(pose, v, h):
 
 def models(plat):
     rng = np.random.default_rng(5)
-    axes = default_ujoint_axes(
-        plat.base_points, plat.home.position + plat.platform_points - plat.base_points
-    )
+    axes = default_ujoint_axes(plat.home.position + plat.platform_points - plat.base_points)
     tilted = axes + 0.3 * rng.normal(size=(6, 3))  # not perpendicular to the leg
     return {
         "rig": hd.BondGraphModel(plat, legs=TwoBodyLegs(**RIG)),
@@ -406,7 +404,7 @@ def test_default_axis_vertical_leg_falls_back_to_ex():
     lv = np.array(
         [[0, 0, 0.4], [0.1, 0, 0.4], [0, 0.1, 0.4], [0, 0, 1], [-0.1, 0, 0.4], [0, -1, 1]]
     )
-    e = default_ujoint_axes(np.zeros((6, 3)), lv)
+    e = default_ujoint_axes(lv)
     assert np.array_equal(e[0], [1, 0, 0]) and np.array_equal(e[3], [1, 0, 0])
     assert np.allclose(e[1], [0, -1, 0]) and np.allclose(np.linalg.norm(e, axis=1), 1)
 
@@ -455,7 +453,7 @@ def test_leg_parallel_to_first_axis_is_singular(plat):
     # e₁ of leg 1 along the leg itself at home: rejected when the model is built
     h = plat.home
     lv = h.position + plat.platform_points @ h.rotation.T - plat.base_points
-    axes = default_ujoint_axes(plat.base_points, lv)
+    axes = default_ujoint_axes(lv)
     bad = axes.copy()
     bad[0] = lv[0]
     with pytest.raises(hd.SingularityError, match="leg 1 is .*parallel to its first universal"):

@@ -75,7 +75,7 @@ def test_kernel_errors():
     lv = h.position + plat.platform_points @ h.rotation.T - plat.base_points
     from hexadyn.dynamics.two_body import default_ujoint_axes
 
-    axes = default_ujoint_axes(plat.base_points, lv)
+    axes = default_ujoint_axes(lv)
     pose = hd.Pose.from_matrix(h.position + [0.01, 0.0, 0.0], h.rotation)
     lv2 = pose.position + plat.platform_points @ pose.rotation.T - plat.base_points
     axes[3] = lv2[3]

@@ -144,7 +144,7 @@ def _unit_axes(value: ArrayLike) -> NDArray[np.float64]:
     return e
 
 
-def default_ujoint_axes(base_points: ArrayLike, home_leg_vectors: ArrayLike) -> NDArray:
+def default_ujoint_axes(home_leg_vectors: ArrayLike) -> NDArray:
     """The spec's default first universal-joint axes e₁ (6, 3) (two-body-leg.md, errata).
 
     e₁ = normalize(u_home × e_z): horizontal and perpendicular to the home leg; e_x where the
@@ -152,10 +152,8 @@ def default_ujoint_axes(base_points: ArrayLike, home_leg_vectors: ArrayLike) -> 
 
     Parameters
     ----------
-    base_points : (6, 3)  b_i, m (unused; kept for a uniform signature)
     home_leg_vectors : (6, 3)  l_i = a_i − b_i at the home pose, m
     """
-    del base_points
     lvec = np.asarray(home_leg_vectors, dtype=float)
     u = lvec / np.linalg.norm(lvec, axis=1)[:, None]
     e = np.cross(u, [0.0, 0.0, 1.0])
@@ -330,7 +328,7 @@ class TwoBodyLegs:
         a = home.position + np.asarray(platform.platform_points) @ home.rotation.T
         lvec = a - np.asarray(platform.base_points)
         if new._axes is None:
-            new._axes = default_ujoint_axes(platform.base_points, lvec)
+            new._axes = default_ujoint_axes(lvec)
             new._axes.setflags(write=False)
         u = lvec / np.linalg.norm(lvec, axis=1)[:, None]
         new._check_spin(np.sum(u * new._axes, axis=1))
