@@ -3,8 +3,10 @@
 2 s of each scenario on ``yildiz2012`` from home (holding currents), ``simulate`` with Radau
 at rtol 1e-8, atol 1e-10, the model's exact (complex-step) Jacobian and the two energy
 states; no end stops, so every run covers the full 2 s. Real-time factor = simulated time /
-wall time. Also the cost of one rhs and one power evaluation (what each solver call spends)
-and the papers' fixed 1e-4 s step over 0.1 s. About 10 s in all on the 2-core machine.
+wall time. The same runs with the compiled model of ``hexadyn.fast`` (``compile_model``; its
+``rhs_aug`` gives the rhs and both energy rates in one call) where numba is there. Also the
+cost of one rhs and one power evaluation (what each solver call spends) and the papers' fixed
+1e-4 s step over 0.1 s. About 15 s in all on the 2-core machine.
 """
 
 from __future__ import annotations
@@ -56,6 +58,28 @@ def run() -> list[tuple[str, str, str]]:
                 TARGET,
             )
         )
+    try:  # the compiled model of the performance layer, through the same simulate()
+        from hexadyn.fast.model import compile_model
+
+        fast = compile_model(model)
+    except Exception as exc:  # numba missing or the layer absent: say so, keep the table
+        rows.append(("simulate with a compiled model", f"unavailable: {exc}", ""))
+        fast = None
+    if fast is not None and getattr(fast, "backend", "") == "numba":
+        simulate(fast, x0, u, 0.01)  # compile / warm-up
+        for n in (1, 2, 3, 4):
+            t0 = time.perf_counter()
+            res = simulate(
+                fast, x0, scenario(n).inputs, 2.0, rtol=1e-8, atol=1e-10, stop_at_stroke=False
+            )
+            wall = time.perf_counter() - t0
+            rows.append(
+                (
+                    f"scenario {n}, 2 s, Radau rtol 1e-8, compiled model (hexadyn.fast)",
+                    f"{wall:.3f} s wall = {res.duration / wall:.0f}x real time",
+                    TARGET,
+                )
+            )
     t0 = time.perf_counter()
     res = simulate(model, x0, u, 0.1, fixed_step=1e-4, fixed_method="rk4")
     wall = time.perf_counter() - t0

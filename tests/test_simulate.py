@@ -419,3 +419,18 @@ def test_fixed_step_one_second(model, x0):
     ref = simulate(model, x0, [3.662] * 6, 1.0, rtol=1e-11, atol=1e-13, t_eval=t_eval)
     fix = simulate(model, x0, [3.662] * 6, 1.0, fixed_step=1e-4, fixed_method="rk4", t_eval=t_eval)
     assert np.max(np.abs(fix.leg_lengths - ref.leg_lengths)) <= 1e-6
+
+
+def test_compiled_model_through_simulate(model, x0):
+    """A model with ``rhs_aug`` (hexadyn.fast's compiled twin) gives the same run."""
+    pytest.importorskip("numba")
+    from hexadyn.fast.model import compile_model
+
+    fast = compile_model(model)
+    if getattr(fast, "backend", "") != "numba":
+        pytest.skip("compiled backend unavailable")
+    t_eval = np.linspace(0.0, 0.5, 11)
+    a = simulate(model, x0, scenario(2).inputs, 0.5, t_eval=t_eval)
+    b = simulate(fast, x0, scenario(2).inputs, 0.5, t_eval=t_eval)
+    assert np.max(np.abs(a.leg_lengths - b.leg_lengths)) <= 1e-10
+    assert b.energy_balance() <= 1e-8

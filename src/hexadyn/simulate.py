@@ -627,8 +627,11 @@ def _power(model, x, u, mode) -> tuple[float, float]:
     if mode == "force":
         parts = _power_parts(model, x, u, mode)
         return parts[0], parts[3]
-    p = _parts(model.power(x, u), _POWER_NAMES)
-    return p[0], p[3]
+    p = model.power(x, u)
+    if hasattr(p, "dissipation"):  # hexadyn.dynamics.Power
+        return float(p.input), float(p.dissipation)
+    q = _parts(p, _POWER_NAMES)
+    return q[0], q[3]
 
 
 def _power_parts(model, x, u, mode) -> list[float]:
@@ -695,6 +698,9 @@ class _Problem:
         self.mode = mode
         self.cond_limit = cond_limit
         self.rhs = model.rhs_force if mode == "force" else model.rhs
+        self.rhs_aug = getattr(model, "rhs_aug", None)
+        self.mode_code = 1 if mode == "force" else 0
+        self.constant = schedule.values if isinstance(schedule, Constant) else None
         self.nfev = 0
         self.njev = 0
         self._cache_key: bytes | None = None
@@ -708,13 +714,15 @@ class _Problem:
     def u(self, t, x):
         if t >= self.seg_end:
             t = math.nextafter(self.seg_end, -math.inf)
+        if self.constant is not None:  # validated once (Constant checks its values)
+            return self.constant
         u = np.asarray(self.schedule(t, x[:N_STATE]), dtype=float)
         if u.shape != (6,):
             raise _Stop(
                 StopEvent("error", t),
                 f"input returned shape {u.shape} at t = {t:.6f} s, expected six values",
             )
-        if not np.all(np.isfinite(u)):
+        if not math.isfinite(u.sum()):
             k = int(np.flatnonzero(~np.isfinite(u))[0])
             raise _Stop(
                 StopEvent("non-finite", t, leg=k + 1),
@@ -723,22 +731,24 @@ class _Problem:
         return u
 
     def f(self, t, y):
+        """[dx/dt (19), P_in, P_diss] (21,). Uses the model's ``rhs_aug(x, u, mode)`` when it
+        has one (compiled models: one call), else ``rhs``/``rhs_force`` and ``power``."""
         self.nfev += 1
-        x = y[:N_STATE]
-        if not np.all(np.isfinite(y)):
+        if not math.isfinite(y.sum()):
             k = int(np.flatnonzero(~np.isfinite(y))[0])
             raise _Stop(
                 StopEvent("non-finite", t),
                 f"the state became non-finite (entry {k}) at t = {t:.6f} s",
             )
+        x = y[:N_STATE]
         u = self.u(t, y)
-        dx = np.asarray(self.rhs(t, x, u), dtype=float)
-        p_in, p_diss = _power(self.model, x, u, self.mode)
-        out = np.empty(N_STATE + 2)
-        out[:N_STATE] = dx
-        out[E_IN] = p_in
-        out[E_DISS] = p_diss
-        if not np.all(np.isfinite(out)):
+        if self.rhs_aug is not None:
+            out = self.rhs_aug(x, u, self.mode_code)
+        else:
+            out = np.empty(N_STATE + 2)
+            out[:N_STATE] = self.rhs(t, x, u)
+            out[E_IN], out[E_DISS] = _power(self.model, x, u, self.mode)
+        if not math.isfinite(out.sum()):
             raise _Stop(
                 StopEvent("non-finite", t),
                 f"the model returned non-finite derivatives at t = {t:.6f} s",
