@@ -128,6 +128,13 @@ def test_leg_spin_matches_mujoco(model):
         assert np.abs(wl - mech.leg_angular_velocities()).max() <= 1e-13 * np.abs(wl).max()
         sig = m.legs.spin_rate(m.leg_kinematics(pose, tw))
         assert np.abs(sig).max() > 1e-3  # the spin is really exercised
+        # both bodies turn together; COM velocities as the spec's v_c, v_p
+        wp, vp_mj = mech.body_velocities("pis")
+        _, vc_mj = mech.body_velocities("cyl")
+        vc, vp = m.legs.body_com_velocities(m.leg_kinematics(pose, tw))
+        assert np.abs(wp - wl).max() <= 1e-13 * np.abs(wl).max()
+        assert np.abs(vc - vc_mj).max() <= 1e-13 * np.abs(vc).max()
+        assert np.abs(vp - vp_mj).max() <= 1e-13 * np.abs(vp).max()
 
 
 def test_no_spin_model_disagrees_with_mujoco(model):

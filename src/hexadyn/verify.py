@@ -324,16 +324,22 @@ class MujocoMechanism:
         fv = self._free_v
         return np.r_[R @ qacc[fv + 3 : fv + 6], qacc[fv : fv + 3]]
 
-    def leg_angular_velocities(self) -> NDArray:
-        """Cylinder angular velocities (6, 3), rad/s, world frame (MuJoCo's)."""
+    def body_velocities(self, body: str) -> tuple[NDArray, NDArray]:
+        """(angular velocities, COM velocities) (6, 3) of the bodies ``cyl`` or ``pis`` 1..6,
+        rad/s and m/s, world frame (MuJoCo's mj_objectVelocity at the body COM)."""
         mj, m, d = self.mujoco, self.m, self.d
-        out = np.zeros((6, 3))
+        w = np.zeros((6, 3))
+        v = np.zeros((6, 3))
         res = np.zeros(6)
         for k in range(6):
-            b = mj.mj_name2id(m, mj.mjtObj.mjOBJ_BODY, f"cyl{k + 1}")
+            b = mj.mj_name2id(m, mj.mjtObj.mjOBJ_BODY, f"{body}{k + 1}")
             mj.mj_objectVelocity(m, d, mj.mjtObj.mjOBJ_BODY, b, res, 0)
-            out[k] = res[:3]
-        return out
+            w[k], v[k] = res[:3], res[3:]
+        return w, v
+
+    def leg_angular_velocities(self) -> NDArray:
+        """Cylinder angular velocities (6, 3), rad/s, world frame (MuJoCo's)."""
+        return self.body_velocities("cyl")[0]
 
 
 def _rel(a: NDArray, b: NDArray) -> float:

@@ -437,6 +437,18 @@ class TwoBodyLegs:
         return vc, vp
 
     # ------------------------------------------------------------------ the interface
+    def _leg_table(self) -> NDArray[np.float64]:
+        """The kernels' per-leg table (6, 8): [m_p, d_p, m_c d_c² + I⊥, I_ax, m_c d_c − m_p d_p,
+        e₁]."""
+        lp = np.empty((6, 8))
+        lp[:, 0] = self._m_p
+        lp[:, 1] = self._pis_com
+        lp[:, 2] = self._cyl_mass * self._cyl_com**2 + self._Iperp
+        lp[:, 3] = self._Iax
+        lp[:, 4] = self._mcdc - self._mpdp
+        lp[:, 5:] = self._e1()
+        return lp
+
     def _compiled(self, kin: LegKinematics):
         """(Ĩ, bias or None, unit-g gravity) from the numba kernel for one real state, cached
         per kinematics bundle; None where the numpy path applies (batch, complex, no numba,
@@ -450,15 +462,7 @@ class TwoBodyLegs:
         if K is None:
             return None
         if self._lp is None:
-            e1 = self._e1()
-            lp = np.empty((6, 8))
-            lp[:, 0] = self._m_p
-            lp[:, 1] = self._pis_com
-            lp[:, 2] = self._cyl_mass * self._cyl_com**2 + self._Iperp
-            lp[:, 3] = self._Iax
-            lp[:, 4] = self._mcdc - self._mpdp
-            lp[:, 5:] = e1
-            self._lp = lp
+            self._lp = self._leg_table()
         tw = kin.v is not None
         M = np.empty((6, 6))
         h = np.empty(6)
@@ -705,15 +709,7 @@ class CompiledForwardDynamics:
         self._model = model
         p = model.params
         self._prm = np.r_[p.m_p, p.R_L, p.R_theta, p.g, np.asarray(p.I_P, float).reshape(9)]
-        e1 = legs._e1()
-        lp = np.empty((6, 8))
-        lp[:, 0] = legs._m_p
-        lp[:, 1] = legs._pis_com
-        lp[:, 2] = legs._cyl_mass * legs._cyl_com**2 + legs._Iperp
-        lp[:, 3] = legs._Iax
-        lp[:, 4] = legs._mcdc - legs._mpdp
-        lp[:, 5:] = e1
-        self._lp = lp
+        self._lp = legs._leg_table()
         self._spin_tol = SPIN_SINGULAR if legs._has_spin else -1.0
         self._had = SINGULAR_HADAMARD
         self._b = np.ascontiguousarray(model.platform.base_points, dtype=float)
