@@ -103,11 +103,16 @@ def test_loads_home_and_hold(model):
     assert np.allclose(d.ctrl, F, rtol=1e-12)
 
 
-@pytest.mark.parametrize("which", ["preset", "per_leg"])
+@pytest.mark.parametrize("which", ["preset", "per_leg", "per_leg_numpy"])
 def test_rigid_solve_agrees(model, which):
     """≥ 50 random workspace states: forward dynamics = MuJoCo's rigid solve to ≤ 1e-9 rel."""
     pytest.importorskip("mujoco")
-    m = model if which == "preset" else model.with_legs(per_leg_legs(3))
+    if which == "preset":
+        m = model
+    elif which == "per_leg":
+        m = model.with_legs(per_leg_legs(3))
+    else:  # the numpy formulas (the reference), not the numba leg kernel
+        m = model.with_legs(hd.TwoBodyLegs(**per_leg_legs(3).parameters(), backend="numpy"))
     m = m.with_params(R_theta=0.0)  # R_L maps exactly to slide damping, R_θ does not
     states = random_states(m.platform, 50, seed=1, twist_scale=2.0)
     res = compare_with_mujoco(m, states)

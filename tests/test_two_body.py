@@ -400,6 +400,20 @@ def test_file_section_per_leg_values_and_axes():
         hd.BondGraphModel(plat)
 
 
+def test_default_axes_follow_the_platform():
+    a, b = hd.preset("yildiz2012"), hd.preset("generic66")
+    ma = hd.BondGraphModel(a, legs=TwoBodyLegs(**RIG))
+    mb = hd.BondGraphModel(b, legs=ma.legs)  # legs bound to a, reused on b
+    for plat, m in ((a, ma), (b, mb)):
+        h = plat.home
+        lv = h.position + plat.platform_points @ h.rotation.T - plat.base_points
+        assert np.allclose(m.legs.ujoint_axis, default_ujoint_axes(lv), rtol=0, atol=1e-15)
+    assert not np.allclose(ma.legs.ujoint_axis, mb.legs.ujoint_axis)
+    assert ma.legs.parameters()["ujoint_axis"] is None
+    given = TwoBodyLegs(**RIG, ujoint_axis=[0.0, 1.0, 0.0])
+    assert np.array_equal(hd.BondGraphModel(b, legs=given).legs.ujoint_axis, [[0, 1, 0]] * 6)
+
+
 def test_default_axis_vertical_leg_falls_back_to_ex():
     lv = np.array(
         [[0, 0, 0.4], [0.1, 0, 0.4], [0, 0.1, 0.4], [0, 0, 1], [-0.1, 0, 0.4], [0, -1, 1]]

@@ -265,6 +265,7 @@ class TwoBodyLegs:
             raise ParameterError(f"spin must be True or False, got {spin!r}")
         self._spin = bool(spin)
         self._axes = None if ujoint_axis is None else _unit_axes(ujoint_axis)
+        self._axes_given = ujoint_axis is not None  # else: the default, per platform
         if backend not in ("auto", "numpy", "numba"):
             raise ParameterError(f"backend = {backend!r}; expected 'auto', 'numpy' or 'numba'")
         if backend == "numba" and _kernels() is None:
@@ -317,7 +318,7 @@ class TwoBodyLegs:
         new._lp = None
         home = platform.home
         if home is None:
-            if self._axes is None:
+            if not self._axes_given:
                 raise ParameterError(
                     "TwoBodyLegs(ujoint_axis=None) takes its default axes at the platform's "
                     "home pose, and this platform has none: give ujoint_axis (6, 3)"
@@ -327,7 +328,7 @@ class TwoBodyLegs:
             raise ParameterError("platform home must be a single pose")
         a = home.position + np.asarray(platform.platform_points) @ home.rotation.T
         lvec = a - np.asarray(platform.base_points)
-        if new._axes is None:
+        if not new._axes_given:  # (re)computed for this platform
             new._axes = default_ujoint_axes(lvec)
             new._axes.setflags(write=False)
         u = lvec / np.linalg.norm(lvec, axis=1)[:, None]
@@ -346,11 +347,13 @@ class TwoBodyLegs:
         return self._spin
 
     def parameters(self) -> dict[str, Any]:
-        """All parameters as a dict of (6,) arrays (plus spin, lengths, ujoint_axis)."""
+        """All parameters as a dict of (6,) arrays, plus spin, the lengths (or None) and
+        ujoint_axis as given (None: the spec default, taken per platform by :meth:`bind`);
+        ``TwoBodyLegs(**legs.parameters())`` rebuilds the legs."""
         out: dict[str, Any] = {k: np.array(getattr(self, "_" + k)) for k in PARAMETER_NAMES}
         out["cyl_length"] = None if self._cyl_length is None else np.array(self._cyl_length)
         out["pis_length"] = None if self._pis_length is None else np.array(self._pis_length)
-        out["ujoint_axis"] = None if self._axes is None else np.array(self._axes)
+        out["ujoint_axis"] = np.array(self._axes) if self._axes_given else None
         out["spin"] = self._spin
         return out
 
