@@ -434,3 +434,22 @@ def test_compiled_model_through_simulate(model, x0):
     b = simulate(fast, x0, scenario(2).inputs, 0.5, t_eval=t_eval)
     assert np.max(np.abs(a.leg_lengths - b.leg_lengths)) <= 1e-10
     assert b.energy_balance() <= 1e-8
+
+
+def test_more_bad_arguments(model, x0, tmp_path):
+    with pytest.raises(SimulationError, match="max_step must be a positive number, got -1"):
+        simulate(model, x0, [3.0] * 6, 1.0, max_step=-1.0)
+    with pytest.raises(SimulationError, match="t_eval must be strictly increasing"):
+        simulate(model, x0, [3.0] * 6, 1.0, t_eval=[0.0, 0.5, 0.2])
+    with pytest.raises(SimulationError, match="fixed_step must be a positive time"):
+        simulate(model, x0, [3.0] * 6, 1.0, fixed_step=0.0)
+    with pytest.raises(SimulationError, match="mode must be 'voltage' or 'force'"):
+        simulate(model, x0, [3.0] * 6, 1.0, mode="current")
+    with pytest.raises(StateError, match="input at t0 = 0 s must have six entries"):
+        simulate(model, x0, lambda t, x: np.zeros(4), 1.0)
+    forces = tmp_path / "forces.csv"
+    forces.write_text("t,F1,F2,F3,F4,F5,F6\n0,3,3,3,3,3,3\n1,3,3,3,3,3,3\n")
+    with pytest.raises(StateError, match="the inputs are forces but mode is 'voltage'"):
+        simulate(model, x0, str(forces), 1.0)
+    res = simulate(model, x0, str(forces), 0.01, mode="force")
+    assert res.mode == "force" and res.status == 0

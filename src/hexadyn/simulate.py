@@ -903,7 +903,8 @@ def simulate(
         raise SimulationError(f"mode must be 'voltage' or 'force', got {mode!r}")
     t0, t1 = _validate_span(t_span)
     x0 = _validate_x0(model, x0)
-    schedule = as_input(inputs, kind=mode)
+    # a CSV path says itself what it holds (V or F columns); the mode must then match
+    schedule = as_input(inputs, kind=None if isinstance(inputs, str | Path) else mode)
     if schedule.kind is not None and schedule.kind != mode:
         raise StateError(
             f"the inputs are {schedule.kind}s but mode is {mode!r}; "
@@ -916,11 +917,12 @@ def simulate(
                 f"{schedule.source}: the series covers {lo:.6g}–{hi:.6g} s but the run needs "
                 f"{t0:.6g}–{t1:.6g} s (shorten the duration or pass hold=True)"
             )
-    u0 = np.asarray(schedule(t0, x0), dtype=float)
-    _six("input at t0", u0) if u0.shape == (6,) else _six("input at t0", u0)
-    for name, v in (("rtol", rtol), ("atol", atol)):
-        if not (np.isscalar(v) and math.isfinite(v) and v > 0):
+    _six(f"input at t0 = {t0:g} s", schedule(t0, x0))
+    for name, v in (("rtol", rtol), ("atol", atol), ("max_step", max_step)):
+        if not (np.isscalar(v) and not math.isnan(v) and v > 0):
             raise SimulationError(f"{name} must be a positive number, got {v!r}")
+    if first_step is not None and not (math.isfinite(first_step) and first_step > 0):
+        raise SimulationError(f"first_step must be a positive time in s, got {first_step!r}")
     if fixed_step is None:
         if method not in SOLVERS:
             raise SimulationError(
@@ -970,7 +972,11 @@ def simulate(
     elif t_eval is not None:
         t_out = np.asarray(t_eval, dtype=float).reshape(-1)
         if t_out.size == 0 or np.any(np.diff(t_out) <= 0) or t_out[0] < t0 or t_out[-1] > t1:
-            raise SimulationError("t_eval must be increasing and inside t_span")
+            raise SimulationError(
+                f"t_eval must be strictly increasing inside t_span = ({t0:g}, {t1:g}) s, got "
+                f"{t_out.size} times from {t_out.min() if t_out.size else 'none'} to "
+                f"{t_out.max() if t_out.size else 'none'} s"
+            )
     else:
         t_out = None
 
