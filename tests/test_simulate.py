@@ -453,3 +453,17 @@ def test_more_bad_arguments(model, x0, tmp_path):
         simulate(model, x0, str(forces), 1.0)
     res = simulate(model, x0, str(forces), 0.01, mode="force")
     assert res.mode == "force" and res.status == 0
+
+
+@pytest.mark.parametrize("fixed_method", ["rk4", "radau5"])
+def test_fixed_step_stroke_stop_located_like_adaptive(model, fixed_method):
+    """The fixed-step schemes locate a stroke stop inside a step (partial steps) to the
+    same time as the adaptive run."""
+    x0 = model.state(model.platform.forward_kinematics(np.full(6, 0.3503)))
+    ref = simulate(model, x0, [1.0] * 6, 0.2, rtol=1e-10, atol=1e-12)
+    fix = simulate(model, x0, [1.0] * 6, 0.2, fixed_step=1e-4, fixed_method=fixed_method)
+    assert ref.status == fix.status == 1 and fix.stop_event.kind == "stroke_min"
+    assert fix.stop_event.legs == (1, 2, 3, 4, 5, 6)
+    assert fix.stop_event.time == pytest.approx(ref.stop_event.time, abs=1e-9)
+    assert fix.stop_event.time % 1e-4 > 1e-7  # inside a step, not at a step end
+    np.testing.assert_allclose(fix.leg_lengths[-1], 0.35, atol=1e-12)
