@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
 import hexadyn as hd
@@ -485,3 +487,40 @@ def test_leg_parallel_to_first_axis_is_singular(plat):
     with pytest.raises(hd.SingularityError, match="leg 4"):
         model.rhs(0.0, x, np.zeros(6))
     assert QUAT.start == 3  # layout used above
+
+
+# ---------------------------------------------------------------------- property test
+@settings(max_examples=40)
+@given(
+    seed=st.integers(0, 2**31 - 1),
+    spin=st.booleans(),
+    tilt=st.floats(0.0, 0.8),
+    twist=st.floats(0.01, 3.0),
+)
+def test_property_kane_and_power(seed, spin, tilt, twist):
+    """Random legs, axes, poses and twists: the model equals the per-body Kane reference and
+    d(KE + PE)/dt = Σ F·L̇ (no friction)."""
+    plat = hd.preset("yildiz2012")
+    rng = np.random.default_rng(seed)
+    lv = plat.home.position + plat.platform_points - plat.base_points
+    axes = default_ujoint_axes(lv) + tilt * rng.normal(size=(6, 3))
+    legs = per_leg_legs(seed % 1000, ujoint_axis=axes, spin=spin)
+    try:
+        model = hd.BondGraphModel(plat, legs=legs, R_L=0.0, R_theta=0.0)
+    except hd.SingularityError:  # a random axis along a home leg: rejected, fine
+        return
+    pose = random_pose(plat, rng)
+    v = twist * rng.normal(size=6)
+    F = rng.normal(0, 5, 6)
+    kin = model.leg_kinematics(pose, v)
+    Mr, hr = kane_reference(model.legs, kin, G)
+    M = model.legs.virtual_inertia(kin)
+    hm = model.legs.bias(kin) - model.legs.gravity(kin, G)
+    assert np.abs(M - Mr).max() <= 1e-12 * np.abs(Mr).max()
+    assert np.abs(hm - hr).max() <= 1e-12 * np.abs(hr).max()
+    vd = model.forward_dynamics(pose, v, F)
+    kin_c, Vc = _energy_cs(model, pose, v, 1j * H)
+    dT = v @ model.virtual_inertia(pose) @ vd + 0.5 * v @ (model._mass(kin_c).imag / H) @ v
+    PF = F @ kin.Ldot
+    dV = Vc.imag / H
+    assert abs(dT + dV - PF) <= 1e-11 * max(abs(dT), abs(dV), abs(PF))

@@ -108,3 +108,9 @@ def test_cli_verify_file_and_unexportable_legs(tmp_path, capsys):
     assert main(["verify", str(f), "--states", "3", "--duration", "0.02"]) == 0
     out = capsys.readouterr().out
     assert "not exportable to MuJoCo" in out and "skipped" in out
+
+
+def test_cli_verify_no_mujoco(capsys):
+    assert main(["verify", "yildiz2012", "--states", "2", "--duration", "0.02", "--no-mujoco"]) == 0
+    out = capsys.readouterr().out
+    assert out.count("skipped") == 4 and "power balance (run)" in out
