@@ -76,11 +76,44 @@ def matrix_from_angles(angles: ArrayLike, convention: str = "xyz") -> NDArray[np
     return R
 
 
+def _as_matrices(R: ArrayLike) -> NDArray[np.float64]:
+    """R as a float array (..., 3, 3) with finite entries, else :class:`KinematicsError`
+    (scipy would raise a bare ``LinAlgError: SVD did not converge`` on NaN)."""
+    try:
+        a = np.asarray(R, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise KinematicsError(f"rotation matrix must be numeric: {exc}") from exc
+    if a.shape[-2:] != (3, 3):
+        raise KinematicsError(f"rotation matrix must have shape (3, 3) or (N, 3, 3), got {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise KinematicsError("rotation matrix must be finite (it has NaN/inf entries)")
+    return a
+
+
 def angles_from_matrix(R: ArrayLike, convention: str = "xyz") -> NDArray[np.float64]:
-    """Angles (radians) of a rotation matrix in a named convention; inverse of
-    :func:`matrix_from_angles` away from gimbal lock (middle angle ±π/2)."""
+    """Angles (radians) of a rotation matrix in a named convention.
+
+    The inverse of :func:`matrix_from_angles` away from gimbal lock (middle angle ±π/2);
+    conventions as in the module doc (spec yildiz-model.md §0–§1).
+
+    Parameters
+    ----------
+    R : array_like, shape (3, 3) or (N, 3, 3)
+        Rotation matrices, platform → base; finite.
+    convention : {"xyz", "paper", "zyx"}
+
+    Returns
+    -------
+    ndarray, shape (3,) or (N, 3)
+        Angles in radians, ordered as the convention names them.
+
+    Raises
+    ------
+    KinematicsError
+        Unknown convention, wrong shape or non-finite entries.
+    """
     convention = _check_convention(convention)
-    R = np.asarray(R, dtype=float)
+    R = _as_matrices(R)
     if convention == "paper":
         R = np.swapaxes(R, -1, -2)
     rot = Rotation.from_matrix(R)
@@ -171,8 +204,17 @@ def cross(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]
 
 
 def exp_so3(phi: ArrayLike) -> NDArray[np.float64]:
-    """exp([φ]×) for rotation vectors φ (..., 3), radians (Rodrigues)."""
-    return Rotation.from_rotvec(np.asarray(phi, dtype=float)).as_matrix()
+    """exp([φ]×) for rotation vectors φ, shape (3,) or (N, 3), radians (Rodrigues).
+
+    Returns the rotation matrices, shape (3, 3) or (N, 3, 3); non-finite φ raises
+    :class:`KinematicsError` (scipy would return NaN matrices silently).
+    """
+    a = np.asarray(phi, dtype=float)
+    if a.shape[-1:] != (3,):
+        raise KinematicsError(f"rotation vector must have shape (3,) or (N, 3), got {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise KinematicsError(f"rotation vector must be finite, got {a.tolist()}")
+    return Rotation.from_rotvec(a).as_matrix()
 
 
 def quat_multiply_wxyz(p: NDArray[np.float64], q: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -186,9 +228,31 @@ def quat_multiply_wxyz(p: NDArray[np.float64], q: NDArray[np.float64]) -> NDArra
 
 
 def matrix_from_quat_wxyz(q: ArrayLike) -> NDArray[np.float64]:
-    """Rotation matrix from a scalar-first quaternion (w, x, y, z); q need not be unit."""
+    """Rotation matrix from a scalar-first quaternion (w, x, y, z); q need not be unit.
+
+    Parameters
+    ----------
+    q : array_like, shape (4,) or (N, 4)
+        Quaternions (w, x, y, z), normalised here; finite and non-zero.
+
+    Returns
+    -------
+    ndarray, shape (3, 3) or (N, 3, 3)
+        R(q/|q|), platform → base.
+
+    Raises
+    ------
+    KinematicsError
+        A non-finite or zero quaternion (which would otherwise give a NaN matrix silently).
+    """
     q = np.asarray(q, dtype=float)
     n = np.sqrt(np.sum(q * q, axis=-1, keepdims=True))
+    if not (np.all(np.isfinite(n)) and np.all(n > 0.0)):
+        bad = ~(np.isfinite(n) & (n > 0.0))[..., 0]
+        raise KinematicsError(
+            f"quaternion (w, x, y, z) must be finite and non-zero, got "
+            f"{np.atleast_2d(q)[np.atleast_1d(bad)][0].tolist()}"
+        )
     w, x, y, z = np.moveaxis(q / n, -1, 0)
     R = np.empty(q.shape[:-1] + (3, 3))
     R[..., 0, 0] = 1 - 2 * (y * y + z * z)
@@ -204,8 +268,12 @@ def matrix_from_quat_wxyz(q: ArrayLike) -> NDArray[np.float64]:
 
 
 def quat_wxyz_from_matrix(R: ArrayLike) -> NDArray[np.float64]:
-    """Scalar-first unit quaternion (w ≥ 0) of a rotation matrix."""
-    xyzw = Rotation.from_matrix(np.asarray(R, dtype=float)).as_quat()
+    """Scalar-first unit quaternion (w ≥ 0) of a rotation matrix.
+
+    R : array_like, shape (3, 3) or (N, 3, 3), finite (else :class:`KinematicsError`);
+    returns shape (4,) or (N, 4), (w, x, y, z).
+    """
+    xyzw = Rotation.from_matrix(_as_matrices(R)).as_quat()
     wxyz = np.concatenate([xyzw[..., 3:], xyzw[..., :3]], axis=-1)
     sign = np.where(wxyz[..., :1] < 0, -1.0, 1.0)
     return wxyz * sign
