@@ -34,16 +34,27 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
 import numpy as np
+
+try:
+    import numba as nb
+
+    _jit = nb.njit(cache=True, nogil=True)
+    _pjit = nb.njit(cache=True, parallel=True, nogil=True)
+    prange = nb.prange
+except ImportError:  # importable without numba (doctest collection); never called then
+
+    def _jit(f):
+        return f
+
+    _pjit = _jit
+    prange = range
 
 N_PRM = 20
 H_CS = 1e-30
 SINGULAR_HADAMARD = 1e-12
 
 OK, BAD_STATE, BAD_INPUT, ZERO_QUAT, SINGULAR_KL, NOT_PD, ZERO_LEG = range(7)
-
-_jit = nb.njit(cache=True, fastmath=False, nogil=True)
 
 
 @_jit
@@ -311,38 +322,58 @@ def _check_inputs(x, u):
     return OK, 0
 
 
+#: size of the real info vector ``ws`` of :func:`rhs` (ws[0] returns the info value)
+N_WS = 2
+#: size of the packed data vector of the Python entry points: b (18), p (18), prm (20)
+N_DATA = 56
+BAD_SHAPE = 7
+
+
 @_jit
-def rhs(x, u, b, p, prm, mode, dx, info):
-    """Checked real rhs: status; ``info[0]`` the bad index or the Hadamard ratio."""
+def rhs(x, u, b, p, prm, mode, dx, ws):
+    """Checked real rhs: status; ``ws[0]`` the bad index or the Hadamard ratio."""
     st, k = _check_inputs(x, u)
     if st != OK:
-        info[0] = k
+        ws[0] = k
         return st
+    # fresh scratch: cheaper than views into ws (LLVM then knows nothing aliases dx)
     R = np.empty((3, 3))
-    Ld = np.empty(6)
-    F = np.empty(6)
     KL = np.empty((6, 6))
     M = np.empty((6, 6))
-    r = np.empty(6)
-    acc = np.empty(6)
-    st = _rhs_core(x, u, b, p, prm, mode, dx, R, Ld, F, KL, M, r, acc)
+    st = _rhs_core(
+        x, u, b, p, prm, mode, dx, R, np.empty(6), np.empty(6), KL, M, np.empty(6), np.empty(6)
+    )
     if st != OK:
         return st
     h = _hadamard(KL)
-    info[0] = h
+    ws[0] = h
     if not h >= SINGULAR_HADAMARD:
         return SINGULAR_KL
     return OK
 
 
 @_jit
-def rhs_aug(x, u, b, p, prm, mode, dx, info):
+def _unpack(data):
+    return data[0:18].reshape((6, 3)), data[18:36].reshape((6, 3)), data[36:56]
+
+
+@_jit
+def rhs_entry(x, u, data, mode, dx, ws):
+    """Python entry of :func:`rhs` with packed data (fewer arguments, shape-checked)."""
+    if x.shape[0] != 19 or u.shape[0] != 6:
+        return BAD_SHAPE
+    b, p, prm = _unpack(data)
+    return rhs(x, u, b, p, prm, mode, dx, ws)
+
+
+@_jit
+def rhs_aug(x, u, b, p, prm, mode, dx, ws):
     """rhs plus the two energy rates: dx (21,) = [dx/dt (19), P_in, P_diss] (W).
 
     Voltage mode: P_in = Σ V i, P_diss = Ra Σ i² + R_L Σ L̇² + R_θ Σ |θ̇|²; force mode:
     P_in = Σ F L̇, P_diss = the friction power (as :func:`hexadyn.simulate` books them).
     """
-    st = rhs(x, u, b, p, prm, mode, dx, info)
+    st = rhs(x, u, b, p, prm, mode, dx, ws)
     if st != OK:
         return st
     fr = _friction_power(x, b, p, prm)
@@ -407,6 +438,24 @@ def _friction_power(x, b, p, prm):
 
 
 @_jit
+def jacobian_entry(x, u, data, mode, J, ws):
+    """Python entry of :func:`jacobian` (packed data, shape-checked)."""
+    if x.shape[0] != 19 or u.shape[0] != 6:
+        return BAD_SHAPE
+    b, p, prm = _unpack(data)
+    return jacobian(x, u, b, p, prm, mode, J, ws)
+
+
+@_jit
+def rhs_aug_entry(x, u, data, mode, dx, ws):
+    """Python entry of :func:`rhs_aug` (packed data, shape-checked)."""
+    if x.shape[0] != 19 or u.shape[0] != 6:
+        return BAD_SHAPE
+    b, p, prm = _unpack(data)
+    return rhs_aug(x, u, b, p, prm, mode, dx, ws)
+
+
+@_jit
 def power(x, u, b, p, prm, out):
     """[input Σ V i, resistive Ra Σ i², friction] (W) into out (3,) (voltage mode)."""
     pin = 0.0
@@ -420,12 +469,12 @@ def power(x, u, b, p, prm, out):
 
 
 @_jit
-def jacobian(x, u, b, p, prm, mode, J, info):
+def jacobian(x, u, b, p, prm, mode, J, ws):
     """Exact ∂rhs/∂x (19, 19) into J by the complex step over the 13 pose/twist directions;
     the 6 current columns analytically (the rhs is affine in i: ∂v̇/∂i = Kt Ĩ⁻¹ K^Lᵀ,
     ∂(di/dt)/∂i = −(Ra/La) E). Returns the status of the real evaluation."""
     dx = np.empty(19)
-    st = rhs(x, u, b, p, prm, mode, dx, info)
+    st = rhs(x, u, b, p, prm, mode, dx, ws)
     if st != OK:
         return st
     X = np.empty(19, dtype=np.complex128)
@@ -499,21 +548,23 @@ def forward_dynamics(t, R, v, F, b, p, prm, out, info):
     return OK
 
 
-@nb.njit(cache=True, parallel=True, nogil=True)
+@_pjit
 def rhs_batch(X, U, b, p, prm, mode, DX, status, info):
     """rhs over a leading axis (N, 19), (N, 6) → DX (N, 19); per-row status and info."""
     n = X.shape[0]
-    for k in nb.prange(n):
-        inf = np.empty(1)
-        status[k] = rhs(X[k], U[k], b, p, prm, mode, DX[k], inf)
-        info[k] = inf[0]
+    nchunk = min(n, 64)
+    for c in prange(nchunk):
+        ws = np.empty(N_WS)
+        for k in range(c * n // nchunk, (c + 1) * n // nchunk):
+            status[k] = rhs(X[k], U[k], b, p, prm, mode, DX[k], ws)
+            info[k] = ws[0]
 
 
-@nb.njit(cache=True, parallel=True, nogil=True)
+@_pjit
 def inverse_kinematics_batch(T, Rs, b, p, L, KL):
     """Leg lengths L (N, 6) and K^L (N, 6, 6) of N poses (T (N, 3), Rs (N, 3, 3))."""
     n = T.shape[0]
-    for k in nb.prange(n):
+    for k in prange(n):
         R = Rs[k]
         for i in range(6):
             qx = R[0, 0] * p[i, 0] + R[0, 1] * p[i, 1] + R[0, 2] * p[i, 2]
@@ -533,13 +584,13 @@ def inverse_kinematics_batch(T, Rs, b, p, L, KL):
             KL[k, i, 5] = sz
 
 
-@nb.njit(cache=True, parallel=True, nogil=True)
+@_pjit
 def phi_batch(T, Rs, b, p, prm, PHI, status):
     """The papers' Φ (N, 12, 12) at rest over [ω, ṫ, i] (spec §5) for N poses:
     A = −Ĩ⁻¹(R_L K^LᵀK^L + R_θ ΣK^θᵀK^θ), B = Kt Ĩ⁻¹K^Lᵀ, C = −(Kt/La)K^L, D = −(Ra/La)E."""
     n = T.shape[0]
     R_L, R_th, La, Ra, Kt, I_b = prm[5], prm[6], prm[7], prm[8], prm[9], prm[2]
-    for k in nb.prange(n):
+    for k in prange(n):
         Ld = np.empty(6)
         KL = np.empty((6, 6))
         M = np.empty((6, 6))

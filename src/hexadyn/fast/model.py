@@ -46,6 +46,8 @@ def numba_available() -> bool:
 
 
 def _kernels():
+    if not numba_available():
+        raise BackendError(_MISSING)
     try:
         from . import _kernels as k
     except ImportError as exc:  # numba missing or broken
@@ -140,6 +142,26 @@ class FastModel(_Delegating):
         self._p = np.ascontiguousarray(model.platform.platform_points, dtype=float)
         self._prm = _params_vector(model)
         self._info = np.zeros(1)
+        self._ws = np.zeros(self._k.N_WS)
+        self._data = np.concatenate([self._b.ravel(), self._p.ravel(), self._prm])
+        # the compiled entry points for the canonical argument types (C-contiguous float64
+        # vectors, int mode): calling them skips numba's per-call type dispatch (~0.3 µs);
+        # other argument types go through the converting path below
+        self._ep_rhs = self._entry(self._k.rhs_entry, np.empty(N_STATE))
+        self._ep_jac = self._entry(self._k.jacobian_entry, np.empty((N_STATE, N_STATE)))
+
+    def _entry(self, dispatcher, out):
+        x = np.zeros(N_STATE)
+        x[3] = 1.0
+        args = (x, np.zeros(N_INPUT), self._data, 0, out, self._ws)
+        dispatcher(*args)  # compile (or load from the cache)
+        try:
+            import numba
+
+            sig = tuple(numba.typeof(a) for a in args)
+            return dispatcher.overloads[sig].entry_point
+        except (AttributeError, KeyError):  # pragma: no cover - numba internals changed
+            return dispatcher
 
     def __repr__(self) -> str:
         return f"FastModel({self._model!r})"
@@ -169,6 +191,8 @@ class FastModel(_Delegating):
                 "the virtual inertia Ĩ is singular at this state (the leg model's inertia "
                 "is not positive definite)"
             )
+        if status == k.BAD_SHAPE:
+            raise StateError(f"{what} must have shape ({N_STATE},) and u shape ({N_INPUT},)")
         if status == k.ZERO_LEG:
             raise SingularityError("a leg has zero length at this state")
         raise HexadynError(f"compiled kernel failed with status {status}")  # pragma: no cover
@@ -194,12 +218,15 @@ class FastModel(_Delegating):
         return self._rhs(x, F, 1)
 
     def _rhs(self, x, u, mode: int) -> NDArray[np.float64]:
-        x = self._vec("state x", x, N_STATE)
-        u = self._vec("input u (voltages)" if mode == 0 else "leg forces F", u, N_INPUT)
         dx = np.empty(N_STATE)
-        st = self._k.rhs(x, u, self._b, self._p, self._prm, mode, dx, self._info)
+        try:
+            st = self._ep_rhs(x, u, self._data, mode, dx, self._ws)
+        except TypeError:  # not a C-contiguous float64 vector: convert, check the shapes
+            x = self._vec("state x", x, N_STATE)
+            u = self._vec("input u (voltages)" if mode == 0 else "leg forces F", u, N_INPUT)
+            st = self._ep_rhs(x, u, self._data, mode, dx, self._ws)
         if st:
-            self._raise(st, self._info[0])
+            self._raise(st, self._ws[0])
         return dx
 
     def jacobian(self, t: float, x: ArrayLike, u: ArrayLike) -> NDArray[np.float64]:
@@ -214,9 +241,9 @@ class FastModel(_Delegating):
         x = self._vec("state x", x, N_STATE)
         u = self._vec("input u (voltages)", u, N_INPUT)
         J = np.empty((N_STATE, N_STATE))
-        st = self._k.jacobian(x, u, self._b, self._p, self._prm, mode, J, self._info)
+        st = self._ep_jac(x, u, self._data, mode, J, self._ws)
         if st:
-            self._raise(st, self._info[0])
+            self._raise(st, self._ws[0])
         return J
 
     def forward_dynamics(
@@ -256,9 +283,9 @@ class FastModel(_Delegating):
         x = self._vec("state x", x, N_STATE)
         u = self._vec("input u", u, N_INPUT)
         dx = np.empty(N_STATE + 2)
-        st = self._k.rhs_aug(x, u, self._b, self._p, self._prm, mode, dx, self._info)
+        st = self._k.rhs_aug_entry(x, u, self._data, mode, dx, self._ws)
         if st:
-            self._raise(st, self._info[0])
+            self._raise(st, self._ws[0])
         return dx
 
     # ------------------------------------------------------------------ batched

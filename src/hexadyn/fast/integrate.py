@@ -1,0 +1,187 @@
+"""The compiled stiff integrator: :func:`integrate` (numba Radau IIA, order 5).
+
+Choice (issue 10 "Fast integration", measured on this 2-core VM, `yildiz2012`, 2 s of the
+papers' scenarios at rtol 1e-8, atol 1e-10; benchmarks/bench_fast.py reproduces the numbers):
+
+=====================================================  ==========================================
+integrator                                              result
+=====================================================  ==========================================
+scipy ``solve_ivp`` Radau, compiled rhs + exact J       ~50–100 × real time (scipy's ~150 µs/step)
+scikit-sundae 1.2.0 CVODE BDF, compiled rhs + exact J   260–300 × (the Python callback per rhs and
+through Python callbacks                                Jacobian call dominates: ~20 µs per step)
+sundials4py                                             not installable here (no wheel on PyPI for
+                                                        CPython 3.11 / this platform)
+numbalsoda 0.3.4 (LSODA callable from numba)            not installable by pip here: sdist only,
+                                                        its build needs a Fortran compiler
+this module: Hairer's RADAU5 compiled with numba,       ≥ 1 000 × (the whole run in one compiled
+the rhs and exact Jacobian kernels inlined              call; see the benchmark table)
+=====================================================  ==========================================
+
+So no well-kept library reaches the issue's ≥ 1 000 × through a compiled rhs on this
+machine; the per-step Python callback of the one that installs (CVODE via scikit-sundae)
+costs 3–5 × the whole compiled step. The home-made integrator is Hairer and Wanner's published
+algorithm (radau5.f) transcribed, and it is checked against ``solve_ivp`` (tests/test_fast_
+integrate.py: ≤ 1e-8 m over 2 s of each scenario, or up to the stroke stop).
+
+Scope: the papers' model (papers' legs) with piecewise-constant inputs (the scenarios, steps),
+voltage or force mode, the two energy states of :func:`hexadyn.simulate`, the stroke stop
+inside the compiled loop. Time-varying or closed-loop inputs go through
+:func:`hexadyn.simulate` (scipy).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import SimulationError, StateError
+from .model import BackendError, FastModel, NumpyModel, compile_model
+
+N_AUG = 21
+STATUS = {0: "done", 1: "event", 2: "step size too small", 3: "rhs failed", 4: "max steps"}
+
+
+@dataclass(frozen=True, eq=False)
+class CompiledRun:
+    """The accepted steps of one compiled run.
+
+    Attributes
+    ----------
+    t : (m,) s, step ends (the first row is t0; an event row ends the run)
+    y : (m, 21) [x (19) | E_in, E_diss (J)] at t
+    status : 0 end reached, 1 stroke event, 2 step too small, 3 rhs failed (singular
+        K^L, non-finite), 4 too many steps
+    event_leg : the leg (1-based) that left its stroke, or None
+    stats : dict nfev, njev, nsteps, naccept, nreject, ndec, nsol
+    """
+
+    t: NDArray[np.float64]
+    y: NDArray[np.float64]
+    cont: NDArray[np.float64]
+    anchor: NDArray[np.float64]
+    status: int
+    event_leg: int | None
+    stats: dict
+    rhs_status: int = 0
+
+    @property
+    def message(self) -> str:
+        return STATUS.get(self.status, str(self.status))
+
+    def __call__(self, s: float) -> NDArray[np.float64]:
+        """y (21,) at time s by the collocation polynomial of the step containing s."""
+        t = self.t
+        if not (t[0] <= s <= t[-1]):
+            raise SimulationError(f"t = {s} s is outside the run ({t[0]}, {t[-1]}) s")
+        k = int(np.searchsorted(t, s, side="left"))
+        if k == 0:
+            return self.y[0].copy()
+        x, hold = self.anchor[k]
+        c = self.cont[k]
+        r = (s - x) / hold
+        from ._radau import C1M1, C2M1
+
+        return c[0] + r * (c[1] + (r - C2M1) * (c[2] + (r - C1M1) * c[3]))
+
+
+def _fast(model) -> FastModel:
+    if isinstance(model, NumpyModel):
+        raise BackendError("the compiled integrator needs the compiled model, got a NumpyModel")
+    fm = compile_model(model, backend="auto")
+    if not isinstance(fm, FastModel):
+        raise BackendError(
+            "the compiled integrator needs numba and the papers' leg model "
+            "(pip install 'hexadyn[fast]')"
+        )
+    return fm
+
+
+def integrate(
+    model,
+    y0: ArrayLike,
+    u: ArrayLike,
+    t_span: tuple[float, float],
+    *,
+    mode: str = "voltage",
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    first_step: float = 1e-6,
+    max_step: float = np.inf,
+    stroke: ArrayLike | None | bool = True,
+    max_steps: int = 1_000_000,
+) -> CompiledRun:
+    """Integrate the model under a constant input from t0 to t1 in one compiled call.
+
+    Parameters
+    ----------
+    model : BondGraphModel (papers' legs) or its FastModel
+    y0 : (19,) model state or (21,) with the two energy states (J)
+    u : (6,) voltages (V) or leg forces (N, ``mode="force"``), constant over the span
+    t_span : (t0, t1), s
+    rtol, atol : tolerances as for ``solve_ivp`` (transformed internally as radau5.f does)
+    stroke : True: stop where a leg leaves ``platform.stroke`` (inclusive); (6, 2) m: those
+        limits; None/False: no stop
+
+    Returns
+    -------
+    CompiledRun
+    """
+    from . import _radau
+
+    fm = _fast(model)
+    y = np.asarray(y0, dtype=float).reshape(-1)
+    if y.size == 19:
+        y = np.concatenate([y, [0.0, 0.0]])
+    if y.size != N_AUG or not np.all(np.isfinite(y)):
+        raise StateError(f"y0 must be 19 or 21 finite values, got {np.asarray(y0).shape}")
+    u = np.ascontiguousarray(u, dtype=float).reshape(-1)
+    if u.shape != (6,) or not np.all(np.isfinite(u)):
+        raise StateError(f"u must be six finite values, got {u}")
+    t0, t1 = (float(v) for v in t_span)
+    if not t1 > t0:
+        raise SimulationError(f"t_span must be increasing, got ({t0}, {t1})")
+    if not (rtol > 0 and atol > 0):
+        raise SimulationError(f"rtol and atol must be positive, got {rtol}, {atol}")
+    if mode not in ("voltage", "force"):
+        raise SimulationError(f"mode must be 'voltage' or 'force', got {mode!r}")
+    if stroke is True:
+        lim = fm.platform.stroke
+    elif stroke is None or stroke is False:
+        lim = None
+    else:
+        lim = np.asarray(stroke, dtype=float).reshape(6, 2)
+    use = lim is not None
+    lim = np.ascontiguousarray(lim if use else np.zeros((6, 2)), dtype=float)
+    b, p, prm = fm.kernel_args
+    stats = np.zeros(8)
+    T, Y, C, A, st, leg = _radau.radau5(
+        y,
+        t0,
+        t1,
+        u,
+        b,
+        p,
+        prm,
+        int(mode == "force"),
+        float(rtol),
+        float(atol),
+        float(first_step),
+        float(min(max_step, t1 - t0)),
+        lim,
+        use,
+        int(max_steps),
+        stats,
+    )
+    names = ("nfev", "njev", "nsteps", "naccept", "nreject", "ndec", "nsol")
+    return CompiledRun(
+        T,
+        Y,
+        C,
+        A,
+        int(st),
+        int(leg) + 1 if st == 1 else None,
+        {k: int(v) for k, v in zip(names, stats[:7], strict=True)},
+        int(stats[7]),
+    )

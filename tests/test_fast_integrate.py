@@ -1,0 +1,156 @@
+"""The compiled Radau5 (hexadyn.fast.integrate) against scipy's solve_ivp (issue 10 "Checks").
+
+* 2 s of each of the papers' four scenarios, or up to the stroke stop: the compiled run and
+  solve_ivp (Radau with the exact Jacobian) agree to ≤ 1e-8 m at every one of 60 output
+  times (both at rtol 1e-10, atol 1e-12, so that each is well inside the bound);
+* the stroke stop: the same time (to 1e-9 s) and leg as solve_ivp's event location;
+* the energy balance of the compiled run (integrated input and dissipation against the
+  model's stored energy), in voltage and force mode.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import hexadyn as hd
+from hexadyn.errors import SimulationError, StateError
+from hexadyn.scenarios import initial_state, scenario
+
+pytest.importorskip("numba")
+
+from hexadyn.fast import BackendError, compile_model  # noqa: E402
+from hexadyn.fast.integrate import integrate  # noqa: E402
+
+RTOL, ATOL = 1e-10, 1e-12
+
+
+@pytest.fixture(scope="module")
+def fast():
+    return compile_model(hd.BondGraphModel(hd.preset("yildiz2012")))
+
+
+def scipy_run(fast, x0, u, t_end, mode=0, events=None):
+    def fun(t, y):
+        return fast.rhs_aug(y[:19], u, mode)
+
+    jacf = fast.jacobian if mode == 0 else fast.jacobian_force
+
+    def jac(t, y):
+        J = np.zeros((21, 21))
+        J[:19, :19] = jacf(t, y[:19], u)
+        return J
+
+    y0 = np.r_[x0, 0.0, 0.0]
+    return solve_ivp(
+        fun,
+        (0.0, t_end),
+        y0,
+        method="Radau",
+        jac=jac,
+        rtol=RTOL,
+        atol=ATOL,
+        dense_output=True,
+        events=events,
+    )
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4])
+def test_compiled_radau_agrees_with_solve_ivp_over_2s(fast, n):
+    x0 = initial_state(fast)
+    u = np.array(scenario(n).voltages)
+    stop = integrate(fast, x0, u, (0.0, 2.0))  # default: stop at the stroke
+    t_end = stop.t[-1]
+    assert stop.status in (0, 1)
+    assert t_end > 1.7  # the scenarios reach a stroke end after ~1.8–1.96 s
+    run = integrate(fast, x0, u, (0.0, t_end), rtol=RTOL, atol=ATOL, stroke=None)
+    assert run.status == 0 and run.t[-1] == t_end
+    ref = scipy_run(fast, x0, u, t_end)
+    assert ref.success
+    ts = np.linspace(0.0, t_end, 60)
+    dev = max(np.max(np.abs(run(t)[:3] - ref.sol(t)[:3])) for t in ts)
+    assert dev <= 1e-8, f"scenario {n}: max |Δt| = {dev:.3e} m"
+    # the end points themselves (no interpolation)
+    assert np.max(np.abs(run.y[-1, :3] - ref.y[:3, -1])) <= 1e-8
+
+
+def test_stroke_stop_matches_solve_ivp_event(fast):
+    x0 = initial_state(fast)
+    u = np.array(scenario(2).voltages)
+    plat = fast.platform
+    lo, hi = plat.stroke[:, 0], plat.stroke[:, 1]
+    R = hd.dynamics.bondgraph.rotation_from_quaternion
+
+    def margin(t, y):
+        L = plat.inverse_kinematics(hd.Pose(y[:3], R(y[3:7]))).lengths
+        return float(np.min(np.minimum(L - lo, hi - L)))
+
+    margin.terminal = True
+    margin.direction = -1
+    ref = scipy_run(fast, x0, u, 2.0, events=margin)
+    te = ref.t_events[0][0]
+    run = integrate(fast, x0, u, (0.0, 2.0), rtol=RTOL, atol=ATOL)
+    assert run.status == 1 and run.message == "event"
+    assert run.t[-1] == pytest.approx(te, abs=1e-9)
+    L = plat.inverse_kinematics(hd.Pose(run.y[-1, :3], R(run.y[-1, 3:7]))).lengths
+    k = int(np.argmax(L))
+    assert run.event_leg == k + 1
+    assert L[k] == pytest.approx(hi[k], abs=1e-9)
+
+
+@pytest.mark.parametrize("mode", ["voltage", "force"])
+def test_energy_balance_of_compiled_run(mode):
+    """E_stored(t) − E_stored(0) = E_in − E_diss along the compiled run (damped preset)."""
+    model = hd.BondGraphModel(hd.preset("yildiz2012_damped"))
+    fast = compile_model(model)
+    home = model.platform.home
+    x0 = model.state(home, twist=[0.05, -0.04, 0.03, 0.01, 0.0, -0.01])
+    if mode == "voltage":
+        u = model.holding_voltages(home) + 0.2
+    else:
+        u = model.holding_forces(home) * 1.02
+    run = integrate(fast, x0, u, (0.0, 1.0), mode=mode, rtol=RTOL, atol=ATOL)
+    assert run.status == 0
+
+    def stored(x):
+        e = model.energy(x)
+        return e.total if mode == "voltage" else e.kinetic + e.potential
+
+    e0 = stored(run.y[0, :19])
+    for y in run.y[1 :: max(1, len(run.t) // 10)]:
+        d = stored(y[:19]) - e0
+        e_in, e_diss = y[19], y[20]
+        scale = max(abs(e_in), abs(e_diss), abs(d))
+        assert abs(d - e_in + e_diss) <= 1e-7 * scale
+
+
+def test_force_mode_agrees_with_solve_ivp(fast):
+    x0 = initial_state(fast)
+    F = fast.holding_forces(fast.platform.home) + np.array([0.3, 0, 0, 0, 0, 0.3])
+    run = integrate(fast, x0, F, (0.0, 0.8), mode="force", rtol=RTOL, atol=ATOL, stroke=None)
+    ref = scipy_run(fast, x0, F, 0.8, mode=1)
+    assert np.max(np.abs(run.y[-1, :3] - ref.y[:3, -1])) <= 1e-8
+    assert np.all(run.y[:, 13:19] == x0[13:19])  # currents frozen in force mode
+
+
+def test_bad_arguments(fast):
+    x0 = initial_state(fast)
+    u = np.full(6, 3.4)
+    with pytest.raises(StateError):
+        integrate(fast, x0[:10], u, (0, 1))
+    with pytest.raises(StateError):
+        integrate(fast, x0, u[:3], (0, 1))
+    with pytest.raises(SimulationError):
+        integrate(fast, x0, u, (1, 0))
+    with pytest.raises(SimulationError):
+        integrate(fast, x0, u, (0, 1), mode="current")
+    with pytest.raises(BackendError):
+        integrate(compile_model(fast.model, backend="numpy"), x0, u, (0, 1))
+
+
+def test_singular_start_is_reported_not_raised(fast):
+    x = initial_state(fast)
+    x[2] = float(fast.platform.base_points[0, 2])
+    run = integrate(fast, x, np.zeros(6), (0.0, 0.1))
+    assert run.status == 3 and run.rhs_status == 4  # SINGULAR_KL
