@@ -54,7 +54,7 @@ def test_functions_draw_into_given_axes(result):
         ax.clear()
         lines = fn(result, ax=ax)
         assert len(lines) == n and all(ln.axes is ax for ln in lines)
-    fig3 = plotting.plot_compare([result, result], ["a", "b"])
+    fig3 = plotting.plot_compare([result, result], ["a", "b"], reference={"dz": 0.027, "A_x": None})
     assert len(fig3.get_axes()) == 3
 
 

@@ -196,8 +196,18 @@ def plot_result(result, *, fig=None, convention: str = "xyz", title: str | None 
     return fig
 
 
-def plot_compare(results: Sequence, labels: Sequence[str], *, fig=None, convention: str = "paper"):
+def plot_compare(
+    results: Sequence,
+    labels: Sequence[str],
+    *,
+    fig=None,
+    convention: str = "paper",
+    reference: dict | None = None,
+):
     """Overlay several runs: z rise (mm), A_x and A_y (rad, ``convention``) against time.
+
+    ``reference`` (optional) draws reported values as dashed black lines, e.g. the paper's
+    ``{"dz": 0.027, "A_x": 0.3, "A_y": 0.2}`` (m, rad; None entries are skipped).
 
     Returns the Figure (three panels side by side).
     """
@@ -219,5 +229,9 @@ def plot_compare(results: Sequence, labels: Sequence[str], *, fig=None, conventi
         ax.set_xlabel("t (s)")
         ax.set_ylabel(yl)
         ax.grid(True, alpha=0.3)
+    if reference:
+        for ax, key, scale in zip(axs, ("dz", "A_x", "A_y"), (1e3, 1.0, 1.0), strict=True):
+            if reference.get(key) is not None:
+                ax.axhline(scale * reference[key], color="k", ls="--", lw=0.8, label="paper")
     axs[0].legend(fontsize="small")
     return fig

@@ -371,7 +371,9 @@ def scenarios_section(out_dir: Path) -> str:
         fig.savefig(out_dir / fn, dpi=FIGURE_DPI)
         figs.append((name, n, fn))
     for n in (1, 2, 3, 4):
-        fig = plot_compare([runs[(p, n)] for p in labels], labels, convention="paper")
+        fig = plot_compare(
+            [runs[(p, n)] for p in labels], labels, convention="paper", reference=PAPER[n]
+        )
         fig.suptitle(
             f"{scenario(n).describe()}: dz and tilts (paper convention)", fontsize="medium"
         )
