@@ -9,7 +9,7 @@ import numpy as np
 from ..errors import ConfigError, KinematicsError
 from ..pose import Pose
 from ..presets import presets
-from .common import load_platform_arg, read_csv_columns, write_csv
+from .common import format_value, load_platform_arg, read_csv_columns, write_csv
 
 POSE_COLUMNS = ["x", "y", "z", "a", "b", "c"]
 LEG_COLUMNS = [f"L{i}" for i in range(1, 7)]
@@ -94,7 +94,7 @@ def _ik(args) -> int:
     else:
         print(",".join(POSE_COLUMNS + LEG_COLUMNS))
         for r in np.c_[rows, coords]:
-            print(",".join(f"{v:.12g}" for v in r))
+            print(",".join(format_value(v) for v in r))
     return 0
 
 
@@ -123,5 +123,5 @@ def _fk(args) -> int:
     else:
         print(",".join(LEG_COLUMNS + POSE_COLUMNS))
         for r in np.c_[rows, out]:
-            print(",".join(f"{v:.12g}" for v in r))
+            print(",".join(format_value(v) for v in r))
     return 0
