@@ -448,6 +448,10 @@ def track(
         duration = trajectory.duration or 2.0
     if not (np.isfinite(duration) and duration > 0):
         raise ParameterError(f"duration must be > 0 s, got {duration}")
+    if rate is not None and not (np.isfinite(rate) and rate > 0):
+        raise ParameterError(f"sampling rate {rate} Hz must be finite and > 0")
+    if not (np.isfinite(noise) and noise >= 0):
+        raise ParameterError(f"measurement noise σ = {noise} m must be finite and >= 0")
     if check:
         check_workspace(plat, trajectory, duration, what="reference trajectory")
     if isinstance(controller, str):
