@@ -40,7 +40,7 @@ from ..pose import Pose
 from . import bondgraph as bg
 from .leg_inertia import LegInertiaModel, PaperLegs
 from .motors import current_rate, steady_voltage
-from .params import ModelParams
+from .params import PARAM_NAMES, ModelParams
 
 #: slices of the 19-entry state
 POS = slice(0, 3)
@@ -226,7 +226,16 @@ class BondGraphModel:
     def from_params(
         cls, platform: Platform, params: ModelParams, *, legs: LegInertiaModel | None = None
     ) -> BondGraphModel:
-        """A model from a platform and a ready :class:`ModelParams` (ignores the file's)."""
+        """A model from a platform and a ready :class:`ModelParams` (ignores the file's).
+
+        ``params`` must be a :class:`ModelParams` (build one with ``ModelParams(...)`` or
+        take ``model.params.replace(...)``); anything else raises :class:`ParameterError`.
+        """
+        if not all(hasattr(params, n) for n in PARAM_NAMES):  # duck-typed: module copies
+            raise ParameterError(
+                f"params must be a ModelParams, got {type(params).__name__} "
+                "(use BondGraphModel(platform).with_params(**values) for a mapping)"
+            )
         obj = cls.__new__(cls)
         if not isinstance(platform.legs, UPSLegs):
             raise GeometryError("BondGraphModel models extensible (UPS) legs")
