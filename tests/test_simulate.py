@@ -289,6 +289,7 @@ def test_result_layout(model, x0):
         R = hd.Pose.from_angles(res.pose[k, :3], res.angles(conv)[k], conv).rotation
         np.testing.assert_allclose(R, res.rotation()[k], atol=1e-14)
     np.testing.assert_allclose(res.angles("xyz"), res.pose[:, 3:])
+    np.testing.assert_array_equal(res.paper_angles(), res.angles("paper"))
     assert res.angles("paper")[-1, 0] == pytest.approx(-res.pose[-1, 3], rel=0.05)
     e = model.energy(res.x[k])
     assert res.energy["kinetic"][k] == e.kinetic and res.energy["stored"][k] == e.total

@@ -172,6 +172,15 @@ def plot_result(result, *, fig=None, convention: str = "xyz", title: str | None 
     Returns
     -------
     matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import hexadyn as hd
+    >>> model = hd.BondGraphModel(hd.preset("yildiz2012"))
+    >>> res = hd.run_scenario(model, 2, 0.1, n_points=11)
+    >>> fig = plot_result(res, convention="paper")
+    >>> [ax.get_ylabel() for ax in fig.get_axes()][:3]
+    ['leg length (mm)', 'displacement (mm)', 'angle (rad, paper convention)']
     """
     from matplotlib.figure import Figure
 

@@ -159,6 +159,13 @@ def run_scenario(
     """Simulate scenario ``n`` from :func:`initial_state` (``start``) for ``duration`` s.
 
     Keyword arguments go to :func:`~hexadyn.simulate` (method, rtol, stop_at_stroke, ...).
+
+    Examples
+    --------
+    >>> import hexadyn as hd
+    >>> res = run_scenario(hd.BondGraphModel(hd.preset("yildiz2012")), 1, 3.0)
+    >>> res.message
+    'stopped: legs 1, 2, 3, 4, 5, 6 reached their stroke maximum 0.45 m at t = 1.797789 s'
     """
     sc = scenario(n)
     where = "" if start == "home" else f", from the {start}-length pose"

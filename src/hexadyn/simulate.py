@@ -499,6 +499,11 @@ class SimulationResult:
         ``"zyx"``."""
         return angles_from_matrix(self.rotation(), convention)
 
+    def paper_angles(self) -> NDArray[np.float64]:
+        """(N, 3) angles (rad) in the papers' printed-matrix convention, [Y12] eq. (6), the
+        one to compare with [Y12] Figs. 14–17 (= ``angles("paper")``)."""
+        return self.angles("paper")
+
     def energy_residual(self) -> NDArray[np.float64]:
         """(N,) power-balance residual ΔE_stored − E_in + E_diss, J (zero for exact
         integration)."""
