@@ -554,9 +554,12 @@ class Platform:
             c = self.actuator_coordinates(h)
             cond, _ = self.singularity(h)
             lines.append(
-                f"  home: t = {np.array2string(h.position, precision=5)} m, angles (xyz) = "
-                f"{np.array2string(h.angles(), precision=5)} rad"
-            )
+                f"  home: t = {np.array2string(h.position + 0.0, precision=5)} m, "
+                f"angles (xyz) = {np.array2string(h.angles() + 0.0, precision=5)} rad"
+            )  # (+ 0.0 prints -0.0 as 0.)
             lines.append(f"  home coordinates (m): {np.array2string(c, precision=5)}")
             lines.append(f"  cond(K^L) at home: {cond:.3f}")
+            lines.extend(
+                f"  warning: home pose outside the workspace: {v}" for v in self.violations(h)
+            )
         return "\n".join(lines)

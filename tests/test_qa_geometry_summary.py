@@ -1,0 +1,21 @@
+"""QA: ``Platform.summary()`` (``hexadyn info``) warns when the home pose breaks a limit
+and prints no negative zeros."""
+
+import hexadyn as hd
+
+
+def test_summary_warns_about_home_outside_stroke():
+    plat = hd.preset("yildiz2012")
+    far = hd.Platform.from_points(
+        plat.base_points, plat.platform_points, stroke=plat.stroke, home=hd.Pose.identity([0, 0, 5])
+    )
+    text = far.summary()
+    assert text.count("warning: home pose outside the workspace") == 6
+    assert "leg 1 coordinate 4.9702 m > stroke maximum 0.45 m" in text
+
+
+def test_summary_of_presets_clean():
+    for name in hd.presets():
+        text = hd.preset(name).summary()
+        assert "warning" not in text
+        assert "[-0. " not in text and " -0. " not in text
