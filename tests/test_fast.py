@@ -161,6 +161,17 @@ def test_power_and_rhs_aug_equal_numpy_twin(models):
         assert aug[20] == pytest.approx(pb.dissipation, rel=TOL)
 
 
+def test_energy_equals_numpy_twin(models):
+    model, fast = models
+    X, _ = random_states(model, 200, seed=10)
+    for x in X:
+        ea, eb = fast.energy(x), model.energy(x)
+        for k in ("kinetic", "potential", "magnetic"):
+            assert getattr(ea, k) == pytest.approx(getattr(eb, k), rel=TOL, abs=1e-300)
+    with pytest.raises(StateError):
+        fast.energy(np.r_[X[0, :3], 0, 0, 0, 0, X[0, 7:]])
+
+
 def test_batched_ik_equals_kinematics(models):
     model, _ = models
     plat = model.platform

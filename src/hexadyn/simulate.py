@@ -832,6 +832,7 @@ def simulate(
     *,
     mode: str = "voltage",
     method: str = "Radau",
+    backend: str = "auto",
     rtol: float = 1e-8,
     atol: float = 1e-10,
     max_step: float = np.inf,
@@ -861,7 +862,14 @@ def simulate(
     t_span : float or (t0, t1), s. A single number is the duration from t = 0.
     mode : {"voltage", "force"}
     method : a :func:`scipy.integrate.solve_ivp` method name: "Radau" (default, stiff, uses the
-        model's analytic Jacobian when it has one), "BDF", "LSODA", "RK45", "RK23", "DOP853".
+        model's analytic Jacobian when it has one), "BDF", "LSODA", "RK45", "RK23", "DOP853";
+        or "compiled": hexadyn.fast's compiled Radau5 (numba; piecewise-constant inputs only:
+        Constant, Step, Piecewise), the same steps machinery, events and result.
+    backend : {"auto", "numpy", "numba"} (issue 10, :mod:`hexadyn.fast`): "auto" evaluates the
+        rhs, Jacobian and power with the compiled twin of the model where numba is installed
+        and the model has kernels (the papers' legs), else with the model itself; "numba"
+        requires the compiled twin; "numpy" always uses the model as given. The twin equals
+        the model to ≤ 1e-12 relative; ``result.model`` is the model given.
     rtol, atol : solver tolerances (relative; absolute in state units). The energy states use
         the same tolerances.
     max_step, first_step : s, passed to the scipy solver.
@@ -929,7 +937,7 @@ def simulate(
     if first_step is not None and not (math.isfinite(first_step) and first_step > 0):
         raise SimulationError(f"first_step must be a positive time in s, got {first_step!r}")
     if fixed_step is None:
-        if method not in SOLVERS:
+        if method not in SOLVERS and method != "compiled":
             raise SimulationError(
                 f"unknown method {method!r}; expected one of {', '.join(SOLVERS)} "
                 "(or fixed_step=h for a fixed-step run)"
@@ -959,7 +967,16 @@ def simulate(
                 f"{singular_condition:.1e}"
             )
 
-    prob = _Problem(model, schedule, mode, singular_condition)
+    # -- hook of the performance layer (issue 10, hexadyn.fast): the model that computes the
+    # rhs / Jacobian / power (the compiled twin or the model itself); results keep `model`
+    from .fast.hook import solver_model
+
+    prob = _Problem(
+        solver_model(model, backend, method, schedule, fixed_step),
+        schedule,
+        mode,
+        singular_condition,
+    )
     y0 = np.concatenate([x0, [0.0, 0.0]])
 
     # event functions g(t, y) ≥ 0 inside; (name, g, terminal)
@@ -1003,6 +1020,10 @@ def simulate(
     segments = list(zip([t0, *bps], [*bps, t1], strict=True))
     if fixed_step is not None:
         stepper = _fixed_stepper(prob, fixed_method, fixed_step)
+    elif method == "compiled":  # hexadyn.fast's compiled Radau5 (issue 10)
+        from .fast.integrate import simulate_stepper
+
+        stepper = simulate_stepper(prob, rtol, atol, max_step, first_step)
     else:
         stepper = _scipy_stepper(prob, method, rtol, atol, max_step, first_step)
 
@@ -1297,11 +1318,12 @@ def _build_result(
     pose = np.column_stack([X[:, POS], ang])
     energy = {k: np.empty(len(T)) for k in ("kinetic", "potential", "magnetic", "stored")}
     power = {k: np.empty(len(T)) for k in _POWER_NAMES}
+    em = prob.model  # the compiled twin where simulate ran on one (hexadyn.fast, issue 10)
     for n, (x, u) in enumerate(zip(X, U, strict=True)):
         e = _parts(model.energy(x), _ENERGY_NAMES)
         energy["kinetic"][n], energy["potential"][n], energy["magnetic"][n] = e[:3]
         energy["stored"][n] = e[3]
-        p = _power_parts(model, x, u, mode)
+        p = _power_parts(em, x, u, mode)
         for k, name in enumerate(_POWER_NAMES):
             power[name][n] = p[k]
     energy["input"] = Y[:, E_IN].copy()

@@ -438,6 +438,50 @@ def _friction_power(x, b, p, prm):
 
 
 @_jit
+def energy(x, b, p, prm, out):
+    """[kinetic, potential, magnetic] (J) into out (3,) at a real state (spec §4.1):
+    ½ωᵀ(R I_P Rᵀ)ω + ½m_p|ṫ|² + Σ(½m_u L̇² + ½I_b|θ̇|²), m_p g t_z + Σ m_g g (b_iz + c_g S_iz),
+    ½La Σi²."""
+    R = np.empty((3, 3))
+    _rot_from_quat(x[3:7], R)
+    m_p, m_u, I_b, m_g, c_g, g = prm[0], prm[1], prm[2], prm[3], prm[4], prm[10]
+    # platform: ωᵀ R I_P Rᵀ ω = (Rᵀω)ᵀ I_P (Rᵀω)
+    wb = np.empty(3)
+    for k in range(3):
+        wb[k] = R[0, k] * x[7] + R[1, k] * x[8] + R[2, k] * x[9]
+    T = 0.0
+    for r in range(3):
+        for c in range(3):
+            T += wb[r] * prm[11 + 3 * r + c] * wb[c]
+    T = 0.5 * T + 0.5 * m_p * (x[10] * x[10] + x[11] * x[11] + x[12] * x[12])
+    U = m_p * g * x[2]
+    for i in range(6):
+        qx = R[0, 0] * p[i, 0] + R[0, 1] * p[i, 1] + R[0, 2] * p[i, 2]
+        qy = R[1, 0] * p[i, 0] + R[1, 1] * p[i, 1] + R[1, 2] * p[i, 2]
+        qz = R[2, 0] * p[i, 0] + R[2, 1] * p[i, 1] + R[2, 2] * p[i, 2]
+        Sx = qx + x[0] - b[i, 0]
+        Sy = qy + x[1] - b[i, 1]
+        Sz = qz + x[2] - b[i, 2]
+        L = math.sqrt(Sx * Sx + Sy * Sy + Sz * Sz)
+        sx, sy, sz = Sx / L, Sy / L, Sz / L
+        Vx = x[8] * qz - x[9] * qy + x[10]
+        Vy = x[9] * qx - x[7] * qz + x[11]
+        Vz = x[7] * qy - x[8] * qx + x[12]
+        ld = sx * Vx + sy * Vy + sz * Vz
+        thx = (sy * Vz - sz * Vy) / L
+        thy = (sz * Vx - sx * Vz) / L
+        thz = (sx * Vy - sy * Vx) / L
+        T += 0.5 * m_u * ld * ld + 0.5 * I_b * (thx * thx + thy * thy + thz * thz)
+        U += m_g * g * (b[i, 2] + c_g * Sz)
+    mag = 0.0
+    for k in range(6):
+        mag += x[13 + k] * x[13 + k]
+    out[0] = T
+    out[1] = U
+    out[2] = 0.5 * prm[7] * mag
+
+
+@_jit
 def jacobian_entry(x, u, data, mode, J, ws):
     """Python entry of :func:`jacobian` (packed data, shape-checked)."""
     if x.shape[0] != 19 or u.shape[0] != 6:

@@ -185,3 +185,65 @@ def integrate(
         {k: int(v) for k, v in zip(names, stats[:7], strict=True)},
         int(stats[7]),
     )
+
+
+def _step_interp(cont: NDArray, x: float, hold: float, t_new: float, y_new: NDArray):
+    from ._radau import C1M1, C2M1
+
+    def interp(s: float) -> NDArray[np.float64]:
+        if s == t_new:
+            return y_new
+        r = (s - x) / hold
+        return cont[0] + r * (cont[1] + (r - C2M1) * (cont[2] + (r - C1M1) * cont[3]))
+
+    return interp
+
+
+def simulate_stepper(prob, rtol: float, atol: float, max_step: float, first_step: float | None):
+    """The stepper protocol of :func:`hexadyn.simulate` (``method="compiled"``) over the
+    compiled Radau5: per input segment (a, b] one compiled run, whose accepted steps are
+    yielded as (t_old, y_old, t_new, y_new, interp) with the collocation polynomial as
+    ``interp``, so that simulate's own event location, output sampling and result apply.
+
+    ``prob`` is simulate's problem: ``model`` (a :class:`FastModel`), ``u(t, y)``, ``mode``,
+    ``nfev``, ``njev``. The inputs must be constant on each segment (Constant, Step,
+    Piecewise schedules); simulate checks that before it builds this stepper.
+    """
+    from ..simulate import _SolverFailure
+
+    fm = prob.model
+    if not isinstance(fm, FastModel):
+        raise BackendError("method='compiled' needs the compiled model (numba)")
+    h0 = 1e-6 if first_step is None else float(first_step)
+
+    def run(a, y, b, state):
+        u = np.array(prob.u(0.5 * (a + b), y), dtype=float)
+        r = integrate(
+            fm,
+            y,
+            u,
+            (a, b),
+            mode=prob.mode,
+            rtol=rtol,
+            atol=atol,
+            first_step=min(h0, b - a),
+            max_step=max_step,
+            stroke=None,
+        )
+        prob.nfev += r.stats["nfev"]
+        prob.njev += r.stats["njev"]
+        state["nlu"] = state.get("nlu", 0) + 2 * r.stats["ndec"]
+        for k in range(1, len(r.t)):
+            x, hold = r.anchor[k]
+            yield (
+                float(r.t[k - 1]),
+                r.y[k - 1],
+                float(r.t[k]),
+                r.y[k],
+                _step_interp(r.cont[k], float(x), float(hold), float(r.t[k]), r.y[k]),
+            )
+        if r.status not in (0, 1):
+            detail = f" (rhs status {r.rhs_status})" if r.rhs_status else ""
+            raise _SolverFailure("compiled Radau5", float(r.t[-1]), r.message + detail)
+
+    return run

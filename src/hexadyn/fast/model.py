@@ -277,6 +277,20 @@ class FastModel(_Delegating):
         self._k.power(x, u, self._b, self._p, self._prm, out)
         return Power(float(out[0]), float(out[1]), float(out[2]))
 
+    def energy(self, x: ArrayLike):
+        """:class:`~hexadyn.dynamics.Energy` (J) at x — :meth:`BondGraphModel.energy`."""
+        from ..dynamics.model import Energy
+
+        x = self._vec("state x", x, N_STATE)
+        if not np.all(np.isfinite(x)):
+            k = int(np.flatnonzero(~np.isfinite(x))[0])
+            raise StateError(f"state x[{k}] = {x[k]} is not finite")
+        if float(x[3:7] @ x[3:7]) < 1e-24:
+            raise StateError(f"state quaternion {x[3:7].tolist()} is zero")
+        out = np.empty(3)
+        self._k.energy(x, self._b, self._p, self._prm, out)
+        return Energy(float(out[0]), float(out[1]), float(out[2]))
+
     def rhs_aug(self, x: ArrayLike, u: ArrayLike, mode: int = 0) -> NDArray[np.float64]:
         """[dx/dt (19), P_in, P_diss] (21,): the rhs plus the energy rates that
         :func:`hexadyn.simulate` integrates (mode 0 voltages, 1 forces)."""

@@ -1,0 +1,70 @@
+"""How :func:`hexadyn.simulate` picks the model that evaluates the rhs (its ``backend=`` and
+``method="compiled"`` options; issue 10).
+
+Kept here so that simulate.py needs one call: :func:`solver_model`.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+from ..errors import SimulationError
+from .model import BackendError, FastModel, NumpyModel, compile_model, numba_available, supports
+
+BACKENDS = ("auto", "numpy", "numba")
+
+
+def solver_model(model, backend: str, method: str, schedule, fixed_step):
+    """The object whose ``rhs`` / ``rhs_aug`` / ``jacobian`` / ``power`` simulate calls.
+
+    Parameters
+    ----------
+    model : the model given to simulate (a BondGraphModel, a FastModel/NumpyModel, or any
+        duck-typed model)
+    backend : "auto" | "numpy" | "numba"
+    method : simulate's method ("compiled" needs the compiled twin)
+    schedule : simulate's InputSchedule
+    fixed_step : simulate's fixed_step (None for adaptive runs)
+
+    Raises
+    ------
+    SimulationError
+        An unknown backend; backend="numba" or method="compiled" where the compiled twin is
+        not available; method="compiled" with inputs that are not piecewise constant.
+    """
+    if backend not in BACKENDS:
+        raise SimulationError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
+    base = model.model if isinstance(model, (FastModel, NumpyModel)) else model
+    if method == "compiled" and fixed_step is None:
+        from ..simulate import Constant, Piecewise
+
+        if not isinstance(schedule, (Constant, Piecewise)):
+            raise SimulationError(
+                "method='compiled' integrates piecewise-constant inputs (Constant, Step, "
+                f"Piecewise); got {schedule.describe()}: use method='Radau'"
+            )
+        if backend == "numpy":
+            raise SimulationError("method='compiled' needs backend='auto' or 'numba'")
+        backend = "numba"
+    if backend == "numpy":
+        return base
+    if backend == "numba":
+        try:
+            return compile_model(base, backend="numba")
+        except BackendError as exc:
+            raise SimulationError(f"backend='numba': {exc}") from exc
+    # auto
+    if isinstance(model, FastModel):
+        return model
+    if not (supports(base) and numba_available()):
+        return model
+    try:
+        return compile_model(base, backend="numba")
+    except Exception as exc:  # a broken numba install must not break simulate
+        warnings.warn(
+            f"hexadyn.fast: the compiled model failed ({type(exc).__name__}: {exc}); "
+            "simulating with the numpy model",
+            UserWarning,
+            stacklevel=3,
+        )
+        return model
