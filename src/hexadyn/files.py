@@ -62,7 +62,7 @@ SCHEMA_VERSION = 1
 _NUM = (int, float)
 
 #: keys of the optional [model] section and their shape: "scalar", "3" (vector) or "I"
-#: (3 principal values or a 3×3 matrix). Ranges are checked by the dynamics layer.
+#: (3 principal values or a 3×3 matrix); ranges are checked on load (params.check_values).
 MODEL_KEYS: dict[str, str] = {
     "m_p": "scalar",
     "I_P": "I",
@@ -319,6 +319,9 @@ def platform_from_dict(data: Mapping[str, Any], source: str = "<dict>"):
         _check_keys(lt, {"base_joint_deg", "platform_joint_deg"}, w)
         bj = _number(lt.get("base_joint_deg", 180.0), "base_joint_deg", w)
         pj = _number(lt.get("platform_joint_deg", 180.0), "platform_joint_deg", w)
+        for key, val in (("base_joint_deg", bj), ("platform_joint_deg", pj)):
+            if not val > 0.0:
+                raise _err(w, f"key {key!r} = {val:g} deg must be > 0")
         limits = np.deg2rad([bj, pj])
 
     params: dict[str, Any] = {}
@@ -329,6 +332,12 @@ def platform_from_dict(data: Mapping[str, Any], source: str = "<dict>"):
             raise _err(source, "[model] must be a table")
         _check_keys(m, set(MODEL_KEYS), w)
         params["model"] = {k: _read_value(MODEL_KEYS[k], v, k, w) for k, v in m.items()}
+        from .dynamics.params import check_values  # lazy: dynamics imports geometry
+
+        try:
+            check_values(params["model"])
+        except HexadynError as exc:
+            raise ConfigError(f"{w}: {exc}") from exc
     for sec, keys in EXTRA_SECTIONS.items():
         if sec in data:
             m = data[sec]

@@ -98,6 +98,46 @@ def _inertia(value: Any) -> NDArray[np.float64]:
     return a
 
 
+def _validated(name: str, value: Any) -> Any:
+    """One parameter checked against its range (errata "Zero masses are legal"): a float, or
+    I_P as a read-only symmetric positive definite (3, 3) array; else ParameterError."""
+    if name == "I_P":
+        return _inertia(value)
+    v = _scalar(name, value)
+    unit = _UNITS[name]
+    if name in _POSITIVE and not v > 0.0:
+        raise ParameterError(f"model parameter {name} = {v:g} {unit} must be > 0")
+    if name in _NONNEGATIVE and not v >= 0.0:
+        raise ParameterError(f"model parameter {name} = {v:g} {unit} must be >= 0")
+    if name == "c_g" and not 0.0 <= v <= 1.0:
+        raise ParameterError(f"model parameter c_g = {v:g} must lie in [0, 1]")
+    return v
+
+
+def check_values(values: Mapping[str, Any]) -> None:
+    """Range-check the parameters present in a (possibly partial) ``[model]`` table.
+
+    Parameters
+    ----------
+    values : mapping of name -> value (SI, spec §3.6 symbols)
+        Any subset of :data:`PARAM_NAMES`; missing names are not an error here (they are
+        when a model is built, :meth:`ModelParams.from_mapping`).
+
+    Raises
+    ------
+    ParameterError
+        An unknown name, or a value out of its range (m_p, La, Ra, Kt > 0; m_u, I_b, m_g,
+        R_L, R_theta, g ≥ 0; 0 ≤ c_g ≤ 1; I_P symmetric positive definite).
+    """
+    unknown = sorted(set(values) - set(PARAM_NAMES))
+    if unknown:
+        raise ParameterError(
+            f"unknown model parameter(s) {unknown}; valid names: {list(PARAM_NAMES)}"
+        )
+    for name, value in values.items():
+        _validated(name, value)
+
+
 @dataclass(frozen=True, eq=False)
 class ModelParams:
     """The papers' model parameters (SI), spec §3.6 symbols.
@@ -153,18 +193,7 @@ class ModelParams:
 
     def __post_init__(self) -> None:
         for name in PARAM_NAMES:
-            if name == "I_P":
-                object.__setattr__(self, name, _inertia(self.I_P))
-                continue
-            v = _scalar(name, getattr(self, name))
-            unit = _UNITS[name]
-            if name in _POSITIVE and not v > 0.0:
-                raise ParameterError(f"model parameter {name} = {v:g} {unit} must be > 0")
-            if name in _NONNEGATIVE and not v >= 0.0:
-                raise ParameterError(f"model parameter {name} = {v:g} {unit} must be >= 0")
-            if name == "c_g" and not 0.0 <= v <= 1.0:
-                raise ParameterError(f"model parameter c_g = {v:g} must lie in [0, 1]")
-            object.__setattr__(self, name, v)
+            object.__setattr__(self, name, _validated(name, getattr(self, name)))
 
     @classmethod
     def from_mapping(cls, values: Mapping[str, Any], **overrides: Any) -> ModelParams:
