@@ -1,6 +1,8 @@
 """QA: CSV input/output of ``hexadyn ik``/``fk`` — ragged rows, empty files, unwritable
 outputs give one line naming the file and line; batch output is lossless (IK → FK → IK)."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -52,3 +54,20 @@ def test_csv_round_trip_is_lossless(capsys, tmp_path):
     assert np.array_equal(L, exact)  # bit-exact: no 12-significant-digit rounding
     b = np.loadtxt(back, delimiter=",", skiprows=1)[:, 6:]
     assert np.max(np.abs(a - b)) < 1e-12  # FK's own tolerance (1e-12 m in leg lengths)
+
+
+def test_fk_single_pose_output(capsys, tmp_path):
+    argv = ["fk", "yildiz2012", "--lengths", "0.35", "0.45", "0.35", "0.45", "0.35", "0.45"]
+    code, out, _ = _run(capsys, argv)
+    assert code == 0 and "-0.000000000" not in out and "warning" not in out
+    # a file with a 10° base-joint limit: FK warns about the joint angles it found
+    text = (Path(hd.__file__).parent / "presets" / "yildiz2012.toml").read_text()
+    head = text[: text.index("[model]")]
+    f = tmp_path / "lim.toml"
+    f.write_text(head + "[limits]\nbase_joint_deg = 10\n")
+    code, out, _ = _run(capsys, [argv[0], str(f), *argv[2:]])
+    assert code == 0
+    assert (
+        out.count("warning: leg") == 3
+        and "base joint angle 0.69591 rad > limit 0.174533 rad" in out
+    )

@@ -98,6 +98,12 @@ def _ik(args) -> int:
     return 0
 
 
+def _f9(v: float) -> str:
+    """``v`` to 9 decimals, without the sign of a value that rounds to zero ("-0.000000000")."""
+    s = f"{v:.9f}"
+    return s[1:] if s.startswith("-") and float(s) == 0.0 else s
+
+
 def _fk(args) -> int:
     _check_out(args)
     plat = load_platform_arg(args.platform)
@@ -113,9 +119,13 @@ def _fk(args) -> int:
     out = np.c_[poses.position, ang]
     unit = "deg" if args.deg else "rad"
     if args.lengths is not None:
-        x = out[0]
-        print(f"position (m): x = {x[0]:.9f}, y = {x[1]:.9f}, z = {x[2]:.9f}")
-        print(f"angles ({args.convention}, {unit}): {x[3]:.9f} {x[4]:.9f} {x[5]:.9f}")
+        x = [_f9(v) for v in out[0]]
+        print(f"position (m): x = {x[0]}, y = {x[1]}, z = {x[2]}")
+        print(f"angles ({args.convention}, {unit}): {x[3]} {x[4]} {x[5]}")
+        # the lengths were checked against the strokes; the joint-angle limits were not
+        for item in plat.violations(poses[0]):
+            if item.kind.endswith("joint"):
+                print(f"warning: {item}")
         return 0
     if args.out:
         write_csv(args.out, LEG_COLUMNS + POSE_COLUMNS, np.c_[rows, out])
