@@ -417,7 +417,25 @@ class BondGraphModel:
     def rhs(self, t: float, x: ArrayLike, u: ArrayLike) -> NDArray[np.float64]:
         """dx/dt (19,) for armature voltages ``u`` (6,), V — the form ``solve_ivp`` wants.
 
-        Checks only finiteness and singularity (stroke limits belong to ``simulate``).
+        Ĩ v̇ = Σ_i [K^L_iᵀ F_Li + K^θ_iᵀ M_θi] − m_p g e_z − G v (spec yildiz-model.md §4.1,
+        the junction equations [Y08] (26)–(33), gyristor with the platform block per errata)
+        and La di/dt = V − Ra i − Kt L̇ (§4.1 "Motors"); the quaternion follows q̇ = ½ [0; ω] ⊗ q
+        (ω in the base frame, §2.1). Checks only finiteness and singularity (stroke limits
+        belong to ``simulate``, errata "The papers' dynamic model").
+
+        Parameters
+        ----------
+        t : float
+            Time, s (unused: the model is autonomous).
+        x : array_like, shape (19,)
+            [t (m) | quaternion wxyz | ω (rad/s, base frame) | ṫ (m/s) | currents (A)].
+        u : array_like, shape (6,)
+            Armature voltages, V.
+
+        Returns
+        -------
+        ndarray, shape (19,)
+            dx/dt in the units of x per second.
 
         Raises
         ------
@@ -554,14 +572,22 @@ class BondGraphModel:
         return bg.inertial_velocity_matrix_rate(kin.KL_dot(), kin.Ktheta_dot())
 
     def inertia_matrix(self, pose: Pose) -> NDArray[np.float64]:
-        """The papers' 30 × 30 diagonal inertia I at a pose (PaperLegs parameters)."""
+        """The papers' 30 × 30 diagonal inertia I at a pose (PaperLegs parameters).
+
+        I = diag(m_u, I_b E₃ (per leg), R I_P Rᵀ, m_p E₃), kg and kg m² (spec §4.1,
+        [Y08] (15)–(20), [Y12] (13)–(18)); returns ndarray, shape (30, 30).
+        """
         _, R = self._pose(pose)
         p = self._params
         return bg.inertia_matrix(R, p.I_P, p.m_p, p.m_u, p.I_b)
 
     # ------------------------------------------------------------------ energy and power
     def energy(self, x: ArrayLike) -> Energy:
-        """Kinetic ½vᵀĨv, potential (zero at z = 0) and magnetic ½La Σi² energy, J."""
+        """Kinetic ½vᵀĨv, potential (zero at z = 0) and magnetic ½La Σi² energy, J.
+
+        ``x`` : state, shape (19,). The potential is V = m_p g t_z + Σ m_g g (b_iz + c_g L_i
+        s_iz) (spec §4.1, gravity from one potential); returns :class:`Energy` (floats, J).
+        """
         x = self._check_state(x)
         R = bg.rotation_from_quaternion(x[QUAT])
         v = x[TWIST]
@@ -575,7 +601,12 @@ class BondGraphModel:
         return Energy(float(T), float(U), float(0.5 * p.La * i @ i))
 
     def power(self, x: ArrayLike, u: ArrayLike) -> Power:
-        """Input Σ V·i, resistive Ra Σ i², friction R_L ΣL̇² + R_θ Σ|θ̇|², W."""
+        """Input Σ V·i, resistive Ra Σ i², friction R_L ΣL̇² + R_θ Σ|θ̇|², W.
+
+        ``x`` : state, shape (19,); ``u`` : voltages, shape (6,), V. Along :meth:`rhs`,
+        dE/dt = input − resistive − friction exactly (the power balance of spec §4.1 / errata
+        "power-balance test"); returns :class:`Power` (floats, W).
+        """
         x = self._check_state(x)
         u = _vector("input u (voltages)", u, N_INPUT)
         R = bg.rotation_from_quaternion(x[QUAT])
