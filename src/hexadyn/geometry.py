@@ -304,6 +304,10 @@ class Platform:
     def inverse_kinematics(self, pose: Pose, *, strict: bool = False) -> kin.LegState:
         """Leg state at a pose (single or batched): ``.lengths``, ``.unit_vectors``, ...
 
+        UPS legs: S_i = R p_i + t − b_i, L_i = |S_i|, s_i = S_i / L_i (spec yildiz-model.md
+        §2.1, [Y08] (4)–(7)); PSS legs: the slider displacement Δl_i that lets the rod of
+        length c reach its platform joint (spec liu321.md). ``pose``: position (3,) or (N, 3),
+        m; the returned arrays carry the same leading axis N (coordinates (..., 6), m).
         ``strict=True`` raises :class:`WorkspaceError` if any stroke/joint limit is broken.
         An unreachable PSS rod always raises.
         """
@@ -360,8 +364,10 @@ class Platform:
     ) -> Pose:
         """The pose with the given actuator coordinates (leg lengths for UPS legs), m.
 
-        Newton–Raphson from ``guess`` (default: :attr:`home`) to |Δρ|₂ < ``tol`` (m; this
-        bounds every leg's error).
+        ``coordinates``: shape (6,) or (N, 6), m; returns a Pose (position (3,) or (N, 3), m).
+        Newton–Raphson on ρ(pose) = coordinates with the Jacobian K^L of spec §2.1 ([Y08]
+        eq. 11) from ``guess`` (default: :attr:`home`) to |Δρ|₂ < ``tol`` (m; this
+        bounds every leg's error; the pose error is about cond(K^L)·tol).
         ``continuation=True`` walks from the guess to the target without ever changing the
         sign of det K (no jump to another assembly branch). A batch (N, 6) of coordinates is
         solved one by one, each from the previous solution.
