@@ -203,7 +203,10 @@ class BondGraphModel:
                 f"{platform.legs.describe()}"
             )
         table: Mapping[str, Any] = platform.params.get("model", {}) or {}
-        params = ModelParams.from_mapping(table, **param_overrides)
+        try:
+            params = ModelParams.from_mapping(table, **param_overrides)
+        except ParameterError as exc:  # name the platform (which file/preset lacks what)
+            raise ParameterError(f"platform {platform.name!r}: {exc}") from exc
         if legs is None and "two_body_legs" in platform.params:  # issue 8: file picks the legs
             from .two_body import TwoBodyLegs
 
