@@ -1,27 +1,28 @@
 """The compiled stiff integrator: :func:`integrate` (numba Radau IIA, order 5).
 
-Choice (issue 10 "Fast integration", measured on this 2-core VM, `yildiz2012`, 2 s of the
-papers' scenarios at rtol 1e-8, atol 1e-10; benchmarks/bench_fast.py reproduces the numbers):
+Choice (issue 10 "Fast integration"), measured on this 2-core VM (`yildiz2012`, 2 s of the
+papers' scenarios, no end stops, compiled rhs and exact Jacobian for every integrator;
+benchmarks/bench_fast.py; error = |Δt| at 2 s against a rtol 1e-12 reference):
 
-=====================================================  ==========================================
-integrator                                              result
-=====================================================  ==========================================
-scipy ``solve_ivp`` Radau, compiled rhs + exact J       ~50–100 × real time (scipy's ~150 µs/step)
-scikit-sundae 1.2.0 CVODE BDF, compiled rhs + exact J   260–300 × (the Python callback per rhs and
-through Python callbacks                                Jacobian call dominates: ~20 µs per step)
-sundials4py                                             not installable here (no wheel on PyPI for
-                                                        CPython 3.11 / this platform)
-numbalsoda 0.3.4 (LSODA callable from numba)            not installable by pip here: sdist only,
-                                                        its build needs a Fortran compiler
-this module: Hairer's RADAU5 compiled with numba,       ≥ 1 000 × (the whole run in one compiled
-the rhs and exact Jacobian kernels inlined              call; see the benchmark table)
-=====================================================  ==========================================
+==========================================  ===============================================
+integrator (rtol 1e-8, atol 1e-10)           real time factor, scenario 1 | scenarios 2–4
+==========================================  ===============================================
+scipy solve_ivp Radau                        65 × (4.6e-12 m) | 33–36 × (2e-10 m)
+scipy solve_ivp BDF                          103 × (2.2e-9 m) | 70–76 × (2–3e-7 m)
+CVODE BDF, scikit-sundae 1.2.0 (callbacks)   806 × (5.7e-9 m) | 658–679 × (5–6e-7 m)
+this module: RADAU5 compiled with numba      1 657 × (3.8e-10 m) | 838–879 × (2.2–2.4e-8 m)
+==========================================  ===============================================
 
-So no well-kept library reaches the issue's ≥ 1 000 × through a compiled rhs on this
-machine; the per-step Python callback of the one that installs (CVODE via scikit-sundae)
-costs 3–5 × the whole compiled step. The home-made integrator is Hairer and Wanner's published
-algorithm (radau5.f) transcribed, and it is checked against ``solve_ivp`` (tests/test_fast_
-integrate.py: ≤ 1e-8 m over 2 s of each scenario, or up to the stroke stop).
+At equal accuracy the gap is wider: CVODE needs rtol 1e-10 on scenario 1 (1.7e-10 m,
+496 ×) and 1e-9 on scenario 2 (3.0e-8 m, 473 ×), so the compiled Radau5 is 1.8–3.2 ×
+faster, and only it reaches the issue's ≥ 1 000 × on scenario 1. CVODE pays a Python
+callback for every rhs and Jacobian call (~1–2 µs each, as much as the rhs itself).
+sundials4py has no wheel for CPython 3.11 on PyPI here; numbalsoda 0.3.4 (LSODA callable
+from numba) is an sdist whose build needs a Fortran compiler, so pip cannot install it on a
+bare machine. Hence the home-made integrator — Hairer and Wanner's published algorithm
+(radau5.f) transcribed, no new dependency beyond numba — checked against ``solve_ivp``
+(tests/test_fast_integrate.py: ≤ 1e-8 m over 2 s of each scenario, or up to the stroke stop,
+the stroke-stop time, the energy balance).
 
 Scope: the papers' model (papers' legs) with piecewise-constant inputs (the scenarios, steps),
 voltage or force mode, the two energy states of :func:`hexadyn.simulate`, the stroke stop

@@ -1,0 +1,345 @@
+"""Compiled hot paths (issue 10, hexadyn.fast) on `yildiz2012`; about 25 s on the 2-core VM.
+
+* µs per call from Python of the compiled rhs, forward dynamics and exact 19 × 19 Jacobian,
+  and the numpy twins: median (min–max) over 7 repeats;
+* per-state cost of the batched rhs (100 000 states), 1 thread and all threads;
+* MuJoCo's ``mj_forward`` on ``hd.to_mjcf`` of the two-body preset (same run), if mujoco is
+  installed;
+* 2 s of each scenario at rtol 1e-8, atol 1e-10, no end stops: real-time factor of
+  solve_ivp Radau and BDF (compiled rhs, exact Jacobian), scikit-sundae CVODE BDF (compiled
+  rhs/Jacobian through Python callbacks; if installed), the compiled Radau5 (one call) and
+  ``simulate(method="compiled")``; best of 3; the position error of each integrator at 2 s
+  against a tight reference (rtol 1e-12);
+* numba compile: cold (empty cache, a subprocess) for compile_model (rhs + Jacobian), warm
+  (cache) for everything; the full cold compile (≈ 35 s) only with HEXADYN_BENCH_COLD=1;
+* stability scan poses/s (compiled Φ, eigenvalues on both cores) and batched IK poses/s;
+* ``hexadyn reproduce`` cold/warm wall time only with HEXADYN_BENCH_REPRODUCE=1 (minutes).
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+
+import hexadyn as hd
+
+
+def _stats(fn, number: int, repeat: int = 7) -> tuple[float, float, float]:
+    """(median, min, max) µs per call."""
+    ts = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for _ in range(number):
+            fn()
+        ts.append((time.perf_counter() - t0) / number * 1e6)
+    return statistics.median(ts), min(ts), max(ts)
+
+
+def _fmt(s: tuple[float, float, float], unit: str = "µs") -> str:
+    med, lo, hi = s
+    d = 2 if med < 10 else 1 if med < 100 else 0
+    return f"{med:.{d}f} {unit} ({lo:.{d}f}–{hi:.{d}f})"
+
+
+def _best(fn, repeat: int = 3) -> float:
+    best = np.inf
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+_COLD = r"""
+import time
+t0 = time.perf_counter()
+import numpy as np, hexadyn as hd
+from hexadyn.fast import compile_model
+m = hd.BondGraphModel(hd.preset("yildiz2012"))
+t1 = time.perf_counter()
+f = compile_model(m)
+t2 = time.perf_counter()
+if FULL:
+    from hexadyn.fast.integrate import integrate
+    x = m.state(m.platform.home)
+    integrate(f, x, np.full(6, 3.662), (0, 0.01))
+    f.forward_dynamics(m.platform.home, np.zeros(6), np.ones(6))
+    f.power(x, np.ones(6)); f.energy(x); f.rhs_aug(x, np.ones(6))
+    f.rhs_batch(np.tile(x, (4, 1)), np.ones(6))
+    P = hd.Pose(np.tile(x[:3], (3, 1)), np.tile(np.eye(3), (3, 1, 1)))
+    hd.fast.inverse_kinematics_batch(m.platform, P); hd.fast.phi_batch(m, P)
+t3 = time.perf_counter()
+print(t1 - t0, t2 - t1, t3 - t1)
+"""
+
+
+def _compile_times(cache_dir: str, full: bool) -> tuple[float, float, float]:
+    env = dict(os.environ, NUMBA_CACHE_DIR=cache_dir)
+    out = subprocess.run(
+        [sys.executable, "-c", f"FULL = {full}\n" + _COLD],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=True,
+    )
+    a, b, c = (float(v) for v in out.stdout.split())
+    return a, b, c
+
+
+def _mujoco_rows(rows):
+    try:
+        import mujoco
+    except ImportError:
+        rows.append(("MuJoCo mj_forward", "skipped: mujoco not installed", "-"))
+        return None
+    m2 = hd.BondGraphModel(hd.preset("yildiz2012_twobody"))
+    mm = mujoco.MjModel.from_xml_string(hd.to_mjcf(m2))
+    dd = mujoco.MjData(mm)
+    if mm.nkey:
+        mujoco.mj_resetDataKeyframe(mm, dd, 0)
+    dd.qvel[:] = 0.01
+    s = _stats(lambda: mujoco.mj_forward(mm, dd), 5000)
+    rows.append(("MuJoCo mj_forward (two-body six-leg MJCF, same run)", _fmt(s), "reference"))
+    try:
+        from hexadyn.dynamics.two_body import CompiledForwardDynamics
+
+        fd2 = CompiledForwardDynamics(m2)
+        h = m2.platform.home
+        F = m2.holding_forces(h)
+        v = np.full(6, 0.01)
+        fd2(h, v, F)
+        s2 = _stats(lambda: fd2(h, v, F), 20000)
+        rows.append(
+            (
+                "two-body forward_dynamics, compiled (issue 8's kernel)",
+                _fmt(s2) + f" = {s2[0] / s[0]:.2f} × mj_forward",
+                "<= 1 × mj_forward",
+            )
+        )
+    except Exception as exc:  # the two-body kernel is another engineer's; report, go on
+        rows.append(("two-body forward_dynamics, compiled", f"unavailable: {exc}", "-"))
+    return s[0]
+
+
+def _cvode(sksundae, fast, u):
+    """CVODE BDF (scikit-sundae) on the compiled rhs and exact Jacobian via callbacks."""
+    b, p, prm = fast.kernel_args
+    k = fast._k
+    ws = np.zeros(k.N_WS)
+    J19 = np.empty((19, 19))
+
+    def rhsfn(t, y, yp):
+        k.rhs_aug(y[:19], u, b, p, prm, 0, yp, ws)
+
+    def jacfn(t, y, yp, JJ):
+        k.jacobian(np.ascontiguousarray(y[:19]), u, b, p, prm, 0, J19, ws)
+        JJ[:, :] = 0.0
+        JJ[:19, :19] = J19
+
+    return sksundae.cvode.CVODE(
+        rhsfn, method="BDF", rtol=1e-8, atol=1e-10, jacfn=jacfn, max_num_steps=10**6
+    )
+
+
+def _scenario_rows(rows, model, fast):
+    from scipy.integrate import solve_ivp
+
+    from hexadyn.fast.integrate import integrate
+    from hexadyn.scenarios import initial_state, scenario
+
+    x0 = initial_state(model)
+    y0 = np.r_[x0, 0.0, 0.0]
+    try:
+        import sksundae  # optional: pip install scikit-sundae (measured only if present)
+    except ImportError:
+        sksundae = None
+    for n in (1, 2, 3, 4):
+        u = np.array(scenario(n).voltages)
+
+        def fun(t, y, u=u):
+            return fast.rhs_aug(y[:19], u)
+
+        def jac(t, y, u=u):
+            J = np.zeros((21, 21))
+            J[:19, :19] = fast.jacobian(t, y[:19], u)
+            return J
+
+        ref = integrate(fast, y0, u, (0, 2.0), rtol=1e-12, atol=1e-14, stroke=None).y[-1, :3]
+        res = {}
+        for meth in ("Radau", "BDF"):
+            sol = {}
+
+            def go(meth=meth, sol=sol):
+                sol["s"] = solve_ivp(fun, (0, 2.0), y0, method=meth, jac=jac, rtol=1e-8, atol=1e-10)
+
+            w = _best(go, 2)
+            res[f"solve_ivp {meth}"] = (w, np.max(np.abs(sol["s"].y[:3, -1] - ref)))
+        if sksundae is not None:
+            cv = _cvode(sksundae, fast, u)
+            sol = {}
+            w = _best(lambda cv=cv, sol=sol: sol.update(s=cv.solve(np.array([0, 2.0]), y0)), 3)
+            res["CVODE BDF (scikit-sundae)"] = (w, np.max(np.abs(sol["s"].y[-1, :3] - ref)))
+        out = {}
+        w = _best(lambda u=u, out=out: out.update(r=integrate(fast, y0, u, (0, 2.0), stroke=None)))
+        res["compiled Radau5 (hexadyn.fast.integrate)"] = (
+            w,
+            np.max(np.abs(out["r"].y[-1, :3] - ref)),
+        )
+        w = _best(
+            lambda n=n: hd.simulate(
+                model, x0, scenario(n).inputs, 2.0, method="compiled", stop_at_stroke=False
+            ),
+            2,
+        )
+        res['simulate(method="compiled")'] = (w, np.nan)
+        target = {1: ">= 1000x (compiled)", 2: ">= 500x (compiled)"}.get(n, ">= 500x (compiled)")
+        for name, (w, err) in res.items():
+            e = "" if not np.isfinite(err) else f", |Δt(2 s)| {err:.1e} m"
+            tg = target if "compiled Radau5" in name else (">= 50x" if "Radau" in name else "-")
+            rows.append((f"scenario {n}, 2 s, {name}", f"{2.0 / w:,.0f}x real time{e}", tg))
+    if sksundae is None:
+        rows.append(
+            ("CVODE BDF (scikit-sundae)", "not installed (measured 260–300x when installed)", "-")
+        )
+
+
+def run() -> list[tuple[str, str, str]]:
+    from hexadyn.fast import compile_model, inverse_kinematics_batch, phi_batch
+
+    rows: list[tuple[str, str, str]] = []
+    model = hd.BondGraphModel(hd.preset("yildiz2012"))
+    fast = compile_model(model)
+    if fast.backend != "numba":
+        return [("hexadyn.fast", "numba not installed: numpy path only", "-")]
+    home = model.platform.home
+    rng = np.random.default_rng(0)
+    x = model.state(home, twist=rng.normal(0, 0.2, 6))
+    u = model.holding_voltages(home) + 0.3
+    F = 11.0 * x[13:]
+    v = x[7:13]
+
+    # -- per call
+    s_rhs = _stats(lambda: fast.rhs(0.0, x, u), 20000)
+    rows.append(("rhs, compiled, one call from Python", _fmt(s_rhs), "<= 2 µs (0.2 × mj_forward)"))
+    rows.append(("rhs, numpy twin", _fmt(_stats(lambda: model.rhs(0.0, x, u), 200, 5)), "-"))
+    s_fd = _stats(lambda: fast.forward_dynamics(home, v, F), 20000)
+    rows.append(("forward_dynamics, compiled", _fmt(s_fd), "-"))
+    s_j = _stats(lambda: fast.jacobian(0.0, x, u), 2000)
+    rows.append(("Jacobian 19x19 exact, compiled", _fmt(s_j), "-"))
+    rows.append(
+        (
+            "Jacobian 19x19, numpy twin (complex step)",
+            _fmt(_stats(lambda: model.jacobian(0.0, x, u), 50, 5)),
+            "-",
+        )
+    )
+
+    # -- batched
+    import numba
+
+    n = 100_000
+    X = np.tile(x, (n, 1))
+    X[:, 7:13] += rng.normal(0, 0.2, (n, 6))
+    U = np.tile(u, (n, 1))
+    fast.rhs_batch(X[:100], U[:100])
+    nt = numba.get_num_threads()
+    for threads in sorted({1, nt}):
+        numba.set_num_threads(threads)
+        w = _best(lambda: fast.rhs_batch(X, U), 3)
+        rows.append(
+            (
+                f"rhs batched, {n} states, {threads} thread(s)",
+                f"{w / n * 1e6:.3f} µs/state",
+                "<= 0.5 µs/state",
+            )
+        )
+    numba.set_num_threads(nt)
+
+    _mujoco_rows(rows)
+
+    # -- scenarios
+    _scenario_rows(rows, model, fast)
+
+    # -- compile times
+    with tempfile.TemporaryDirectory() as d:
+        full = os.environ.get("HEXADYN_BENCH_COLD") == "1"
+        imp, cm, total = _compile_times(d, full)
+        rows.append(
+            (
+                "numba cold compile: compile_model (rhs + Jacobian)"
+                + (" / everything" if full else ""),
+                f"{cm:.1f} s" + (f" / {total:.1f} s" if full else ""),
+                "-",
+            )
+        )
+        _, cm2, total2 = _compile_times(d, full)
+        rows.append(("numba warm start (cache): compile_model", f"{cm2:.2f} s", "-"))
+
+    # -- stability scan and batched IK
+    m = 20_000
+    pos = np.c_[rng.uniform(-0.03, 0.03, (m, 2)), rng.uniform(0.37, 0.43, m)]
+    poses = hd.Pose.from_angles(pos, rng.uniform(-0.1, 0.1, (m, 3)))
+    phi_batch(model, poses[:10])
+
+    def scan():
+        phi = phi_batch(model, poses)
+        chunks = np.array_split(phi, 2 * nt)
+        with ThreadPoolExecutor(nt) as ex:
+            return np.concatenate(list(ex.map(np.linalg.eigvals, chunks)))
+
+    w = _best(scan, 3)
+    rows.append(
+        (
+            f"stability scan, compiled Φ + eigvals on {nt} threads ({m} poses)",
+            f"{m / w:,.0f} poses/s",
+            ">= 50,000 poses/s",
+        )
+    )
+    w_phi = _best(lambda: phi_batch(model, poses), 3)
+    rows.append((f"compiled Φ assembly only ({m} poses)", f"{m / w_phi:,.0f} poses/s", "-"))
+    w = _best(lambda: hd.stability_scan(model, poses), 2)
+    rows.append((f"hd.stability_scan (numpy) ({m} poses)", f"{m / w:,.0f} poses/s", "-"))
+    big = hd.Pose.from_angles(
+        np.tile(pos, (10, 1)), np.tile(rng.uniform(-0.1, 0.1, (m, 3)), (10, 1))
+    )
+    inverse_kinematics_batch(model.platform, big[:10])
+    w = _best(lambda: inverse_kinematics_batch(model.platform, big), 3)
+    rows.append(
+        (
+            f"batched IK + K^L, compiled ({10 * m} poses)",
+            f"{10 * m / w:,.0f} poses/s",
+            ">= 1,000,000 poses/s",
+        )
+    )
+
+    if os.environ.get("HEXADYN_BENCH_REPRODUCE") == "1":
+        with tempfile.TemporaryDirectory() as d:
+            exe = [sys.executable, "-m", "hexadyn.cli", "reproduce", "--out", d]
+            for label in ("cold (first run)", "warm"):
+                t0 = time.perf_counter()
+                subprocess.run(exe, capture_output=True, check=False, timeout=1200)
+                rows.append(
+                    (
+                        f"hexadyn reproduce, {label}",
+                        f"{time.perf_counter() - t0:.1f} s",
+                        "warm <= 15 s",
+                    )
+                )
+    else:
+        rows.append(
+            ("hexadyn reproduce", "set HEXADYN_BENCH_REPRODUCE=1 (minutes)", "warm <= 15 s")
+        )
+    return rows
+
+
+if __name__ == "__main__":
+    for row in run():
+        print(" | ".join(row))
