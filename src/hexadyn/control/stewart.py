@@ -44,6 +44,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation
 
+from ..dynamics.model import CURRENT, POS, QUAT, TWIST
 from ..errors import ParameterError
 from ..pose import Pose
 from ..rotations import matrix_from_quat_wxyz
@@ -60,14 +61,8 @@ from .trajectories import LABELS, UNITS, Trajectory, check_workspace, circle
 #: default voltage limit, V (the drivers' ±10 V command range; an assumption, see module doc)
 V_LIMIT = 10.0
 
-_POS, _QUAT, _OMEGA, _VEL, _TWIST, _CUR = (
-    slice(0, 3),
-    slice(3, 7),
-    slice(7, 10),
-    slice(10, 13),
-    slice(7, 13),
-    slice(13, 19),
-)
+# the model's state slices (one definition: hexadyn.dynamics.model)
+_POS, _QUAT, _TWIST, _CUR = POS, QUAT, TWIST, CURRENT
 
 
 def _pose_of(x: NDArray) -> Pose:
