@@ -62,6 +62,15 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise
         print(f"hexadyn: error: {exc}", file=sys.stderr)
         return 2
+    except MemoryError as exc:  # a request too large for this machine (duration, grid size)
+        if args.traceback:
+            raise
+        print(
+            f"hexadyn: error: out of memory ({exc}); ask for fewer samples or grid points "
+            "(--duration, --dt, --grid)",
+            file=sys.stderr,
+        )
+        return 2
     except KeyboardInterrupt:
         print("hexadyn: interrupted", file=sys.stderr)
         return 130
