@@ -3,8 +3,9 @@
 2 s of each scenario on ``yildiz2012`` from home (holding currents), ``simulate`` with Radau
 at rtol 1e-8, atol 1e-10, the model's exact (complex-step) Jacobian and the two energy
 states; no end stops, so every run covers the full 2 s. Real-time factor = simulated time /
-wall time. The same runs with the compiled model of ``hexadyn.fast`` (``compile_model``; its
-``rhs_aug`` gives the rhs and both energy rates in one call) where numba is there. Also the
+wall time. The numpy model (``backend="numpy"``) and the compiled twin of ``hexadyn.fast``
+(``compile_model``; its ``rhs_aug`` gives the rhs and both energy rates in one call, what
+``backend="auto"`` picks where numba is there), both through scipy's Radau. Also the
 cost of one rhs and one power evaluation (what each solver call spends) and the papers' fixed
 1e-4 s step over 0.1 s. About 15 s in all on the 2-core machine.
 """
@@ -43,16 +44,23 @@ def run() -> list[tuple[str, str, str]]:
     rows.append(("one model.rhs call", f"{t_rhs:.0f} us", "(no target)"))
     rows.append(("one model.power call (energy states)", f"{t_pow:.0f} us", "(no target)"))
     rows.append(("one model.jacobian (complex step)", f"{t_jac:.0f} us", "(no target)"))
-    simulate(model, x0, u, 0.01)  # warm-up
+    simulate(model, x0, u, 0.01, backend="numpy")  # warm-up
     for n in (1, 2, 3, 4):
         t0 = time.perf_counter()
         res = simulate(
-            model, x0, scenario(n).inputs, 2.0, rtol=1e-8, atol=1e-10, stop_at_stroke=False
+            model,
+            x0,
+            scenario(n).inputs,
+            2.0,
+            rtol=1e-8,
+            atol=1e-10,
+            stop_at_stroke=False,
+            backend="numpy",
         )
         wall = time.perf_counter() - t0
         rows.append(
             (
-                f"scenario {n}, 2 s, Radau rtol 1e-8",
+                f"scenario {n}, 2 s, Radau rtol 1e-8, numpy model",
                 f"{wall:.2f} s wall = {res.duration / wall:.1f}x real time "
                 f"({res.nfev} rhs, {res.njev} Jacobians, {res.nlu} LU)",
                 TARGET,
@@ -81,11 +89,11 @@ def run() -> list[tuple[str, str, str]]:
                 )
             )
     t0 = time.perf_counter()
-    res = simulate(model, x0, u, 0.1, fixed_step=1e-4, fixed_method="rk4")
+    res = simulate(model, x0, u, 0.1, fixed_step=1e-4, fixed_method="rk4", backend="numpy")
     wall = time.perf_counter() - t0
     rows.append(
         (
-            "scenario 1, 0.1 s, fixed step 1e-4 s (rk4)",
+            "scenario 1, 0.1 s, fixed step 1e-4 s (rk4), numpy model",
             f"{wall:.2f} s wall = {res.duration / wall:.2f}x real time",
             "(papers' sampling; no target)",
         )

@@ -431,7 +431,7 @@ def test_compiled_model_through_simulate(model, x0):
     if getattr(fast, "backend", "") != "numba":
         pytest.skip("compiled backend unavailable")
     t_eval = np.linspace(0.0, 0.5, 11)
-    a = simulate(model, x0, scenario(2).inputs, 0.5, t_eval=t_eval)
+    a = simulate(model, x0, scenario(2).inputs, 0.5, t_eval=t_eval, backend="numpy")
     b = simulate(fast, x0, scenario(2).inputs, 0.5, t_eval=t_eval)
     assert np.max(np.abs(a.leg_lengths - b.leg_lengths)) <= 1e-10
     assert b.energy_balance() <= 1e-8
