@@ -306,7 +306,13 @@ def run() -> list[tuple[str, str, str]]:
     w_phi = _best(lambda: phi_batch(model, poses), 3)
     rows.append((f"compiled Φ assembly only ({m} poses)", f"{m / w_phi:,.0f} poses/s", "-"))
     w = _best(lambda: hd.stability_scan(model, poses), 2)
-    rows.append((f"hd.stability_scan (numpy) ({m} poses)", f"{m / w:,.0f} poses/s", "-"))
+    rows.append(
+        (
+            f"hd.stability_scan (its compiled-Φ hook) ({m} poses)",
+            f"{m / w:,.0f} poses/s",
+            ">= 50,000",
+        )
+    )
     big = hd.Pose.from_angles(
         np.tile(pos, (10, 1)), np.tile(rng.uniform(-0.1, 0.1, (m, 3)), (10, 1))
     )

@@ -194,6 +194,21 @@ def test_phi_batch_equals_stability_phi(models):
             assert np.max(np.abs(A[:, r, c] - B[:, r, c])) <= TOL * np.max(np.abs(B[:, r, c]))
 
 
+def test_stability_scan_with_compiled_phi_equals_numpy_scan(models, monkeypatch):
+    """hd.stability_scan's hook (compiled Φ, threaded eigvals) against its numpy path."""
+    import hexadyn.fast.batch as fb
+
+    model, _ = models
+    X, _ = random_states(model, 600, seed=11)
+    poses = hd.Pose(X[:, :3], hd.dynamics.bondgraph.rotation_from_quaternion(X[:, 3:7]))
+    fast_scan = hd.stability_scan(model, poses, chunk=256)
+    monkeypatch.setattr(fb, "numba_available", lambda: False)
+    assert fb.compiled_phi(model, poses) is None
+    ref = hd.stability_scan(model, poses)
+    a, b = fast_scan.phi_eigenvalues, ref.phi_eigenvalues
+    assert np.max(np.abs(a - b) / np.abs(b)) <= 1e-9
+
+
 # ---------------------------------------------------------------------- same errors
 def test_bad_input_raises_like_the_twin(models):
     model, fast = models

@@ -1062,23 +1062,28 @@ def stability_scan(
     phi_ev = np.empty((n, 12), dtype=complex)
     full_ev = np.empty((n, 18), dtype=complex) if full else None
     bar = _progress(n, progress, "eigenvalues")
+    # hook of the performance layer (issue 10, hexadyn.fast): Φ by the compiled kernel where
+    # numba is there (the same Φ to ≤ 1e-12), eigenvalues with the stack split over the cores
+    from .fast.batch import compiled_phi, eigvals_stack
+
     try:
         for a in range(0, n, chunk):
             b = min(n, a + chunk)
             sub = pose[a:b]
-            if paper:
-                k = _kin(model, sub)
-                if full:
-                    A, phi, _ = _full_from_kin(p, k, a)
-                else:
-                    phi, _ = _phi_from_kin(p, k)
+            phi = compiled_phi(model, sub) if paper else None
+            if paper and full:
+                A, phi_np, _ = _full_from_kin(p, _kin(model, sub), a)
+                phi = phi_np if phi is None else phi  # one Φ for both kinds of scan
+            elif paper:
+                if phi is None:
+                    phi, _ = _phi_from_kin(p, _kin(model, sub))
             else:
                 phi = phi_matrices(model, sub)
                 if full:
                     A, _ = full_matrices(model, sub)
-            phi_ev[a:b] = np.linalg.eigvals(phi)
+            phi_ev[a:b] = eigvals_stack(phi)
             if full:
-                full_ev[a:b] = np.linalg.eigvals(A)
+                full_ev[a:b] = eigvals_stack(A)
             if bar is not None:
                 bar.update(b - a)
     finally:

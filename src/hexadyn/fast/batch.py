@@ -8,6 +8,9 @@ the compiled kernels (``prange`` over the poses, both cores), without it (or wit
 
 from __future__ import annotations
 
+import os
+from concurrent.futures import ThreadPoolExecutor
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -80,10 +83,32 @@ def phi_batch(model, poses: Pose, *, backend: str = "auto") -> NDArray[np.float6
     status = np.empty(n, dtype=np.int64)
     b = np.ascontiguousarray(model.platform.base_points, dtype=float)
     p = np.ascontiguousarray(model.platform.platform_points, dtype=float)
-    _kernels().phi_batch(T, R, b, p, _params_vector(model), PHI, status)
+    k = _kernels()
+    k.phi_batch(T, R, b, p, _params_vector(model), PHI, status)
     bad = np.flatnonzero(status)
     if bad.size:
-        raise SingularityError(
-            f"pose {int(bad[0])} of the batch: Ĩ not positive definite or a zero-length leg"
-        )
+        j = int(bad[0])
+        if status[j] == k.ZERO_LEG:
+            raise KinematicsError(f"pose {j} of the batch: a leg has zero length")
+        raise SingularityError(f"pose {j} of the batch: Ĩ is not positive definite")
     return PHI
+
+
+def compiled_phi(model, poses: Pose) -> NDArray[np.float64] | None:
+    """Φ (N, 12, 12) by the compiled kernel where numba and kernels for ``model`` exist,
+    else None (the caller keeps its numpy path). Used by :func:`hexadyn.stability_scan`."""
+    if not (numba_available() and supports(model)):
+        return None
+    return phi_batch(model, poses, backend="numba")
+
+
+def eigvals_stack(A: NDArray, *, threads: int | None = None) -> NDArray[np.complex128]:
+    """``numpy.linalg.eigvals`` of a stack (N, n, n), the stack split over threads (LAPACK
+    runs without the GIL, so both cores work); the same values as one call."""
+    n = A.shape[0]
+    threads = threads or os.cpu_count() or 1
+    if threads < 2 or n < 256:
+        return np.linalg.eigvals(A)
+    parts = np.array_split(A, threads)
+    with ThreadPoolExecutor(threads) as ex:
+        return np.concatenate(list(ex.map(np.linalg.eigvals, parts)))
