@@ -43,6 +43,15 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _describe(exc: BaseException) -> str:
+    """One line for an OS or value error: ``'path': No such file or directory`` rather than
+    ``[Errno 2] No such file or directory: 'path'``."""
+    if isinstance(exc, OSError) and exc.strerror:
+        name = exc.filename if exc.filename is not None else ""
+        return f"{name!r}: {exc.strerror}" if name != "" else exc.strerror
+    return str(exc)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``hexadyn`` script; returns the exit code."""
     parser = build_parser()
@@ -57,10 +66,18 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise
         print(f"hexadyn: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # ``hexadyn ... | head``: the reader left; stop quietly
+        import os
+
+        try:  # no "Exception ignored ... BrokenPipeError" when Python flushes at exit
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (OSError, ValueError):  # stdout without a file descriptor (tests)
+            pass
+        return 141
     except (OSError, ValueError) as exc:
         if args.traceback:
             raise
-        print(f"hexadyn: error: {exc}", file=sys.stderr)
+        print(f"hexadyn: error: {_describe(exc)}", file=sys.stderr)
         return 2
     except MemoryError as exc:  # a request too large for this machine (duration, grid size)
         if args.traceback:
