@@ -38,8 +38,9 @@ def x0(model):
 
 @pytest.fixture(scope="module")
 def s1(model):
-    """Scenario 1 on yildiz2012 until the stroke stop (≈ 1.8 s)."""
-    return run_scenario(model, 1, 3.0)
+    """Scenario 1 on yildiz2012 until the stroke stop (≈ 1.8 s), numpy model (the path that
+    works without numba)."""
+    return run_scenario(model, 1, 3.0, backend="numpy")
 
 
 @pytest.fixture(scope="module")
@@ -101,13 +102,25 @@ def test_singularity_stop(model, x0):
 
 
 # ------------------------------------------------------------------ accuracy
-@pytest.mark.parametrize(("fixed_method", "duration"), [("rk4", 0.3), ("radau5", 0.05)])
+def _compiled() -> bool:
+    try:
+        from hexadyn.fast.model import numba_available
+    except ImportError:
+        return False
+    return bool(numba_available())
+
+
+@pytest.mark.parametrize(
+    ("fixed_method", "duration"),
+    [("rk4", 1.0 if _compiled() else 0.3), ("radau5", 1.0 if _compiled() else 0.05)],
+)
 def test_fixed_step_agrees_with_adaptive(model, x0, fixed_method, duration):
     """Papers' fixed 1e-4 s step against adaptive Radau: ≤ 1e-6 m in leg lengths.
 
-    The issue asks for 1 s; that run takes ≈ 19 s (rk4) / 22 s (radau5) on this 2-core
-    machine, so the test covers 0.3 s / 0.05 s. Measured over 1 s (benchmarks/bench_simulate.py
-    reports it): both agree with Radau at rtol 1e-12 to 4e-15 m.
+    The issue's check is 1 s of scenario 1: run as filed with the compiled model (≈ 2 s rk4,
+    4 s radau5); with the numpy model alone it takes ≈ 19 s (rk4) / 22 s (radau5) on this 2-core
+    machine, so then the test covers 0.3 s / 0.05 s (HEXADYN_SLOW=1 runs the 1 s numpy check).
+    Measured over 1 s: both schemes agree with Radau at rtol 1e-12 to 4e-15 m.
     """
     t_eval = np.linspace(0.0, duration, 11)
     ref = simulate(model, x0, [3.662] * 6, duration, rtol=1e-11, atol=1e-13, t_eval=t_eval)
@@ -122,10 +135,13 @@ def test_fixed_step_agrees_with_adaptive(model, x0, fixed_method, duration):
     assert np.max(np.abs(fix.currents - ref.currents)) <= 1e-9
 
 
-@pytest.mark.parametrize("n", [1, 2, 3, 4])
-def test_power_balance_along_each_scenario(model, n):
-    """Energy in = dissipation + stored change, ≤ 1e-8 relative, yildiz2012, to the stroke stop."""
-    res = run_scenario(model, n, 3.0, n_points=301)
+@pytest.mark.parametrize(
+    ("n", "backend"), [(1, "auto"), (2, "auto"), (3, "auto"), (4, "auto"), (2, "numpy")]
+)
+def test_power_balance_along_each_scenario(model, n, backend):
+    """Energy in = dissipation + stored change, ≤ 1e-8 relative, yildiz2012, to the stroke stop
+    (default backend, i.e. the compiled twin where numba is there, and the numpy model)."""
+    res = run_scenario(model, n, 3.0, n_points=301, backend=backend)
     assert res.status == 1  # stroke-limited
     e = res.energy
     scale = np.maximum.reduce(
@@ -415,10 +431,11 @@ def test_solver_failure_is_reported(model, x0, monkeypatch):
     not __import__("os").environ.get("HEXADYN_SLOW"), reason="≈ 20 s; set HEXADYN_SLOW=1"
 )
 def test_fixed_step_one_second(model, x0):
-    """The issue's check as filed: 1 s of scenario 1, fixed 1e-4 s vs adaptive, ≤ 1e-6 m."""
+    """The issue's check as filed, numpy model: 1 s of scenario 1, fixed 1e-4 s vs adaptive."""
     t_eval = np.linspace(0.0, 1.0, 11)
-    ref = simulate(model, x0, [3.662] * 6, 1.0, rtol=1e-11, atol=1e-13, t_eval=t_eval)
-    fix = simulate(model, x0, [3.662] * 6, 1.0, fixed_step=1e-4, fixed_method="rk4", t_eval=t_eval)
+    kw = {"t_eval": t_eval, "backend": "numpy"}
+    ref = simulate(model, x0, [3.662] * 6, 1.0, rtol=1e-11, atol=1e-13, **kw)
+    fix = simulate(model, x0, [3.662] * 6, 1.0, fixed_step=1e-4, fixed_method="rk4", **kw)
     assert np.max(np.abs(fix.leg_lengths - ref.leg_lengths)) <= 1e-6
 
 
