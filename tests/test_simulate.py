@@ -485,3 +485,13 @@ def test_fixed_step_stroke_stop_located_like_adaptive(model, fixed_method):
     assert fix.stop_event.time == pytest.approx(ref.stop_event.time, abs=1e-9)
     assert fix.stop_event.time % 1e-4 > 1e-7  # inside a step, not at a step end
     np.testing.assert_allclose(fix.leg_lengths[-1], 0.35, atol=1e-12)
+
+
+@pytest.mark.parametrize("method", ["BDF", "LSODA", "RK45", "DOP853"])
+def test_every_solve_ivp_method_by_name(model, x0, method):
+    t_eval = np.linspace(0.0, 0.1, 6)
+    ref = simulate(model, x0, [3.662] * 6, 0.1, t_eval=t_eval)
+    res = simulate(model, x0, [3.662] * 6, 0.1, method=method, t_eval=t_eval)
+    assert res.status == 0 and method in res.method
+    assert np.max(np.abs(res.leg_lengths - ref.leg_lengths)) <= 1e-7
+    assert res.energy_balance() <= 1e-6
