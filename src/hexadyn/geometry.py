@@ -379,7 +379,14 @@ class Platform:
         KinematicsError
             No guess and no home, or no convergence (residual and iterations named).
         """
-        rho = np.asarray(coordinates, dtype=float)
+        try:
+            rho = np.asarray(coordinates, dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise KinematicsError(f"actuator coordinates must be numeric: {exc}") from exc
+        if not (np.isfinite(tol) and tol > 0.0):
+            raise KinematicsError(f"forward kinematics tolerance tol = {tol} m must be > 0")
+        if int(max_iter) != max_iter or max_iter < 0:
+            raise KinematicsError(f"max_iter = {max_iter} must be a non-negative integer")
         if rho.shape[-1:] != (6,) or rho.ndim > 2:
             raise KinematicsError(f"expected six actuator coordinates, got shape {rho.shape}")
         if not np.all(np.isfinite(rho)):

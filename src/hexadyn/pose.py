@@ -26,6 +26,16 @@ from .errors import KinematicsError
 from .rotations import angles_from_matrix, matrix_from_angles
 
 
+def _floats(name: str, value: ArrayLike) -> NDArray[np.float64]:
+    """``value`` as a float array, else :class:`KinematicsError` naming ``name``."""
+    try:
+        return np.array(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        text = repr(value)
+        text = text if len(text) <= 80 else text[:77] + "..."
+        raise KinematicsError(f"{name} must be numeric, got {text}") from exc
+
+
 @dataclass(frozen=True, eq=False)
 class Pose:
     """Position (m) and rotation matrix (platform → base), single or batched.
@@ -46,8 +56,8 @@ class Pose:
     rotation: NDArray[np.float64]
 
     def __post_init__(self) -> None:
-        t = np.array(self.position, dtype=float)
-        R = np.array(self.rotation, dtype=float)
+        t = _floats("position", self.position)
+        R = _floats("rotation", self.rotation)
         if t.shape[-1:] != (3,) or t.ndim > 2:
             raise KinematicsError(f"position must have shape (3,) or (N, 3), got {t.shape}")
         if R.shape[-2:] != (3, 3) or R.ndim != t.ndim + 1 or R.shape[:-2] != t.shape[:-1]:
@@ -87,10 +97,10 @@ class Pose:
             R = Rx(γ)Ry(ϑ)Rz(υ); ``"paper"``: the printed seed eq. (3), its transpose;
             ``"zyx"``: (roll, pitch, yaw) with R = Rz(yaw)Ry(pitch)Rx(roll).
         """
-        a = np.asarray(angles, dtype=float)
+        a = _floats("angles", angles)
         if degrees:
             a = np.deg2rad(a)
-        t = np.asarray(position, dtype=float)
+        t = _floats("position", position)
         if t.ndim == 2 and a.ndim == 1:
             a = np.broadcast_to(a, t.shape)
         if a.ndim == 2 and t.ndim == 1:
@@ -100,7 +110,7 @@ class Pose:
     @classmethod
     def from_matrix(cls, position: ArrayLike, rotation: ArrayLike) -> Pose:
         """Pose from a position (m) and a rotation matrix (platform → base)."""
-        return cls(np.asarray(position, dtype=float), np.asarray(rotation, dtype=float))
+        return cls(_floats("position", position), _floats("rotation", rotation))
 
     @classmethod
     def from_quaternion(
@@ -108,7 +118,7 @@ class Pose:
     ) -> Pose:
         """Pose from a position and a quaternion, scalar-last (x, y, z, w) unless
         ``scalar_first=True``."""
-        q = np.asarray(quaternion, dtype=float)
+        q = _floats("quaternion", quaternion)
         if q.shape[-1:] != (4,):
             raise KinematicsError(f"quaternion must have shape (4,) or (N, 4), got {q.shape}")
         n = np.linalg.norm(q, axis=-1)
@@ -116,17 +126,22 @@ class Pose:
             raise KinematicsError("quaternion must be finite and non-zero")
         if scalar_first:
             q = np.concatenate([q[..., 1:], q[..., :1]], axis=-1)
-        return cls(np.asarray(position, dtype=float), Rotation.from_quat(q).as_matrix())
+        return cls(_floats("position", position), Rotation.from_quat(q).as_matrix())
 
     @classmethod
     def from_rotation(cls, position: ArrayLike, rotation: Rotation) -> Pose:
         """Pose from a position and a :class:`scipy.spatial.transform.Rotation`."""
-        return cls(np.asarray(position, dtype=float), rotation.as_matrix())
+        if not isinstance(rotation, Rotation):
+            raise KinematicsError(
+                "rotation must be a scipy.spatial.transform.Rotation, got "
+                f"{type(rotation).__name__}"
+            )
+        return cls(_floats("position", position), rotation.as_matrix())
 
     @classmethod
     def identity(cls, position: ArrayLike = (0.0, 0.0, 0.0)) -> Pose:
         """Pose with R = E at ``position`` (default the base origin)."""
-        t = np.asarray(position, dtype=float)
+        t = _floats("position", position)
         return cls(t, np.broadcast_to(np.eye(3), t.shape[:-1] + (3, 3)))
 
     @classmethod
