@@ -113,3 +113,24 @@ def test_simulate_csv_missing_column(tmp_path, capsys):
     err = capsys.readouterr().err
     assert rc == 2 and "missing column(s) V3, V4, V5, V6" in err
     assert len(err.strip().splitlines()) == 1
+
+
+def test_simulate_from_minimum_length_numpy_backend(tmp_path, capsys):
+    rc = main(
+        [
+            "simulate",
+            "yildiz2012_damped",
+            "--scenario",
+            "1",
+            "--start",
+            "minimum",
+            "--backend",
+            "numpy",
+            "--duration",
+            "0.1",
+            "--out",
+            str(tmp_path),
+        ]
+    )
+    out = capsys.readouterr().out
+    assert rc == 0 and "z = 0.35" in out

@@ -4,9 +4,11 @@
 
     hexadyn simulate PRESET|FILE (--scenario N | --voltages V1..V6 | --forces F1..F6 |
                      --inputs file.csv) [--duration T] [--out DIR] [--method Radau]
-                     [--rtol R] [--atol A] [--fixed-step H] [--no-stop] [--no-progress]
+                     [--rtol R] [--atol A] [--fixed-step H] [--start home|minimum]
+                     [--backend auto|numpy|numba] [--no-stop] [--no-progress]
 
-The run starts at the platform's home pose, at rest, with the holding currents. It writes
+The run starts at the platform's home pose (``--start minimum``: every leg at its stroke
+minimum), at rest, with the holding currents. It writes
 ``DIR/simulation.csv`` (every signal, :meth:`SimulationResult.to_csv`) and
 ``DIR/simulation.png`` (the papers' Fig. 14–17 layout) and prints a one-screen summary.
 """
@@ -41,6 +43,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--fixed-step", type=float, metavar="H", help="fixed step, s (e.g. 1e-4)")
     p.add_argument("--fixed-method", default="radau5", choices=["radau5", "rk4"])
     p.add_argument("--dt", type=float, default=0.005, help="output sampling, s (default 0.005)")
+    p.add_argument(
+        "--start",
+        default="home",
+        choices=["home", "minimum"],
+        help="start pose: home (default) or every leg at its stroke minimum",
+    )
+    p.add_argument(
+        "--backend",
+        default="auto",
+        choices=["auto", "numpy", "numba"],
+        help="model evaluation: compiled twin where available (auto), numpy, numba",
+    )
     p.add_argument("--no-stop", action="store_true", help="do not stop at the stroke ends")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument(
@@ -81,7 +95,7 @@ def _simulate(args) -> int:
     t0 = float(inputs.times[0]) if isinstance(inputs, TimeSeries) else 0.0
     res = simulate(
         model,
-        initial_state(model),
+        initial_state(model, args.start),
         inputs,
         (t0, t0 + duration),
         mode=mode,
@@ -92,6 +106,7 @@ def _simulate(args) -> int:
         fixed_method=args.fixed_method,
         n_points=max(2, int(round(duration / args.dt)) + 1),
         stop_at_stroke=not args.no_stop,
+        backend=args.backend,
         progress=duration > 1.0 and not args.no_progress,
         description=desc,
     )
