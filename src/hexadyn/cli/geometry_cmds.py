@@ -13,6 +13,10 @@ from .common import format_value, load_platform_arg, read_csv_columns, write_csv
 
 POSE_COLUMNS = ["x", "y", "z", "a", "b", "c"]
 LEG_COLUMNS = [f"L{i}" for i in range(1, 7)]
+CONVENTION_HELP = (
+    "angle convention: xyz (default, R = Rx(a) Ry(b) Rz(c)), paper (the papers' printed "
+    "matrix, its transpose) or zyx (roll, pitch, yaw: R = Rz Ry Rx)"
+)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -30,12 +34,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--pose",
         nargs=6,
         type=float,
-        metavar=("X", "Y", "Z", "G", "T", "U"),
-        help="position (m) and angles (rad unless --deg)",
+        metavar=("X", "Y", "Z", "A", "B", "C"),
+        help="position x y z (m) and angles a b c (rad unless --deg; see --convention)",
     )
     g.add_argument("--csv", help=f"input CSV with columns {','.join(POSE_COLUMNS)}")
     p.add_argument("--deg", action="store_true", help="angles in degrees")
-    p.add_argument("--convention", default="xyz", choices=["xyz", "paper", "zyx"])
+    p.add_argument(
+        "--convention", default="xyz", choices=["xyz", "paper", "zyx"], help=CONVENTION_HELP
+    )
     p.add_argument("--strict", action="store_true", help="fail if a limit is broken")
     p.add_argument("--out", help="output CSV (with --csv)")
     p.set_defaults(func=_ik)
@@ -46,7 +52,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     g.add_argument("--lengths", nargs=6, type=float, metavar="L", help="six coordinates, m")
     g.add_argument("--csv", help=f"input CSV with columns {','.join(LEG_COLUMNS)}")
     p.add_argument("--deg", action="store_true", help="print angles in degrees")
-    p.add_argument("--convention", default="xyz", choices=["xyz", "paper", "zyx"])
+    p.add_argument(
+        "--convention", default="xyz", choices=["xyz", "paper", "zyx"], help=CONVENTION_HELP
+    )
     p.add_argument("--continuation", action="store_true", help="branch-safe continuation")
     p.add_argument("--out", help="output CSV (with --csv)")
     p.set_defaults(func=_fk)
