@@ -35,6 +35,7 @@ REPORT_SECTIONS: list[str] = [
     "hexadyn.report:overview_section",
     "hexadyn.stability:report_section",  # Table 1 (the stability layer)
     "hexadyn.report:scenarios_section",
+    "hexadyn.bondgraph.report:report_section",  # the bond-graph diagrams and SCAP
 ]
 
 #: presets of the holding-voltage table (spec yildiz-model.md §3.6)

@@ -1,0 +1,21 @@
+"""The bond-graph section of hexadyn reproduce."""
+
+import xml.etree.ElementTree as ET
+
+from hexadyn.bondgraph.report import REPORT_VIEWS, report_section
+from hexadyn.report import REPORT_SECTIONS
+
+
+def test_registered_in_reproduce():
+    assert "hexadyn.bondgraph.report:report_section" in REPORT_SECTIONS
+
+
+def test_section_states_the_causality_argument_and_links_figures(tmp_path):
+    md = report_section(tmp_path)
+    assert md.startswith("## The bond graph")
+    assert "12 storage elements in derivative causality" in md
+    assert "every storage element has integral causality" in md
+    for view in REPORT_VIEWS:
+        assert f"bondgraph/bondgraph_{view}.png" in md
+        ET.parse(tmp_path / "bondgraph" / f"bondgraph_{view}.svg")
+        assert (tmp_path / "bondgraph" / f"bondgraph_{view}.png").stat().st_size > 1000
