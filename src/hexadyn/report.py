@@ -36,6 +36,7 @@ REPORT_SECTIONS: list[str] = [
     "hexadyn.stability:report_section",  # Table 1 (the stability layer)
     "hexadyn.report:scenarios_section",
     "hexadyn.bondgraph.report:report_section",  # the bond-graph diagrams and SCAP
+    "hexadyn.control.report:report_section",  # closed loop on the unstable platform
 ]
 
 #: presets of the holding-voltage table (spec yildiz-model.md §3.6)
