@@ -43,19 +43,18 @@ class Violation:
         unit = "rad" if self.kind.endswith("joint") else "m"
         if self.kind == "unreachable":
             return f"leg {self.leg} cannot reach its platform joint"
+        # 6 digits, or as many as it takes to tell the value from the limit (a round-off
+        # crossing must not read "0.35 m < stroke minimum 0.35 m")
+        digits = 6
+        while digits < 17 and f"{self.value:.{digits}g}" == f"{self.limit:.{digits}g}":
+            digits += 1
+        v, lim = f"{self.value:.{digits}g}", f"{self.limit:.6g}"
         if self.kind == "stroke_min":
-            return (
-                f"leg {self.leg} coordinate {self.value:.6g} m < stroke minimum {self.limit:.6g} m"
-            )
+            return f"leg {self.leg} coordinate {v} m < stroke minimum {lim} m"
         if self.kind == "stroke_max":
-            return (
-                f"leg {self.leg} coordinate {self.value:.6g} m > stroke maximum {self.limit:.6g} m"
-            )
+            return f"leg {self.leg} coordinate {v} m > stroke maximum {lim} m"
         name = "base" if self.kind == "base_joint" else "platform"
-        return (
-            f"leg {self.leg} {name} joint angle {self.value:.6g} {unit} > limit "
-            f"{self.limit:.6g} {unit}"
-        )
+        return f"leg {self.leg} {name} joint angle {v} {unit} > limit {lim} {unit}"
 
 
 def _points(name: str, value: ArrayLike) -> NDArray[np.float64]:
