@@ -42,6 +42,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy import integrate, optimize
 
 from . import kinematics as kin
+from .dynamics.model import CURRENT, N_STATE, OMEGA, POS, QUAT, TWIST, VEL  # noqa: F401
 from .errors import SimulationError, StateError, WorkspaceError
 from .rotations import angles_from_matrix, matrix_from_quat_wxyz
 
@@ -58,16 +59,7 @@ __all__ = [
     "simulate",
 ]
 
-#: state slices (mirrors hexadyn.dynamics.model; kept here so simulate needs no private import)
-POS, QUAT, OMEGA, VEL, TWIST, CURRENT = (
-    slice(0, 3),
-    slice(3, 7),
-    slice(7, 10),
-    slice(10, 13),
-    slice(7, 13),
-    slice(13, 19),
-)
-N_STATE = 19
+#: state slices: one source, hexadyn.dynamics.model (re-exported here for existing callers)
 #: the two appended energy states: E_in, E_diss (J)
 E_IN, E_DISS = N_STATE, N_STATE + 1
 
