@@ -16,3 +16,50 @@ sim = importlib.import_module("hexadyn.simulate")  # the module (hd.simulate is 
 def test_state_slices_come_from_the_dynamics_model():
     for name in ("POS", "QUAT", "OMEGA", "VEL", "TWIST", "CURRENT", "N_STATE"):
         assert getattr(sim, name) is getattr(dyn_model, name), name
+
+
+@pytest.fixture(scope="module")
+def model():
+    return hd.BondGraphModel(hd.preset("yildiz2012"))
+
+
+def _cli_error(argv, tmp_path, capsys, monkeypatch) -> str:
+    from hexadyn.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    rc = main(["simulate", "yildiz2012", *argv, "--out", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert rc == 2 and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1
+    return err
+
+
+
+
+@pytest.mark.parametrize(
+    ("kw", "needle"),
+    [
+        ({"rtol": 1e-20}, "rtol = 1e-20 is below the smallest relative tolerance"),
+        ({"rtol": 0.0}, "rtol must be a positive number, got 0.0"),
+        ({"atol": 0.0}, "atol must be a positive number, got 0.0"),
+        ({"atol": -1e-9}, "atol must be a positive number, got -1e-09"),
+    ],
+)
+def test_tolerances_validated_as_parameter_errors(model, kw, needle):
+    x0 = model.state(model.platform.home)
+    with pytest.raises(hd.ParameterError, match=needle):
+        hd.simulate(model, x0, [3.662] * 6, 0.01, **kw)
+
+
+def test_tiny_rtol_at_the_cli_no_scipy_warning(tmp_path, capsys, monkeypatch):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        err = _cli_error(
+            ["--scenario", "1", "--duration", "0.01", "--rtol", "1e-20"],
+            tmp_path,
+            capsys,
+            monkeypatch,
+        )
+    assert "rtol = 1e-20 is below" in err and "2.22e-14" in err

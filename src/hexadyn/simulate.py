@@ -43,7 +43,7 @@ from scipy import integrate, optimize
 
 from . import kinematics as kin
 from .dynamics.model import CURRENT, N_STATE, OMEGA, POS, QUAT, TWIST, VEL  # noqa: F401
-from .errors import SimulationError, StateError, WorkspaceError
+from .errors import ParameterError, SimulationError, StateError, WorkspaceError
 from .rotations import angles_from_matrix, matrix_from_quat_wxyz
 
 __all__ = [
@@ -62,6 +62,9 @@ __all__ = [
 #: state slices: one source, hexadyn.dynamics.model (re-exported here for existing callers)
 #: the two appended energy states: E_in, E_diss (J)
 E_IN, E_DISS = N_STATE, N_STATE + 1
+
+#: the smallest relative tolerance the solvers honour (scipy raises it to 100·eps with a warning)
+MIN_RTOL = 100 * np.finfo(float).eps
 
 MODES = ("voltage", "force")
 SOLVERS: dict[str, type] = {
@@ -923,9 +926,16 @@ def simulate(
                 f"{t0:.6g}–{t1:.6g} s (shorten the duration or pass hold=True)"
             )
     _six(f"input at t0 = {t0:g} s", schedule(t0, x0))
-    for name, v in (("rtol", rtol), ("atol", atol), ("max_step", max_step)):
-        if not (np.isscalar(v) and not math.isnan(v) and v > 0):
-            raise SimulationError(f"{name} must be a positive number, got {v!r}")
+    for name, v in (("rtol", rtol), ("atol", atol)):
+        if not (np.isscalar(v) and math.isfinite(v) and v > 0):
+            raise ParameterError(f"{name} must be a positive number, got {v!r}")
+    if rtol < MIN_RTOL:
+        raise ParameterError(
+            f"rtol = {rtol:g} is below the smallest relative tolerance the solvers honour, "
+            f"100·eps = {MIN_RTOL:.3g}; pass rtol ≥ {MIN_RTOL:.3g}"
+        )
+    if not (np.isscalar(max_step) and not math.isnan(max_step) and max_step > 0):
+        raise SimulationError(f"max_step must be a positive number, got {max_step!r}")
     if first_step is not None and not (math.isfinite(first_step) and first_step > 0):
         raise SimulationError(f"first_step must be a positive time in s, got {first_step!r}")
     if fixed_step is None:
