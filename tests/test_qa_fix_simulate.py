@@ -63,3 +63,13 @@ def test_tiny_rtol_at_the_cli_no_scipy_warning(tmp_path, capsys, monkeypatch):
             monkeypatch,
         )
     assert "rtol = 1e-20 is below" in err and "2.22e-14" in err
+
+
+def test_fixed_step_longer_than_the_run_is_refused(tmp_path, capsys, monkeypatch):
+    err = _cli_error(
+        ["--scenario", "1", "--duration", "0.01", "--fixed-step", "1"],
+        tmp_path,
+        capsys,
+        monkeypatch,
+    )
+    assert "fixed_step h = 1 s is longer than the run (0.01 s)" in err

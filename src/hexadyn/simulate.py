@@ -947,6 +947,11 @@ def simulate(
     else:
         if not (math.isfinite(fixed_step) and fixed_step > 0):
             raise SimulationError(f"fixed_step must be a positive time in s, got {fixed_step!r}")
+        if fixed_step > t1 - t0:
+            raise SimulationError(
+                f"fixed_step h = {fixed_step:g} s is longer than the run ({t1 - t0:g} s); "
+                f"pass h ≤ {t1 - t0:g} s (e.g. 1e-4) or a longer duration"
+            )
         if fixed_method not in FIXED_METHODS:
             raise SimulationError(
                 f"unknown fixed_method {fixed_method!r}; expected one of {', '.join(FIXED_METHODS)}"
