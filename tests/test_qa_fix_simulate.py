@@ -34,6 +34,21 @@ def _cli_error(argv, tmp_path, capsys, monkeypatch) -> str:
     return err
 
 
+def test_huge_duration_is_refused_up_front(tmp_path, capsys, monkeypatch):
+    err = _cli_error(["--scenario", "1", "--duration", "1e9"], tmp_path, capsys, monkeypatch)
+    assert "--duration 1e+09 s at --dt 0.005 s" in err
+    assert "2e+11 output samples" in err and "limit of 1e+07" in err
+
+
+def test_huge_n_points_t_eval_and_fixed_steps_are_refused(model):
+    x0 = model.state(model.platform.home)
+    u = [3.662] * 6
+    with pytest.raises(hd.SimulationError, match=r"n_points = 2e\+11 .* limit of 1e\+07"):
+        hd.simulate(model, x0, u, 1e9, n_points=2 * 10**11)
+    with pytest.raises(hd.SimulationError, match=r"t_eval has 10000001 output times"):
+        hd.simulate(model, x0, u, 1.0, t_eval=np.linspace(0, 1, sim.MAX_OUTPUT_SAMPLES + 1))
+    with pytest.raises(hd.SimulationError, match=r"records every step: 1e\+06 s / h = 0\.0001 s"):
+        hd.simulate(model, x0, u, 1e6, fixed_step=1e-4)
 
 
 @pytest.mark.parametrize(

@@ -63,6 +63,9 @@ __all__ = [
 #: the two appended energy states: E_in, E_diss (J)
 E_IN, E_DISS = N_STATE, N_STATE + 1
 
+#: the most output samples one run may record (t_eval, n_points or fixed steps): 10^7 samples
+#: of the 21 recorded signals are already ~1.7 GB of float64
+MAX_OUTPUT_SAMPLES = 10**7
 #: the smallest relative tolerance the solvers honour (scipy raises it to 100·eps with a warning)
 MIN_RTOL = 100 * np.finfo(float).eps
 
@@ -997,9 +1000,19 @@ def simulate(
     if n_points is not None:
         if int(n_points) < 2:
             raise SimulationError(f"n_points must be ≥ 2, got {n_points}")
+        if int(n_points) > MAX_OUTPUT_SAMPLES:
+            raise SimulationError(
+                f"n_points = {int(n_points):.6g} output samples over {t1 - t0:g} s exceeds the "
+                f"limit of {MAX_OUTPUT_SAMPLES:.0e} samples; ask for fewer points"
+            )
         t_out = np.linspace(t0, t1, int(n_points))
     elif t_eval is not None:
         t_out = np.asarray(t_eval, dtype=float).reshape(-1)
+        if t_out.size > MAX_OUTPUT_SAMPLES:
+            raise SimulationError(
+                f"t_eval has {t_out.size} output times, more than the limit of "
+                f"{MAX_OUTPUT_SAMPLES:.0e} samples; ask for fewer times"
+            )
         if t_out.size == 0 or np.any(np.diff(t_out) <= 0) or t_out[0] < t0 or t_out[-1] > t1:
             raise SimulationError(
                 f"t_eval must be strictly increasing inside t_span = ({t0:g}, {t1:g}) s, got "
@@ -1008,6 +1021,12 @@ def simulate(
             )
     else:
         t_out = None
+        if fixed_step is not None and (t1 - t0) / fixed_step > MAX_OUTPUT_SAMPLES:
+            raise SimulationError(
+                f"a fixed-step run records every step: {t1 - t0:g} s / h = {fixed_step:g} s is "
+                f"{(t1 - t0) / fixed_step:.3g} samples, more than the limit of "
+                f"{MAX_OUTPUT_SAMPLES:.0e}; pass n_points or t_eval to thin the output"
+            )
 
     bar = None
     if progress:

@@ -69,7 +69,7 @@ def _simulate(args) -> int:
     from ..dynamics import BondGraphModel
     from ..plotting import plot_result
     from ..scenarios import initial_state, scenario
-    from ..simulate import TimeSeries, simulate
+    from ..simulate import MAX_OUTPUT_SAMPLES, TimeSeries, simulate
 
     plat = load_platform_arg(args.platform)
     model = BondGraphModel(plat)
@@ -92,6 +92,13 @@ def _simulate(args) -> int:
         raise SimulationError(f"--duration must be a positive time in s, got {duration}")
     if not (np.isfinite(args.dt) and args.dt > 0):
         raise SimulationError(f"--dt must be a positive time in s, got {args.dt}")
+    n_points = max(2, int(round(duration / args.dt)) + 1)
+    if n_points > MAX_OUTPUT_SAMPLES:
+        raise SimulationError(
+            f"--duration {duration:g} s at --dt {args.dt:g} s asks for {n_points:.3g} output "
+            f"samples, more than the limit of {MAX_OUTPUT_SAMPLES:.0e}; shorten --duration or "
+            f"pass a larger --dt (≥ {duration / (MAX_OUTPUT_SAMPLES - 1):.3g} s)"
+        )
     t0 = float(inputs.times[0]) if isinstance(inputs, TimeSeries) else 0.0
     res = simulate(
         model,
@@ -104,7 +111,7 @@ def _simulate(args) -> int:
         atol=args.atol,
         fixed_step=args.fixed_step,
         fixed_method=args.fixed_method,
-        n_points=max(2, int(round(duration / args.dt)) + 1),
+        n_points=n_points,
         stop_at_stroke=not args.no_stop,
         backend=args.backend,
         progress=duration > 1.0 and not args.no_progress,
