@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ConfigError
-from .common import load_platform_arg
+from .common import load_platform_arg, require_ups_legs
 
 _GRID_NAMES = ("x", "y", "z", "gamma", "theta", "upsilon")
 
@@ -102,6 +102,7 @@ def _run(args) -> int:
     from ..stability_plots import plot_roots, plot_stability_map, plot_workspace_maps
 
     plat = load_platform_arg(args.platform)
+    require_ups_legs(plat, "eig")
     model = BondGraphModel(plat)
     out = Path(args.out) if args.out else None
     if out is not None:

@@ -19,7 +19,7 @@ import argparse
 from pathlib import Path
 
 from ..errors import SimulationError
-from .common import load_platform_arg
+from .common import load_platform_arg, require_ups_legs
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -72,6 +72,7 @@ def _simulate(args) -> int:
     from ..simulate import MAX_OUTPUT_SAMPLES, TimeSeries, simulate
 
     plat = load_platform_arg(args.platform)
+    require_ups_legs(plat, "simulate")
     model = BondGraphModel(plat)
     mode = "voltage"
     if args.scenario is not None:

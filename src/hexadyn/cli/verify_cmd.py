@@ -36,13 +36,14 @@ def register(sub: argparse._SubParsersAction) -> None:
 def _verify(args) -> int:
     from ..errors import ParameterError
     from ..verify import verify
-    from .common import load_platform_arg
+    from .common import load_platform_arg, require_ups_legs
 
     if args.states < 1:
         raise ParameterError(f"--states {args.states} must be >= 1")
     if not args.duration > 0:
         raise ParameterError(f"--duration {args.duration} s must be > 0")
     plat = load_platform_arg(args.platform)
+    require_ups_legs(plat, "verify")
     report = verify(
         plat,
         n_states=args.states,
