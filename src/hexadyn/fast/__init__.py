@@ -19,6 +19,7 @@ from .batch import inverse_kinematics_batch, phi_batch
 from .model import (
     BackendError,
     FastModel,
+    FastOrthogonalModel,
     NumpyModel,
     compile_model,
     numba_available,
@@ -28,6 +29,7 @@ from .model import (
 __all__ = [
     "BackendError",
     "FastModel",
+    "FastOrthogonalModel",
     "NumpyModel",
     "compile_model",
     "inverse_kinematics_batch",

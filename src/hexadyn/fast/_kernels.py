@@ -40,6 +40,8 @@ try:
     import numba as nb
 
     _jit = nb.njit(cache=True, nogil=True)
+    # internal helpers: no CPython wrapper to generate (shorter cold compile)
+    _ijit = nb.njit(cache=True, nogil=True, no_cpython_wrapper=True)
     _pjit = nb.njit(cache=True, parallel=True, nogil=True)
     prange = nb.prange
 except ImportError:  # importable without numba (doctest collection); never called then
@@ -48,6 +50,7 @@ except ImportError:  # importable without numba (doctest collection); never call
         return f
 
     _pjit = _jit
+    _ijit = _jit
     prange = range
 
 N_PRM = 20
@@ -57,7 +60,7 @@ SINGULAR_HADAMARD = 1e-12
 OK, BAD_STATE, BAD_INPUT, ZERO_QUAT, SINGULAR_KL, NOT_PD, ZERO_LEG = range(7)
 
 
-@_jit
+@_ijit
 def _rot_from_quat(q, R):
     """R (3, 3) from a scalar-first quaternion using q/|q| (2/(q·q), analytic)."""
     w, x, y, z = q[0], q[1], q[2], q[3]
@@ -73,7 +76,7 @@ def _rot_from_quat(q, R):
     R[2, 2] = 1 - s * (x * x + y * y)
 
 
-@_jit
+@_ijit
 def _hadamard(KL):
     """|det K^L| / Π_i |K^L_i| of a real (6, 6) matrix (LU with partial pivoting)."""
     A = KL.copy()
@@ -106,7 +109,7 @@ def _hadamard(KL):
     return abs(det) / prod
 
 
-@_jit
+@_ijit
 def _chol_solve(M, rhs, out):
     """Solve M out = rhs for a symmetric positive definite (6, 6) M in place of M (Cholesky,
     no conjugation: complex-analytic). Returns False if a pivot is not positive."""
@@ -136,7 +139,7 @@ def _chol_solve(M, rhs, out):
     return True
 
 
-@_jit
+@_ijit
 def _accel(t, R, v, F, b, p, prm, acc, Ld, KL, M, rhs):
     """v̇ (6,) into ``acc`` and L̇ (6,) into ``Ld`` for motor forces F (6,) at (t, R, v).
 
@@ -278,7 +281,7 @@ def _accel(t, R, v, F, b, p, prm, acc, Ld, KL, M, rhs):
     return OK
 
 
-@_jit
+@_ijit
 def _rhs_core(x, u, b, p, prm, mode, dx, R, Ld, F, KL, M, rhs, acc):
     """dx/dt (19,) into ``dx`` (generic dtype); mode 0 voltages, 1 leg forces (di/dt = 0)."""
     w, qx_, qy_, qz_ = x[3], x[4], x[5], x[6]
@@ -308,7 +311,7 @@ def _rhs_core(x, u, b, p, prm, mode, dx, R, Ld, F, KL, M, rhs, acc):
     return OK
 
 
-@_jit
+@_ijit
 def _check_inputs(x, u):
     for k in range(19):
         if not math.isfinite(x[k]):
@@ -352,7 +355,7 @@ def rhs(x, u, b, p, prm, mode, dx, ws):
     return OK
 
 
-@_jit
+@_ijit
 def _unpack(data):
     return data[0:18].reshape((6, 3)), data[18:36].reshape((6, 3)), data[36:56]
 
@@ -396,7 +399,7 @@ def rhs_aug(x, u, b, p, prm, mode, dx, ws):
     return OK
 
 
-@_jit
+@_ijit
 def _leg_rate(x, R, b, p, i):
     qx = R[0, 0] * p[i, 0] + R[0, 1] * p[i, 1] + R[0, 2] * p[i, 2]
     qy = R[1, 0] * p[i, 0] + R[1, 1] * p[i, 1] + R[1, 2] * p[i, 2]
@@ -411,7 +414,7 @@ def _leg_rate(x, R, b, p, i):
     return (Sx * Vx + Sy * Vy + Sz * Vz) / L
 
 
-@_jit
+@_ijit
 def _friction_power(x, b, p, prm):
     """R_L Σ L̇² + R_θ Σ |θ̇|² (W) at a real state."""
     R = np.empty((3, 3))
@@ -709,3 +712,117 @@ def phi_batch(T, Rs, b, p, prm, PHI, status):
                 P[6 + i, j] = -(Kt / La) * KL[i, j]
                 P[6 + i, 6 + j] = -(Ra / La) if i == j else 0.0
     _ = I_b
+
+
+# ====================================================================== 3-2-1 (liu321.md §5)
+@_jit
+def orth_accel(t, R, v, F, b, p, e, c, prm, acc):
+    """[ω̇, ẗ] (6,) of the 3-2-1 platform (massless PSS legs, rigid platform) into acc.
+
+    K rows [(q_i × a_i)ᵀ, a_iᵀ], a_i = u_i c_i/√D_i (u_i the rod unit vector, D_i the
+    discriminant c_i² − (|w_i|² − (e_i·w_i)²)); wrench W = Kᵀ F; M ẗ = W_f − M g e_z,
+    ω̇ = R I⁻¹ Rᵀ (W_m − ω × R I Rᵀ ω). prm = [M, g, I (9), I⁻¹ (9)].
+    Returns the 1-based rod whose discriminant is ≤ 0 (0 if all reach)."""
+    W = np.zeros(6)
+    for i in range(6):
+        qx = R[0, 0] * p[i, 0] + R[0, 1] * p[i, 1] + R[0, 2] * p[i, 2]
+        qy = R[1, 0] * p[i, 0] + R[1, 1] * p[i, 1] + R[1, 2] * p[i, 2]
+        qz = R[2, 0] * p[i, 0] + R[2, 1] * p[i, 1] + R[2, 2] * p[i, 2]
+        wx = qx + t[0] - b[i, 0]
+        wy = qy + t[1] - b[i, 1]
+        wz = qz + t[2] - b[i, 2]
+        ew = wx * e[i, 0] + wy * e[i, 1] + wz * e[i, 2]
+        D = c[i] * c[i] - ((wx * wx + wy * wy + wz * wz) - ew * ew)
+        if not D > 0.0:
+            return i + 1
+        root = math.sqrt(D)
+        dl = ew - root
+        f = c[i] / root
+        ax = (wx - dl * e[i, 0]) / c[i] * f
+        ay = (wy - dl * e[i, 1]) / c[i] * f
+        az = (wz - dl * e[i, 2]) / c[i] * f
+        Fi = F[i]
+        W[0] += (qy * az - qz * ay) * Fi
+        W[1] += (qz * ax - qx * az) * Fi
+        W[2] += (qx * ay - qy * ax) * Fi
+        W[3] += ax * Fi
+        W[4] += ay * Fi
+        W[5] += az * Fi
+    M, g = prm[0], prm[1]
+    w = v[0:3]
+    # h = R (I (Rᵀ ω))
+    rw = np.empty(3)
+    for k in range(3):
+        rw[k] = R[0, k] * w[0] + R[1, k] * w[1] + R[2, k] * w[2]
+    iw = np.empty(3)
+    for k in range(3):
+        iw[k] = prm[2 + 3 * k] * rw[0] + prm[3 + 3 * k] * rw[1] + prm[4 + 3 * k] * rw[2]
+    h = np.empty(3)
+    for k in range(3):
+        h[k] = R[k, 0] * iw[0] + R[k, 1] * iw[1] + R[k, 2] * iw[2]
+    m0 = W[0] - (w[1] * h[2] - w[2] * h[1])
+    m1 = W[1] - (w[2] * h[0] - w[0] * h[2])
+    m2 = W[2] - (w[0] * h[1] - w[1] * h[0])
+    for k in range(3):
+        rw[k] = R[0, k] * m0 + R[1, k] * m1 + R[2, k] * m2
+    for k in range(3):
+        iw[k] = prm[11 + 3 * k] * rw[0] + prm[12 + 3 * k] * rw[1] + prm[13 + 3 * k] * rw[2]
+    for k in range(3):
+        acc[k] = R[k, 0] * iw[0] + R[k, 1] * iw[1] + R[k, 2] * iw[2]
+    acc[3] = W[3] * (1.0 / M)
+    acc[4] = W[4] * (1.0 / M)
+    acc[5] = W[5] * (1.0 / M) - g
+    return 0
+
+
+@_jit
+def orth_rhs(x, F, data, dx):
+    """dx/dt (13,) of the 3-2-1 platform; data = [b (18), p (18), e (18), c (6), prm (20)].
+    Returns −1 bad shape, −2 non-finite, k > 0 rod k cannot reach, 0 ok."""
+    if x.shape[0] != 13 or F.shape[0] != 6:
+        return -1
+    for k in range(13):
+        if not math.isfinite(x[k]):
+            return -2
+    for k in range(6):
+        if not math.isfinite(F[k]):
+            return -2
+    b = data[0:18].reshape((6, 3))
+    p = data[18:36].reshape((6, 3))
+    e = data[36:54].reshape((6, 3))
+    c = data[54:60]
+    prm = data[60:80]
+    n = math.sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6])
+    w, qx, qy, qz = x[3] / n, x[4] / n, x[5] / n, x[6] / n
+    R = np.empty((3, 3))
+    R[0, 0] = 1 - 2 * (qy * qy + qz * qz)
+    R[0, 1] = 2 * (qx * qy - w * qz)
+    R[0, 2] = 2 * (qx * qz + w * qy)
+    R[1, 0] = 2 * (qx * qy + w * qz)
+    R[1, 1] = 1 - 2 * (qx * qx + qz * qz)
+    R[1, 2] = 2 * (qy * qz - w * qx)
+    R[2, 0] = 2 * (qx * qz - w * qy)
+    R[2, 1] = 2 * (qy * qz + w * qx)
+    R[2, 2] = 1 - 2 * (qx * qx + qy * qy)
+    acc = np.empty(6)
+    st = orth_accel(x[0:3], R, x[7:13], F, b, p, e, c, prm, acc)
+    if st != 0:
+        return st
+    ox, oy, oz = x[7], x[8], x[9]
+    dx[0] = x[10]
+    dx[1] = x[11]
+    dx[2] = x[12]
+    dx[3] = -0.5 * (ox * x[4] + oy * x[5] + oz * x[6])
+    dx[4] = 0.5 * (x[3] * ox + (oy * x[6] - oz * x[5]))
+    dx[5] = 0.5 * (x[3] * oy + (oz * x[4] - ox * x[6]))
+    dx[6] = 0.5 * (x[3] * oz + (ox * x[5] - oy * x[4]))
+    for k in range(6):
+        dx[7 + k] = acc[k]
+    return 0
+
+
+@_pjit
+def orth_rhs_batch(X, F, data, DX, status):
+    """orth_rhs over a leading axis (N, 13), (N, 6) → DX (N, 13), per-row status."""
+    for k in prange(X.shape[0]):
+        status[k] = orth_rhs(X[k], F[k], data, DX[k])

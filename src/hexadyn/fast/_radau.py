@@ -25,6 +25,8 @@ try:
     import numba as nb
 
     _jit = nb.njit(cache=True, nogil=True)
+    # internal helpers: no CPython wrapper to generate (shorter cold compile)
+    _ijit = nb.njit(cache=True, nogil=True, no_cpython_wrapper=True)
     _pjit = nb.njit(cache=True, parallel=True, nogil=True)
     prange = nb.prange
 except ImportError:  # importable without numba (doctest collection); never called then
@@ -33,6 +35,7 @@ except ImportError:  # importable without numba (doctest collection); never call
         return f
 
     _pjit = _jit
+    _ijit = _jit
     prange = range
 
 from . import _kernels as K
@@ -65,7 +68,7 @@ TI31, TI32, TI33 = -0.50287263494578687595, 2.5719269498556054292, -0.5960392048
 DONE, EVENT, FAILED_STEP, FAILED_RHS, MAX_STEPS = 0, 1, 2, 3, 4
 
 
-@_jit
+@_ijit
 def _lu(A, piv):
     """In-place LU with partial pivoting of a square (real or complex) matrix; False if
     singular."""
@@ -96,7 +99,7 @@ def _lu(A, piv):
     return True
 
 
-@_jit
+@_ijit
 def _lu_solve(A, piv, b):
     n = A.shape[0]
     for k in range(n):
@@ -117,12 +120,12 @@ def _lu_solve(A, piv, b):
         b[i] = a / A[i, i]
 
 
-@_jit
+@_ijit
 def _f(t, y, u, b, p, prm, mode, out, ws):
-    return K.rhs_aug(y[:19], u, b, p, prm, mode, out, ws)
+    return K.rhs_aug(y, u, b, p, prm, mode, out, ws)  # y (21,): the rhs reads y[:19]
 
 
-@_jit
+@_ijit
 def _stroke_margin(y, b, p, stroke, R, legs):
     """min_i min(L_i − L_min,i, L_max,i − L_i) (m) and the leg (0-based) that sets it."""
     K._rot_from_quat(y[3:7], R)
@@ -142,7 +145,7 @@ def _stroke_margin(y, b, p, stroke, R, legs):
     return best
 
 
-@_jit
+@_ijit
 def _dense(cont, s_abs, x, hold, out):
     """The collocation polynomial of the last accepted step at time s_abs."""
     s = (s_abs - x) / hold
@@ -150,7 +153,7 @@ def _dense(cont, s_abs, x, hold, out):
         out[i] = cont[0, i] + s * (cont[1, i] + (s - C2M1) * (cont[2, i] + (s - C1M1) * cont[3, i]))
 
 
-@_jit
+@_ijit
 def _grow(a, n):
     shape = (max(2 * a.shape[0], n),) + a.shape[1:]
     out = np.empty(shape, dtype=a.dtype)
@@ -164,9 +167,7 @@ def radau5(
     t0,
     t1,
     u,
-    b,
-    p,
-    prm,
+    data,
     mode,
     rtol_in,
     atol_in,
@@ -177,13 +178,16 @@ def radau5(
     max_steps,
     stats,
 ):
-    """Integrate y' = rhs_aug(y, u) (n = 21) from t0 to t1 with constant input u (6,).
+    """Integrate y' = rhs_aug(y, u) (n = 21) from t0 to t1 with constant input u (6,);
+    ``data`` the packed [b, p, prm] of :func:`hexadyn.fast._kernels.rhs_entry`.
 
     Returns (T (m,), Y (m, 21), CONT (m, 4, 21), ANCH (m, 2), status, event_leg). Row k
     ≥ 1 of CONT is the collocation polynomial of the step (T[k−1], T[k]], in :func:`_dense`
     form with x, hold = ANCH[k] (T[k] < x for an event row). ``stats`` (8,) receives nfev,
     njev, nsteps, naccept, nreject, ndec, nsol and the detail of a failure (rhs status).
     """
+    # the kernels' packed data (as the Python entry points get it: the same compiled code)
+    b, p, prm = K._unpack(data)
     uround = 1e-16
     nit = 7
     # tolerance transformation of radau5.f

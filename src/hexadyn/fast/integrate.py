@@ -155,16 +155,13 @@ def integrate(
         lim = np.asarray(stroke, dtype=float).reshape(6, 2)
     use = lim is not None
     lim = np.ascontiguousarray(lim if use else np.zeros((6, 2)), dtype=float)
-    b, p, prm = fm.kernel_args
     stats = np.zeros(8)
     T, Y, C, A, st, leg = _radau.radau5(
         y,
         t0,
         t1,
         u,
-        b,
-        p,
-        prm,
+        fm._data,
         int(mode == "force"),
         float(rtol),
         float(atol),
