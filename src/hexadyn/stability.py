@@ -46,7 +46,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import kinematics as kin
-from .errors import HexadynError, KinematicsError, SingularityError
+from .errors import KinematicsError, ParameterError, SingularityError
 from .legs import UPSLegs
 from .pose import Pose
 
@@ -210,7 +210,7 @@ def table1_poses() -> Pose:
 def _platform_of(model: Any):
     plat = getattr(model, "platform", None)
     if plat is None:
-        raise HexadynError(
+        raise ParameterError(
             f"expected a dynamic model with a .platform (e.g. hd.BondGraphModel), "
             f"got {type(model).__name__}"
         )
@@ -220,7 +220,7 @@ def _platform_of(model: Any):
 def _params_of(model: Any):
     p = getattr(model, "params", None)
     if p is None:
-        raise HexadynError(
+        raise ParameterError(
             f"expected a dynamic model such as hd.BondGraphModel, got {type(model).__name__} "
             "(no .params)"
         )
@@ -429,7 +429,7 @@ def potential_hessian(model: Any, poses: Pose | ArrayLike) -> NDArray[np.float64
     pose = _as_pose(poses)
     pb = _batched(pose)
     if not _is_paper_model(model):
-        raise HexadynError("potential_hessian is implemented for the papers' leg model only")
+        raise ParameterError("potential_hessian is implemented for the papers' leg model only")
     p = _paper_params(model)
     k = _kin(model, pb)
     H = _hessian_from_kin(p, k, _holding_from_kin(p, k))
@@ -740,7 +740,7 @@ def eigen_analysis(model: Any, pose: Pose | ArrayLike) -> EigenAnalysis:
         i0 = np.asarray(model.holding_currents(pose), dtype=float)
     for nm, M in (("Φ", phi), ("full linearisation", A)):
         if not np.all(np.isfinite(M)):
-            raise HexadynError(f"{nm} has non-finite entries at this pose")
+            raise KinematicsError(f"{nm} has non-finite entries at this pose")
     ev, vec = np.linalg.eig(phi)
     ev = _clean_real(ev)
     ev, idx = _sort_eigs(ev)
@@ -926,7 +926,7 @@ class StabilityScan:
 
     def _need_full(self) -> NDArray:
         if self.full_eigenvalues is None:
-            raise HexadynError(
+            raise ParameterError(
                 "this scan has no full linearisation; rerun stability_scan(..., full=True)"
             )
         return self.full_eigenvalues
@@ -954,7 +954,7 @@ class StabilityScan:
             return self.mechanical_eigenvalues.real.min(axis=-1)
         if name == "electrical_max":
             return self.electrical_eigenvalues.real.max(axis=-1)
-        raise HexadynError(
+        raise ParameterError(
             f"unknown scan quantity {name!r}; expected slowest_mechanical, max_real_part, "
             "full_max_real_part, fastest_mechanical or electrical_max"
         )
@@ -962,7 +962,7 @@ class StabilityScan:
     def grid_values(self, name: str) -> np.ma.MaskedArray:
         """A quantity on the grid (masked outside the reachable workspace), shape grid_shape."""
         if self.grid is None or self.grid_index is None:
-            raise HexadynError("grid_values needs a grid scan (stability_grid)")
+            raise ParameterError("grid_values needs a grid scan (stability_grid)")
         out = np.ma.masked_all(int(np.prod(self.grid_shape)))
         out[self.grid_index] = self.quantity(name)
         return out.reshape(self.grid_shape)
@@ -1056,7 +1056,7 @@ def stability_scan(
     pose = _batched(_as_pose(poses))
     n = len(pose)
     if chunk < 1:
-        raise HexadynError(f"chunk must be >= 1, got {chunk}")
+        raise ParameterError(f"chunk must be >= 1, got {chunk}")
     paper = _is_paper_model(model)
     p = _paper_params(model) if paper else _params_of(model)
     phi_ev = np.empty((n, 12), dtype=complex)
@@ -1144,7 +1144,7 @@ def stability_grid(
     }
     for k, v in axes.items():
         if v.ndim != 1 or v.size == 0 or not np.all(np.isfinite(v)):
-            raise HexadynError(f"grid axis {k} must be a non-empty 1-D array of finite values")
+            raise ParameterError(f"grid axis {k} must be a non-empty 1-D array of finite values")
     poses, mask = plat.workspace_grid(*axes.values(), convention=convention)
     idx = np.flatnonzero(mask)
     if idx.size == 0:
