@@ -29,3 +29,17 @@ def test_specific_error_classes_same_messages(model):
     with pytest.raises(ParameterError, match="grid_values needs a grid scan"):
         scan.grid_values("max_real_part")
     assert issubclass(KinematicsError, hd.HexadynError)
+
+
+def test_eig_pose_echo_in_degrees_without_negative_zero(capsys):
+    from hexadyn.cli import main
+
+    assert main(["eig", "yildiz2012", "--pose", "0.01,0,0.42,0,0,0"]) == 0
+    first = capsys.readouterr().out.splitlines()[0]
+    assert (
+        first == "pose t = (0.0100, 0.0000, 0.4200) m, angles (xyz) = (0.0000, 0.0000, 0.0000) deg"
+    )
+    assert main(["eig", "yildiz2012", "--pose", "0,0,0.42,5,-3,10", "--convention", "paper"]) == 0
+    first = capsys.readouterr().out.splitlines()[0]
+    assert first.endswith("angles (paper) = (5.0000, -3.0000, 10.0000) deg")
+    assert "-0.0000" not in first

@@ -662,12 +662,16 @@ class EigenAnalysis:
         """The honest stability statement for this pose (see :func:`stability_statement`)."""
         return stability_statement(self)
 
-    def summary(self) -> str:
-        """A human-readable account: clusters, mode shapes, full linearisation, statement."""
+    def summary(self, convention: str = "xyz") -> str:
+        """A human-readable account: clusters, mode shapes, full linearisation, statement.
+
+        The pose is echoed as the position (m) and the angles in ``convention`` in degrees
+        (the unit ``hexadyn eig --pose`` takes them in); a rounded zero prints as 0.
+        """
         t = self.pose.position
+        ang = self.pose.angles(convention, degrees=True)
         lines = [
-            f"pose t = ({t[0]:.4f}, {t[1]:.4f}, {t[2]:.4f}) m, angles (xyz) = "
-            f"{np.array2string(self.pose.angles(), precision=4)} rad",
+            f"pose t = ({_fmt_fixed(t, 4)}) m, angles ({convention}) = ({_fmt_fixed(ang, 4)}) deg",
             f"holding voltages (V): {np.array2string(self.holding_voltages, precision=4)}",
             "Φ (12×12, pose frozen), mechanical cluster:",
         ]
@@ -683,6 +687,11 @@ class EigenAnalysis:
                 lines.append(f"  {_fmt_ev(ev):>18}  {lab}")
         lines.append(self.statement())
         return "\n".join(lines)
+
+
+def _fmt_fixed(values: ArrayLike, digits: int) -> str:
+    """``a, b, c`` with ``digits`` decimals; a value that rounds to zero prints unsigned."""
+    return ", ".join(f"{round(float(v), digits) + 0.0:.{digits}f}" for v in np.ravel(values))
 
 
 def _fmt_ev(ev: complex, digits: int = 2) -> str:

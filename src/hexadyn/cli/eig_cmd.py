@@ -120,7 +120,7 @@ def _run(args) -> int:
         ang = vals[3:] if len(vals) == 6 else [0.0, 0.0, 0.0]
         pose = Pose.from_angles(vals[:3], ang, args.convention, degrees=True)
         res = eigen_analysis(model, pose)
-        print(res.summary())
+        print(res.summary(args.convention))
         if out is not None:
             import matplotlib
 
