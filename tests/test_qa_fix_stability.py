@@ -43,3 +43,16 @@ def test_eig_pose_echo_in_degrees_without_negative_zero(capsys):
     first = capsys.readouterr().out.splitlines()[0]
     assert first.endswith("angles (paper) = (5.0000, -3.0000, 10.0000) deg")
     assert "-0.0000" not in first
+
+
+def test_eig_pose_outside_the_workspace_warns_per_violation(capsys):
+    from hexadyn.cli import main
+
+    assert main(["eig", "yildiz2012", "--pose", "0,0,5"]) == 0
+    cap = capsys.readouterr()
+    warn = [ln for ln in cap.err.splitlines() if ln.startswith("warning: --pose")]
+    assert len(warn) == 6, cap.err
+    assert "leg 1 coordinate 4.9702 m > stroke maximum 0.45 m" in warn[0]
+    assert "pose t = (0.0000, 0.0000, 5.0000) m" in cap.out  # still analysed
+    assert main(["eig", "yildiz2012", "--pose", "0,0,0.42"]) == 0
+    assert "warning" not in capsys.readouterr().err

@@ -16,6 +16,7 @@ named take the home value; only poses in the reachable workspace are analysed.
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -119,6 +120,9 @@ def _run(args) -> int:
             raise ConfigError(f"--pose needs 3 or 6 numbers, got {len(vals)}")
         ang = vals[3:] if len(vals) == 6 else [0.0, 0.0, 0.0]
         pose = Pose.from_angles(vals[:3], ang, args.convention, degrees=True)
+        violations = plat.violations(pose)
+        for v in violations:  # analysed all the same, but not a pose the rig can reach
+            print(f"warning: --pose is outside the workspace: {v}", file=sys.stderr)
         res = eigen_analysis(model, pose)
         print(res.summary(args.convention))
         if out is not None:
