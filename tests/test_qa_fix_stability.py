@@ -56,3 +56,13 @@ def test_eig_pose_outside_the_workspace_warns_per_violation(capsys):
     assert "pose t = (0.0000, 0.0000, 5.0000) m" in cap.out  # still analysed
     assert main(["eig", "yildiz2012", "--pose", "0,0,0.42"]) == 0
     assert "warning" not in capsys.readouterr().err
+
+
+def test_huge_grid_is_refused_before_allocating(model, capsys):
+    from hexadyn.cli import main
+
+    big = np.linspace(-0.1, 0.1, 100_000)
+    with pytest.raises(ParameterError, match=r"100000×100000×1×1×1×1 grid has 1e\+10 poses"):
+        hd.stability_grid(model, x=big, y=big)
+    assert main(["eig", "yildiz2012", "--grid", "x=-0.1:0.1:100000,y=-0.1:0.1:100000"]) == 2
+    assert "more than the limit of 1e+07" in capsys.readouterr().err

@@ -207,6 +207,10 @@ def table1_poses() -> Pose:
 # --------------------------------------------------------------------------- model access
 
 
+#: the most poses one stability_grid may hold (the product of its axis counts)
+MAX_GRID_POSES = 10**7
+
+
 def _platform_of(model: Any):
     plat = getattr(model, "platform", None)
     if plat is None:
@@ -1137,6 +1141,8 @@ def stability_grid(
 
     Raises
     ------
+    ParameterError
+        An empty or non-finite axis, or more than ``MAX_GRID_POSES`` (10^7) grid poses.
     WorkspaceError
         No grid pose lies in the workspace.
     """
@@ -1154,6 +1160,12 @@ def stability_grid(
     for k, v in axes.items():
         if v.ndim != 1 or v.size == 0 or not np.all(np.isfinite(v)):
             raise ParameterError(f"grid axis {k} must be a non-empty 1-D array of finite values")
+    n_grid = math.prod(v.size for v in axes.values())
+    if n_grid > MAX_GRID_POSES:
+        raise ParameterError(
+            f"the {'×'.join(str(v.size) for v in axes.values())} grid has {n_grid:.3g} poses, "
+            f"more than the limit of {MAX_GRID_POSES:.0e}; use fewer points per axis"
+        )
     poses, mask = plat.workspace_grid(*axes.values(), convention=convention)
     idx = np.flatnonzero(mask)
     if idx.size == 0:
