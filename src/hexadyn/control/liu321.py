@@ -221,6 +221,10 @@ def pose_noise(std_position: float, std_rotation: float):
     """Measurement noise on the 13-entry state: t += N(0, σ_t²) (m), A ← exp([δφ]×) A with
     δφ ~ N(0, σ_φ²) (rad); velocities exact (assumption A9)."""
 
+    for name, sd in (("std_position", std_position), ("std_rotation", std_rotation)):
+        if not (np.isfinite(sd) and sd >= 0):
+            raise ParameterError(f"{name} σ = {sd} must be finite and >= 0 (a standard deviation)")
+
     def apply(rng: np.random.Generator, y: NDArray) -> NDArray:
         y = np.array(y, dtype=float)
         y[:3] += rng.normal(0.0, std_position, 3)
@@ -235,6 +239,10 @@ def pose_noise(std_position: float, std_rotation: float):
 
 def planar_noise(std_position: float, std_rotation: float):
     """Measurement noise on the planar state: Y, Z += N(0, σ_t²), γ += N(0, σ_φ²)."""
+
+    for name, sd in (("std_position", std_position), ("std_rotation", std_rotation)):
+        if not (np.isfinite(sd) and sd >= 0):
+            raise ParameterError(f"{name} σ = {sd} must be finite and >= 0 (a standard deviation)")
 
     def apply(rng, y):
         y = np.array(y, dtype=float)
@@ -370,6 +378,10 @@ def run_tracking(
         )
     if controller == "pd" and model != "full":
         raise ParameterError("controller 'pd' (drive-space PD) runs on model 'full' only")
+    if not (np.isscalar(noise) and np.isfinite(noise) and noise >= 0):
+        raise ParameterError(
+            f"measurement noise σ = {noise} (m, rad) must be finite and >= 0 (a standard deviation)"
+        )
     if noise and rate is None:
         raise ParameterError("measurement noise needs a sampling rate (rate=... Hz)")
     if not (np.isfinite(plant_error) and plant_error > -1):

@@ -1,0 +1,25 @@
+"""QA-audit fixes in ``hexadyn track`` and hexadyn.control.liu321 (one test per finding)."""
+
+from __future__ import annotations
+
+import pytest
+
+import hexadyn as hd
+from hexadyn.cli import main
+from hexadyn.control import liu321
+
+
+def _err(argv, capsys) -> str:
+    rc = main(argv)
+    err = capsys.readouterr().err
+    assert rc == 2 and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    return err
+
+
+def test_negative_noise_is_a_clear_parameter_error(capsys):
+    err = _err(["track", "liu2012", "--noise", "-1", "--rate", "100", "--duration", "0.1"], capsys)
+    assert "measurement noise σ = -1.0 (m, rad) must be finite and >= 0" in err
+    with pytest.raises(hd.ParameterError, match="std_position σ = -1 must be finite and >= 0"):
+        liu321.pose_noise(-1, 0.0)
+    with pytest.raises(hd.ParameterError, match="std_rotation σ = nan must be finite"):
+        liu321.planar_noise(0.0, float("nan"))
