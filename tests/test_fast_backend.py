@@ -120,7 +120,8 @@ L, K = hd.fast.inverse_kinematics_batch(m.platform, hd.Pose(np.tile(home.positio
 assert L.shape == (3, 6)
 import pytest
 sys.exit(pytest.main(["-q", "-p", "no:cacheprovider", "src/hexadyn/fast",
-                      "tests/test_fast.py", "tests/test_fast_integrate.py"]))
+                      "tests/test_fast.py", "tests/test_fast_integrate.py",
+                      "tests/test_fast_orthogonal.py", "tests/test_fast_two_body.py"]))
 """
 
 

@@ -9,7 +9,14 @@ from __future__ import annotations
 import warnings
 
 from ..errors import SimulationError
-from .model import BackendError, FastModel, NumpyModel, compile_model, numba_available, supports
+from .model import (
+    BackendError,
+    _Delegating,
+    compile_model,
+    numba_available,
+    supports,
+    supports_two_body,
+)
 
 BACKENDS = ("auto", "numpy", "numba")
 
@@ -34,7 +41,7 @@ def solver_model(model, backend: str, method: str, schedule, fixed_step):
     """
     if backend not in BACKENDS:
         raise SimulationError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
-    base = model.model if isinstance(model, (FastModel, NumpyModel)) else model
+    base = model.model if isinstance(model, _Delegating) else model
     if method == "compiled" and fixed_step is None:
         from ..simulate import Constant, Piecewise
 
@@ -45,6 +52,11 @@ def solver_model(model, backend: str, method: str, schedule, fixed_step):
             )
         if backend == "numpy":
             raise SimulationError("method='compiled' needs backend='auto' or 'numba'")
+        if not supports(base):
+            raise SimulationError(
+                "method='compiled' covers the papers' model (BondGraphModel with PaperLegs); "
+                f"got {type(base).__name__}: use method='Radau'"
+            )
         backend = "numba"
     if backend == "numpy":
         return base
@@ -54,9 +66,9 @@ def solver_model(model, backend: str, method: str, schedule, fixed_step):
         except BackendError as exc:
             raise SimulationError(f"backend='numba': {exc}") from exc
     # auto
-    if isinstance(model, FastModel):
+    if getattr(model, "backend", None) == "numba":
         return model
-    if not (supports(base) and numba_available()):
+    if not (numba_available() and (supports(base) or supports_two_body(base))):
         return model
     try:
         return compile_model(base, backend="numba")

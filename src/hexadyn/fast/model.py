@@ -326,6 +326,95 @@ class FastModel(_Delegating):
         return DX
 
 
+def supports_two_body(model) -> bool:
+    """True for a BondGraphModel with issue 8's :class:`~hexadyn.TwoBodyLegs`."""
+    from ..dynamics import BondGraphModel
+
+    try:
+        from ..dynamics.two_body import TwoBodyLegs
+    except ImportError:  # pragma: no cover - the two-body module is part of the package
+        return False
+    return isinstance(model, BondGraphModel) and isinstance(model.legs, TwoBodyLegs)
+
+
+class FastTwoBodyModel(_Delegating):
+    """Compiled ``rhs``, ``rhs_force``, ``rhs_aug``, ``power`` and ``forward_dynamics`` of a
+    BondGraphModel with two-body legs (issue 8's compiled forward dynamics plus the motor and
+    quaternion equations); ``jacobian``, ``energy`` and the rest delegate to the numpy model.
+    """
+
+    backend = "numba"
+
+    def __init__(self, model) -> None:
+        from ..dynamics.two_body import CompiledForwardDynamics
+
+        super().__init__(model)
+        self._k = _kernels()
+        from . import _two_body as tb
+
+        self._tb = tb
+        fd = CompiledForwardDynamics(model)
+        self._fd = fd
+        # issue 8's kernel parameters (its private layout, read from its own wrapper)
+        self._tbargs = (fd._prm, fd._lp, float(fd._spin_tol), float(fd._had))
+        self._b = np.ascontiguousarray(model.platform.base_points, dtype=float)
+        self._p = np.ascontiguousarray(model.platform.platform_points, dtype=float)
+        p = model.params
+        prm = np.zeros(20)
+        prm[0] = p.m_p
+        prm[5:11] = [p.R_L, p.R_theta, p.La, p.Ra, p.Kt, p.g]
+        prm[11:] = np.asarray(p.I_P, dtype=float).reshape(9)
+        self._prm = prm
+        self._data = np.concatenate([self._b.ravel(), self._p.ravel(), prm])
+        self._ws = np.zeros(2)
+
+    def __repr__(self) -> str:
+        return f"FastTwoBodyModel({self._model!r})"
+
+    def _call(self, x, u, mode: int, n: int) -> NDArray[np.float64]:
+        x = FastModel._vec("state x", x, N_STATE)
+        u = FastModel._vec("input u", u, N_INPUT)
+        dx = np.empty(n)
+        st = self._tb.rhs_aug(x, u, self._data, *self._tbargs, mode, dx, self._ws)
+        if st:
+            if st >= 100:  # the numpy model raises the detailed error
+                (self._model.rhs_force if mode else self._model.rhs)(0.0, x, u)
+                raise SingularityError(f"two-body rhs failed (status {st - 100})")
+            k = self._k
+            if st == k.BAD_STATE:
+                raise StateError(f"state x[{int(self._ws[0])}] is not finite")
+            if st == k.BAD_INPUT:
+                raise StateError(f"input u[{int(self._ws[0])}] is not finite")
+            raise StateError("state quaternion is zero")
+        return dx
+
+    def rhs(self, t: float, x: ArrayLike, u: ArrayLike) -> NDArray[np.float64]:
+        """dx/dt (19,) for voltages u (6,), V — :meth:`BondGraphModel.rhs`, compiled."""
+        return self._call(x, u, 0, N_STATE)
+
+    def rhs_force(self, t: float, x: ArrayLike, F: ArrayLike) -> NDArray[np.float64]:
+        """dx/dt (19,) for leg forces F (6,), N — :meth:`BondGraphModel.rhs_force`."""
+        return self._call(x, F, 1, N_STATE)
+
+    def rhs_aug(self, x: ArrayLike, u: ArrayLike, mode: int = 0) -> NDArray[np.float64]:
+        """[dx/dt (19), P_in, P_diss] (21,), as :meth:`FastModel.rhs_aug`."""
+        return self._call(x, u, mode, N_STATE + 2)
+
+    def power(self, x: ArrayLike, u: ArrayLike):
+        """:class:`~hexadyn.dynamics.Power` (W) — the same formula for every leg model."""
+        from ..dynamics.model import Power
+
+        x = FastModel._vec("state x", x, N_STATE)
+        u = FastModel._vec("input u (voltages)", u, N_INPUT)
+        out = np.empty(3)
+        self._k.power(x, u, self._b, self._p, self._prm, out)
+        return Power(float(out[0]), float(out[1]), float(out[2]))
+
+    def forward_dynamics(self, pose: Pose, twist: ArrayLike, leg_forces: ArrayLike):
+        """[ω̇, ẗ] (6,) — issue 8's :class:`~hexadyn.dynamics.two_body.CompiledForwardDynamics`."""
+        return self._fd(pose, twist, leg_forces)
+
+
 class FastOrthogonalModel(_Delegating):
     """Compiled ``rhs`` (13 states), ``forward_dynamics`` and ``rhs_batch`` of the 3-2-1
     :class:`~hexadyn.OrthogonalModel` (liu321.md §5: massless PSS legs, rigid platform);
@@ -439,9 +528,13 @@ def compile_model(model, backend: str = "auto") -> FastModel | NumpyModel:
             raise BackendError(_MISSING)
         if isinstance(model, OrthogonalModel):
             return FastOrthogonalModel(model)
+        if supports_two_body(model):
+            return FastTwoBodyModel(model)
         return FastModel(model)
     if numba_available() and isinstance(model, OrthogonalModel):
         return FastOrthogonalModel(model)
     if numba_available() and supports(model):
         return FastModel(model)
+    if numba_available() and supports_two_body(model):
+        return FastTwoBodyModel(model)
     return NumpyModel(model)
