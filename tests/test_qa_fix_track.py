@@ -23,3 +23,10 @@ def test_negative_noise_is_a_clear_parameter_error(capsys):
         liu321.pose_noise(-1, 0.0)
     with pytest.raises(hd.ParameterError, match="std_rotation σ = nan must be finite"):
         liu321.planar_noise(0.0, float("nan"))
+
+
+@pytest.mark.parametrize("platform", ["liu2012", "yildiz2012"])
+@pytest.mark.parametrize("value", ["0", "-1", "nan"])
+def test_duration_zero_or_negative_is_refused_in_both_branches(platform, value, capsys):
+    err = _err(["track", platform, "--duration", value], capsys)
+    assert f"duration must be > 0 s, got {float(value):g} s (--duration)" in err

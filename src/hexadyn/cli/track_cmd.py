@@ -96,6 +96,16 @@ def _track(args) -> int:
     return runner(plat, args, defaults_for(plat))
 
 
+def _duration(args, default: float) -> float:
+    """``--duration`` if given (it must be a finite time > 0 s), else ``default``."""
+    if args.duration is None:
+        return default
+    duration = float(args.duration)
+    if not (np.isfinite(duration) and duration > 0):
+        raise ParameterError(f"duration must be > 0 s, got {args.duration:g} s (--duration)")
+    return duration
+
+
 # --------------------------------------------------------------------------- 3-2-1 (PSS)
 def _pss_trajectory(name: str, scale: float):
     from ..control.liu321 import scaled_ellipse
@@ -124,7 +134,7 @@ def _track_pss(plat: Platform, args, defaults: dict) -> int:
     controller = args.controller or defaults.get("controller", "ctc")
     model = args.model or defaults.get("model", "full")
     scale = NOMINAL_SCALE if args.scale is None else args.scale
-    duration = float(args.duration or defaults.get("duration", 20.0))
+    duration = _duration(args, float(defaults.get("duration", 20.0)))
     if controller == "lqr":
         raise ParameterError(
             "controller 'lqr' is not available for the 3-2-1 platform; use ctc (computed "
@@ -246,9 +256,8 @@ def _track_ups(plat: Platform, args, defaults: dict) -> int:
     controller = args.controller or defaults.get("controller", "ctc")
     scale = 1.0 if args.scale is None else float(args.scale)
     traj = _ups_trajectory(traj_name, plat, scale, model)
-    duration = float(args.duration or traj.duration or 2.0)
-    if traj_name == "circle" and args.duration is None:
-        duration = 4.0
+    default = 4.0 if traj_name == "circle" else float(traj.duration or 2.0)
+    duration = _duration(args, default)
     kw = {}
     if controller == "ctc":
         kw["gains"] = design_gains(args.omega_n, args.zeta, integral=args.pid)
