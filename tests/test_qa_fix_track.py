@@ -30,3 +30,22 @@ def test_negative_noise_is_a_clear_parameter_error(capsys):
 def test_duration_zero_or_negative_is_refused_in_both_branches(platform, value, capsys):
     err = _err(["track", platform, "--duration", value], capsys)
     assert f"duration must be > 0 s, got {float(value):g} s (--duration)" in err
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (
+            ["yildiz2012", "--plant-error", "0.2"],
+            "--plant-error 0.2 is for the 3-2-1 platform only",
+        ),
+        (["yildiz2012", "--perturb", "1e-3"], "--perturb 0.001 is for the 3-2-1 platform only"),
+        (["yildiz2012", "--pid", "--controller", "pd"], "it has no effect with --controller pd"),
+        (["yildiz2012", "--pid", "--controller", "lqr"], "it has no effect with --controller lqr"),
+        (["liu2012", "--pid", "--controller", "pd"], "it has no effect with --controller pd"),
+        (["liu2012", "--perturb", "1e-3"], "it has no effect with --model full"),
+        (["liu2012", "--perturb", "1e-3", "--model", "planar"], "no effect with --model planar"),
+    ],
+)
+def test_options_that_do_not_apply_are_refused(argv, needle, capsys):
+    assert needle in _err(["track", *argv, "--duration", "0.01"], capsys)

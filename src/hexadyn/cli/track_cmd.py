@@ -96,6 +96,15 @@ def _track(args) -> int:
     return runner(plat, args, defaults_for(plat))
 
 
+def _check_pid(args, controller: str) -> None:
+    """``--pid`` adds the integral action of the computed-torque law only."""
+    if args.pid and controller != "ctc":
+        raise ParameterError(
+            f"--pid adds an integral term to the computed-torque controller (ctc) only; "
+            f"it has no effect with --controller {controller}"
+        )
+
+
 def _duration(args, default: float) -> float:
     """``--duration`` if given (it must be a finite time > 0 s), else ``default``."""
     if args.duration is None:
@@ -139,6 +148,12 @@ def _track_pss(plat: Platform, args, defaults: dict) -> int:
         raise ParameterError(
             "controller 'lqr' is not available for the 3-2-1 platform; use ctc (computed "
             "torque, liu321.md §7) or pd (drive-space PD with gravity compensation)"
+        )
+    _check_pid(args, controller)
+    if args.perturb is not None and model != "planar-on-full":
+        raise ParameterError(
+            f"--perturb sets the out-of-plane offset of --model planar-on-full; it has no "
+            f"effect with --model {model}"
         )
     traj, is_ellipse = _pss_trajectory(traj_name, scale)
     q0 = None
@@ -251,9 +266,19 @@ def _track_ups(plat: Platform, args, defaults: dict) -> int:
         raise ParameterError(f"--model {args.model} is for the 3-2-1 platform only")
     if plat.home is None:
         raise ParameterError(f"platform {plat.name!r} has no home pose to track around")
-    model = BondGraphModel(plat)
     traj_name = args.trajectory or defaults.get("trajectory", "circle")
     controller = args.controller or defaults.get("controller", "ctc")
+    for flag, value, given in (
+        ("--plant-error", args.plant_error, args.plant_error != 0.0),
+        ("--perturb", args.perturb, args.perturb is not None),
+    ):
+        if given:
+            raise ParameterError(
+                f"{flag} {value:g} is for the 3-2-1 platform only (hexadyn track liu2012); "
+                f"the Stewart tracking of {plat.name} has no such option"
+            )
+    _check_pid(args, controller)
+    model = BondGraphModel(plat)
     scale = 1.0 if args.scale is None else float(args.scale)
     traj = _ups_trajectory(traj_name, plat, scale, model)
     default = 4.0 if traj_name == "circle" else float(traj.duration or 2.0)
