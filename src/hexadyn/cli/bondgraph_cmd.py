@@ -33,8 +33,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--state", default=None, help=_STATE_HELP)
     p.add_argument(
         "--input",
-        default="hold",
-        help="6 comma-separated voltages (V; N with --drive force), or 'hold' (default)",
+        default=None,
+        help="with --state: 6 comma-separated voltages (V; N with --drive force), or 'hold' "
+        "(default: the holding inputs)",
     )
     p.add_argument("--leg", type=int, default=1, help="leg of the one-leg views (1…6)")
     p.add_argument("--drive", choices=["voltage", "force"], default="voltage")
@@ -96,6 +97,11 @@ def _run(args) -> int:
     from ..bondgraph.render import render, save
     from ..bondgraph.stewart import VIEWS, stewart_graph
 
+    if args.input is not None and args.state is None:
+        raise StateError(
+            f"--input {args.input!r} sets the inputs at the annotated state: give --state too "
+            "(e.g. --state rest)"
+        )
     plat = load_platform_arg(args.preset)
     model = x = u = None
     g = stewart_graph(plat, args.view, leg=args.leg, drive=args.drive)  # structure errors first
@@ -104,7 +110,7 @@ def _run(args) -> int:
 
         model = BondGraphModel(plat)
         x = parse_state(model, args.state)
-        u = None if args.input == "hold" else _numbers(args.input, 6, "--input")
+        u = None if args.input in (None, "hold") else _numbers(args.input, 6, "--input")
         g = stewart_graph(model, args.view, leg=args.leg, drive=args.drive)
     c = g.counts()
     print(f"{g.name}: {VIEWS[args.view].figure}")

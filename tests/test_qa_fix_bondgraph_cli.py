@@ -1,0 +1,20 @@
+"""QA-audit fixes in ``hexadyn bondgraph`` (--input without --state, --state files)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hexadyn.cli import main
+
+
+def _err(argv, capsys) -> str:
+    rc = main(["bondgraph", "yildiz2012", *argv])
+    err = capsys.readouterr().err
+    assert rc == 2 and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    return err
+
+
+def test_input_without_state_is_refused(tmp_path, capsys):
+    err = _err(["--input", "1,1,1,1,1,1", "--out", str(tmp_path / "g.svg")], capsys)
+    assert "--input '1,1,1,1,1,1' sets the inputs at the annotated state: give --state" in err
+    assert not (tmp_path / "g.svg").exists()
