@@ -18,3 +18,10 @@ def test_input_without_state_is_refused(tmp_path, capsys):
     err = _err(["--input", "1,1,1,1,1,1", "--out", str(tmp_path / "g.svg")], capsys)
     assert "--input '1,1,1,1,1,1' sets the inputs at the annotated state: give --state" in err
     assert not (tmp_path / "g.svg").exists()
+
+
+def test_missing_state_file_says_it_does_not_exist(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    err = _err(["--state", "missing.npy"], capsys)
+    assert "--state file 'missing.npy' does not exist" in err
+    assert "not a list of numbers" not in err

@@ -17,6 +17,10 @@ _STATE_HELP = (
 )
 
 
+#: names ending so are taken for files by --state (a missing one is reported as missing)
+_FILE_SUFFIXES = (".npy", ".txt", ".csv", ".dat", ".npz")
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     from ..bondgraph.stewart import VIEWS
 
@@ -88,6 +92,11 @@ def parse_state(model, spec: str) -> np.ndarray:
         if a.shape != (19,) or not np.all(np.isfinite(a)):
             raise StateError(f"--state file {spec!r}: expected 19 finite numbers, got {a.size}")
         return a
+    if path.suffix.lower() in _FILE_SUFFIXES or "," not in spec:
+        raise StateError(
+            f"--state file {spec!r} does not exist (--state takes 'rest', 'random[:SEED]', "
+            "a .npy/text file or 19 comma-separated numbers)"
+        )
     return _numbers(spec, 19, "--state")
 
 
