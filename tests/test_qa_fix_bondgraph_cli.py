@@ -25,3 +25,10 @@ def test_missing_state_file_says_it_does_not_exist(tmp_path, capsys, monkeypatch
     err = _err(["--state", "missing.npy"], capsys)
     assert "--state file 'missing.npy' does not exist" in err
     assert "not a list of numbers" not in err
+
+
+def test_non_numeric_npy_names_the_state_option(tmp_path, capsys):
+    f = tmp_path / "s.npy"
+    np.save(f, np.array(["a"] * 19))
+    err = _err(["--state", str(f), "--out", str(tmp_path / "g.svg")], capsys)
+    assert f"--state file {str(f)!r}: expected 19 numbers, the file holds <U1 data" in err

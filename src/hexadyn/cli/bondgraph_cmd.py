@@ -88,7 +88,13 @@ def parse_state(model, spec: str) -> np.ndarray:
             a = np.load(path) if path.suffix == ".npy" else np.loadtxt(path, delimiter=None)
         except (OSError, ValueError) as exc:
             raise StateError(f"--state file {spec!r}: {exc}") from exc
-        a = np.asarray(a, dtype=float).ravel()
+        try:
+            a = np.asarray(a, dtype=float).ravel()
+        except (TypeError, ValueError) as exc:
+            raise StateError(
+                f"--state file {spec!r}: expected 19 numbers, the file holds "
+                f"{getattr(a, 'dtype', type(a).__name__)} data ({exc})"
+            ) from exc
         if a.shape != (19,) or not np.all(np.isfinite(a)):
             raise StateError(f"--state file {spec!r}: expected 19 finite numbers, got {a.size}")
         return a
