@@ -242,6 +242,24 @@ def run() -> list[tuple[str, str, str]]:
         )
     )
 
+    # -- the other compiled models: two-body legs (issue 8) and the 3-2-1 platform
+    m2 = hd.BondGraphModel(hd.preset("yildiz2012_twobody"))
+    f2 = compile_model(m2)
+    x2 = m2.state(m2.platform.home, twist=rng.normal(0, 0.2, 6))
+    u2 = m2.holding_voltages(m2.platform.home)
+    s2 = _stats(lambda: f2.rhs(0.0, x2, u2), 20000)
+    rows.append(("rhs, two-body legs, compiled (FastTwoBodyModel)", _fmt(s2), "-"))
+    s2n = _stats(lambda: m2.rhs(0.0, x2, u2), 100, 5)
+    rows.append(("rhs, two-body legs, numpy", _fmt(s2n), "-"))
+    m3 = hd.OrthogonalModel(hd.preset("liu2012"))
+    f3 = compile_model(m3)
+    x3 = m3.state(m3.platform.home, rng.normal(0, 0.1, 6))
+    F3 = m3.equilibrium_forces(m3.platform.home)
+    s3 = _stats(lambda: f3.rhs(0.0, x3, F3), 20000)
+    rows.append(("rhs, 3-2-1 platform, compiled", _fmt(s3), "-"))
+    s3n = _stats(lambda: m3.rhs(0.0, x3, F3), 2000, 5)
+    rows.append(("rhs, 3-2-1 platform, numpy", _fmt(s3n), "-"))
+
     # -- batched
     import numba
 
@@ -327,18 +345,19 @@ def run() -> list[tuple[str, str, str]]:
     )
 
     if os.environ.get("HEXADYN_BENCH_REPRODUCE") == "1":
-        with tempfile.TemporaryDirectory() as d:
-            exe = [sys.executable, "-m", "hexadyn.cli", "reproduce", "--out", d]
-            for label in ("cold (first run)", "warm"):
+        from pathlib import Path
+
+        exe = str(Path(sys.executable).with_name("hexadyn"))
+        with tempfile.TemporaryDirectory() as d, tempfile.TemporaryDirectory() as cache:
+            env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+            for label in ("cold (empty numba cache)", "warm"):
                 t0 = time.perf_counter()
-                subprocess.run(exe, capture_output=True, check=False, timeout=1200)
-                rows.append(
-                    (
-                        f"hexadyn reproduce, {label}",
-                        f"{time.perf_counter() - t0:.1f} s",
-                        "warm <= 15 s",
-                    )
+                out = subprocess.run(
+                    [exe, "reproduce", "--out", d], capture_output=True, timeout=1200, env=env
                 )
+                w = time.perf_counter() - t0
+                value = f"{w:.1f} s" if out.returncode == 0 else f"failed (exit {out.returncode})"
+                rows.append((f"hexadyn reproduce, {label}", value, "warm <= 15 s"))
     else:
         rows.append(
             ("hexadyn reproduce", "set HEXADYN_BENCH_REPRODUCE=1 (minutes)", "warm <= 15 s")
