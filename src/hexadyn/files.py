@@ -53,6 +53,7 @@ from typing import Any
 
 import numpy as np
 
+from ._two_body_keys import TOML_KINDS as _TWO_BODY_TOML_KINDS
 from .errors import ConfigError, HexadynError
 from .legs import PSSLegs, UPSLegs
 from .pose import Pose
@@ -86,25 +87,8 @@ EXTRA_SECTIONS: dict[str, dict[str, str]] = {
     "rigid_body": {"mass": "scalar", "inertia": "I", "g": "scalar"},
     # two-body UPS legs (hexadyn.TwoBodyLegs, spec two-body-leg.md): SI, scalar or six values;
     # BondGraphModel(platform) then uses these legs instead of the papers' ones
-    "two_body_legs": {
-        **{
-            k: "scalar6"
-            for k in (
-                "cyl_mass",
-                "cyl_com",
-                "cyl_inertia_perp",
-                "cyl_inertia_axial",
-                "pis_mass",
-                "pis_com",
-                "pis_inertia_perp",
-                "pis_inertia_axial",
-                "cyl_length",
-                "pis_length",
-            )
-        },
-        "spin": "bool",
-        "ujoint_axis": "points6",
-    },
+    # (key list: hexadyn._two_body_keys, shared with TwoBodyLegs.from_table)
+    "two_body_legs": dict(_TWO_BODY_TOML_KINDS),
 }
 
 _TOP = {"version", "name", "description", "geometry", "stroke", "home", "limits", "model"}

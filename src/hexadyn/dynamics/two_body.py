@@ -50,6 +50,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._two_body_keys import PARAMETER_NAMES as _PARAMETER_NAMES
+from .._two_body_keys import TOML_KINDS
 from ..errors import ParameterError, SingularityError
 from .bondgraph import LegKinematics, cross, dot, skew
 
@@ -69,17 +71,9 @@ def _kernels():
 #: models raise where 1 − (u·e₁)² = sin²∠(u, e₁) falls below this (∠ < 0.057°)
 SPIN_SINGULAR = 1e-6
 
-#: the keyword names of :class:`TwoBodyLegs` that take a scalar or six values (SI)
-PARAMETER_NAMES: tuple[str, ...] = (
-    "cyl_mass",
-    "cyl_com",
-    "cyl_inertia_perp",
-    "cyl_inertia_axial",
-    "pis_mass",
-    "pis_com",
-    "pis_inertia_perp",
-    "pis_inertia_axial",
-)
+#: the keyword names of :class:`TwoBodyLegs` that take a scalar or six values (SI); defined
+#: in hexadyn._two_body_keys, which hexadyn.files reads too
+PARAMETER_NAMES: tuple[str, ...] = _PARAMETER_NAMES
 
 _UNITS = {
     "cyl_mass": "kg",
@@ -288,7 +282,7 @@ class TwoBodyLegs:
     @classmethod
     def from_table(cls, table: Mapping[str, Any]) -> TwoBodyLegs:
         """From a ``[two_body_legs]`` TOML table (keys: the keyword arguments)."""
-        allowed = set(PARAMETER_NAMES) | {"ujoint_axis", "spin", "cyl_length", "pis_length"}
+        allowed = set(TOML_KINDS)
         unknown = sorted(set(table) - allowed)
         if unknown:
             raise ParameterError(
