@@ -7,16 +7,10 @@ issue); this numpy twin is the obviously-right reference (spec §9.3: ~175–200
 
 from __future__ import annotations
 
-import timeit
-
 import numpy as np
 
 import hexadyn as hd
-
-
-def _median_us(fn, number: int, repeat: int) -> float:
-    times = timeit.repeat(fn, number=number, repeat=repeat)
-    return float(np.median(times)) / number * 1e6
+from _timing import median_us
 
 
 def run() -> list[tuple[str, str, str]]:
@@ -29,22 +23,22 @@ def run() -> list[tuple[str, str, str]]:
     rows = [
         (
             "dynamics: rhs (numpy)",
-            f"{_median_us(lambda: model.rhs(0.0, x, u), 500, 7):.1f} µs",
+            f"{median_us(lambda: model.rhs(0.0, x, u), 500, 7):.1f} µs",
             "≤ 20 µs (compiled path); numpy twin ~200 µs",
         ),
         (
             "dynamics: forward_dynamics (numpy)",
-            f"{_median_us(lambda: model.forward_dynamics(home, twist, F), 500, 7):.1f} µs",
+            f"{median_us(lambda: model.forward_dynamics(home, twist, F), 500, 7):.1f} µs",
             "-",
         ),
         (
             "dynamics: jacobian 19×19 (complex step)",
-            f"{_median_us(lambda: model.jacobian(0.0, x, u), 50, 5):.0f} µs",
+            f"{median_us(lambda: model.jacobian(0.0, x, u), 50, 5):.0f} µs",
             "-",
         ),
         (
             "dynamics: linearize 18×18 (complex step)",
-            f"{_median_us(lambda: model.linearize(x, u), 50, 5):.0f} µs",
+            f"{median_us(lambda: model.linearize(x, u), 50, 5):.0f} µs",
             "-",
         ),
     ]

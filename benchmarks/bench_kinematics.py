@@ -7,21 +7,10 @@ iterations to 1e-12 m). Medians of repeated timings; a few seconds in all.
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
 import hexadyn as hd
-
-
-def _median_us(fn, number: int, repeat: int = 7) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        for _ in range(number):
-            fn()
-        times.append((time.perf_counter() - t0) / number)
-    return float(np.median(times)) * 1e6
+from _timing import median_us
 
 
 def run() -> list[tuple[str, str, str]]:
@@ -32,14 +21,14 @@ def run() -> list[tuple[str, str, str]]:
         plat.home.position + rng.uniform(-0.03, 0.03, (n, 3)), rng.uniform(-0.1, 0.1, (n, 3))
     )
     plat.inverse_kinematics(poses)  # warm-up
-    t_ik = _median_us(lambda: plat.inverse_kinematics(poses), number=1, repeat=7) * 1e-6
+    t_ik = median_us(lambda: plat.inverse_kinematics(poses), number=1, repeat=7) * 1e-6
     pose = hd.Pose.from_angles([0.01, -0.02, 0.42], [0.05, -0.03, 0.1])
     L = plat.inverse_kinematics(pose).lengths
     back = plat.forward_kinematics(L)
     assert np.abs(back.position - pose.position).max() < 1e-10
-    t_fk = _median_us(lambda: plat.forward_kinematics(L), number=300)
-    t_j = _median_us(lambda: plat.jacobian(pose), number=3000)
-    t_jt = _median_us(lambda: plat.leg_angular_jacobian(pose), number=3000)
+    t_fk = median_us(lambda: plat.forward_kinematics(L), number=300)
+    t_j = median_us(lambda: plat.jacobian(pose), number=3000)
+    t_jt = median_us(lambda: plat.leg_angular_jacobian(pose), number=3000)
     return [
         (f"batched IK ({n} poses)", f"{n / t_ik:.3g} poses/s", ">= 1e6 poses/s"),
         ("one FK solve (Newton from home)", f"{t_fk:.1f} us", "<= 50 us"),

@@ -10,17 +10,13 @@ the real-time factor is simulated time / wall time. About 10 s in all.
 from __future__ import annotations
 
 import time
-import timeit
 
 import numpy as np
 
 import hexadyn as hd
+from _timing import median_us
 from hexadyn.control.liu321 import ComputedTorque, run_tracking, scaled_ellipse
 from hexadyn.control.tracking import design_gains
-
-
-def _median_us(fn, number: int, repeat: int = 7) -> float:
-    return float(np.median(timeit.repeat(fn, number=number, repeat=repeat))) / number * 1e6
 
 
 def run() -> list[tuple[str, str, str]]:
@@ -32,9 +28,9 @@ def run() -> list[tuple[str, str, str]]:
     ctl = ComputedTorque(model, scaled_ellipse(), design_gains())
     xp = np.array([0.01, -0.01, 0.02, 0.1, 0.0, -0.1])
     up = np.array([0.5, 26.0, 14.0])
-    t_rhs = _median_us(lambda: model.rhs(0.0, x, F), 2000)
-    t_planar = _median_us(lambda: planar.rhs(0.0, xp, up), 2000)
-    t_ctl = _median_us(lambda: ctl(0.3, x), 1000)
+    t_rhs = median_us(lambda: model.rhs(0.0, x, F), 2000)
+    t_planar = median_us(lambda: planar.rhs(0.0, xp, up), 2000)
+    t_ctl = median_us(lambda: ctl(0.3, x), 1000)
     rows = [
         ("3-2-1 rhs, 6-DOF (numpy)", f"{t_rhs:.1f} µs", "-"),
         ("3-2-1 rhs, planar (numpy)", f"{t_planar:.1f} µs", "-"),

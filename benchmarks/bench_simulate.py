@@ -14,23 +14,12 @@ from __future__ import annotations
 
 import time
 
-import numpy as np
-
 import hexadyn as hd
+from _timing import median_us
 from hexadyn.scenarios import initial_state, scenario
 from hexadyn.simulate import simulate
 
 TARGET = ">= 200x (compiled integrator, performance issue); solve_ivp: errata expects 50-100x"
-
-
-def _median_us(fn, number: int, repeat: int = 5) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        for _ in range(number):
-            fn()
-        times.append((time.perf_counter() - t0) / number)
-    return float(np.median(times)) * 1e6
 
 
 def run() -> list[tuple[str, str, str]]:
@@ -38,9 +27,9 @@ def run() -> list[tuple[str, str, str]]:
     x0 = initial_state(model)
     rows = []
     u = scenario(1).voltages
-    t_rhs = _median_us(lambda: model.rhs(0.0, x0, u), number=300)
-    t_pow = _median_us(lambda: model.power(x0, u), number=300)
-    t_jac = _median_us(lambda: model.jacobian(0.0, x0, u), number=50)
+    t_rhs = median_us(lambda: model.rhs(0.0, x0, u), number=300, repeat=5)
+    t_pow = median_us(lambda: model.power(x0, u), number=300, repeat=5)
+    t_jac = median_us(lambda: model.jacobian(0.0, x0, u), number=50, repeat=5)
     rows.append(("one model.rhs call", f"{t_rhs:.0f} us", "(no target)"))
     rows.append(("one model.power call (energy states)", f"{t_pow:.0f} us", "(no target)"))
     rows.append(("one model.jacobian (complex step)", f"{t_jac:.0f} us", "(no target)"))

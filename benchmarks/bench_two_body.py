@@ -9,16 +9,10 @@ reported beside :class:`hexadyn.dynamics.two_body.CompiledForwardDynamics` (all 
 
 from __future__ import annotations
 
-import timeit
-
 import numpy as np
 
 import hexadyn as hd
-
-
-def _median_us(fn, number: int, repeat: int) -> float:
-    times = timeit.repeat(fn, number=number, repeat=repeat)
-    return float(np.median(times)) / number * 1e6
+from _timing import median_us
 
 
 def run() -> list[tuple[str, str, str]]:
@@ -28,8 +22,8 @@ def run() -> list[tuple[str, str, str]]:
     pose = hd.Pose.from_angles(home.position + [0.005, -0.004, 0.01], [0.03, -0.02, 0.05])
     twist = np.array([0.1, -0.2, 0.3, 0.01, 0.02, -0.03])
     F = two.holding_forces(home) + 0.5
-    t_paper = _median_us(lambda: paper.forward_dynamics(pose, twist, F), 300, 5)
-    t_two = _median_us(lambda: two.forward_dynamics(pose, twist, F), 300, 5)
+    t_paper = median_us(lambda: paper.forward_dynamics(pose, twist, F), 300, 5)
+    t_two = median_us(lambda: two.forward_dynamics(pose, twist, F), 300, 5)
     rows = [
         ("two-body: forward_dynamics, papers' leg (numpy)", f"{t_paper:.1f} µs", "-"),
     ]
@@ -50,7 +44,7 @@ def run() -> list[tuple[str, str, str]]:
     mech = MujocoMechanism(two.with_params(R_theta=0.0))
     mech.set_state(pose, twist, F)
     m, d = mech.m, mech.d
-    t_mj = _median_us(lambda: mujoco.mj_forward(m, d), 2000, 5)
+    t_mj = median_us(lambda: mujoco.mj_forward(m, d), 2000, 5)
     rows.append(
         (
             "two-body: forward_dynamics, two-body leg (numpy + leg kernel)",
@@ -63,7 +57,7 @@ def run() -> list[tuple[str, str, str]]:
 
         cfd = CompiledForwardDynamics(two)
         cfd(pose, twist, F)  # compile
-        t_c = _median_us(lambda: cfd(pose, twist, F), 2000, 5)
+        t_c = median_us(lambda: cfd(pose, twist, F), 2000, 5)
         rows.append(
             (
                 "two-body: CompiledForwardDynamics (numba, one kernel)",
