@@ -26,6 +26,11 @@ is reported in the result, never raised from inside scipy.
 
 Every array of a :class:`SimulationResult` is **time-first**: shape (N,) or (N, k), row n at
 time ``t[n]``.
+
+Importing: ``hexadyn.simulate`` (the attribute) is the function :func:`simulate`, which hides
+this module's name in the package, so ``import hexadyn.simulate as m`` binds the *function*.
+Use ``hd.simulate(...)`` / ``from hexadyn.simulate import SimulationResult, Step, ...``, or
+``importlib.import_module("hexadyn.simulate")`` for the module object.
 """
 
 from __future__ import annotations
