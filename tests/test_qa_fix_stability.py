@@ -66,3 +66,14 @@ def test_huge_grid_is_refused_before_allocating(model, capsys):
         hd.stability_grid(model, x=big, y=big)
     assert main(["eig", "yildiz2012", "--grid", "x=-0.1:0.1:100000,y=-0.1:0.1:100000"]) == 2
     assert "more than the limit of 1e+07" in capsys.readouterr().err
+
+
+def test_stability_plots_raise_specific_error_classes(model):
+    from hexadyn.errors import StateError
+    from hexadyn.stability_plots import plot_roots, plot_stability_map
+
+    with pytest.raises(StateError, match=r"plot_roots takes .* got \(1, 5\)"):
+        plot_roots(np.zeros(5, dtype=complex))
+    scan = hd.stability_scan(model, model.platform.home)
+    with pytest.raises(ParameterError, match="plot_stability_map needs a grid scan"):
+        plot_stability_map(scan, "slowest_mechanical")

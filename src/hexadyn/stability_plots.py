@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .errors import HexadynError
+from .errors import ParameterError, StateError
 from .stability import StabilityScan, _electrical_mask
 
 __all__ = ["plot_roots", "plot_stability_map", "plot_workspace_maps"]
@@ -54,7 +54,7 @@ def _roots_of(results: Any) -> tuple[NDArray, NDArray | None, NDArray]:
         )
     ev = np.atleast_2d(np.asarray(results, dtype=complex))
     if ev.ndim != 2 or ev.shape[-1] != 12:
-        raise HexadynError(
+        raise StateError(
             f"plot_roots takes eigen-analysis results or Φ eigenvalues (N, 12), got {ev.shape}"
         )
     return ev, None, _electrical_mask(ev)
@@ -97,7 +97,7 @@ def plot_roots(
     if paper is True:
         paper = results if _is_comparison(results) else None
         if paper is None:
-            raise HexadynError("paper=True needs a Table1Comparison as results")
+            raise ParameterError("paper=True needs a Table1Comparison as results")
     phi, fev, elec = _roots_of(results)
     if ax is None:
         fig, axes = plt.subplots(
@@ -106,7 +106,7 @@ def plot_roots(
     else:
         axes = list(ax)
         if len(axes) != 2:
-            raise HexadynError("ax must be a pair of Axes (mechanical, electrical)")
+            raise ParameterError("ax must be a pair of Axes (mechanical, electrical)")
         fig = axes[0].figure
     am, ae = axes
     n = phi.shape[0]
@@ -222,18 +222,18 @@ def plot_stability_map(
     from matplotlib.colors import TwoSlopeNorm
 
     if scan.grid is None:
-        raise HexadynError("plot_stability_map needs a grid scan (hexadyn.stability_grid)")
+        raise ParameterError("plot_stability_map needs a grid scan (hexadyn.stability_grid)")
     names = list(scan.grid)
     if axes is None:
         axes_ = tuple(k for k in names if len(scan.grid[k]) > 1)
         if len(axes_) != 2:
-            raise HexadynError(
+            raise ParameterError(
                 f"the grid varies along {list(axes_)}; pass axes=(a, b) to choose a slice"
             )
         axes = axes_  # type: ignore[assignment]
     for a in axes:
         if a not in _AX_INDEX:
-            raise HexadynError(f"unknown grid axis {a!r}; expected one of {names}")
+            raise ParameterError(f"unknown grid axis {a!r}; expected one of {names}")
     values = scan.grid_values(quantity)
     index: list[Any] = []
     for k in names:

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from .errors import HexadynError, ParameterError
+from .errors import ParameterError, SimulationError
 from .pose import Pose
 
 __all__ = [
@@ -391,7 +391,7 @@ def power_balance_run(model, *, duration: float = 0.3, amplitude: float = 0.2) -
     # LSODA: the electrical poles near −Ra/La make the run stiff (DOP853 is ~15× slower)
     sol = solve_ivp(f, (0.0, duration), np.r_[x0, 0.0, 0.0], method="LSODA", rtol=1e-10, atol=1e-12)
     if not sol.success:
-        raise HexadynError(f"power-balance run failed: {sol.message}")
+        raise SimulationError(f"power-balance run failed: {sol.message}")
     xe = sol.y[:N_STATE, -1]
     dE = model.energy(xe).total - model.energy(x0).total
     Ein, Ed = sol.y[N_STATE, -1], sol.y[N_STATE + 1, -1]
@@ -419,7 +419,7 @@ def free_motion_drift(model, *, duration: float = 0.5, seed: int = 0) -> float:
         t_eval=np.linspace(0.0, duration, 11),
     )
     if not sol.success:
-        raise HexadynError(f"free-motion run failed: {sol.message}")
+        raise SimulationError(f"free-motion run failed: {sol.message}")
     E0 = m0.energy(x0).total
     return float(max(abs(m0.energy(x).total - E0) for x in sol.y.T) / E0)
 
