@@ -154,3 +154,52 @@ def test_singular_start_is_reported_not_raised(fast):
     x[2] = float(fast.platform.base_points[0, 2])
     run = integrate(fast, x, np.zeros(6), (0.0, 0.1))
     assert run.status == 3 and run.rhs_status == 4  # SINGULAR_KL
+
+
+def test_restarted_runs_equal_one_run(fast):
+    """Runs continued period by period (as a fixed-rate loop does) equal one run: a
+    regression test for the last step of a run (it must end on t1) and for reused
+    Jacobians (Newton must measure its contraction before trusting it)."""
+    x0 = initial_state(fast)
+    u = np.full(6, 3.5)
+    one = integrate(fast, x0, u, (0.0, 0.3), rtol=RTOL, atol=ATOL)
+    y = one.y[0]
+    for k in range(30):
+        r = integrate(fast, y, u, (k * 0.01, (k + 1) * 0.01), rtol=RTOL, atol=ATOL)
+        assert r.status == 0 and r.t[-1] == pytest.approx((k + 1) * 0.01, abs=1e-15)
+        y = r.y[-1]
+    assert np.max(np.abs(y[:3] - one.y[-1, :3])) <= 1e-10
+    assert np.max(np.abs(y[19:] - one.y[-1, 19:])) <= 1e-9 * np.max(np.abs(one.y[-1, 19:]))
+
+
+def test_closed_loop_equals_zero_order_hold_solve_ivp(fast):
+    """A leg-length PD controller at 200 Hz (zero-order hold) against solve_ivp period by
+    period with the same held inputs."""
+    from hexadyn.dynamics.bondgraph import rotation_from_quaternion as Rq
+    from hexadyn.fast.integrate import closed_loop
+
+    plat = fast.platform
+    home = plat.home
+    Vh = fast.holding_voltages(home)
+    target = plat.inverse_kinematics(home).lengths + np.array([0.01, 0, 0, 0, 0, 0.01])
+
+    def ctrl(t, x):
+        pose = hd.Pose(x[:3], Rq(x[3:7]))
+        L = plat.inverse_kinematics(pose).lengths
+        return Vh + 200.0 * (target - L) - 20.0 * (plat.jacobian(pose) @ x[7:13])
+
+    x0 = fast.state(home)
+    rate, T = 200.0, 0.4
+    run = closed_loop(fast, x0, ctrl, rate, T, rtol=RTOL, atol=ATOL)
+    assert run.status == 0 and run.t[-1] == pytest.approx(T) and run.u.shape == (80, 6)
+    y = np.r_[x0, 0.0, 0.0]
+    for k in range(80):
+        u = ctrl(k / rate, y[:19])
+        assert np.array_equal(u, run.u[k]) or np.max(np.abs(u - run.u[k])) <= 1e-9
+        ref = scipy_run(fast, y[:19], u, 1 / rate)
+        y = np.r_[ref.y[:19, -1], y[19:] + ref.y[19:, -1]]
+    assert np.max(np.abs(run.x[-1, :3] - y[:3])) <= 1e-9
+    assert np.max(np.abs(run.energy[-1] - y[19:])) <= 1e-8 * np.max(np.abs(y[19:]))
+    # it tracks: legs 1 and 6 extended by 10 mm
+    L = plat.inverse_kinematics(hd.Pose(run.x[-1, :3], Rq(run.x[-1, 3:7]))).lengths
+    assert np.max(np.abs(L - target)) < 2e-3

@@ -177,6 +177,8 @@ def radau5(
     use_stroke,
     max_steps,
     stats,
+    Jio,
+    have_jac,
 ):
     """Integrate y' = rhs_aug(y, u) (n = 21) from t0 to t1 with constant input u (6,);
     ``data`` the packed [b, p, prm] of :func:`hexadyn.fast._kernels.rhs_entry`.
@@ -184,7 +186,10 @@ def radau5(
     Returns (T (m,), Y (m, 21), CONT (m, 4, 21), ANCH (m, 2), status, event_leg). Row k
     ≥ 1 of CONT is the collocation polynomial of the step (T[k−1], T[k]], in :func:`_dense`
     form with x, hold = ANCH[k] (T[k] < x for an event row). ``stats`` (8,) receives nfev,
-    njev, nsteps, naccept, nreject, ndec, nsol and the detail of a failure (rhs status).
+    njev, nsteps, naccept, nreject, ndec, nsol and the detail of a failure (rhs status);
+    stats[8] the step size proposed for a continuation. ``Jio`` (21, 21): with ``have_jac``
+    the Jacobian to start from (a continued run: no new Jacobian unless Newton converges
+    slowly); on return it holds the last Jacobian.
     """
     # the kernels' packed data (as the Python entry points get it: the same compiled code)
     b, p, prm = K._unpack(data)
@@ -206,7 +211,7 @@ def radau5(
     hmaxn = min(abs(hmax), abs(t1 - t0))
 
     info = np.zeros(K.N_WS)
-    cap = 256
+    cap = 32
     T = np.empty(cap)
     Y = np.empty((cap, N))
     CONT = np.zeros((cap, 4, N))
@@ -281,7 +286,13 @@ def radau5(
         g_old = _stroke_margin(y, b, p, stroke, Rs, legs)
 
     need_jac = True
+    if have_jac:
+        for i in range(N):
+            for j in range(N):
+                J[i, j] = Jio[i, j]
+        need_jac = False
     need_dec = True
+    hnext = h
     while True:
         if need_jac:
             st = K.jacobian(y[:19].copy(), u, b, p, prm, mode, J19, info)
@@ -327,7 +338,7 @@ def radau5(
         if abs(h) * 0.1 <= abs(x) * uround:
             status = FAILED_STEP
             break
-        xph = x + h
+        xph = t1 if last else x + h
         # starting values of the Newton iteration
         if first or nacc == 0:
             for i in range(N):
@@ -436,7 +447,10 @@ def radau5(
                 Z1[i] = T11 * F1[i] + T12 * F2[i] + T13 * F3[i]
                 Z2[i] = T21 * F1[i] + T22 * F2[i] + T23 * F3[i]
                 Z3[i] = T31 * F1[i] + F2[i]
-            if faccon * dyno <= fnewt:
+            # converged; with a Jacobian from an earlier step (theta ≤ thet reuses it) the
+            # contraction of *this* step must be measured (≥ 2 iterations) before the
+            # carried-over faccon is trusted: radau5.f's one-iteration exit assumes a fresh J
+            if faccon * dyno <= fnewt and (newt >= 2 or caljac):
                 break
         if restart:
             if caljac:
@@ -583,16 +597,18 @@ def radau5(
                 hnew = min(abs(hnew), abs(h))
             reject = False
             if last:
+                hnext = hnew
                 status = DONE
                 break
-            if x + hnew * 1.0001 - t1 >= 0.0:
-                hnew = t1 - x
-                last = True
-            qt = hnew / h
             caljac = False
-            if theta <= thet and qt >= quot1 and qt <= quot2:
-                continue  # same h, same LU, same J
-            h = hnew
+            if x + hnew / quot1 - t1 >= 0.0:
+                h = t1 - x  # the last step ends on t1 (radau5.f: new LU for it)
+                last = True
+            else:
+                qt = hnew / h
+                if theta <= thet and qt >= quot1 and qt <= quot2:
+                    continue  # same h, same LU, same J
+                h = hnew
             if theta <= thet:
                 need_dec = True
             else:
@@ -618,4 +634,8 @@ def radau5(
     stats[4] = nrej
     stats[5] = ndec
     stats[6] = nsol
+    stats[8] = hnext
+    for i in range(N):
+        for j in range(N):
+            Jio[i, j] = J[i, j]
     return T[:m], Y[:m], CONT[:m], ANCH[:m], status, ev_leg

@@ -26,8 +26,15 @@ the stroke-stop time, the energy balance).
 
 Scope: the papers' model (papers' legs) with piecewise-constant inputs (the scenarios, steps),
 voltage or force mode, the two energy states of :func:`hexadyn.simulate`, the stroke stop
-inside the compiled loop. Time-varying or closed-loop inputs go through
-:func:`hexadyn.simulate` (scipy).
+inside the compiled loop. :func:`closed_loop` runs a controller at a fixed rate (zero-order
+hold; the plant period by period in compiled code, Jacobian and step size carried over).
+Other time-varying inputs go through :func:`hexadyn.simulate`.
+
+Two deliberate departures from radau5.f's defaults, both measured: the Jacobian is reused
+while the Newton contraction θ ≤ 0.1 (radau5.f: 0.001; its WORK(3) advice for expensive
+Jacobians) — this halves the cost per step — and, because a reused Jacobian can be stale,
+Newton exits after one iteration only with a fresh Jacobian (otherwise it measures this
+step's contraction first); without that guard a restarted run lost 1e-4 m.
 """
 
 from __future__ import annotations
@@ -112,6 +119,7 @@ def integrate(
     max_step: float = np.inf,
     stroke: ArrayLike | None | bool = True,
     max_steps: int = 1_000_000,
+    _jac: NDArray | None = None,
 ) -> CompiledRun:
     """Integrate the model under a constant input from t0 to t1 in one compiled call.
 
@@ -155,7 +163,9 @@ def integrate(
         lim = np.asarray(stroke, dtype=float).reshape(6, 2)
     use = lim is not None
     lim = np.ascontiguousarray(lim if use else np.zeros((6, 2)), dtype=float)
-    stats = np.zeros(8)
+    stats = np.zeros(9)
+    Jio = np.zeros((N_AUG, N_AUG)) if _jac is None else _jac
+    have = _jac is not None and bool(np.any(_jac))
     T, Y, C, A, st, leg = _radau.radau5(
         y,
         t0,
@@ -171,6 +181,8 @@ def integrate(
         use,
         int(max_steps),
         stats,
+        Jio,
+        have,
     )
     names = ("nfev", "njev", "nsteps", "naccept", "nreject", "ndec", "nsol")
     return CompiledRun(
@@ -180,7 +192,7 @@ def integrate(
         A,
         int(st),
         int(leg) + 1 if st == 1 else None,
-        {k: int(v) for k, v in zip(names, stats[:7], strict=True)},
+        {k: int(v) for k, v in zip(names, stats[:7], strict=True)} | {"h_next": float(stats[8])},
         int(stats[7]),
     )
 
@@ -245,3 +257,100 @@ def simulate_stepper(prob, rtol: float, atol: float, max_step: float, first_step
             raise _SolverFailure("compiled Radau5", float(r.t[-1]), r.message + detail)
 
     return run
+
+
+@dataclass(frozen=True, eq=False)
+class ClosedLoopRun:
+    """A fixed-rate closed-loop run (zero-order hold).
+
+    Attributes
+    ----------
+    t : (K + 1,) s, the control instants t0 + k/rate (the last one the end or the stop)
+    x : (K + 1, 19) states at t (the two energy states in ``energy`` (K + 1, 2): E_in,
+        E_diss, J)
+    u : (K, 6) the inputs held over [t_k, t_k+1), V or N
+    status, event_leg, message : as :class:`CompiledRun` (of the last period)
+    stats : summed over the periods
+    """
+
+    t: NDArray[np.float64]
+    x: NDArray[np.float64]
+    energy: NDArray[np.float64]
+    u: NDArray[np.float64]
+    status: int
+    event_leg: int | None
+    stats: dict
+
+    @property
+    def message(self) -> str:
+        return STATUS.get(self.status, str(self.status))
+
+
+def closed_loop(
+    model,
+    x0: ArrayLike,
+    controller,
+    rate: float,
+    duration: float,
+    *,
+    mode: str = "voltage",
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    stroke: ArrayLike | None | bool = True,
+) -> ClosedLoopRun:
+    """Closed loop at a fixed control rate: u_k = controller(t_k, x_k) held over each period
+    (zero-order hold, as a digital controller at ``rate`` Hz), the plant integrated by the
+    compiled Radau5 period by period; the Jacobian and the step size carry over between
+    periods, so a period costs about one LU pair and one or two steps.
+
+    Parameters
+    ----------
+    model : BondGraphModel (papers' legs) or its FastModel
+    x0 : (19,) initial state
+    controller : callable (t, x (19,)) → u (6,), V (or N with ``mode="force"``)
+    rate : control rate, Hz (> 0)
+    duration : s (> 0)
+
+    Returns
+    -------
+    ClosedLoopRun
+    """
+    fm = _fast(model)
+    if not (np.isfinite(rate) and rate > 0):
+        raise SimulationError(f"rate must be a positive frequency in Hz, got {rate!r}")
+    if not (np.isfinite(duration) and duration > 0):
+        raise SimulationError(f"duration must be positive, got {duration!r} s")
+    x = np.asarray(x0, dtype=float).reshape(-1)
+    if x.size != 19:
+        raise StateError(f"x0 must have 19 entries, got {x.size}")
+    period = 1.0 / rate
+    n = int(np.ceil(duration * rate - 1e-9))
+    ts = [0.0]
+    ys = [np.concatenate([x, [0.0, 0.0]])]
+    us = []
+    J = np.zeros((N_AUG, N_AUG))
+    h = min(1e-6, period)
+    total: dict = {}
+    status, leg = 0, None
+    for k in range(n):
+        t, t_next = k * period, min((k + 1) * period, duration)
+        y = ys[-1]
+        u = np.asarray(controller(t, y[:19].copy()), dtype=float).reshape(-1)
+        if u.shape != (6,) or not np.all(np.isfinite(u)):
+            raise SimulationError(f"controller returned {u!r} at t = {t:.6f} s (six finite values)")
+        r = integrate(
+            fm, y, u, (t, t_next), mode=mode, rtol=rtol, atol=atol, first_step=h,
+            stroke=stroke, _jac=J,
+        )  # fmt: skip
+        for key, v in r.stats.items():
+            if key != "h_next":
+                total[key] = total.get(key, 0) + v
+        h = max(min(r.stats["h_next"], period), 1e-12)
+        us.append(u)
+        ts.append(float(r.t[-1]))
+        ys.append(r.y[-1].copy())
+        if r.status != 0:
+            status, leg = r.status, r.event_leg
+            break
+    Y = np.array(ys)
+    return ClosedLoopRun(np.array(ts), Y[:, :19], Y[:, 19:], np.array(us), status, leg, total)

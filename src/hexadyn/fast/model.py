@@ -518,6 +518,8 @@ def compile_model(model, backend: str = "auto") -> FastModel | NumpyModel:
     if backend not in ("auto", "numba", "numpy"):
         raise BackendError(f"backend must be 'auto', 'numba' or 'numpy', got {backend!r}")
     if isinstance(model, _Delegating):
+        if backend in ("auto", model.backend):
+            return model  # already the requested twin
         model = model.model
     if backend == "numpy":
         return NumpyModel(model)
