@@ -601,10 +601,28 @@ def rhs_batch(X, U, b, p, prm, mode, DX, status, info):
     n = X.shape[0]
     nchunk = min(n, 64)
     for c in prange(nchunk):
-        ws = np.empty(N_WS)
+        # scratch once per chunk (the single-state rhs allocates per call)
+        R = np.empty((3, 3))
+        KL = np.empty((6, 6))
+        M = np.empty((6, 6))
+        Ld = np.empty(6)
+        F = np.empty(6)
+        r = np.empty(6)
+        acc = np.empty(6)
         for k in range(c * n // nchunk, (c + 1) * n // nchunk):
-            status[k] = rhs(X[k], U[k], b, p, prm, mode, DX[k], ws)
-            info[k] = ws[0]
+            st, j = _check_inputs(X[k], U[k])
+            if st != OK:
+                status[k] = st
+                info[k] = j
+                continue
+            st = _rhs_core(X[k], U[k], b, p, prm, mode, DX[k], R, Ld, F, KL, M, r, acc)
+            if st != OK:
+                status[k] = st
+                info[k] = 0.0
+                continue
+            h = _hadamard(KL)
+            info[k] = h
+            status[k] = OK if h >= SINGULAR_HADAMARD else SINGULAR_KL
 
 
 @_pjit
