@@ -13,7 +13,8 @@
 * numba compile: cold (empty cache, a subprocess) for compile_model (rhs + Jacobian), warm
   (cache) for everything; the full cold compile (≈ 35 s) only with HEXADYN_BENCH_COLD=1;
 * stability scan poses/s (compiled Φ, eigenvalues on both cores) and batched IK poses/s;
-* ``hexadyn reproduce`` cold/warm wall time only with HEXADYN_BENCH_REPRODUCE=1 (minutes).
+* the fixed-rate closed loop (``hexadyn.fast.integrate.closed_loop``) at 100 Hz and 1 kHz;
+* ``hexadyn reproduce`` cold/warm wall time only with HEXADYN_BENCH_REPRODUCE=1 (a minute).
 """
 
 from __future__ import annotations
@@ -285,6 +286,26 @@ def run() -> list[tuple[str, str, str]]:
 
     # -- scenarios
     _scenario_rows(rows, model, fast)
+
+    # -- fixed-rate closed loop (Python controller, compiled plant between samples)
+    from hexadyn.fast.integrate import closed_loop
+
+    x0 = model.state(home)
+    vh = model.holding_voltages(home)
+
+    def ctrl(t, x):
+        return vh + 0.05 * np.sin(2 * np.pi * t) - 2.0 * x[12]
+
+    closed_loop(fast, x0, ctrl, 1000.0, 0.01)
+    for rate in (100.0, 1000.0):
+        w = _best(lambda rate=rate: closed_loop(fast, x0, ctrl, rate, 2.0), 2)
+        rows.append(
+            (
+                f"closed loop at {rate:.0f} Hz (zero-order hold), 2 s",
+                f"{2.0 / w:,.0f}x real time",
+                "-",
+            )
+        )
 
     # -- compile times
     with tempfile.TemporaryDirectory() as d:
