@@ -1,16 +1,16 @@
-"""The compiled twin of :class:`hexadyn.BondGraphModel`: :class:`FastModel`.
+"""The compiled twins of the dynamic models: :class:`FastModel` (papers' legs),
+:class:`FastTwoBodyModel`, :class:`FastOrthogonalModel`; :class:`NumpyModel` (fallback).
 
 ``compile_model(model)`` returns an object with the model's ``rhs``, ``rhs_force``,
 ``jacobian``, ``forward_dynamics`` and ``power`` — same arguments, same results (≤ 1e-12
-relative, tests/test_fast.py), same errors — computed by the numba kernels of
+relative, tests/test_fast*.py), same errors — computed by the numba kernels of
 :mod:`hexadyn.fast._kernels`, plus batched versions over a leading axis. Everything else
-(``platform``, ``params``, ``energy``, ``state``, ``pose_of``, ``linearize``, ...) is
-delegated to the numpy model, so a ``FastModel`` can stand wherever the model stands (e.g.
-``hd.simulate(fast, ...)``).
+(``platform``, ``params``, ``state``, ``pose_of``, ``linearize``, ...) is delegated to the
+numpy model, so a twin can stand wherever the model stands (e.g. ``hd.simulate(fast, ...)``).
 
-Only the papers' leg model (:class:`~hexadyn.dynamics.PaperLegs`) has compiled kernels; for
-any other leg model, or without numba, ``compile_model(model, backend="auto")`` returns a
-:class:`NumpyModel` that calls the numpy model itself (identical results by construction).
+Models without kernels, or any model without numba, get a :class:`NumpyModel` from
+``compile_model(model, backend="auto")``: the numpy model itself behind the same interface
+(identical results by construction).
 """
 
 from __future__ import annotations
