@@ -625,7 +625,7 @@ def rhs_batch(X, U, b, p, prm, mode, DX, status, info):
             status[k] = OK if h >= SINGULAR_HADAMARD else SINGULAR_KL
 
 
-@_pjit
+@_jit  # serial: far above its target on one core, and a faster cold compile
 def inverse_kinematics_batch(T, Rs, b, p, L, KL):
     """Leg lengths L (N, 6) and K^L (N, 6, 6) of N poses (T (N, 3), Rs (N, 3, 3))."""
     n = T.shape[0]
@@ -649,7 +649,7 @@ def inverse_kinematics_batch(T, Rs, b, p, L, KL):
             KL[k, i, 5] = sz
 
 
-@_pjit
+@_jit  # serial: far above its target on one core, and a faster cold compile
 def phi_batch(T, Rs, b, p, prm, PHI, status):
     """The papers' Φ (N, 12, 12) at rest over [ω, ṫ, i] (spec §5) for N poses:
     A = −Ĩ⁻¹(R_L K^LᵀK^L + R_θ ΣK^θᵀK^θ), B = Kt Ĩ⁻¹K^Lᵀ, C = −(Kt/La)K^L, D = −(Ra/La)E."""
@@ -839,7 +839,7 @@ def orth_rhs(x, F, data, dx):
     return 0
 
 
-@_pjit
+@_jit  # serial: far above its target on one core, and a faster cold compile
 def orth_rhs_batch(X, F, data, DX, status):
     """orth_rhs over a leading axis (N, 13), (N, 6) → DX (N, 13), per-row status."""
     for k in prange(X.shape[0]):

@@ -1,4 +1,4 @@
-"""Batched, threaded kernels over a leading axis of poses: IK with K^L, and the papers' Φ.
+"""Batched kernels over a leading axis of poses: IK with K^L, the papers' Φ, threaded eigvals.
 
 Both take a platform (or a model) and a batched :class:`~hexadyn.Pose`; with numba they run
 the compiled kernels (``prange`` over the poses, both cores), without it (or with
