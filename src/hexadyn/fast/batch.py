@@ -1,9 +1,10 @@
 """Batched kernels over a leading axis of poses: IK with K^L, the papers' Φ, threaded eigvals.
 
-Both take a platform (or a model) and a batched :class:`~hexadyn.Pose`; with numba they run
-the compiled kernels (``prange`` over the poses, both cores), without it (or with
-``backend="numpy"``) the numpy functions of :mod:`hexadyn.kinematics` and
-:mod:`hexadyn.stability`.
+IK and Φ take a platform (or a model) and a batched :class:`~hexadyn.Pose`; with numba they
+run compiled loops over the poses (one core: 10⁷ IK and ~10⁶ Φ per second, far above what
+a scan needs), without it (or with ``backend="numpy"``) the numpy functions of
+:mod:`hexadyn.kinematics` and :mod:`hexadyn.stability`. :func:`eigvals_stack` splits an
+eigenvalue stack over the cores (the part of a stability scan that costs).
 """
 
 from __future__ import annotations
