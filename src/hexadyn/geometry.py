@@ -360,16 +360,22 @@ class Platform:
         tol: float = 1e-12,
         max_iter: int = 50,
         check_stroke: bool = True,
+        backend: str = "auto",
     ) -> Pose:
         """The pose with the given actuator coordinates (leg lengths for UPS legs), m.
 
         ``coordinates``: shape (6,) or (N, 6), m; returns a Pose (position (3,) or (N, 3), m).
         Newton–Raphson on ρ(pose) = coordinates with the Jacobian K^L of spec §2.1 ([Y08]
         eq. 11) from ``guess`` (default: :attr:`home`) to |Δρ|₂ < ``tol`` (m; this
-        bounds every leg's error; the pose error is about cond(K^L)·tol).
+        bounds every leg's error; without the polishing step below the pose error would be
+        about cond(K^L)·tol, with it about cond(K^L)·1e-16).
         ``continuation=True`` walks from the guess to the target without ever changing the
         sign of det K (no jump to another assembly branch). A batch (N, 6) of coordinates is
-        solved one by one, each from the previous solution.
+        solved one by one, each from the previous solution. After the stop one polishing
+        Newton step takes the pose to round-off (:func:`hexadyn.kinematics.newton_fk`).
+        ``backend``: "auto" solves UPS legs with the compiled kernel where numba is installed
+        (same algorithm, errors and messages; :mod:`hexadyn.fast._fk`), "numpy" forces the
+        numpy path, "numba" requires the kernel.
 
         Raises
         ------
@@ -409,6 +415,7 @@ class Platform:
                     tol=tol,
                     max_iter=max_iter,
                     check_stroke=check_stroke,
+                    backend=backend,
                 )
                 poses.append(g)
             return Pose.stack(poses)
@@ -430,6 +437,7 @@ class Platform:
             guess,
             tol=tol,
             max_iter=max_iter,
+            backend=backend,
         )
         return pose
 

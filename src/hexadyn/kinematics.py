@@ -224,6 +224,72 @@ def _evaluator(legs: LegSet, base_points: NDArray, platform_points: NDArray):
     return f
 
 
+# status codes of the FK solvers (shared with the compiled kernel hexadyn.fast._fk)
+_FK_OK, _FK_UNREACHABLE_GUESS, _FK_SINGULAR, _FK_LINE_SEARCH, _FK_MAX_ITER = range(5)
+
+_FK_KERNEL = None  # hexadyn.fast._fk.ups_newton_fk once loaded; False where it cannot load
+
+
+def _fk_failure(code: int, it: int, residual: float, tol: float, max_iter: int) -> Exception:
+    """The error of a failed FK solve (one text for the numpy and the compiled path)."""
+    if code == _FK_UNREACHABLE_GUESS:
+        return KinematicsError(
+            "forward kinematics: the initial guess is not reachable by every leg"
+        )
+    if code == _FK_SINGULAR:
+        return SingularityError(
+            f"forward kinematics hit a singular leg Jacobian after {it} iterations "
+            f"(residual {residual:.3e} m)"
+        )
+    if code == _FK_LINE_SEARCH:
+        return KinematicsError(
+            f"forward kinematics did not converge: residual {residual:.3e} m after "
+            f"{it} iterations (line search failed; the lengths may be unreachable)"
+        )
+    return KinematicsError(
+        f"forward kinematics did not converge: residual {residual:.3e} m > {tol:.1e} m "
+        f"after {max_iter} iterations"
+    )
+
+
+def _compiled_fk(legs: LegSet, backend: str):
+    """The compiled UPS FK kernel for ``backend`` ("auto", "numba", "numpy"), or None for
+    the numpy path. Imports numba and :mod:`hexadyn.fast._fk` on the first call only."""
+    global _FK_KERNEL
+    if backend == "numpy":
+        return None
+    if backend not in ("auto", "numba"):
+        from .fast.model import BackendError
+
+        raise BackendError(f"backend must be 'auto', 'numba' or 'numpy', got {backend!r}")
+    if _FK_KERNEL is None:
+        from .fast.model import numba_available
+
+        _FK_KERNEL = False
+        if numba_available():
+            try:
+                from .fast._fk import ups_newton_fk
+            except ImportError:  # a broken numba install: the numpy path
+                pass
+            else:
+                _FK_KERNEL = ups_newton_fk
+    if backend == "numba":
+        from .fast.model import BackendError
+
+        if _FK_KERNEL is False:
+            raise BackendError(
+                "backend='numba' needs numba: pip install 'hexadyn[fast]' (or use backend='numpy')"
+            )
+        if not isinstance(legs, UPSLegs):
+            raise BackendError(
+                f"no compiled forward kinematics for {type(legs).__name__} "
+                "(it covers extensible UPS legs); use backend='auto' or 'numpy'"
+            )
+    if _FK_KERNEL is False or not isinstance(legs, UPSLegs):
+        return None
+    return _FK_KERNEL
+
+
 def newton_fk(
     legs: LegSet,
     base_points: NDArray[np.float64],
@@ -233,13 +299,25 @@ def newton_fk(
     *,
     tol: float = 1e-12,
     max_iter: int = 50,
+    polish: bool = True,
+    backend: str = "auto",
 ) -> tuple[Pose, int, float]:
     """Damped Newton–Raphson for the pose with actuator coordinates ``target`` (6,).
 
     Update on SE(3): R ← exp([δφ]×) R, t ← t + δt with K [δφ; δt] = −(ρ(pose) − target)
     ([Y08] eq. 11 as the Newton matrix). The step is halved while it makes a leg unreachable
     or does not reduce |ρ − target|₂ (below 1e-9 m the full step is taken). Stops at
-    |ρ − target|₂ < ``tol`` (m), which bounds every leg's error.
+    |ρ − target|₂ < ``tol`` (m), which bounds every leg's error. Then, with ``polish``
+    (default), one more full Newton step is taken and kept only if it lowers the residual:
+    it costs one Jacobian and one solve and takes the pose from about cond(K)·tol to
+    round-off (≈ 1e-16 instead of ≈ 1e-12 at tol = 1e-12); it is not counted in the
+    iterations, and ``tol`` keeps its meaning (the stop test, and a bound on the residual).
+
+    ``backend``: "auto" (default) runs extensible (UPS) legs through the compiled kernel
+    :func:`hexadyn.fast._fk.ups_newton_fk` where numba is installed (the same algorithm step
+    for step, the same errors and messages; ≈ 10× faster), everything else through this
+    numpy code; "numpy" forces the numpy twin; "numba" requires the kernel
+    (:class:`hexadyn.fast.BackendError` without numba or for other legs).
 
     Returns
     -------
@@ -253,6 +331,22 @@ def newton_fk(
     SingularityError
         An exactly singular Jacobian on the way.
     """
+    kernel = _compiled_fk(legs, backend)
+    if kernel is not None:
+        code, it, res, t, R = kernel(
+            np.array(base_points, dtype=np.float64),
+            np.array(platform_points, dtype=np.float64),
+            np.array(target, dtype=np.float64),
+            np.array(guess.position, dtype=np.float64),
+            np.array(guess.rotation, dtype=np.float64),
+            float(tol),
+            int(max_iter),
+            bool(polish),
+        )
+        if code != _FK_OK:
+            raise _fk_failure(code, it, res, tol, max_iter)
+        return Pose._trusted(t, R), it, res
+
     t = np.array(guess.position, dtype=float)
     R = np.array(guess.rotation, dtype=float)
     evaluate = _evaluator(legs, base_points, platform_points)
@@ -260,21 +354,28 @@ def newton_fk(
 
     ev = evaluate(t, R)
     if ev is None:
-        raise KinematicsError("forward kinematics: the initial guess is not reachable by every leg")
+        raise _fk_failure(_FK_UNREACHABLE_GUESS, 0, float("nan"), tol, max_iter)
     rho, jac = ev
     r = rho - target
     merit = float(r @ r)  # |ρ − target|₂²
     for it in range(max_iter + 1):
         if merit < tol2:
+            if polish and merit > 0.0:
+                _, _, dx, info = _dgesv(jac(), r)
+                if info == 0 and isfinite(float(dx @ dx)):
+                    t_new, R_new = t - dx[3:], _rodrigues(dx[:3], -1.0) @ R
+                    ev = evaluate(t_new, R_new)
+                    if ev is not None:
+                        r_new = ev[0] - target
+                        merit_new = float(r_new @ r_new)
+                        if merit_new < merit:
+                            t, R, merit = t_new, R_new, merit_new
             return Pose._trusted(t, _reorthonormalise(R)), it, sqrt(merit)
         if it == max_iter:
             break
         _, _, dx, info = _dgesv(jac(), r)  # K dx = r; the Newton step is −dx
         if info != 0 or not isfinite(float(dx @ dx)):
-            raise SingularityError(
-                f"forward kinematics hit a singular leg Jacobian after {it} iterations "
-                f"(residual {sqrt(merit):.3e} m)"
-            )
+            raise _fk_failure(_FK_SINGULAR, it, sqrt(merit), tol, max_iter)
         lam = 1.0
         while True:
             R_new = _rodrigues(dx[:3], -lam) @ R
@@ -289,17 +390,11 @@ def newton_fk(
                     break
             lam *= 0.5
             if lam < 1e-6:
-                raise KinematicsError(
-                    f"forward kinematics did not converge: residual {sqrt(merit):.3e} m after "
-                    f"{it} iterations (line search failed; the lengths may be unreachable)"
-                )
+                raise _fk_failure(_FK_LINE_SEARCH, it, sqrt(merit), tol, max_iter)
         t, R = t_new, R_new
         jac = ev[1]
         r, merit = r_new, merit_new
-    raise KinematicsError(
-        f"forward kinematics did not converge: residual {sqrt(merit):.3e} m > {tol:.1e} m "
-        f"after {max_iter} iterations"
-    )
+    raise _fk_failure(_FK_MAX_ITER, max_iter, sqrt(merit), tol, max_iter)
 
 
 def continuation_fk(
@@ -311,13 +406,16 @@ def continuation_fk(
     *,
     tol: float = 1e-12,
     max_iter: int = 50,
+    polish: bool = True,
+    backend: str = "auto",
 ) -> tuple[Pose, int, float]:
     """Forward kinematics by continuation from ``start`` that never changes assembly branch.
 
     The coordinates are moved from ρ(start) to ``target`` in N = 1, 4, 16, 64, 256 equal
     steps, each solved by Newton from the previous pose; a step that changes the sign of
     det K (a type-II singularity crossed, i.e. a jump to another assembly mode) rejects that
-    N and tries a finer one (liu321.md §4; issue "Foundation").
+    N and tries a finer one (liu321.md §4; issue "Foundation"). ``polish`` and ``backend``
+    go to :func:`newton_fk`.
     """
     st0 = leg_state(legs, base_points, platform_points, start.position, start.rotation)
     rho0 = st0.coordinates
@@ -331,7 +429,15 @@ def continuation_fk(
             rho_k = rho0 + (k / n) * (target - rho0)
             try:
                 pose, it, res = newton_fk(
-                    legs, base_points, platform_points, rho_k, pose, tol=tol, max_iter=max_iter
+                    legs,
+                    base_points,
+                    platform_points,
+                    rho_k,
+                    pose,
+                    tol=tol,
+                    max_iter=max_iter,
+                    polish=polish,
+                    backend=backend,
                 )
             except KinematicsError as exc:
                 ok, last = False, str(exc)
