@@ -308,7 +308,10 @@ def test_result_layout(model, x0):
     np.testing.assert_array_equal(res.paper_angles(), res.angles("paper"))
     assert res.angles("paper")[-1, 0] == pytest.approx(-res.pose[-1, 3], rel=0.05)
     e = model.energy(res.x[k])
-    assert res.energy["kinetic"][k] == e.kinetic and res.energy["stored"][k] == e.total
+    # the result's energies come from the compiled twin's batched kernel where numba is there
+    # (the same formulas, another evaluation order): equal to ≤ 1e-13 relative
+    assert res.energy["kinetic"][k] == pytest.approx(e.kinetic, rel=1e-13, abs=0.0)
+    assert res.energy["stored"][k] == pytest.approx(e.total, rel=1e-13, abs=0.0)
     assert "status 0" in res.summary() and "final leg lengths" in res.summary()
 
 

@@ -867,7 +867,12 @@ def simulate(
     method : a :func:`scipy.integrate.solve_ivp` method name: "Radau" (default, stiff, uses the
         model's analytic Jacobian when it has one), "BDF", "LSODA", "RK45", "RK23", "DOP853";
         or "compiled": hexadyn.fast's compiled Radau5 (numba; piecewise-constant inputs only:
-        Constant, Step, Piecewise), the same steps machinery, events and result.
+        Constant, Step, Piecewise): each constant segment in one compiled call with the
+        terminal stroke stop inside it; the stroke and singularity event functions on the
+        accepted-step grid in one vectorised pass, each crossing located on its step's
+        collocation polynomial as for the scipy solvers: the same events and result
+        (≈ 400–700 × real time on the papers' scenarios at rtol 1e-8,
+        benchmarks/bench_simulate.py).
     backend : {"auto", "numpy", "numba"} (issue 10, :mod:`hexadyn.fast`): "auto" evaluates the
         rhs, Jacobian and power with the compiled twin of the model where numba is installed
         and the model has kernels (the papers' legs), else with the model itself; "numba"
@@ -1049,12 +1054,11 @@ def simulate(
 
     bps = sorted(b for b in schedule.breakpoints if t0 < b < t1)
     segments = list(zip([t0, *bps], [*bps, t1], strict=True))
+    compiled = method == "compiled" and fixed_step is None
     if fixed_step is not None:
         stepper = _fixed_stepper(prob, fixed_method, fixed_step)
-    elif method == "compiled":  # hexadyn.fast's compiled Radau5 (issue 10)
-        from .fast.integrate import simulate_stepper
-
-        stepper = simulate_stepper(prob, rtol, atol, max_step, first_step)
+    elif compiled:  # hexadyn.fast's compiled Radau5 (issue 10): _compiled_loop below
+        stepper = None
     else:
         stepper = _scipy_stepper(prob, method, rtol, atol, max_step, first_step)
 
@@ -1069,46 +1073,53 @@ def simulate(
     state = {"nlu": 0}
     y = y0
     try:
-        for a, b in segments:
-            prob.seg_end = b if b < t1 else math.inf
-            for t_old, y_old, t_new, y_new, interp in stepper(a, y, b, state):
-                # events
-                hit = None
-                for name, g, terminal in checks:
-                    if g(t_new, y_new) < 0 and g(t_old, y_old) >= 0:
-                        te = _locate(lambda s, g=g, ip=interp: g(s, ip(s)), t_old, t_new)
-                        if hit is None or te < hit[0]:
-                            hit = (te, name, terminal)
-                if hit is not None:
-                    te, name, terminal = hit
-                    ye = interp(te)
-                    if name == "stroke":
-                        ev = prob.stroke_event(te, ye, terminal)
-                    else:
-                        ev = StopEvent(
-                            "singularity", te, None, singular_condition, prob.cond(ye), terminal
-                        )
-                    if terminal:
-                        _collect(t_out, dense_t, dense_y, t_old, te, interp)
-                        ts.append(te)
-                        ys.append(ye)
-                        events.append(ev)
-                        status, message = 1, f"stopped: {ev}"
-                        terminal_hit = True
-                        break
-                    if pending[name]:
-                        events.append(ev)
-                        pending[name] = False
-                _collect(t_out, dense_t, dense_y, t_old, t_new, interp)
-                ts.append(t_new)
-                ys.append(y_new)
-                if bar is not None:
-                    done = int(1e3 * (t_new - t0))
-                    if done > bar.n:
-                        bar.update(done - bar.n)
-            if terminal_hit:
-                break
-            y = ys[-1]
+        if compiled:
+            status, message, terminal_hit = _compiled_loop(
+                prob, segments, y0, t_out, checks, rtol, atol, max_step, first_step,
+                stop_at_stroke, singular_condition, ts, ys, dense_t, dense_y, events,
+                pending, state, bar, t0, (status, message),
+            )  # fmt: skip
+        else:
+            for a, b in segments:
+                prob.seg_end = b if b < t1 else math.inf
+                for t_old, y_old, t_new, y_new, interp in stepper(a, y, b, state):
+                    # events
+                    hit = None
+                    for name, g, terminal in checks:
+                        if g(t_new, y_new) < 0 and g(t_old, y_old) >= 0:
+                            te = _locate(lambda s, g=g, ip=interp: g(s, ip(s)), t_old, t_new)
+                            if hit is None or te < hit[0]:
+                                hit = (te, name, terminal)
+                    if hit is not None:
+                        te, name, terminal = hit
+                        ye = interp(te)
+                        if name == "stroke":
+                            ev = prob.stroke_event(te, ye, terminal)
+                        else:
+                            ev = StopEvent(
+                                "singularity", te, None, singular_condition, prob.cond(ye), terminal
+                            )
+                        if terminal:
+                            _collect(t_out, dense_t, dense_y, t_old, te, interp)
+                            ts.append(te)
+                            ys.append(ye)
+                            events.append(ev)
+                            status, message = 1, f"stopped: {ev}"
+                            terminal_hit = True
+                            break
+                        if pending[name]:
+                            events.append(ev)
+                            pending[name] = False
+                    _collect(t_out, dense_t, dense_y, t_old, t_new, interp)
+                    ts.append(t_new)
+                    ys.append(y_new)
+                    if bar is not None:
+                        done = int(1e3 * (t_new - t0))
+                        if done > bar.n:
+                            bar.update(done - bar.n)
+                if terminal_hit:
+                    break
+                y = ys[-1]
     except _Stop as stop:
         ev = StopEvent(stop.event.kind, stop.event.time, stop.event.leg, terminal=True)
         events.append(ev)
@@ -1167,6 +1178,127 @@ def _collect(t_out, dense_t, dense_y, ta, tb, interp):
     for s in sel:
         dense_t.append(float(s))
         dense_y.append(interp(float(s)))
+
+
+def _grid_margins(prob, Y: NDArray[np.float64], names) -> dict[str, NDArray[np.float64]]:
+    """The event functions of :class:`_Problem` (``stroke_margin``, ``singular_margin``) at
+    every row of Y (k, 21) in one vectorised pass (batched leg state and SVD)."""
+    plat = prob.plat
+    R = matrix_from_quat_wxyz(Y[:, QUAT])
+    st = kin.leg_state(plat.legs, plat.base_points, plat.platform_points, Y[:, POS], R)
+    out = {}
+    if "stroke" in names:
+        c = st.coordinates
+        out["stroke"] = np.min(np.minimum(c - prob.stroke[:, 0], prob.stroke[:, 1] - c), axis=1)
+    if "singularity" in names:
+        cond, _ = kin.singularity_measures(kin.jacobian_rows(st))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lg = np.where(
+                np.isfinite(cond), np.log10(np.where(np.isfinite(cond), cond, 1.0)), 400.0
+            )
+        out["singularity"] = math.log10(prob.cond_limit) - lg
+    return out
+
+
+def _poly(cont, anchor, s) -> NDArray[np.float64]:
+    """Collocation polynomials of the compiled Radau5 (the form of
+    ``hexadyn.fast._radau._dense``), rows cont (M, 4, 21), anchor (M, 2), at times s (M,)."""
+    from .fast._radau import C1M1, C2M1
+
+    r = ((s - anchor[:, 0]) / anchor[:, 1])[:, None]
+    return cont[:, 0] + r * (cont[:, 1] + (r - C2M1) * (cont[:, 2] + (r - C1M1) * cont[:, 3]))
+
+
+def _compiled_loop(
+    prob, segments, y0, t_out, checks, rtol, atol, max_step, first_step, stop_at_stroke,
+    singular_condition, ts, ys, dense_t, dense_y, events, pending, state, bar, t0, sm,
+):  # fmt: skip
+    """``method="compiled"``: each input segment in one compiled Radau5 call (the stroke stop
+    inside it when it is terminal), the event functions on the accepted-step grid in one
+    vectorised pass, each crossing located on its step's collocation polynomial by
+    :func:`_locate` exactly as the step-by-step loop does; appends to ts, ys, dense_t,
+    dense_y, events. Returns (status, message, terminal_hit)."""
+    from .fast.integrate import _step_interp, integrate
+
+    status, message = sm
+    fm = prob.model
+    h0 = 1e-6 if first_step is None else float(first_step)
+    names = [name for name, _, _ in checks]
+    inside = stop_at_stroke and prob.stroke is not None
+    y = y0
+    for a, b in segments:
+        prob.seg_end = b if b < segments[-1][1] else math.inf
+        u = np.array(prob.u(0.5 * (a + b), y), dtype=float)
+        r = integrate(
+            fm, y, u, (a, b), mode=prob.mode, rtol=rtol, atol=atol,
+            first_step=min(h0, b - a), max_step=max_step, stroke=True if inside else None,
+        )  # fmt: skip
+        prob.nfev += r.stats["nfev"]
+        prob.njev += r.stats["njev"]
+        state["nlu"] = state.get("nlu", 0) + 2 * r.stats["ndec"]
+        t_old, y_old = r.t[:-1], r.y[:-1]
+        t_new, y_new = r.t[1:].copy(), r.y[1:].copy()
+        cont, anch = r.cont[1:], r.anchor[1:]
+        stroke_stop = r.status == 1 and t_new.size > 0
+        if stroke_stop:  # the compiled stop's row: see its whole step, as the loop does
+            t_new[-1], y_new[-1] = anch[-1, 0], cont[-1, 0]
+        G = _grid_margins(prob, np.vstack([y_old[:1], y_new]), names) if t_new.size else {}
+        cross = {n: (g[1:] < 0) & (g[:-1] >= 0) for n, g in G.items()}
+        if stroke_stop and "stroke" in cross:
+            cross["stroke"][-1] = True  # the compiled margin crossed there (one-ulp safety)
+        steps = sorted(set().union(*(np.flatnonzero(c).tolist() for c in cross.values())))
+        n_keep, stop = t_new.size, None
+        for k in steps:
+            interp = _step_interp(cont[k], float(anch[k, 0]), float(anch[k, 1]),
+                                  float(t_new[k]), y_new[k])  # fmt: skip
+            hit = None
+            for name, g, terminal in checks:
+                if cross[name][k]:
+                    te = _locate(lambda s, g=g, ip=interp: g(s, ip(s)), t_old[k], t_new[k])
+                    if hit is None or te < hit[0]:
+                        hit = (te, name, terminal)
+            te, name, terminal = hit
+            ye = interp(te)
+            if name == "stroke":
+                ev = prob.stroke_event(te, ye, terminal)
+            else:
+                ev = StopEvent("singularity", te, None, singular_condition, prob.cond(ye), terminal)
+            if terminal:
+                n_keep, stop = k, (te, ye, ev)
+                break
+            if pending[name]:
+                events.append(ev)
+                pending[name] = False
+        TT, YN = t_new[:n_keep], y_new[:n_keep]
+        CC, AA = cont[:n_keep], anch[:n_keep]
+        if stop is not None:
+            k = n_keep
+            TT, YN = np.append(TT, stop[0]), np.vstack([YN, stop[1]])
+            CC, AA = np.concatenate([CC, cont[k : k + 1]]), np.concatenate([AA, anch[k : k + 1]])
+        if t_out is not None and TT.size:
+            lo = t_old[0]
+            sel = t_out[((t_out >= lo) if not dense_t else (t_out > lo)) & (t_out <= TT[-1])]
+            if sel.size:
+                idx = np.minimum(np.searchsorted(TT, sel, side="left"), TT.size - 1)
+                vals = _poly(CC[idx], AA[idx], sel)
+                exact = sel == TT[idx]
+                vals[exact] = YN[idx[exact]]
+                dense_t.extend(sel.tolist())
+                dense_y.extend(vals)
+        ts.extend(TT.tolist())
+        ys.extend(YN)
+        if bar is not None and TT.size:
+            done = int(1e3 * (TT[-1] - t0))
+            if done > bar.n:
+                bar.update(done - bar.n)
+        if stop is not None:
+            events.append(stop[2])
+            return 1, f"stopped: {stop[2]}", True
+        if r.status not in (0, 1):
+            detail = f" (rhs status {r.rhs_status})" if r.rhs_status else ""
+            raise _SolverFailure("compiled Radau5", float(r.t[-1]), r.message + detail)
+        y = ys[-1]
+    return status, message, False
 
 
 class _SolverFailure(Exception):
@@ -1330,6 +1462,18 @@ def _fixed_stepper(prob, fixed_method, h, *, jac_every: int = 50, newton_tol: fl
     return run
 
 
+def _inputs_at(schedule, T, X) -> NDArray[np.float64]:
+    """(N, 6) the schedule at the output samples: piecewise-constant schedules by one
+    ``searchsorted`` (the same row as ``Piecewise.__call__``), others sample by sample."""
+    T = np.asarray(T, dtype=float)
+    if isinstance(schedule, Constant) and type(schedule).__call__ is Constant.__call__:
+        return np.tile(schedule.values, (len(T), 1))
+    if isinstance(schedule, Piecewise) and type(schedule).__call__ is Piecewise.__call__:
+        k = np.maximum(np.searchsorted(schedule.times, T, side="right") - 1, 0)
+        return schedule.values[k].copy()
+    return np.array([schedule(t, x) for t, x in zip(T, X, strict=True)], dtype=float)
+
+
 def _build_result(
     model, prob, T, Y, mode, status, message, events, *, method, nlu, wall, description
 ):
@@ -1344,19 +1488,37 @@ def _build_result(
     K = kin.jacobian_rows(st)
     twist = X[:, TWIST]
     rates = np.einsum("nij,nj->ni", K, twist)
-    U = np.array([prob.schedule(t, x) for t, x in zip(T, X, strict=True)], dtype=float)
+    U = _inputs_at(prob.schedule, T, X)
     ang = angles_from_matrix(R, "xyz")
     pose = np.column_stack([X[:, POS], ang])
-    energy = {k: np.empty(len(T)) for k in ("kinetic", "potential", "magnetic", "stored")}
-    power = {k: np.empty(len(T)) for k in _POWER_NAMES}
     em = prob.model  # the compiled twin where simulate ran on one (hexadyn.fast, issue 10)
-    for n, (x, u) in enumerate(zip(X, U, strict=True)):
-        e = _parts(model.energy(x), _ENERGY_NAMES)
-        energy["kinetic"][n], energy["potential"][n], energy["magnetic"][n] = e[:3]
-        energy["stored"][n] = e[3]
-        p = _power_parts(em, x, u, mode)
-        for k, name in enumerate(_POWER_NAMES):
-            power[name][n] = p[k]
+    batch = getattr(em, "energy_power_batch", None)
+    if batch is not None and np.all(np.isfinite(X)):
+        # every sample in one compiled call: the same formulas as model.energy / power
+        # (the compiled twin equals them to ≤ 1e-13 relative, tests/test_fast.py)
+        E, P = batch(X, U, mode=mode)
+        energy = {"kinetic": E[:, 0], "potential": E[:, 1], "magnetic": E[:, 2]}
+        energy["stored"] = E[:, 0] + E[:, 1] + E[:, 2]
+        if mode == "voltage":
+            p_in, p_res = P[:, 0], P[:, 1]
+        else:  # P_in = Σ F_i L̇_i; the currents are frozen
+            p_in, p_res = np.einsum("ni,ni->n", U, rates), np.zeros(len(T))
+        power = {
+            "input": p_in,
+            "resistive": p_res,
+            "friction": P[:, 2].copy(),
+            "dissipation": p_res + P[:, 2],
+        }
+    else:
+        energy = {k: np.empty(len(T)) for k in ("kinetic", "potential", "magnetic", "stored")}
+        power = {k: np.empty(len(T)) for k in _POWER_NAMES}
+        for n, (x, u) in enumerate(zip(X, U, strict=True)):
+            e = _parts(model.energy(x), _ENERGY_NAMES)
+            energy["kinetic"][n], energy["potential"][n], energy["magnetic"][n] = e[:3]
+            energy["stored"][n] = e[3]
+            p = _power_parts(em, x, u, mode)
+            for k, name in enumerate(_POWER_NAMES):
+                power[name][n] = p[k]
     energy["input"] = Y[:, E_IN].copy()
     energy["dissipated"] = Y[:, E_DISS].copy()
     if mode == "voltage":

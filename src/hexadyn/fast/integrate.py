@@ -218,6 +218,11 @@ def simulate_stepper(prob, rtol: float, atol: float, max_step: float, first_step
     ``prob`` is simulate's problem: ``model`` (a :class:`FastModel`), ``u(t, y)``, ``mode``,
     ``nfev``, ``njev``. The inputs must be constant on each segment (Constant, Step,
     Piecewise schedules); simulate checks that before it builds this stepper.
+
+    :func:`hexadyn.simulate` itself no longer steps through this generator: its compiled
+    path (``simulate._compiled_loop``) takes each segment's :class:`CompiledRun` whole and
+    checks the events on the step grid in one vectorised pass (the per-step Python event
+    checks cost ~16 ms a run). Kept as the step-by-step protocol for callers of the stepper.
     """
     from ..simulate import _SolverFailure
 

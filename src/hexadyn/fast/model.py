@@ -303,6 +303,38 @@ class FastModel(_Delegating):
         return dx
 
     # ------------------------------------------------------------------ batched
+    def energy_power_batch(
+        self, X: ArrayLike, U: ArrayLike, *, mode: str = "voltage"
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Energies and powers of N states in one compiled call (what :func:`hexadyn.simulate`
+        records at every output sample; spec yildiz-model.md §4.1).
+
+        Parameters
+        ----------
+        X : (N, 19) finite states with unit quaternions
+        U : (N, 6) or (6,) voltages, V (force mode: leg forces, N, not read)
+        mode : "voltage" or "force"
+
+        Returns
+        -------
+        E : (N, 3) kinetic, potential, magnetic, J (= :meth:`energy` row by row)
+        P : (N, 3) input Σ V i, resistive Ra Σ i², friction, W (= :meth:`power`); in force
+            mode input and resistive are 0 (the caller forms Σ F_i L̇_i)
+        """
+        from . import _outputs
+
+        X = np.ascontiguousarray(X, dtype=float)
+        if X.ndim != 2 or X.shape[1] != N_STATE:
+            raise StateError(f"X must have shape (N, {N_STATE}), got {X.shape}")
+        if not np.all(np.isfinite(X)):
+            k = int(np.flatnonzero(~np.all(np.isfinite(X), axis=1))[0])
+            raise StateError(f"X[{k}] is not finite")
+        U = np.ascontiguousarray(np.broadcast_to(np.asarray(U, dtype=float), (X.shape[0], N_INPUT)))
+        E = np.empty((X.shape[0], 3))
+        P = np.empty((X.shape[0], 3))
+        _outputs.energy_power_batch(X, U, self._b, self._p, self._prm, int(mode == "force"), E, P)
+        return E, P
+
     def rhs_batch(self, X: ArrayLike, U: ArrayLike, *, mode: str = "voltage") -> NDArray:
         """dx/dt (N, 19) for states X (N, 19) and inputs U (N, 6) or (6,), threaded over N.
 
