@@ -13,6 +13,9 @@
   - :class:`NumpyModel` (the model itself behind the same interface) otherwise.
 * :func:`inverse_kinematics_batch`, :func:`phi_batch` — batched, threaded IK with K^L and
   the papers' Φ over N poses (:func:`hexadyn.stability_scan` uses the latter).
+* :mod:`hexadyn.fast._fk` — single-pose Newton forward kinematics of UPS legs, the twin of
+  :func:`hexadyn.kinematics.newton_fk`, which (like ``Platform.forward_kinematics``) uses it
+  under ``backend="auto"``; imported on the first FK call, never by this package.
 * :mod:`hexadyn.fast.integrate` — ``integrate`` (the compiled Radau5, one call per run),
   ``closed_loop`` (fixed control rate); ``hd.simulate(method="compiled")`` uses it, and
   ``hd.simulate(backend="auto")`` (the default) evaluates with the twin.
