@@ -1,6 +1,10 @@
-"""Closed-loop control benchmark (issue 7): wall time and real-time factor of a computed-torque
-run of the 20 mm, 0.5 Hz circle on ``yildiz2012``, sampled at 1 kHz (zero-order hold) and
-continuous. Target: ≥ 50× real time at 1 kHz on one core (through compiled code, issue 10).
+"""Closed-loop control benchmark (issue 7): wall time and real-time factor of tracking the
+20 mm, 0.5 Hz circle on ``yildiz2012`` sampled at 1 kHz (zero-order hold, 4 RK4 sub-steps per
+period for the −Ra/La pole): the whole ``track()`` call, reference sampling, workspace check
+and metrics included. Compiled loop (hexadyn.fast.closed_loop, ``backend="numba"``; timed
+warm, after one call that loads or compiles the kernels) for CTC, joint PD and LQR; the numpy
+twin and the continuous LSODA run for comparison. Target: ≥ 50× real time at 1 kHz on one
+core (the compiled loop is single-threaded).
 
 Run alone: ``.venv/bin/python benchmarks/bench_control.py``.
 """
@@ -13,25 +17,54 @@ import hexadyn as hd
 from hexadyn.control import stewart as cs
 
 
-def _rtf(fn, sim_time: float) -> tuple[float, float]:
-    t0 = time.perf_counter()
-    fn()
-    wall = time.perf_counter() - t0
-    return wall, sim_time / wall
+def _rtf(fn, sim_time: float, repeat: int = 1) -> tuple[float, float]:
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best, sim_time / best
 
 
 def run() -> list[tuple[str, str, str]]:
     model = hd.BondGraphModel(hd.preset("yildiz2012"))
     traj = cs.default_circle(model)
+    rows = []
+    try:
+        import numba  # noqa: F401
+
+        have_numba = True
+    except ImportError:
+        have_numba = False
+    if have_numba:
+        T = 4.0
+        for kind in ("ctc", "pd", "lqr"):
+
+            def go(kind=kind, T=T):
+                return cs.track(model, traj, kind, duration=T, rate=1000.0, backend="numba")
+
+            cs.track(model, traj, kind, duration=0.01, rate=1000.0, backend="numba")  # warm
+            wall, rtf = _rtf(go, T, repeat=3)
+            rows.append(
+                (
+                    f"control: {kind.upper()} circle, 1 kHz ZOH (compiled, track())",
+                    f"{wall * 1e3:.0f} ms for {T:g} s = {rtf:.0f}× real time (best of 3)",
+                    "≥ 50× on one core",
+                )
+            )
+    else:
+        rows.append(("control: 1 kHz ZOH (compiled)", "skipped: numba not installed", "≥ 50×"))
     T = 0.5
-    wall, rtf = _rtf(lambda: cs.track(model, traj, "ctc", duration=T, rate=1000.0), T)
-    rows = [
+    wall, rtf = _rtf(
+        lambda: cs.track(model, traj, "ctc", duration=T, rate=1000.0, backend="numpy"), T
+    )
+    rows.append(
         (
-            "control: CTC circle, 1 kHz ZOH (numpy)",
+            "control: CTC circle, 1 kHz ZOH (numpy twin)",
             f"{wall:.2f} s for {T:g} s = {rtf:.2f}× real time",
-            "≥ 50× (compiled path)",
+            "-",
         )
-    ]
+    )
     wall, rtf = _rtf(lambda: cs.track(model, traj, "ctc", duration=T), T)
     rows.append(
         (

@@ -408,6 +408,7 @@ def track(
     method: str = "LSODA",
     check: bool = True,
     bands: float = 1e-4,
+    backend: str = "auto",
     **controller_kw: Any,
 ) -> StewartTracking:
     """Run ``trajectory`` in closed loop on the Stewart model.
@@ -436,7 +437,23 @@ def track(
         Continuous runs: ``solve_ivp`` method (default LSODA, which switches to its stiff
         BDF mode for the −Ra/La electrical poles: about 4× faster than Radau here), tolerances
         and output spacing (s).
+    backend : "auto" | "numpy" | "numba"
+        Sampled runs (``rate`` given) of the named controllers (or a :class:`ComputedTorque`,
+        :class:`JointPD` or :class:`LQR` instance) on the papers' model, without ``noise``,
+        run in one compiled call (:func:`hexadyn.fast.closed_loop.sampled_tracking`: the same
+        RK4 sub-steps, equal to the numpy loop to ≤ 1e-9 m / rad, ~50–100× faster) with
+        "auto" (the default) when numba is installed, else on the numpy path; "numba" demands
+        the compiled loop (:class:`hexadyn.fast.BackendError` if it does not apply), "numpy"
+        the plain loop. Measurement noise always runs on the numpy path (it needs forward
+        kinematics per sample). ``info["backend"]`` says which ran.
+
+    Raises
+    ------
+    BackendError
+        ``backend="numba"`` where the compiled loop does not apply (reason named).
     """
+    if backend not in ("auto", "numpy", "numba"):
+        raise ParameterError(f"backend must be 'auto', 'numpy' or 'numba', got {backend!r}")
     plant = model if plant is None else plant
     plat = model.platform
     if duration is None:
@@ -471,7 +488,24 @@ def track(
             min(np.min(st.lengths - plat.stroke[:, 0]), np.min(plat.stroke[:, 1] - st.lengths))
         )
 
-    if rate:
+    use_fast = False
+    if backend != "numpy":
+        from ..fast.closed_loop import supports_tracking
+
+        use_fast = bool(rate) and not noise and supports_tracking(ctl, plant)
+        if backend == "numba" and not use_fast:
+            _why_not_compiled(ctl, plant, rate, noise)
+    U_raw = None
+    if rate and use_fast:
+        from ..fast.closed_loop import sampled_tracking
+
+        p = plant.params
+        substeps = max(1, int(np.ceil((1.0 / rate) * (p.Ra / p.La) / 2.0)))
+        run = sampled_tracking(
+            ctl, plant, x0, duration, rate, v_limit=v_limit, substeps=substeps, stroke=plat.stroke
+        )
+        U_raw = run.u_raw
+    elif rate:
         p = plant.params
         Ts = 1.0 / rate
         substeps = max(1, int(np.ceil(Ts * (p.Ra / p.La) / 2.0)))
@@ -505,7 +539,8 @@ def track(
     U = run.u
     # the run records the applied (clipped) voltages; recompute the raw command at the same
     # samples for the saturation report (noise-free measurement)
-    U_raw = np.array([sat.raw(t, x) for t, x in zip(T, X, strict=True)])
+    if U_raw is None:
+        U_raw = np.array([sat.raw(t, x) for t, x in zip(T, X, strict=True)])
     name = controller if isinstance(controller, str) else type(controller).__name__
     return StewartTracking(
         t=T,
@@ -518,11 +553,43 @@ def track(
         input_unit="V",
         status=run.status,
         message=(run.message + ": a leg reached its stroke limit") if run.message else "",
-        info={"controller": name, "rate": rate, "noise": noise, "bands": bands},
+        info={
+            "controller": name,
+            "rate": rate,
+            "noise": noise,
+            "bands": bands,
+            "backend": "numba" if use_fast else "numpy",
+        },
         x=X,
         u_raw=U_raw,
         v_limit=v_limit,
     )
+
+
+def _why_not_compiled(ctl: Any, plant: Any, rate: float | None, noise: float) -> None:
+    """Raise BackendError saying why ``backend="numba"`` cannot run this loop compiled."""
+    from ..fast.model import BackendError, _kernels, supports
+
+    if not rate:
+        raise BackendError("the compiled closed loop is sampled: give rate (Hz) or backend='auto'")
+    if noise:
+        raise BackendError(
+            "measurement noise runs on the numpy path only (it needs forward kinematics per "
+            "sample): use backend='auto' or 'numpy'"
+        )
+    if type(ctl) not in (ComputedTorque, JointPD, LQR):
+        raise BackendError(
+            f"no compiled kernel for controller {type(ctl).__name__}; compiled: "
+            "ComputedTorque, JointPD, LQR ('ctc', 'pd', 'lqr'); use backend='numpy'"
+        )
+    for what, m in (("controller model", ctl.model), ("plant", plant)):
+        if not supports(m):
+            raise BackendError(
+                f"no compiled kernels for the {what} ({type(m).__name__}); the compiled loop "
+                "covers the papers' model (BondGraphModel with PaperLegs)"
+            )
+    _kernels()  # numba missing: BackendError with the install hint
+    raise BackendError("the compiled closed loop does not apply")  # pragma: no cover
 
 
 def _leg_noise(plat, sigma: float):

@@ -1,0 +1,189 @@
+"""Compiled sampled closed loop of the Stewart platform (issue 7 benchmark, issue 10 "closed-loop
+runs at a fixed control rate in compiled code").
+
+:func:`sampled_tracking` runs a zero-order-hold loop of one of the controllers of
+:mod:`hexadyn.control.stewart` — :class:`~hexadyn.control.stewart.ComputedTorque`,
+:class:`~hexadyn.control.stewart.JointPD` or :class:`~hexadyn.control.stewart.LQR` — on the
+papers' model in one numba call (:mod:`hexadyn.fast._closed_loop`): the reference is sampled
+on the control grid once, in numpy, before the loop; at each sample the controller computes
+the voltages, :class:`~hexadyn.control.stewart.Saturation` clips them, and the plant is advanced
+by the same RK4 sub-steps as the numpy twin :func:`hexadyn.control.tracking.simulate_closed_loop`
+(tests/test_fast_closed_loop.py: equal to ≤ 1e-9 m / rad). :func:`hexadyn.control.stewart.track`
+uses it with ``backend="auto"`` (the default) when it applies (:func:`supports_tracking`).
+
+Measurement noise is not compiled (it needs forward kinematics per sample): noisy runs take
+the numpy path.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..errors import SimulationError, SingularityError, StateError
+from .model import BackendError, _kernels, _params_vector, numba_available, supports
+
+
+@dataclass
+class SampledRun:
+    """A compiled sampled run: sample times t (N,) s, states x (N, 19), applied voltages
+    u (N, 6) V, raw (unclipped) command u_raw (N, 6) V; ``status`` "completed" or "stopped"
+    (a leg left its stroke at a sample; the run ends there), ``message``."""
+
+    t: NDArray[np.float64]
+    x: NDArray[np.float64]
+    u: NDArray[np.float64]
+    u_raw: NDArray[np.float64]
+    status: str = "completed"
+    message: str = ""
+    nfev: int = 0
+
+
+def _kind(controller: Any) -> int | None:
+    from ..control import stewart as cs
+
+    kinds = {cs.ComputedTorque: 0, cs.JointPD: 1, cs.LQR: 2}
+    return kinds.get(type(controller))
+
+
+def supports_tracking(controller: Any, plant: Any) -> bool:
+    """True if the compiled loop can run ``controller`` (a ComputedTorque, JointPD or LQR
+    instance — exact type — on a papers'-legs model) on ``plant`` (papers' legs), numba
+    installed."""
+    if _kind(controller) is None or not numba_available():
+        return False
+    return supports(controller.model) and supports(plant)
+
+
+def _data(model) -> NDArray[np.float64]:
+    plat = model.platform
+    return np.ascontiguousarray(
+        np.concatenate(
+            [
+                np.asarray(plat.base_points, dtype=float).ravel(),
+                np.asarray(plat.platform_points, dtype=float).ravel(),
+                _params_vector(model),
+            ]
+        )
+    )
+
+
+def _six(v) -> NDArray[np.float64]:
+    return np.ascontiguousarray(np.broadcast_to(np.asarray(v, dtype=float), (6,)), dtype=float)
+
+
+def sampled_tracking(
+    controller: Any,
+    plant: Any,
+    x0: NDArray,
+    duration: float,
+    rate: float,
+    *,
+    v_limit: float | None,
+    substeps: int,
+    stroke: NDArray | None,
+) -> SampledRun:
+    """Run ``controller`` (ComputedTorque, JointPD or LQR) sampled at ``rate`` Hz with a
+    zero-order hold on ``plant`` for ``duration`` s (samples t_j = j/rate, j = 0 … ⌊duration·
+    rate⌋), ``substeps`` RK4 steps per period, voltages clipped at ±``v_limit`` V (None: no
+    limit); the run stops at the first sample where a leg length of the controller's platform
+    is outside ``stroke`` (6, 2) m (None: no check). Same scheme as the numpy twin
+    (:func:`hexadyn.control.tracking.simulate_closed_loop` with a ZeroOrderHold).
+
+    Raises
+    ------
+    BackendError
+        numba missing, or a controller / plant the kernels do not cover.
+    SingularityError
+        The controller's inverse dynamics met a singular K^L or Ĩ.
+    SimulationError
+        The plant's rhs failed (non-finite state, singular K^L) during the run.
+    """
+    kind = _kind(controller)
+    if kind is None or not (supports(controller.model) and supports(plant)):
+        raise BackendError(
+            "the compiled closed loop covers ComputedTorque, JointPD and LQR on the papers' "
+            f"model; got {type(controller).__name__}; use backend='numpy'"
+        )
+    _kernels()  # BackendError with the install hint if numba is missing
+    from . import _closed_loop as kc
+
+    Ts = 1.0 / rate
+    nsteps = int(np.floor(duration / Ts + 1e-9))
+    T = np.arange(nsteps + 1) * Ts
+    traj = controller.trajectory
+    ref = traj.pose(T)
+    TR = np.ascontiguousarray(np.broadcast_to(ref.position, (T.size, 3)), dtype=float)
+    RR = np.ascontiguousarray(np.broadcast_to(ref.rotation, (T.size, 3, 3)), dtype=float)
+    VR = np.ascontiguousarray(np.broadcast_to(traj.twist(T), (T.size, 6)), dtype=float)
+    AR = np.ascontiguousarray(np.broadcast_to(traj.accel(T), (T.size, 6)), dtype=float)
+    K = np.zeros((6, 18))
+    kc_gain = 0.0
+    if kind == kc.CTC:
+        kp, kd = _six(controller.gains.kp), _six(controller.gains.kd)
+        kc_gain = float(controller.current_gain)
+    elif kind == kc.PD:
+        kp, kd = _six(controller.kp), _six(controller.kd)
+        kc_gain = float(controller.current_gain)
+    else:
+        kp, kd = np.zeros(6), np.zeros(6)
+        K = np.ascontiguousarray(controller.K, dtype=float)
+    has_stroke = stroke is not None
+    st_arr = np.ascontiguousarray(stroke if has_stroke else np.zeros((6, 2)), dtype=float)
+    n = T.size
+    X = np.empty((n, 19))
+    U = np.empty((n, 6))
+    UR = np.empty((n, 6))
+    info = np.zeros(4)
+    x0 = np.ascontiguousarray(x0, dtype=float)
+    if x0.shape != (19,) or not np.all(np.isfinite(x0)):
+        raise StateError(f"x0 must be 19 finite values, got shape {x0.shape}")
+    status = kc.sampled_loop(
+        kind, x0, TR, RR, VR, AR, kp, kd, kc_gain, K, _data(controller.model), _data(plant),
+        Ts, nsteps, int(substeps), -1.0 if v_limit is None else float(v_limit), st_arr,
+        has_stroke, X, U, UR, info,
+    )  # fmt: skip
+    rows = int(info[0])
+    j = int(info[3])
+    if status == kc.CTL_FAILED:
+        raise SingularityError(
+            f"controller's inverse dynamics failed at t = {T[j]:.6g} s: "
+            + _describe(int(info[1]), info[2], controller.model)
+        )
+    if status == kc.PLANT_FAILED:
+        raise SimulationError(
+            f"sampled closed-loop run failed at t = {T[j]:.6g} s: "
+            + _describe(int(info[1]), info[2], plant)
+        )
+    msg = ""
+    st = "completed"
+    if status == kc.STOPPED:
+        st, msg = "stopped", f"stop condition reached at t = {T[rows - 1]:.6g} s"
+    nfev = 4 * int(substeps) * (rows - 1)
+    return SampledRun(T[:rows], X[:rows], U[:rows], UR[:rows], st, msg, nfev)
+
+
+def _describe(status: int, info: float, model) -> str:
+    k = _kernels()
+    if status == k.BAD_STATE:
+        return f"state x[{int(info)}] is not finite"
+    if status == k.BAD_INPUT:
+        return f"input u[{int(info)}] is not finite"
+    if status == k.ZERO_QUAT:
+        return "state quaternion is zero"
+    if status == k.SINGULAR_KL:
+        return (
+            f"leg Jacobian K^L is singular (|det K^L|/Π|K^L_i| = {info:.3e} "
+            f"< {k.SINGULAR_HADAMARD:.0e})"
+        )
+    if status == k.NOT_PD:
+        return "the virtual inertia Ĩ is not positive definite"
+    if status == k.ZERO_LEG:
+        return "a leg has zero length"
+    return f"compiled kernel status {status}"  # pragma: no cover
+
+
+__all__ = ["SampledRun", "sampled_tracking", "supports_tracking"]

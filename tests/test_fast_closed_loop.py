@@ -1,0 +1,186 @@
+"""The compiled sampled closed loop (hexadyn.fast.closed_loop) against its numpy twin
+(control.tracking.simulate_closed_loop with a ZeroOrderHold, same RK4 sub-steps), and the
+backend choice of control.stewart.track (issue 7 benchmark, issue 10 "closed-loop runs at a
+fixed control rate in compiled code")."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import hexadyn as hd
+from hexadyn.control import stewart as cs
+from hexadyn.errors import ParameterError
+
+ROOT = Path(__file__).resolve().parents[1]
+TOL = 1e-9  # m / rad
+RATE, T = 1000.0, 0.5
+
+
+@pytest.fixture(scope="module")
+def model():
+    return hd.BondGraphModel(hd.preset("yildiz2012"))
+
+
+@pytest.fixture(scope="module")
+def circle(model):
+    return cs.default_circle(model)
+
+
+def _pair(model, traj, controller, **kw):
+    """(compiled, numpy) runs of the same sampled loop."""
+    pytest.importorskip("numba")
+    fast = cs.track(model, traj, controller, duration=T, rate=RATE, backend="numba", **kw)
+    slow = cs.track(model, traj, controller, duration=T, rate=RATE, backend="numpy", **kw)
+    assert fast.info["backend"] == "numba" and slow.info["backend"] == "numpy"
+    return fast, slow
+
+
+def _assert_same(fast, slow):
+    assert fast.t.shape == slow.t.shape
+    np.testing.assert_array_equal(fast.t, slow.t)
+    # pose: position (m) and quaternion / angles (rad); twist and currents looser in units
+    assert np.max(np.abs(fast.x[:, :7] - slow.x[:, :7])) <= TOL
+    assert np.max(np.abs(fast.q - slow.q)) <= TOL
+    assert np.max(np.abs(fast.x[:, 7:13] - slow.x[:, 7:13])) <= 1e-7
+    assert np.max(np.abs(fast.x[:, 13:] - slow.x[:, 13:])) <= 1e-6
+    assert np.max(np.abs(fast.u - slow.u)) <= 1e-6
+    assert np.max(np.abs(fast.u_raw - slow.u_raw)) <= 1e-6
+    np.testing.assert_array_equal(fast.saturated, slow.saturated)
+    assert fast.saturation_fraction == slow.saturation_fraction
+    assert fast.status == slow.status and fast.message == slow.message
+
+
+def test_ctc_unsaturated_equals_numpy(model, circle):
+    fast, slow = _pair(model, circle, "ctc", v_limit=None)
+    _assert_same(fast, slow)
+    assert not fast.saturated.any()
+    # and it tracks: the circle error after the transient is small (issue 7's check)
+    assert np.max(np.abs(fast.error[fast.t > 0.3, :3])) < 1e-3
+
+
+def test_ctc_saturated_equals_numpy(model, circle):
+    fast, slow = _pair(model, circle, "ctc", v_limit=6.0)
+    _assert_same(fast, slow)
+    assert fast.saturated.any() and not fast.saturated.all()
+    assert np.max(np.abs(fast.u)) <= 6.0
+    assert np.max(np.abs(fast.u_raw)) > 6.0
+    assert fast.report()["saturation_fraction"] == slow.report()["saturation_fraction"]
+    assert "first at t" in fast.summary()
+
+
+def test_ctc_current_gain_and_array_gains(model, circle):
+    pytest.importorskip("numba")
+    gains = hd.control.tracking.Gains(
+        kp=np.array([300.0, 300, 300, 400, 400, 500]), kd=np.array([35.0, 35, 35, 40, 40, 45])
+    )
+    ctl = cs.ComputedTorque(model, circle, gains=gains, current_gain=2.0)
+    kw = dict(duration=0.1, rate=RATE, v_limit=None)
+    fast = cs.track(model, circle, ctl, backend="numba", **kw)
+    slow = cs.track(model, circle, ctl, backend="numpy", **kw)
+    _assert_same(fast, slow)
+
+
+def test_joint_pd_equals_numpy(model, circle):
+    fast, slow = _pair(model, circle, "pd")
+    _assert_same(fast, slow)
+
+
+def test_lqr_equals_numpy(model, circle):
+    fast, slow = _pair(model, circle, "lqr")
+    _assert_same(fast, slow)
+
+
+def test_plant_differs_from_model(model, circle):
+    """Controller's model and plant with different parameters (robustness runs)."""
+    pytest.importorskip("numba")
+    plant = model.with_params(m_p=1.1 * model.params.m_p)
+    kw = dict(duration=0.1, rate=RATE, plant=plant)
+    fast = cs.track(model, circle, "ctc", backend="numba", **kw)
+    slow = cs.track(model, circle, "ctc", backend="numpy", **kw)
+    _assert_same(fast, slow)
+
+
+def test_stroke_stop_same_as_numpy(model, circle):
+    """A leg leaving the (narrowed) stroke ends both runs at the same sample."""
+    pytest.importorskip("numba")
+    L0 = model.platform.inverse_kinematics(model.platform.home).lengths[0]
+    narrow = hd.BondGraphModel(model.platform.replace(stroke=(L0 - 0.004, L0 + 0.004)))
+    kw = dict(duration=T, rate=RATE, check=False)
+    fast = cs.track(narrow, circle, "ctc", backend="numba", **kw)
+    slow = cs.track(narrow, circle, "ctc", backend="numpy", **kw)
+    assert fast.status == "stopped"
+    assert "stroke limit" in fast.message
+    _assert_same(fast, slow)
+
+
+def test_auto_choice(model, circle):
+    pytest.importorskip("numba")
+    kw = dict(duration=0.02, rate=RATE)
+    assert cs.track(model, circle, "ctc", **kw).info["backend"] == "numba"
+    # noise, continuous runs and plain callables take the numpy path
+    assert cs.track(model, circle, "ctc", noise=1e-6, **kw).info["backend"] == "numpy"
+    assert cs.track(model, circle, "ctc", duration=0.02).info["backend"] == "numpy"
+    ctl = cs.ComputedTorque(model, circle)
+    r = cs.track(model, circle, lambda t, x: ctl(t, x), **kw)
+    assert r.info["backend"] == "numpy"
+    from hexadyn.fast import BackendError
+
+    with pytest.raises(BackendError, match="noise"):
+        cs.track(model, circle, "ctc", noise=1e-6, backend="numba", **kw)
+    with pytest.raises(BackendError, match="rate"):
+        cs.track(model, circle, "ctc", duration=0.02, backend="numba")
+    with pytest.raises(BackendError, match="controller"):
+        cs.track(model, circle, lambda t, x: ctl(t, x), backend="numba", **kw)
+
+
+def test_bad_backend(model, circle):
+    with pytest.raises(ParameterError, match="backend"):
+        cs.track(model, circle, "ctc", duration=0.01, rate=RATE, backend="jax")
+
+
+def test_auto_falls_back_when_numba_reported_missing(model, circle, monkeypatch):
+    from hexadyn.fast import closed_loop
+
+    monkeypatch.setattr(closed_loop, "numba_available", lambda: False)
+    r = cs.track(model, circle, "ctc", duration=0.02, rate=RATE)
+    assert r.info["backend"] == "numpy"
+
+
+_NO_NUMBA = r"""
+import sys
+sys.modules["numba"] = None  # import numba raises ImportError
+import hexadyn as hd
+from hexadyn.control import stewart as cs
+from hexadyn.fast import BackendError
+m = hd.BondGraphModel(hd.preset("yildiz2012"))
+traj = cs.default_circle(m)
+r = cs.track(m, traj, "ctc", duration=0.01, rate=1000.0)
+assert r.info["backend"] == "numpy", r.info
+try:
+    cs.track(m, traj, "ctc", duration=0.01, rate=1000.0, backend="numba")
+except BackendError as exc:
+    assert "numba" in str(exc), exc
+else:
+    raise AssertionError("backend='numba' ran without numba")
+print("ok")
+"""
+
+
+def test_numpy_path_without_numba():
+    env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
+    out = subprocess.run(
+        [sys.executable, "-c", _NO_NUMBA],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
+    assert "ok" in out.stdout
