@@ -91,6 +91,27 @@ def test_compiled_batch_and_continuation_equal_numpy():
         assert _pose_diff(pa, pb) <= 1e-12 and _pose_diff(pa, poses[k]) <= 1e-14
 
 
+@needs_numba
+def test_compiled_accepts_any_array_layout():
+    """Fortran-ordered, strided, read-only or integer inputs reach the kernel's single
+    signature as fresh C-ordered float64 copies (and give the numpy twin's pose)."""
+    pose = hd.Pose.from_angles([0.01, -0.02, 0.42], [0.05, -0.03, 0.1])
+    L = Y12.inverse_kinematics(pose).lengths
+    guess = hd.Pose.from_matrix([0, 0, 0.41], np.asfortranarray(np.eye(3)))
+    L_strided = np.repeat(L, 2)[::2]
+    L_strided.setflags(write=False)
+    b = np.asfortranarray(Y12.base_points)
+    a = kin.newton_fk(Y12.legs, b, Y12.platform_points, L_strided, guess, backend="numba")
+    n = kin.newton_fk(Y12.legs, b, Y12.platform_points, L_strided, guess, backend="numpy")
+    assert a[1] == n[1] and _pose_diff(a[0], n[0]) <= 1e-12 and _pose_diff(a[0], pose) <= 1e-14
+    bi = np.round(G66.base_points * 1000).astype(int)  # integer joints (mm as m: a big rig)
+    pi = np.round(G66.platform_points * 1000).astype(int)
+    big = hd.Pose.identity([0, 0, 600])
+    Lb = np.linalg.norm(pi + big.position - bi, axis=1)
+    a = kin.newton_fk(G66.legs, bi, pi, Lb, hd.Pose.identity([1, 2, 590]), backend="numba")
+    assert _pose_diff(a[0], big) <= 1e-10
+
+
 def _dietmaier():
     if not DATA.is_file():
         pytest.skip(f"external vectors not found at {DATA} (../shared/data beside the repo)")

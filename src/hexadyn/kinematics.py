@@ -333,12 +333,13 @@ def newton_fk(
     """
     kernel = _compiled_fk(legs, backend)
     if kernel is not None:
+        # fresh writable C-ordered float64 copies: the kernel's one signature
         code, it, res, t, R = kernel(
-            np.array(base_points, dtype=np.float64),
-            np.array(platform_points, dtype=np.float64),
-            np.array(target, dtype=np.float64),
-            np.array(guess.position, dtype=np.float64),
-            np.array(guess.rotation, dtype=np.float64),
+            np.array(base_points, dtype=np.float64, order="C"),
+            np.array(platform_points, dtype=np.float64, order="C"),
+            np.array(target, dtype=np.float64, order="C"),
+            np.array(guess.position, dtype=np.float64, order="C"),
+            np.array(guess.rotation, dtype=np.float64, order="C"),
             float(tol),
             int(max_iter),
             bool(polish),
