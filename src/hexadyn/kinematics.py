@@ -308,16 +308,17 @@ def newton_fk(
     ([Y08] eq. 11 as the Newton matrix). The step is halved while it makes a leg unreachable
     or does not reduce |ρ − target|₂ (below 1e-9 m the full step is taken). Stops at
     |ρ − target|₂ < ``tol`` (m), which bounds every leg's error. Then, with ``polish``
-    (default), one more full Newton step is taken and kept only if it lowers the residual:
-    it costs one Jacobian and one solve and takes the pose from about cond(K)·tol to
-    round-off (≈ 1e-16 instead of ≈ 1e-12 at tol = 1e-12); it is not counted in the
-    iterations, and ``tol`` keeps its meaning (the stop test, and a bound on the residual).
+    (default), one more full Newton step is taken and kept only if it lowers the residual
+    (one Jacobian, one solve, one IK): the stop leaves a pose error up to about cond(K)·tol,
+    the polished pose is at round-off, about cond(K)·ε (≈ 1e-16 on the presets instead of
+    ≈ 1e-12 at tol = 1e-12). The polish is not counted in the iterations, and ``tol`` keeps
+    its meaning (the stop test; the returned residual is below it).
 
     ``backend``: "auto" (default) runs extensible (UPS) legs through the compiled kernel
     :func:`hexadyn.fast._fk.ups_newton_fk` where numba is installed (the same algorithm step
-    for step, the same errors and messages; ≈ 10× faster), everything else through this
-    numpy code; "numpy" forces the numpy twin; "numba" requires the kernel
-    (:class:`hexadyn.fast.BackendError` without numba or for other legs).
+    for step, the same errors and messages; 2.6 µs per solve in the kernel against ≈ 90 µs
+    here), everything else through this numpy code; "numpy" forces the numpy twin; "numba"
+    requires the kernel (:class:`hexadyn.fast.BackendError` without numba or for other legs).
 
     Returns
     -------

@@ -20,7 +20,8 @@ The wrapper (:func:`hexadyn.kinematics.newton_fk`) turns the status codes of
 ``_FK_LINE_SEARCH``, ``_FK_MAX_ITER``) into the same errors and messages as the numpy path.
 One explicit signature (C-contiguous float64 arrays, float tol, int max_iter, bool polish),
 ``cache=True``: this module is imported on the first forward-kinematics call only, and
-compiles once per machine (a few seconds cold, milliseconds warm).
+compiles once per machine (the first FK call: ≈ 3 s with an empty numba cache, ≈ 0.25 s
+warm, mostly importing numba).
 """
 
 from __future__ import annotations
