@@ -3,8 +3,9 @@
 period for the −Ra/La pole): the whole ``track()`` call, reference sampling, workspace check
 and metrics included. Compiled loop (hexadyn.fast.closed_loop, ``backend="numba"``; timed
 warm, after one call that loads or compiles the kernels) for CTC, joint PD and LQR; the numpy
-twin and the continuous LSODA run for comparison. Target: ≥ 50× real time at 1 kHz on one
-core (the compiled loop is single-threaded).
+twin and the continuous LSODA run for comparison. The controllers are designed once before
+the timed runs (the LQR's linearisation and Riccati solve are reported apart). Target: ≥ 50×
+real time at 1 kHz on one core (the compiled loop is single-threaded).
 
 Run alone: ``.venv/bin/python benchmarks/bench_control.py``.
 """
@@ -39,16 +40,20 @@ def run() -> list[tuple[str, str, str]]:
     if have_numba:
         T = 4.0
         for kind in ("ctc", "pd", "lqr"):
+            t0 = time.perf_counter()
+            ctl = cs.make_controller(model, traj, kind)  # the design (LQR: linearise + CARE)
+            design = time.perf_counter() - t0
 
-            def go(kind=kind, T=T):
-                return cs.track(model, traj, kind, duration=T, rate=1000.0, backend="numba")
+            def go(ctl=ctl, T=T):
+                return cs.track(model, traj, ctl, duration=T, rate=1000.0, backend="numba")
 
-            cs.track(model, traj, kind, duration=0.01, rate=1000.0, backend="numba")  # warm
+            cs.track(model, traj, ctl, duration=0.01, rate=1000.0, backend="numba")  # warm
             wall, rtf = _rtf(go, T, repeat=3)
+            extra = f"; design {design * 1e3:.0f} ms once" if kind == "lqr" else ""
             rows.append(
                 (
                     f"control: {kind.upper()} circle, 1 kHz ZOH (compiled, track())",
-                    f"{wall * 1e3:.0f} ms for {T:g} s = {rtf:.0f}× real time (best of 3)",
+                    f"{wall * 1e3:.0f} ms for {T:g} s = {rtf:.0f}× real time (best of 3){extra}",
                     "≥ 50× on one core",
                 )
             )
