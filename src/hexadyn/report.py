@@ -122,8 +122,35 @@ SCENARIO_RUNS: tuple[RunConfig, ...] = (
 SCENARIO_DT = 0.005
 #: resolution of the report's figures, dots per inch
 FIGURE_DPI = 80
-#: solver settings of the report's runs (spec §6.2: Radau, rtol 1e-8, atol 1e-10)
+#: solver settings of the report's runs (spec §6.2: Radau, rtol 1e-8, atol 1e-10); where
+#: numba is there the runs use hexadyn.fast's compiled Radau IIA of the same order through
+#: the same simulate() (``method="compiled"``, :func:`scenario_solver`), ~8 × faster, equal to
+#: scipy's Radau to ~1e-9 m on these runs (tests/test_simulate_compiled.py)
 SCENARIO_SOLVER = {"method": "Radau", "rtol": 1e-8, "atol": 1e-10}
+
+
+def scenario_solver() -> dict:
+    """:data:`SCENARIO_SOLVER` with ``method="compiled"`` where numba is installed."""
+    from .fast.model import numba_available
+
+    kw = dict(SCENARIO_SOLVER)
+    if kw.get("method") == "Radau" and numba_available():
+        kw["method"] = "compiled"
+    return kw
+
+
+def _solver_text(kw: dict) -> str:
+    what = (
+        "Radau IIA order 5 (hexadyn.fast's compiled Radau5)"
+        if kw["method"] == "compiled"
+        else kw["method"]
+    )
+    return f"{what}, rtol {kw['rtol']:g}, atol {kw['atol']:g}"
+
+
+#: fixed margins of the report's figures (constrained layout costs ~0.15 s a figure)
+_RESULT_MARGINS = {"left": 0.06, "right": 0.985, "bottom": 0.06, "top": 0.9}
+_RESULT_SPACING = {"hspace": 0.3, "wspace": 0.18}
 
 
 def load_section(name: str) -> Callable[[Path], str]:
@@ -310,7 +337,7 @@ def run_scenarios(
     """
     from .scenarios import run_scenario
 
-    kw = dict(SCENARIO_SOLVER)
+    kw = scenario_solver()
     kw.update(solver)
     out = {}
     for cfg in configs:
@@ -355,6 +382,8 @@ def _stop_note(res) -> str:
 
 def scenarios_section(out_dir: Path) -> str:
     """The four scenarios on both presets: figures, the paper-vs-hexadyn table."""
+    from matplotlib.figure import Figure
+
     from .plotting import plot_compare, plot_result
     from .scenarios import PAPER, scenario
 
@@ -365,20 +394,27 @@ def scenarios_section(out_dir: Path) -> str:
     for (name, n), res in runs.items():
         fig = plot_result(
             res,
+            fig=Figure(figsize=(11, 8)),
             convention="paper",
             title=f"{scenario(n).describe()} — {name}\n{res.message}; angles in the paper "
             "convention",
         )
+        fig.subplots_adjust(**_RESULT_MARGINS, **_RESULT_SPACING)
         fn = f"scenario{n}_{name}.png"
         fig.savefig(out_dir / fn, dpi=FIGURE_DPI)
         figs.append((name, n, fn))
     for n in (1, 2, 3, 4):
         fig = plot_compare(
-            [runs[(p, n)] for p in labels], labels, convention="paper", reference=PAPER[n]
+            [runs[(p, n)] for p in labels],
+            labels,
+            fig=Figure(figsize=(12, 3.5)),
+            convention="paper",
+            reference=PAPER[n],
         )
         fig.suptitle(
             f"{scenario(n).describe()}: dz and tilts (paper convention)", fontsize="medium"
         )
+        fig.subplots_adjust(left=0.06, right=0.985, bottom=0.15, top=0.86, wspace=0.25)
         fig.savefig(out_dir / f"scenario{n}_compare.png", dpi=FIGURE_DPI)
 
     rows = []
@@ -470,7 +506,7 @@ def scenarios_section(out_dir: Path) -> str:
         "",
         "Scenario 1: all legs at 3.662 V; scenarios 2–4: legs (1, 6), (2, 3), (4, 5) at 3.662 V, "
         "the others at 3.357 V. Every run starts at rest with the holding currents of its start "
-        f"pose. Radau, rtol {SCENARIO_SOLVER['rtol']:g}, atol {SCENARIO_SOLVER['atol']:g}, "
+        f"pose. {_solver_text(scenario_solver())}, "
         f"{SCENARIO_DURATION:g} s; stop where cond(K^L) > 1e6. Configurations:",
         "",
         *[f"* **{c.label}**: {c.describe()}" for c in configs],
