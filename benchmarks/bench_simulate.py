@@ -5,8 +5,10 @@ at rtol 1e-8, atol 1e-10, the model's exact (complex-step) Jacobian and the two 
 states; no end stops, so every run covers the full 2 s. Real-time factor = simulated time /
 wall time. The numpy model (``backend="numpy"``) and the compiled twin of ``hexadyn.fast``
 (``compile_model``; its ``rhs_aug`` gives the rhs and both energy rates in one call, what
-``backend="auto"`` picks where numba is there), both through scipy's Radau. Also the
-cost of one rhs and one power evaluation (what each solver call spends) and the papers' fixed
+``backend="auto"`` picks where numba is there), both through scipy's Radau; and
+``method="compiled"``: hexadyn.fast's compiled Radau5 through the same public ``simulate``
+(events, output energies and powers included; best of 3), issue 4's >= 200x. Also the cost
+of one rhs and one power evaluation (what each solver call spends) and the papers' fixed
 1e-4 s step over 0.1 s. About 15 s in all on the 2-core machine.
 """
 
@@ -75,6 +77,27 @@ def run() -> list[tuple[str, str, str]]:
                     f"scenario {n}, 2 s, Radau rtol 1e-8, compiled model (hexadyn.fast)",
                     f"{wall:.3f} s wall = {res.duration / wall:.0f}x real time",
                     TARGET,
+                )
+            )
+    if fast is not None and getattr(fast, "backend", "") == "numba":
+        # the public simulate() on the compiled Radau5 (issue 4's >= 200x, errata): best of 3
+        simulate(model, x0, u, 0.01, method="compiled")  # compile / warm-up
+        for n in (1, 2, 3, 4):
+            walls = []
+            for _ in range(3):
+                t0 = time.perf_counter()
+                res = simulate(
+                    model, x0, scenario(n).inputs, 2.0, method="compiled", rtol=1e-8,
+                    atol=1e-10, stop_at_stroke=False,
+                )  # fmt: skip
+                walls.append(time.perf_counter() - t0)
+            wall = min(walls)
+            rows.append(
+                (
+                    f"simulate compiled, scenario {n}, 2 s, rtol 1e-8",
+                    f"{1e3 * wall:.1f} ms wall = {res.duration / wall:.0f}x real time "
+                    f"({len(res.t)} samples, energies and events included)",
+                    ">= 200x (issue 4, errata: compiled integrator)",
                 )
             )
     t0 = time.perf_counter()
