@@ -184,3 +184,28 @@ def test_numpy_path_without_numba():
     )
     assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
     assert "ok" in out.stdout
+
+
+def test_reference_sampling_matches_trajectory(model, circle):
+    """The loop's reference (one evaluate, written-out xyz rotation) = the trajectory's
+    pose / twist / accel."""
+    from hexadyn.fast.closed_loop import _matrix_xyz, _reference
+    from hexadyn.rotations import matrix_from_angles
+
+    rng = np.random.default_rng(3)
+    a = rng.uniform(-3, 3, (200, 3))
+    assert np.max(np.abs(_matrix_xyz(a) - matrix_from_angles(a))) < 1e-14
+    step = hd.control.trajectories.Step(
+        np.r_[model.platform.home.position, 0, 0, 0],
+        np.r_[model.platform.home.position, 0.01, -0.02, 0.03],
+        0.0,
+        0.2,
+    )
+    T = np.arange(51) * 0.01
+    for traj in (circle, step):
+        TR, RR, VR, AR = _reference(traj, T)
+        ref = traj.pose(T)
+        assert np.max(np.abs(TR - ref.position)) < 1e-15
+        assert np.max(np.abs(RR - ref.rotation)) < 1e-14
+        assert np.max(np.abs(VR - traj.twist(T))) < 1e-14
+        assert np.max(np.abs(AR - traj.accel(T))) < 1e-13

@@ -75,6 +75,48 @@ def _six(v) -> NDArray[np.float64]:
     return np.ascontiguousarray(np.broadcast_to(np.asarray(v, dtype=float), (6,)), dtype=float)
 
 
+def _matrix_xyz(a: NDArray) -> NDArray[np.float64]:
+    """R = R_x(γ) R_y(β) R_z(α) (N, 3, 3) for angles (N, 3) [γ, β, α]: the "xyz" convention
+    of :func:`hexadyn.rotations.matrix_from_angles` (scipy intrinsic "XYZ"), written out
+    (10× cheaper than scipy's ``from_euler``; equal to it to rounding, tested)."""
+    cg, cb, ca = np.cos(a).T
+    sg, sb, sa = np.sin(a).T
+    R = np.empty(a.shape[:-1] + (3, 3))
+    R[:, 0, 0] = cb * ca
+    R[:, 0, 1] = -cb * sa
+    R[:, 0, 2] = sb
+    R[:, 1, 0] = sg * sb * ca + cg * sa
+    R[:, 1, 1] = cg * ca - sg * sb * sa
+    R[:, 1, 2] = -sg * cb
+    R[:, 2, 0] = sg * sa - cg * sb * ca
+    R[:, 2, 1] = cg * sb * sa + sg * ca
+    R[:, 2, 2] = cg * cb
+    return R
+
+
+def _reference(traj: Any, T: NDArray) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+    """Reference position (n, 3), rotation (n, 3, 3), twist (n, 6), accel (n, 6) at times T:
+    one ``evaluate`` where the trajectory derives pose/twist/accel from it (the base class's
+    methods), else its own ``pose``, ``twist``, ``accel``."""
+    from ..control.trajectories import Trajectory, _rates
+
+    cls = type(traj)
+    n = T.size
+    if all(getattr(cls, k) is getattr(Trajectory, k) for k in ("pose", "twist", "accel")):
+        q, qd, qdd = (np.broadcast_to(a, (n, 6)) for a in traj.evaluate(T))
+        w, wd = _rates(q[:, 3:], qd[:, 3:], qdd[:, 3:])
+        pos, R = q[:, :3], _matrix_xyz(q[:, 3:])
+        tw, ac = np.concatenate([w, qd[:, :3]], axis=1), np.concatenate([wd, qdd[:, :3]], axis=1)
+    else:
+        ref = traj.pose(T)
+        pos, R, tw, ac = ref.position, ref.rotation, traj.twist(T), traj.accel(T)
+    shapes = ((n, 3), (n, 3, 3), (n, 6), (n, 6))
+    return tuple(
+        np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), sh))
+        for a, sh in zip((pos, R, tw, ac), shapes, strict=True)
+    )
+
+
 def sampled_tracking(
     controller: Any,
     plant: Any,
@@ -114,12 +156,7 @@ def sampled_tracking(
     Ts = 1.0 / rate
     nsteps = int(np.floor(duration / Ts + 1e-9))
     T = np.arange(nsteps + 1) * Ts
-    traj = controller.trajectory
-    ref = traj.pose(T)
-    TR = np.ascontiguousarray(np.broadcast_to(ref.position, (T.size, 3)), dtype=float)
-    RR = np.ascontiguousarray(np.broadcast_to(ref.rotation, (T.size, 3, 3)), dtype=float)
-    VR = np.ascontiguousarray(np.broadcast_to(traj.twist(T), (T.size, 6)), dtype=float)
-    AR = np.ascontiguousarray(np.broadcast_to(traj.accel(T), (T.size, 6)), dtype=float)
+    TR, RR, VR, AR = _reference(controller.trajectory, T)
     K = np.zeros((6, 18))
     kc_gain = 0.0
     if kind == kc.CTC:
