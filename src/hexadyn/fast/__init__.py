@@ -19,6 +19,9 @@
 * :mod:`hexadyn.fast.integrate` — ``integrate`` (the compiled Radau5, one call per run),
   ``closed_loop`` (fixed control rate); ``hd.simulate(method="compiled")`` uses it, and
   ``hd.simulate(backend="auto")`` (the default) evaluates with the twin.
+* :mod:`hexadyn.fast.closed_loop` — ``sampled_tracking``: the whole zero-order-hold loop of
+  the Stewart controllers (computed torque, joint PD, LQR; saturation, RK4 plant) in one
+  call; ``hexadyn.control.stewart.track(rate=..., backend="auto")`` uses it.
 
 Without numba every entry point either falls back to the numpy path (``backend="auto"``) or
 raises :class:`BackendError` with the install hint (``backend="numba"``); importing this
