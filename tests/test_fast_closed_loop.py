@@ -209,3 +209,20 @@ def test_reference_sampling_matches_trajectory(model, circle):
         assert np.max(np.abs(RR - ref.rotation)) < 1e-14
         assert np.max(np.abs(VR - traj.twist(T))) < 1e-14
         assert np.max(np.abs(AR - traj.accel(T))) < 1e-13
+
+
+@pytest.mark.parametrize("bad", ["nan_current", "zero_quaternion"])
+def test_bad_state_is_a_hexadyn_error(model, circle, bad):
+    pytest.importorskip("numba")
+    from hexadyn.errors import HexadynError, SimulationError
+
+    x0 = model.state(model.platform.home)
+    if bad == "nan_current":
+        x0[13] = np.nan
+    else:
+        x0[3:7] = 0.0
+    with pytest.raises(SimulationError, match="t = 0 s") as exc:
+        cs.track(model, circle, "ctc", duration=0.01, rate=RATE, x0=x0, backend="numba")
+    assert ("x[13]" in str(exc.value)) if bad == "nan_current" else "quaternion" in str(exc.value)
+    with pytest.raises(HexadynError):  # the numpy twin refuses it too
+        cs.track(model, circle, "ctc", duration=0.01, rate=RATE, x0=x0, backend="numpy")

@@ -310,6 +310,7 @@ def sampled_loop(
     L = np.empty(6)
     Ld = np.empty(6)
     h = Ts / substeps
+    zero6 = np.zeros(6)
     sR = np.empty((3, 3))
     sLd = np.empty(6)
     sF = np.empty(6)
@@ -318,6 +319,12 @@ def sampled_loop(
     sr = np.empty(6)
     sacc = np.empty(6)
     for j in range(nsteps + 1):
+        st, bad = _check_inputs(x, zero6)  # the state the controller sees (finite, |q| > 0)
+        if st != OK:
+            info[1] = st
+            info[2] = bad
+            info[3] = j
+            return PLANT_FAILED
         st = _control(kind, x, TR[j], RR[j], VR[j], AR[j], kp, kd, kc, K, cb, cp, cprm, Rs, ur, ws)
         if st != OK:
             info[0] = j

@@ -176,8 +176,8 @@ def sampled_tracking(
     UR = np.empty((n, 6))
     info = np.zeros(4)
     x0 = np.ascontiguousarray(x0, dtype=float)
-    if x0.shape != (19,) or not np.all(np.isfinite(x0)):
-        raise StateError(f"x0 must be 19 finite values, got shape {x0.shape}")
+    if x0.shape != (19,):
+        raise StateError(f"x0 must have shape (19,), got {x0.shape}")
     status = kc.sampled_loop(
         kind, x0, TR, RR, VR, AR, kp, kd, kc_gain, K, _data(controller.model), _data(plant),
         Ts, nsteps, int(substeps), -1.0 if v_limit is None else float(v_limit), st_arr,
