@@ -441,11 +441,12 @@ def track(
         Sampled runs (``rate`` given) of the named controllers (or a :class:`ComputedTorque`,
         :class:`JointPD` or :class:`LQR` instance) on the papers' model, without ``noise``,
         run in one compiled call (:func:`hexadyn.fast.closed_loop.sampled_tracking`: the same
-        RK4 sub-steps, equal to the numpy loop to ≤ 1e-9 m / rad, ~50–100× faster) with
-        "auto" (the default) when numba is installed, else on the numpy path; "numba" demands
-        the compiled loop (:class:`hexadyn.fast.BackendError` if it does not apply), "numpy"
-        the plain loop. Measurement noise always runs on the numpy path (it needs forward
-        kinematics per sample). ``info["backend"]`` says which ran.
+        RK4 sub-steps, equal to the numpy loop to ≤ 1e-9 m / rad; at 1 kHz ≈ 50× real time
+        against the numpy loop's 0.2×) with "auto" (the default) when numba is installed,
+        else on the numpy path; "numba" demands the compiled loop
+        (:class:`hexadyn.fast.BackendError` if it does not apply), "numpy" the plain loop.
+        Measurement noise, plain callables and continuous runs always take the numpy path
+        (noise needs forward kinematics per sample). ``info["backend"]`` says which ran.
 
     Raises
     ------
