@@ -106,6 +106,29 @@ def test_plant_differs_from_model(model, circle):
     _assert_same(fast, slow)
 
 
+def test_compiled_twin_as_plant(model, circle):
+    """A FastModel plant (hexadyn.fast.compile_model) runs compiled too, same result."""
+    pytest.importorskip("numba")
+    from hexadyn.fast import compile_model
+
+    kw = dict(duration=0.05, rate=RATE)
+    fast = cs.track(model, circle, "ctc", plant=compile_model(model), **kw)
+    assert fast.info["backend"] == "numba"
+    _assert_same(fast, cs.track(model, circle, "ctc", backend="numpy", **kw))
+    from hexadyn.dynamics import PaperLegs
+    from hexadyn.fast import BackendError
+
+    class MyLegs(PaperLegs):  # a leg model without kernels
+        pass
+
+    lg = model.legs
+    other = model.with_legs(MyLegs(lg.m_u, lg.I_b, lg.m_g, lg.c_g))
+    r = cs.track(model, circle, "ctc", plant=other, **kw)
+    assert r.info["backend"] == "numpy"
+    with pytest.raises(BackendError, match="plant"):
+        cs.track(model, circle, "ctc", plant=other, backend="numba", **kw)
+
+
 def test_stroke_stop_same_as_numpy(model, circle):
     """A leg leaving the (narrowed) stroke ends both runs at the same sample."""
     pytest.importorskip("numba")

@@ -583,8 +583,10 @@ def _why_not_compiled(ctl: Any, plant: Any, rate: float | None, noise: float) ->
             f"no compiled kernel for controller {type(ctl).__name__}; compiled: "
             "ComputedTorque, JointPD, LQR ('ctc', 'pd', 'lqr'); use backend='numpy'"
         )
+    from ..fast.closed_loop import _unwrap
+
     for what, m in (("controller model", ctl.model), ("plant", plant)):
-        if not supports(m):
+        if not supports(_unwrap(m)):
             raise BackendError(
                 f"no compiled kernels for the {what} ({type(m).__name__}); the compiled loop "
                 "covers the papers' model (BondGraphModel with PaperLegs)"

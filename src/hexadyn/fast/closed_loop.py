@@ -49,13 +49,20 @@ def _kind(controller: Any) -> int | None:
     return kinds.get(type(controller))
 
 
+def _unwrap(model: Any) -> Any:
+    """The numpy model behind a compiled twin (FastModel / NumpyModel), else the model."""
+    from .model import _Delegating
+
+    return model.model if isinstance(model, _Delegating) else model
+
+
 def supports_tracking(controller: Any, plant: Any) -> bool:
     """True if the compiled loop can run ``controller`` (a ComputedTorque, JointPD or LQR
     instance — exact type — on a papers'-legs model) on ``plant`` (papers' legs), numba
     installed."""
     if _kind(controller) is None or not numba_available():
         return False
-    return supports(controller.model) and supports(plant)
+    return supports(_unwrap(controller.model)) and supports(_unwrap(plant))
 
 
 def _data(model) -> NDArray[np.float64]:
@@ -145,7 +152,8 @@ def sampled_tracking(
         The plant's rhs failed (non-finite state, singular K^L) during the run.
     """
     kind = _kind(controller)
-    if kind is None or not (supports(controller.model) and supports(plant)):
+    cmodel, plant = _unwrap(getattr(controller, "model", None)), _unwrap(plant)
+    if kind is None or not (supports(cmodel) and supports(plant)):
         raise BackendError(
             "the compiled closed loop covers ComputedTorque, JointPD and LQR on the papers' "
             f"model; got {type(controller).__name__}; use backend='numpy'"
@@ -179,7 +187,7 @@ def sampled_tracking(
     if x0.shape != (19,):
         raise StateError(f"x0 must have shape (19,), got {x0.shape}")
     status = kc.sampled_loop(
-        kind, x0, TR, RR, VR, AR, kp, kd, kc_gain, K, _data(controller.model), _data(plant),
+        kind, x0, TR, RR, VR, AR, kp, kd, kc_gain, K, _data(cmodel), _data(plant),
         Ts, nsteps, int(substeps), -1.0 if v_limit is None else float(v_limit), st_arr,
         has_stroke, X, U, UR, info,
     )  # fmt: skip
@@ -188,7 +196,7 @@ def sampled_tracking(
     if status == kc.CTL_FAILED:
         raise SingularityError(
             f"controller's inverse dynamics failed at t = {T[j]:.6g} s: "
-            + _describe(int(info[1]), info[2], controller.model)
+            + _describe(int(info[1]), info[2], cmodel)
         )
     if status == kc.PLANT_FAILED:
         raise SimulationError(
