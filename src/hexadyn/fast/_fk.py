@@ -37,19 +37,17 @@ from ..kinematics import (
     _FK_SINGULAR,
     _FK_UNREACHABLE_GUESS,
 )
+from ._jit import HAVE_NUMBA, jit_sig, nb
+from ._jit import ijit as _ijit
 
-try:
-    import numba as nb
-except ImportError as exc:  # the caller checks numba first; say why if it is imported anyway
-    raise ImportError(f"hexadyn.fast._fk needs numba ({exc})") from exc
-
-_ijit = nb.njit(cache=True, nogil=True, no_cpython_wrapper=True)
-
-_M2 = nb.float64[:, ::1]
-_V = nb.float64[::1]
-SIGNATURE = nb.types.Tuple((nb.int64, nb.int64, nb.float64, _V, _M2))(
-    _M2, _M2, _V, _V, _M2, nb.float64, nb.int64, nb.boolean
-)
+if HAVE_NUMBA:
+    _M2 = nb.float64[:, ::1]
+    _V = nb.float64[::1]
+    SIGNATURE = nb.types.Tuple((nb.int64, nb.int64, nb.float64, _V, _M2))(
+        _M2, _M2, _V, _V, _M2, nb.float64, nb.int64, nb.boolean
+    )
+else:  # importable without numba (doctest collection); the kernel is never called then
+    SIGNATURE = None
 
 
 @_ijit
@@ -169,7 +167,7 @@ def _reorthonormalise(R, out):
             )
 
 
-@nb.njit(SIGNATURE, cache=True, nogil=True)
+@jit_sig(SIGNATURE)
 def ups_newton_fk(b, p, target, t0, R0, tol, max_iter, polish):
     """Damped Newton FK of UPS legs from the guess (t0 (3,), R0 (3, 3)) to the leg lengths
     ``target`` (6,), m; b, p (6, 3) the base and platform joints, m.

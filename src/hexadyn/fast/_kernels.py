@@ -36,22 +36,10 @@ import math
 
 import numpy as np
 
-try:
-    import numba as nb
-
-    _jit = nb.njit(cache=True, nogil=True)
-    # internal helpers: no CPython wrapper to generate (shorter cold compile)
-    _ijit = nb.njit(cache=True, nogil=True, no_cpython_wrapper=True)
-    _pjit = nb.njit(cache=True, parallel=True, nogil=True)
-    prange = nb.prange
-except ImportError:  # importable without numba (doctest collection); never called then
-
-    def _jit(f):
-        return f
-
-    _pjit = _jit
-    _ijit = _jit
-    prange = range
+from ._jit import ijit as _ijit
+from ._jit import jit as _jit
+from ._jit import pjit as _pjit
+from ._jit import prange
 
 N_PRM = 20
 H_CS = 1e-30

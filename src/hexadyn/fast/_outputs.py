@@ -6,17 +6,8 @@ call row by row).
 
 from __future__ import annotations
 
-try:
-    import numba as nb
-
-    _jit = nb.njit(cache=True, nogil=True)
-except ImportError:  # importable without numba; never called then
-
-    def _jit(f):
-        return f
-
-
 from . import _kernels as K
+from ._jit import jit as _jit
 
 
 @_jit

@@ -13,18 +13,13 @@ from __future__ import annotations
 import numpy as np
 
 from . import _kernels as K
+from ._jit import HAVE_NUMBA
+from ._jit import jit as _jit
 
-try:
-    import numba as nb
-
+if HAVE_NUMBA:
     from ..dynamics import _two_body_kernels as TB
-
-    _jit = nb.njit(cache=True, nogil=True)
-except ImportError:  # importable without numba (doctest collection); never called then
+else:  # importable without numba (doctest collection); never called then
     TB = None
-
-    def _jit(f):
-        return f
 
 
 @_jit
