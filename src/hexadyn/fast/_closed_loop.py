@@ -25,6 +25,8 @@ import math
 
 import numpy as np
 
+from ._jit import ijit as _ijit
+from ._jit import jit as _jit
 from ._kernels import (
     OK,
     SINGULAR_HADAMARD,
@@ -32,20 +34,9 @@ from ._kernels import (
     _accel,
     _check_inputs,
     _hadamard,
-    _jit,
     _rhs_core,
     _rot_from_quat,
 )
-
-try:
-    import numba as nb
-
-    _ijit = nb.njit(cache=True, nogil=True, no_cpython_wrapper=True)
-except ImportError:  # importable without numba; never called then
-
-    def _ijit(f):
-        return f
-
 
 CTC, PD, LQR = 0, 1, 2
 DONE, STOPPED, CTL_FAILED, PLANT_FAILED = 0, 1, 2, 3
