@@ -30,6 +30,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 import hexadyn as hd
+from _timing import best_s
 
 
 def _stats(fn, number: int, repeat: int = 7) -> tuple[float, float, float]:
@@ -47,15 +48,6 @@ def _fmt(s: tuple[float, float, float], unit: str = "µs") -> str:
     med, lo, hi = s
     d = 2 if med < 10 else 1 if med < 100 else 0
     return f"{med:.{d}f} {unit} ({lo:.{d}f}–{hi:.{d}f})"
-
-
-def _best(fn, repeat: int = 3) -> float:
-    best = np.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
 
 
 _COLD = r"""
@@ -181,20 +173,20 @@ def _scenario_rows(rows, model, fast):
             def go(meth=meth, sol=sol):
                 sol["s"] = solve_ivp(fun, (0, 2.0), y0, method=meth, jac=jac, rtol=1e-8, atol=1e-10)
 
-            w = _best(go, 2)
+            w = best_s(go, 2)
             res[f"solve_ivp {meth}"] = (w, np.max(np.abs(sol["s"].y[:3, -1] - ref)))
         if sksundae is not None:
             cv = _cvode(sksundae, fast, u)
             sol = {}
-            w = _best(lambda cv=cv, sol=sol: sol.update(s=cv.solve(np.array([0, 2.0]), y0)), 3)
+            w = best_s(lambda cv=cv, sol=sol: sol.update(s=cv.solve(np.array([0, 2.0]), y0)), 3)
             res["CVODE BDF (scikit-sundae)"] = (w, np.max(np.abs(sol["s"].y[-1, :3] - ref)))
         out = {}
-        w = _best(lambda u=u, out=out: out.update(r=integrate(fast, y0, u, (0, 2.0), stroke=None)))
+        w = best_s(lambda u=u, out=out: out.update(r=integrate(fast, y0, u, (0, 2.0), stroke=None)))
         res["compiled Radau5 (hexadyn.fast.integrate)"] = (
             w,
             np.max(np.abs(out["r"].y[-1, :3] - ref)),
         )
-        w = _best(
+        w = best_s(
             lambda n=n: hd.simulate(
                 model, x0, scenario(n).inputs, 2.0, method="compiled", stop_at_stroke=False
             ),
@@ -272,7 +264,7 @@ def run() -> list[tuple[str, str, str]]:
     nt = numba.get_num_threads()
     for threads in sorted({1, nt}):
         numba.set_num_threads(threads)
-        w = _best(lambda: fast.rhs_batch(X, U), 3)
+        w = best_s(lambda: fast.rhs_batch(X, U), 3)
         rows.append(
             (
                 f"rhs batched, {n} states, {threads} thread(s)",
@@ -298,7 +290,7 @@ def run() -> list[tuple[str, str, str]]:
 
     closed_loop(fast, x0, ctrl, 1000.0, 0.01)
     for rate in (100.0, 1000.0):
-        w = _best(lambda rate=rate: closed_loop(fast, x0, ctrl, rate, 2.0), 2)
+        w = best_s(lambda rate=rate: closed_loop(fast, x0, ctrl, rate, 2.0), 2)
         rows.append(
             (
                 f"closed loop at {rate:.0f} Hz (zero-order hold), 2 s",
@@ -334,7 +326,7 @@ def run() -> list[tuple[str, str, str]]:
         with ThreadPoolExecutor(nt) as ex:
             return np.concatenate(list(ex.map(np.linalg.eigvals, chunks)))
 
-    w = _best(scan, 3)
+    w = best_s(scan, 3)
     rows.append(
         (
             f"stability scan, compiled Φ + eigvals on {nt} threads ({m} poses)",
@@ -342,9 +334,9 @@ def run() -> list[tuple[str, str, str]]:
             ">= 50,000 poses/s",
         )
     )
-    w_phi = _best(lambda: phi_batch(model, poses), 3)
+    w_phi = best_s(lambda: phi_batch(model, poses), 3)
     rows.append((f"compiled Φ assembly only ({m} poses)", f"{m / w_phi:,.0f} poses/s", "-"))
-    w = _best(lambda: hd.stability_scan(model, poses), 2)
+    w = best_s(lambda: hd.stability_scan(model, poses), 2)
     rows.append(
         (
             f"hd.stability_scan (its compiled-Φ hook) ({m} poses)",
@@ -356,7 +348,7 @@ def run() -> list[tuple[str, str, str]]:
         np.tile(pos, (10, 1)), np.tile(rng.uniform(-0.1, 0.1, (m, 3)), (10, 1))
     )
     inverse_kinematics_batch(model.platform, big[:10])
-    w = _best(lambda: inverse_kinematics_batch(model.platform, big), 3)
+    w = best_s(lambda: inverse_kinematics_batch(model.platform, big), 3)
     rows.append(
         (
             f"batched IK + K^L, compiled ({10 * m} poses)",

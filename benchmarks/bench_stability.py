@@ -9,20 +9,10 @@ Single-pose ``eigen_analysis`` (eigenvectors, mode shapes, full linearisation) i
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
 import hexadyn as hd
-
-
-def _best(fn, repeat: int = 3) -> float:
-    best = np.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
+from _timing import best_s
 
 
 def run() -> list[tuple[str, str, str]]:
@@ -32,11 +22,11 @@ def run() -> list[tuple[str, str, str]]:
     pos = np.c_[rng.uniform(-0.03, 0.03, (n, 2)), rng.uniform(0.37, 0.43, n)]
     poses = hd.Pose.from_angles(pos, rng.uniform(-0.1, 0.1, (n, 3)))
     hd.stability_scan(model, poses[:100])  # warm-up
-    t_phi = _best(lambda: hd.stability_scan(model, poses))
-    t_full = _best(lambda: hd.stability_scan(model, poses, full=True))
+    t_phi = best_s(lambda: hd.stability_scan(model, poses))
+    t_full = best_s(lambda: hd.stability_scan(model, poses, full=True))
     pose = poses[0]
     hd.eigen_analysis(model, pose)
-    t_one = _best(lambda: [hd.eigen_analysis(model, pose) for _ in range(200)]) / 200
+    t_one = best_s(lambda: [hd.eigen_analysis(model, pose) for _ in range(200)]) / 200
     return [
         (f"stability_scan Φ eigenvalues ({n} poses)", f"{n / t_phi:,.0f} poses/s",
          ">= 10,000 poses/s"),
