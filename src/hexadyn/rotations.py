@@ -182,21 +182,35 @@ def angle_rate_matrix(angles: ArrayLike, convention: str = "xyz") -> NDArray[np.
 
 
 def skew(v: ArrayLike) -> NDArray[np.float64]:
-    """[v]×, the cross-product matrix, for v of shape (..., 3)."""
-    v = np.asarray(v, dtype=float)
-    S = np.zeros(v.shape[:-1] + (3, 3))
+    """[v]×, the cross-product matrix, for v of shape (..., 3).
+
+    Complex v gives a complex result (complex-step differentiation,
+    :mod:`hexadyn.dynamics.linearize`); any other input is converted to float64.
+    """
+    v = np.asarray(v)
+    v = np.asarray(v, dtype=complex if v.dtype.kind == "c" else float)
+    S = np.zeros(v.shape[:-1] + (3, 3), dtype=v.dtype)
+    _fill_skew(S, v)
+    return S
+
+
+def _fill_skew(S: NDArray, v: NDArray) -> None:
+    """Write [v]× into the (..., 3, 3) array or view S (off-diagonal entries only)."""
     S[..., 0, 1] = -v[..., 2]
     S[..., 0, 2] = v[..., 1]
     S[..., 1, 0] = v[..., 2]
     S[..., 1, 2] = -v[..., 0]
     S[..., 2, 0] = -v[..., 1]
     S[..., 2, 1] = v[..., 0]
-    return S
 
 
 def cross(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
-    """a × b over the last axis, broadcasting; faster than :func:`numpy.cross` on small arrays."""
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    """a × b over the last axis, broadcasting; faster than :func:`numpy.cross` on small arrays.
+
+    Complex a or b gives a complex result (complex-step differentiation), else float64.
+    """
+    cplx = a.dtype.kind == "c" or b.dtype.kind == "c"
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape), dtype=complex if cplx else float)
     out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
     out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
     out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]

@@ -31,35 +31,9 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import NDArray
 
+from ..rotations import _fill_skew, cross, skew
+
 Array = NDArray  # float64 or complex128
-
-
-def cross(a: Array, b: Array) -> Array:
-    """a × b over the last axis (complex-safe, broadcasting)."""
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape), dtype=np.result_type(a, b))
-    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
-    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    out[..., 0] = a1 * b2 - a2 * b1
-    out[..., 1] = a2 * b0 - a0 * b2
-    out[..., 2] = a0 * b1 - a1 * b0
-    return out
-
-
-def skew(v: Array) -> Array:
-    """[v]× (..., 3, 3) of v (..., 3), complex-safe."""
-    S = np.zeros(v.shape[:-1] + (3, 3), dtype=v.dtype)
-    _fill_skew(S, v)
-    return S
-
-
-def _fill_skew(S: Array, v: Array) -> None:
-    """Write [v]× into the (..., 3, 3) view S (off-diagonal entries only)."""
-    S[..., 0, 1] = -v[..., 2]
-    S[..., 0, 2] = v[..., 1]
-    S[..., 1, 0] = v[..., 2]
-    S[..., 1, 2] = -v[..., 0]
-    S[..., 2, 0] = -v[..., 1]
-    S[..., 2, 1] = v[..., 0]
 
 
 def dot(a: Array, b: Array) -> Array:
