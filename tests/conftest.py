@@ -1,8 +1,9 @@
-"""Test configuration: deterministic Hypothesis profile, headless matplotlib."""
+"""Test configuration: deterministic Hypothesis profile, headless matplotlib, shared fixtures."""
 
 import os
 
 import matplotlib
+import pytest
 from hypothesis import HealthCheck, settings
 
 matplotlib.use("Agg")
@@ -17,3 +18,20 @@ settings.register_profile(
 )
 settings.register_profile("dev", max_examples=50, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+
+@pytest.fixture(scope="module")
+def model():
+    """The papers' model on the ``yildiz2012`` preset, one per test module (modules that
+    test another model define their own ``model``)."""
+    import hexadyn as hd
+
+    return hd.BondGraphModel(hd.preset("yildiz2012"))
+
+
+@pytest.fixture(scope="module")
+def damped():
+    """The papers' model on the ``yildiz2012_damped`` preset, one per test module."""
+    import hexadyn as hd
+
+    return hd.BondGraphModel(hd.preset("yildiz2012_damped"))

@@ -12,11 +12,6 @@ from hexadyn.control.trajectories import Hold, Step, circle
 
 
 @pytest.fixture(scope="module")
-def model():
-    return hd.BondGraphModel(hd.preset("yildiz2012"))
-
-
-@pytest.fixture(scope="module")
 def ctc_run(model):
     traj = cs.default_circle(model)
     return traj, cs.track(model, traj, "ctc", duration=1.0, v_limit=None)

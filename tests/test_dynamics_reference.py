@@ -1,14 +1,8 @@
 """Reference values of the papers' model (spec yildiz-model.md §5, §7, §9)."""
 
 import numpy as np
-import pytest
 
 import hexadyn as hd
-
-
-@pytest.fixture(scope="module")
-def model():
-    return hd.BondGraphModel(hd.preset("yildiz2012"))
 
 
 def test_holding_voltage_home(model):

@@ -19,11 +19,6 @@ from hexadyn.simulate import Step
 ROOT = Path(__file__).resolve().parents[1]
 
 
-@pytest.fixture(scope="module")
-def model():
-    return hd.BondGraphModel(hd.preset("yildiz2012"))
-
-
 def test_numpy_backend_runs_the_model_itself(model):
     from hexadyn.fast.hook import solver_model
 

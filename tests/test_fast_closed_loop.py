@@ -23,11 +23,6 @@ RATE, T = 1000.0, 0.5
 
 
 @pytest.fixture(scope="module")
-def model():
-    return hd.BondGraphModel(hd.preset("yildiz2012"))
-
-
-@pytest.fixture(scope="module")
 def circle(model):
     return cs.default_circle(model)
 

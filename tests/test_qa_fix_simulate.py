@@ -18,11 +18,6 @@ def test_state_slices_come_from_the_dynamics_model():
         assert getattr(sim, name) is getattr(dyn_model, name), name
 
 
-@pytest.fixture(scope="module")
-def model():
-    return hd.BondGraphModel(hd.preset("yildiz2012"))
-
-
 def _cli_error(argv, tmp_path, capsys, monkeypatch) -> str:
     from hexadyn.cli import main
 

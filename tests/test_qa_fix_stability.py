@@ -9,11 +9,6 @@ import hexadyn as hd
 from hexadyn.errors import KinematicsError, ParameterError
 
 
-@pytest.fixture(scope="module")
-def model():
-    return hd.BondGraphModel(hd.preset("yildiz2012"))
-
-
 def test_specific_error_classes_same_messages(model):
     with pytest.raises(ParameterError, match="expected a dynamic model such as hd.BondGraphModel"):
         hd.eigen_analysis(object(), [0, 0, 0.4])

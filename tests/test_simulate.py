@@ -22,16 +22,6 @@ from hexadyn.simulate import (
 
 
 @pytest.fixture(scope="module")
-def model():
-    return hd.BondGraphModel(hd.preset("yildiz2012"))
-
-
-@pytest.fixture(scope="module")
-def damped():
-    return hd.BondGraphModel(hd.preset("yildiz2012_damped"))
-
-
-@pytest.fixture(scope="module")
 def x0(model):
     return initial_state(model)
 

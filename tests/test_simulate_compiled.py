@@ -20,11 +20,6 @@ KW = dict(rtol=1e-10, atol=1e-12)
 
 
 @pytest.fixture(scope="module")
-def model():
-    return hd.BondGraphModel(hd.preset("yildiz2012"))
-
-
-@pytest.fixture(scope="module")
 def x0(model):
     return initial_state(model)
 

@@ -19,16 +19,6 @@ from hexadyn.errors import HexadynError, KinematicsError, SingularityError, Work
 
 
 @pytest.fixture(scope="module")
-def model():
-    return hd.BondGraphModel(hd.preset("yildiz2012"))
-
-
-@pytest.fixture(scope="module")
-def damped():
-    return hd.BondGraphModel(hd.preset("yildiz2012_damped"))
-
-
-@pytest.fixture(scope="module")
 def comparison(model):
     return st.table1_comparison(model)
 

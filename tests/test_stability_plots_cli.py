@@ -17,11 +17,6 @@ from hexadyn.errors import ConfigError, HexadynError
 
 
 @pytest.fixture(scope="module")
-def model():
-    return hd.BondGraphModel(hd.preset("yildiz2012"))
-
-
-@pytest.fixture(scope="module")
 def grid(model):
     return hd.stability_grid(
         model, x=np.linspace(-0.1, 0.1, 11), y=np.linspace(-0.1, 0.1, 9), full=True
