@@ -23,6 +23,8 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from ._linalg_kernels import chol_solve6
+
 OK, SPIN_SINGULAR_ST, ZERO_LEG, SINGULAR_KL, NOT_PD = range(5)
 
 _jit = nb.njit(cache=True, fastmath=False, nogil=True)
@@ -277,24 +279,7 @@ def forward_dynamics(t, R, v, F, b, p, prm, lp, spin_tol, had_tol, out, info):
     Lc = np.zeros((6, 6))
     for r in range(6):
         for c in range(r + 1):
-            s = 0.5 * (M[r, c] + M[c, r])
-            for k in range(c):
-                s -= Lc[r, k] * Lc[c, k]
-            if r == c:
-                if not s > 0.0:
-                    return NOT_PD
-                Lc[r, r] = np.sqrt(s)
-            else:
-                Lc[r, c] = s / Lc[c, c]
-    y = np.empty(6)
-    for r in range(6):
-        s = rhs[r]
-        for k in range(r):
-            s -= Lc[r, k] * y[k]
-        y[r] = s / Lc[r, r]
-    for r in range(5, -1, -1):
-        s = y[r]
-        for k in range(r + 1, 6):
-            s -= Lc[k, r] * out[k]
-        out[r] = s / Lc[r, r]
+            Lc[r, c] = 0.5 * (M[r, c] + M[c, r])
+    if not chol_solve6(Lc, rhs, out):
+        return NOT_PD
     return OK

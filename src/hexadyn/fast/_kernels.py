@@ -36,6 +36,7 @@ import math
 
 import numpy as np
 
+from ..dynamics._linalg_kernels import chol_solve6 as _chol_solve
 from ._jit import ijit as _ijit
 from ._jit import jit as _jit
 from ._jit import pjit as _pjit
@@ -95,36 +96,6 @@ def _hadamard(KL):
             for j in range(k + 1, 6):
                 A[i, j] -= f * A[k, j]
     return abs(det) / prod
-
-
-@_ijit
-def _chol_solve(M, rhs, out):
-    """Solve M out = rhs for a symmetric positive definite (6, 6) M in place of M (Cholesky,
-    no conjugation: complex-analytic). Returns False if a pivot is not positive."""
-    for j in range(6):
-        d = M[j, j]
-        for k in range(j):
-            d -= M[j, k] * M[j, k]
-        if not d.real > 0.0:
-            return False
-        d = np.sqrt(d)
-        M[j, j] = d
-        for i in range(j + 1, 6):
-            a = M[i, j]
-            for k in range(j):
-                a -= M[i, k] * M[j, k]
-            M[i, j] = a / d
-    for i in range(6):
-        a = rhs[i]
-        for k in range(i):
-            a -= M[i, k] * out[k]
-        out[i] = a / M[i, i]
-    for i in range(5, -1, -1):
-        a = out[i]
-        for k in range(i + 1, 6):
-            a -= M[k, i] * out[k]
-        out[i] = a / M[i, i]
-    return True
 
 
 @_ijit
