@@ -200,7 +200,12 @@ def _scenario_rows(rows, model, fast):
             rows.append((f"scenario {n}, 2 s, {name}", f"{2.0 / w:,.0f}x real time{e}", tg))
     if sksundae is None:
         rows.append(
-            ("CVODE BDF (scikit-sundae)", "not installed (620–865x measured with scikit-sundae 1.2.0; see hexadyn.fast.integrate)", "-")
+            (
+                "CVODE BDF (scikit-sundae)",
+                "not installed (620–865x measured with scikit-sundae 1.2.0; "
+                "see hexadyn.fast.integrate)",
+                "-",
+            )
         )
 
 
