@@ -1,12 +1,17 @@
-"""Small numba linear-algebra kernels shared by the compiled models.
+"""Small numba linear-algebra kernels shared by the compiled code.
 
-:func:`chol_solve6` serves the two-body leg kernels (:mod:`hexadyn.dynamics._two_body_kernels`)
-and the compiled papers' model (:mod:`hexadyn.fast._kernels`); it lives here so that
-``hexadyn.fast`` imports ``hexadyn.dynamics`` and never the other way round. Importable
-without numba (the fast modules are collected then); the function is never called so.
+:func:`chol_solve6` (symmetric positive definite) serves the two-body leg kernels
+(:mod:`hexadyn.dynamics._two_body_kernels`) and the compiled papers' model
+(:mod:`hexadyn.fast._kernels`); :func:`lu_solve6` (general, partial pivoting) serves the
+compiled forward kinematics (:mod:`hexadyn.fast._fk`) and closed loop
+(:mod:`hexadyn.fast._closed_loop`). They live here so that ``hexadyn.fast`` imports
+``hexadyn.dynamics`` and never the other way round. Importable without numba (the fast
+modules are collected then); the functions are never called so.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -49,3 +54,44 @@ def chol_solve6(M, rhs, out):
             a -= M[k, i] * out[k]
         out[i] = a / M[i, i]
     return True
+
+
+@_ijit
+def lu_solve6(K, rhs, x):
+    """x = K⁻¹ rhs by Gaussian elimination with partial pivoting (K overwritten).
+    False on an exactly zero pivot or a non-finite solution (a singular Jacobian)."""
+    for i in range(6):
+        x[i] = rhs[i]
+    for k in range(6):
+        piv = k
+        big = abs(K[k, k])
+        for i in range(k + 1, 6):
+            if abs(K[i, k]) > big:
+                big = abs(K[i, k])
+                piv = i
+        if big == 0.0:
+            return False
+        if piv != k:
+            for j in range(k, 6):
+                tmp = K[k, j]
+                K[k, j] = K[piv, j]
+                K[piv, j] = tmp
+            tmp = x[k]
+            x[k] = x[piv]
+            x[piv] = tmp
+        inv = 1.0 / K[k, k]
+        for i in range(k + 1, 6):
+            f = K[i, k] * inv
+            if f != 0.0:
+                for j in range(k + 1, 6):
+                    K[i, j] -= f * K[k, j]
+                x[i] -= f * x[k]
+    for i in range(5, -1, -1):
+        a = x[i]
+        for j in range(i + 1, 6):
+            a -= K[i, j] * x[j]
+        x[i] = a / K[i, i]
+    n2 = 0.0
+    for i in range(6):
+        n2 += x[i] * x[i]
+    return math.isfinite(n2)

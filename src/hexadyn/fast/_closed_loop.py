@@ -25,6 +25,7 @@ import math
 
 import numpy as np
 
+from ..dynamics._linalg_kernels import lu_solve6
 from ._jit import ijit as _ijit
 from ._jit import jit as _jit
 from ._kernels import (
@@ -149,31 +150,8 @@ def _inverse_dynamics(t, R, v, a, b, p, prm, F, ws):
     for i in range(6):
         for j in range(6):
             A[i, j] = KL[j, i]
-    for k in range(6):
-        piv = k
-        big = abs(A[k, k])
-        for i in range(k + 1, 6):
-            if abs(A[i, k]) > big:
-                big = abs(A[i, k])
-                piv = i
-        if piv != k:
-            for j in range(6):
-                tmp = A[k, j]
-                A[k, j] = A[piv, j]
-                A[piv, j] = tmp
-            tmp = z[k]
-            z[k] = z[piv]
-            z[piv] = tmp
-        for i in range(k + 1, 6):
-            f = A[i, k] / A[k, k]
-            for j in range(k + 1, 6):
-                A[i, j] -= f * A[k, j]
-            z[i] -= f * z[k]
-    for i in range(5, -1, -1):
-        s = z[i]
-        for j in range(i + 1, 6):
-            s -= A[i, j] * F[j]
-        F[i] = s / A[i, i]
+    if not lu_solve6(A, z, F):
+        return SINGULAR_KL
     return OK
 
 

@@ -30,6 +30,7 @@ import math
 
 import numpy as np
 
+from ..dynamics._linalg_kernels import lu_solve6 as _solve
 from ..kinematics import (
     _FK_LINE_SEARCH,
     _FK_MAX_ITER,
@@ -86,47 +87,6 @@ def _jacobian(q, S, L, K):
         K[i, 3] = sx
         K[i, 4] = sy
         K[i, 5] = sz
-
-
-@_ijit
-def _solve(K, rhs, x):
-    """x = K⁻¹ rhs by Gaussian elimination with partial pivoting (K overwritten).
-    False on an exactly zero pivot or a non-finite solution (a singular Jacobian)."""
-    for i in range(6):
-        x[i] = rhs[i]
-    for k in range(6):
-        piv = k
-        big = abs(K[k, k])
-        for i in range(k + 1, 6):
-            if abs(K[i, k]) > big:
-                big = abs(K[i, k])
-                piv = i
-        if big == 0.0:
-            return False
-        if piv != k:
-            for j in range(k, 6):
-                tmp = K[k, j]
-                K[k, j] = K[piv, j]
-                K[piv, j] = tmp
-            tmp = x[k]
-            x[k] = x[piv]
-            x[piv] = tmp
-        inv = 1.0 / K[k, k]
-        for i in range(k + 1, 6):
-            f = K[i, k] * inv
-            if f != 0.0:
-                for j in range(k + 1, 6):
-                    K[i, j] -= f * K[k, j]
-                x[i] -= f * x[k]
-    for i in range(5, -1, -1):
-        a = x[i]
-        for j in range(i + 1, 6):
-            a -= K[i, j] * x[j]
-        x[i] = a / K[i, i]
-    n2 = 0.0
-    for i in range(6):
-        n2 += x[i] * x[i]
-    return math.isfinite(n2)
 
 
 @_ijit
