@@ -1,7 +1,7 @@
 """Closed-loop control benchmark (issue 7): wall time and real-time factor of tracking the
 20 mm, 0.5 Hz circle on ``yildiz2012`` sampled at 1 kHz (zero-order hold, 4 RK4 sub-steps per
 period for the −Ra/La pole): the whole ``track()`` call, reference sampling, workspace check
-and metrics included. Compiled loop (hexadyn.fast.closed_loop, ``backend="numba"``; timed
+and metrics included. Compiled loop (hexadyn.control.closed_loop, ``backend="numba"``; timed
 warm, after one call that loads or compiles the kernels) for CTC, joint PD and LQR; the numpy
 twin and the continuous LSODA run for comparison. The controllers are designed once before
 the timed runs (the LQR's linearisation and Riccati solve are reported apart). Target: ≥ 50×

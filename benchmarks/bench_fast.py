@@ -1,4 +1,4 @@
-"""Compiled hot paths (issue 10, hexadyn.fast) on `yildiz2012`; about 25 s on the 2-core VM.
+"""Compiled hot paths (issue 10, hexadyn.dynamics.compiled) on `yildiz2012`; about 25 s on the 2-core VM.
 
 * µs per call from Python of the compiled rhs, forward dynamics and exact 19 × 19 Jacobian,
   and the numpy twins: median (min–max) over 7 repeats;
@@ -13,7 +13,7 @@
 * numba compile: cold (empty cache, a subprocess) for compile_model (rhs + Jacobian), warm
   (cache) for everything; the full cold compile (≈ 35 s) only with HEXADYN_BENCH_COLD=1;
 * stability scan poses/s (compiled Φ, eigenvalues on both cores) and batched IK poses/s;
-* the fixed-rate closed loop (``hexadyn.fast.integrate.closed_loop``) at 100 Hz and 1 kHz;
+* the fixed-rate closed loop (``hexadyn.simulation.compiled_run.closed_loop``) at 100 Hz and 1 kHz;
 * ``hexadyn reproduce`` cold/warm wall time only with HEXADYN_BENCH_REPRODUCE=1 (a minute).
 """
 
@@ -54,13 +54,13 @@ _COLD = r"""
 import time
 t0 = time.perf_counter()
 import numpy as np, hexadyn as hd
-from hexadyn.fast import compile_model
+from hexadyn.dynamics.compiled import compile_model
 m = hd.BondGraphModel(hd.preset("yildiz2012"))
 t1 = time.perf_counter()
 f = compile_model(m)
 t2 = time.perf_counter()
 if FULL:
-    from hexadyn.fast.integrate import integrate
+    from hexadyn.simulation.compiled_run import integrate
     x = m.state(m.platform.home)
     integrate(f, x, np.full(6, 3.662), (0, 0.01))
     f.forward_dynamics(m.platform.home, np.zeros(6), np.ones(6))
@@ -145,8 +145,8 @@ def _cvode(sksundae, fast, u):
 def _scenario_rows(rows, model, fast):
     from scipy.integrate import solve_ivp
 
-    from hexadyn.fast.integrate import integrate
-    from hexadyn.scenarios import initial_state, scenario
+    from hexadyn.simulation.compiled_run import integrate
+    from hexadyn.simulation.scenarios import initial_state, scenario
 
     x0 = initial_state(model)
     y0 = np.r_[x0, 0.0, 0.0]
@@ -182,7 +182,7 @@ def _scenario_rows(rows, model, fast):
             res["CVODE BDF (scikit-sundae)"] = (w, np.max(np.abs(sol["s"].y[-1, :3] - ref)))
         out = {}
         w = best_s(lambda u=u, out=out: out.update(r=integrate(fast, y0, u, (0, 2.0), stroke=None)))
-        res["compiled Radau5 (hexadyn.fast.integrate)"] = (
+        res["compiled Radau5 (hexadyn.simulation.compiled_run)"] = (
             w,
             np.max(np.abs(out["r"].y[-1, :3] - ref)),
         )
@@ -203,20 +203,21 @@ def _scenario_rows(rows, model, fast):
             (
                 "CVODE BDF (scikit-sundae)",
                 "not installed (620–865x measured with scikit-sundae 1.2.0; "
-                "see hexadyn.fast.integrate)",
+                "see hexadyn.simulation.compiled_run)",
                 "-",
             )
         )
 
 
 def run() -> list[tuple[str, str, str]]:
-    from hexadyn.fast import compile_model, inverse_kinematics_batch, phi_batch
+    from hexadyn.analysis.batch import inverse_kinematics_batch, phi_batch
+    from hexadyn.dynamics.compiled import compile_model
 
     rows: list[tuple[str, str, str]] = []
     model = hd.BondGraphModel(hd.preset("yildiz2012"))
     fast = compile_model(model)
     if fast.backend != "numba":
-        return [("hexadyn.fast", "numba not installed: numpy path only", "-")]
+        return [("hexadyn.dynamics.compiled", "numba not installed: numpy path only", "-")]
     home = model.platform.home
     rng = np.random.default_rng(0)
     x = model.state(home, twist=rng.normal(0, 0.2, 6))
@@ -285,7 +286,7 @@ def run() -> list[tuple[str, str, str]]:
     _scenario_rows(rows, model, fast)
 
     # -- fixed-rate closed loop (Python controller, compiled plant between samples)
-    from hexadyn.fast.integrate import closed_loop
+    from hexadyn.simulation.compiled_run import closed_loop
 
     x0 = model.state(home)
     vh = model.holding_voltages(home)

@@ -3,7 +3,7 @@
 On the ``yildiz2012`` preset at the README's worked-example pose t = (0.01, −0.02, 0.42) m,
 angles (0.05, −0.03, 0.1) rad. FK starts from home (4 Newton iterations to 1e-12 m plus the
 polishing step) through ``Platform.forward_kinematics`` (input checks included), once with
-``backend="numba"`` (the compiled kernel :mod:`hexadyn.fast._fk`, where numba is installed;
+``backend="numba"`` (the compiled kernel :mod:`hexadyn.kinematics.fk_kernels`, where numba is installed;
 its compile/cache load happens before the timing) and once with ``backend="numpy"``. IK and
 the Jacobians are the numpy path. Medians of repeated timings; a few seconds in all.
 """
@@ -14,7 +14,7 @@ import numpy as np
 
 import hexadyn as hd
 from _timing import median_us
-from hexadyn.fast import numba_available
+from hexadyn.dynamics.compiled import numba_available
 
 
 def run() -> list[tuple[str, str, str]]:

@@ -3,10 +3,10 @@
 2 s of each scenario on ``yildiz2012`` from home (holding currents), ``simulate`` with Radau
 at rtol 1e-8, atol 1e-10, the model's exact (complex-step) Jacobian and the two energy
 states; no end stops, so every run covers the full 2 s. Real-time factor = simulated time /
-wall time. The numpy model (``backend="numpy"``) and the compiled twin of ``hexadyn.fast``
+wall time. The numpy model (``backend="numpy"``) and the compiled twin of ``hexadyn.dynamics.compiled``
 (``compile_model``; its ``rhs_aug`` gives the rhs and both energy rates in one call, what
 ``backend="auto"`` picks where numba is there), both through scipy's Radau; and
-``method="compiled"``: hexadyn.fast's compiled Radau5 through the same public ``simulate``
+``method="compiled"``: hexadyn.dynamics.compiled's compiled Radau5 through the same public ``simulate``
 (events, output energies and powers included; best of 3), issue 4's >= 200x. Also the cost
 of one rhs and one power evaluation (what each solver call spends) and the papers' fixed
 1e-4 s step over 0.1 s. About 15 s in all on the 2-core machine.
@@ -18,8 +18,8 @@ import time
 
 import hexadyn as hd
 from _timing import median_us
-from hexadyn.scenarios import initial_state, scenario
-from hexadyn.simulate import simulate
+from hexadyn.simulation.driver import simulate
+from hexadyn.simulation.scenarios import initial_state, scenario
 
 TARGET = ">= 200x (compiled integrator, performance issue); solve_ivp: errata expects 50-100x"
 
@@ -58,7 +58,7 @@ def run() -> list[tuple[str, str, str]]:
             )
         )
     try:  # the compiled model of the performance layer, through the same simulate()
-        from hexadyn.fast.model import compile_model
+        from hexadyn.dynamics.compiled import compile_model
 
         fast = compile_model(model)
     except Exception as exc:  # numba missing or the layer absent: say so, keep the table
@@ -74,7 +74,7 @@ def run() -> list[tuple[str, str, str]]:
             wall = time.perf_counter() - t0
             rows.append(
                 (
-                    f"scenario {n}, 2 s, Radau rtol 1e-8, compiled model (hexadyn.fast)",
+                    f"scenario {n}, 2 s, Radau rtol 1e-8, compiled model (hexadyn.dynamics.compiled)",
                     f"{wall:.3f} s wall = {res.duration / wall:.0f}x real time",
                     TARGET,
                 )

@@ -39,7 +39,7 @@ def run() -> list[tuple[str, str, str]]:
         )
         rows.append(("two-body: mj_forward (MuJoCo)", "mujoco not installed", "-"))
         return rows
-    from hexadyn.verify import MujocoMechanism
+    from hexadyn.analysis.verify import MujocoMechanism
 
     mech = MujocoMechanism(two.with_params(R_theta=0.0))
     mech.set_state(pose, twist, F)

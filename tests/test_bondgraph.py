@@ -12,7 +12,7 @@ import pytest
 
 import hexadyn as hd
 from hexadyn.bondgraph import BondGraph, BondGraphError, assign_causality
-from hexadyn.bondgraph.render import render, render_all_views, save, spring_layout
+from hexadyn.bondgraph.drawing import render, render_all_views, save, spring_layout
 from hexadyn.bondgraph.stewart import VIEWS, all_views, mechanism_graph, stewart_graph
 from hexadyn.cli import main
 
@@ -104,7 +104,7 @@ def test_per_leg_counts(plat):
 
 
 def test_modulation_functions_give_the_model_jacobians(model):
-    from hexadyn.bondgraph.evaluate import context
+    from hexadyn.bondgraph.bond_values import context
 
     pose = hd.Pose.from_angles([0.01, -0.01, 0.41], [0.05, 0.02, -0.04])
     x = model.state(pose, [0.1, -0.2, 0.05, 0.01, 0.02, -0.03])

@@ -8,7 +8,7 @@ import pytest
 
 import hexadyn as hd
 from hexadyn.bondgraph import BondGraph, BondGraphError
-from hexadyn.bondgraph.evaluate import BondValues, Context, _mechanism_values, evaluate
+from hexadyn.bondgraph.bond_values import BondValues, Context, _mechanism_values, evaluate
 from hexadyn.bondgraph.stewart import stewart_graph
 from hexadyn.errors import StateError
 

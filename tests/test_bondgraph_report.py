@@ -2,12 +2,12 @@
 
 import xml.etree.ElementTree as ET
 
-from hexadyn.bondgraph.report import REPORT_VIEWS, report_section
-from hexadyn.report import REPORT_SECTIONS
+from hexadyn.report.bondgraph import REPORT_VIEWS, report_section
+from hexadyn.report.document import REPORT_SECTIONS
 
 
 def test_registered_in_reproduce():
-    assert "hexadyn.bondgraph.report:report_section" in REPORT_SECTIONS
+    assert "hexadyn.report.bondgraph:report_section" in REPORT_SECTIONS
 
 
 def test_section_states_the_causality_argument_and_links_figures(tmp_path):

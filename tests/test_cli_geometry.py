@@ -29,7 +29,7 @@ def test_presets_and_info(capsys):
 
 
 def test_info_from_toml_file(capsys, tmp_path):
-    from hexadyn.presets import preset_path
+    from hexadyn.geometry.presets import preset_path
 
     p = tmp_path / "rig.toml"
     shutil.copy(preset_path("generic66"), p)

@@ -1,11 +1,11 @@
 """The closed-loop section of hexadyn reproduce."""
 
-from hexadyn.control.report import report_section
-from hexadyn.report import REPORT_SECTIONS
+from hexadyn.report.control import report_section
+from hexadyn.report.document import REPORT_SECTIONS
 
 
 def test_closed_loop_section(tmp_path):
-    assert "hexadyn.control.report:report_section" in REPORT_SECTIONS
+    assert "hexadyn.report.control:report_section" in REPORT_SECTIONS
     md = report_section(tmp_path, duration=1.2)
     assert md.startswith("## Closed loop")
     assert "open-loop unstable" in md and "an assumption" in md

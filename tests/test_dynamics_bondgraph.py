@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import hexadyn as hd
-from hexadyn.dynamics import bondgraph as bg
+from hexadyn.dynamics import leg_motion as bg
 from hexadyn.rotations import exp_so3
 
 

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 import hexadyn as hd
-from hexadyn.dynamics import bondgraph, leg_inertia, linearize, model, params
+from hexadyn.dynamics import leg_inertia, linearize, model, params
+from hexadyn.dynamics import leg_motion as bondgraph
 from hexadyn.dynamics.model import CURRENT, TWIST
 
 

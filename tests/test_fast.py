@@ -1,4 +1,4 @@
-"""hexadyn.fast against its numpy twins (issue 10 "Checks"): the compiled rhs, force rhs,
+"""hexadyn.dynamics.compiled against its numpy twins (issue 10 "Checks"): the compiled rhs, force rhs,
 exact Jacobian, forward dynamics, power, batched rhs, batched IK and batched Φ equal the numpy
 model to ≤ 1e-12 relative on ≥ 1 000 random states; the same errors for bad input.
 
@@ -13,17 +13,14 @@ import numpy as np
 import pytest
 
 import hexadyn as hd
+from hexadyn.analysis.stability import phi_matrices
+from hexadyn.dynamics.leg_motion import rotation_from_quaternion
 from hexadyn.errors import SingularityError, StateError
-from hexadyn.stability import phi_matrices
 
 pytest.importorskip("numba")
 
-from hexadyn.fast import (  # noqa: E402
-    FastModel,
-    compile_model,
-    inverse_kinematics_batch,
-    phi_batch,
-)
+from hexadyn.analysis.batch import inverse_kinematics_batch, phi_batch  # noqa: E402
+from hexadyn.dynamics.compiled import FastModel, compile_model  # noqa: E402
 
 N = 1000
 TOL = 1e-12
@@ -176,7 +173,7 @@ def test_batched_ik_equals_kinematics(models):
     model, _ = models
     plat = model.platform
     X, _ = random_states(model, N, seed=7)
-    poses = hd.Pose(X[:, :3], hd.dynamics.bondgraph.rotation_from_quaternion(X[:, 3:7]))
+    poses = hd.Pose(X[:, :3], rotation_from_quaternion(X[:, 3:7]))
     L, KL = inverse_kinematics_batch(plat, poses)
     st = plat.inverse_kinematics(poses)
     assert np.max(np.abs(L - st.lengths)) <= TOL * np.max(st.lengths)
@@ -186,7 +183,7 @@ def test_batched_ik_equals_kinematics(models):
 def test_phi_batch_equals_stability_phi(models):
     model, _ = models
     X, _ = random_states(model, N, seed=8)
-    poses = hd.Pose(X[:, :3], hd.dynamics.bondgraph.rotation_from_quaternion(X[:, 3:7]))
+    poses = hd.Pose(X[:, :3], rotation_from_quaternion(X[:, 3:7]))
     A = phi_batch(model, poses)
     B = phi_matrices(model, poses)
     for r in (slice(0, 6), slice(6, 12)):
@@ -196,11 +193,11 @@ def test_phi_batch_equals_stability_phi(models):
 
 def test_stability_scan_with_compiled_phi_equals_numpy_scan(models, monkeypatch):
     """hd.stability_scan's hook (compiled Φ, threaded eigvals) against its numpy path."""
-    import hexadyn.fast.batch as fb
+    import hexadyn.analysis.batch as fb
 
     model, _ = models
     X, _ = random_states(model, 600, seed=11)
-    poses = hd.Pose(X[:, :3], hd.dynamics.bondgraph.rotation_from_quaternion(X[:, 3:7]))
+    poses = hd.Pose(X[:, :3], rotation_from_quaternion(X[:, 3:7]))
     fast_scan = hd.stability_scan(model, poses, chunk=256)
     monkeypatch.setattr(fb, "numba_available", lambda: False)
     assert fb.compiled_phi(model, poses) is None

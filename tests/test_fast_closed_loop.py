@@ -1,4 +1,4 @@
-"""The compiled sampled closed loop (hexadyn.fast.closed_loop) against its numpy twin
+"""The compiled sampled closed loop (hexadyn.control.closed_loop) against its numpy twin
 (control.tracking.simulate_closed_loop with a ZeroOrderHold, same RK4 sub-steps), and the
 backend choice of control.stewart.track (issue 7 benchmark, issue 10 "closed-loop runs at a
 fixed control rate in compiled code")."""
@@ -102,16 +102,16 @@ def test_plant_differs_from_model(model, circle):
 
 
 def test_compiled_twin_as_plant(model, circle):
-    """A FastModel plant (hexadyn.fast.compile_model) runs compiled too, same result."""
+    """A FastModel plant (hexadyn.dynamics.compiled.compile_model) runs compiled too, same result."""
     pytest.importorskip("numba")
-    from hexadyn.fast import compile_model
+    from hexadyn.dynamics.compiled import compile_model
 
     kw = dict(duration=0.05, rate=RATE)
     fast = cs.track(model, circle, "ctc", plant=compile_model(model), **kw)
     assert fast.info["backend"] == "numba"
     _assert_same(fast, cs.track(model, circle, "ctc", backend="numpy", **kw))
     from hexadyn.dynamics import PaperLegs
-    from hexadyn.fast import BackendError
+    from hexadyn.dynamics.compiled import BackendError
 
     class MyLegs(PaperLegs):  # a leg model without kernels
         pass
@@ -147,7 +147,7 @@ def test_auto_choice(model, circle):
     ctl = cs.ComputedTorque(model, circle)
     r = cs.track(model, circle, lambda t, x: ctl(t, x), **kw)
     assert r.info["backend"] == "numpy"
-    from hexadyn.fast import BackendError
+    from hexadyn.dynamics.compiled import BackendError
 
     with pytest.raises(BackendError, match="noise"):
         cs.track(model, circle, "ctc", noise=1e-6, backend="numba", **kw)
@@ -163,7 +163,7 @@ def test_bad_backend(model, circle):
 
 
 def test_auto_falls_back_when_numba_reported_missing(model, circle, monkeypatch):
-    from hexadyn.fast import closed_loop
+    from hexadyn.control import closed_loop as closed_loop
 
     monkeypatch.setattr(closed_loop, "numba_available", lambda: False)
     r = cs.track(model, circle, "ctc", duration=0.02, rate=RATE)
@@ -175,7 +175,7 @@ import sys
 sys.modules["numba"] = None  # import numba raises ImportError
 import hexadyn as hd
 from hexadyn.control import stewart as cs
-from hexadyn.fast import BackendError
+from hexadyn.dynamics.compiled import BackendError
 m = hd.BondGraphModel(hd.preset("yildiz2012"))
 traj = cs.default_circle(m)
 r = cs.track(m, traj, "ctc", duration=0.01, rate=1000.0)
@@ -207,7 +207,7 @@ def test_numpy_path_without_numba():
 def test_reference_sampling_matches_trajectory(model, circle):
     """The loop's reference (one evaluate, written-out xyz rotation) = the trajectory's
     pose / twist / accel."""
-    from hexadyn.fast.closed_loop import _matrix_xyz, _reference
+    from hexadyn.control.closed_loop import _matrix_xyz, _reference
     from hexadyn.rotations import matrix_from_angles
 
     rng = np.random.default_rng(3)

@@ -1,5 +1,5 @@
-"""Compiled single-pose forward kinematics (hexadyn.fast._fk) against its numpy twin
-(hexadyn.kinematics.newton_fk, backend="numpy"): same poses, iterations, errors and messages;
+"""Compiled single-pose forward kinematics (hexadyn.kinematics.fk_kernels) against its numpy twin
+(hexadyn.kinematics.ik.newton_fk, backend="numpy"): same poses, iterations, errors and messages;
 the backend switch; the polishing step; no numba at import time (issue "Foundation":
 one FK solve ≤ 50 µs)."""
 
@@ -14,8 +14,8 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import hexadyn as hd
-from hexadyn import kinematics as kin
-from hexadyn.fast import BackendError, numba_available
+from hexadyn.dynamics.compiled import BackendError, numba_available
+from hexadyn.kinematics import ik as kin
 from hexadyn.pose import Pose
 
 needs_numba = pytest.mark.skipif(not numba_available(), reason="numba is not installed")
@@ -338,6 +338,6 @@ def test_import_does_not_load_numba():
         "import sys, hexadyn as hd\n"
         "p = hd.preset('yildiz2012')\n"
         "p.forward_kinematics(p.inverse_kinematics(p.home).lengths, backend='numpy')\n"
-        "assert 'numba' not in sys.modules and 'hexadyn.fast._fk' not in sys.modules\n"
+        "assert 'numba' not in sys.modules and 'hexadyn.kinematics.fk_kernels' not in sys.modules\n"
     )
     subprocess.run([sys.executable, "-c", code], check=True, timeout=60)

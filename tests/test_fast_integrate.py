@@ -1,4 +1,4 @@
-"""The compiled Radau5 (hexadyn.fast.integrate) against scipy's solve_ivp (issue 10 "Checks").
+"""The compiled Radau5 (hexadyn.simulation.compiled_run) against scipy's solve_ivp (issue 10 "Checks").
 
 * 2 s of each of the papers' four scenarios, or up to the stroke stop: the compiled run and
   solve_ivp (Radau with the exact Jacobian) agree to ≤ 1e-8 m at every one of 60 output
@@ -15,13 +15,14 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import hexadyn as hd
+from hexadyn.dynamics.leg_motion import rotation_from_quaternion
 from hexadyn.errors import SimulationError, StateError
-from hexadyn.scenarios import initial_state, scenario
+from hexadyn.simulation.scenarios import initial_state, scenario
 
 pytest.importorskip("numba")
 
-from hexadyn.fast import BackendError, compile_model  # noqa: E402
-from hexadyn.fast.integrate import integrate  # noqa: E402
+from hexadyn.dynamics.compiled import BackendError, compile_model  # noqa: E402
+from hexadyn.simulation.compiled_run import integrate  # noqa: E402
 
 RTOL, ATOL = 1e-10, 1e-12
 
@@ -80,7 +81,7 @@ def test_stroke_stop_matches_solve_ivp_event(fast):
     u = np.array(scenario(2).voltages)
     plat = fast.platform
     lo, hi = plat.stroke[:, 0], plat.stroke[:, 1]
-    R = hd.dynamics.bondgraph.rotation_from_quaternion
+    R = rotation_from_quaternion
 
     def margin(t, y):
         L = plat.inverse_kinematics(hd.Pose(y[:3], R(y[3:7]))).lengths
@@ -175,8 +176,8 @@ def test_restarted_runs_equal_one_run(fast):
 def test_closed_loop_equals_zero_order_hold_solve_ivp(fast):
     """A leg-length PD controller at 200 Hz (zero-order hold) against solve_ivp period by
     period with the same held inputs."""
-    from hexadyn.dynamics.bondgraph import rotation_from_quaternion as Rq
-    from hexadyn.fast.integrate import closed_loop
+    from hexadyn.dynamics.leg_motion import rotation_from_quaternion as Rq
+    from hexadyn.simulation.compiled_run import closed_loop
 
     plat = fast.platform
     home = plat.home

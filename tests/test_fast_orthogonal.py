@@ -1,4 +1,4 @@
-"""The compiled 3-2-1 model (hexadyn.fast.FastOrthogonalModel) against OrthogonalModel, the
+"""The compiled 3-2-1 model (hexadyn.dynamics.compiled.FastOrthogonalModel) against OrthogonalModel, the
 numpy twin (issue 10 "Checks"): rhs and forward dynamics ≤ 1e-12 relative on 1 000 random
 states, the same errors."""
 
@@ -12,7 +12,7 @@ from hexadyn.errors import StateError, WorkspaceError
 
 pytest.importorskip("numba")
 
-from hexadyn.fast import FastOrthogonalModel, compile_model  # noqa: E402
+from hexadyn.dynamics.compiled import FastOrthogonalModel, compile_model  # noqa: E402
 
 N = 1000
 TOL = 1e-12

@@ -1,4 +1,4 @@
-"""The compiled rhs of two-body-leg models (hexadyn.fast.FastTwoBodyModel) against the numpy
+"""The compiled rhs of two-body-leg models (hexadyn.dynamics.compiled.FastTwoBodyModel) against the numpy
 model (issue 10 "Checks", two-body legs): rhs, force rhs and the energy rates ≤ 1e-12
 relative on 1 000 random states; simulate(backend="auto") uses it."""
 
@@ -12,7 +12,7 @@ from hexadyn.errors import SimulationError, StateError
 
 pytest.importorskip("numba")
 
-from hexadyn.fast import FastTwoBodyModel, compile_model  # noqa: E402
+from hexadyn.dynamics.compiled import FastTwoBodyModel, compile_model  # noqa: E402
 
 N = 1000
 TOL = 1e-12
@@ -71,8 +71,8 @@ def test_force_rhs_and_energy_rates(models):
 
 def test_simulate_auto_uses_it_and_agrees(models):
     model, _ = models
-    from hexadyn.fast.hook import solver_model
-    from hexadyn.scenarios import scenario
+    from hexadyn.simulation.scenarios import scenario
+    from hexadyn.simulation.solver_model import solver_model
 
     sched = scenario(1).inputs
     assert isinstance(solver_model(model, "auto", "Radau", sched, None), FastTwoBodyModel)

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 import hexadyn as hd
-from hexadyn import files
-from hexadyn.presets import preset_path
+from hexadyn.geometry import files as files
+from hexadyn.geometry.presets import preset_path
 
 GOOD = """
 version = 1

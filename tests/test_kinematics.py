@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 import hexadyn as hd
-from hexadyn import kinematics as kin
+from hexadyn.kinematics import ik as kin
 
 Y12 = hd.preset("yildiz2012")
 G66 = hd.preset("generic66")

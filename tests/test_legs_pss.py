@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import hexadyn as hd
-from hexadyn import kinematics as kin
+from hexadyn.kinematics import ik as kin
 from hexadyn.rotations import exp_so3, matrix_from_angles
 
 A_, B_, H_, C_ = 0.38, 0.35, 0.02, 0.30
@@ -248,7 +248,7 @@ def test_pss_validation():
 
 
 def test_toml_pss_platform(tmp_path):
-    from hexadyn.presets import preset_path
+    from hexadyn.geometry.presets import preset_path
 
     text = preset_path("liu2012").read_text()
     p = tmp_path / "x.toml"

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import hexadyn as hd
-from hexadyn.verify import MujocoMechanism, compare_with_mujoco, random_states
+from hexadyn.analysis.verify import MujocoMechanism, compare_with_mujoco, random_states
 
 
 @pytest.fixture(scope="module")

@@ -7,7 +7,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import hexadyn as hd
-from hexadyn.orthogonal import angles_xyz, rate_matrix, rate_matrix_dot
+from hexadyn.dynamics.orthogonal.model import angles_xyz, rate_matrix, rate_matrix_dot
 from hexadyn.rotations import matrix_from_angles, skew
 
 
@@ -219,8 +219,8 @@ def test_translational_generalised_forces_match_paper(model):
 
 def test_lean_path_matches_generic_kinematics(model):
     """The model's written-out K and rotations against kinematics.leg_state/jacobian_rows."""
-    from hexadyn import kinematics as kin
-    from hexadyn.orthogonal import rotation_xyz
+    from hexadyn.dynamics.orthogonal.model import rotation_xyz
+    from hexadyn.kinematics import ik as kin
 
     plat = model.platform
     rng = np.random.default_rng(12)

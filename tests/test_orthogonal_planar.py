@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import hexadyn as hd
-from hexadyn.orthogonal import PLANAR_SELECTION, out_of_plane_growth_rates
+from hexadyn.dynamics.orthogonal.model import PLANAR_SELECTION, out_of_plane_growth_rates
 
 
 @pytest.fixture(scope="module")

@@ -8,9 +8,9 @@ import pytest
 from matplotlib.figure import Figure
 
 import hexadyn as hd
-from hexadyn import plotting
-from hexadyn.scenarios import initial_state, scenario
-from hexadyn.simulate import simulate
+from hexadyn.plotting import simulation as plotting
+from hexadyn.simulation.driver import simulate
+from hexadyn.simulation.scenarios import initial_state, scenario
 
 
 @pytest.fixture(scope="module")

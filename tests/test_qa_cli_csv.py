@@ -61,7 +61,7 @@ def test_fk_single_pose_output(capsys, tmp_path):
     code, out, _ = _run(capsys, argv)
     assert code == 0 and "-0.000000000" not in out and "warning" not in out
     # a file with a 10° base-joint limit: FK warns about the joint angles it found
-    text = (Path(hd.__file__).parent / "presets" / "yildiz2012.toml").read_text()
+    text = (Path(hd.__file__).parent / "geometry" / "presets" / "yildiz2012.toml").read_text()
     head = text[: text.index("[model]")]
     f = tmp_path / "lim.toml"
     f.write_text(head + "[limits]\nbase_joint_deg = 10\n")

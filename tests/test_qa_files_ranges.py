@@ -8,7 +8,7 @@ import pytest
 import hexadyn as hd
 from hexadyn.errors import ConfigError
 
-PRESET = Path(hd.__file__).parent / "presets" / "yildiz2012.toml"
+PRESET = Path(hd.__file__).parent / "geometry" / "presets" / "yildiz2012.toml"
 
 
 @pytest.mark.parametrize(

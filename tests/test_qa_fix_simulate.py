@@ -1,4 +1,4 @@
-"""QA-audit fixes in hexadyn.simulate and ``hexadyn simulate`` (one test per finding)."""
+"""QA-audit fixes in hexadyn.simulation.driver and ``hexadyn simulate`` (one test per finding)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,9 @@ import pytest
 import hexadyn as hd
 from hexadyn.dynamics import model as dyn_model
 
-sim = importlib.import_module("hexadyn.simulate")  # the module (hd.simulate is the function)
+sim = importlib.import_module(
+    "hexadyn.simulation.driver"
+)  # the module (hd.simulate is the function)
 
 
 def test_state_slices_come_from_the_dynamics_model():

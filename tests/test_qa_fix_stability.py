@@ -1,4 +1,4 @@
-"""QA-audit fixes in hexadyn.stability and ``hexadyn eig`` (one test per finding)."""
+"""QA-audit fixes in hexadyn.analysis.stability and ``hexadyn eig`` (one test per finding)."""
 
 from __future__ import annotations
 
@@ -65,7 +65,7 @@ def test_huge_grid_is_refused_before_allocating(model, capsys):
 
 def test_stability_plots_raise_specific_error_classes(model):
     from hexadyn.errors import StateError
-    from hexadyn.stability_plots import plot_roots, plot_stability_map
+    from hexadyn.plotting.stability import plot_roots, plot_stability_map
 
     with pytest.raises(StateError, match=r"plot_roots takes .* got \(1, 5\)"):
         plot_roots(np.zeros(5, dtype=complex))

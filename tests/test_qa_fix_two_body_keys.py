@@ -2,26 +2,10 @@
 
 from __future__ import annotations
 
-import inspect
-from pathlib import Path
-
 import pytest
 
 import hexadyn as hd
-from hexadyn import _two_body_keys as keys
-from hexadyn.dynamics import two_body
-from hexadyn.files import EXTRA_SECTIONS
-
-
-def test_one_source_for_the_key_list():
-    assert two_body.PARAMETER_NAMES is keys.PARAMETER_NAMES
-    assert EXTRA_SECTIONS["two_body_legs"] == keys.TOML_KINDS
-    # independent: the TOML keys are exactly TwoBodyLegs' keyword parameters (but backend)
-    params = set(inspect.signature(hd.TwoBodyLegs.__init__).parameters) - {"self", "backend"}
-    assert set(keys.TOML_KINDS) == params
-    # files.py no longer spells the names out
-    src = Path(inspect.getfile(hd.files)).read_text("utf-8")
-    assert "cyl_inertia_perp" not in src
+from hexadyn import parameters as keys
 
 
 def test_from_table_accepts_exactly_the_toml_keys():

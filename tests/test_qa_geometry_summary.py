@@ -22,7 +22,7 @@ def test_summary_of_presets_clean():
 
 
 def test_violation_message_tells_value_from_limit():
-    from hexadyn.geometry import Violation
+    from hexadyn.geometry.platform import Violation
 
     v = Violation(1, "stroke_min", 0.35 - 1e-16, 0.35)
     assert str(v) == "leg 1 coordinate 0.3499999999999999 m < stroke minimum 0.35 m"

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import hexadyn as hd
-from hexadyn import report
-from hexadyn.report import compare_at_dz, reproduce
+from hexadyn.report import document as report
+from hexadyn.report.document import compare_at_dz, reproduce
 
 
 class _Fake:
@@ -43,9 +43,9 @@ def test_sections_hook_and_index(tmp_path, monkeypatch):
     index = reproduce(
         tmp_path,
         sections=[
-            "hexadyn.report:overview_section",
+            "hexadyn.report.document:overview_section",
             "hexadyn.no_such_module:report_section",
-            "hexadyn.report:scenarios_section",
+            "hexadyn.report.document:scenarios_section",
         ],
         echo=printed.append,
     )
@@ -68,4 +68,4 @@ def test_default_sections_resolve():
     for name in report.REPORT_SECTIONS:
         assert callable(report.load_section(name)), name
     with pytest.raises(hd.ConfigError, match="module:function"):
-        report.load_section("hexadyn.report")
+        report.load_section("hexadyn.report.document")

@@ -7,7 +7,7 @@ import pytest
 
 import hexadyn as hd
 from hexadyn.errors import SimulationError
-from hexadyn.scenarios import (
+from hexadyn.simulation.scenarios import (
     EXTENDED_LEGS,
     MIRROR_Y,
     PAPER,

@@ -8,8 +8,7 @@ import pytest
 
 import hexadyn as hd
 from hexadyn.errors import SimulationError, StateError, WorkspaceError
-from hexadyn.scenarios import MIRROR_Y, initial_state, mirror_y, run_scenario, scenario
-from hexadyn.simulate import (
+from hexadyn.simulation.driver import (
     Constant,
     Piecewise,
     Ramp,
@@ -19,6 +18,7 @@ from hexadyn.simulate import (
     as_input,
     simulate,
 )
+from hexadyn.simulation.scenarios import MIRROR_Y, initial_state, mirror_y, run_scenario, scenario
 
 
 @pytest.fixture(scope="module")
@@ -94,7 +94,7 @@ def test_singularity_stop(model, x0):
 # ------------------------------------------------------------------ accuracy
 def _compiled() -> bool:
     try:
-        from hexadyn.fast.model import numba_available
+        from hexadyn.dynamics.compiled import numba_available
     except ImportError:
         return False
     return bool(numba_available())
@@ -403,7 +403,7 @@ def test_solver_failure_is_reported(model, x0, monkeypatch):
 
     import scipy.integrate
 
-    sim = importlib.import_module("hexadyn.simulate")  # (hd.simulate is the function)
+    sim = importlib.import_module("hexadyn.simulation.driver")  # (hd.simulate is the function)
 
     class Failing(scipy.integrate.Radau):
         def _step_impl(self):
@@ -433,9 +433,9 @@ def test_fixed_step_one_second(model, x0):
 
 
 def test_compiled_model_through_simulate(model, x0):
-    """A model with ``rhs_aug`` (hexadyn.fast's compiled twin) gives the same run."""
+    """A model with ``rhs_aug`` (hexadyn.dynamics.compiled's compiled twin) gives the same run."""
     pytest.importorskip("numba")
-    from hexadyn.fast.model import compile_model
+    from hexadyn.dynamics.compiled import compile_model
 
     fast = compile_model(model)
     if getattr(fast, "backend", "") != "numba":

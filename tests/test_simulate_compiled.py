@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 import hexadyn as hd
-from hexadyn.scenarios import initial_state, scenario
+from hexadyn.kinematics import ik as kin
+from hexadyn.simulation.scenarios import initial_state, scenario
 
 pytest.importorskip("numba")
 
@@ -49,11 +50,11 @@ def test_compiled_simulate_agrees_with_radau_to_the_stroke_stop(model, x0, n):
 @pytest.mark.parametrize("n", [1, 2, 3, 4])
 def test_stroke_stop_time_equals_radau_and_the_compiled_integrator(model, x0, n):
     """The stop time: simulate's compiled path locates the crossing on the same collocation
-    polynomial as hexadyn.fast.integrate's own stop (≤ 1e-12 s, the issue's rtol 1e-8), and
+    polynomial as hexadyn.simulation.compiled_run's own stop (≤ 1e-12 s, the issue's rtol 1e-8), and
     agrees with scipy's Radau to ≤ 1e-9 s once both integrators are converged that far
     (measured: at rtol 1e-10 the compiled Radau5's truncation error alone moves scenario 1's
     stop by 4e-9 s — radau5.f's tolerance map 0.1·rtol^(2/3) is looser than scipy's)."""
-    from hexadyn.fast.integrate import integrate
+    from hexadyn.simulation.compiled_run import integrate
 
     u = scenario(n).inputs
     comp8 = hd.simulate(model, x0, u, 2.0, method="compiled")
@@ -83,8 +84,8 @@ def test_singularity_stop_matches_radau(model, x0):
     same time (the compiled path checks it on the step grid in one vectorised pass)."""
     u = scenario(1).inputs
     free = hd.simulate(model, x0, u, 1.5, method="compiled", stop_at_stroke=False, **KW)
-    K = hd.kinematics.jacobian_rows(
-        hd.kinematics.leg_state(
+    K = kin.jacobian_rows(
+        kin.leg_state(
             model.platform.legs,
             model.platform.base_points,
             model.platform.platform_points,
@@ -92,7 +93,7 @@ def test_singularity_stop_matches_radau(model, x0):
             free.rotation(),
         )
     )
-    cond, _ = hd.kinematics.singularity_measures(K)
+    cond, _ = kin.singularity_measures(K)
     limit = float(cond[0] + 0.5 * (cond.max() - cond[0]))  # crossed mid-run
     kw = dict(KW, stop_at_stroke=False, singular_condition=limit)
     ref = hd.simulate(model, x0, u, 1.5, method="Radau", **kw)

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import hexadyn as hd
-from hexadyn import stability as st
+from hexadyn.analysis import stability as st
 from hexadyn.errors import HexadynError, KinematicsError, SingularityError, WorkspaceError
 
 

@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 
 import hexadyn as hd
-from hexadyn import stability as st
-from hexadyn import stability_plots as sp
+from hexadyn.analysis import stability as st
 from hexadyn.cli import main
 from hexadyn.cli.eig_cmd import parse_grid
 from hexadyn.errors import ConfigError, HexadynError
+from hexadyn.plotting import stability as sp
 
 
 @pytest.fixture(scope="module")

@@ -1,4 +1,4 @@
-"""``hexadyn verify`` and :func:`hexadyn.verify.verify` (issue 8)."""
+"""``hexadyn verify`` and :func:`hexadyn.analysis.verify.verify` (issue 8)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import hexadyn as hd
-from hexadyn import verify as V
+from hexadyn.analysis import verify as V
 from hexadyn.cli import main
 
 NAMES = [
@@ -95,7 +95,7 @@ def test_readme_two_body_example_runs(capsys):
 
 def test_cli_verify_file_and_unexportable_legs(tmp_path, capsys):
     pytest.importorskip("mujoco")
-    from hexadyn.presets import preset_path
+    from hexadyn.geometry.presets import preset_path
 
     src = preset_path("yildiz2012_twobody").read_text(encoding="utf-8")
     f = tmp_path / "rig.toml"

@@ -18,7 +18,16 @@ Import as ``import hexadyn as hd``. The public API:
 * errors: :class:`HexadynError` and its subclasses
 """
 
-from .dynamics import (
+from hexadyn.analysis.stability import (
+    EigenAnalysis,
+    StabilityScan,
+    eigen_analysis,
+    stability_grid,
+    stability_scan,
+    table1_points,
+    to_statespace,
+)
+from hexadyn.dynamics import (
     BondGraphModel,
     Energy,
     InverseDynamics,
@@ -27,8 +36,10 @@ from .dynamics import (
     PaperLegs,
     Power,
 )
-from .dynamics.two_body import TwoBodyLegs
-from .errors import (
+from hexadyn.dynamics.mjcf import to_mjcf
+from hexadyn.dynamics.orthogonal.model import OrthogonalModel, PlanarModel
+from hexadyn.dynamics.two_body import TwoBodyLegs
+from hexadyn.errors import (
     ConfigError,
     GeometryError,
     HexadynError,
@@ -39,15 +50,12 @@ from .errors import (
     StateError,
     WorkspaceError,
 )
-from .geometry import Platform, Violation
-from .kinematics import LegState
-from .legs import PSSLegs, UPSLegs
-from .mjcf import to_mjcf
-from .orthogonal import OrthogonalModel, PlanarModel
-from .pose import Pose
-from .presets import preset, presets
-from .scenarios import Scenario, run_scenario, scenario
-from .simulate import (
+from hexadyn.geometry.platform import Platform, Violation
+from hexadyn.geometry.presets import preset, presets
+from hexadyn.kinematics.ik import LegState
+from hexadyn.legs import PSSLegs, UPSLegs
+from hexadyn.pose import Pose
+from hexadyn.simulation.driver import (
     Constant,
     Piecewise,
     Ramp,
@@ -57,15 +65,7 @@ from .simulate import (
     TimeSeries,
     simulate,
 )
-from .stability import (
-    EigenAnalysis,
-    StabilityScan,
-    eigen_analysis,
-    stability_grid,
-    stability_scan,
-    table1_points,
-    to_statespace,
-)
+from hexadyn.simulation.scenarios import Scenario, run_scenario, scenario
 
 __version__ = "0.1.0"
 

@@ -22,8 +22,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation
 
-from .errors import KinematicsError
-from .rotations import angles_from_matrix, matrix_from_angles
+from hexadyn.errors import KinematicsError
+from hexadyn.rotations import angles_from_matrix, matrix_from_angles
 
 
 def _floats(name: str, value: ArrayLike) -> NDArray[np.float64]:

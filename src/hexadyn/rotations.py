@@ -24,7 +24,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation
 
-from .errors import KinematicsError
+from hexadyn.errors import KinematicsError
 
 CONVENTIONS = ("xyz", "paper", "zyx")
 

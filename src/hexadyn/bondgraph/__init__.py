@@ -8,11 +8,11 @@
 * :mod:`.render` — pure-matplotlib drawings (SVG/PNG), :func:`render_all_views`.
 """
 
-from .causality import CausalConflict, CausalityResult, assign_causality
-from .evaluate import BondValues, evaluate
-from .graph import Bond, BondGraph, BondGraphError, Element, Modulation
-from .render import render, render_all_views, render_view, save
-from .stewart import VIEWS, all_views, mechanism_graph, mgy_graph, stewart_graph
+from hexadyn.bondgraph.causality import CausalConflict, CausalityResult, assign_causality
+from hexadyn.bondgraph.bond_values import BondValues, evaluate
+from hexadyn.bondgraph.graph import Bond, BondGraph, BondGraphError, Element, Modulation
+from hexadyn.bondgraph.drawing import render, render_all_views, render_view, save
+from hexadyn.bondgraph.stewart import VIEWS, all_views, mechanism_graph, mgy_graph, stewart_graph
 
 __all__ = [
     "VIEWS",

@@ -39,7 +39,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from .graph import STORAGE, Bond, BondGraph, BondGraphError, Element
+from hexadyn.bondgraph.graph import STORAGE, Bond, BondGraph, BondGraphError, Element
 
 
 class CausalConflict(BondGraphError):

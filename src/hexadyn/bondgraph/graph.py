@@ -27,7 +27,7 @@ returns the flow. ::
 
     tail ──────────────⇀| head        power tail → head; head receives e, tail receives f
 
-Two-port conventions (what :mod:`hexadyn.bondgraph.evaluate` checks):
+Two-port conventions (what :mod:`hexadyn.bondgraph.bond_values` checks):
 
 * TF/MTF: ``f[flow_out] = M f[flow_in]`` and ``e[flow_in] = Mᵀ e[flow_out]`` (power
   conserving, eᵀf equal on both bonds). ``M`` may be non-square (K^L_i is 1×3 per block):
@@ -47,7 +47,7 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..errors import HexadynError
+from hexadyn.errors import HexadynError
 
 #: element kinds the structure knows
 KINDS: tuple[str, ...] = ("Se", "Sf", "I", "C", "R", "TF", "MTF", "GY", "MGY", "0", "1")
@@ -76,7 +76,7 @@ class Modulation:
         ``("pose",)`` or ``("pose", "twist")``.
     func : callable or None
         ``func(ctx) -> ndarray`` with ``ctx`` an evaluation context carrying ``pose``,
-        ``twist`` and the model's quantities (:class:`hexadyn.bondgraph.evaluate.Context`).
+        ``twist`` and the model's quantities (:class:`hexadyn.bondgraph.bond_values.Context`).
     """
 
     description: str

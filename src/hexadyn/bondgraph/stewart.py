@@ -32,8 +32,8 @@ from typing import Any
 
 import numpy as np
 
-from ..legs import UPSLegs
-from .graph import BondGraph, BondGraphError, Modulation
+from hexadyn.bondgraph.graph import BondGraph, BondGraphError, Modulation
+from hexadyn.legs import UPSLegs
 
 
 @dataclass(frozen=True)

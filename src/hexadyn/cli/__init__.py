@@ -12,7 +12,7 @@ import importlib
 import sys
 from collections.abc import Sequence
 
-from ..errors import HexadynError
+from hexadyn.errors import HexadynError
 
 #: sub-command modules, in help order; each has ``register(subparsers)``
 COMMAND_MODULES = [

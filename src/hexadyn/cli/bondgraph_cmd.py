@@ -8,8 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import StateError
-from .common import load_platform_arg
+from hexadyn.cli.common import load_platform_arg
+from hexadyn.errors import StateError
 
 _STATE_HELP = (
     "state to annotate: 'rest' (home, at rest, holding currents), 'random[:SEED]', a file "
@@ -22,7 +22,7 @@ _FILE_SUFFIXES = (".npy", ".txt", ".csv", ".dat", ".npz")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    from ..bondgraph.stewart import VIEWS
+    from hexadyn.bondgraph.stewart import VIEWS
 
     p = sub.add_parser(
         "bondgraph",
@@ -63,7 +63,7 @@ def _numbers(text: str, n: int, what: str) -> np.ndarray:
 
 def parse_state(model, spec: str) -> np.ndarray:
     """A 19-entry state from the ``--state`` text (see the option's help)."""
-    from ..pose import Pose
+    from hexadyn.pose import Pose
 
     plat = model.platform
     if spec == "rest":
@@ -107,10 +107,10 @@ def parse_state(model, spec: str) -> np.ndarray:
 
 
 def _run(args) -> int:
-    from ..bondgraph import assign_causality
-    from ..bondgraph.evaluate import evaluate
-    from ..bondgraph.render import render, save
-    from ..bondgraph.stewart import VIEWS, stewart_graph
+    from hexadyn.bondgraph import assign_causality
+    from hexadyn.bondgraph.bond_values import evaluate
+    from hexadyn.bondgraph.drawing import render, save
+    from hexadyn.bondgraph.stewart import VIEWS, stewart_graph
 
     if args.input is not None and args.state is None:
         raise StateError(
@@ -121,7 +121,7 @@ def _run(args) -> int:
     model = x = u = None
     g = stewart_graph(plat, args.view, leg=args.leg, drive=args.drive)  # structure errors first
     if args.state is not None:
-        from ..dynamics import BondGraphModel
+        from hexadyn.dynamics import BondGraphModel
 
         model = BondGraphModel(plat)
         x = parse_state(model, args.state)

@@ -7,9 +7,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import ConfigError, GeometryError
-from ..geometry import Platform
-from ..presets import preset, presets
+from hexadyn.errors import ConfigError, GeometryError
+from hexadyn.geometry.platform import Platform
+from hexadyn.geometry.presets import preset, presets
 
 
 def load_platform_arg(spec: str) -> Platform:
@@ -36,7 +36,7 @@ def require_ups_legs(plat: Platform, command: str) -> None:
     GeometryError
         The platform's legs are not UPS legs.
     """
-    from ..legs import UPSLegs
+    from hexadyn.legs import UPSLegs
 
     if isinstance(plat.legs, UPSLegs):
         return

@@ -21,8 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import ConfigError
-from .common import load_platform_arg, require_ups_legs
+from hexadyn.cli.common import load_platform_arg, require_ups_legs
+from hexadyn.errors import ConfigError
 
 _GRID_NAMES = ("x", "y", "z", "gamma", "theta", "upsilon")
 
@@ -97,10 +97,10 @@ def parse_grid(spec: str) -> dict[str, np.ndarray]:
 
 
 def _run(args) -> int:
-    from ..dynamics import BondGraphModel
-    from ..pose import Pose
-    from ..stability import eigen_analysis, stability_grid, table1_comparison
-    from ..stability_plots import plot_roots, plot_stability_map, plot_workspace_maps
+    from hexadyn.analysis.stability import eigen_analysis, stability_grid, table1_comparison
+    from hexadyn.dynamics import BondGraphModel
+    from hexadyn.plotting.stability import plot_roots, plot_stability_map, plot_workspace_maps
+    from hexadyn.pose import Pose
 
     plat = load_platform_arg(args.platform)
     require_ups_legs(plat, "eig")

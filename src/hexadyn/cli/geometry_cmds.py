@@ -6,10 +6,10 @@ import argparse
 
 import numpy as np
 
-from ..errors import ConfigError, KinematicsError
-from ..pose import Pose
-from ..presets import presets
-from .common import format_value, load_platform_arg, read_csv_columns, write_csv
+from hexadyn.cli.common import format_value, load_platform_arg, read_csv_columns, write_csv
+from hexadyn.errors import ConfigError, KinematicsError
+from hexadyn.geometry.presets import presets
+from hexadyn.pose import Pose
 
 POSE_COLUMNS = ["x", "y", "z", "a", "b", "c"]
 LEG_COLUMNS = [f"L{i}" for i in range(1, 7)]
@@ -62,7 +62,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def _presets(args) -> int:
     for name in presets():
-        from ..presets import preset
+        from hexadyn.geometry.presets import preset
 
         print(f"{name:20s} {preset(name).description}")
     return 0

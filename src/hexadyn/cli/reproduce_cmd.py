@@ -1,6 +1,6 @@
 """``hexadyn reproduce``: the main job (what ``make demo`` runs).
 
-Runs every section of :data:`hexadyn.report.REPORT_SECTIONS` (the holding voltage, Table 1,
+Runs every section of :data:`hexadyn.report.document.REPORT_SECTIONS` (the holding voltage, Table 1,
 the papers' four voltage scenarios on ``yildiz2012`` and ``yildiz2012_damped``), writes
 ``<out>/index.md`` with every figure and the paper-versus-hexadyn tables, and prints the
 tables.
@@ -22,7 +22,7 @@ def _reproduce(args) -> int:
     import matplotlib
 
     matplotlib.use("Agg")  # the report only writes files
-    from ..report import reproduce
+    from hexadyn.report.document import reproduce
 
     index = reproduce(args.out, echo=None if args.quiet else print)
     print(f"\nreport written to {index}")

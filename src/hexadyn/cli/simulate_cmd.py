@@ -18,8 +18,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from ..errors import SimulationError
-from .common import load_platform_arg, require_ups_legs
+from hexadyn.cli.common import load_platform_arg, require_ups_legs
+from hexadyn.errors import SimulationError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -66,10 +66,10 @@ def register(sub: argparse._SubParsersAction) -> None:
 def _simulate(args) -> int:
     import numpy as np
 
-    from ..dynamics import BondGraphModel
-    from ..plotting import plot_result
-    from ..scenarios import initial_state, scenario
-    from ..simulate import MAX_OUTPUT_SAMPLES, TimeSeries, simulate
+    from hexadyn.dynamics import BondGraphModel
+    from hexadyn.plotting.simulation import plot_result
+    from hexadyn.simulation.driver import MAX_OUTPUT_SAMPLES, TimeSeries, simulate
+    from hexadyn.simulation.scenarios import initial_state, scenario
 
     plat = load_platform_arg(args.platform)
     require_ups_legs(plat, "simulate")

@@ -20,9 +20,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import HexadynError, ParameterError
-from ..geometry import Platform
-from .common import load_platform_arg
+from hexadyn.cli.common import load_platform_arg
+from hexadyn.errors import HexadynError, ParameterError
+from hexadyn.geometry.platform import Platform
 
 TRAJECTORIES = ("circle", "sine", "step", "ellipse")
 CONTROLLERS = ("pd", "ctc", "lqr")
@@ -117,8 +117,8 @@ def _duration(args, default: float) -> float:
 
 # --------------------------------------------------------------------------- 3-2-1 (PSS)
 def _pss_trajectory(name: str, scale: float):
-    from ..control.liu321 import scaled_ellipse
-    from ..control.trajectories import Sampled, Sinusoid, Step, circle
+    from hexadyn.control.liu321 import scaled_ellipse
+    from hexadyn.control.trajectories import Sampled, Sinusoid, Step, circle
 
     if name == "ellipse":
         return scaled_ellipse(scale), True
@@ -137,7 +137,7 @@ def _pss_trajectory(name: str, scale: float):
 
 
 def _track_pss(plat: Platform, args, defaults: dict) -> int:
-    from ..control.liu321 import NOMINAL_SCALE, run_tracking
+    from hexadyn.control.liu321 import NOMINAL_SCALE, run_tracking
 
     traj_name = args.trajectory or defaults.get("trajectory", "ellipse")
     controller = args.controller or defaults.get("controller", "ctc")
@@ -158,7 +158,7 @@ def _track_pss(plat: Platform, args, defaults: dict) -> int:
     traj, is_ellipse = _pss_trajectory(traj_name, scale)
     q0 = None
     if model == "planar-on-full":
-        from ..control.liu321 import initial_coordinates
+        from hexadyn.control.liu321 import initial_coordinates
 
         d = 1e-3 if args.perturb is None else args.perturb
         q0 = initial_coordinates(scale) if is_ellipse else traj.coordinates(0.0).copy()
@@ -206,7 +206,7 @@ def _track_pss(plat: Platform, args, defaults: dict) -> int:
         _write_outputs(res, Path(args.out), title)
         import matplotlib.pyplot as plt
 
-        from ..control.tracking import plot_inputs
+        from hexadyn.control.tracking import plot_inputs
 
         fig = plot_inputs(res, title=f"drive forces ({title})")
         fig.savefig(Path(args.out) / "forces.png", dpi=120)
@@ -220,7 +220,7 @@ def _write_outputs(res, out: Path, title: str) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ..control.tracking import plot_errors, plot_tracking
+    from hexadyn.control.tracking import plot_errors, plot_tracking
 
     out.mkdir(parents=True, exist_ok=True)
     res.to_csv(out / "tracking.csv")
@@ -235,8 +235,8 @@ def _write_outputs(res, out: Path, title: str) -> None:
 
 # --------------------------------------------------------------------------- Stewart (UPS)
 def _ups_trajectory(name: str, plat: Platform, scale: float, model):
-    from ..control.stewart import default_circle
-    from ..control.trajectories import Ellipse, Sampled, Sinusoid, Step
+    from hexadyn.control.stewart import default_circle
+    from hexadyn.control.trajectories import Ellipse, Sampled, Sinusoid, Step
 
     home = plat.home
     q0 = np.r_[home.position, home.angles()]
@@ -258,9 +258,9 @@ def _ups_trajectory(name: str, plat: Platform, scale: float, model):
 
 def _track_ups(plat: Platform, args, defaults: dict) -> int:
     """The Stewart platform (issue 7): :func:`hexadyn.control.stewart.track`."""
-    from ..control.stewart import plot_voltages, track
-    from ..control.tracking import design_gains
-    from ..dynamics import BondGraphModel
+    from hexadyn.control.stewart import plot_voltages, track
+    from hexadyn.control.tracking import design_gains
+    from hexadyn.dynamics import BondGraphModel
 
     if args.model not in (None, "full"):
         raise ParameterError(f"--model {args.model} is for the 3-2-1 platform only")

@@ -3,7 +3,7 @@
 Prints a table of residuals, each with what it compares and its bound (power balance along
 a short run, the papers' leg against massless two-body legs, the two-body leg against
 MuJoCo's rigid solve and plain ``mj_forward``, the loop closure) and exits 1 when a residual
-exceeds its bound (2 for bad input, as every command). See :func:`hexadyn.verify.verify`.
+exceeds its bound (2 for bad input, as every command). See :func:`hexadyn.analysis.verify.verify`.
 """
 
 from __future__ import annotations
@@ -34,9 +34,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _verify(args) -> int:
-    from ..errors import ParameterError
-    from ..verify import verify
-    from .common import load_platform_arg, require_ups_legs
+    from hexadyn.analysis.verify import verify
+    from hexadyn.cli.common import load_platform_arg, require_ups_legs
+    from hexadyn.errors import ParameterError
 
     if args.states < 1:
         raise ParameterError(f"--states {args.states} must be >= 1")

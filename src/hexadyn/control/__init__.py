@@ -10,8 +10,8 @@
   (joint PD with gravity compensation, task-space computed torque, LQR) and :func:`track`.
 """
 
-from .stewart import LQR, ComputedTorque, JointPD, Saturation, StewartTracking, track
-from .tracking import (
+from hexadyn.control.stewart import LQR, ComputedTorque, JointPD, Saturation, StewartTracking, track
+from hexadyn.control.tracking import (
     Gains,
     TrackingResult,
     ZeroOrderHold,
@@ -20,7 +20,15 @@ from .tracking import (
     simulate_closed_loop,
     tracking_metrics,
 )
-from .trajectories import Ellipse, Hold, Sampled, Sinusoid, Step, Trajectory, check_workspace
+from hexadyn.control.trajectories import (
+    Ellipse,
+    Hold,
+    Sampled,
+    Sinusoid,
+    Step,
+    Trajectory,
+    check_workspace,
+)
 
 __all__ = [
     "LQR",

@@ -25,9 +25,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..errors import ParameterError, WorkspaceError
-from ..geometry import Platform
-from ..orthogonal import (
+from hexadyn.control.tracking import (
+    Gains,
+    TrackingResult,
+    ZeroOrderHold,
+    design_gains,
+    simulate_closed_loop,
+)
+from hexadyn.control.trajectories import Ellipse, Trajectory, check_workspace, describe_violation
+from hexadyn.dynamics.orthogonal.model import (
     COORDINATE_LABELS,
     COORDINATE_UNITS,
     PLANAR_LABELS,
@@ -36,15 +42,9 @@ from ..orthogonal import (
     PlanarModel,
     out_of_plane_growth_rates,
 )
-from ..rotations import quat_multiply_wxyz
-from .tracking import (
-    Gains,
-    TrackingResult,
-    ZeroOrderHold,
-    design_gains,
-    simulate_closed_loop,
-)
-from .trajectories import Ellipse, Trajectory, check_workspace, describe_violation
+from hexadyn.errors import ParameterError, WorkspaceError
+from hexadyn.geometry.platform import Platform
+from hexadyn.rotations import quat_multiply_wxyz
 
 #: default scale of the paper's ellipse (liu321.md §8)
 NOMINAL_SCALE = 0.05

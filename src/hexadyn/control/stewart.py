@@ -44,11 +44,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation
 
-from ..dynamics.model import CURRENT, POS, QUAT, TWIST
-from ..errors import ParameterError
-from ..pose import Pose
-from ..rotations import matrix_from_quat_wxyz
-from .tracking import (
+from hexadyn.control.tracking import (
     Gains,
     TrackingResult,
     ZeroOrderHold,
@@ -56,7 +52,11 @@ from .tracking import (
     simulate_closed_loop,
     tracking_metrics,
 )
-from .trajectories import LABELS, UNITS, Trajectory, check_workspace, circle
+from hexadyn.control.trajectories import LABELS, UNITS, Trajectory, check_workspace, circle
+from hexadyn.dynamics.model import CURRENT, POS, QUAT, TWIST
+from hexadyn.errors import ParameterError
+from hexadyn.pose import Pose
+from hexadyn.rotations import matrix_from_quat_wxyz
 
 #: default voltage limit, V (the drivers' ±10 V command range; an assumption, see module doc)
 V_LIMIT = 10.0
@@ -440,11 +440,11 @@ def track(
     backend : "auto" | "numpy" | "numba"
         Sampled runs (``rate`` given) of the named controllers (or a :class:`ComputedTorque`,
         :class:`JointPD` or :class:`LQR` instance) on the papers' model, without ``noise``,
-        run in one compiled call (:func:`hexadyn.fast.closed_loop.sampled_tracking`: the same
+        run in one compiled call (:func:`hexadyn.control.closed_loop.sampled_tracking`: the same
         RK4 sub-steps, equal to the numpy loop to ≤ 1e-9 m / rad; at 1 kHz ≈ 50× real time
         against the numpy loop's 0.2×) with "auto" (the default) when numba is installed,
         else on the numpy path; "numba" demands the compiled loop
-        (:class:`hexadyn.fast.BackendError` if it does not apply), "numpy" the plain loop.
+        (:class:`hexadyn.dynamics.compiled.BackendError` if it does not apply), "numpy" the plain loop.
         Measurement noise, plain callables and continuous runs always take the numpy path
         (noise needs forward kinematics per sample). ``info["backend"]`` says which ran.
 
@@ -491,14 +491,14 @@ def track(
 
     use_fast = False
     if backend != "numpy":
-        from ..fast.closed_loop import supports_tracking
+        from hexadyn.control.closed_loop import supports_tracking
 
         use_fast = bool(rate) and not noise and supports_tracking(ctl, plant)
         if backend == "numba" and not use_fast:
             _why_not_compiled(ctl, plant, rate, noise)
     U_raw = None
     if rate and use_fast:
-        from ..fast.closed_loop import sampled_tracking
+        from hexadyn.control.closed_loop import sampled_tracking
 
         p = plant.params
         substeps = max(1, int(np.ceil((1.0 / rate) * (p.Ra / p.La) / 2.0)))
@@ -569,7 +569,7 @@ def track(
 
 def _why_not_compiled(ctl: Any, plant: Any, rate: float | None, noise: float) -> None:
     """Raise BackendError saying why ``backend="numba"`` cannot run this loop compiled."""
-    from ..fast.model import BackendError, _kernels, supports
+    from hexadyn.dynamics.compiled import BackendError, _kernels, supports
 
     if not rate:
         raise BackendError("the compiled closed loop is sampled: give rate (Hz) or backend='auto'")
@@ -583,7 +583,7 @@ def _why_not_compiled(ctl: Any, plant: Any, rate: float | None, noise: float) ->
             f"no compiled kernel for controller {type(ctl).__name__}; compiled: "
             "ComputedTorque, JointPD, LQR ('ctc', 'pd', 'lqr'); use backend='numpy'"
         )
-    from ..fast.closed_loop import _unwrap
+    from hexadyn.control.closed_loop import _unwrap
 
     for what, m in (("controller model", ctl.model), ("plant", plant)):
         if not supports(_unwrap(m)):

@@ -25,7 +25,7 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..errors import HexadynError, ParameterError, SimulationError
+from hexadyn.errors import HexadynError, ParameterError, SimulationError
 
 
 # --------------------------------------------------------------------------- gains
@@ -408,7 +408,7 @@ class TrackingResult:
 
     def to_csv(self, path: str | Path) -> None:
         """Columns t, <label>, <label>_des, e_<label> per coordinate, then the inputs."""
-        from ..cli.common import write_csv
+        from hexadyn.cli.common import write_csv
 
         header = ["t"]
         header += list(self.labels)

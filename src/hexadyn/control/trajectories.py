@@ -24,9 +24,9 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..errors import ConfigError, ParameterError, WorkspaceError
-from ..pose import Pose
-from ..rotations import matrix_from_angles
+from hexadyn.errors import ConfigError, ParameterError, WorkspaceError
+from hexadyn.pose import Pose
+from hexadyn.rotations import matrix_from_angles
 
 LABELS = ("x", "y", "z", "gamma", "beta", "alpha")
 UNITS = ("m", "m", "m", "rad", "rad", "rad")
@@ -254,7 +254,7 @@ class Sampled(Trajectory):
     @classmethod
     def from_csv(cls, path: str | Path, columns: Sequence[str] = ("t",) + LABELS) -> Sampled:
         """Read columns t, x, y, z, gamma, beta, alpha (header row required)."""
-        from ..cli.common import read_csv_columns
+        from hexadyn.cli.common import read_csv_columns
 
         try:
             a = read_csv_columns(str(path), list(columns))
@@ -322,7 +322,7 @@ def describe_violation(platform, pose: Pose) -> str:
     first = v[0]
     word = "drive" if getattr(platform.legs, "kind", "") == "pss" else "leg"
     if first.kind == "unreachable" and word == "drive":
-        from .. import kinematics as kin
+        from hexadyn.kinematics import ik as kin
 
         st = kin.leg_state(
             platform.legs,

@@ -1,15 +1,15 @@
 """The papers' dynamic model (spec yildiz-model.md §3–§5): bond-graph bookkeeping, leg
 inertia models, DC motors, :class:`BondGraphModel` and its linearisations."""
 
-from .bondgraph import (
+from hexadyn.dynamics.leg_inertia import LegInertiaModel, PaperLegs
+from hexadyn.dynamics.leg_motion import (
     LegKinematics,
     inertia_matrix,
     inertial_velocity_matrix,
     inertial_velocity_matrix_rate,
     leg_kinematics,
 )
-from .leg_inertia import LegInertiaModel, PaperLegs
-from .model import (
+from hexadyn.dynamics.model import (
     CURRENT,
     INPUT_NAMES,
     N_STATE,
@@ -24,7 +24,7 @@ from .model import (
     InverseDynamics,
     Power,
 )
-from .params import ModelParams
+from hexadyn.dynamics.params import ModelParams
 
 __all__ = [
     "CURRENT",

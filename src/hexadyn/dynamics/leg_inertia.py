@@ -15,7 +15,7 @@ leg; a new model should run the same checks):
 * ``gravity`` is −∂V/∂(pose) mapped on the twist, V = ``potential_energy`` (one potential);
 * ``kinetic_energy`` equals ½ vᵀ Ĩ_legs v.
 
-Every method receives one :class:`~hexadyn.dynamics.bondgraph.LegKinematics` bundle (poses,
+Every method receives one :class:`~hexadyn.dynamics.leg_motion.LegKinematics` bundle (poses,
 K^L, K^θ and, where a twist is needed, Ṡ, L̇, θ̇), may get leading batch axes and complex
 arrays (complex-step linearisation: write methods with analytic operations only).
 
@@ -31,8 +31,8 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import ParameterError
-from .bondgraph import LegKinematics, transpose_times
+from hexadyn.dynamics.leg_motion import LegKinematics, transpose_times
+from hexadyn.errors import ParameterError
 
 Array = NDArray
 

@@ -19,9 +19,18 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import bondgraph as bg
-from .model import CURRENT, N_INPUT, N_STATE, POS, QUAT, TWIST, BondGraphModel, _vector
-from .motors import current_rate
+from hexadyn.dynamics import leg_motion as bg
+from hexadyn.dynamics.model import (
+    CURRENT,
+    N_INPUT,
+    N_STATE,
+    POS,
+    QUAT,
+    TWIST,
+    BondGraphModel,
+    _vector,
+)
+from hexadyn.dynamics.motors import current_rate
 
 #: complex-step size
 H_CS = 1e-30

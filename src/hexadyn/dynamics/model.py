@@ -32,15 +32,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..errors import GeometryError, ParameterError, SingularityError, StateError
-from ..geometry import Platform
-from ..kinematics import SINGULAR_CONDITION, singularity_measures
-from ..legs import UPSLegs
-from ..pose import Pose
-from . import bondgraph as bg
-from .leg_inertia import LegInertiaModel, PaperLegs
-from .motors import current_rate, steady_voltage
-from .params import PARAM_NAMES, ModelParams
+from hexadyn.dynamics import leg_motion as bg
+from hexadyn.dynamics.leg_inertia import LegInertiaModel, PaperLegs
+from hexadyn.dynamics.motors import current_rate, steady_voltage
+from hexadyn.dynamics.params import PARAM_NAMES, ModelParams
+from hexadyn.errors import GeometryError, ParameterError, SingularityError, StateError
+from hexadyn.geometry.platform import Platform
+from hexadyn.kinematics.ik import SINGULAR_CONDITION, singularity_measures
+from hexadyn.legs import UPSLegs
+from hexadyn.pose import Pose
 
 #: slices of the 19-entry state
 POS = slice(0, 3)
@@ -208,7 +208,7 @@ class BondGraphModel:
         except ParameterError as exc:  # name the platform (which file/preset lacks what)
             raise ParameterError(f"platform {platform.name!r}: {exc}") from exc
         if legs is None and "two_body_legs" in platform.params:  # issue 8: file picks the legs
-            from .two_body import TwoBodyLegs
+            from hexadyn.dynamics.two_body import TwoBodyLegs
 
             legs = TwoBodyLegs.from_table(platform.params["two_body_legs"])
         self._init(platform, params, legs)
@@ -325,7 +325,7 @@ class BondGraphModel:
         return pose.position, pose.rotation
 
     def leg_kinematics(self, pose: Pose, twist: ArrayLike | None = None) -> bg.LegKinematics:
-        """The :class:`~hexadyn.dynamics.bondgraph.LegKinematics` bundle at a pose (batched
+        """The :class:`~hexadyn.dynamics.leg_motion.LegKinematics` bundle at a pose (batched
         poses allowed when ``twist`` is None)."""
         pos, R = self._pose(pose)
         v = None if twist is None else _vector("twist", twist, 6)
@@ -499,7 +499,7 @@ class BondGraphModel:
         Raises
         ------
         SingularityError
-            cond(K^L) ≥ hexadyn.kinematics.SINGULAR_CONDITION.
+            cond(K^L) ≥ hexadyn.kinematics.ik.SINGULAR_CONDITION.
         """
         return self.inverse_dynamics_full(pose, twist, accel).forces
 
@@ -634,24 +634,24 @@ class BondGraphModel:
     # ------------------------------------------------------------------ linearisation
     def state_matrix(self, pose: Pose) -> NDArray[np.float64]:
         """The papers' Φ (12, 12) over [ω, ṫ, i] at rest at ``pose`` ([Y12] eq. 52, spec §5)."""
-        from .linearize import state_matrix
+        from hexadyn.dynamics.linearize import state_matrix
 
         return state_matrix(self, pose)
 
     def input_matrix(self, pose: Pose | None = None) -> NDArray[np.float64]:
         """The voltage input matrix (12, 6) = [0; E₆/La] of Φ (spec §5)."""
-        from .linearize import input_matrix
+        from hexadyn.dynamics.linearize import input_matrix
 
         return input_matrix(self, pose)
 
     def linearize(self, x: ArrayLike, u: ArrayLike) -> tuple[NDArray, NDArray]:
         """Full linearisation (A (18, 18), B (18, 6)) over [δt, δφ, ω, ṫ, i] (spec §5)."""
-        from .linearize import linearize
+        from hexadyn.dynamics.linearize import linearize
 
         return linearize(self, x, u)
 
     def jacobian(self, t: float, x: ArrayLike, u: ArrayLike) -> NDArray[np.float64]:
         """∂rhs/∂x (19, 19) at (x, u), exact (complex step); for stiff integrators."""
-        from .linearize import jacobian
+        from hexadyn.dynamics.linearize import jacobian
 
         return jacobian(self, x, u)

@@ -2,7 +2,7 @@
 
 The parameters live apart from the state (style.md "parameters apart from state"). A
 :class:`ModelParams` is built from the ``[model]`` table of a preset or geometry file
-(:data:`hexadyn.files.MODEL_KEYS`) and checked against the valid ranges of errata.md
+(:data:`hexadyn.geometry.files.MODEL_KEYS`) and checked against the valid ranges of errata.md
 ("The papers' dynamic model"):
 
 * m_p, La, Ra, Kt > 0;
@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import ParameterError
+from hexadyn.errors import ParameterError
 
 #: the field names of :class:`ModelParams`, in the order of spec §3.6
 PARAM_NAMES: tuple[str, ...] = (

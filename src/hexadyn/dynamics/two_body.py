@@ -50,10 +50,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._two_body_keys import PARAMETER_NAMES as _PARAMETER_NAMES
-from .._two_body_keys import TOML_KINDS
-from ..errors import ParameterError, SingularityError
-from .bondgraph import LegKinematics, cross, dot, skew
+from hexadyn.dynamics.leg_motion import LegKinematics, cross, dot, skew
+from hexadyn.errors import ParameterError, SingularityError
+from hexadyn.parameters import PARAMETER_NAMES as _PARAMETER_NAMES
+from hexadyn.parameters import TOML_KINDS
 
 Array = NDArray
 
@@ -61,7 +61,7 @@ Array = NDArray
 def _kernels():
     """The numba kernels module, or None without numba."""
     try:
-        from . import _two_body_kernels as k
+        from hexadyn.dynamics import two_body_kernels as k
     except ImportError:
         return None
     return k
@@ -72,7 +72,7 @@ def _kernels():
 SPIN_SINGULAR = 1e-6
 
 #: the keyword names of :class:`TwoBodyLegs` that take a scalar or six values (SI); defined
-#: in hexadyn._two_body_keys, which hexadyn.files reads too
+#: in hexadyn.parameters, which hexadyn.geometry.files reads too
 PARAMETER_NAMES: tuple[str, ...] = _PARAMETER_NAMES
 
 _UNITS = {
@@ -181,7 +181,7 @@ class TwoBodyLegs:
         Optional body lengths, m (> 0); when given, the COM distances must lie in
         [0, length] (errata "Two-body legs").
     backend : {"auto", "numpy", "numba"}
-        "auto": compiled kernels (:mod:`hexadyn.dynamics._two_body_kernels`) for single real
+        "auto": compiled kernels (:mod:`hexadyn.dynamics.two_body_kernels`) for single real
         states when numba imports, numpy otherwise (batches, the complex step); "numpy":
         always the numpy formulas (the reference); "numba": require numba.
 
@@ -668,7 +668,7 @@ class CompiledForwardDynamics:
     The leg kinematics, the legs' and the platform's inertia, bias and gravity, the friction
     (R_L on L̇, R_θ on θ̇), the K^L singularity test and the Cholesky solve of
     :meth:`hexadyn.BondGraphModel.forward_dynamics` for one state, compiled
-    (:func:`hexadyn.dynamics._two_body_kernels.forward_dynamics`); the same results to
+    (:func:`hexadyn.dynamics.two_body_kernels.forward_dynamics`); the same results to
     round-off (tests/test_two_body_fast.py). Parameters are copied at construction.
 
     Parameters
@@ -692,7 +692,7 @@ class CompiledForwardDynamics:
     """
 
     def __init__(self, model) -> None:
-        from .model import SINGULAR_HADAMARD
+        from hexadyn.dynamics.model import SINGULAR_HADAMARD
 
         K = _kernels()
         if K is None:

@@ -11,8 +11,8 @@ coordinates ρ_i and to the *velocity-gradient vector* a_i with ρ̇_i = a_i · 
   length c (liu321.md §2–§3): ρ_i = Δl_i, a_i = u_i / (u_i · e_i).
 """
 
-from .pss import PSSLegs
-from .ups import UPSLegs
+from hexadyn.legs.pss import PSSLegs
+from hexadyn.legs.ups import UPSLegs
 
 LegSet = UPSLegs | PSSLegs
 

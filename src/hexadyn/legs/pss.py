@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..errors import GeometryError
+from hexadyn.errors import GeometryError
 
 
 @dataclass(frozen=True, eq=False)

@@ -1,0 +1,534 @@
+"""Cross-checks of a dynamic model: :func:`verify` and the MuJoCo rigid solve (issue 8).
+
+:func:`verify` runs, for one platform (preset or file), the residuals of spec
+two-body-leg.md "Checks an implementation should pass", each with what it compares and a
+bound:
+
+============================  ==========================================================
+power balance (run)           ΔE_stored − E_in + E_diss along a short voltage run of the
+                              file's model (energies integrated as extra ODE states)
+paper vs two-body, m = 0      the papers' leg (m_u = I_b = m_g = 0) against two-body legs
+                              with zero masses and inertias: forward dynamics
+two-body vs MuJoCo (rigid)    forward dynamics against a rigid KKT solve from MuJoCo's
+                              mass matrix (mj_fullM), bias forces (qfrc_bias), equality
+                              Jacobian (efc_J) and J̇q̇ (site accelerations at q̈ = 0)
+two-body vs mj_forward        the same against plain mj_forward (soft constraints; scale)
+loop closure                  the exported loops at the states set in MuJoCo (efc_pos,
+                              J q̇); zero by construction in hexadyn's model
+============================  ==========================================================
+
+MuJoCo's free joint uses qvel = [ṫ (world), ω (body frame)]; hexadyn's twist is
+[ω (base frame), ṫ]. :func:`mujoco_state` maps one to the other and completes the legs'
+joint positions from the leg directions and their rates from MuJoCo's own constraint
+Jacobian, so that hexadyn's leg-spin formula is not used to set MuJoCo's state.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hexadyn.errors import ParameterError, SimulationError
+from hexadyn.pose import Pose
+
+__all__ = [
+    "Residual",
+    "VerifyReport",
+    "MujocoMechanism",
+    "generic_two_body_legs",
+    "random_states",
+    "verify",
+]
+
+
+def _require_mujoco():
+    try:
+        import mujoco
+    except ImportError as exc:  # pragma: no cover - depends on the environment
+        raise ParameterError(
+            "this check needs the optional dependency mujoco: pip install mujoco "
+            "(or pip install 'hexadyn[mujoco]')"
+        ) from exc
+    return mujoco
+
+
+# ---------------------------------------------------------------------- results
+@dataclass(frozen=True)
+class Residual:
+    """One row of a verification: a residual, what it compares, and its bound.
+
+    ``value`` is None for a skipped check (``note`` says why).
+    """
+
+    name: str
+    compares: str
+    value: float | None
+    bound: float
+    note: str = ""
+
+    @property
+    def passed(self) -> bool:
+        """True when skipped or ``value <= bound``."""
+        return self.value is None or (np.isfinite(self.value) and self.value <= self.bound)
+
+
+@dataclass
+class VerifyReport:
+    """The rows of :func:`verify` and a header line (platform, legs, sample size)."""
+
+    header: str
+    rows: list[Residual] = field(default_factory=list)
+
+    @property
+    def passed(self) -> bool:
+        """Whether every residual is within its bound."""
+        return all(r.passed for r in self.rows)
+
+    def table(self) -> str:
+        """A plain-text table, one row per residual."""
+        w0 = max(len(r.name) for r in self.rows)
+        w1 = max(len(r.compares) for r in self.rows)
+        lines = [self.header, ""]
+        lines.append(f"{'check':<{w0}}  {'residual':>10}  {'bound':>8}  {'ok':<4}  compares")
+        lines.append("-" * (w0 + w1 + 32))
+        for r in self.rows:
+            val = "skipped" if r.value is None else f"{r.value:.3e}"
+            ok = "ok" if r.passed else "FAIL"
+            lines.append(f"{r.name:<{w0}}  {val:>10}  {r.bound:>8.1e}  {ok:<4}  {r.compares}")
+            if r.note:
+                lines.append(f"{'':<{w0}}  {'':>10}  {'':>8}  {'':<4}  ({r.note})")
+        lines.append("")
+        lines.append("all residuals within bounds" if self.passed else "SOME RESIDUALS FAIL")
+        return "\n".join(lines)
+
+
+# ---------------------------------------------------------------------- states
+def generic_two_body_legs(platform):
+    """Generic two-body test legs for a platform with the papers' legs (documented guess).
+
+    Scaled to the home leg length L_h: cylinder 0.40 kg, length 0.7 L_h, COM at 0.3 L_h
+    from the base joint, radius 25 mm; piston 0.15 kg, length 0.6 L_h, COM at 0.3 L_h
+    from the platform joint, radius 8 mm (uniform solid cylinders).
+    """
+    from hexadyn.dynamics.two_body import TwoBodyLegs
+
+    home = _home(platform)
+    a = home.position + np.asarray(platform.platform_points) @ home.rotation.T
+    Lh = float(np.mean(np.linalg.norm(a - platform.base_points, axis=1)))
+    mc, lc, rc = 0.40, 0.7 * Lh, 0.025
+    mp, lp, rp = 0.15, 0.6 * Lh, 0.008
+    return TwoBodyLegs(
+        cyl_mass=mc,
+        cyl_com=0.3 * Lh,
+        cyl_inertia_perp=mc * (3 * rc**2 + lc**2) / 12,
+        cyl_inertia_axial=mc * rc**2 / 2,
+        pis_mass=mp,
+        pis_com=0.3 * Lh,
+        pis_inertia_perp=mp * (3 * rp**2 + lp**2) / 12,
+        pis_inertia_axial=mp * rp**2 / 2,
+        cyl_length=lc,
+        pis_length=lp,
+    )
+
+
+def _home(platform) -> Pose:
+    if platform.home is None:
+        raise ParameterError(
+            "verification samples states about the home pose; the platform has none"
+        )
+    return platform.home
+
+
+def random_states(
+    platform, n: int, *, seed: int = 0, twist_scale: float = 1.0
+) -> list[tuple[Pose, NDArray, NDArray]]:
+    """``n`` random (pose, twist (6,), leg forces (6,) N) in the workspace about home.
+
+    Poses: home + up to ±15 mm and ±5° (kept if inside the workspace); twists: normal with
+    ω ~ 0.5·scale rad/s, ṫ ~ 0.05·scale m/s per axis; forces: normal, 5 N.
+    """
+    rng = np.random.default_rng(seed)
+    home = _home(platform)
+    out = []
+    tries = 0
+    while len(out) < n:
+        tries += 1
+        if tries > 100 * n:
+            raise ParameterError("could not sample workspace poses about home")
+        dp = rng.uniform(-0.015, 0.015, 3)
+        da = rng.uniform(-np.radians(5), np.radians(5), 3)
+        R = Pose.from_angles(np.zeros(3), da).rotation @ home.rotation
+        pose = Pose.from_matrix(home.position + dp, R)
+        if not bool(platform.in_workspace(pose)):
+            continue
+        tw = np.r_[rng.normal(0, 0.5, 3), rng.normal(0, 0.05, 3)] * twist_scale
+        F = rng.normal(0, 5.0, 6)
+        out.append((pose, tw, F))
+    return out
+
+
+# ---------------------------------------------------------------------- MuJoCo
+class MujocoMechanism:
+    """The exported MJCF of a two-body model loaded in MuJoCo, with state mapping and the
+    rigid (KKT) solve.
+
+    Parameters
+    ----------
+    model : hexadyn.BondGraphModel with TwoBodyLegs
+    """
+
+    def __init__(self, model) -> None:
+        from hexadyn.dynamics.mjcf import leg_joint_names, to_mjcf
+
+        mj = _require_mujoco()
+        self.mujoco = mj
+        self.model = model
+        self.xml = to_mjcf(model)
+        self.m = mj.MjModel.from_xml_string(self.xml)
+        self.m.opt.jacobian = mj.mjtJacobian.mjJAC_DENSE
+        self.d = mj.MjData(self.m)
+        m = self.m
+        jid = mj.mj_name2id(m, mj.mjtObj.mjOBJ_BODY, "platform")
+        self._plat_body = jid
+        fj = m.body_jntadr[jid]
+        self._free_q = int(m.jnt_qposadr[fj])
+        self._free_v = int(m.jnt_dofadr[fj])
+        self._leg_q = np.zeros((6, 3), dtype=int)
+        self._leg_v = np.zeros((6, 3), dtype=int)
+        for k in range(6):
+            for j, nm in enumerate(leg_joint_names(k)):
+                i = mj.mj_name2id(m, mj.mjtObj.mjOBJ_JOINT, nm)
+                self._leg_q[k, j] = m.jnt_qposadr[i]
+                self._leg_v[k, j] = m.jnt_dofadr[i]
+        self._site_a = [mj.mj_name2id(m, mj.mjtObj.mjOBJ_SITE, f"a{k + 1}") for k in range(6)]
+        self._site_p = [mj.mj_name2id(m, mj.mjtObj.mjOBJ_SITE, f"p{k + 1}") for k in range(6)]
+        plat = model.platform
+        home = plat.home
+        a = home.position + plat.platform_points @ home.rotation.T
+        lvec = a - plat.base_points
+        self._Lh = np.linalg.norm(lvec, axis=1)
+        self._uh = lvec / self._Lh[:, None]
+        self._e1 = np.array(model.legs.ujoint_axis)
+        e2 = np.cross(self._uh, self._e1)
+        self._e2 = e2 / np.linalg.norm(e2, axis=1)[:, None]
+        self._e3 = np.cross(self._e1, self._e2)
+
+    def _hinge_angles(self, u: NDArray) -> tuple[NDArray, NDArray]:
+        """Universal-joint angles (θ₁, θ₂) (6,) that turn u_home into u (6, 3).
+
+        R(e₁, θ₁) R(e₂, θ₂) u_h = u with u_h = cos ψ e₁ + sin ψ e₃ gives
+        u = cos(ψ − θ₂) e₁ + sin(ψ − θ₂)(cos θ₁ e₃ − sin θ₁ e₂).
+        """
+        u1 = np.sum(u * self._e1, axis=1)
+        u2 = np.sum(u * self._e2, axis=1)
+        u3 = np.sum(u * self._e3, axis=1)
+        psi = np.arctan2(np.sum(self._uh * self._e3, 1), np.sum(self._uh * self._e1, 1))
+        th1 = np.arctan2(-u2, u3)
+        th2 = psi - np.arctan2(np.hypot(u2, u3), u1)
+        return th1, th2
+
+    def set_state(self, pose: Pose, twist: NDArray, forces: NDArray) -> None:
+        """Set qpos, qvel (legs completed through efc_J) and ctrl; runs mj_forward."""
+        mj, m, d = self.mujoco, self.m, self.d
+        plat = self.model.platform
+        a = pose.position + plat.platform_points @ pose.rotation.T
+        lvec = a - plat.base_points
+        L = np.linalg.norm(lvec, axis=1)
+        u = lvec / L[:, None]
+        th1, th2 = self._hinge_angles(u)
+        d.qpos[:] = 0.0
+        d.qpos[self._free_q : self._free_q + 3] = pose.position
+        d.qpos[self._free_q + 3 : self._free_q + 7] = pose.quaternion(scalar_first=True)
+        d.qpos[self._leg_q[:, 0]] = th1
+        d.qpos[self._leg_q[:, 1]] = th2
+        d.qpos[self._leg_q[:, 2]] = L - self._Lh
+        d.qvel[:] = 0.0
+        d.ctrl[:] = forces
+        mj.mj_forward(m, d)
+        J = self._eq_jacobian()
+        fv = np.arange(self._free_v, self._free_v + 6)
+        qv_free = np.r_[twist[3:], pose.rotation.T @ twist[:3]]
+        legv = self._leg_v.ravel()
+        rhs = -J[:, fv] @ qv_free
+        d.qvel[fv] = qv_free
+        d.qvel[legv] = np.linalg.solve(J[:, legv], rhs)
+        mj.mj_forward(m, d)
+
+    def _eq_rows(self) -> NDArray:
+        d = self.d
+        rows = np.flatnonzero(d.efc_type[: d.nefc] == self.mujoco.mjtConstraint.mjCNSTR_EQUALITY)
+        return rows
+
+    def _eq_jacobian(self) -> NDArray:
+        d, m = self.d, self.m
+        rows = self._eq_rows()
+        return np.array(d.efc_J[: d.nefc * m.nv]).reshape(d.nefc, m.nv)[rows]
+
+    def closure(self) -> tuple[float, float]:
+        """(max |efc_pos| (m), max |J q̇| (m/s)) over the loops at the current state."""
+        rows = self._eq_rows()
+        J = self._eq_jacobian()
+        return float(np.max(np.abs(self.d.efc_pos[rows]))), float(np.max(np.abs(J @ self.d.qvel)))
+
+    def _jdot_qdot(self, J: NDArray) -> NDArray:
+        """J̇ q̇ (18,): anchor accelerations at q̈ = 0 (site1 − site2, sign matched to efc_J)."""
+        mj, m, d = self.mujoco, self.m, self.d
+        qacc = d.qacc.copy()
+        d.qacc[:] = 0.0
+        mj.mj_rnePostConstraint(m, d)  # cacc from q̈ = 0: the velocity-product accelerations
+        out = np.zeros(18)
+        jp1 = np.zeros((3, m.nv))
+        jp2 = np.zeros((3, m.nv))
+        res = np.zeros(6)
+        for k in range(6):
+            acc = []
+            for s in (self._site_a[k], self._site_p[k]):
+                mj.mj_objectAcceleration(m, d, mj.mjtObj.mjOBJ_SITE, s, res, 0)
+                acc.append(res[3:].copy())
+            mj.mj_jacSite(m, d, jp1, None, self._site_a[k])
+            mj.mj_jacSite(m, d, jp2, None, self._site_p[k])
+            Jk = J[3 * k : 3 * k + 3]
+            sign = 1.0 if np.abs(Jk - (jp1 - jp2)).max() <= np.abs(Jk + (jp1 - jp2)).max() else -1.0
+            out[3 * k : 3 * k + 3] = sign * (acc[0] - acc[1])
+        d.qacc[:] = qacc
+        return out
+
+    def accelerations(self) -> tuple[NDArray, NDArray]:
+        """(rigid, soft) twist rates [ω̇, ẗ] (6,) at the current state (after set_state).
+
+        rigid: [M Jᵀ; J 0][q̈; −λ] = [qfrc_actuator + qfrc_passive − qfrc_bias; −J̇q̇];
+        soft: MuJoCo's own mj_forward q̈.
+        """
+        mj, m, d = self.mujoco, self.m, self.d
+        nv = m.nv
+        M = np.zeros((nv, nv))
+        try:  # MuJoCo >= 3.3: mj_fullM(m, d, dst); before: mj_fullM(m, dst, d.qM)
+            mj.mj_fullM(m, d, M)
+        except TypeError:
+            mj.mj_fullM(m, M, d.qM)
+        J = self._eq_jacobian()
+        tau = d.qfrc_actuator + d.qfrc_passive - d.qfrc_bias
+        jd = self._jdot_qdot(J)
+        nc = J.shape[0]
+        K = np.zeros((nv + nc, nv + nc))
+        K[:nv, :nv] = M
+        K[:nv, nv:] = J.T
+        K[nv:, :nv] = J
+        sol = np.linalg.solve(K, np.r_[tau, -jd])
+        return self._twist_rate(sol[:nv]), self._twist_rate(np.array(d.qacc))
+
+    def _twist_rate(self, qacc: NDArray) -> NDArray:
+        R = np.array(self.d.xmat[self._plat_body]).reshape(3, 3)
+        fv = self._free_v
+        return np.r_[R @ qacc[fv + 3 : fv + 6], qacc[fv : fv + 3]]
+
+    def body_velocities(self, body: str) -> tuple[NDArray, NDArray]:
+        """(angular velocities, COM velocities) (6, 3) of the bodies ``cyl`` or ``pis`` 1..6,
+        rad/s and m/s, world frame (MuJoCo's mj_objectVelocity at the body COM)."""
+        mj, m, d = self.mujoco, self.m, self.d
+        w = np.zeros((6, 3))
+        v = np.zeros((6, 3))
+        res = np.zeros(6)
+        for k in range(6):
+            b = mj.mj_name2id(m, mj.mjtObj.mjOBJ_BODY, f"{body}{k + 1}")
+            mj.mj_objectVelocity(m, d, mj.mjtObj.mjOBJ_BODY, b, res, 0)
+            w[k], v[k] = res[:3], res[3:]
+        return w, v
+
+    def leg_angular_velocities(self) -> NDArray:
+        """Cylinder angular velocities (6, 3), rad/s, world frame (MuJoCo's)."""
+        return self.body_velocities("cyl")[0]
+
+
+def _rel(a: NDArray, b: NDArray) -> float:
+    return float(np.max(np.abs(a - b)) / max(np.max(np.abs(b)), 1e-300))
+
+
+def compare_with_mujoco(model, states) -> dict[str, float]:
+    """Max relative residuals of ``model.forward_dynamics`` against MuJoCo on ``states``.
+
+    Returns keys ``rigid``, ``soft`` (relative, max over states of max|Δ|/max|ref|),
+    ``closure_pos`` (m), ``closure_vel`` (m/s).
+    """
+    mech = MujocoMechanism(model)
+    rig = soft = cp = cv = 0.0
+    for pose, tw, F in states:
+        mech.set_state(pose, tw, F)
+        a_r, a_s = mech.accelerations()
+        a = model.forward_dynamics(pose, tw, F)
+        rig = max(rig, _rel(a, a_r))
+        soft = max(soft, _rel(a, a_s))
+        p, v = mech.closure()
+        cp, cv = max(cp, p), max(cv, v)
+    return {"rigid": rig, "soft": soft, "closure_pos": cp, "closure_vel": cv}
+
+
+# ---------------------------------------------------------------------- power balance
+def power_balance_run(model, *, duration: float = 0.3, amplitude: float = 0.2) -> float:
+    """Relative energy residual |ΔE_stored − E_in + E_diss| / max(E_in, E_diss, |ΔE|) of a run
+    with V_i = V_hold,i + amplitude·sin(2πt + i) V (errata "Power-balance test conditions"),
+    energies integrated as two extra ODE states (LSODA, rtol 1e-10)."""
+    from scipy.integrate import solve_ivp
+
+    from hexadyn.dynamics.model import N_STATE
+
+    home = _home(model.platform)
+    Vh = model.holding_voltages(home)
+    x0 = model.state(home)
+    ph = np.arange(6, dtype=float)
+
+    def volts(t):
+        return Vh + amplitude * np.sin(2 * np.pi * t + ph)
+
+    def f(t, y):
+        x = y[:N_STATE]
+        u = volts(t)
+        pw = model.power(x, u)
+        return np.r_[model.rhs(t, x, u), pw.input, pw.dissipation]
+
+    # LSODA: the electrical poles near −Ra/La make the run stiff (DOP853 is ~15× slower)
+    sol = solve_ivp(f, (0.0, duration), np.r_[x0, 0.0, 0.0], method="LSODA", rtol=1e-10, atol=1e-12)
+    if not sol.success:
+        raise SimulationError(f"power-balance run failed: {sol.message}")
+    xe = sol.y[:N_STATE, -1]
+    dE = model.energy(xe).total - model.energy(x0).total
+    Ein, Ed = sol.y[N_STATE, -1], sol.y[N_STATE + 1, -1]
+    return float(abs(dE - Ein + Ed) / max(abs(Ein), abs(Ed), abs(dE)))
+
+
+def free_motion_drift(model, *, duration: float = 0.5, seed: int = 0) -> float:
+    """Relative energy drift max_t |E(t) − E(0)| / E(0) of free motion: g = 0, F = 0, no
+    friction, a random initial twist from home (errata "Two-body legs"), DOP853 at rtol 1e-12.
+    """
+    from scipy.integrate import solve_ivp
+
+    m0 = model.with_params(g=0.0, R_L=0.0, R_theta=0.0)
+    rng = np.random.default_rng(seed)
+    v0 = np.r_[rng.normal(0, 0.15, 3), rng.normal(0, 0.015, 3)]
+    x0 = m0.state(_home(model.platform), v0, np.zeros(6))
+    F = np.zeros(6)
+    sol = solve_ivp(
+        lambda t, x: m0.rhs_force(t, x, F),
+        (0.0, duration),
+        x0,
+        method="DOP853",
+        rtol=1e-12,
+        atol=1e-14,
+        t_eval=np.linspace(0.0, duration, 11),
+    )
+    if not sol.success:
+        raise SimulationError(f"free-motion run failed: {sol.message}")
+    E0 = m0.energy(x0).total
+    return float(max(abs(m0.energy(x).total - E0) for x in sol.y.T) / E0)
+
+
+# ---------------------------------------------------------------------- verify
+def verify(
+    platform,
+    *,
+    n_states: int = 50,
+    seed: int = 0,
+    duration: float = 0.3,
+    use_mujoco: bool = True,
+) -> VerifyReport:
+    """Run the cross-checks for ``platform`` (a :class:`~hexadyn.Platform`) and return the rows.
+
+    The model is ``BondGraphModel(platform)`` (the file's legs). The MuJoCo rows use the
+    file's two-body legs, or :func:`generic_two_body_legs` where the file has the papers'
+    legs, with R_θ = 0 (MuJoCo's hinge damping is not the model's R_θ; R_L maps exactly).
+    """
+    from hexadyn.dynamics.leg_inertia import PaperLegs
+    from hexadyn.dynamics.model import BondGraphModel
+    from hexadyn.dynamics.two_body import TwoBodyLegs
+
+    model = BondGraphModel(platform)
+    states = random_states(platform, n_states, seed=seed)
+    file_two_body = isinstance(model.legs, TwoBodyLegs)
+    legs_desc = repr(model.legs) if file_two_body else "the papers' legs"
+    report = VerifyReport(
+        f"hexadyn verify: {platform.name} (legs: {legs_desc}); {n_states} random workspace "
+        f"states, seed {seed}"
+    )
+    rows = report.rows
+    # 1. power balance along a run
+    rows.append(
+        Residual(
+            "power balance (run)",
+            f"|dE_stored - E_in + E_diss| / max(...) over a {duration:g} s voltage run "
+            "(V_hold + 0.2 sin(2 pi t + i) V)",
+            power_balance_run(model, duration=duration),
+            1e-7,
+        )
+    )
+    rows.append(
+        Residual(
+            "energy drift (free)",
+            "max |E(t) - E(0)| / E(0), 0.5 s from home with a random twist, g = 0, F = 0, "
+            "no friction",
+            free_motion_drift(model, seed=seed),
+            1e-9,
+        )
+    )
+    # 2. papers' leg vs two-body with zero masses
+    c_g = model.params.c_g
+    paper0 = model.with_legs(PaperLegs(0.0, 0.0, 0.0, c_g))
+    tb = model.legs if file_two_body else generic_two_body_legs(platform)
+    two0 = model.with_legs(tb.with_masses_scaled(0.0))
+    r0 = 0.0
+    for pose, tw, F in states:
+        r0 = max(r0, _rel(two0.forward_dynamics(pose, tw, F), paper0.forward_dynamics(pose, tw, F)))
+    rows.append(
+        Residual(
+            "paper vs two-body, m = 0",
+            "forward dynamics, papers' leg (m_u = I_b = m_g = 0) vs two-body legs with zero "
+            "masses/inertias (max rel.)",
+            r0,
+            1e-12,
+        )
+    )
+    # 3.-5. MuJoCo
+    names = (
+        (
+            "two-body vs MuJoCo (rigid)",
+            "forward dynamics vs KKT solve from mj_fullM, qfrc_bias, efc_J, J'q' (max rel.)",
+            "rigid",
+            1e-9,
+        ),
+        (
+            "two-body vs mj_forward",
+            "forward dynamics vs plain mj_forward, soft constraints (max rel.; for scale)",
+            "soft",
+            1e-2,
+        ),
+        (
+            "loop closure (position)",
+            "max |efc_pos| of the six connect loops, m",
+            "closure_pos",
+            1e-12,
+        ),
+        ("loop closure (velocity)", "max |J qvel| of the loops, m/s", "closure_vel", 1e-12),
+    )
+    res = None
+    note = ""
+    if use_mujoco:
+        try:
+            _require_mujoco()
+        except ParameterError:
+            note = "mujoco not installed"
+        else:
+            mj_model = model.with_legs(tb).with_params(R_theta=0.0)
+            try:
+                res = compare_with_mujoco(mj_model, states)
+            except ParameterError as exc:  # legs MuJoCo cannot take (e.g. a massless body)
+                note = f"not exportable to MuJoCo: {exc}"
+            else:
+                if not file_two_body:
+                    note = "generic two-body test legs (the file has the papers' legs)"
+    else:
+        note = "--no-mujoco"
+    for nm, what, key, bound in names:
+        rows.append(Residual(nm, what, None if res is None else res[key], bound, note))
+        note = "" if res is not None else note
+    return report

@@ -1,0 +1,361 @@
+"""TOML geometry files (schema version 1): load, validate every key, build a Platform.
+
+Schema (units in the key names or stated; angles in degrees where a person types them)::
+
+    version = 1                       # required, integer schema version
+    name = "my-rig"                   # optional
+    description = "..."               # optional
+
+    [geometry]                        # required
+    legs = "ups"                      # "ups" (extensible legs, default) or "pss"
+    # either explicit joint points, metres:
+    base_points = [[x, y, z], ...]    # six base joints b_i, base frame
+    platform_points = [[x, y, z], ...]# six platform joints p_i, platform frame (origin at COM)
+    # or the radial description of seed Fig. 1 (spec §3.4):
+    base_radius = 0.175               # m
+    platform_radius = 0.150           # m
+    base_angles_deg = [...]           # six angles Λ_i from x_B, or instead:
+    base_pair_centres_deg = [0, 120, 240]
+    base_pair_chord = 0.040           # m, distance between the two joints of a pair
+    platform_angles_deg = [...]       # six angles λ_i (repeat an angle for a shared joint)
+    #   (or platform_pair_centres_deg + platform_pair_chord)
+    base_z = 0.032                    # m, height of the base joints in {B}
+    platform_z = 0.0                  # m, height of the platform joints in {P}
+    # PSS legs only:
+    axes = [[1, 0, 0], ...]           # drive axes e_i, base frame
+    rod_length = 0.30                 # m, scalar or six values
+
+    [stroke]                          # optional: inclusive actuator range, m
+    min = 0.350                       # scalar or six values
+    max = 0.450
+
+    [home]                            # optional
+    position = [0.0, 0.0, 0.400]      # m
+    angles_deg = [0.0, 0.0, 0.0]      # optional, default zero
+    convention = "xyz"                # "xyz" (default), "paper" or "zyx"
+
+    [limits]                          # optional joint-angle limits, degrees from the joint axis
+    base_joint_deg = 45.0
+    platform_joint_deg = 45.0
+
+    [model]                           # optional dynamic parameters (SI), see BondGraphModel
+    m_p = 1.387                       # keys: see MODEL_KEYS
+
+Unknown, missing or mistyped keys raise :class:`~hexadyn.errors.ConfigError` naming the key.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from hexadyn.errors import ConfigError, HexadynError
+from hexadyn.legs import PSSLegs, UPSLegs
+from hexadyn.parameters import TOML_KINDS as _TWO_BODY_TOML_KINDS
+from hexadyn.pose import Pose
+
+SCHEMA_VERSION = 1
+
+_NUM = (int, float)
+
+#: keys of the optional [model] section and their shape: "scalar", "3" (vector) or "I"
+#: (3 principal values or a 3×3 matrix); ranges are checked on load (params.check_values).
+MODEL_KEYS: dict[str, str] = {
+    "m_p": "scalar",
+    "I_P": "I",
+    "m_u": "scalar",
+    "I_b": "scalar",
+    "m_g": "scalar",
+    "c_g": "scalar",
+    "R_L": "scalar",
+    "R_theta": "scalar",
+    "La": "scalar",
+    "Ra": "scalar",
+    "Kt": "scalar",
+    "g": "scalar",
+}
+
+#: further optional sections other layers may register: name -> {key: kind}; a kind is
+#: "scalar", "scalar6" (scalar or six values), "str", "bool", "I" or "points6"
+EXTRA_SECTIONS: dict[str, dict[str, str]] = {
+    # rigid-platform model of the 3-2-1 PSS platform (hexadyn.dynamics.orthogonal.model, liu321.md §5):
+    # mass M (kg), principal central inertia (kg m², 3 values or 3×3), gravity g (m/s²)
+    "rigid_body": {"mass": "scalar", "inertia": "I", "g": "scalar"},
+    # two-body UPS legs (hexadyn.TwoBodyLegs, spec two-body-leg.md): SI, scalar or six values;
+    # BondGraphModel(platform) then uses these legs instead of the papers' ones
+    # (key list: hexadyn.parameters, shared with TwoBodyLegs.from_table)
+    "two_body_legs": dict(_TWO_BODY_TOML_KINDS),
+}
+
+_TOP = {"version", "name", "description", "geometry", "stroke", "home", "limits", "model"}
+_GEOM = {
+    "legs",
+    "base_points",
+    "platform_points",
+    "base_radius",
+    "platform_radius",
+    "base_angles_deg",
+    "platform_angles_deg",
+    "base_pair_centres_deg",
+    "base_pair_chord",
+    "platform_pair_centres_deg",
+    "platform_pair_chord",
+    "base_z",
+    "platform_z",
+    "axes",
+    "rod_length",
+}
+
+
+def _err(where: str, msg: str) -> ConfigError:
+    return ConfigError(f"{where}: {msg}")
+
+
+def _check_keys(table: Mapping, allowed: set[str], where: str) -> None:
+    for k in table:
+        if k not in allowed:
+            raise _err(where, f"unknown key {k!r} (allowed: {', '.join(sorted(allowed))})")
+
+
+def _number(v: Any, key: str, where: str) -> float:
+    if isinstance(v, bool) or not isinstance(v, _NUM):
+        raise _err(where, f"key {key!r} must be a number, got {type(v).__name__} {v!r}")
+    if not np.isfinite(v):
+        raise _err(where, f"key {key!r} must be finite, got {v!r}")
+    return float(v)
+
+
+def _vector(v: Any, key: str, where: str, n: int | None = None) -> np.ndarray:
+    if not isinstance(v, list):
+        raise _err(where, f"key {key!r} must be a list of numbers, got {type(v).__name__}")
+    vals = [_number(x, f"{key}[{i}]", where) for i, x in enumerate(v)]
+    if n is not None and len(vals) != n:
+        raise _err(where, f"key {key!r} must have {n} entries, got {len(vals)}")
+    return np.array(vals)
+
+
+def _scalar_or_six(v: Any, key: str, where: str) -> np.ndarray | float:
+    if isinstance(v, list):
+        return _vector(v, key, where, 6)
+    return _number(v, key, where)
+
+
+def _points6(v: Any, key: str, where: str) -> np.ndarray:
+    if not isinstance(v, list) or len(v) != 6:
+        raise _err(where, f"key {key!r} must be a list of six [x, y, z] points (m)")
+    return np.array([_vector(row, f"{key}[{i}]", where, 3) for i, row in enumerate(v)])
+
+
+def _matrix_or_diag(v: Any, key: str, where: str) -> np.ndarray:
+    if isinstance(v, list) and v and all(isinstance(r, list) for r in v):
+        if len(v) != 3:
+            raise _err(where, f"key {key!r} must be 3 numbers or a 3×3 matrix")
+        return np.array([_vector(r, f"{key}[{i}]", where, 3) for i, r in enumerate(v)])
+    return np.diag(_vector(v, key, where, 3))
+
+
+def _read_value(kind: str, v: Any, key: str, where: str) -> Any:
+    if kind == "scalar":
+        return _number(v, key, where)
+    if kind == "scalar6":
+        return _scalar_or_six(v, key, where)
+    if kind == "points6":
+        return _points6(v, key, where)
+    if kind == "I":
+        return _matrix_or_diag(v, key, where)
+    if kind == "3":
+        return _vector(v, key, where, 3)
+    if kind == "str":
+        if not isinstance(v, str):
+            raise _err(where, f"key {key!r} must be a string, got {type(v).__name__}")
+        return v
+    if kind == "bool":
+        if not isinstance(v, bool):
+            raise _err(where, f"key {key!r} must be true or false, got {v!r}")
+        return v
+    raise AssertionError(kind)
+
+
+def _angles6(g: Mapping, prefix: str, radius: float, where: str) -> np.ndarray:
+    k_ang, k_cen, k_chd = (
+        f"{prefix}_angles_deg",
+        f"{prefix}_pair_centres_deg",
+        f"{prefix}_pair_chord",
+    )
+    if k_ang in g:
+        if k_cen in g or k_chd in g:
+            raise _err(where, f"give either {k_ang!r} or {k_cen!r} + {k_chd!r}, not both")
+        return np.deg2rad(_vector(g[k_ang], k_ang, where, 6))
+    if k_cen in g and k_chd in g:
+        cen = np.deg2rad(_vector(g[k_cen], k_cen, where, 3))
+        chord = _number(g[k_chd], k_chd, where)
+        if not 0 <= chord < 2 * radius:
+            raise _err(
+                where, f"key {k_chd!r} = {chord} m must be in [0, 2 × radius = {2 * radius}) m"
+            )
+        half = np.arcsin(chord / (2 * radius))
+        return np.ravel(np.c_[cen - half, cen + half])
+    raise _err(where, f"missing key {k_ang!r} (or {k_cen!r} with {k_chd!r})")
+
+
+def platform_from_dict(data: Mapping[str, Any], source: str = "<dict>"):
+    """Build a :class:`~hexadyn.Platform` from a parsed TOML mapping (schema above)."""
+    from hexadyn.geometry.platform import Platform
+
+    allowed_top = _TOP | set(EXTRA_SECTIONS)
+    _check_keys(data, allowed_top, source)
+    if "version" not in data:
+        raise _err(source, "missing key 'version' (schema version, expected 1)")
+    if data["version"] != SCHEMA_VERSION or isinstance(data["version"], bool):
+        raise _err(source, f"key 'version' = {data['version']!r}; this hexadyn reads version 1")
+    name = data.get("name", Path(source).stem)
+    desc = data.get("description", "")
+    for k, v in (("name", name), ("description", desc)):
+        if not isinstance(v, str):
+            raise _err(source, f"key {k!r} must be a string")
+    if "geometry" not in data or not isinstance(data["geometry"], dict):
+        raise _err(source, "missing table [geometry]")
+    g = data["geometry"]
+    where = f"{source} [geometry]"
+    _check_keys(g, _GEOM, where)
+    kind = g.get("legs", "ups")
+    if kind not in ("ups", "pss"):
+        raise _err(where, f"key 'legs' = {kind!r}; expected 'ups' or 'pss'")
+    explicit = "base_points" in g or "platform_points" in g
+    if explicit:
+        for k in ("base_points", "platform_points"):
+            if k not in g:
+                raise _err(where, f"missing key {k!r}")
+        radial = _GEOM - {"legs", "base_points", "platform_points", "axes", "rod_length"}
+        for k in radial:
+            if k in g:
+                raise _err(where, f"key {k!r} cannot be combined with explicit joint points")
+        b = _points6(g["base_points"], "base_points", where)
+        p = _points6(g["platform_points"], "platform_points", where)
+    else:
+        for k in ("base_radius", "platform_radius"):
+            if k not in g:
+                raise _err(where, f"missing key {k!r} (or give base_points/platform_points)")
+        rb = _number(g["base_radius"], "base_radius", where)
+        rp = _number(g["platform_radius"], "platform_radius", where)
+        for k, r in (("base_radius", rb), ("platform_radius", rp)):
+            if r <= 0:
+                raise _err(where, f"key {k!r} = {r} m must be > 0")
+        A = _angles6(g, "base", rb, where)
+        a = _angles6(g, "platform", rp, where)
+        bz = _number(g.get("base_z", 0.0), "base_z", where)
+        pz = _number(g.get("platform_z", 0.0), "platform_z", where)
+        b = np.c_[rb * np.cos(A), rb * np.sin(A), np.full(6, bz)]
+        p = np.c_[rp * np.cos(a), rp * np.sin(a), np.full(6, pz)]
+    if kind == "pss":
+        for k in ("axes", "rod_length"):
+            if k not in g:
+                raise _err(where, f"missing key {k!r} (required for legs = 'pss')")
+        legs = PSSLegs(
+            _points6(g["axes"], "axes", where), _scalar_or_six(g["rod_length"], "rod_length", where)
+        )
+    else:
+        for k in ("axes", "rod_length"):
+            if k in g:
+                raise _err(where, f"key {k!r} is only for legs = 'pss'")
+        legs = UPSLegs()
+
+    stroke = None
+    if "stroke" in data:
+        s = data["stroke"]
+        w = f"{source} [stroke]"
+        if not isinstance(s, dict):
+            raise _err(source, "[stroke] must be a table")
+        _check_keys(s, {"min", "max"}, w)
+        for k in ("min", "max"):
+            if k not in s:
+                raise _err(w, f"missing key {k!r}")
+        lo = np.broadcast_to(_scalar_or_six(s["min"], "min", w), (6,))
+        hi = np.broadcast_to(_scalar_or_six(s["max"], "max", w), (6,))
+        stroke = np.c_[lo, hi]
+
+    home = None
+    if "home" in data:
+        h = data["home"]
+        w = f"{source} [home]"
+        if not isinstance(h, dict):
+            raise _err(source, "[home] must be a table")
+        _check_keys(h, {"position", "angles_deg", "convention"}, w)
+        if "position" not in h:
+            raise _err(w, "missing key 'position'")
+        pos = _vector(h["position"], "position", w, 3)
+        ang = _vector(h.get("angles_deg", [0.0, 0.0, 0.0]), "angles_deg", w, 3)
+        conv = h.get("convention", "xyz")
+        if conv not in ("xyz", "paper", "zyx"):
+            raise _err(w, f"key 'convention' = {conv!r}; expected 'xyz', 'paper' or 'zyx'")
+        home = Pose.from_angles(pos, ang, conv, degrees=True)
+
+    limits = None
+    if "limits" in data:
+        lt = data["limits"]
+        w = f"{source} [limits]"
+        if not isinstance(lt, dict):
+            raise _err(source, "[limits] must be a table")
+        _check_keys(lt, {"base_joint_deg", "platform_joint_deg"}, w)
+        bj = _number(lt.get("base_joint_deg", 180.0), "base_joint_deg", w)
+        pj = _number(lt.get("platform_joint_deg", 180.0), "platform_joint_deg", w)
+        for key, val in (("base_joint_deg", bj), ("platform_joint_deg", pj)):
+            if not val > 0.0:
+                raise _err(w, f"key {key!r} = {val:g} deg must be > 0")
+        limits = np.deg2rad([bj, pj])
+
+    params: dict[str, Any] = {}
+    if "model" in data:
+        m = data["model"]
+        w = f"{source} [model]"
+        if not isinstance(m, dict):
+            raise _err(source, "[model] must be a table")
+        _check_keys(m, set(MODEL_KEYS), w)
+        params["model"] = {k: _read_value(MODEL_KEYS[k], v, k, w) for k, v in m.items()}
+        from hexadyn.dynamics.params import check_values  # lazy: dynamics imports geometry
+
+        try:
+            check_values(params["model"])
+        except HexadynError as exc:
+            raise ConfigError(f"{w}: {exc}") from exc
+    for sec, keys in EXTRA_SECTIONS.items():
+        if sec in data:
+            m = data[sec]
+            w = f"{source} [{sec}]"
+            if not isinstance(m, dict):
+                raise _err(source, f"[{sec}] must be a table")
+            _check_keys(m, set(keys), w)
+            params[sec] = {k: _read_value(keys[k], v, k, w) for k, v in m.items()}
+
+    try:
+        return Platform.from_points(
+            b,
+            p,
+            legs=legs,
+            stroke=stroke,
+            home=home,
+            joint_limits=limits,
+            name=name,
+            description=desc,
+            params=params,
+        )
+    except HexadynError as exc:
+        raise ConfigError(f"{source}: {exc}") from exc
+
+
+def load_platform(path: str | Path):
+    """Read and validate a TOML geometry file; return a :class:`~hexadyn.Platform`."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ConfigError(f"cannot read geometry file {str(path)!r}: {exc.strerror}") from exc
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{path}: not valid TOML: {exc}") from exc
+    return platform_from_dict(data, str(path))

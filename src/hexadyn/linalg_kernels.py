@@ -1,0 +1,97 @@
+"""Small numba linear-algebra kernels shared by the compiled code.
+
+:func:`chol_solve6` (symmetric positive definite) serves the two-body leg kernels
+(:mod:`hexadyn.dynamics.two_body_kernels`) and the compiled papers' model
+(:mod:`hexadyn.dynamics.model_kernels`); :func:`lu_solve6` (general, partial pivoting) serves the
+compiled forward kinematics (:mod:`hexadyn.kinematics.fk_kernels`) and closed loop
+(:mod:`hexadyn.control.closed_loop_kernels`). They live here so that ``hexadyn.dynamics.compiled`` imports
+``hexadyn.dynamics`` and never the other way round. Importable without numba (the fast
+modules are collected then); the functions are never called so.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+try:
+    import numba as nb
+
+    _ijit = nb.njit(cache=True, nogil=True, no_cpython_wrapper=True)
+except ImportError:  # importable without numba; never called then
+
+    def _ijit(f):
+        return f
+
+
+@_ijit
+def chol_solve6(M, rhs, out):
+    """Solve M out = rhs for a symmetric positive definite (6, 6) M in place of M (Cholesky,
+    no conjugation: complex-analytic). Only M's lower triangle is read; on return it holds
+    the Cholesky factor L (M = L Lᵀ). Returns False if a pivot is not positive."""
+    for j in range(6):
+        d = M[j, j]
+        for k in range(j):
+            d -= M[j, k] * M[j, k]
+        if not d.real > 0.0:
+            return False
+        d = np.sqrt(d)
+        M[j, j] = d
+        for i in range(j + 1, 6):
+            a = M[i, j]
+            for k in range(j):
+                a -= M[i, k] * M[j, k]
+            M[i, j] = a / d
+    for i in range(6):
+        a = rhs[i]
+        for k in range(i):
+            a -= M[i, k] * out[k]
+        out[i] = a / M[i, i]
+    for i in range(5, -1, -1):
+        a = out[i]
+        for k in range(i + 1, 6):
+            a -= M[k, i] * out[k]
+        out[i] = a / M[i, i]
+    return True
+
+
+@_ijit
+def lu_solve6(K, rhs, x):
+    """x = K⁻¹ rhs by Gaussian elimination with partial pivoting (K overwritten).
+    False on an exactly zero pivot or a non-finite solution (a singular Jacobian)."""
+    for i in range(6):
+        x[i] = rhs[i]
+    for k in range(6):
+        piv = k
+        big = abs(K[k, k])
+        for i in range(k + 1, 6):
+            if abs(K[i, k]) > big:
+                big = abs(K[i, k])
+                piv = i
+        if big == 0.0:
+            return False
+        if piv != k:
+            for j in range(k, 6):
+                tmp = K[k, j]
+                K[k, j] = K[piv, j]
+                K[piv, j] = tmp
+            tmp = x[k]
+            x[k] = x[piv]
+            x[piv] = tmp
+        inv = 1.0 / K[k, k]
+        for i in range(k + 1, 6):
+            f = K[i, k] * inv
+            if f != 0.0:
+                for j in range(k + 1, 6):
+                    K[i, j] -= f * K[k, j]
+                x[i] -= f * x[k]
+    for i in range(5, -1, -1):
+        a = x[i]
+        for j in range(i + 1, 6):
+            a -= K[i, j] * x[j]
+        x[i] = a / K[i, i]
+    n2 = 0.0
+    for i in range(6):
+        n2 += x[i] * x[i]
+    return math.isfinite(n2)

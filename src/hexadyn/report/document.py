@@ -1,0 +1,552 @@
+"""``hexadyn reproduce``: the papers' results, rerun, into a report folder.
+
+:func:`reproduce` writes ``<out>/index.md`` (plus figures beside it) from a list of report
+sections and prints the report's text (without the image links).
+
+Extension hook: :data:`REPORT_SECTIONS`
+    An ordered list of ``"module:function"`` names. Each function has the signature
+    ``section(out_dir: pathlib.Path) -> str``: it may write files (figures, CSV) into
+    ``out_dir`` and returns a Markdown fragment (starting with a ``## `` heading) that links
+    them by relative path. Add a section by appending its dotted name here, e.g. a Table 1
+    section ``"hexadyn.analysis.stability:report_section"`` or bond-graph diagrams
+    ``"hexadyn.bondgraph_plot:report_section"``. A section whose module cannot be imported is
+    listed in the report as unavailable (so the report still builds while a layer is being
+    written); errors inside a section propagate.
+
+Sections shipped here: :func:`overview_section` (holding voltage, set-up) and
+:func:`scenarios_section` (the four voltage scenarios of [Y12] Figs. 13–17 on ``yildiz2012``
+and ``yildiz2012_damped``, figures and the paper-versus-hexadyn table).
+"""
+
+from __future__ import annotations
+
+import importlib
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from hexadyn.errors import ConfigError
+
+#: the report's sections, in order: "module:function", each ``section(out_dir) -> str``
+REPORT_SECTIONS: list[str] = [
+    "hexadyn.report.document:overview_section",
+    "hexadyn.analysis.stability:report_section",  # Table 1 (the stability layer)
+    "hexadyn.report.document:scenarios_section",
+    "hexadyn.report.bondgraph:report_section",  # the bond-graph diagrams and SCAP
+    "hexadyn.report.control:report_section",  # closed loop on the unstable platform
+]
+
+#: presets of the holding-voltage table (spec yildiz-model.md §3.6)
+SCENARIO_PRESETS = ("yildiz2012", "yildiz2012_damped")
+#: simulated time per scenario, s (the paper's amplitudes are reached at 2.7–3.9 s, §6.2)
+SCENARIO_DURATION = 4.0
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """One configuration the four scenarios run in.
+
+    Attributes
+    ----------
+    label : name in tables and figure files
+    preset : preset name
+    start : "home" or "minimum" (every leg at 350 mm), :func:`hexadyn.simulation.scenarios.initial_state`
+    calibrate : recalibrate m_g so that 3.357 V holds the start pose (spec §6.2, case D)
+    stop_at_stroke : end stops on (``yildiz2012`` tips over and would otherwise fall through
+        the base) or off (spec §6.2's reference runs; the first crossing is listed)
+    reference : the spec's reference-implementation values (§6.2) per scenario, paper angles
+    """
+
+    label: str
+    preset: str
+    start: str = "home"
+    calibrate: bool = False
+    stop_at_stroke: bool = False
+    reference: dict[int, str] = field(default_factory=dict)
+
+    def model(self):
+        from hexadyn.dynamics import BondGraphModel
+        from hexadyn.geometry.presets import preset
+        from hexadyn.simulation.scenarios import calibrate_leg_gravity, minimum_length_pose
+
+        m = BondGraphModel(preset(self.preset))
+        if self.calibrate:
+            pose = m.platform.home if self.start == "home" else minimum_length_pose(m.platform)
+            m = calibrate_leg_gravity(m, pose)
+        return m
+
+    def describe(self) -> str:
+        where = "from home" if self.start == "home" else "from all legs at 350 mm"
+        cal = ", m_g recalibrated so 3.357 V holds there" if self.calibrate else ""
+        stops = "end stops" if self.stop_at_stroke else "no end stops"
+        return f"`{self.preset}` {where}{cal}, {stops}"
+
+
+_TIPS = "tips over: dz_max 17.1 mm at 1.72 s, tilt 0.23 rad"
+#: the configurations of the scenario section, with the spec's reference values
+#: (yildiz-model.md §6.2 cases A, C and D)
+SCENARIO_RUNS: tuple[RunConfig, ...] = (
+    RunConfig(
+        "yildiz2012",
+        "yildiz2012",
+        stop_at_stroke=True,
+        reference={1: "dz 30.1 mm at 1 s", 2: _TIPS, 3: _TIPS + " (mirrored)", 4: _TIPS},
+    ),
+    RunConfig(
+        "yildiz2012_damped",
+        "yildiz2012_damped",
+        reference={
+            1: "dz 26.7 mm at 1 s",
+            2: "27 mm at 2.70 s: (+0.231, +0.131)",
+            3: "30 mm at 2.96 s: (−0.250, +0.142)",
+            4: "38 mm at 3.61 s: A_y −0.341",
+        },
+    ),
+    RunConfig(
+        "yildiz2012_damped_min",
+        "yildiz2012_damped",
+        start="minimum",
+        calibrate=True,
+        reference={
+            1: "dz 25.8 mm at 1 s",
+            2: "27 mm at 2.69 s: (+0.223, +0.127)",
+            3: "30 mm at 2.93 s: (−0.241, +0.137)",
+            4: "38 mm at 3.54 s: A_y −0.327",
+        },
+    ),
+)
+#: output sampling of the scenario runs, s
+SCENARIO_DT = 0.005
+#: resolution of the report's figures, dots per inch
+FIGURE_DPI = 80
+#: solver settings of the report's runs (spec §6.2: Radau, rtol 1e-8, atol 1e-10); where
+#: numba is there the runs use hexadyn.dynamics.compiled's compiled Radau IIA of the same order through
+#: the same simulate() (``method="compiled"``, :func:`scenario_solver`), ~8 × faster, equal to
+#: scipy's Radau to ~1e-9 m on these runs (tests/test_simulate_compiled.py)
+SCENARIO_SOLVER = {"method": "Radau", "rtol": 1e-8, "atol": 1e-10}
+
+
+def scenario_solver() -> dict:
+    """:data:`SCENARIO_SOLVER` with ``method="compiled"`` where numba is installed."""
+    from hexadyn.dynamics.compiled import numba_available
+
+    kw = dict(SCENARIO_SOLVER)
+    if kw.get("method") == "Radau" and numba_available():
+        kw["method"] = "compiled"
+    return kw
+
+
+def _solver_text(kw: dict) -> str:
+    what = (
+        "Radau IIA order 5 (hexadyn.dynamics.compiled's compiled Radau5)"
+        if kw["method"] == "compiled"
+        else kw["method"]
+    )
+    return f"{what}, rtol {kw['rtol']:g}, atol {kw['atol']:g}"
+
+
+#: fixed margins of the report's figures (constrained layout costs ~0.15 s a figure)
+_RESULT_MARGINS = {"left": 0.06, "right": 0.985, "bottom": 0.06, "top": 0.9}
+_RESULT_SPACING = {"hspace": 0.3, "wspace": 0.18}
+
+
+def load_section(name: str) -> Callable[[Path], str]:
+    """Resolve ``"module:function"`` to the section function."""
+    mod, _, fn = name.partition(":")
+    if not fn:
+        raise ConfigError(f"report section {name!r} must be 'module:function'")
+    return getattr(importlib.import_module(mod), fn)
+
+
+def reproduce(
+    out_dir: str | Path = "report",
+    *,
+    sections: Sequence[str] | None = None,
+    echo: Callable[[str], None] | None = print,
+) -> Path:
+    """Run every report section into ``out_dir`` and write ``out_dir/index.md``.
+
+    Parameters
+    ----------
+    out_dir : folder, created if missing
+    sections : "module:function" names (default :data:`REPORT_SECTIONS`)
+    echo : called with each section's text (image links left out) as it finishes; None
+        for quiet
+
+    Returns
+    -------
+    Path of index.md
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    parts = [
+        "# hexadyn report: the Yildiz–Ömürlü–Sağırlı papers, rerun",
+        "",
+        "Generated by `hexadyn reproduce`. Papers: [Y08] Yildiz, Ömürlü, Sağırlı (2008); "
+        "[Y12] the same authors (2012). Model and corrections: spec `yildiz-model.md`.",
+        "",
+    ]
+    for name in sections if sections is not None else REPORT_SECTIONS:
+        ts = time.perf_counter()
+        try:
+            fn = load_section(name)
+        except (ImportError, AttributeError) as exc:
+            text = f"## {name}\n\n*Section unavailable: {type(exc).__name__}: {exc}.*\n"
+        else:
+            text = fn(out).rstrip() + "\n"
+        text += f"\n*({time.perf_counter() - ts:.1f} s)*\n"
+        parts.append(text)
+        if echo is not None:
+            echo(_plain(text))
+    parts.append(f"\n---\nTotal time {time.perf_counter() - t0:.1f} s.\n")
+    index = out / "index.md"
+    index.write_text("\n".join(parts), encoding="utf-8")
+    return index
+
+
+def _plain(markdown: str) -> str:
+    """The Markdown without image lines (and the blank lines they leave), for the terminal."""
+    out: list[str] = []
+    for ln in markdown.splitlines():
+        if ln.lstrip().startswith("![") or (not ln.strip() and out and not out[-1].strip()):
+            continue
+        out.append(ln)
+    return "\n".join(out)
+
+
+def _table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+# ====================================================================== overview
+def overview_section(out_dir: Path) -> str:
+    """Set-up and the holding voltage ([Y12] §3.1: 3.357 V holds the platform)."""
+    from hexadyn.dynamics import BondGraphModel
+    from hexadyn.geometry.presets import preset
+
+    rows = []
+    for name in SCENARIO_PRESETS:
+        m = BondGraphModel(preset(name))
+        home = m.platform.home
+        vh = m.holding_voltages(home)
+        rows.append(
+            [
+                f"`{name}`",
+                "3.357",
+                f"{vh.mean():.4f}",
+                f"{vh.min():.4f}–{vh.max():.4f}",
+                f"{100 * (vh.mean() / 3.357 - 1):+.2f} %",
+            ]
+        )
+    p = BondGraphModel(preset("yildiz2012")).params
+    text = [
+        "## Set-up and holding voltage",
+        "",
+        "The 3×3 (6-3) rig of [Y12] Table 2 and Fig. 2 (spec §3). Home pose t = (0, 0, 0.400) m, "
+        "R = E, all legs 396.6 mm; strokes [350, 450] mm (inclusive). "
+        f"Ra = {p.Ra:g} Ω, Kt = {p.Kt:g} N/A, La = {1e3 * p.La:g} mH.",
+        "",
+        _table(
+            [
+                "preset",
+                "paper V_hold (V)",
+                "hexadyn V_hold at home (V)",
+                "range over legs",
+                "difference",
+            ],
+            rows,
+        ),
+        "",
+        "The leg-gravity mass m_g is calibrated so that 3.357 V holds home (spec §3.5); the "
+        "agreement is by construction, not a prediction.",
+    ]
+    return "\n".join(text)
+
+
+# ====================================================================== scenarios
+@dataclass
+class ScenarioComparison:
+    """The model's values at the comparison time of one scenario run.
+
+    ``when`` says which time: "dz reached X mm" or "largest dz (X mm)".
+    """
+
+    time: float
+    dz: float
+    A_x: float
+    A_y: float
+    when: str
+    reached: bool
+
+
+def compare_at_dz(result, target: float | None, *, convention: str = "paper"):
+    """dz, A_x, A_y at the time dz first reaches ``target`` (m), else at the largest dz
+    (errata "Simulation"); angles in ``convention``. Linear interpolation between samples."""
+    t = result.t
+    dz = result.position[:, 2] - result.position[0, 2]
+    ang = result.angles(convention)
+    if target is not None and np.any(dz >= target):
+        k = int(np.argmax(dz >= target))
+        if k == 0:
+            w, k0 = 0.0, 0
+        else:
+            k0 = k - 1
+            w = (target - dz[k0]) / (dz[k] - dz[k0])
+        k1 = min(k0 + 1, len(t) - 1)
+
+        def lerp(a):
+            return float((1 - w) * a[k0] + w * a[k1])
+
+        return ScenarioComparison(
+            lerp(t),
+            float(target),
+            lerp(ang[:, 0]),
+            lerp(ang[:, 1]),
+            f"dz reached {1e3 * target:.0f} mm",
+            True,
+        )
+    k = int(np.argmax(dz))
+    return ScenarioComparison(
+        float(t[k]),
+        float(dz[k]),
+        float(ang[k, 0]),
+        float(ang[k, 1]),
+        f"largest dz ({1e3 * dz[k]:.1f} mm)",
+        False,
+    )
+
+
+def run_scenarios(
+    configs: Sequence[RunConfig] = SCENARIO_RUNS,
+    duration: float = SCENARIO_DURATION,
+    *,
+    dt: float = SCENARIO_DT,
+    **solver,
+) -> dict[tuple[str, int], object]:
+    """The four scenarios in each configuration: {(label, n): SimulationResult}.
+
+    At rest with the holding currents of the start pose; end stops per configuration
+    (without them the first stroke crossing is recorded in ``result.events``); stop near a
+    singularity (cond K^L > 1e6).
+    """
+    from hexadyn.simulation.scenarios import run_scenario
+
+    kw = scenario_solver()
+    kw.update(solver)
+    out = {}
+    for cfg in configs:
+        model = cfg.model()
+        for n in (1, 2, 3, 4):
+            out[(cfg.label, n)] = run_scenario(
+                model,
+                n,
+                duration,
+                start=cfg.start,
+                stop_at_stroke=cfg.stop_at_stroke,
+                n_points=int(round(duration / dt)) + 1,
+                **kw,
+            )
+    return out
+
+
+def _legs(ev) -> str:
+    legs = ev.legs or (ev.leg,)
+    if len(legs) == 6:
+        return "legs 1–6"
+    return ("leg " if len(legs) == 1 else "legs ") + ", ".join(map(str, legs))
+
+
+def _stroke_note(res) -> str:
+    ev = [e for e in res.events if e.kind.startswith("stroke")]
+    if not ev:
+        return "inside the stroke"
+    e = ev[0]
+    what = "stopped at the stroke end" if e.terminal else "left the stroke"
+    return f"{_legs(e)} {what} at {e.time:.2f} s"
+
+
+def _stop_note(res) -> str:
+    ev = res.stop_event
+    if ev is None:
+        return f"ran {res.t[-1]:.1f} s"
+    if ev.kind == "singularity":
+        return f"near-singular at {ev.time:.2f} s"
+    return "stopped" if ev.kind.startswith("stroke") else f"{ev.kind} at {ev.time:.2f} s"
+
+
+def scenarios_section(out_dir: Path) -> str:
+    """The four scenarios on both presets: figures, the paper-vs-hexadyn table."""
+    from matplotlib.figure import Figure
+
+    from hexadyn.plotting.simulation import plot_compare, plot_result
+    from hexadyn.simulation.scenarios import PAPER, scenario
+
+    configs = SCENARIO_RUNS
+    labels = [c.label for c in configs]
+    runs = run_scenarios(configs, SCENARIO_DURATION, dt=SCENARIO_DT)
+    figs = []
+    for (name, n), res in runs.items():
+        fig = plot_result(
+            res,
+            fig=Figure(figsize=(11, 8)),
+            convention="paper",
+            title=f"{scenario(n).describe()} — {name}\n{res.message}; angles in the paper "
+            "convention",
+        )
+        fig.subplots_adjust(**_RESULT_MARGINS, **_RESULT_SPACING)
+        fn = f"scenario{n}_{name}.png"
+        fig.savefig(out_dir / fn, dpi=FIGURE_DPI)
+        figs.append((name, n, fn))
+    for n in (1, 2, 3, 4):
+        fig = plot_compare(
+            [runs[(p, n)] for p in labels],
+            labels,
+            fig=Figure(figsize=(12, 3.5)),
+            convention="paper",
+            reference=PAPER[n],
+        )
+        fig.suptitle(
+            f"{scenario(n).describe()}: dz and tilts (paper convention)", fontsize="medium"
+        )
+        fig.subplots_adjust(left=0.06, right=0.985, bottom=0.15, top=0.86, wspace=0.25)
+        fig.savefig(out_dir / f"scenario{n}_compare.png", dpi=FIGURE_DPI)
+
+    rows = []
+    for n in (1, 2, 3, 4):
+        ref = PAPER[n]
+        if n == 1:
+            rows.append(
+                [
+                    "S1 (Fig. 14)",
+                    "paper",
+                    "“pure z”",
+                    "0",
+                    "0",
+                    "–",
+                    "–",
+                ]
+            )
+        else:
+            rows.append(
+                [
+                    f"S{n} ({scenario(n).figure})",
+                    "paper",
+                    f"{1e3 * ref['dz']:.0f}",
+                    "–" if ref["A_x"] is None else f"{ref['A_x']:+.1f}",
+                    f"{ref['A_y']:+.1f}",
+                    "–",
+                    "–",
+                ]
+            )
+        for cfg in configs:
+            if n in cfg.reference:
+                rows.append(["", f"spec §6.2 ref., {cfg.label}", cfg.reference[n], "", "", "", ""])
+        for p in labels:
+            res = runs[(p, n)]
+            if n == 1:
+                k = res.at(1.0)
+                a = res.angles("paper")
+                upto = (
+                    res.t
+                    <= ([e.time for e in res.events if e.kind.startswith("stroke")] or [res.t[-1]])[
+                        0
+                    ]
+                )
+                lat = np.max(np.abs(res.position[upto, :2]))
+                tilt = np.max(np.abs(a[upto]))
+                rows.append(
+                    [
+                        "",
+                        f"**{p}**",
+                        f"{1e3 * (res.position[k, 2] - res.position[0, 2]):.1f} at 1 s",
+                        f"{a[k, 0]:+.1e}",
+                        f"{a[k, 1]:+.1e}",
+                        f"dz at 1 s; max \\|x\\|, \\|y\\| {lat:.1e} m and \\|A\\| {tilt:.1e} "
+                        "rad up to the stroke exit",
+                        _stroke_note(res),
+                    ]
+                )
+                continue
+            c = compare_at_dz(res, ref["dz"])
+            rows.append(
+                [
+                    "",
+                    f"**{p}**",
+                    f"{1e3 * c.dz:.1f}",
+                    f"{c.A_x:+.3f}",
+                    f"{c.A_y:+.3f}",
+                    f"{c.when} at {c.time:.2f} s",
+                    _stroke_note(res)
+                    if res.stop_event is not None and res.stop_event.kind.startswith("stroke")
+                    else f"{_stroke_note(res)}; {_stop_note(res)}",
+                ]
+            )
+    table = _table(
+        [
+            "scenario",
+            "source",
+            "dz (mm)",
+            "A_x (rad, paper conv.)",
+            "A_y (rad, paper conv.)",
+            "compared at",
+            "stroke; end of run",
+        ],
+        rows,
+    )
+    bal = max(r.energy_balance() for r in runs.values())
+    low = min(float(r.leg_lengths.min()) for (p, _), r in runs.items() if p == labels[-1])
+    text = [
+        "## The four voltage scenarios ([Y12] Figs. 13–17)",
+        "",
+        "Scenario 1: all legs at 3.662 V; scenarios 2–4: legs (1, 6), (2, 3), (4, 5) at 3.662 V, "
+        "the others at 3.357 V. Every run starts at rest with the holding currents of its start "
+        f"pose. {_solver_text(scenario_solver())}, "
+        f"{SCENARIO_DURATION:g} s; stop where cond(K^L) > 1e6. Configurations:",
+        "",
+        *[f"* **{c.label}**: {c.describe()}" for c in configs],
+        "",
+        "`yildiz2012` stops at the stroke ends because once it has tipped over it would "
+        "otherwise fall through the base; the damped runs have no end stops, as spec §6.2 (the "
+        "first stroke exit is listed). The rows *spec §6.2 ref.* are the spec's independent "
+        "reference implementation (cases A, C, D).",
+        "",
+        "Angles are compared in the **paper convention** (the papers' printed rotation matrix, "
+        "[Y12] eq. (6), the transpose of hexadyn's default x-y′-z″ matrix; for small tilts "
+        "the signs of A_x and A_y are opposite to the default convention's). The model values "
+        "are taken at the time dz first reaches the paper's rise (27 / 30 / 38 mm), or at the "
+        "largest dz if it never does; the column *compared at* says which.",
+        "",
+        table,
+        "",
+        "**Reading the table honestly.** The consistent nonlinear model is open-loop unstable "
+        "at constant voltage (spec §5: the holding equilibrium is a saddle). With `yildiz2012` "
+        "(R_θ = 0, the Table 1 set) the asymmetric scenarios tip over after about 1.7 s, "
+        "before the paper's rises are reached, so they are compared at their largest dz. "
+        "`yildiz2012_damped` (Table 2's joint damping taken literally, R_θ = 1.719 N·m·s/rad) "
+        "slows the instability and is the better time-domain match (spec §6.2), but its tilts "
+        "stay below the paper's (about 60–85 %). Started from all legs at 350 mm "
+        "(yildiz2012_damped_min, spec §6.2 case D, the paper's probable start) the runs reach "
+        "the paper's rises with the extended legs inside the stroke; the held legs dip to "
+        f"{1e3 * low:.2f} mm in the first 0.1 s (just under the 350 mm stroke end, which this "
+        "configuration does not enforce).",
+        "",
+        f"Power balance |ΔE_stored − E_in + E_diss| / max(E_in, E_diss, |ΔE|) over all "
+        f"{len(runs)} runs: ≤ {bal:.1e}.",
+        "",
+    ]
+    for n in (1, 2, 3, 4):
+        text.append(f"### {scenario(n).describe()}")
+        text.append("")
+        text.append(f"![scenario {n}, all configurations](scenario{n}_compare.png)")
+        text.append("")
+        for name, m, fn in figs:
+            if m == n:
+                text.append(f"![scenario {n} on {name}]({fn})")
+                text.append("")
+    return "\n".join(text)

@@ -1,0 +1,2 @@
+"""Simulation: input schedules, results, the integration driver (:func:`hexadyn.simulate`),
+the compiled Radau IIA integrator and the papers' voltage scenarios."""
