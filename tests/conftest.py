@@ -1,12 +1,17 @@
 """Test configuration: deterministic Hypothesis profile, headless matplotlib, shared fixtures."""
 
 import os
+import sys
+from pathlib import Path
 
 import matplotlib
 import pytest
 from hypothesis import HealthCheck, settings
 
 matplotlib.use("Agg")
+
+# the independent formulations the kernels are checked against: `from reference.x import ...`
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 settings.register_profile(
     "ci",

@@ -1,0 +1,1 @@
+"""Independent formulations the compiled kernels are checked against (tests only)."""
