@@ -19,7 +19,8 @@ ROOT = Path(__file__).resolve().parents[1]
 PKG = ROOT / "src" / "hexadyn"
 #: texts a user of the repository cannot follow: tracker numbers, the private reading notes
 PROCESS_REFERENCES = re.compile(
-    r"\bissue \d+|\bissues? #?\d+|\berrata\b|\bspec §|\bspec [\w-]+\.md|shared/|\bQA fix\b",
+    r"\bissue \d+|\bissues? #?\d+|\berrata\b|\bspec §|\bspec [\w-]+\.md|shared/|\bQA fix\b"
+    r"|\bthe spec\b|\bspec's\b|\bspec `|(?<!docs/)\b(yildiz-model|liu321)\.md",
     re.IGNORECASE,
 )
 

@@ -99,7 +99,7 @@ class Element:
     dim : int or None
         Dimension of a junction or a one-port element (every bond at it has this dimension).
     parameter : str
-        The spec §3 symbol of the element's constant (``"m_u"``, ``"R_L"``) or "".
+        The docs/model.md symbol of the element's constant (``"m_u"``, ``"R_L"``) or "".
     modulation : Modulation or None
         For modulated elements (MTF, MGY, modulated sources and inertias).
     group : str

@@ -11,14 +11,14 @@ UPS legs) and the model's parameters; each of the papers' figures is a **view** 
                                    a 0-junction and MTFs K^θ_i[1..3], K^θ_i[4..6])
 
 The platform's velocity ports are two 3-vector 1-junctions, 1(ω) and 1(ṫ) (ω in the base
-frame, spec §2.1). A leg's 0-junction sums the contributions of ω and ṫ to L̇_i (θ̇_i):
+frame, docs/model.md). A leg's 0-junction sums the contributions of ω and ṫ to L̇_i (θ̇_i):
 L̇_i = K^L_i[1..3] ω + K^L_i[4..6] ṫ ([Y08] eq. 13–14); the 0–1 pair is the papers' "1.0"
 port (Figs. 3–5). The leg MTFs are non-square (1×3 and 3×3 blocks of a 4×6 map), so only
 platform flow → leg flow is computable: that is what forces the leg inertias into
 derivative causality (§IV.1). In the **reduced** graph ([Y08] Fig. 7/9) every inertia is
 gathered into the virtual inertia Ĩ = T_Iᵀ I T_I, a two-port I on 1(ω) and 1(ṫ), plus the
 gyristor G = T_Iᵀ I Ṫ_I ([Y08] eqs. 19–20); the platform's gyroscopic moment stays the MGY
-"EJS" on 1(ω) (errata: hexadyn's ``gyristor()`` is the sum of both).
+"EJS" on 1(ω) (hexadyn's ``gyristor()`` is the sum of both; docs/model.md).
 
 Element and bond names are stable across views (``"1_L_3"``, ``"KLw_3->1_w"``), so values
 computed on the whole graph annotate any view.
@@ -365,7 +365,7 @@ def mechanism_graph(
                     role="gravity",
                     parameter="m_g",
                     group=grp,
-                    modulation=Modulation(desc + " (spec §4.1)", ("pose",), fn),
+                    modulation=Modulation(desc + " ([Y12] eq. (29))", ("pose",), fn),
                     pos=at(sgn * 2.3, -4.4),
                 )
                 g.connect(nm, f"1_{side}_{i}", effort=desc.split("(")[0], flow=fl)
