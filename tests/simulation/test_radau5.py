@@ -479,14 +479,14 @@ def test_failure_statuses():
 @pytest.mark.skipif(JIT_OFF, reason="numba dispatchers only")
 def test_lazy_dispatchers_and_wrong_signatures():
     """A dispatcher without a signature is compiled for RHS_SIG on first use (not cached
-    on disk then); one returning a float is refused."""
+    on disk then); one compiled to return a float is refused."""
 
     @nb.njit
     def decay(t, y, data, dy):
         dy[0] = -y[0]
         return 0
 
-    @nb.njit
+    @nb.njit(nb.float64(*RHS_SIG.args))
     def bad(t, y, data, dy):
         dy[0] = -y[0]
         return 0.0

@@ -98,11 +98,12 @@ _FIRST_CLASS: dict = {}
 def as_function(fn, sig):
     """``fn`` as a first-class function of signature ``sig`` for :func:`radau5`.
 
-    A numba dispatcher (``numba.njit(sig)``) becomes its compiled overload's wrapper address
-    (numba's ``CompileResultWAP``, remembered per dispatcher): a call then skips numba's
-    per-call address lookup of each function argument (~100 µs to ~50 µs in all). Anything
+    A numba dispatcher (``numba.njit(sig)``; one without a signature is compiled for sig)
+    becomes its compiled overload's wrapper address (numba's ``CompileResultWAP``,
+    remembered per dispatcher): a call of :func:`radau5` from Python then skips numba's
+    address lookup of each function argument (its overhead ~150 µs → ~50 µs here). Anything
     else (a ``numba.cfunc``, a plain Python function under ``NUMBA_DISABLE_JIT=1``) is
-    returned as it is.
+    returned as it is. TypeError if the dispatcher does not compile to ``sig``.
     """
     if not HAVE_NUMBA:
         return fn
@@ -115,7 +116,10 @@ def as_function(fn, sig):
     hit = _FIRST_CLASS.get(key)
     if hit is not None and hit[0] is fn:
         return hit[1]
-    cres = fn.get_compile_result(sig)
+    try:
+        cres = fn.get_compile_result(sig)
+    except Exception as exc:  # numba's TypingError: another return or argument type
+        raise TypeError(f"{fn.__name__} does not match the signature {sig}: {exc}") from exc
     if cres.signature != sig:
         raise TypeError(f"{fn.__name__} has the signature {cres.signature}, expected {sig}")
     wap = CompileResultWAP(cres)

@@ -1,4 +1,4 @@
-"""QA-audit fixes in ``hexadyn bondgraph`` (--input without --state, --state files)."""
+"""``hexadyn bondgraph`` input handling: --input without --state, --state files (missing, non-numeric)."""
 
 from __future__ import annotations
 

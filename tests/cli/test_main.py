@@ -1,5 +1,5 @@
-"""QA: a request too large for memory (e.g. ``--duration 1e9``) is one ``hexadyn: error``
-line with exit code 2, not an "internal error"."""
+"""The command line's error handling: every failure is one ``hexadyn: error`` line with exit
+code 2 (memory, OS errors naming the path, broken pipes), never a traceback."""
 
 from hexadyn import cli
 from hexadyn.cli import geometry_cmds

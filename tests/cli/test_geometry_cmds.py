@@ -1,5 +1,7 @@
 """``hexadyn presets | info | ik | fk`` run in-process, plus one console-script subprocess."""
 
+from __future__ import annotations
+
 import csv
 import shutil
 import subprocess
@@ -193,10 +195,86 @@ def test_console_script_subprocess():
 
 def test_readme_worked_example_runs(capsys):
     """The first ```python block of README.md is executed as written."""
-    readme = Path(__file__).resolve().parents[1] / "README.md"
+    readme = Path(__file__).resolve().parents[2] / "README.md"
     text = readme.read_text(encoding="utf-8")
     start = text.index("```python\n") + len("```python\n")
     code = text[start : text.index("```", start)]
     assert "hd.preset" in code
     exec(compile(code, str(readme), "exec"), {"__name__": "__readme__"})
     assert capsys.readouterr().out.strip()
+
+
+def _run(capsys, argv):
+    code = main(argv)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.mark.parametrize(
+    ("text", "needle"),
+    [
+        ("x,y,z,a,b,c\n0,0,0.42,0,0,0,5\n", "line 2: 7 values, but the header has 6 columns"),
+        ("x,y,z,a,b,c\n0,0,0.42,0,0\n", "line 2: 5 values, but the header has 6 columns"),
+        ("", "empty file (expected a header x,y,z,a,b,c)"),
+        ("x,y,z,a,b,c\n0,0,abc,0,0,0\n", "line 2: not a number in column z ('abc')"),
+        ("x,y,z,a,b,c\n0,0,0.42,0,0,0\n0,0,nan,0,0,0\n", "line 3, column z: nan is not finite"),
+    ],
+)
+def test_bad_pose_csv(capsys, tmp_path, text, needle):
+    p = tmp_path / "poses.csv"
+    p.write_text(text)
+    code, _, err = _run(capsys, ["ik", "yildiz2012", "--csv", str(p)])
+    assert code == 2
+    assert needle in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_unwritable_output(capsys, tmp_path):
+    p = tmp_path / "poses.csv"
+    p.write_text("x,y,z,a,b,c\n0,0,0.42,0,0,0\n")
+    out = tmp_path / "no_such_dir" / "legs.csv"
+    code, _, err = _run(capsys, ["ik", "yildiz2012", "--csv", str(p), "--out", str(out)])
+    assert code == 2 and f"cannot write {str(out)!r}: No such file or directory" in err
+
+
+def test_csv_round_trip_is_lossless(capsys, tmp_path):
+    poses, legs, back = (tmp_path / n for n in ("p.csv", "l.csv", "b.csv"))
+    poses.write_text("x,y,z,a,b,c\n0.01,-0.005,0.41,0.02,-0.01,0.03\n0,0,0.42,0,0,0\n")
+    assert _run(capsys, ["ik", "yildiz2012", "--csv", str(poses), "--out", str(legs)])[0] == 0
+    assert _run(capsys, ["fk", "yildiz2012", "--csv", str(legs), "--out", str(back)])[0] == 0
+    a = np.loadtxt(poses, delimiter=",", skiprows=1)
+    L = np.loadtxt(legs, delimiter=",", skiprows=1)[:, 6:]
+    plat = hd.preset("yildiz2012")
+    exact = plat.inverse_kinematics(hd.Pose.from_angles(a[:, :3], a[:, 3:])).lengths
+    assert np.array_equal(L, exact)  # bit-exact: no 12-significant-digit rounding
+    b = np.loadtxt(back, delimiter=",", skiprows=1)[:, 6:]
+    assert np.max(np.abs(a - b)) < 1e-12  # FK's own tolerance (1e-12 m in leg lengths)
+
+
+def test_fk_single_pose_output(capsys, tmp_path):
+    argv = ["fk", "yildiz2012", "--lengths", "0.35", "0.45", "0.35", "0.45", "0.35", "0.45"]
+    code, out, _ = _run(capsys, argv)
+    assert code == 0 and "-0.000000000" not in out and "warning" not in out
+    # a file with a 10° base-joint limit: FK warns about the joint angles it found
+    text = (Path(hd.__file__).parent / "geometry" / "presets" / "yildiz2012.toml").read_text()
+    head = text[: text.index("[model]")]
+    f = tmp_path / "lim.toml"
+    f.write_text(head + "[limits]\nbase_joint_deg = 10\n")
+    code, out, _ = _run(capsys, [argv[0], str(f), *argv[2:]])
+    assert code == 0
+    assert (
+        out.count("warning: leg") == 3
+        and "base joint angle 0.69591 rad > limit 0.174533 rad" in out
+    )
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [["simulate", "liu2012", "--scenario", "1"], ["eig", "liu2012"], ["verify", "liu2012"]],
+)
+def test_pss_platform_points_to_track_and_ik_fk_info(argv, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    rc = main(argv)
+    err = capsys.readouterr().err
+    assert rc == 2 and len(err.strip().splitlines()) == 1
+    assert f"hexadyn {argv[0]} needs extensible (UPS) legs" in err
+    assert "`hexadyn track liu2012`" in err and "`hexadyn ik/fk/info liu2012`" in err

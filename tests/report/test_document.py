@@ -55,7 +55,7 @@ def test_sections_hook_and_index(tmp_path, monkeypatch):
     assert "Section unavailable: ModuleNotFoundError" in text
     assert "| S2 (Fig. 15) | paper | 27 | +0.3 | +0.2 |" in text
     assert "largest dz" in text  # 0.2 s never reaches the paper's rises
-    assert "| spec §6.2 ref., yildiz2012_damped | 27 mm at 2.70 s: (+0.231, +0.131) |" in text
+    assert "| independent ref., yildiz2012_damped | 27 mm at 2.70 s: (+0.231, +0.131) |" in text
     for n in (1, 2, 3, 4):
         for p in (c.label for c in report.SCENARIO_RUNS):
             assert f"](scenario{n}_{p}.png)" in text

@@ -398,7 +398,7 @@ def test_cli_pss_platform_and_unknown_view(capsys):
 def test_docs_table_matches_code(plat):
     from pathlib import Path
 
-    text = (Path(__file__).resolve().parents[1] / "docs" / "bondgraph.md").read_text("utf-8")
+    text = (Path(__file__).resolve().parents[2] / "docs" / "bondgraph.md").read_text("utf-8")
     rows = {}
     for line in text.splitlines():
         if line.startswith("| `"):
@@ -427,7 +427,7 @@ def test_docs_example_runs(tmp_path, monkeypatch):
     """The python block of docs/bondgraph.md runs as written."""
     from pathlib import Path
 
-    text = (Path(__file__).resolve().parents[1] / "docs" / "bondgraph.md").read_text("utf-8")
+    text = (Path(__file__).resolve().parents[2] / "docs" / "bondgraph.md").read_text("utf-8")
     code = text.split("```python\n", 1)[1].split("```", 1)[0]
     monkeypatch.chdir(tmp_path)
     exec(compile(code, "docs/bondgraph.md", "exec"), {})
