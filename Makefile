@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench clean
+.PHONY: demo test test-all lint bench clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -16,12 +16,19 @@ demo: $(STAMP)
 	$(VENV)/bin/hexadyn reproduce --out report
 
 test: $(STAMP)
-	$(VENV)/bin/ruff check src tests benchmarks
+	$(VENV)/bin/ruff check src tests benchmarks tools
+	$(PY) tools/check_layout.py
 	$(PY) -m pytest -q src tests
+	NUMBA_DISABLE_JIT=1 $(PY) -m pytest -q -p no:cacheprovider -m pure_python tests
+
+# the slow checks too (HEXADYN_SLOW=1 turns on the long-running tests)
+test-all: $(STAMP)
+	HEXADYN_SLOW=1 $(MAKE) test
 
 lint: $(STAMP)
-	$(VENV)/bin/ruff check src tests benchmarks
-	$(VENV)/bin/ruff format --check src tests benchmarks
+	$(VENV)/bin/ruff check src tests benchmarks tools
+	$(VENV)/bin/ruff format --check src tests benchmarks tools
+	$(PY) tools/check_layout.py
 
 bench: $(STAMP)
 	$(PY) benchmarks/run.py

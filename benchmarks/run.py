@@ -1,8 +1,10 @@
 """Benchmark table runner: ``make bench`` (= ``.venv/bin/python benchmarks/run.py``).
 
 Imports every ``benchmarks/bench_*.py`` module, calls its ``run()`` (a list of rows
-``(name, measured value with unit, target)``) and prints one aligned table. A module that
-fails to import or run shows one row with its error instead of stopping the table.
+``(name, measured value with unit, target, passed)``; ``passed`` is True/False where the
+target is a bound the figure must meet, None for figures shown for scale) and prints one
+aligned table with a pass/fail column. A module that fails to import or run shows one row
+with its error instead of stopping the table. Exit status 1 if any row failed.
 
 Usage: ``python benchmarks/run.py [SUBSTRING ...]`` runs only the modules whose name contains
 one of the substrings (e.g. ``kinematics``).
@@ -32,14 +34,19 @@ def _run_module(path: Path) -> list[tuple[str, str, str]]:
         spec.loader.exec_module(mod)
         rows = list(mod.run())
     except Exception as exc:  # one failing bench must not hide the others
-        return [(path.stem, f"ERROR {type(exc).__name__}: {exc}", "")]
-    return [(str(a), str(b), str(c)) for a, b, c in rows]
+        return [(path.stem, f"ERROR {type(exc).__name__}: {exc}", "", "FAIL")]
+    out = []
+    for r in rows:
+        ok = r[3] if len(r) > 3 else None
+        verdict = "-" if ok is None else ("pass" if ok else "FAIL")
+        out.append((str(r[0]), str(r[1]), str(r[2]), verdict))
+    return out
 
 
-def format_table(rows: list[tuple[str, str, str, str]]) -> str:
-    """Rows (module, name, value, target) as an aligned plain-text table."""
-    header = ("module", "benchmark", "measured", "target")
-    widths = [max(len(r[k]) for r in [header, *rows]) for k in range(4)]
+def format_table(rows: list[tuple[str, ...]]) -> str:
+    """Rows (module, name, value, target, verdict) as an aligned plain-text table."""
+    header = ("module", "benchmark", "measured", "target", "result")
+    widths = [max(len(r[k]) for r in [header, *rows]) for k in range(5)]
     line = "  ".join("-" * w for w in widths)
     out = ["  ".join(h.ljust(w) for h, w in zip(header, widths, strict=True)), line]
     out += ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) for r in rows]
@@ -58,8 +65,12 @@ def main(argv: list[str] | None = None) -> int:
         print("no benchmarks found")
         return 1
     print(format_table(rows))
-    print(f"\n({time.perf_counter() - t0:.1f} s; timings depend on the machine and its load)")
-    return 0
+    failed = sum(r[-1] == "FAIL" for r in rows)
+    print(
+        f"\n({time.perf_counter() - t0:.1f} s; timings depend on the machine and its load; "
+        f"{failed} row(s) failed)"
+    )
+    return 1 if failed else 0
 
 
 if __name__ == "__main__":
