@@ -2,10 +2,7 @@
 
 from __future__ import annotations
 
-import csv
 from pathlib import Path
-
-import numpy as np
 
 from hexadyn.errors import ConfigError, GeometryError
 from hexadyn.geometry.platform import Platform
@@ -46,86 +43,3 @@ def require_ups_legs(plat: Platform, command: str) -> None:
         f"`hexadyn track {plat.name}` (closed-loop tracking) or "
         f"`hexadyn ik/fk/info {plat.name}`"
     )
-
-
-def read_csv_columns(path: str, columns: list[str]) -> np.ndarray:
-    """Read named numeric columns of a CSV file.
-
-    Parameters
-    ----------
-    path : str
-        CSV file with a header row; other columns are ignored.
-    columns : list of str
-        The column names to read, in the order wanted.
-
-    Returns
-    -------
-    ndarray, shape (N, len(columns))
-        The values (units as the columns name them), all finite.
-
-    Raises
-    ------
-    ConfigError
-        Unreadable or empty file, missing columns, a row with more or fewer values than the
-        header, a value that is not a number, or a non-finite value; the message names the
-        file, line and column.
-    """
-    p = Path(path)
-    try:
-        with p.open(newline="", encoding="utf-8") as fh:
-            reader = csv.DictReader(fh)
-            header = reader.fieldnames or []
-            if not header:
-                raise ConfigError(f"{path}: empty file (expected a header {','.join(columns)})")
-            missing = [c for c in columns if c not in header]
-            if missing:
-                raise ConfigError(
-                    f"{path}: missing column(s) {', '.join(missing)} (header: {', '.join(header)})"
-                )
-            rows = []
-            for k, row in enumerate(reader, start=2):
-                n = sum(v is not None for v in row.values() if not isinstance(v, list))
-                n += len(row.get(None) or [])  # values beyond the header
-                if n != len(header):
-                    raise ConfigError(
-                        f"{path}, line {k}: {n} values, but the header has {len(header)} columns"
-                    )
-                vals = []
-                for c in columns:
-                    try:
-                        vals.append(float(row[c]))
-                    except ValueError as exc:
-                        raise ConfigError(
-                            f"{path}, line {k}: not a number in column {c} ({row[c]!r})"
-                        ) from exc
-                rows.append(vals)
-    except OSError as exc:
-        raise ConfigError(f"cannot read {path!r}: {exc.strerror}") from exc
-    if not rows:
-        raise ConfigError(f"{path}: no data rows")
-    a = np.array(rows)
-    bad = np.argwhere(~np.isfinite(a))
-    if bad.size:
-        r, c = bad[0]
-        raise ConfigError(f"{path}, line {r + 2}, column {columns[c]}: {a[r, c]} is not finite")
-    return a
-
-
-def format_value(v: float) -> str:
-    """A float as the shortest text that reads back to the same double (lossless CSV)."""
-    return repr(float(v))
-
-
-def write_csv(path: str, header: list[str], rows: np.ndarray) -> None:
-    """Write ``rows`` (N, len(header)) under ``header`` to ``path``, losslessly.
-
-    Raises :class:`ConfigError` naming the path when it cannot be written.
-    """
-    try:
-        with open(path, "w", newline="", encoding="utf-8") as fh:
-            w = csv.writer(fh)
-            w.writerow(header)
-            for r in rows:
-                w.writerow([format_value(v) for v in r])
-    except OSError as exc:
-        raise ConfigError(f"cannot write {path!r}: {exc.strerror}") from exc

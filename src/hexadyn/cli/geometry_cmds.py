@@ -6,10 +6,11 @@ import argparse
 
 import numpy as np
 
-from hexadyn.cli.common import format_value, load_platform_arg, read_csv_columns, write_csv
+from hexadyn.cli.common import load_platform_arg
 from hexadyn.errors import ConfigError, KinematicsError
 from hexadyn.geometry.presets import presets
 from hexadyn.pose import Pose
+from hexadyn.tables import format_value, read_csv_columns, write_csv
 
 POSE_COLUMNS = ["x", "y", "z", "a", "b", "c"]
 LEG_COLUMNS = [f"L{i}" for i in range(1, 7)]

@@ -26,6 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexadyn.errors import HexadynError, ParameterError, SimulationError
+from hexadyn.tables import write_csv
 
 
 # --------------------------------------------------------------------------- gains
@@ -408,15 +409,13 @@ class TrackingResult:
 
     def to_csv(self, path: str | Path) -> None:
         """Columns t, <label>, <label>_des, e_<label> per coordinate, then the inputs."""
-        from hexadyn.cli.common import write_csv
-
         header = ["t"]
         header += list(self.labels)
         header += [f"{n}_des" for n in self.labels]
         header += [f"e_{n}" for n in self.labels]
         header += list(self.input_labels)
         rows = np.column_stack([self.t, self.q, self.q_des, self.error, self.u])
-        write_csv(str(path), header, rows)
+        write_csv(path, header, rows)
 
 
 def plot_tracking(result: TrackingResult, *, axes=None, title: str | None = None):

@@ -24,9 +24,10 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexadyn.errors import ConfigError, ParameterError, WorkspaceError
+from hexadyn.errors import ParameterError, WorkspaceError
 from hexadyn.pose import Pose
 from hexadyn.rotations import matrix_from_angles
+from hexadyn.tables import read_csv_columns
 
 LABELS = ("x", "y", "z", "gamma", "beta", "alpha")
 UNITS = ("m", "m", "m", "rad", "rad", "rad")
@@ -254,12 +255,7 @@ class Sampled(Trajectory):
     @classmethod
     def from_csv(cls, path: str | Path, columns: Sequence[str] = ("t",) + LABELS) -> Sampled:
         """Read columns t, x, y, z, gamma, beta, alpha (header row required)."""
-        from hexadyn.cli.common import read_csv_columns
-
-        try:
-            a = read_csv_columns(str(path), list(columns))
-        except ConfigError:
-            raise
+        a = read_csv_columns(path, list(columns))
         return cls(a[:, 0], a[:, 1:7])
 
     def evaluate(self, t):
