@@ -294,7 +294,7 @@ def test_sensitivity_to_missing_d_e(plat, d_e):
     """Spec §9.6: cond J_q(0) in [6.0, 12.2]; feed-forward peak force 15.74 N for each (d, e)."""
     import dataclasses
 
-    from hexadyn.dynamics.orthogonal.model import Liu321Dimensions
+    from hexadyn.dynamics.orthogonal.dimensions import Liu321Dimensions
 
     dims = dataclasses.replace(Liu321Dimensions.from_platform(plat), d=d_e[0], e=d_e[1])
     p2 = dims.platform()

@@ -37,7 +37,8 @@ from hexadyn.dynamics import (
     Power,
 )
 from hexadyn.dynamics.mjcf import to_mjcf
-from hexadyn.dynamics.orthogonal.model import OrthogonalModel, PlanarModel
+from hexadyn.dynamics.orthogonal.model import OrthogonalModel
+from hexadyn.dynamics.orthogonal.planar import PlanarModel
 from hexadyn.dynamics.two_body import TwoBodyLegs
 from hexadyn.errors import (
     ConfigError,

@@ -33,12 +33,10 @@ from hexadyn.control.tracking import (
     simulate_closed_loop,
 )
 from hexadyn.control.trajectories import Ellipse, Trajectory, check_workspace, describe_violation
-from hexadyn.dynamics.orthogonal.model import (
-    COORDINATE_LABELS,
-    COORDINATE_UNITS,
+from hexadyn.dynamics.orthogonal.model import COORDINATE_LABELS, COORDINATE_UNITS, OrthogonalModel
+from hexadyn.dynamics.orthogonal.planar import (
     PLANAR_LABELS,
     PLANAR_UNITS,
-    OrthogonalModel,
     PlanarModel,
     out_of_plane_growth_rates,
 )

@@ -1,5 +1,6 @@
 """The compiled twins of the dynamic models: :class:`FastModel` (papers' legs),
-:class:`FastTwoBodyModel`, :class:`FastOrthogonalModel`; :class:`NumpyModel` (fallback).
+:class:`FastTwoBodyModel`; :class:`NumpyModel` (fallback). :class:`~hexadyn.OrthogonalModel`
+runs its own kernels: ``compile_model`` returns it unchanged.
 
 ``compile_model(model)`` returns an object with the model's ``rhs``, ``rhs_force``,
 ``jacobian``, ``forward_dynamics`` and ``power`` — same arguments, same results (≤ 1e-12
@@ -447,84 +448,6 @@ class FastTwoBodyModel(_Delegating):
         return self._fd(pose, twist, leg_forces)
 
 
-class FastOrthogonalModel(_Delegating):
-    """Compiled ``rhs`` (13 states), ``forward_dynamics`` and ``rhs_batch`` of the 3-2-1
-    :class:`~hexadyn.OrthogonalModel` (liu321.md §5: massless PSS legs, rigid platform);
-    everything else delegates to the numpy model."""
-
-    backend = "numba"
-
-    def __init__(self, model) -> None:
-        super().__init__(model)
-        self._k = _kernels()
-        plat = model.platform
-        prm = np.zeros(20)
-        prm[0], prm[1] = model.mass, model.g
-        prm[2:11] = np.asarray(model.inertia, dtype=float).reshape(9)
-        prm[11:20] = np.linalg.inv(np.asarray(model.inertia, dtype=float)).reshape(9)
-        self._data = np.concatenate(
-            [
-                np.ravel(plat.base_points),
-                np.ravel(plat.platform_points),
-                np.ravel(plat.legs.axes),
-                np.broadcast_to(np.asarray(plat.legs.rod_lengths, dtype=float), (6,)),
-                prm,
-            ]
-        ).astype(float)
-        # the numpy twin uses the same inverse: OrthogonalModel._Iinv
-        self._data[71:80] = np.asarray(model._Iinv, dtype=float).reshape(9)
-
-    def __repr__(self) -> str:
-        return f"FastOrthogonalModel({self._model!r})"
-
-    def _raise(self, st: int, t: float) -> None:
-        from hexadyn.errors import WorkspaceError
-
-        if st == -1:
-            raise StateError("rhs expects x (13,) and forces (6,)")
-        if st == -2:
-            raise StateError(f"rhs got a non-finite state or force at t = {t} s")
-        raise WorkspaceError(
-            f"pose outside the workspace: rod {st} cannot reach its platform joint (rod "
-            f"perpendicular to drive {st}, a leg singularity)"
-        )
-
-    def rhs(self, t: float, x: ArrayLike, forces: ArrayLike) -> NDArray[np.float64]:
-        """dx/dt (13,) under drive forces (6,), N — :meth:`OrthogonalModel.rhs`, compiled."""
-        x = np.ascontiguousarray(x, dtype=float)
-        F = np.ascontiguousarray(forces, dtype=float)
-        if x.ndim != 1 or F.ndim != 1:
-            raise StateError(f"rhs expects x (13,) and forces (6,), got {x.shape} and {F.shape}")
-        dx = np.empty(13)
-        st = self._k.orth_rhs(x, F, self._data, dx)
-        if st:
-            self._raise(st, t)
-        return dx
-
-    def forward_dynamics(self, pose: Pose, twist: ArrayLike, forces: ArrayLike):
-        """[ω̇, ẗ] (6,) — :meth:`OrthogonalModel.forward_dynamics`, compiled."""
-        x = self._model.state(pose, twist)  # R from the pose's quaternion (round-off only)
-        return self.rhs(0.0, x, forces)[7:]
-
-    def rhs_batch(self, X: ArrayLike, F: ArrayLike) -> NDArray[np.float64]:
-        """dx/dt (N, 13) for states X (N, 13) and forces F (N, 6) or (6,), threaded."""
-        X = np.ascontiguousarray(X, dtype=float)
-        if X.ndim != 2 or X.shape[1] != 13:
-            raise StateError(f"X must have shape (N, 13), got {X.shape}")
-        F = np.ascontiguousarray(np.broadcast_to(np.asarray(F, dtype=float), (X.shape[0], 6)))
-        DX = np.empty_like(X)
-        status = np.empty(X.shape[0], dtype=np.int64)
-        self._k.orth_rhs_batch(X, F, self._data, DX, status)
-        bad = np.flatnonzero(status)
-        if bad.size:
-            k = int(bad[0])
-            try:
-                self._raise(int(status[k]), 0.0)
-            except HexadynError as exc:
-                raise type(exc)(f"row {k} of the batch: {exc}") from exc
-        return DX
-
-
 def compile_model(model, backend: str = "auto") -> FastModel | NumpyModel:
     """The fast twin of a dynamic model.
 
@@ -561,12 +484,12 @@ def compile_model(model, backend: str = "auto") -> FastModel | NumpyModel:
         if not numba_available():
             raise BackendError(_MISSING)
         if isinstance(model, OrthogonalModel):
-            return FastOrthogonalModel(model)
+            return model  # compiled itself
         if supports_two_body(model):
             return FastTwoBodyModel(model)
         return FastModel(model)
-    if numba_available() and isinstance(model, OrthogonalModel):
-        return FastOrthogonalModel(model)
+    if isinstance(model, OrthogonalModel):
+        return model  # compiled itself
     if numba_available() and supports(model):
         return FastModel(model)
     if numba_available() and supports_two_body(model):

@@ -1,4 +1,5 @@
-"""6-DOF dynamics of the 3-2-1 platform (liu321.md §5, §9.2)."""
+"""OrthogonalModel, the 6-DOF dynamics of the 3-2-1 platform (docs/orthogonal.md §4): static
+equilibrium, Newton–Euler against Euler–Lagrange, energy balance, coordinates, errors."""
 
 from __future__ import annotations
 
@@ -7,7 +8,13 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import hexadyn as hd
-from hexadyn.dynamics.orthogonal.model import angles_xyz, rate_matrix, rate_matrix_dot
+from hexadyn.dynamics.orthogonal.dimensions import Liu321Dimensions
+from hexadyn.dynamics.orthogonal.model import (
+    angles_xyz,
+    rate_matrix,
+    rate_matrix_dot,
+    rotation_xyz,
+)
 from hexadyn.rotations import matrix_from_angles, skew
 
 
@@ -46,7 +53,8 @@ def test_forward_inverse_round_trip(model):
 
 
 def _lagrangian_parts(model, q, qd):
-    """T and P in q from the spec's *body-frame* E (spec §1.1), independent of the model."""
+    """T and P in q from the *body-frame* angular velocity of [L12] (19), independent of the
+    model's base-frame E."""
     g, b, a = q[3:]
     Eb = np.array(
         [
@@ -61,7 +69,7 @@ def _lagrangian_parts(model, q, qd):
 
 
 def test_newton_euler_equals_lagrange(model):
-    """d/dt ∂T/∂q̇ − ∂T/∂q + ∂P/∂q = J_qᵀ F (spec eq. 16), all derivatives by FD of T."""
+    """d/dt ∂T/∂q̇ − ∂T/∂q + ∂P/∂q = J_qᵀ F ([L12] (16)), all derivatives by FD of T."""
     rng = np.random.default_rng(6)
     h = 1e-5
     for _ in range(5):
@@ -124,7 +132,7 @@ def test_rate_matrix_and_angles():
     Ed = (rate_matrix(th + h * thd) - rate_matrix(th - h * thd)) / (2 * h)
     np.testing.assert_allclose(rate_matrix_dot(th, thd), Ed, atol=1e-9)
     np.testing.assert_allclose(angles_xyz(R), th, atol=1e-15)
-    # spec eq. (24): Ω = (γ̇ + α̇ sβ, β̇ cγ − α̇ cβ sγ, β̇ sγ + α̇ cβ cγ)
+    # [L12] (24): Ω = (γ̇ + α̇ sβ, β̇ cγ − α̇ cβ sγ, β̇ sγ + α̇ cβ cγ)
     g, b, _ = th
     gd, bd, ad = thd
     Om = [
@@ -164,7 +172,7 @@ def test_free_rigid_body_conserves_angular_momentum(model):
 
 
 def test_energy_balance_under_forces(model):
-    """Δ(T + P) = ∫ Fᵀ Δl̇ dt (spec §9.2) over 0.5 s open loop, relative ≤ 1e-9."""
+    """Δ(T + P) = ∫ Fᵀ Δl̇ dt over 0.5 s open loop, relative ≤ 1e-9."""
     F0 = model.equilibrium_forces(model.platform.home)
     amp = np.array([0.3, -0.2, 0.25, 0.4, -0.3, 0.2])
 
@@ -205,7 +213,7 @@ def test_rhs_bad_input(model):
 
 
 def test_translational_generalised_forces_match_paper(model):
-    """Q_Y of the paper's eq. (27) without friction (spec §5) against J_qᵀ F."""
+    """Q_Y of [L12] (27) without friction against J_qᵀ F."""
     rng = np.random.default_rng(9)
     q, _ = _random_state(rng, model)
     F = rng.normal(size=6) * 10
@@ -217,9 +225,8 @@ def test_translational_generalised_forces_match_paper(model):
     assert Q[1] == pytest.approx(QY, rel=1e-13)
 
 
-def test_lean_path_matches_generic_kinematics(model):
-    """The model's written-out K and rotations against kinematics.leg_state/jacobian_rows."""
-    from hexadyn.dynamics.orthogonal.model import rotation_xyz
+def test_jacobian_and_rotation_match_generic_kinematics(model):
+    """The kernel's K and A(θ) against kinematics.leg_state/jacobian_rows and rotations."""
     from hexadyn.kinematics import ik as kin
 
     plat = model.platform
@@ -229,7 +236,41 @@ def test_lean_path_matches_generic_kinematics(model):
         R = matrix_from_angles(q[3:])
         np.testing.assert_allclose(rotation_xyz(q[3:]), R, atol=1e-15)
         st = kin.leg_state(plat.legs, plat.base_points, plat.platform_points, q[:3], R)
-        np.testing.assert_allclose(model._K(q[:3], R), kin.jacobian_rows(st), atol=1e-14)
+        K = model.jacobian(hd.Pose(q[:3], R))
+        np.testing.assert_allclose(K, kin.jacobian_rows(st), atol=1e-14)
+        np.testing.assert_allclose(K, plat.jacobian(hd.Pose(q[:3], R)), atol=1e-14)
+
+
+def test_coordinate_jacobian_at_home_is_exact(model):
+    """J_q(0): rows e_i and [q_i × e_i] at home, E(0) = I, every entry exact."""
+    dims = Liu321Dimensions.from_platform(model.platform)
+    d, e, m, n = dims.d, dims.e, dims.m, dims.n
+    assert (d, e, m, n) == pytest.approx((0.2036, 0.20, 0.129, 0.241), abs=5e-5)
+    ref = np.array(
+        [
+            [1, 0, 0, 0, 0, 0],
+            [0, 1, 0, 0, 0, -e],
+            [0, 1, 0, 0, 0, e],
+            [0, 0, 1, m, -d, 0],
+            [0, 0, 1, m, d, 0],
+            [0, 0, 1, -n, 0, 0],
+        ]
+    )
+    assert np.array_equal(model.coordinate_jacobian(np.zeros(6)), ref)
+
+
+def test_rod_tilt_of_a_state_and_of_a_pose(model):
+    rng = np.random.default_rng(13)
+    for _ in range(10):
+        q, qd = _random_state(rng, model)
+        x = model.state_from_coordinates(q, qd)
+        pose = model.pose_from_coordinates(q)
+        np.testing.assert_allclose(model.rod_tilt_of_state(x), model.rod_tilt(pose), atol=1e-12)
+    assert np.array_equal(model.rod_tilt(model.platform.home), np.zeros(6))
+    far = model.state(hd.Pose.identity([0.0, 0.31, 0.0]))
+    assert model.rod_tilt_of_state(far)[0] == pytest.approx(np.pi / 2)
+    with pytest.raises(hd.WorkspaceError, match="rod 1"):
+        model.rod_tilt(hd.Pose.identity([0.0, 0.31, 0.0]))
 
 
 def test_inverse_dynamics_at_a_direct_singularity():
