@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 import hexadyn as hd
+import hexadyn.dynamics.orthogonal.kernels as k
 from hexadyn.dynamics.compiled import compile_model
-from hexadyn.dynamics.orthogonal import kernels as k
 from hexadyn.dynamics.orthogonal.model import (
     angles_xyz,
     rate_matrix,
@@ -184,7 +184,7 @@ def test_errors(model):
 _PLAIN_PYTHON = textwrap.dedent(
     """
     import numpy as np, hexadyn as hd
-    from hexadyn.dynamics.orthogonal import kernels as k
+    import hexadyn.dynamics.orthogonal.kernels as k
     assert not hasattr(k.rhs, "py_func"), "numba is still compiling"
     m = hd.OrthogonalModel(hd.preset("liu2012"))
     q = np.array([0.01, -0.02, 0.015, 0.05, -0.04, 0.03])

@@ -172,7 +172,7 @@ def test_free_rigid_body_conserves_angular_momentum(model):
 
 
 def test_energy_balance_under_forces(model):
-    """Δ(T + P) = ∫ Fᵀ Δl̇ dt over 0.5 s open loop, relative ≤ 1e-9."""
+    """Δ(T + P) = ∫ Fᵀ Δl̇ dt over 0.5 s open loop, relative ≤ 1e-12 (4.7e-14 measured)."""
     F0 = model.equilibrium_forces(model.platform.home)
     amp = np.array([0.3, -0.2, 0.25, 0.4, -0.3, 0.2])
 
@@ -190,7 +190,7 @@ def test_energy_balance_under_forces(model):
     dE = model.energies(x1)["total"] - model.energies(x0)["total"]
     Ein = sol.y[13, -1]
     assert abs(np.abs(x1[:3]).max()) > 1e-3  # it moved
-    assert abs(dE - Ein) / max(abs(Ein), abs(dE)) <= 1e-9
+    assert abs(dE - Ein) / max(abs(Ein), abs(dE)) <= 1e-12
 
 
 def test_rhs_bad_input(model):

@@ -19,12 +19,13 @@ status codes into hexadyn errors.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexadyn.dynamics.orthogonal import kernels as k
+import hexadyn.dynamics.orthogonal.kernels as k
 from hexadyn.dynamics.orthogonal.dimensions import rigid_body_params
 from hexadyn.dynamics.orthogonal.kernels import DET_SINGULAR, OrthogonalData
 from hexadyn.errors import (
@@ -46,8 +47,10 @@ COORDINATE_UNITS = ("m", "m", "m", "rad", "rad", "rad")
 
 
 def check_vector(name: str, v: ArrayLike, n: int) -> NDArray[np.float64]:
-    """``v`` as a finite float array of shape (n,); StateError otherwise."""
+    """``v`` as a finite, contiguous float array of shape (n,); StateError otherwise."""
     a = np.asarray(v, dtype=float)
+    if a.shape == (n,) and math.isfinite(a.sum()):  # fast path (a finite sum: all finite)
+        return np.ascontiguousarray(a)
     if a.shape != (n,):
         raise StateError(f"{name} must have shape ({n},), got {a.shape}")
     if not np.all(np.isfinite(a)):
