@@ -4,6 +4,7 @@ random states; the data-vector layout; the errors; the same source as plain Pyth
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -183,6 +184,7 @@ def test_errors(model):
 
 _PLAIN_PYTHON = textwrap.dedent(
     """
+    import json
     import numpy as np, hexadyn as hd
     import hexadyn.dynamics.orthogonal.kernels as k
     assert not hasattr(k.rhs, "py_func"), "numba is still compiling"
@@ -193,7 +195,7 @@ _PLAIN_PYTHON = textwrap.dedent(
     F = m.equilibrium_forces(m.platform.home) + 0.5
     out = np.concatenate([m.rhs(0.0, x, F), m.inverse_dynamics_q(q, qd, qd),
                           m.coordinate_jacobian(q).ravel(), m.rhs_batch(x[None], F)[0]])
-    print(repr(out.tolist()))
+    print(json.dumps(out.tolist()))
     """
 )
 
@@ -203,7 +205,7 @@ def test_kernels_run_as_plain_python(model):
     res = subprocess.run(
         [sys.executable, "-c", _PLAIN_PYTHON], env=env, capture_output=True, text=True, check=True
     )
-    plain = np.array(eval(res.stdout))  # noqa: S307 (our own subprocess's list of floats)
+    plain = np.array(json.loads(res.stdout))
     q = np.array([0.01, -0.02, 0.015, 0.05, -0.04, 0.03])
     qd = np.array([0.1, 0.2, -0.1, 0.3, -0.2, 0.1])
     x = model.state_from_coordinates(q, qd)
