@@ -1,4 +1,4 @@
-"""Pose: builders, batching (errata), validation."""
+"""Pose: builders, batching, validation, and the errors on non-numeric input."""
 
 import numpy as np
 import pytest
@@ -78,3 +78,26 @@ def test_batched_quaternion_round_trip():
     back = hd.Pose.from_quaternion(np.zeros((4, 3)), q, scalar_first=True)
     np.testing.assert_allclose(back.rotation, R.as_matrix(), atol=1e-14)
     np.testing.assert_allclose(pose.as_rotation().as_matrix(), R.as_matrix(), atol=1e-15)
+
+
+@pytest.mark.parametrize(
+    ("call", "needle"),
+    [
+        (lambda: hd.Pose("abc", np.eye(3)), "position must be numeric, got 'abc'"),
+        (lambda: hd.Pose.from_angles([0, 0, 0.4], ["x", 0, 0]), "angles must be numeric"),
+        (lambda: hd.Pose.from_matrix([0, 0, 0.4], "R"), "rotation must be numeric"),
+        (lambda: hd.Pose.from_quaternion([0, 0, 0.4], ["a"] * 4), "quaternion must be numeric"),
+        (lambda: hd.Pose.from_rotation([0, 0, 0.4], np.eye(3)), "must be a scipy"),
+        (lambda: hd.Pose.identity({"z": 1}), "position must be numeric"),
+    ],
+)
+def test_pose_builders_refuse_non_numeric_input(call, needle):
+    with pytest.raises(hd.KinematicsError, match=needle):
+        call()
+
+
+def test_from_rotation_equals_from_angles():
+    r = Rotation.from_rotvec([0.0, 0.0, 0.1])
+    a = hd.Pose.from_rotation([0, 0, 0.4], r)
+    b = hd.Pose.from_angles([0, 0, 0.4], [0, 0, 0.1])
+    assert np.allclose(a.rotation, b.rotation, atol=1e-15)

@@ -4,7 +4,7 @@
 
         z_B (up)                      the platform frame {P} sits at the platform COM;
          ^     z_P                    R maps {P} vectors into the base frame {B}:
-         |    ^                           q_i = R p_i,  joint i at t + q_i  (seed eq. 4)
+         |    ^                           q_i = R p_i,  joint i at t + q_i  ([Y08] eq. 4)
          |   /  {P} ── p_i
          |  / t
          | /
@@ -23,7 +23,12 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation
 
 from hexadyn.errors import KinematicsError
-from hexadyn.rotations import angles_from_matrix, matrix_from_angles
+from hexadyn.rotations import (
+    angles_from_matrix,
+    matrix_from_angles,
+    matrix_from_quat_wxyz,
+    quat_wxyz_from_matrix,
+)
 
 
 def _floats(name: str, value: ArrayLike) -> NDArray[np.float64]:
@@ -94,7 +99,7 @@ class Pose:
             Platform COM in the base frame, metres.
         angles : array_like, (3,) or (N, 3)
             Radians (degrees if ``degrees=True``). ``"xyz"`` (default): (γ, ϑ, υ) with
-            R = Rx(γ)Ry(ϑ)Rz(υ); ``"paper"``: the printed seed eq. (3), its transpose;
+            R = Rx(γ)Ry(ϑ)Rz(υ); ``"paper"``: the printed [Y08] eq. (3), its transpose;
             ``"zyx"``: (roll, pitch, yaw) with R = Rz(yaw)Ry(pitch)Rx(roll).
         """
         a = _floats("angles", angles)
@@ -124,9 +129,9 @@ class Pose:
         n = np.linalg.norm(q, axis=-1)
         if not np.all(np.isfinite(q)) or np.any(n < 1e-12):
             raise KinematicsError("quaternion must be finite and non-zero")
-        if scalar_first:
-            q = np.concatenate([q[..., 1:], q[..., :1]], axis=-1)
-        return cls(_floats("position", position), Rotation.from_quat(q).as_matrix())
+        if not scalar_first:
+            q = np.concatenate([q[..., 3:], q[..., :3]], axis=-1)
+        return cls(_floats("position", position), matrix_from_quat_wxyz(q))
 
     @classmethod
     def from_rotation(cls, position: ArrayLike, rotation: Rotation) -> Pose:
@@ -189,9 +194,10 @@ class Pose:
         return np.rad2deg(a) if degrees else a
 
     def quaternion(self, *, scalar_first: bool = False) -> NDArray[np.float64]:
-        """Unit quaternion, scalar-last (x, y, z, w) unless ``scalar_first=True``."""
-        q = Rotation.from_matrix(self.rotation).as_quat()
-        return np.concatenate([q[..., 3:], q[..., :3]], axis=-1) if scalar_first else q
+        """Unit quaternion with w ≥ 0, scalar-last (x, y, z, w) unless ``scalar_first=True``;
+        shape (4,) or (N, 4)."""
+        q = quat_wxyz_from_matrix(self.rotation)
+        return q if scalar_first else np.concatenate([q[..., 1:], q[..., :1]], axis=-1)
 
     def as_rotation(self) -> Rotation:
         """The orientation as a :class:`scipy.spatial.transform.Rotation`."""
