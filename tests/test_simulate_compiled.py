@@ -13,6 +13,7 @@ import pytest
 
 import hexadyn as hd
 from hexadyn.kinematics import ik as kin
+from hexadyn.kinematics.workspace import singularity_measures
 from hexadyn.simulation.scenarios import initial_state, scenario
 
 pytest.importorskip("numba")
@@ -93,7 +94,7 @@ def test_singularity_stop_matches_radau(model, x0):
             free.rotation(),
         )
     )
-    cond, _ = kin.singularity_measures(K)
+    cond, _ = singularity_measures(K)
     limit = float(cond[0] + 0.5 * (cond.max() - cond[0]))  # crossed mid-run
     kw = dict(KW, stop_at_stroke=False, singular_condition=limit)
     ref = hd.simulate(model, x0, u, 1.5, method="Radau", **kw)

@@ -13,7 +13,7 @@ import hexadyn as hd
 from hexadyn.dynamics import leg_motion as bg
 from hexadyn.dynamics.model import N_STATE, QUAT, TWIST
 from hexadyn.dynamics.two_body import TwoBodyLegs, default_ujoint_axes
-from hexadyn.geometry.files import platform_from_dict
+from hexadyn.geometry.platform import platform_from_dict
 
 H = 1e-30  # complex step
 G = 9.81

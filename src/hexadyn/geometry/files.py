@@ -1,4 +1,6 @@
-"""TOML geometry files (schema version 1): load, validate every key, build a Platform.
+"""TOML geometry files (schema version 1): read, validate every key, return the keyword
+arguments of :meth:`hexadyn.Platform.from_points` (which :meth:`hexadyn.Platform.from_toml`
+builds the platform from).
 
 Schema (units in the key names or stated; angles in degrees where a person types them)::
 
@@ -11,7 +13,7 @@ Schema (units in the key names or stated; angles in degrees where a person types
     # either explicit joint points, metres:
     base_points = [[x, y, z], ...]    # six base joints b_i, base frame
     platform_points = [[x, y, z], ...]# six platform joints p_i, platform frame (origin at COM)
-    # or the radial description of seed Fig. 1 (spec §3.4):
+    # or the radial description of [Y08] Fig. 1:
     base_radius = 0.175               # m
     platform_radius = 0.150           # m
     base_angles_deg = [...]           # six angles Λ_i from x_B, or instead:
@@ -39,9 +41,10 @@ Schema (units in the key names or stated; angles in degrees where a person types
     platform_joint_deg = 45.0
 
     [model]                           # optional dynamic parameters (SI), see BondGraphModel
-    m_p = 1.387                       # keys: see MODEL_KEYS
+    m_p = 1.387                       # keys: see MODEL_KEYS (docs/model.md)
 
-Unknown, missing or mistyped keys raise :class:`~hexadyn.errors.ConfigError` naming the key.
+Unknown, missing or mistyped keys raise :class:`~hexadyn.errors.ConfigError` naming the file,
+the table and the key; [model] values are range-checked (:func:`hexadyn.parameters.check_values`).
 """
 
 from __future__ import annotations
@@ -55,6 +58,7 @@ import numpy as np
 
 from hexadyn.errors import ConfigError, HexadynError
 from hexadyn.legs import PSSLegs, UPSLegs
+from hexadyn.parameters import PARAM_NAMES, check_values
 from hexadyn.parameters import TOML_KINDS as _TWO_BODY_TOML_KINDS
 from hexadyn.pose import Pose
 
@@ -62,30 +66,19 @@ SCHEMA_VERSION = 1
 
 _NUM = (int, float)
 
-#: keys of the optional [model] section and their shape: "scalar", "3" (vector) or "I"
-#: (3 principal values or a 3×3 matrix); ranges are checked on load (params.check_values).
-MODEL_KEYS: dict[str, str] = {
-    "m_p": "scalar",
-    "I_P": "I",
-    "m_u": "scalar",
-    "I_b": "scalar",
-    "m_g": "scalar",
-    "c_g": "scalar",
-    "R_L": "scalar",
-    "R_theta": "scalar",
-    "La": "scalar",
-    "Ra": "scalar",
-    "Kt": "scalar",
-    "g": "scalar",
-}
+#: keys of the optional [model] section (:data:`hexadyn.parameters.PARAM_NAMES`) and their
+#: shape: "scalar" or "I" (3 principal values or a 3×3 matrix); ranges are checked on load
+#: (:func:`hexadyn.parameters.check_values`).
+MODEL_KEYS: dict[str, str] = {k: "I" if k == "I_P" else "scalar" for k in PARAM_NAMES}
 
 #: further optional sections other layers may register: name -> {key: kind}; a kind is
 #: "scalar", "scalar6" (scalar or six values), "str", "bool", "I" or "points6"
 EXTRA_SECTIONS: dict[str, dict[str, str]] = {
-    # rigid-platform model of the 3-2-1 PSS platform (hexadyn.dynamics.orthogonal.model, liu321.md §5):
+    # rigid-platform model of the 3-2-1 PSS platform (hexadyn.dynamics.orthogonal.model,
+    # docs/orthogonal.md):
     # mass M (kg), principal central inertia (kg m², 3 values or 3×3), gravity g (m/s²)
     "rigid_body": {"mass": "scalar", "inertia": "I", "g": "scalar"},
-    # two-body UPS legs (hexadyn.TwoBodyLegs, spec two-body-leg.md): SI, scalar or six values;
+    # two-body UPS legs (hexadyn.TwoBodyLegs, docs/two-body-leg.md): SI, scalar or six values;
     # BondGraphModel(platform) then uses these legs instead of the papers' ones
     # (key list: hexadyn.parameters, shared with TwoBodyLegs.from_table)
     "two_body_legs": dict(_TWO_BODY_TOML_KINDS),
@@ -202,10 +195,17 @@ def _angles6(g: Mapping, prefix: str, radius: float, where: str) -> np.ndarray:
     raise _err(where, f"missing key {k_ang!r} (or {k_cen!r} with {k_chd!r})")
 
 
-def platform_from_dict(data: Mapping[str, Any], source: str = "<dict>"):
-    """Build a :class:`~hexadyn.Platform` from a parsed TOML mapping (schema above)."""
-    from hexadyn.geometry.platform import Platform
+def platform_arguments(data: Mapping[str, Any], source: str = "<dict>") -> dict[str, Any]:
+    """Validate a parsed TOML mapping (schema above) into the keyword arguments of
+    :meth:`hexadyn.Platform.from_points`: ``base_points``, ``platform_points`` (6, 3) m,
+    ``legs``, ``stroke`` (6, 2) m or None, ``home`` (a Pose or None), ``joint_limits``
+    (2,) rad or None, ``name``, ``description`` and ``params`` (the [model] and further
+    sections, SI).
 
+    ``source`` names the mapping in the messages. Raises :class:`ConfigError` naming the
+    table and the key; the platform-level checks (layout, reach at home) are left to the
+    Platform.
+    """
     allowed_top = _TOP | set(EXTRA_SECTIONS)
     _check_keys(data, allowed_top, source)
     if "version" not in data:
@@ -316,8 +316,6 @@ def platform_from_dict(data: Mapping[str, Any], source: str = "<dict>"):
             raise _err(source, "[model] must be a table")
         _check_keys(m, set(MODEL_KEYS), w)
         params["model"] = {k: _read_value(MODEL_KEYS[k], v, k, w) for k, v in m.items()}
-        from hexadyn.dynamics.params import check_values  # lazy: dynamics imports geometry
-
         try:
             check_values(params["model"])
         except HexadynError as exc:
@@ -331,24 +329,22 @@ def platform_from_dict(data: Mapping[str, Any], source: str = "<dict>"):
             _check_keys(m, set(keys), w)
             params[sec] = {k: _read_value(keys[k], v, k, w) for k, v in m.items()}
 
-    try:
-        return Platform.from_points(
-            b,
-            p,
-            legs=legs,
-            stroke=stroke,
-            home=home,
-            joint_limits=limits,
-            name=name,
-            description=desc,
-            params=params,
-        )
-    except HexadynError as exc:
-        raise ConfigError(f"{source}: {exc}") from exc
+    return {
+        "base_points": b,
+        "platform_points": p,
+        "legs": legs,
+        "stroke": stroke,
+        "home": home,
+        "joint_limits": limits,
+        "name": name,
+        "description": desc,
+        "params": params,
+    }
 
 
-def load_platform(path: str | Path):
-    """Read and validate a TOML geometry file; return a :class:`~hexadyn.Platform`."""
+def read_toml(path: str | Path) -> dict[str, Any]:
+    """The parsed mapping of a TOML file; :class:`ConfigError` naming the file if it cannot
+    be read or is not TOML."""
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -358,4 +354,4 @@ def load_platform(path: str | Path):
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: not valid TOML: {exc}") from exc
-    return platform_from_dict(data, str(path))
+    return data

@@ -8,7 +8,7 @@
     the slider displacement (PSS legs, see :mod:`hexadyn.legs.pss`).
 
 Build a platform from explicit joint points (:meth:`Platform.from_points`), from the
-papers' radial description (:meth:`Platform.from_radial`, seed [Y08] eqs. 1–2, Fig. 1), from
+papers' radial description (:meth:`Platform.from_radial`, [Y08] eqs. 1–2, Fig. 1), from
 a TOML file (:meth:`Platform.from_toml`) or by preset name (:func:`hexadyn.preset`).
 """
 
@@ -17,14 +17,25 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexadyn.errors import GeometryError, KinematicsError, SingularityError, WorkspaceError
+from hexadyn.errors import (
+    ConfigError,
+    GeometryError,
+    HexadynError,
+    KinematicsError,
+    SingularityError,
+    WorkspaceError,
+)
+from hexadyn.geometry import files
+from hexadyn.kinematics import fk as fkin
 from hexadyn.kinematics import ik as kin
+from hexadyn.kinematics import workspace as ws
 from hexadyn.legs import LegSet, PSSLegs, UPSLegs
 from hexadyn.pose import Pose
 from hexadyn.rotations import matrix_from_angles
@@ -193,7 +204,7 @@ class Platform:
             if not np.all(st.reachable):
                 leg = int(np.flatnonzero(~st.reachable)[0]) + 1
                 raise GeometryError(f"leg {leg} cannot reach its platform joint at home")
-            cond, smin = kin.singularity_measures(kin.jacobian_rows(st))
+            cond, smin = ws.singularity_measures(kin.jacobian_rows(st))
             if not np.isfinite(cond) or cond > 1e12:
                 raise GeometryError(
                     f"the leg Jacobian is singular at home (condition number {cond:.3e}, "
@@ -263,7 +274,7 @@ class Platform:
         platform_z: float = 0.0,
         **kwargs: Any,
     ) -> Platform:
-        """Platform from the papers' radial description ([Y08] eqs. 1–2, Fig. 1; spec §3.4).
+        """Platform from the papers' radial description ([Y08] eqs. 1–2, Fig. 1).
 
         b_i = (r_B cos Λ_i, r_B sin Λ_i, b_z), p_i = (r_P cos λ_i, r_P sin λ_i, p_z).
         Angles in radians from the x axis. Repeated platform (or base) angles give shared
@@ -284,11 +295,26 @@ class Platform:
         return cls.from_points(b, p, **kwargs)
 
     @classmethod
-    def from_toml(cls, path: str) -> Platform:
-        """Platform from a TOML geometry file (schema in README and :mod:`hexadyn.geometry.files`)."""
-        from hexadyn.geometry.files import load_platform
+    def from_toml(cls, path: str | Path) -> Platform:
+        """Platform from a TOML geometry file (schema in README and :mod:`hexadyn.geometry.files`).
 
-        return load_platform(path)
+        Raises
+        ------
+        ConfigError
+            The file cannot be read, is not TOML, or a key is missing, unknown, mistyped or
+            out of range (the message names the file, the table and the key).
+        """
+        return cls.from_dict(files.read_toml(path), str(path))
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], source: str = "<dict>") -> Platform:
+        """Platform from a parsed TOML mapping (the schema of :mod:`hexadyn.geometry.files`);
+        ``source`` names it in error messages (:class:`ConfigError`)."""
+        kwargs = files.platform_arguments(data, source)
+        try:
+            return cls.from_points(**kwargs)
+        except HexadynError as exc:
+            raise ConfigError(f"{source}: {exc}") from exc
 
     def replace(self, **changes: Any) -> Platform:
         """A changed copy (the platform itself is immutable)."""
@@ -303,9 +329,9 @@ class Platform:
     def inverse_kinematics(self, pose: Pose, *, strict: bool = False) -> kin.LegState:
         """Leg state at a pose (single or batched): ``.lengths``, ``.unit_vectors``, ...
 
-        UPS legs: S_i = R p_i + t − b_i, L_i = |S_i|, s_i = S_i / L_i (spec yildiz-model.md
-        §2.1, [Y08] (4)–(7)); PSS legs: the slider displacement Δl_i that lets the rod of
-        length c reach its platform joint (spec liu321.md). ``pose``: position (3,) or (N, 3),
+        UPS legs: S_i = R p_i + t − b_i, L_i = |S_i|, s_i = S_i / L_i ([Y08] eqs. 4–7);
+        PSS legs: the slider displacement Δl_i that lets the rod of length c reach its
+        platform joint (docs/orthogonal.md). ``pose``: position (3,) or (N, 3),
         m; the returned arrays carry the same leading axis N (coordinates (..., 6), m).
         ``strict=True`` raises :class:`WorkspaceError` if any stroke/joint limit is broken.
         An unreachable PSS rod always raises.
@@ -329,26 +355,20 @@ class Platform:
         return self.inverse_kinematics(pose, strict=strict).coordinates
 
     def jacobian(self, pose: Pose) -> NDArray[np.float64]:
-        """K^L (..., 6, 6) with ρ̇ = K^L [ω; ṫ], ω in the base frame ([Y08] eq. 11)."""
-        if type(pose) is Pose and pose.position.ndim == 1 and isinstance(self.legs, UPSLegs):
-            # lean single-pose path (same formulas, no batch machinery)
-            q, S, L = kin.ups_single(
-                self.base_points, self.platform_points, pose.position, pose.rotation
-            )
-            if L.min() > 0.0:
-                return kin.ups_jacobian_single(q, S, L)
-        return kin.jacobian_rows(self.inverse_kinematics(pose))
+        """K^L (..., 6, 6) with ρ̇ = K^L [ω; ṫ], ω in the base frame ([Y08] eq. 11); for PSS
+        legs the rows [(q_i × a_i)ᵀ, a_iᵀ] of :func:`hexadyn.kinematics.ik.jacobian_rows`."""
+        pose = self._pose(pose)
+        _, K, ok = kin.coordinates_and_jacobian(
+            self.legs, self.base_points, self.platform_points, pose.position, pose.rotation
+        )
+        if not np.all(ok):
+            self.inverse_kinematics(pose)  # raises the WorkspaceError naming the leg
+        return K
 
     def leg_angular_jacobian(self, pose: Pose) -> NDArray[np.float64]:
         """K^θ (..., 6, 3, 6) with θ̇_i = K^θ_i [ω; ṫ] ([Y08] eq. 12). UPS legs only."""
         if not isinstance(self.legs, UPSLegs):
             raise KinematicsError("leg_angular_jacobian is defined for extensible (UPS) legs")
-        if type(pose) is Pose and pose.position.ndim == 1:  # lean single-pose path
-            q, S, L = kin.ups_single(
-                self.base_points, self.platform_points, pose.position, pose.rotation
-            )
-            if L.min() > 0.0:
-                return kin.ups_angular_jacobian_single(q, S, L)
         return kin.angular_jacobian(self.inverse_kinematics(pose))
 
     def forward_kinematics(
@@ -360,22 +380,19 @@ class Platform:
         tol: float = 1e-12,
         max_iter: int = 50,
         check_stroke: bool = True,
-        backend: str = "auto",
     ) -> Pose:
         """The pose with the given actuator coordinates (leg lengths for UPS legs), m.
 
         ``coordinates``: shape (6,) or (N, 6), m; returns a Pose (position (3,) or (N, 3), m).
-        Newton–Raphson on ρ(pose) = coordinates with the Jacobian K^L of spec §2.1 ([Y08]
-        eq. 11) from ``guess`` (default: :attr:`home`) to |Δρ|₂ < ``tol`` (m; this
+        Newton–Raphson on ρ(pose) = coordinates with the Jacobian K^L ([Y08] eq. 11) from
+        ``guess`` (default: :attr:`home`) to |Δρ|₂ < ``tol`` (m; this
         bounds every leg's error; without the polishing step below the pose error would be
         about cond(K^L)·tol, with it about cond(K^L)·1e-16).
         ``continuation=True`` walks from the guess to the target without ever changing the
         sign of det K (no jump to another assembly branch). A batch (N, 6) of coordinates is
         solved one by one, each from the previous solution. After the stop one polishing
-        Newton step takes the pose to round-off (:func:`hexadyn.kinematics.ik.newton_fk`).
-        ``backend``: "auto" solves UPS legs with the compiled kernel where numba is installed
-        (same algorithm, errors and messages; :mod:`hexadyn.kinematics.fk_kernels`), "numpy" forces the
-        numpy path, "numba" requires the kernel.
+        Newton step takes the pose to round-off (:func:`hexadyn.kinematics.fk.newton_fk`,
+        a compiled kernel for both leg types).
 
         Raises
         ------
@@ -415,7 +432,6 @@ class Platform:
                     tol=tol,
                     max_iter=max_iter,
                     check_stroke=check_stroke,
-                    backend=backend,
                 )
                 poses.append(g)
             return Pose.stack(poses)
@@ -428,7 +444,7 @@ class Platform:
                     f"leg {i + 1} coordinate {rho[i]:.6g} m is outside its stroke "
                     f"[{lo[i]:.6g}, {hi[i]:.6g}] m"
                 )
-        solver = kin.continuation_fk if continuation else kin.newton_fk
+        solver = fkin.continuation_fk if continuation else fkin.newton_fk
         pose, _, _ = solver(
             self.legs,
             self.base_points,
@@ -437,7 +453,6 @@ class Platform:
             guess,
             tol=tol,
             max_iter=max_iter,
-            backend=backend,
         )
         return pose
 
@@ -482,11 +497,7 @@ class Platform:
         return out
 
     def _joint_angles(self, st: kin.LegState, R: NDArray) -> tuple[NDArray, NDArray]:
-        u = st.unit_vectors
-        cb = np.einsum("...ki,ki->...k", u, self.base_axes)
-        npw = self.platform_axes @ np.swapaxes(R, -1, -2)
-        cp = np.einsum("...ki,...ki->...k", u, npw)
-        return np.arccos(np.clip(cb, -1, 1)), np.arccos(np.clip(cp, -1, 1))
+        return ws.joint_angles(st.unit_vectors, R, self.base_axes, self.platform_axes)
 
     def check_pose(self, pose: Pose, *, _state: kin.LegState | None = None) -> None:
         """Raise :class:`WorkspaceError` naming the first broken limit (every pose of a batch)."""
@@ -503,15 +514,12 @@ class Platform:
         st = kin.leg_state(
             self.legs, self.base_points, self.platform_points, pose.position, pose.rotation
         )
-        ok = np.all(st.reachable, axis=-1)
-        c = np.where(st.reachable, st.coordinates, 0.0)
-        if self.stroke is not None:
-            ok &= np.all((c >= self.stroke[:, 0]) & (c <= self.stroke[:, 1]), axis=-1)
+        angles = None
         if self.joint_limits is not None:
-            ab, ap = self._joint_angles(st, pose.rotation)
-            ok &= np.all(ab <= self.joint_limits[0], axis=-1)
-            ok &= np.all(ap <= self.joint_limits[1], axis=-1)
-        return ok
+            angles = self._joint_angles(st, pose.rotation)
+        return ws.within_limits(
+            st.coordinates, st.reachable, self.stroke, angles, self.joint_limits
+        )
 
     def workspace_grid(
         self,
@@ -532,15 +540,15 @@ class Platform:
 
     def singularity(self, pose: Pose) -> tuple[NDArray, NDArray]:
         """(condition number, smallest singular value) of K^L at the pose(s)."""
-        return kin.singularity_measures(self.jacobian(pose))
+        return ws.singularity_measures(self.jacobian(pose))
 
     def is_near_singular(
-        self, pose: Pose, threshold: float = kin.SINGULAR_CONDITION
+        self, pose: Pose, threshold: float = ws.SINGULAR_CONDITION
     ) -> NDArray[np.bool_]:
         """True where cond(K^L) exceeds ``threshold`` (default 1e6)."""
         return self.singularity(pose)[0] > threshold
 
-    def check_singularity(self, pose: Pose, threshold: float = kin.SINGULAR_CONDITION) -> None:
+    def check_singularity(self, pose: Pose, threshold: float = ws.SINGULAR_CONDITION) -> None:
         """Raise :class:`SingularityError` if cond(K^L) > threshold at a single pose."""
         cond, smin = self.singularity(pose)
         if not cond <= threshold:
@@ -583,3 +591,8 @@ class Platform:
                 f"  warning: home pose outside the workspace: {v}" for v in self.violations(h)
             )
         return "\n".join(lines)
+
+
+def platform_from_dict(data: Mapping[str, Any], source: str = "<dict>") -> Platform:
+    """:meth:`Platform.from_dict` as a function: a platform from a parsed TOML mapping."""
+    return Platform.from_dict(data, source)

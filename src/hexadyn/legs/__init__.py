@@ -6,9 +6,9 @@ coordinates ρ_i and to the *velocity-gradient vector* a_i with ρ̇_i = a_i · 
 
     ∂ρ_i/∂[ω, ṫ] = [(q_i × a_i)ᵀ, a_iᵀ]
 
-* :class:`~hexadyn.legs.ups.UPSLegs` — extensible legs (seed eqs. 4–11): ρ_i = L_i, a_i = s_i.
+* :class:`~hexadyn.legs.ups.UPSLegs` — extensible legs ([Y08] eqs. 4–11): ρ_i = L_i, a_i = s_i.
 * :class:`~hexadyn.legs.pss.PSSLegs` — a slider on a fixed axis e_i pushing a rod of fixed
-  length c (liu321.md §2–§3): ρ_i = Δl_i, a_i = u_i / (u_i · e_i).
+  length c ([L12]; docs/orthogonal.md): ρ_i = Δl_i, a_i = u_i / (u_i · e_i).
 """
 
 from hexadyn.legs.pss import PSSLegs

@@ -9,6 +9,7 @@ from functools import cache
 from pathlib import Path
 
 from hexadyn.errors import ConfigError
+from hexadyn.geometry.platform import Platform
 
 _DIR = Path(__file__).parent
 
@@ -27,13 +28,11 @@ def preset_path(name: str) -> Path:
 
 
 @cache
-def _load(name: str):
-    from hexadyn.geometry.files import load_platform
-
-    return load_platform(preset_path(name))
+def _load(name: str) -> Platform:
+    return Platform.from_toml(preset_path(name))
 
 
-def preset(name: str):
+def preset(name: str) -> Platform:
     """The preset platform ``name`` (e.g. ``"yildiz2012"``), a :class:`~hexadyn.Platform`.
 
     Examples

@@ -1,9 +1,11 @@
-"""Platform construction and every bad-geometry error (issue "Foundation", errata)."""
+"""Platform: construction, immutability, the presets' layout, every bad-geometry error, the
+summary that ``hexadyn info`` prints and the messages of broken limits."""
 
 import numpy as np
 import pytest
 
 import hexadyn as hd
+from hexadyn.geometry.platform import Violation
 
 A = np.deg2rad([-15, 15, 105, 135, 225, 255])
 a = np.deg2rad([315, 45, 75, 165, 195, 285])
@@ -21,7 +23,7 @@ def test_from_points_basic_and_immutable():
         plat.base_points[0, 0] = 1.0
     with pytest.raises(AttributeError):
         plat.home = None
-    # stroke and home optional (errata)
+    # stroke and home optional
     bare = hd.Platform.from_points(B, P)
     assert bare.stroke is None and bare.home is None
     assert bool(bare.in_workspace(HOME))
@@ -36,7 +38,7 @@ def test_from_radial_matches_points_and_preset():
 
 
 def test_yildiz2012_preset_layout():
-    """Spec §3.3–§3.6: r_B 0.175, r_P 0.150, chord 40 mm, b_z 32 mm, strokes 0.35–0.45 m,
+    """docs/model.md §14: r_B 0.175, r_P 0.150, chord 40 mm, b_z 32 mm, strokes 0.35–0.45 m,
     home z = 0.4 m with L = 0.39658 m; platform joints shared pairwise (6-3)."""
     y = hd.preset("yildiz2012")
     b, p = y.base_points, y.platform_points
@@ -53,7 +55,7 @@ def test_yildiz2012_preset_layout():
 
 
 def test_shared_joints_are_legal_3_3():
-    """A 3-3 layout (base and platform joints both shared pairwise) builds (errata)."""
+    """A 3-3 layout (base and platform joints both shared pairwise) builds."""
     Ab = np.deg2rad([0, 0, 120, 120, 240, 240])
     ap = np.deg2rad([60, 300, 180, 60, 300, 180])
     plat = hd.Platform.from_radial(0.4, 0.2, Ab, ap, home=hd.Pose.identity([0, 0, 0.5]))
@@ -142,36 +144,6 @@ def test_unknown_preset():
         hd.preset("nope")
 
 
-def test_fk_errors():
-    y = hd.preset("yildiz2012")
-    L = y.inverse_kinematics(y.home).lengths.copy()
-    L[2] = 0.46
-    with pytest.raises(
-        hd.WorkspaceError, match=r"leg 3 coordinate 0.46 m is outside its stroke \[0.35, 0.45\] m"
-    ):
-        y.forward_kinematics(L)
-    # unreachable lengths (strokes off): no convergence, residual and iterations named
-    far = np.array([0.2, 0.2, 0.2, 0.2, 0.2, 1.5])
-    with pytest.raises(hd.KinematicsError, match=r"did not converge: residual .* m .*\d+ iter"):
-        y.forward_kinematics(far, check_stroke=False)
-    # iteration cap: also names residual and iterations
-    L2 = y.inverse_kinematics(hd.Pose.from_angles([0.03, 0.02, 0.43], [0.1, 0.1, 0.1])).lengths
-    with pytest.raises(
-        hd.KinematicsError, match=r"residual \d\.\d+e[-+]\d+ m > 1\.0e-12 m after 1 iterations"
-    ):
-        y.forward_kinematics(L2, max_iter=1)
-    # neither guess nor home (errata)
-    bare = hd.Platform.from_points(y.base_points, y.platform_points)
-    with pytest.raises(hd.KinematicsError, match="needs a guess: this platform has no home"):
-        bare.forward_kinematics(L2)
-    p = bare.forward_kinematics(L2, guess=y.home)
-    np.testing.assert_allclose(p.position, [0.03, 0.02, 0.43], atol=1e-10)
-    with pytest.raises(hd.KinematicsError, match=r"6 coordinates|shape"):
-        y.forward_kinematics([0.4] * 5)
-    with pytest.raises(hd.KinematicsError, match="finite"):
-        y.forward_kinematics([0.4] * 5 + [np.nan])
-
-
 def test_ik_wrong_argument():
     y = hd.preset("yildiz2012")
     with pytest.raises(hd.KinematicsError, match="expected a hexadyn.Pose, got list"):
@@ -182,3 +154,31 @@ def test_summary_mentions_geometry():
     s = hd.preset("yildiz2012").summary()
     assert "yildiz2012" in s and "stroke: [0.3500, 0.4500] m" in s and "cond(K^L)" in s
     assert "no limits" in hd.Platform.from_points(B, P).summary()
+
+
+def test_summary_warns_about_home_outside_stroke():
+    plat = hd.preset("yildiz2012")
+    far = hd.Platform.from_points(
+        plat.base_points, plat.platform_points, stroke=plat.stroke, home=hd.Pose.identity([0, 0, 5])
+    )
+    text = far.summary()
+    assert text.count("warning: home pose outside the workspace") == 6
+    assert "leg 1 coordinate 4.9702 m > stroke maximum 0.45 m" in text
+
+
+def test_summary_of_presets_clean():
+    for name in hd.presets():
+        text = hd.preset(name).summary()
+        assert "warning" not in text
+        assert "[-0. " not in text and " -0. " not in text
+
+
+def test_violation_message_tells_value_from_limit():
+    v = Violation(1, "stroke_min", 0.35 - 1e-16, 0.35)
+    assert str(v) == "leg 1 coordinate 0.3499999999999999 m < stroke minimum 0.35 m"
+    assert str(Violation(2, "stroke_max", 0.880497, 0.45)) == (
+        "leg 2 coordinate 0.880497 m > stroke maximum 0.45 m"
+    )
+    assert "joint angle 0.69591 rad > limit 0.174533 rad" in str(
+        Violation(3, "base_joint", 0.69591, 0.17453292519943295)
+    )

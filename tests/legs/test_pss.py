@@ -1,4 +1,5 @@
-"""PSS legs and the liu2012 preset: IK, Jacobian, FK (liu321.md §1–§4, §9.1)."""
+"""PSS legs (hexadyn.legs.pss) and the liu2012 preset: IK against the written-out equations
+of [L12] (as corrected in docs/orthogonal.md), the Jacobian, FK, the TOML table."""
 
 from __future__ import annotations
 
@@ -6,7 +7,7 @@ import numpy as np
 import pytest
 
 import hexadyn as hd
-from hexadyn.kinematics import ik as kin
+from hexadyn.kinematics import fk
 from hexadyn.rotations import exp_so3, matrix_from_angles
 
 A_, B_, H_, C_ = 0.38, 0.35, 0.02, 0.30
@@ -26,7 +27,7 @@ def _poses(rng, n, dpos, dang):
 
 
 def explicit_ik(q):
-    """The corrected eqs. (1)–(6) of liu321.md §2, written out entry by entry."""
+    """[L12] eqs. (1)–(6), as corrected in docs/orthogonal.md, written out entry by entry."""
     X, Y, Z = q[:3]
     A = matrix_from_angles(q[3:])
     a11, a12, a13 = A[0]
@@ -105,7 +106,7 @@ def test_ik_matches_explicit_equations(plat):
         assert np.abs(row - single).max() < 1e-16
 
 
-def test_home_jacobian_is_the_spec_matrix(plat):
+def test_home_jacobian_is_the_written_out_matrix(plat):
     K = plat.jacobian(plat.home)
     Jq = np.concatenate([K[:, 3:], K[:, :3]], axis=1)  # E(0) = I
     ref = np.array(
@@ -142,8 +143,8 @@ def test_jacobian_against_finite_differences(plat):
     assert worst < 1e-8
 
 
-def test_rate_formula_of_spec(plat):
-    """l̇_i = u_i·V_B / (u_i·e_i) (spec §3) from the rod vectors, against K v."""
+def test_slider_rate_formula(plat):
+    """l̇_i = u_i·V_B / (u_i·e_i) (docs/orthogonal.md) from the rod vectors, against K v."""
     pose = hd.Pose([0.02, -0.03, 0.01], matrix_from_angles([0.1, -0.05, 0.08]))
     v = np.array([0.3, -0.2, 0.1, 0.05, -0.04, 0.02])
     st = plat.inverse_kinematics(pose)
@@ -154,7 +155,7 @@ def test_rate_formula_of_spec(plat):
 
 
 def _same_branch(plat, q, n=20):
-    """No sign change of det K on the straight coordinate path from home to q (errata)."""
+    """No sign change of det K on the straight coordinate path from home to q."""
     s0 = np.sign(np.linalg.det(plat.jacobian(plat.home)))
     for k in range(1, n + 1):
         qk = q * k / n
@@ -200,7 +201,7 @@ def test_tracking_mode_fk_from_nearby_guess(plat):
     pose = hd.Pose(q[:3], matrix_from_angles(q[3:]))
     qg = q + 1e-3
     guess = hd.Pose(qg[:3], matrix_from_angles(qg[3:]))
-    back, it, res = kin.newton_fk(
+    back, it, res = fk.newton_fk(
         plat.legs,
         plat.base_points,
         plat.platform_points,
@@ -260,7 +261,7 @@ def test_toml_pss_platform(tmp_path):
         hd.Platform.from_toml(p)
 
 
-def test_foundation_cli_works_for_liu2012(capsys):
+def test_cli_info_ik_fk_for_liu2012(capsys):
     from hexadyn.cli import main
 
     assert main(["info", "liu2012"]) == 0

@@ -1,14 +1,17 @@
-"""TOML geometry files: schema validation naming the key (issue "Foundation")."""
+"""TOML geometry files (hexadyn.geometry.files): schema validation naming the file, table and
+key, range checks of [model] on load, the presets, and Platform.from_toml / from_dict."""
 
 import tomllib
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import hexadyn as hd
-from hexadyn.geometry import files as files
+from hexadyn.geometry import files
+from hexadyn.geometry.platform import platform_from_dict
 from hexadyn.geometry.presets import preset_path
+
+PRESET = preset_path("yildiz2012")
 
 GOOD = """
 version = 1
@@ -133,7 +136,62 @@ def test_pair_chord_description(tmp_path):
         hd.Platform.from_toml(_write(tmp_path, bad))
 
 
-def test_platform_from_dict_direct():
+def test_platform_from_dict_and_plain_arguments():
+    """files.platform_arguments gives the keyword arguments of Platform.from_points (plain
+    arrays, a leg object, a Pose); Platform.from_dict builds from them and wraps geometry
+    errors into ConfigErrors naming the source."""
     data = tomllib.loads(GOOD)
-    assert files.platform_from_dict(data, "mem").name == "t66"
-    assert Path(files.__file__).name == "files.py"
+    kw = files.platform_arguments(data, "mem")
+    assert set(kw) == {
+        "base_points", "platform_points", "legs", "stroke", "home", "joint_limits", "name",
+        "description", "params",
+    }  # fmt: skip
+    assert kw["base_points"].shape == (6, 3) and isinstance(kw["legs"], hd.UPSLegs)
+    assert isinstance(kw["home"], hd.Pose) and kw["stroke"].shape == (6, 2)
+    assert hd.Platform.from_points(**kw).name == "t66"
+    assert hd.Platform.from_dict(data, "mem").name == "t66"
+    assert platform_from_dict(data).name == "t66"
+    bad = tomllib.loads(GOOD.replace("max = 0.85", "max = 0.45"))
+    with pytest.raises(hd.ConfigError, match=r"^mem: stroke of leg 1 is empty"):
+        hd.Platform.from_dict(bad, "mem")
+    with pytest.raises(hd.ConfigError, match=r"^mem \[stroke\]: missing key 'max'"):
+        files.platform_arguments(tomllib.loads(GOOD.replace("max = 0.85", "")), "mem")
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "needle"),
+    [
+        ("m_p = 1.387 ", "m_p = -1 ", "[model]: model parameter m_p = -1 kg must be > 0"),
+        ("La = 0.0015 ", "La = 0 ", "model parameter La = 0 H must be > 0"),
+        ("R_L = 0.0571 ", "R_L = -1 ", "model parameter R_L = -1 N s/m must be >= 0"),
+        ("c_g = 0.6666666666666666 ", "c_g = 1.5 ", "c_g = 1.5 must lie in [0, 1]"),
+        ("I_P = [0.01856,", "I_P = [-0.01856,", "is not positive definite"),
+    ],
+)
+def test_model_ranges_checked_on_load(tmp_path, old, new, needle):
+    text = PRESET.read_text()
+    assert old in text
+    f = tmp_path / "rig.toml"
+    f.write_text(text.replace(old, new, 1))
+    with pytest.raises(hd.ConfigError) as info:
+        hd.Platform.from_toml(f)
+    assert needle in str(info.value) and "rig.toml" in str(info.value)
+
+
+def test_partial_model_table_still_loads(tmp_path):
+    text = PRESET.read_text()
+    head = text[: text.index("[model]")]
+    f = tmp_path / "partial.toml"
+    f.write_text(head + "[model]\nm_p = 2.0\n")
+    assert hd.Platform.from_toml(f).name
+
+
+def test_negative_joint_limit_in_degrees(tmp_path):
+    text = PRESET.read_text()
+    head = text[: text.index("[model]")]
+    f = tmp_path / "lim.toml"
+    f.write_text(head + "[limits]\nbase_joint_deg = -45\n")
+    with pytest.raises(
+        hd.ConfigError, match=r"\[limits\]: key 'base_joint_deg' = -45 deg must be > 0"
+    ):
+        hd.Platform.from_toml(f)
