@@ -1,12 +1,13 @@
-"""Outside kinematics test vectors (/work/shared/data/external-kinematics-vectors.{json,md}).
+"""Outside kinematics test vectors (tests/data/external-kinematics-vectors.json; sources,
+commits, licences and conventions in tests/data/external-kinematics-vectors.md).
 
 Four sources (conroy-cheers/hexapod_kinematics, LinuxCNC genhexkins, Flamisell's notebook,
 martyushev/fkSGP with Dietmaier's 40-posture 6-6 platform), normalised to L_i = |t + R p_i − b_i|
 with angles (roll, pitch, yaw), R = Rz(yaw) Ry(pitch) Rx(roll): hexadyn's ``"zyx"``.
-The file lives in ../shared/data beside the repository; the tests skip if it is absent.
 """
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -15,20 +16,12 @@ from scipy.spatial.transform import Rotation
 
 import hexadyn as hd
 from hexadyn import rotations as rot
+from hexadyn.kinematics import fk
+from reference import kinematics_numpy as ref
 
-DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "external-kinematics-vectors.json"
-
-
-def _load():
-    if not DATA.is_file():
-        return None
-    return {s["id"]: s for s in json.loads(DATA.read_text(encoding="utf-8"))["sources"]}
-
-
-SOURCES = _load()
-needs_data = pytest.mark.skipif(
-    SOURCES is None, reason=f"external vectors not found at {DATA} (../shared/data beside the repo)"
-)
+DATA = Path(__file__).resolve().parents[1] / "data" / "external-kinematics-vectors.json"
+SOURCES = {s["id"]: s for s in json.loads(DATA.read_text(encoding="utf-8"))["sources"]}
+EPS = np.finfo(float).eps
 
 
 def _platform(src):
@@ -53,8 +46,6 @@ def _tolerance(case):
 
 
 def _ik_cases():
-    if SOURCES is None:
-        return [pytest.param(None, None, id="no-data")]
     return [
         pytest.param(sid, k, id=f"{sid}-{k}")
         for sid, s in SOURCES.items()
@@ -62,7 +53,6 @@ def _ik_cases():
     ]
 
 
-@needs_data
 @pytest.mark.parametrize("sid, k", _ik_cases())
 def test_ik_cases(sid, k):
     src = SOURCES[sid]
@@ -82,7 +72,6 @@ def test_ik_cases(sid, k):
         np.testing.assert_allclose(R, case["rotation_matrix"], atol=1e-12)
 
 
-@needs_data
 def test_rotation_checks_quaternions_wxyz():
     checks = SOURCES["conroy-cheers-hexapod_kinematics"]["rotation_checks"]
     assert len(checks) == 8
@@ -98,7 +87,6 @@ def test_rotation_checks_quaternions_wxyz():
             assert np.abs(other - pose.rotation).max() > 1e-3
 
 
-@needs_data
 def test_flamisell_fk():
     src = SOURCES["flamisell-stewartplatformclass-py"]
     plat = _platform(src)
@@ -133,7 +121,6 @@ def _same(pose, sol, tol):
     np.testing.assert_allclose(pose.rotation, sol["rotation_matrix"], rtol=0, atol=tol)
 
 
-@needs_data
 def test_dietmaier_all_40_solutions():
     plat, case = _dietmaier()
     sols = case["solutions"]
@@ -151,7 +138,6 @@ def test_dietmaier_all_40_solutions():
         np.testing.assert_allclose(plat.inverse_kinematics(pose).lengths, L, rtol=0, atol=1e-12)
 
 
-@needs_data
 def test_dietmaier_from_moderately_far_guess():
     """From a guess about 0.01 away per coordinate (position units and rad; the closest two
     postures are 0.25 apart, some have cond(K^L) up to 7e4), Newton returns one of the 40
@@ -179,10 +165,74 @@ def test_dietmaier_from_moderately_far_guess():
     assert same >= 36, f"only {same} of 40 came back to the posture they started near"
 
 
-@needs_data
 def test_dietmaier_ground_truth_is_index_14():
     plat, case = _dietmaier()
     gt = case["source_given"]
     sol = case["solutions"][14]
     np.testing.assert_allclose(sol["position"], gt["position"], atol=1e-9)
     np.testing.assert_allclose(sol["rotation_matrix"], gt["rotation_matrix"], atol=1e-9)
+
+
+def _solve(plat, L, guess):
+    """(pose, iterations, residual), or (error type, message)."""
+    try:
+        return fk.newton_fk(plat.legs, plat.base_points, plat.platform_points, L, guess)
+    except hd.HexadynError as exc:
+        return type(exc), str(exc)
+
+
+def _pose_diff(a, t, R):
+    return max(np.abs(a.position - t).max(), np.abs(a.rotation - R).max())
+
+
+def test_dietmaier_kernel_equals_reference_on_all_40_solutions():
+    """All 40 postures from guesses 1e-3 away, the FK kernel against the numpy reference:
+    same iterations, residuals of a few ε; the poses agree to the round-off floor
+    cond(K^L)·ε, which is ≤ 1e-12 except on the ill-conditioned postures (cond(K^L) up to
+    7.3e4: there the two differ by up to ~5e-12 and each differs from the published solution
+    as much)."""
+    plat, case = _dietmaier()
+    L = np.asarray(case["lengths"])
+    rng = np.random.default_rng(40)
+    within = 0
+    for sol in case["solutions"]:
+        guess = _perturbed(sol, 1e-3, rng)
+        a = _solve(plat, L, guess)
+        code, it, res, t, R = ref.newton_fk(
+            plat.legs, plat.base_points, plat.platform_points, L, guess.position, guess.rotation
+        )
+        assert isinstance(a[0], hd.Pose) and code == ref.FK_OK, (a, code)
+        assert a[1] == it
+        assert a[2] <= 8 * EPS and res <= 8 * EPS  # residual at round-off (lengths ~1)
+        cond = np.linalg.cond(plat.jacobian(a[0]))
+        d = _pose_diff(a[0], t, R)
+        assert d <= 1e-12 + 2 * EPS * cond, (d, cond)
+        within += d <= 1e-12
+        _same(a[0], sol, 1e-9)
+    assert within >= 34
+
+
+def test_dietmaier_far_guesses_same_outcome_as_reference():
+    """From guesses 0.03 and 0.05 away Newton sometimes fails: the kernel and the numpy
+    reference fail alike (same status, iterations named) or return the same posture."""
+    plat, case = _dietmaier()
+    L = np.asarray(case["lengths"])
+    failures = 0
+    for size in (0.03, 0.05):
+        rng = np.random.default_rng(40)
+        for sol in case["solutions"]:
+            guess = _perturbed(sol, size, rng)
+            a = _solve(plat, L, guess)
+            code, it, res, t, R = ref.newton_fk(
+                plat.legs, plat.base_points, plat.platform_points, L, guess.position,
+                guess.rotation,
+            )  # fmt: skip
+            if not isinstance(a[0], hd.Pose) or code != ref.FK_OK:
+                assert code != ref.FK_OK and not isinstance(a[0], hd.Pose), (a, code)
+                assert "residual" in a[1] and f"after {it} iterations" in a[1]
+                assert re.search(r"\d\.\d{3}e[-+]\d+ m", a[1])
+                failures += 1
+                continue
+            assert a[1] == it
+            assert _pose_diff(a[0], t, R) <= 1e-9
+    assert failures >= 1  # the error path is exercised
