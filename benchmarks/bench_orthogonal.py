@@ -15,7 +15,7 @@ import numpy as np
 
 import hexadyn as hd
 from _timing import median_us
-from hexadyn.control.liu321 import ComputedTorque, run_tracking, scaled_ellipse
+from hexadyn.control.liu321 import OrthogonalComputedTorque, run_tracking, scaled_ellipse
 from hexadyn.control.tracking import design_gains
 
 
@@ -25,7 +25,7 @@ def run() -> list[tuple[str, str, str]]:
     planar = hd.PlanarModel(plat)
     x = model.state_from_coordinates(np.full(6, 0.01), np.full(6, 0.05))
     F = model.equilibrium_forces(plat.home) + 0.5
-    ctl = ComputedTorque(model, scaled_ellipse(), design_gains())
+    ctl = OrthogonalComputedTorque(model, scaled_ellipse(), design_gains())
     xp = np.array([0.01, -0.01, 0.02, 0.1, 0.0, -0.1])
     up = np.array([0.5, 26.0, 14.0])
     t_rhs = median_us(lambda: model.rhs(0.0, x, F), 2000)

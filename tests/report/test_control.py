@@ -1,4 +1,4 @@
-"""The closed-loop section of hexadyn reproduce."""
+"""The closed-loop section of hexadyn reproduce (hexadyn.report.control)."""
 
 from hexadyn.report.control import report_section
 from hexadyn.report.document import REPORT_SECTIONS

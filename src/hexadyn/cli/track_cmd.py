@@ -6,10 +6,10 @@
                          [--controller pd|ctc|lqr] [--model full|planar|planar-on-full]
                          [--scale s] [--rate Hz] [--duration T] [--out DIR]
 
-Defaults depend on the preset (errata "Control and the 3-2-1 tracking"): ``liu2012``
-ellipse, ctc, full; ``yildiz2012`` circle, ctc. The run is dispatched on the platform's leg
-kind (:data:`TRACKERS`): PSS legs → the 3-2-1 platform (:mod:`hexadyn.control.liu321`);
-UPS legs → the Stewart platform (added by the Stewart-control work).
+Defaults depend on the preset: ``liu2012`` ellipse, ctc, full; ``yildiz2012`` circle, ctc.
+The run is dispatched on the platform's leg kind (:data:`TRACKERS`): PSS legs → the 3-2-1
+platform (:mod:`hexadyn.control.liu321`); UPS legs → the Stewart platform
+(:func:`hexadyn.control.closed_loop.track`).
 """
 
 from __future__ import annotations
@@ -21,6 +21,17 @@ from pathlib import Path
 import numpy as np
 
 from hexadyn.cli.common import load_platform_arg
+from hexadyn.control.closed_loop import default_circle, track
+from hexadyn.control.liu321 import (
+    NOMINAL_SCALE,
+    initial_coordinates,
+    run_tracking,
+    scaled_ellipse,
+)
+from hexadyn.control.plots import plot_errors, plot_inputs, plot_tracking, plot_voltages
+from hexadyn.control.tracking import design_gains
+from hexadyn.control.trajectories import Ellipse, Sampled, Sinusoid, StepReference, circle
+from hexadyn.dynamics.model import BondGraphModel
 from hexadyn.errors import HexadynError, ParameterError
 from hexadyn.geometry.platform import Platform
 
@@ -56,8 +67,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--model",
         choices=("full", "planar", "planar-on-full"),
         default=None,
-        help="3-2-1 only: 6-DOF model, the planar model (liu321.md §6), or the planar "
-        "controller on the 6-DOF plant (§9.5, unstable)",
+        help="3-2-1 only: 6-DOF model, the planar model, or the planar controller on the "
+        "6-DOF plant (unstable; docs/orthogonal.md)",
     )
     p.add_argument("--scale", type=float, default=None, help="trajectory scale s (3-2-1: 0.05)")
     p.add_argument("--rate", type=float, default=None, help="zero-order-hold control rate, Hz")
@@ -77,8 +88,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--perturb",
         type=float,
         default=None,
-        help="planar-on-full: initial out-of-plane offset in X, beta, alpha (m, rad); "
-        "default 1e-3 (liu321.md §9.5 F2)",
+        help="planar-on-full: initial out-of-plane offset in X, beta, alpha (m, rad); default 1e-3",
     )
     p.set_defaults(func=_track)
 
@@ -117,9 +127,6 @@ def _duration(args, default: float) -> float:
 
 # --------------------------------------------------------------------------- 3-2-1 (PSS)
 def _pss_trajectory(name: str, scale: float):
-    from hexadyn.control.liu321 import scaled_ellipse
-    from hexadyn.control.trajectories import Sampled, Sinusoid, Step, circle
-
     if name == "ellipse":
         return scaled_ellipse(scale), True
     if name == "circle":
@@ -127,7 +134,7 @@ def _pss_trajectory(name: str, scale: float):
     if name == "sine":
         return Sinusoid([0, 2 * scale, 0, 0, 0, 0], 1.0), False
     if name == "step":
-        return Step(np.zeros(6), [0, scale, scale, 0, 0, 0], t0=0.5, rise=1.0), False
+        return StepReference(np.zeros(6), [0, scale, scale, 0, 0, 0], t0=0.5, rise=1.0), False
     path = Path(name)
     if not path.exists():
         raise ParameterError(
@@ -137,8 +144,6 @@ def _pss_trajectory(name: str, scale: float):
 
 
 def _track_pss(plat: Platform, args, defaults: dict) -> int:
-    from hexadyn.control.liu321 import NOMINAL_SCALE, run_tracking
-
     traj_name = args.trajectory or defaults.get("trajectory", "ellipse")
     controller = args.controller or defaults.get("controller", "ctc")
     model = args.model or defaults.get("model", "full")
@@ -147,7 +152,7 @@ def _track_pss(plat: Platform, args, defaults: dict) -> int:
     if controller == "lqr":
         raise ParameterError(
             "controller 'lqr' is not available for the 3-2-1 platform; use ctc (computed "
-            "torque, liu321.md §7) or pd (drive-space PD with gravity compensation)"
+            "torque) or pd (drive-space PD with gravity compensation)"
         )
     _check_pid(args, controller)
     if args.perturb is not None and model != "planar-on-full":
@@ -158,8 +163,6 @@ def _track_pss(plat: Platform, args, defaults: dict) -> int:
     traj, is_ellipse = _pss_trajectory(traj_name, scale)
     q0 = None
     if model == "planar-on-full":
-        from hexadyn.control.liu321 import initial_coordinates
-
         d = 1e-3 if args.perturb is None else args.perturb
         q0 = initial_coordinates(scale) if is_ellipse else traj.coordinates(0.0).copy()
         q0[[0, 4, 5]] = d
@@ -206,8 +209,6 @@ def _track_pss(plat: Platform, args, defaults: dict) -> int:
         _write_outputs(res, Path(args.out), title)
         import matplotlib.pyplot as plt
 
-        from hexadyn.control.tracking import plot_inputs
-
         fig = plot_inputs(res, title=f"drive forces ({title})")
         fig.savefig(Path(args.out) / "forces.png", dpi=120)
         plt.close(fig)
@@ -219,8 +220,6 @@ def _write_outputs(res, out: Path, title: str) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-
-    from hexadyn.control.tracking import plot_errors, plot_tracking
 
     out.mkdir(parents=True, exist_ok=True)
     res.to_csv(out / "tracking.csv")
@@ -235,9 +234,6 @@ def _write_outputs(res, out: Path, title: str) -> None:
 
 # --------------------------------------------------------------------------- Stewart (UPS)
 def _ups_trajectory(name: str, plat: Platform, scale: float, model):
-    from hexadyn.control.stewart import default_circle
-    from hexadyn.control.trajectories import Ellipse, Sampled, Sinusoid, Step
-
     home = plat.home
     q0 = np.r_[home.position, home.angles()]
     if name == "circle":
@@ -247,7 +243,7 @@ def _ups_trajectory(name: str, plat: Platform, scale: float, model):
     if name == "sine":
         return Sinusoid([0, 0, 0.01 * scale, 0, 0, 0], 2 * np.pi * 0.5, offset=q0)
     if name == "step":
-        return Step(q0, q0 + [0, 0, 0.005 * scale, 0, 0, 0], t0=0.2, rise=0.5)
+        return StepReference(q0, q0 + [0, 0, 0.005 * scale, 0, 0, 0], t0=0.2, rise=0.5)
     path = Path(name)
     if not path.exists():
         raise ParameterError(
@@ -257,11 +253,7 @@ def _ups_trajectory(name: str, plat: Platform, scale: float, model):
 
 
 def _track_ups(plat: Platform, args, defaults: dict) -> int:
-    """The Stewart platform (issue 7): :func:`hexadyn.control.stewart.track`."""
-    from hexadyn.control.stewart import plot_voltages, track
-    from hexadyn.control.tracking import design_gains
-    from hexadyn.dynamics import BondGraphModel
-
+    """The Stewart platform: :func:`hexadyn.control.closed_loop.track`."""
     if args.model not in (None, "full"):
         raise ParameterError(f"--model {args.model} is for the 3-2-1 platform only")
     if plat.home is None:

@@ -2,30 +2,35 @@
 
 * :mod:`hexadyn.control.trajectories` — mechanism-independent reference trajectories and
   the workspace check.
-* :mod:`hexadyn.control.tracking` — gains from ω_n and ζ, closed-loop runs (continuous or
-  zero-order hold, measurement noise), metrics, CSV and plots.
+* :mod:`hexadyn.control.tracking` — gains from ω_n and ζ, the analytic error response, and
+  closed-loop runs of Python controllers (continuous or zero-order hold, measurement noise).
+* :mod:`hexadyn.control.metrics` — tracking results: RMS / max error, settling time, peak
+  input, saturation, energy, CSV; :mod:`hexadyn.control.plots` — their figures.
+* :mod:`hexadyn.control.controllers` — the Stewart platform's voltage-limited controllers
+  (joint PD with gravity compensation, task-space computed torque, LQR), their laws written
+  once in :mod:`hexadyn.control.closed_loop_kernels`.
+* :mod:`hexadyn.control.closed_loop` — :func:`~hexadyn.control.closed_loop.track`: Stewart
+  runs, sampled ones in one compiled call.
 * :mod:`hexadyn.control.liu321` — the orthogonal 3-2-1 platform's scenario and computed-torque
-  controllers (liu321.md §7–§9).
-* :mod:`hexadyn.control.stewart` — the Stewart platform's voltage-limited controllers
-  (joint PD with gravity compensation, task-space computed torque, LQR) and :func:`track`.
+  controllers (docs/orthogonal.md §6).
 """
 
-from hexadyn.control.stewart import LQR, ComputedTorque, JointPD, Saturation, StewartTracking, track
+from hexadyn.control.closed_loop import default_circle, track
+from hexadyn.control.controllers import LQR, ComputedTorque, JointPD, Saturation
+from hexadyn.control.metrics import StewartTracking, TrackingResult, tracking_metrics
 from hexadyn.control.tracking import (
     Gains,
-    TrackingResult,
     ZeroOrderHold,
     design_gains,
     pd_error_response,
     simulate_closed_loop,
-    tracking_metrics,
 )
 from hexadyn.control.trajectories import (
     Ellipse,
     Hold,
     Sampled,
     Sinusoid,
-    Step,
+    StepReference,
     Trajectory,
     check_workspace,
 )
@@ -34,21 +39,22 @@ __all__ = [
     "LQR",
     "ComputedTorque",
     "Ellipse",
-    "JointPD",
-    "Saturation",
-    "StewartTracking",
-    "track",
     "Gains",
     "Hold",
+    "JointPD",
     "Sampled",
+    "Saturation",
     "Sinusoid",
-    "Step",
+    "StepReference",
+    "StewartTracking",
     "TrackingResult",
     "Trajectory",
     "ZeroOrderHold",
     "check_workspace",
+    "default_circle",
     "design_gains",
     "pd_error_response",
     "simulate_closed_loop",
+    "track",
     "tracking_metrics",
 ]

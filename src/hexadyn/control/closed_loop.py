@@ -1,77 +1,100 @@
-"""Compiled sampled closed loop of the Stewart platform (issue 7 benchmark, issue 10 "closed-loop
-runs at a fixed control rate in compiled code").
+"""Closed-loop runs of the Stewart platform: :func:`track`.
 
-:func:`sampled_tracking` runs a zero-order-hold loop of one of the controllers of
-:mod:`hexadyn.control.stewart` — :class:`~hexadyn.control.stewart.ComputedTorque`,
-:class:`~hexadyn.control.stewart.JointPD` or :class:`~hexadyn.control.stewart.LQR` — on the
-papers' model in one numba call (:mod:`hexadyn.control.closed_loop_kernels`): the reference is sampled
-on the control grid once, in numpy, before the loop; at each sample the controller computes
-the voltages, :class:`~hexadyn.control.stewart.Saturation` clips them, and the plant is advanced
-by the same RK4 sub-steps as the numpy twin :func:`hexadyn.control.tracking.simulate_closed_loop`
-(tests/test_fast_closed_loop.py: equal to ≤ 1e-9 m / rad). :func:`hexadyn.control.stewart.track`
-uses it with ``backend="auto"`` (the default) when it applies (:func:`supports_tracking`).
+A sampled run (``rate`` given) of :class:`~hexadyn.control.controllers.ComputedTorque`,
+:class:`~hexadyn.control.controllers.JointPD` or :class:`~hexadyn.control.controllers.LQR`
+on the papers' model (legs :class:`~hexadyn.dynamics.leg_inertia.PaperLegs`) is one compiled
+call, :func:`sampled_run` (:func:`hexadyn.control.closed_loop_kernels.sampled_loop`): the
+reference is sampled on the control grid once, before the loop; at each sample the optional
+leg-length noise (drawn before the loop from the seeded generator) is applied, the controller
+computes the voltages, they are clipped at ±v_limit and held while the plant is advanced by
+RK4 sub-steps short enough for the −Ra/La electrical pole; the run stops where a leg leaves
+its stroke.
 
-Measurement noise is not compiled (it needs forward kinematics per sample): noisy runs take
-the numpy path.
+Plain callables ``V = f(t, x)``, and leg models the compiled loop does not cover, run the
+same zero-order hold in Python (:func:`hexadyn.control.tracking.simulate_closed_loop`, about
+250× slower); continuous runs (no ``rate``) integrate the controller with ``solve_ivp``.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
-from hexadyn.dynamics.compiled import (
-    BackendError,
-    _kernels,
-    _params_vector,
-    numba_available,
-    supports,
+import hexadyn.control.closed_loop_kernels as kc
+from hexadyn.control.controllers import (
+    LQR,
+    V_LIMIT,
+    ComputedTorque,
+    JointPD,
+    Saturation,
+    make_controller,
 )
-from hexadyn.errors import SimulationError, SingularityError, StateError
+from hexadyn.control.metrics import StewartTracking
+from hexadyn.control.tracking import ControlLoopRun, ZeroOrderHold, simulate_closed_loop
+from hexadyn.control.trajectories import (
+    LABELS,
+    UNITS,
+    Trajectory,
+    angular_rates,
+    check_workspace,
+    circle,
+)
+from hexadyn.dynamics.compiled import _params_vector
+from hexadyn.dynamics.leg_inertia import PaperLegs
+from hexadyn.dynamics.model import POS, QUAT, BondGraphModel
+from hexadyn.dynamics.model_kernels import (
+    BAD_INPUT,
+    BAD_STATE,
+    NOT_PD,
+    SINGULAR_HADAMARD,
+    SINGULAR_KL,
+    ZERO_LEG,
+    ZERO_QUAT,
+)
+from hexadyn.errors import (
+    KinematicsError,
+    ParameterError,
+    SimulationError,
+    SingularityError,
+    StateError,
+)
+from hexadyn.pose import Pose
+from hexadyn.rotations import matrix_from_quat_wxyz, quat_wxyz_from_matrix
+
+#: controller class -> kind of the compiled loop
+_KINDS = {ComputedTorque: kc.CTC, JointPD: kc.PD, LQR: kc.LQR}
 
 
-@dataclass
-class SampledRun:
-    """A compiled sampled run: sample times t (N,) s, states x (N, 19), applied voltages
-    u (N, 6) V, raw (unclipped) command u_raw (N, 6) V; ``status`` "completed" or "stopped"
-    (a leg left its stroke at a sample; the run ends there), ``message``."""
-
-    t: NDArray[np.float64]
-    x: NDArray[np.float64]
-    u: NDArray[np.float64]
-    u_raw: NDArray[np.float64]
-    status: str = "completed"
-    message: str = ""
-    nfev: int = 0
+def default_circle(model: Any, radius: float = 0.02, frequency: float = 0.5) -> Trajectory:
+    """The "20 mm, 0.5 Hz circle": horizontal, centred at the platform's home pose; radius m,
+    frequency Hz."""
+    home = model.platform.home
+    centre = np.r_[home.position, home.angles()]
+    return circle(centre, radius, frequency, plane=(0, 1))
 
 
-def _kind(controller: Any) -> int | None:
-    from hexadyn.control import stewart as cs
-
-    kinds = {cs.ComputedTorque: 0, cs.JointPD: 1, cs.LQR: 2}
-    return kinds.get(type(controller))
-
-
-def _unwrap(model: Any) -> Any:
-    """The numpy model behind a compiled twin (FastModel / NumpyModel), else the model."""
-    from hexadyn.dynamics.compiled import _Delegating
-
-    return model.model if isinstance(model, _Delegating) else model
+# --------------------------------------------------------------------------- compiled loop
+def has_loop_kernels(model: Any) -> bool:
+    """True if the compiled loop covers ``model`` as controller model or plant: a
+    BondGraphModel with the papers' legs."""
+    return isinstance(model, BondGraphModel) and type(model.legs) is PaperLegs
 
 
-def supports_tracking(controller: Any, plant: Any) -> bool:
-    """True if the compiled loop can run ``controller`` (a ComputedTorque, JointPD or LQR
-    instance — exact type — on a papers'-legs model) on ``plant`` (papers' legs), numba
-    installed."""
-    if _kind(controller) is None or not numba_available():
-        return False
-    return supports(_unwrap(controller.model)) and supports(_unwrap(plant))
+def runs_compiled(controller: Any, plant: Any) -> bool:
+    """True if :func:`sampled_run` covers ``controller`` (a ComputedTorque, JointPD or LQR —
+    exact type — whose model has loop kernels) on ``plant``."""
+    return (
+        type(controller) in _KINDS
+        and has_loop_kernels(controller.model)
+        and has_loop_kernels(plant)
+    )
 
 
-def _data(model) -> NDArray[np.float64]:
+def _kernel_data(model: Any) -> NDArray[np.float64]:
+    """The packed [base points (18), platform points (18), parameters (20)] of the model's
+    kernels."""
     plat = model.platform
     return np.ascontiguousarray(
         np.concatenate(
@@ -84,45 +107,24 @@ def _data(model) -> NDArray[np.float64]:
     )
 
 
-def _six(v) -> NDArray[np.float64]:
-    return np.ascontiguousarray(np.broadcast_to(np.asarray(v, dtype=float), (6,)), dtype=float)
-
-
-def _matrix_xyz(a: NDArray) -> NDArray[np.float64]:
-    """R = R_x(γ) R_y(β) R_z(α) (N, 3, 3) for angles (N, 3) [γ, β, α]: the "xyz" convention
-    of :func:`hexadyn.rotations.matrix_from_angles` (scipy intrinsic "XYZ"), written out
-    (10× cheaper than scipy's ``from_euler``; equal to it to rounding, tested)."""
-    cg, cb, ca = np.cos(a).T
-    sg, sb, sa = np.sin(a).T
-    R = np.empty(a.shape[:-1] + (3, 3))
-    R[:, 0, 0] = cb * ca
-    R[:, 0, 1] = -cb * sa
-    R[:, 0, 2] = sb
-    R[:, 1, 0] = sg * sb * ca + cg * sa
-    R[:, 1, 1] = cg * ca - sg * sb * sa
-    R[:, 1, 2] = -sg * cb
-    R[:, 2, 0] = sg * sa - cg * sb * ca
-    R[:, 2, 1] = cg * sb * sa + sg * ca
-    R[:, 2, 2] = cg * cb
-    return R
-
-
-def _reference(traj: Any, T: NDArray) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-    """Reference position (n, 3), rotation (n, 3, 3), twist (n, 6), accel (n, 6) at times T:
-    one ``evaluate`` where the trajectory derives pose/twist/accel from it (the base class's
-    methods), else its own ``pose``, ``twist``, ``accel``."""
-    from hexadyn.control.trajectories import Trajectory, _rates
-
-    cls = type(traj)
+def sample_reference(
+    trajectory: Trajectory, T: NDArray
+) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+    """Reference position (n, 3) m, rotation (n, 3, 3), twist (n, 6) and acceleration (n, 6)
+    at times T (n,) s: one ``evaluate`` where the trajectory derives its pose, twist and
+    acceleration from it (the :class:`Trajectory` methods), else its own methods."""
+    cls = type(trajectory)
     n = T.size
     if all(getattr(cls, k) is getattr(Trajectory, k) for k in ("pose", "twist", "accel")):
-        q, qd, qdd = (np.broadcast_to(a, (n, 6)) for a in traj.evaluate(T))
-        w, wd = _rates(q[:, 3:], qd[:, 3:], qdd[:, 3:])
-        pos, R = q[:, :3], _matrix_xyz(q[:, 3:])
+        q, qd, qdd = (np.broadcast_to(a, (n, 6)) for a in trajectory.evaluate(T))
+        w, wd = angular_rates(q[:, 3:], qd[:, 3:], qdd[:, 3:])
+        pos = q[:, :3]
+        R = np.empty((n, 3, 3))
+        kc.rotations_xyz(np.ascontiguousarray(q[:, 3:]), R)
         tw, ac = np.concatenate([w, qd[:, :3]], axis=1), np.concatenate([wd, qdd[:, :3]], axis=1)
     else:
-        ref = traj.pose(T)
-        pos, R, tw, ac = ref.position, ref.rotation, traj.twist(T), traj.accel(T)
+        ref = trajectory.pose(T)
+        pos, R, tw, ac = ref.position, ref.rotation, trajectory.twist(T), trajectory.accel(T)
     shapes = ((n, 3), (n, 3, 3), (n, 6), (n, 6))
     return tuple(
         np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), sh))
@@ -130,7 +132,11 @@ def _reference(traj: Any, T: NDArray) -> tuple[NDArray, NDArray, NDArray, NDArra
     )
 
 
-def sampled_tracking(
+def _six(v: Any) -> NDArray[np.float64]:
+    return np.ascontiguousarray(np.broadcast_to(np.asarray(v, dtype=float), (6,)), dtype=float)
+
+
+def sampled_run(
     controller: Any,
     plant: Any,
     x0: NDArray,
@@ -140,101 +146,283 @@ def sampled_tracking(
     v_limit: float | None,
     substeps: int,
     stroke: NDArray | None,
-) -> SampledRun:
+    noise: NDArray | None = None,
+) -> ControlLoopRun:
     """Run ``controller`` (ComputedTorque, JointPD or LQR) sampled at ``rate`` Hz with a
     zero-order hold on ``plant`` for ``duration`` s (samples t_j = j/rate, j = 0 … ⌊duration·
-    rate⌋), ``substeps`` RK4 steps per period, voltages clipped at ±``v_limit`` V (None: no
-    limit); the run stops at the first sample where a leg length of the controller's platform
-    is outside ``stroke`` (6, 2) m (None: no check). Same scheme as the numpy twin
-    (:func:`hexadyn.control.tracking.simulate_closed_loop` with a ZeroOrderHold).
+    rate⌋), in one compiled call.
+
+    ``substeps`` RK4 steps per period; voltages clipped at ±``v_limit`` V (None: no limit);
+    the run stops at the first sample where a leg length of the controller's platform is
+    outside ``stroke`` (6, 2) m (None: no check). ``noise`` (n, 6) m, one row per sample, is
+    added to the leg lengths the controller measures (the measured pose is their forward
+    kinematics). Returns the samples with the applied and the raw voltages.
 
     Raises
     ------
-    BackendError
-        numba missing, or a controller / plant the kernels do not cover.
+    ParameterError
+        A controller or plant the compiled loop does not cover (:func:`runs_compiled`).
     SingularityError
         The controller's inverse dynamics met a singular K^L or Ĩ.
+    KinematicsError
+        Forward kinematics of the noisy leg lengths failed.
     SimulationError
         The plant's rhs failed (non-finite state, singular K^L) during the run.
     """
-    kind = _kind(controller)
-    cmodel, plant = _unwrap(getattr(controller, "model", None)), _unwrap(plant)
-    if kind is None or not (supports(cmodel) and supports(plant)):
-        raise BackendError(
+    if not runs_compiled(controller, plant):
+        raise ParameterError(
             "the compiled closed loop covers ComputedTorque, JointPD and LQR on the papers' "
-            f"model; got {type(controller).__name__}; use backend='numpy'"
+            f"model (PaperLegs); got {type(controller).__name__} on {type(plant).__name__}"
         )
-    _kernels()  # BackendError with the install hint if numba is missing
-    from hexadyn.control import closed_loop_kernels as kc
-
+    kind = _KINDS[type(controller)]
+    cmodel = controller.model
     Ts = 1.0 / rate
     nsteps = int(np.floor(duration / Ts + 1e-9))
     T = np.arange(nsteps + 1) * Ts
-    TR, RR, VR, AR = _reference(controller.trajectory, T)
+    n = T.size
+    TR, RR, VR, AR = sample_reference(controller.trajectory, T)
     K = np.zeros((6, 18))
-    kc_gain = 0.0
+    gain_i = 0.0
+    kp, kd = np.zeros(6), np.zeros(6)
     if kind == kc.CTC:
-        kp, kd = _six(controller.gains.kp), _six(controller.gains.kd)
-        kc_gain = float(controller.current_gain)
+        kp, kd = controller.outer_gains
+        gain_i = float(controller.current_gain)
     elif kind == kc.PD:
-        kp, kd = _six(controller.kp), _six(controller.kd)
-        kc_gain = float(controller.current_gain)
+        kp, kd = controller.leg_gains
+        gain_i = float(controller.current_gain)
     else:
-        kp, kd = np.zeros(6), np.zeros(6)
         K = np.ascontiguousarray(controller.K, dtype=float)
     has_stroke = stroke is not None
     st_arr = np.ascontiguousarray(stroke if has_stroke else np.zeros((6, 2)), dtype=float)
-    n = T.size
-    X = np.empty((n, 19))
-    U = np.empty((n, 6))
-    UR = np.empty((n, 6))
-    info = np.zeros(4)
+    has_noise = noise is not None
+    nz = np.ascontiguousarray(noise if has_noise else np.zeros((1, 6)), dtype=float)
+    if has_noise and nz.shape != (n, 6):
+        raise ParameterError(f"noise must have shape ({n}, 6), one row per sample; got {nz.shape}")
     x0 = np.ascontiguousarray(x0, dtype=float)
     if x0.shape != (19,):
         raise StateError(f"x0 must have shape (19,), got {x0.shape}")
+    X, U, UR = np.empty((n, 19)), np.empty((n, 6)), np.empty((n, 6))
+    info = np.zeros(4)
     status = kc.sampled_loop(
-        kind, x0, TR, RR, VR, AR, kp, kd, kc_gain, K, _data(cmodel), _data(plant),
+        kind, x0, TR, RR, VR, AR, kp, kd, gain_i, K, _kernel_data(cmodel), _kernel_data(plant),
         Ts, nsteps, int(substeps), -1.0 if v_limit is None else float(v_limit), st_arr,
-        has_stroke, X, U, UR, info,
+        has_stroke, nz, has_noise, X, U, UR, info,
     )  # fmt: skip
-    rows = int(info[0])
-    j = int(info[3])
+    rows, j = int(info[0]), int(info[3])
     if status == kc.CTL_FAILED:
         raise SingularityError(
             f"controller's inverse dynamics failed at t = {T[j]:.6g} s: "
-            + _describe(int(info[1]), info[2], cmodel)
+            + _describe(int(info[1]), info[2])
         )
     if status == kc.PLANT_FAILED:
         raise SimulationError(
             f"sampled closed-loop run failed at t = {T[j]:.6g} s: "
-            + _describe(int(info[1]), info[2], plant)
+            + _describe(int(info[1]), info[2])
         )
-    msg = ""
-    st = "completed"
+    if status == kc.MEASURE_FAILED:
+        raise KinematicsError(
+            f"forward kinematics of the noisy leg lengths failed at t = {T[j]:.6g} s "
+            f"(status {int(info[1])}: no convergence from the true pose)"
+        )
+    st, msg = "completed", ""
     if status == kc.STOPPED:
         st, msg = "stopped", f"stop condition reached at t = {T[rows - 1]:.6g} s"
     nfev = 4 * int(substeps) * (rows - 1)
-    return SampledRun(T[:rows], X[:rows], U[:rows], UR[:rows], st, msg, nfev)
+    return ControlLoopRun(
+        T[:rows], X[:rows], U[:rows], np.zeros((rows, 0)), st, msg, nfev, u_raw=UR[:rows]
+    )
 
 
-def _describe(status: int, info: float, model) -> str:
-    k = _kernels()
-    if status == k.BAD_STATE:
+def _describe(status: int, info: float) -> str:
+    if status == BAD_STATE:
         return f"state x[{int(info)}] is not finite"
-    if status == k.BAD_INPUT:
+    if status == BAD_INPUT:
         return f"input u[{int(info)}] is not finite"
-    if status == k.ZERO_QUAT:
+    if status == ZERO_QUAT:
         return "state quaternion is zero"
-    if status == k.SINGULAR_KL:
+    if status == SINGULAR_KL:
         return (
             f"leg Jacobian K^L is singular (|det K^L|/Π|K^L_i| = {info:.3e} "
-            f"< {k.SINGULAR_HADAMARD:.0e})"
+            f"< {SINGULAR_HADAMARD:.0e})"
         )
-    if status == k.NOT_PD:
+    if status == NOT_PD:
         return "the virtual inertia Ĩ is not positive definite"
-    if status == k.ZERO_LEG:
+    if status == ZERO_LEG:
         return "a leg has zero length"
     return f"compiled kernel status {status}"  # pragma: no cover
 
 
-__all__ = ["SampledRun", "sampled_tracking", "supports_tracking"]
+# --------------------------------------------------------------------------- track
+def _leg_noise(plat: Any, noise: NDArray, rate: float):
+    """Measurement noise of the Python loop: the pre-drawn row of sample round(t·rate) added
+    to the leg lengths, the measured pose their forward kinematics from the true pose."""
+
+    def apply(t: float, x: NDArray) -> NDArray:
+        pose = Pose(x[POS], matrix_from_quat_wxyz(x[QUAT]))
+        L = plat.inverse_kinematics(pose).lengths + noise[int(round(t * rate))]
+        meas = plat.forward_kinematics(L, pose, check_stroke=False)
+        y = np.array(x, dtype=float)
+        y[POS] = meas.position
+        y[QUAT] = quat_wxyz_from_matrix(meas.rotation)
+        return y
+
+    return apply
+
+
+class _NoisyMeasurement:
+    """A controller that sees the state through a measurement ``measure(t, x)``."""
+
+    def __init__(self, controller: Any, measure: Any) -> None:
+        self.controller, self.measure = controller, measure
+
+    def __call__(self, t: float, x: NDArray) -> NDArray:
+        return self.controller(t, self.measure(t, x))
+
+
+def track(
+    model: Any,
+    trajectory: Trajectory,
+    controller: Any = "ctc",
+    *,
+    duration: float | None = None,
+    x0: ArrayLike | None = None,
+    plant: Any | None = None,
+    v_limit: float | None = V_LIMIT,
+    rate: float | None = None,
+    noise: float = 0.0,
+    seed: int | None = 0,
+    dt_out: float = 0.005,
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    method: str = "LSODA",
+    check: bool = True,
+    bands: float = 1e-4,
+    **controller_kw: Any,
+) -> StewartTracking:
+    """Run ``trajectory`` in closed loop on the Stewart model.
+
+    Parameters
+    ----------
+    model : BondGraphModel
+        The controller's model, and the plant unless ``plant`` is given.
+    trajectory : Trajectory
+        Checked against strokes and joint limits first (``check``): a reference leaving the
+        workspace is rejected with the first infeasible time and leg.
+    controller : "pd" | "ctc" | "lqr" | controller instance | callable V = f(t, x)
+        The named controllers and ComputedTorque / JointPD / LQR instances run sampled
+        loops compiled (1 kHz, 4 s of the circle: ≈ 60× real time); any other callable runs
+        in a Python loop, one call per sample (≈ 0.2× real time).
+    duration : float, s
+        Default: the trajectory's own duration, else 2 s.
+    x0 : (19,), optional
+        Initial state; default: at rest at home with the holding currents.
+    v_limit : float or None
+        Voltage saturation, V (default ±10 V, an assumption: see
+        :mod:`hexadyn.control.controllers`); None disables it.
+    rate : float, optional
+        Sample the controller at ``rate`` Hz with a zero-order hold (the plant is advanced by
+        RK4 sub-steps short enough for the −Ra/La electrical pole); default continuous.
+    noise : float
+        σ (m) of Gaussian noise on the measured leg lengths, applied through the pose (the
+        measured pose is FK of the noisy lengths); needs ``rate``. The noise is drawn before
+        the run from ``numpy.random.default_rng(seed)``, one row of six per sample.
+    method, rtol, atol, dt_out
+        Continuous runs: ``solve_ivp`` method (default LSODA, which switches to its stiff
+        BDF mode for the −Ra/La electrical poles: about 4× faster than Radau here), tolerances
+        and output spacing (s).
+
+    Returns
+    -------
+    StewartTracking
+        ``info["loop"]`` says which loop ran: "compiled", "python" (sampled) or "continuous".
+    """
+    plant = model if plant is None else plant
+    plat = model.platform
+    if duration is None:
+        duration = trajectory.duration or 2.0
+    if not (np.isfinite(duration) and duration > 0):
+        raise ParameterError(f"duration must be > 0 s, got {duration}")
+    if rate is not None and not (np.isfinite(rate) and rate > 0):
+        raise ParameterError(f"sampling rate {rate} Hz must be finite and > 0")
+    if not (np.isfinite(noise) and noise >= 0):
+        raise ParameterError(f"measurement noise σ = {noise} m must be finite and >= 0")
+    if noise and not rate:
+        raise ParameterError("measurement noise needs a sampled controller: give rate (Hz)")
+    if check:
+        check_workspace(plat, trajectory, duration, what="reference trajectory")
+    if isinstance(controller, str):
+        ctl = make_controller(model, trajectory, controller, **controller_kw)
+    elif callable(controller):
+        ctl = controller
+    else:
+        raise ParameterError(f"controller must be a name or callable, got {controller!r}")
+    sat = Saturation(ctl, v_limit)
+    if x0 is None:
+        home = plat.home if plat.home is not None else trajectory.pose(0.0)
+        x0 = plant.state(home)
+    x0 = np.asarray(x0, dtype=float)
+
+    def stop(t: float, x: NDArray) -> float:
+        if plat.stroke is None:
+            return 1.0
+        st = plat.inverse_kinematics(Pose(x[POS], matrix_from_quat_wxyz(x[QUAT])))
+        return float(
+            min(np.min(st.lengths - plat.stroke[:, 0]), np.min(plat.stroke[:, 1] - st.lengths))
+        )
+
+    if rate:
+        p = plant.params
+        substeps = max(1, int(np.ceil((1.0 / rate) * (p.Ra / p.La) / 2.0)))
+        n = int(np.floor(duration * rate + 1e-9)) + 1
+        draws = np.random.default_rng(seed).normal(0.0, noise, (n, 6)) if noise else None
+        if runs_compiled(ctl, plant):
+            loop = "compiled"
+            run = sampled_run(
+                ctl, plant, x0, duration, rate, v_limit=v_limit, substeps=substeps,
+                stroke=plat.stroke, noise=draws,
+            )  # fmt: skip
+        else:
+            loop = "python"
+            seen = sat if draws is None else _NoisyMeasurement(sat, _leg_noise(plat, draws, rate))
+            run = simulate_closed_loop(
+                plant.rhs, ZeroOrderHold(seen, rate), x0, duration, stop=stop, substeps=substeps
+            )
+    else:
+        loop = "continuous"
+        run = simulate_closed_loop(
+            plant.rhs, sat, x0, duration, dt_out=dt_out, stop=stop, rtol=rtol, atol=atol,
+            method=method,
+        )  # fmt: skip
+    T, X = run.t, run.x
+    poses = Pose(X[:, POS], matrix_from_quat_wxyz(X[:, QUAT]))
+    q = np.c_[poses.position, poses.angles()]
+    U_raw = run.u_raw
+    if U_raw is None:  # the raw command at the recorded samples (noise-free measurement)
+        U_raw = np.array([sat.raw(t, x) for t, x in zip(T, X, strict=True)])
+    name = controller if isinstance(controller, str) else type(controller).__name__
+    return StewartTracking(
+        t=T,
+        q=q,
+        q_des=trajectory.coordinates(T),
+        u=run.u,
+        labels=LABELS,
+        units=UNITS,
+        input_labels=tuple(f"V{i}" for i in range(1, 7)),
+        input_unit="V",
+        status=run.status,
+        message=(run.message + ": a leg reached its stroke limit") if run.message else "",
+        info={"controller": name, "rate": rate, "noise": noise, "bands": bands, "loop": loop},
+        x=X,
+        u_raw=U_raw,
+        v_limit=v_limit,
+    )
+
+
+__all__ = [
+    "default_circle",
+    "has_loop_kernels",
+    "runs_compiled",
+    "sample_reference",
+    "sampled_run",
+    "track",
+]

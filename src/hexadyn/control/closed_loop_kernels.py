@@ -1,22 +1,37 @@
-"""numba kernels of the sampled (zero-order-hold) closed loop of the papers' model (issue 7,
-issue 10 "closed-loop runs at a fixed control rate in compiled code").
+"""numba kernels of the Stewart platform's controllers and of its sampled closed loop.
 
-One call runs the whole loop: at each sample t_j = j·T_s the controller (computed torque,
-joint PD or LQR, :mod:`hexadyn.control.stewart`) computes six voltages from the state and the
-pre-sampled reference, they are clipped at ±v_limit and held while the plant is advanced by
-``substeps`` classical RK4 steps of the compiled rhs (:func:`hexadyn.dynamics.model_kernels.rhs`) —
-the same scheme, step for step, as :func:`hexadyn.control.tracking.simulate_closed_loop`.
+The control laws of :mod:`hexadyn.control.controllers` are written here once, as scalar
+kernels; the controllers' Python ``__call__`` and the compiled loop :func:`sampled_loop` both
+run them:
 
-Inverse dynamics (spec yildiz-model.md §4.1, F = K^L⁻ᵀ(Ĩ a + G v − Q_fric − Q_grav)) reuses
-the forward-dynamics kernel: with F = 0, :func:`~hexadyn.dynamics.model_kernels._accel` returns
-a₀ = Ĩ⁻¹ b₀ (b₀ = −G v + Q_fric + Q_grav) and leaves the Cholesky factor C (Ĩ = C Cᵀ) in
-the lower triangle of its scratch matrix, so K^Lᵀ F = Ĩ a − b₀ = C Cᵀ (a − a₀), and F comes
-from an LU solve (partial pivoting) with K^Lᵀ.
+* pose error e = [rotvec(R_d Rᵀ), t_d − t] (:func:`_pose_error`; e_φ by
+  :func:`hexadyn.rotations.rotvec_from_matrix_kernel`);
+* computed-torque outer loop a = a_d + K_D (v_d − v) + K_P e (:func:`_ctc_accel`);
+* joint PD with gravity compensation F = F_hold + K_P (L_d − L) + K_D (L̇_d − L̇)
+  (:func:`_pd_forces`);
+* LQR u = V_ff − K [t − t_d, rotvec(R R_dᵀ), v − v_d, i − i_d] (:func:`_lqr_voltages`);
+* motor inversion V = Ra i_d + Kt L̇ + k_i (i_d − i), i_d = F/Kt (:func:`_motor_voltages`;
+  the motor equation of docs/model.md with La di_d/dt neglected).
+
+Inverse dynamics of the papers' model ([Y12] eq. (17), docs/model.md: K^Lᵀ F = Ĩ a + G v −
+Q_fric − Q_grav) reuses the forward-dynamics kernel: with F = 0,
+:func:`hexadyn.dynamics.model_kernels._accel` returns a₀ = Ĩ⁻¹ b₀ and leaves the Cholesky
+factor C (Ĩ = C Cᵀ) in the lower triangle of its scratch matrix, so K^Lᵀ F = C Cᵀ (a − a₀),
+and F comes from an LU solve (partial pivoting) with K^Lᵀ.
+
+:func:`sampled_loop` runs the whole zero-order-hold loop in one call: at each sample
+t_j = j·T_s the state is checked, the optional leg-length measurement noise is applied
+(measured pose = forward kinematics of the noisy lengths, from the true pose), the controller
+computes six voltages from the pre-sampled reference, they are clipped at ±v_limit and held
+while the plant is advanced by ``substeps`` classical RK4 steps of the model's rhs kernel
+(:func:`hexadyn.dynamics.model_kernels._rhs_core`), and the run stops at the first sample
+where a leg is outside its stroke.
 
 Controller kinds: :data:`CTC` 0, :data:`PD` 1, :data:`LQR` 2. Run status (returned):
 :data:`DONE` 0, :data:`STOPPED` 1 (a leg left its stroke at a sample), :data:`CTL_FAILED` 2
-(controller's inverse dynamics failed), :data:`PLANT_FAILED` 3 (plant rhs failed); ``info``
-= [rows written, kernel status, kernel info, sample index].
+(the controller's inverse dynamics failed), :data:`PLANT_FAILED` 3 (the plant's rhs failed),
+:data:`MEASURE_FAILED` 4 (forward kinematics of the noisy leg lengths failed); ``info`` =
+[rows written, kernel status, kernel info, sample index].
 """
 
 from __future__ import annotations
@@ -37,51 +52,77 @@ from hexadyn.dynamics.model_kernels import (
     _rhs_core,
     _rot_from_quat,
 )
+from hexadyn.kinematics.fk_kernels import FK_OK, ups_newton_fk
 from hexadyn.linalg_kernels import lu_solve6
+from hexadyn.rotations import matrix_from_angles_xyz_kernel, rotvec_from_matrix_kernel
 
 CTC, PD, LQR = 0, 1, 2
-DONE, STOPPED, CTL_FAILED, PLANT_FAILED = 0, 1, 2, 3
+DONE, STOPPED, CTL_FAILED, PLANT_FAILED, MEASURE_FAILED = 0, 1, 2, 3, 4
+#: forward kinematics of the noisy leg lengths: tolerance (m) and iteration limit
+FK_TOL, FK_MAX_ITER = 1e-12, 50
+
+
+# --------------------------------------------------------------------------- pieces
+@_ijit
+def _relative_rotvec(A, B, out, off):
+    """rotvec(A Bᵀ) into out[off:off+3] for rotations A, B (3, 3)."""
+    E = np.empty((3, 3))
+    for r in range(3):
+        for c in range(3):
+            E[r, c] = A[r, 0] * B[c, 0] + A[r, 1] * B[c, 1] + A[r, 2] * B[c, 2]
+    phi = np.empty(3)
+    rotvec_from_matrix_kernel(E, phi)
+    for m in range(3):
+        out[off + m] = phi[m]
 
 
 @_ijit
-def _rotvec(A, out, off):
-    """Rotation vector of a rotation matrix A (3, 3) into out[off:off+3] (scipy's
-    ``Rotation.from_matrix(A).as_rotvec()``: Shepperd's quaternion, w ≥ 0, angle/sin(angle/2)
-    with its series below 1e-3 rad)."""
-    tr = A[0, 0] + A[1, 1] + A[2, 2]
-    q = np.empty(4)  # x, y, z, w
-    c = 3
-    big = tr
-    for i in range(3):
-        if A[i, i] > big:
-            big = A[i, i]
-            c = i
-    if c != 3:
-        i = c
-        j = (i + 1) % 3
-        k = (j + 1) % 3
-        q[i] = 1.0 - tr + 2.0 * A[i, i]
-        q[j] = A[j, i] + A[i, j]
-        q[k] = A[k, i] + A[i, k]
-        q[3] = A[k, j] - A[j, k]
-    else:
-        q[0] = A[2, 1] - A[1, 2]
-        q[1] = A[0, 2] - A[2, 0]
-        q[2] = A[1, 0] - A[0, 1]
-        q[3] = 1.0 + tr
-    n = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
-    sgn = 1.0 if q[3] >= 0.0 else -1.0
-    for m in range(4):
-        q[m] = sgn * q[m] / n
-    s = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2])
-    angle = 2.0 * math.atan2(s, q[3])
-    if angle <= 1e-3:
-        a2 = angle * angle
-        scale = 2.0 + a2 / 12.0 + 7.0 * a2 * a2 / 2880.0
-    else:
-        scale = angle / math.sin(angle / 2.0)
-    for m in range(3):
-        out[off + m] = scale * q[m]
+def _pose_error(tr, Rr, t, R, e):
+    """Task-space error e (6,) = [rotvec(R_d Rᵀ), t_d − t], ordered like the twist [ω, ṫ]."""
+    _relative_rotvec(Rr, R, e, 0)
+    for k in range(3):
+        e[3 + k] = tr[k] - t[k]
+
+
+@_ijit
+def _ctc_accel(e, v, vr, ar, kp, kd, a):
+    """Computed-torque outer loop a (6,) = a_d + K_D (v_d − v) + K_P e."""
+    for k in range(6):
+        a[k] = ar[k] + kd[k] * (vr[k] - v[k]) + kp[k] * e[k]
+
+
+@_ijit
+def _pd_forces(hold, kp, kd, Lr, L, Ldr, Ld, F):
+    """Joint PD with gravity compensation F (6,) = F_hold + K_P (L_d − L) + K_D (L̇_d − L̇)."""
+    for k in range(6):
+        F[k] = hold[k] + kp[k] * (Lr[k] - L[k]) + kd[k] * (Ldr[k] - Ld[k])
+
+
+@_ijit
+def _motor_voltages(F, Ld, cur, Ra, Kt, kc, u):
+    """Voltages u (6,) that make the motors produce forces F at leg rates L̇:
+    V = Ra i_d + Kt L̇ + k_i (i_d − i), i_d = F/Kt (La di_d/dt neglected)."""
+    for k in range(6):
+        i_d = F[k] / Kt
+        u[k] = Ra * i_d + Kt * Ld[k] + kc * (i_d - cur[k])
+
+
+@_ijit
+def _lqr_voltages(t, R, v, cur, tr, Rr, vr, uff, iff, K, u):
+    """LQR about the reference: u (6,) = V_ff − K dx (K (6, 18)), dx = [t − t_d,
+    rotvec(R R_dᵀ), v − v_d, i − i_ff]; V_ff, i_ff the feed-forward voltages and currents."""
+    dx = np.empty(18)
+    for k in range(3):
+        dx[k] = t[k] - tr[k]
+    _relative_rotvec(R, Rr, dx, 3)
+    for k in range(6):
+        dx[6 + k] = v[k] - vr[k]
+        dx[12 + k] = cur[k] - iff[k]
+    for k in range(6):
+        s = 0.0
+        for m in range(18):
+            s += K[k, m] * dx[m]
+        u[k] = uff[k] - s
 
 
 @_ijit
@@ -156,81 +197,59 @@ def _inverse_dynamics(t, R, v, a, b, p, prm, F, ws):
 
 
 @_ijit
-def _control(kind, x, tr, Rr, vr, ar, kp, kd, kc, K, b, p, prm, Rscr, u, ws):
-    """Raw controller voltages u (6,) at state x (19,) and reference (tr, Rr, vr, ar).
+def _control(kind, t, R, v, cur, tr, Rr, vr, ar, kp, kd, kc, K, b, p, prm, u, ws):
+    """Raw controller voltages u (6,) at the measured pose (t, R), twist v, currents ``cur``
+    and the reference (tr, Rr, vr, ar), with the controller model's data (b, p, prm).
 
     kp, kd (6,) outer-loop gains (CTC 1/s², 1/s; PD N/m, N·s/m); kc current gain, V/A;
     K (6, 18) LQR gain. Returns a kernel status (ws[0] its info).
     """
     Kt, Ra = prm[9], prm[8]
-    _rot_from_quat(x[3:7], Rscr)
-    t = x[0:3]
-    v = x[7:13]
     F = np.empty(6)
     L = np.empty(6)
     Ld = np.empty(6)
-    E = np.empty((3, 3))
-    if kind == LQR:
-        # feed-forward from the inverse dynamics along the reference
+    if kind == LQR:  # feed-forward from the inverse dynamics along the reference
         st = _inverse_dynamics(tr, Rr, vr, ar, b, p, prm, F, ws)
         if st != OK:
             return st
         _legs(tr, Rr, vr, b, p, L, Ld)
-        dx = np.empty(18)
-        for k in range(3):
-            dx[k] = t[k] - tr[k]
-        for r in range(3):  # R R_dᵀ
-            for c in range(3):
-                E[r, c] = Rscr[r, 0] * Rr[c, 0] + Rscr[r, 1] * Rr[c, 1] + Rscr[r, 2] * Rr[c, 2]
-        _rotvec(E, dx, 3)
+        uff = np.empty(6)
+        iff = np.empty(6)
+        _motor_voltages(F, Ld, cur, Ra, Kt, 0.0, uff)
         for k in range(6):
-            dx[6 + k] = v[k] - vr[k]
-        for k in range(6):
-            dx[12 + k] = x[13 + k] - F[k] / Kt
-        for k in range(6):
-            s = 0.0
-            for m in range(18):
-                s += K[k, m] * dx[m]
-            u[k] = (Ra * (F[k] / Kt) + Kt * Ld[k]) - s
+            iff[k] = F[k] / Kt
+        _lqr_voltages(t, R, v, cur, tr, Rr, vr, uff, iff, K, u)
         return OK
-    _legs(t, Rscr, v, b, p, L, Ld)
+    _legs(t, R, v, b, p, L, Ld)
     if kind == CTC:
         e = np.empty(6)
-        for r in range(3):  # R_d Rᵀ
-            for c in range(3):
-                E[r, c] = Rr[r, 0] * Rscr[c, 0] + Rr[r, 1] * Rscr[c, 1] + Rr[r, 2] * Rscr[c, 2]
-        _rotvec(E, e, 0)
-        for k in range(3):
-            e[3 + k] = tr[k] - t[k]
         a = np.empty(6)
-        for k in range(6):
-            a[k] = ar[k] + kd[k] * (vr[k] - v[k]) + kp[k] * e[k]
-        st = _inverse_dynamics(t, Rscr, v, a, b, p, prm, F, ws)
+        _pose_error(tr, Rr, t, R, e)
+        _ctc_accel(e, v, vr, ar, kp, kd, a)
+        st = _inverse_dynamics(t, R, v, a, b, p, prm, F, ws)
         if st != OK:
             return st
     else:  # PD with gravity compensation
         zero = np.zeros(6)
-        st = _inverse_dynamics(t, Rscr, zero, zero, b, p, prm, F, ws)
+        hold = np.empty(6)
+        st = _inverse_dynamics(t, R, zero, zero, b, p, prm, hold, ws)
         if st != OK:
             return st
         Lr = np.empty(6)
         Ldr = np.empty(6)
         _legs(tr, Rr, vr, b, p, Lr, Ldr)
-        for k in range(6):
-            F[k] = F[k] + kp[k] * (Lr[k] - L[k]) + kd[k] * (Ldr[k] - Ld[k])
-    for k in range(6):
-        i_d = F[k] / Kt
-        u[k] = Ra * i_d + Kt * Ld[k] + kc * (i_d - x[13 + k])
+        _pd_forces(hold, kp, kd, Lr, L, Ldr, Ld, F)
+    _motor_voltages(F, Ld, cur, Ra, Kt, kc, u)
     return OK
 
 
 @_ijit
 def _plant(first, x, u, b, p, prm, dx, ws, R, Ld, F, KL, M, r, acc):
-    """The rhs of :func:`hexadyn.dynamics.model_kernels.rhs` (voltage mode) on preallocated scratch:
-    status; ws[0] the bad index or the Hadamard ratio. The checks of x, u (finite, non-zero
-    quaternion) and of K^L (Hadamard ratio) run only when ``first`` (the first RK4 stage of a
-    sub-step: a stage state that went non-finite is caught at the next sub-step, at the same
-    sample time), which saves a third of the cost of a stage."""
+    """The model's rhs (:func:`hexadyn.dynamics.model_kernels.rhs`, voltage mode) on
+    preallocated scratch: status; ws[0] the bad index or the Hadamard ratio. The checks of x,
+    u (finite, non-zero quaternion) and of K^L (Hadamard ratio) run only when ``first`` (the
+    first RK4 stage of a sub-step: a stage state that went non-finite is caught at the next
+    sub-step, at the same sample time), which saves a third of the cost of a stage."""
     if first:
         st, k = _check_inputs(x, u)
         if st != OK:
@@ -247,18 +266,61 @@ def _plant(first, x, u, b, p, prm, dx, ws, R, Ld, F, KL, M, r, acc):
     return OK
 
 
+# --------------------------------------------------------------------------- entry points
+@_jit
+def pose_error(tr, Rr, t, R, e):
+    """Python entry of :func:`_pose_error`: e (6,) from the reference (tr (3,), Rr (3, 3))
+    and the actual pose (t (3,), R (3, 3))."""
+    _pose_error(tr, Rr, t, R, e)
+
+
+@_jit
+def ctc_acceleration(t, R, v, tr, Rr, vr, ar, kp, kd, a):
+    """Commanded acceleration a (6,) of computed torque at pose (t, R), twist v (6,) and the
+    reference (tr, Rr, vr, ar); gains kp, kd (6,), 1/s², 1/s."""
+    e = np.empty(6)
+    _pose_error(tr, Rr, t, R, e)
+    _ctc_accel(e, v, vr, ar, kp, kd, a)
+
+
+@_jit
+def pd_forces(hold, kp, kd, Lr, L, Ldr, Ld, F):
+    """Python entry of :func:`_pd_forces` (all (6,): N, N/m, N·s/m, m, m, m/s, m/s)."""
+    _pd_forces(hold, kp, kd, Lr, L, Ldr, Ld, F)
+
+
+@_jit
+def motor_voltages(F, Ld, cur, Ra, Kt, kc, u):
+    """Python entry of :func:`_motor_voltages` (F N, L̇ m/s, i A; Ra Ω, Kt N/A, kc V/A)."""
+    _motor_voltages(F, Ld, cur, Ra, Kt, kc, u)
+
+
+@_jit
+def lqr_voltages(t, R, v, cur, tr, Rr, vr, uff, iff, K, u):
+    """Python entry of :func:`_lqr_voltages`."""
+    _lqr_voltages(t, R, v, cur, tr, Rr, vr, uff, iff, K, u)
+
+
+@_jit
+def rotations_xyz(A, R):
+    """R (n, 3, 3) ← Rx(γ) Ry(β) Rz(α) for the angles A (n, 3) [γ, β, α], rad."""
+    for k in range(A.shape[0]):
+        matrix_from_angles_xyz_kernel(A[k, 0], A[k, 1], A[k, 2], R[k])
+
+
 @_jit
 def sampled_loop(
     kind, x0, TR, RR, VR, AR, kp, kd, kc, K, cdata, pdata, Ts, nsteps, substeps, vlim,
-    stroke, has_stroke, X, U, UR, info,
+    stroke, has_stroke, noise, has_noise, X, U, UR, info,
 ):  # fmt: skip
     """The whole zero-order-hold loop (module doc) in one call.
 
     x0 (19,); reference per sample j = 0…nsteps: TR (n, 3) m, RR (n, 3, 3), VR (n, 6)
     [ω, ṫ], AR (n, 6) [ω̇, ẗ]; cdata / pdata (56,) packed [b, p, prm] of the controller's
     model and of the plant; Ts s; ``substeps`` RK4 steps per period; vlim V (≤ 0: no limit);
-    stroke (6, 2) m checked at each sample if has_stroke. Writes X (n, 19), applied U (n, 6),
-    raw UR (n, 6) per sample and info (4,); returns the run status.
+    stroke (6, 2) m checked at each sample if has_stroke; noise (n, 6) m added to the
+    measured leg lengths if has_noise. Writes X (n, 19), applied U (n, 6), raw UR (n, 6) per
+    sample and info (4,); returns the run status.
     """
     cb = cdata[0:18].reshape((6, 3))
     cp = cdata[18:36].reshape((6, 3))
@@ -276,8 +338,10 @@ def sampled_loop(
     xt = np.empty(19)
     ws = np.zeros(2)
     Rs = np.empty((3, 3))
+    ts = np.empty(3)
     L = np.empty(6)
     Ld = np.empty(6)
+    Lm = np.empty(6)
     h = Ts / substeps
     zero6 = np.zeros(6)
     sR = np.empty((3, 3))
@@ -294,7 +358,28 @@ def sampled_loop(
             info[2] = bad
             info[3] = j
             return PLANT_FAILED
-        st = _control(kind, x, TR[j], RR[j], VR[j], AR[j], kp, kd, kc, K, cb, cp, cprm, Rs, ur, ws)
+        _rot_from_quat(x[3:7], Rs)
+        for k in range(3):
+            ts[k] = x[k]
+        if has_noise:  # measured pose: FK of the noisy leg lengths, from the true pose
+            _legs(ts, Rs, x[7:13], cb, cp, Lm, Ld)
+            for k in range(6):
+                Lm[k] += noise[j, k]
+            fk, _, _, tm, Rm = ups_newton_fk(cb, cp, Lm, ts, Rs, FK_TOL, FK_MAX_ITER, True)
+            if fk != FK_OK:
+                info[0] = j
+                info[1] = fk
+                info[3] = j
+                return MEASURE_FAILED
+            st = _control(
+                kind, tm, Rm, x[7:13], x[13:19], TR[j], RR[j], VR[j], AR[j], kp, kd, kc, K,
+                cb, cp, cprm, ur, ws,
+            )  # fmt: skip
+        else:
+            st = _control(
+                kind, ts, Rs, x[7:13], x[13:19], TR[j], RR[j], VR[j], AR[j], kp, kd, kc, K,
+                cb, cp, cprm, ur, ws,
+            )  # fmt: skip
         if st != OK:
             info[0] = j
             info[1] = st
@@ -315,8 +400,7 @@ def sampled_loop(
             X[j, k] = x[k]
         info[0] = j + 1
         if has_stroke:
-            _rot_from_quat(x[3:7], Rs)
-            _legs(x[0:3], Rs, x[7:13], cb, cp, L, Ld)
+            _legs(ts, Rs, x[7:13], cb, cp, L, Ld)
             m = np.inf
             for k in range(6):
                 m = min(m, L[k] - stroke[k, 0], stroke[k, 1] - L[k])
@@ -348,4 +432,20 @@ def sampled_loop(
     return DONE
 
 
-__all__ = ["CTC", "CTL_FAILED", "DONE", "LQR", "PD", "PLANT_FAILED", "STOPPED", "sampled_loop"]
+__all__ = [
+    "CTC",
+    "CTL_FAILED",
+    "DONE",
+    "LQR",
+    "MEASURE_FAILED",
+    "PD",
+    "PLANT_FAILED",
+    "STOPPED",
+    "ctc_acceleration",
+    "lqr_voltages",
+    "motor_voltages",
+    "pd_forces",
+    "pose_error",
+    "rotations_xyz",
+    "sampled_loop",
+]

@@ -1,20 +1,22 @@
-"""Tracking control of the orthogonal 3-2-1 platform (liu321.md §7–§9).
+"""Tracking control of the orthogonal 3-2-1 platform ([L12]; docs/orthogonal.md §6).
 
-* Scenario (§8): the paper's ellipse Y_d = 2s sin(t + π/6), Z_d = s cos(t + π/6), γ_d = 0
-  (and X_d = β_d = α_d = 0), scaled by s (default 0.05; the paper's s = 1 is infeasible);
-  initial pose s·(−1, …, −1) (6-DOF) or s·(−1, −1, −1) in (Y, Z, γ) (planar), at rest.
-* Controllers (§7), all computed torque with the outer loop v = q̈_d + K_D ė + K_P e
-  (+ K_I ∫e):
+* Scenario (docs/orthogonal.md §6.2): the paper's ellipse Y_d = 2s sin(t + π/6),
+  Z_d = s cos(t + π/6), γ_d = 0 (and X_d = β_d = α_d = 0), scaled by s (default 0.05; the
+  paper's s = 1 is infeasible); initial pose s·(−1, …, −1) (6-DOF) or s·(−1, −1, −1) in
+  (Y, Z, γ) (planar), at rest.
+* Controllers (docs/orthogonal.md §6.1), all computed torque with the outer loop
+  v = q̈_d + K_D ė + K_P e (+ K_I ∫e):
 
-  - :class:`ComputedTorque` — full 6-DOF: F = J_q⁻ᵀ (M_q v + C q̇ + G) through
+  - :class:`OrthogonalComputedTorque` — full 6-DOF: F = J_q⁻ᵀ (M_q v + C q̇ + G) through
     :meth:`~hexadyn.OrthogonalModel.inverse_dynamics_q`;
   - :class:`PlanarComputedTorque` — planar: u = B⁻¹ [diag(M, M, J_x) v + (0, M g, 0)];
-  - :class:`PlanarOnFull` — the planar law driving the full mechanism (F = S u; §9.5);
+  - :class:`PlanarOnFull` — the planar law driving the full mechanism (F = S u; unstable
+    out of the plane, docs/orthogonal.md §6.3);
   - :class:`DrivePD` — PD on the drive coordinates with static gravity compensation.
 
 * :func:`run_tracking` — one closed-loop run (continuous or ZOH-sampled, with optional
   position noise and plant-parameter error) returning a
-  :class:`~hexadyn.control.tracking.TrackingResult`.
+  :class:`~hexadyn.control.metrics.TrackingResult`.
 """
 
 from __future__ import annotations
@@ -25,13 +27,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexadyn.control.tracking import (
-    Gains,
-    TrackingResult,
-    ZeroOrderHold,
-    design_gains,
-    simulate_closed_loop,
-)
+from hexadyn.control.metrics import TrackingResult
+from hexadyn.control.tracking import Gains, ZeroOrderHold, design_gains, simulate_closed_loop
 from hexadyn.control.trajectories import Ellipse, Trajectory, check_workspace, describe_violation
 from hexadyn.dynamics.orthogonal.model import COORDINATE_LABELS, COORDINATE_UNITS, OrthogonalModel
 from hexadyn.dynamics.orthogonal.planar import (
@@ -44,14 +41,14 @@ from hexadyn.errors import ParameterError, WorkspaceError
 from hexadyn.geometry.platform import Platform
 from hexadyn.rotations import quat_multiply_wxyz
 
-#: default scale of the paper's ellipse (liu321.md §8)
+#: default scale of the paper's ellipse (docs/orthogonal.md §6.2)
 NOMINAL_SCALE = 0.05
 #: the planar coordinates (Y, Z, γ) inside q = (X, Y, Z, γ, β, α)
 PLANAR_INDEX = (1, 2, 3)
 
 
 def scaled_ellipse(scale: float = NOMINAL_SCALE) -> Ellipse:
-    """The paper's reference scaled by s (liu321.md §8): Y = 2s sin(t + π/6),
+    """The paper's reference scaled by s (docs/orthogonal.md §6.2): Y = 2s sin(t + π/6),
     Z = s cos(t + π/6), all other coordinates 0; period 2π s. ``scale=1`` is the paper's."""
     if not (np.isfinite(scale) and scale > 0):
         raise ParameterError(f"trajectory scale s = {scale} must be > 0")
@@ -61,14 +58,14 @@ def scaled_ellipse(scale: float = NOMINAL_SCALE) -> Ellipse:
 
 
 def initial_coordinates(scale: float = NOMINAL_SCALE, *, planar: bool = False):
-    """The paper's initial state (−1, −1, −1) scaled by s (assumption A8): q (6,) = −s·1
+    """The paper's initial state (−1, −1, −1) scaled by s: q (6,) = −s·1
     for the 6-DOF model, q_p (3,) = −s·(1, 1, 1) for the planar one."""
     return -scale * np.ones(3 if planar else 6)
 
 
 # --------------------------------------------------------------------------- controllers
-class ComputedTorque:
-    """Full 6-DOF computed torque (liu321.md §7): F = K⁻ᵀ W with the outer-loop v.
+class OrthogonalComputedTorque:
+    """Full 6-DOF computed torque (docs/orthogonal.md §6.1): F = K⁻ᵀ W with the outer-loop v.
 
     Parameters
     ----------
@@ -108,12 +105,12 @@ class ComputedTorque:
 
 
 class PlanarComputedTorque:
-    """Planar computed torque (liu321.md §7): u = B⁻¹ [diag(M, M, J_x) v + (0, M g, 0)].
+    """Planar computed torque (docs/orthogonal.md §6.1): u = B⁻¹ [diag(M, M, J_x) v + (0, M g, 0)].
 
     On the planar state [Y, Z, γ, Ẏ, Ż, γ̇]; returns the pair sums u (3,) N. The trajectory
     is a 6-coordinate one; its (Y, Z, γ) entries are used. ``printed=True`` uses the paper's
-    γ = 0 matrix form (spec §9.3 case P2); ``mass_diagonal=(M, M, M)`` the paper's printed
-    mass matrix (case P3).
+    γ = 0 matrix form; ``mass_diagonal=(M, M, M)`` the paper's printed mass matrix
+    (docs/orthogonal.md §7).
     """
 
     def __init__(
@@ -129,7 +126,7 @@ class PlanarComputedTorque:
         self.n_integral = 3 if gains.integral else 0
         self.printed = printed
         self._ip = list(PLANAR_INDEX)
-        #: diag(M, M, J_x) of the law; the paper prints (M, M, M) (S9, spec §9.3 P3)
+        #: diag(M, M, J_x) of the law; the paper prints (M, M, M)
         self.mass_diagonal = (
             model._Mdiag.copy() if mass_diagonal is None else np.asarray(mass_diagonal, float)
         )
@@ -161,7 +158,7 @@ class PlanarComputedTorque:
 
 
 class PlanarOnFull:
-    """The planar law applied to the full mechanism (liu321.md §9.5): reads (Y, Z, γ) from
+    """The planar law applied to the full mechanism (docs/orthogonal.md §6.3): reads (Y, Z, γ) from
     the 13-entry state, returns F = S u (6,) with F_1 = 0, F_2 = F_3, F_4 = F_5."""
 
     def __init__(self, full: OrthogonalModel, planar: PlanarComputedTorque) -> None:
@@ -217,7 +214,7 @@ class DrivePD:
 
 def pose_noise(std_position: float, std_rotation: float):
     """Measurement noise on the 13-entry state: t += N(0, σ_t²) (m), A ← exp([δφ]×) A with
-    δφ ~ N(0, σ_φ²) (rad); velocities exact (assumption A9)."""
+    δφ ~ N(0, σ_φ²) (rad); velocities exact (as from an ideal observer)."""
 
     for name, sd in (("std_position", std_position), ("std_rotation", std_rotation)):
         if not (np.isfinite(sd) and sd >= 0):
@@ -291,7 +288,7 @@ def check_scenario(
     *,
     dt: float = 0.01,
 ) -> None:
-    """Reject an infeasible scenario before running (liu321.md §8): the initial pose and
+    """Reject an infeasible scenario before running (docs/orthogonal.md §6.2): the initial pose and
     every sample of the reference must be inside the workspace.
 
     Raises
@@ -331,7 +328,7 @@ def run_tracking(
     atol: float = 1e-12,
     seed: int = 0,
 ) -> TrackingResult:
-    """One closed-loop tracking run of the 3-2-1 platform (liu321.md §7–§9).
+    """One closed-loop tracking run of the 3-2-1 platform (docs/orthogonal.md §6).
 
     Parameters
     ----------
@@ -339,7 +336,7 @@ def run_tracking(
         ``hd.preset("liu2012")`` or another 3-2-1 layout with a ``[rigid_body]`` section.
     model : {"full", "planar", "planar-on-full"}
         Plant and controller: 6-DOF computed torque on the 6-DOF model; the planar law on
-        the planar model; or the planar law on the 6-DOF model (spec §9.5, unstable).
+        the planar model; or the planar law on the 6-DOF model (unstable, docs/orthogonal.md §6.3).
     controller : {"ctc", "pd"}
         Computed torque, or PD on drive coordinates with gravity compensation (full only).
     trajectory : Trajectory, optional
@@ -352,13 +349,14 @@ def run_tracking(
     rate : float, optional
         Zero-order-hold sampling rate, Hz (default continuous).
     noise : float
-        Position-noise standard deviation, m and rad alike (needs ``rate``; spec §9.3 P5:
+        Position-noise standard deviation, m and rad alike (needs ``rate``; e.g.
         1e-5 at 1 kHz).
     plant_error : float
         Relative error of the plant's mass and inertia (0.2 = plant 20 % heavier than the
-        controller's model; spec P4/F4).
+        controller's model).
     max_tilt_deg : float
-        The run stops when a rod tilts this far from its drive axis (assumption A6).
+        The run stops when a rod tilts this far from its drive axis (short of the leg
+        singularity at 90°).
 
     Returns
     -------
@@ -401,7 +399,7 @@ def run_tracking(
     if model != "full":
         q_init = q_init.copy()
         if planar_plant or q0 is None:
-            q_init[[0, 4, 5]] = 0.0  # the planar scenario starts exactly planar (§9.5 F1)
+            q_init[[0, 4, 5]] = 0.0  # the planar scenario starts exactly planar
         ref = traj.evaluate(np.linspace(0.0, duration, 64))[0]
         off = np.abs(ref[:, [0, 4, 5]]).max()
         if off > 0:
@@ -434,7 +432,7 @@ def run_tracking(
         elif controller == "pd":
             ctl = DrivePD(full, traj, g)
         else:
-            ctl = ComputedTorque(full, traj, g)
+            ctl = OrthogonalComputedTorque(full, traj, g)
         x0 = full.state_from_coordinates(q_init)
 
         tilt_of = full.rod_tilt_of_state
@@ -486,7 +484,7 @@ def run_tracking(
 
 __all__ = [
     "CONTROLLERS",
-    "ComputedTorque",
+    "OrthogonalComputedTorque",
     "DrivePD",
     "MODELS",
     "NOMINAL_SCALE",

@@ -1,7 +1,7 @@
-"""Mechanism-independent tracking machinery: gains, closed-loop runs, metrics, plots.
+"""Mechanism-independent tracking machinery: gains and closed-loop runs of Python controllers.
 
 * :func:`design_gains` — PD (or PID) outer-loop gains from a natural frequency ω_n and a
-  damping ratio ζ (liu321.md §7): PD K_P = ω_n², K_D = 2ζω_n; PID places the poles of
+  damping ratio ζ (docs/orthogonal.md): PD K_P = ω_n², K_D = 2ζω_n; PID places the poles of
   (s + ω_n)(s² + 2ζω_n s + ω_n²): K_D = (1 + 2ζ)ω_n, K_P = (1 + 2ζ)ω_n², K_I = ω_n³.
 * :func:`pd_error_response` — the analytic error of ë + K_D ė + K_P e = 0, against which an
   exact-model computed-torque run is checked.
@@ -10,23 +10,24 @@
 * :class:`ZeroOrderHold` — marks a controller as sampled at ``rate`` Hz with the output
   held between samples, and optional measurement noise.
 * :func:`simulate_closed_loop` — continuous (``solve_ivp``) or sampled (fixed-step RK4 between
-  samples) closed loop of ``rhs(t, x, u)`` and a controller.
-* :class:`TrackingResult`, :func:`tracking_metrics`, :func:`plot_tracking`,
-  :func:`plot_errors` — RMS/max errors, settling time, CSV and figures.
+  samples) closed loop of ``rhs(t, x, u)`` and a Python controller, one call per evaluation
+  (the 3-2-1 platform's runs, plain callables). The Stewart platform's controllers run their
+  sampled loops compiled instead (:func:`hexadyn.control.closed_loop.track`).
+
+Results, metrics and figures: :mod:`hexadyn.control.metrics`, :mod:`hexadyn.control.plots`.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
-from pathlib import Path
+from dataclasses import dataclass
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy.integrate import solve_ivp
 
 from hexadyn.errors import HexadynError, ParameterError, SimulationError
-from hexadyn.tables import write_csv
 
 
 # --------------------------------------------------------------------------- gains
@@ -57,11 +58,11 @@ class Gains:
 
 
 def design_gains(omega_n: float = 10.0, zeta: float = 1.0, *, integral: bool = False) -> Gains:
-    """Gains from ω_n (rad/s) and ζ (liu321.md §7; defaults ω_n = 10, ζ = 1).
+    """Gains from ω_n (rad/s) and ζ (docs/orthogonal.md; defaults ω_n = 10, ζ = 1).
 
     PD: K_P = ω_n², K_D = 2ζω_n (error poles of s² + 2ζω_n s + ω_n²).
     PID: K_D = (1 + 2ζ)ω_n, K_P = (1 + 2ζ)ω_n², K_I = ω_n³ (poles of
-    (s + ω_n)(s² + 2ζω_n s + ω_n²); ζ = 1 gives the spec's triple pole at −ω_n).
+    (s + ω_n)(s² + 2ζω_n s + ω_n²); ζ = 1 gives a triple pole at −ω_n).
 
     Examples
     --------
@@ -83,7 +84,7 @@ def pd_error_response(
 ) -> NDArray[np.float64]:
     """Solution e(t) of ë + 2ζω_n ė + ω_n² e = 0, e(0) = e0, ė(0) = ed0.
 
-    ζ = 1: e = (e0 + (ė0 + ω_n e0) t) e^{−ω_n t} (liu321.md §7). ``t`` (N,), ``e0``/``ed0``
+    ζ = 1: e = (e0 + (ė0 + ω_n e0) t) e^{−ω_n t}. ``t`` (N,), ``e0``/``ed0``
     (n,) → (N, n).
     """
     t = np.asarray(t, dtype=float)[:, None]
@@ -185,9 +186,11 @@ def gaussian_noise(std: ArrayLike, indices: Sequence[int]) -> Callable:
 
 # --------------------------------------------------------------------------- runs
 @dataclass
-class ClosedLoopRun:
-    """Raw closed-loop run: times t (N,), plant states x (N, n), inputs u (N, m), internal
-    controller states z (N, k); ``status`` "completed" or "stopped" (a stop event fired)."""
+class ControlLoopRun:
+    """Raw closed-loop run: times t (N,) s, plant states x (N, n), applied inputs u (N, m),
+    internal controller states z (N, k); ``status`` "completed" or "stopped" (a stop
+    condition fired; ``message`` says when), ``nfev`` plant rhs evaluations; ``u_raw``
+    (N, m) the unclipped command where the loop saturates the inputs itself (else None)."""
 
     t: NDArray[np.float64]
     x: NDArray[np.float64]
@@ -196,6 +199,7 @@ class ClosedLoopRun:
     status: str = "completed"
     message: str = ""
     nfev: int = 0
+    u_raw: NDArray[np.float64] | None = None
 
 
 def simulate_closed_loop(
@@ -210,11 +214,11 @@ def simulate_closed_loop(
     atol: float = 1e-12,
     method: str = "DOP853",
     substeps: int = 1,
-) -> ClosedLoopRun:
+) -> ControlLoopRun:
     """Run the closed loop dx/dt = rhs(t, x, u), u = controller(t, x) for ``duration`` s.
 
     Continuous controllers are integrated with ``solve_ivp`` (``method``, ``rtol``,
-    ``atol``; defaults as liu321.md §9), outputs every ``dt_out`` s. A
+    ``atol``), outputs every ``dt_out`` s. A
     :class:`ZeroOrderHold` controller is sampled every 1/rate s (with its noise); between
     samples the plant is advanced by ``substeps`` classical RK4 steps with u held, and the
     integral state is updated z ← z + T·integrand (forward Euler, as a digital
@@ -228,8 +232,6 @@ def simulate_closed_loop(
     x0 = np.asarray(x0, dtype=float)
     if isinstance(controller, ZeroOrderHold):
         return _run_sampled(rhs, controller, x0, duration, stop, substeps)
-    from scipy.integrate import solve_ivp
-
     ctl = as_controller(controller)
     n, k = x0.size, int(ctl.n_integral)
 
@@ -278,10 +280,10 @@ def simulate_closed_loop(
         X = np.vstack([X, sol.y_events[0][0][:n]])
         Z = np.vstack([Z, sol.y_events[0][0][n:]])
     U = np.array([ctl.output(t, x, z) for t, x, z in zip(T, X, Z, strict=True)])
-    return ClosedLoopRun(T, X, U, Z, status, msg, sol.nfev)
+    return ControlLoopRun(T, X, U, Z, status, msg, sol.nfev)
 
 
-def _run_sampled(rhs, zoh: ZeroOrderHold, x0, duration, stop, substeps) -> ClosedLoopRun:
+def _run_sampled(rhs, zoh: ZeroOrderHold, x0, duration, stop, substeps) -> ControlLoopRun:
     ctl = as_controller(zoh.controller)
     rng = np.random.default_rng(zoh.seed)
     Ts = zoh.period
@@ -321,188 +323,17 @@ def _run_sampled(rhs, zoh: ZeroOrderHold, x0, duration, stop, substeps) -> Close
             raise SimulationError(
                 f"sampled closed-loop run failed at t = {t:.6g} s: {exc}"
             ) from exc
-    return ClosedLoopRun(np.array(T), np.array(X), np.array(U), np.array(Z), status, msg, nfev)
-
-
-# --------------------------------------------------------------------------- results
-def tracking_metrics(
-    t: NDArray,
-    error: NDArray,
-    labels: Sequence[str],
-    *,
-    t_from: float = 0.0,
-    bands: ArrayLike = 1e-3,
-) -> dict[str, dict[str, float]]:
-    """Per coordinate: RMS and max |e| over t >= ``t_from``, and the settling time (the last
-    time |e| is outside its band; 0 if never, NaN if still outside at the end).
-
-    Returns {label: {"rms", "max", "settle"}} (units of the coordinate; settle in s).
-    """
-    t = np.asarray(t, dtype=float)
-    e = np.asarray(error, dtype=float)
-    b = np.broadcast_to(np.asarray(bands, dtype=float), (e.shape[1],))
-    sel = t >= t_from - 1e-12
-    if not np.any(sel):
-        raise ParameterError(f"no samples after t_from = {t_from} s (run ends at {t[-1]} s)")
-    out = {}
-    for j, name in enumerate(labels):
-        ej = e[:, j]
-        outside = np.flatnonzero(np.abs(ej) > b[j])
-        if outside.size == 0:
-            settle = 0.0
-        elif outside[-1] == t.size - 1:
-            settle = float("nan")
-        else:
-            settle = float(t[outside[-1] + 1])
-        out[name] = {
-            "rms": float(np.sqrt(np.mean(ej[sel] ** 2))),
-            "max": float(np.max(np.abs(ej[sel]))),
-            "settle": settle,
-        }
-    return out
-
-
-@dataclass
-class TrackingResult:
-    """A tracking run in coordinates: t (N,), q and q_des (N, n), error = q_des − q,
-    inputs u (N, m); labels/units of the coordinates and the inputs; free-form ``info``."""
-
-    t: NDArray[np.float64]
-    q: NDArray[np.float64]
-    q_des: NDArray[np.float64]
-    u: NDArray[np.float64]
-    labels: tuple[str, ...]
-    units: tuple[str, ...]
-    input_labels: tuple[str, ...]
-    input_unit: str = "N"
-    status: str = "completed"
-    message: str = ""
-    info: dict[str, Any] = field(default_factory=dict)
-
-    @property
-    def error(self) -> NDArray[np.float64]:
-        return self.q_des - self.q
-
-    def metrics(self, t_from: float | None = None, bands: ArrayLike = 1e-3):
-        """:func:`tracking_metrics`; default ``t_from``: the last 2π s if the run is longer,
-        else its second half."""
-        if t_from is None:
-            T = float(self.t[-1])
-            t_from = T - 2 * np.pi if T > 4 * np.pi else 0.5 * T
-        return tracking_metrics(self.t, self.error, self.labels, t_from=t_from, bands=bands)
-
-    def summary(self, t_from: float | None = None) -> str:
-        """A table of RMS / max error and settling time per coordinate, and the peak input."""
-        m = self.metrics(t_from)
-        lines = [
-            f"{'coord':>6} {'unit':>4} {'RMS error':>12} {'max |error|':>12} {'settle [s]':>10}"
-        ]
-        for name, unit in zip(self.labels, self.units, strict=True):
-            r = m[name]
-            lines.append(
-                f"{name:>6} {unit:>4} {r['rms']:12.3e} {r['max']:12.3e} {r['settle']:10.3f}"
-            )
-        lines.append(f"peak |input| = {np.max(np.abs(self.u)):.4g} {self.input_unit}")
-        if self.status != "completed":
-            lines.append(f"run {self.status}: {self.message}")
-        return "\n".join(lines)
-
-    def to_csv(self, path: str | Path) -> None:
-        """Columns t, <label>, <label>_des, e_<label> per coordinate, then the inputs."""
-        header = ["t"]
-        header += list(self.labels)
-        header += [f"{n}_des" for n in self.labels]
-        header += [f"e_{n}" for n in self.labels]
-        header += list(self.input_labels)
-        rows = np.column_stack([self.t, self.q, self.q_des, self.error, self.u])
-        write_csv(path, header, rows)
-
-
-def plot_tracking(result: TrackingResult, *, axes=None, title: str | None = None):
-    """Reference and actual trajectory per coordinate (the paper's Fig. 5 style).
-
-    ``axes``: a sequence of n matplotlib axes (default: a new figure with one row per
-    coordinate). Returns the figure.
-    """
-    fig, axes = _axes(result, axes)
-    for ax, j in zip(axes, range(len(result.labels)), strict=False):
-        ax.plot(result.t, result.q_des[:, j], "k--", lw=1.0, label="reference")
-        ax.plot(result.t, result.q[:, j], lw=1.2, label="actual")
-        ax.set_ylabel(f"{result.labels[j]} [{result.units[j]}]")
-        ax.grid(alpha=0.3)
-    axes[0].legend(loc="upper right", fontsize=8)
-    axes[-1].set_xlabel("t [s]")
-    if title:
-        fig.suptitle(title)
-    return fig
-
-
-def plot_errors(result: TrackingResult, *, axes=None, title: str | None = None, log=False):
-    """Tracking error per coordinate (the paper's Fig. 6 style); ``log`` for |e| on a log
-    scale. Returns the figure."""
-    fig, axes = _axes(result, axes)
-    e = result.error
-    for ax, j in zip(axes, range(len(result.labels)), strict=False):
-        if log:
-            ax.semilogy(result.t, np.maximum(np.abs(e[:, j]), 1e-18), lw=1.0)
-        else:
-            ax.plot(result.t, e[:, j], lw=1.0)
-        ax.set_ylabel(f"e_{result.labels[j]} [{result.units[j]}]")
-        ax.grid(alpha=0.3)
-    axes[-1].set_xlabel("t [s]")
-    if title:
-        fig.suptitle(title)
-    return fig
-
-
-def plot_inputs(result: TrackingResult, *, ax=None, title: str | None = None):
-    """The inputs (drive forces, pair sums, ...) against time on one axes; returns the figure."""
-    import matplotlib.pyplot as plt
-
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(7, 3))
-    else:
-        fig = ax.figure
-    for j, name in enumerate(result.input_labels):
-        ax.plot(result.t, result.u[:, j], lw=1.0, label=name)
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel(f"input [{result.input_unit}]")
-    ax.grid(alpha=0.3)
-    ax.legend(loc="upper right", fontsize=8, ncol=min(len(result.input_labels), 6))
-    if title:
-        ax.set_title(title)
-    fig.tight_layout()
-    return fig
-
-
-def _axes(result: TrackingResult, axes):
-    import matplotlib.pyplot as plt
-
-    n = len(result.labels)
-    if axes is None:
-        fig, axes = plt.subplots(n, 1, sharex=True, figsize=(7, 1.6 * n + 0.8))
-        axes = np.atleast_1d(axes)
-    else:
-        axes = list(np.ravel(axes))
-        if len(axes) < n:
-            raise ParameterError(f"need {n} axes, got {len(axes)}")
-        fig = axes[0].figure
-    return fig, list(axes)
+    return ControlLoopRun(np.array(T), np.array(X), np.array(U), np.array(Z), status, msg, nfev)
 
 
 __all__ = [
-    "ClosedLoopRun",
+    "ControlLoopRun",
     "Controller",
     "Gains",
-    "TrackingResult",
     "ZeroOrderHold",
     "as_controller",
     "design_gains",
     "gaussian_noise",
     "pd_error_response",
-    "plot_errors",
-    "plot_inputs",
-    "plot_tracking",
     "simulate_closed_loop",
-    "tracking_metrics",
 ]

@@ -5,9 +5,10 @@ A trajectory gives, at any time t (s), the six pose coordinates
     q = (x, y, z, γ, β, α)    (m, m, m, rad, rad, rad),  R = Rx(γ) Ry(β) Rz(α)
 
 (the default "xyz" convention of :mod:`hexadyn.rotations`; for the 3-2-1 platform these are
-liu321.md's generalised coordinates (X_C, Y_C, Z_C, γ, β, α)) with their first and second
-time derivatives. From them :meth:`Trajectory.pose`, :meth:`Trajectory.twist` ([ω, ṫ], ω in
-the base frame, ω = E(θ) θ̇) and :meth:`Trajectory.accel` ([ω̇, ẗ], ω̇ = E θ̈ + Ė θ̇) follow.
+the generalised coordinates (X_C, Y_C, Z_C, γ, β, α) of docs/orthogonal.md) with their first
+and second time derivatives. From them :meth:`Trajectory.pose`, :meth:`Trajectory.twist`
+([ω, ṫ], ω in the base frame, ω = E(θ) θ̇) and :meth:`Trajectory.accel` ([ω̇, ẗ],
+ω̇ = E θ̈ + Ė θ̇) follow.
 
 Shapes: a scalar t gives (6,) arrays; an array t (N,) gives (N, 6).
 
@@ -25,6 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexadyn.errors import ParameterError, WorkspaceError
+from hexadyn.kinematics.ik import leg_state
 from hexadyn.pose import Pose
 from hexadyn.rotations import matrix_from_angles
 from hexadyn.tables import read_csv_columns
@@ -40,8 +42,9 @@ def _six(name: str, v: ArrayLike) -> NDArray[np.float64]:
     return a
 
 
-def _rates(theta: NDArray, thd: NDArray, thdd: NDArray) -> tuple[NDArray, NDArray]:
-    """ω = E θ̇ and ω̇ = E θ̈ + Ė θ̇ for the xyz convention, batched over (..., 3)."""
+def angular_rates(theta: NDArray, thd: NDArray, thdd: NDArray) -> tuple[NDArray, NDArray]:
+    """ω = E θ̇ and ω̇ = E θ̈ + Ė θ̇ (rad/s, rad/s², base frame) of xyz angles θ with rates θ̇
+    and θ̈, each (..., 3)."""
     g, b = theta[..., 0], theta[..., 1]
     cg, sg, cb, sb = np.cos(g), np.sin(g), np.cos(b), np.sin(b)
     gd, bd, ad = thd[..., 0], thd[..., 1], thd[..., 2]
@@ -90,13 +93,13 @@ class Trajectory(ABC):
     def twist(self, t: ArrayLike) -> NDArray[np.float64]:
         """[ω, ṫ] (6,) or (N, 6), ω in the base frame (rad/s), ṫ (m/s)."""
         q, qd, qdd = self.evaluate(t)
-        w, _ = _rates(q[..., 3:], qd[..., 3:], qdd[..., 3:])
+        w, _ = angular_rates(q[..., 3:], qd[..., 3:], qdd[..., 3:])
         return np.concatenate([w, qd[..., :3]], axis=-1)
 
     def accel(self, t: ArrayLike) -> NDArray[np.float64]:
         """[ω̇, ẗ] (6,) or (N, 6), base frame (rad/s², m/s²)."""
         q, qd, qdd = self.evaluate(t)
-        _, wd = _rates(q[..., 3:], qd[..., 3:], qdd[..., 3:])
+        _, wd = angular_rates(q[..., 3:], qd[..., 3:], qdd[..., 3:])
         return np.concatenate([wd, qdd[..., :3]], axis=-1)
 
     def __add__(self, other: Trajectory) -> Trajectory:
@@ -198,7 +201,7 @@ def circle(
     return Ellipse(centre, u, v, 2 * np.pi * frequency, phase)
 
 
-class Step(Trajectory):
+class StepReference(Trajectory):
     """A smooth step from q0 to q1 starting at t0 and lasting ``rise`` s.
 
     Quintic (minimum-jerk) profile s(τ) = 10τ³ − 15τ⁴ + 6τ⁵, τ = (t − t0)/rise, zero velocity
@@ -318,9 +321,7 @@ def describe_violation(platform, pose: Pose) -> str:
     first = v[0]
     word = "drive" if getattr(platform.legs, "kind", "") == "pss" else "leg"
     if first.kind == "unreachable" and word == "drive":
-        from hexadyn.kinematics import ik as kin
-
-        st = kin.leg_state(
+        st = leg_state(
             platform.legs,
             platform.base_points,
             platform.platform_points,
@@ -344,10 +345,11 @@ __all__ = [
     "LABELS",
     "Sampled",
     "Sinusoid",
-    "Step",
+    "StepReference",
     "Sum",
     "Trajectory",
     "UNITS",
+    "angular_rates",
     "check_workspace",
     "circle",
     "describe_violation",

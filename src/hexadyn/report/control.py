@@ -1,21 +1,23 @@
 """The closed-loop section of ``hexadyn reproduce`` (beyond the papers): the open-loop
-unstable platform (spec §5) under computed-torque control on the 20 mm, 0.5 Hz circle, with
-the drivers' ±10 V limit (an assumption, see :mod:`hexadyn.control.stewart`)."""
+unstable platform (docs/model.md) under computed-torque control on the 20 mm, 0.5 Hz circle,
+with the drivers' ±10 V limit (an assumption, see :mod:`hexadyn.control.controllers`)."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
+from hexadyn.control.closed_loop import default_circle, track
+from hexadyn.control.plots import plot_errors, plot_tracking, plot_voltages
+from hexadyn.dynamics.model import BondGraphModel
+from hexadyn.geometry.presets import preset as load_preset
+
 
 def report_section(out_dir: Path, preset: str = "yildiz2012", duration: float = 2.0) -> str:
-    """Run the circle under computed torque, write the figures, return the Markdown."""
+    """Run the circle under computed torque, write the figures into ``out_dir``, return the
+    Markdown section."""
     import matplotlib.pyplot as plt
 
-    import hexadyn as hd
-    from hexadyn.control.stewart import default_circle, plot_voltages, track
-    from hexadyn.control.tracking import plot_errors, plot_tracking
-
-    model = hd.BondGraphModel(hd.preset(preset))
+    model = BondGraphModel(load_preset(preset))
     ref = default_circle(model)
     res = track(model, ref, "ctc", duration=duration)
     out = Path(out_dir)
@@ -36,9 +38,9 @@ def report_section(out_dir: Path, preset: str = "yildiz2012", duration: float = 
         "",
         f"The `{preset}` platform is open-loop unstable at constant voltage (the Table 1 section "
         "above). Under task-space computed torque (ω_n = 20 rad/s, ζ = 1; "
-        "`hexadyn.control.stewart`) it tracks the 20 mm, 0.5 Hz horizontal circle from rest at "
-        f"home: after t = {t_from:g} s the largest position error is {pos * 1e3:.4f} mm and the "
-        f"largest angle error {ang * 1e3:.4f} mrad. Peak voltage {res.peak_voltage:.2f} V, "
+        "`hexadyn.control.controllers`) it tracks the 20 mm, 0.5 Hz horizontal circle from rest "
+        f"at home: after t = {t_from:g} s the largest position error is {pos * 1e3:.4f} mm and "
+        f"the largest angle error {ang * 1e3:.4f} mrad. Peak voltage {res.peak_voltage:.2f} V, "
         f"saturated at ±10 V for {100 * res.saturation_fraction:.1f} % of the run (±10 V is the "
         "drivers' command range, used here as the armature limit: an assumption), electrical "
         f"energy {res.energy_used:.2f} J over {duration:g} s.",

@@ -1,0 +1,90 @@
+"""``hexadyn track``: the 3-2-1 and the Stewart platform from one command, outputs, and the
+one-line refusals of options that do not apply."""
+
+from __future__ import annotations
+
+import pytest
+
+import hexadyn as hd
+from hexadyn.cli import main, track_cmd
+
+
+def _err(argv, capsys) -> str:
+    rc = main(argv)
+    err = capsys.readouterr().err
+    assert rc == 2 and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    return err
+
+
+def test_track_liu_writes_the_table_and_figures(tmp_path, capsys):
+    rc = main(["track", "liu2012", "--duration", "1.0", "--out", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert rc == 0
+    assert "RMS error" in out and "gamma" in out and "peak |input|" in out
+    for f in ("tracking.csv", "tracking.png", "errors.png", "forces.png"):
+        assert (tmp_path / f).stat().st_size > 0
+    header = (tmp_path / "tracking.csv").read_text().splitlines()[0]
+    assert header.startswith("t,X,Y,Z,gamma,beta,alpha,X_des") and header.endswith("F6")
+
+
+def test_track_dispatches_on_the_leg_kind_and_refuses_lqr_on_3_2_1(capsys):
+    assert main(["track", "liu2012", "--scale", "1"]) == 2
+    assert "outside the workspace at t = 0 s: drive 1" in capsys.readouterr().err
+    assert set(track_cmd.TRACKERS) >= {"pss", "ups"}  # one command, dispatch on leg kind
+    assert track_cmd.defaults_for(hd.preset("liu2012"))["trajectory"] == "ellipse"
+    assert main(["track", "liu2012", "--controller", "lqr"]) == 2
+    assert "lqr" in capsys.readouterr().err
+
+
+def test_track_liu_planar_prints_the_instability(capsys):
+    rc = main(["track", "liu2012", "--model", "planar", "--duration", "1.0"])
+    out = capsys.readouterr().out
+    assert rc == 0 and "UNSTABLE" in out and "5.745" in out
+
+
+def test_track_stewart_writes_the_table_and_figures(tmp_path, capsys):
+    rc = main(["track", "yildiz2012", "--duration", "0.6", "--out", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert rc == 0
+    assert "controller ctc" in out and "RMS error" in out and "saturated" in out
+    for f in ("tracking.csv", "tracking.png", "errors.png", "voltages.png"):
+        assert (tmp_path / f).stat().st_size > 0
+    assert "3-2-1 platform only" in _err(["track", "yildiz2012", "--model", "planar"], capsys)
+
+
+def test_track_stewart_sampled_with_noise(capsys):
+    argv = ["track", "yildiz2012", "--duration", "0.1", "--rate", "1000", "--noise", "1e-5"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "zero-order hold at 1000 Hz, leg-length noise 1e-05 m" in out
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (
+            ["liu2012", "--noise", "-1", "--rate", "100"],
+            "measurement noise σ = -1.0 (m, rad) must be finite and >= 0",
+        ),
+        (["yildiz2012", "--rate", "100", "--noise", "-1"], "noise σ = -1.0 m must be finite"),
+        (
+            ["yildiz2012", "--plant-error", "0.2"],
+            "--plant-error 0.2 is for the 3-2-1 platform only",
+        ),
+        (["yildiz2012", "--perturb", "1e-3"], "--perturb 0.001 is for the 3-2-1 platform only"),
+        (["yildiz2012", "--pid", "--controller", "pd"], "it has no effect with --controller pd"),
+        (["yildiz2012", "--pid", "--controller", "lqr"], "it has no effect with --controller lqr"),
+        (["liu2012", "--pid", "--controller", "pd"], "it has no effect with --controller pd"),
+        (["liu2012", "--perturb", "1e-3"], "it has no effect with --model full"),
+        (["liu2012", "--perturb", "1e-3", "--model", "planar"], "no effect with --model planar"),
+    ],
+)
+def test_options_that_do_not_apply_are_refused(argv, needle, capsys):
+    assert needle in _err(["track", *argv, "--duration", "0.01"], capsys)
+
+
+@pytest.mark.parametrize("platform", ["liu2012", "yildiz2012"])
+@pytest.mark.parametrize("value", ["0", "-1", "nan"])
+def test_duration_zero_or_negative_is_refused_in_both_branches(platform, value, capsys):
+    err = _err(["track", platform, "--duration", value], capsys)
+    assert f"duration must be > 0 s, got {float(value):g} s (--duration)" in err
