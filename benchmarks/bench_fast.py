@@ -210,8 +210,9 @@ def _scenario_rows(rows, model, fast):
 
 
 def run() -> list[tuple[str, str, str]]:
-    from hexadyn.analysis.batch import inverse_kinematics_batch, phi_batch
     from hexadyn.dynamics.compiled import compile_model
+    from hexadyn.dynamics.linearize import state_matrices as phi_batch
+    from hexadyn.kinematics.ik import inverse_kinematics_batch
 
     rows: list[tuple[str, str, str]] = []
     model = hd.BondGraphModel(hd.preset("yildiz2012"))

@@ -1,9 +1,10 @@
-"""Stability benchmarks (issue 5): poses per second of a stability scan on `yildiz2012`.
+"""Stability benchmarks: poses per second of a stability scan on `yildiz2012`.
 
 20 000 random poses in the workspace around home (±30 mm, z 0.37–0.43 m, angles ±0.1 rad).
-Φ-only scans assemble Φ for 4096 poses at a time (batched K^L, K^θ, Ĩ) and run
-``numpy.linalg.eigvals`` on the (4096, 12, 12) stack; ``full=True`` adds the analytic
-18 × 18 linearisation. Best of 3 runs (the machine is shared), a few seconds in all.
+Φ-only scans compute Φ by the compiled kernel for chunks of poses and run
+``numpy.linalg.eigvals`` on the (chunk, 12, 12) stacks, one thread per core; ``full=True``
+adds the model's 18 × 18 linearisation pose by pose. Best of 3 runs (the machine is
+shared), a few seconds in all.
 Single-pose ``eigen_analysis`` (eigenvectors, mode shapes, full linearisation) is timed too.
 """
 

@@ -18,15 +18,10 @@ Import as ``import hexadyn as hd``. The public API:
 * errors: :class:`HexadynError` and its subclasses
 """
 
-from hexadyn.analysis.stability import (
-    EigenAnalysis,
-    StabilityScan,
-    eigen_analysis,
-    stability_grid,
-    stability_scan,
-    table1_points,
-    to_statespace,
-)
+from hexadyn.analysis.eigen import EigenAnalysis, eigen_analysis
+from hexadyn.analysis.scan import StabilityScan, stability_grid, stability_scan
+from hexadyn.analysis.statespace import to_statespace
+from hexadyn.analysis.table1 import table1_points
 from hexadyn.dynamics import (
     BondGraphModel,
     Energy,

@@ -1,4 +1,4 @@
-"""``hexadyn verify`` and :func:`hexadyn.analysis.verify.verify` (issue 8)."""
+"""``hexadyn verify`` and :func:`hexadyn.analysis.verify.verify` (docs/two-body-leg.md §6)."""
 
 from __future__ import annotations
 
@@ -86,7 +86,7 @@ def test_readme_two_body_example_runs(capsys):
     """The README's two-body python block runs as written (and prints 3.64 V)."""
     from pathlib import Path
 
-    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
     sec = readme.split("## Two-body legs, MJCF export and `hexadyn verify`", 1)[1]
     code = sec.split("```python", 1)[1].split("```", 1)[0]
     exec(compile(code, "README.md", "exec"), {})

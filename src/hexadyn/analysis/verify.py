@@ -1,8 +1,7 @@
-"""Cross-checks of a dynamic model: :func:`verify` and the MuJoCo rigid solve (issue 8).
+"""Cross-checks of a dynamic model: :func:`verify` and the MuJoCo rigid solve.
 
-:func:`verify` runs, for one platform (preset or file), the residuals of spec
-two-body-leg.md "Checks an implementation should pass", each with what it compares and a
-bound:
+:func:`verify` runs, for one platform (preset or file), the residuals of docs/two-body-leg.md
+§6, each with what it compares and a bound:
 
 ============================  ==========================================================
 power balance (run)           ΔE_stored − E_in + E_diss along a short voltage run of the
@@ -29,7 +28,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.integrate import solve_ivp
 
+from hexadyn.dynamics.leg_inertia import PaperLegs
+from hexadyn.dynamics.mjcf import leg_joint_names, to_mjcf
+from hexadyn.dynamics.model import N_STATE, BondGraphModel
+from hexadyn.dynamics.two_body import TwoBodyLegs
 from hexadyn.errors import ParameterError, SimulationError
 from hexadyn.pose import Pose
 
@@ -112,8 +116,6 @@ def generic_two_body_legs(platform):
     from the base joint, radius 25 mm; piston 0.15 kg, length 0.6 L_h, COM at 0.3 L_h
     from the platform joint, radius 8 mm (uniform solid cylinders).
     """
-    from hexadyn.dynamics.two_body import TwoBodyLegs
-
     home = _home(platform)
     a = home.position + np.asarray(platform.platform_points) @ home.rotation.T
     Lh = float(np.mean(np.linalg.norm(a - platform.base_points, axis=1)))
@@ -180,8 +182,6 @@ class MujocoMechanism:
     """
 
     def __init__(self, model) -> None:
-        from hexadyn.dynamics.mjcf import leg_joint_names, to_mjcf
-
         mj = _require_mujoco()
         self.mujoco = mj
         self.model = model
@@ -368,12 +368,8 @@ def compare_with_mujoco(model, states) -> dict[str, float]:
 # ---------------------------------------------------------------------- power balance
 def power_balance_run(model, *, duration: float = 0.3, amplitude: float = 0.2) -> float:
     """Relative energy residual |ΔE_stored − E_in + E_diss| / max(E_in, E_diss, |ΔE|) of a run
-    with V_i = V_hold,i + amplitude·sin(2πt + i) V (errata "Power-balance test conditions"),
-    energies integrated as two extra ODE states (LSODA, rtol 1e-10)."""
-    from scipy.integrate import solve_ivp
-
-    from hexadyn.dynamics.model import N_STATE
-
+    with V_i = V_hold,i + amplitude·sin(2πt + i) V (docs/two-body-leg.md §6), energies
+    integrated as two extra ODE states (LSODA, rtol 1e-10)."""
     home = _home(model.platform)
     Vh = model.holding_voltages(home)
     x0 = model.state(home)
@@ -400,10 +396,9 @@ def power_balance_run(model, *, duration: float = 0.3, amplitude: float = 0.2) -
 
 def free_motion_drift(model, *, duration: float = 0.5, seed: int = 0) -> float:
     """Relative energy drift max_t |E(t) − E(0)| / E(0) of free motion: g = 0, F = 0, no
-    friction, a random initial twist from home (errata "Two-body legs"), DOP853 at rtol 1e-12.
+    friction, a random initial twist from home (docs/two-body-leg.md §6), DOP853 at rtol
+    1e-12.
     """
-    from scipy.integrate import solve_ivp
-
     m0 = model.with_params(g=0.0, R_L=0.0, R_theta=0.0)
     rng = np.random.default_rng(seed)
     v0 = np.r_[rng.normal(0, 0.15, 3), rng.normal(0, 0.015, 3)]
@@ -439,10 +434,6 @@ def verify(
     file's two-body legs, or :func:`generic_two_body_legs` where the file has the papers'
     legs, with R_θ = 0 (MuJoCo's hinge damping is not the model's R_θ; R_L maps exactly).
     """
-    from hexadyn.dynamics.leg_inertia import PaperLegs
-    from hexadyn.dynamics.model import BondGraphModel
-    from hexadyn.dynamics.two_body import TwoBodyLegs
-
     model = BondGraphModel(platform)
     states = random_states(platform, n_states, seed=seed)
     file_two_body = isinstance(model.legs, TwoBodyLegs)

@@ -97,7 +97,9 @@ def parse_grid(spec: str) -> dict[str, np.ndarray]:
 
 
 def _run(args) -> int:
-    from hexadyn.analysis.stability import eigen_analysis, stability_grid, table1_comparison
+    from hexadyn.analysis.eigen import eigen_analysis
+    from hexadyn.analysis.scan import stability_grid
+    from hexadyn.analysis.table1 import table1_comparison
     from hexadyn.dynamics import BondGraphModel
     from hexadyn.plotting.stability import plot_roots, plot_stability_map, plot_workspace_maps
     from hexadyn.pose import Pose

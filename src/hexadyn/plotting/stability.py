@@ -15,7 +15,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hexadyn.analysis.stability import StabilityScan, _electrical_mask
+from hexadyn.analysis.eigen import electrical_mask
+from hexadyn.analysis.scan import StabilityScan
 from hexadyn.errors import ParameterError, StateError
 
 __all__ = ["plot_roots", "plot_stability_map", "plot_workspace_maps"]
@@ -57,7 +58,7 @@ def _roots_of(results: Any) -> tuple[NDArray, NDArray | None, NDArray]:
         raise StateError(
             f"plot_roots takes eigen-analysis results or Φ eigenvalues (N, 12), got {ev.shape}"
         )
-    return ev, None, _electrical_mask(ev)
+    return ev, None, electrical_mask(ev)
 
 
 def plot_roots(
@@ -81,7 +82,7 @@ def plot_roots(
         One legend label per pose (e.g. "P1" … "P14"); default none (one colour per pose).
     paper : Table1Comparison or True, optional
         Overlay the papers' Table 1 roots (open black markers). ``True`` works when
-        ``results`` is a :class:`~hexadyn.analysis.stability.Table1Comparison`.
+        ``results`` is a :class:`~hexadyn.analysis.table1.Table1Comparison`.
     full : bool
         Also draw the pose modes of the full linearisation (the six roots of the full 18×18
         system nearest zero, crosses), including the unstable ones on the right half-plane.

@@ -8,7 +8,7 @@ Extension hook: :data:`REPORT_SECTIONS`
     ``section(out_dir: pathlib.Path) -> str``: it may write files (figures, CSV) into
     ``out_dir`` and returns a Markdown fragment (starting with a ``## `` heading) that links
     them by relative path. Add a section by appending its dotted name here, e.g. a Table 1
-    section ``"hexadyn.analysis.stability:report_section"`` or bond-graph diagrams
+    section ``"hexadyn.report.stability:report_section"`` or bond-graph diagrams
     ``"hexadyn.bondgraph_plot:report_section"``. A section whose module cannot be imported is
     listed in the report as unavailable (so the report still builds while a layer is being
     written); errors inside a section propagate.
@@ -33,7 +33,7 @@ from hexadyn.errors import ConfigError
 #: the report's sections, in order: "module:function", each ``section(out_dir) -> str``
 REPORT_SECTIONS: list[str] = [
     "hexadyn.report.document:overview_section",
-    "hexadyn.analysis.stability:report_section",  # Table 1 (the stability layer)
+    "hexadyn.report.stability:report_section",  # Table 1 and the open-loop saddle
     "hexadyn.report.document:scenarios_section",
     "hexadyn.report.bondgraph:report_section",  # the bond-graph diagrams and SCAP
     "hexadyn.report.control:report_section",  # closed loop on the unstable platform

@@ -1,0 +1,96 @@
+"""``hexadyn eig``: Table 1, grids, one pose, argument errors (hexadyn.cli.eig_cmd)."""
+
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+import pytest
+
+from hexadyn.cli import main
+from hexadyn.cli.eig_cmd import parse_grid
+from hexadyn.errors import ConfigError
+
+
+def test_parse_grid():
+    g = parse_grid("x=-0.1:0.1:5, z=0.4, gamma=-5:5:3")
+    np.testing.assert_allclose(g["x"], np.linspace(-0.1, 0.1, 5))
+    np.testing.assert_allclose(g["z"], [0.4])
+    np.testing.assert_allclose(g["gamma"], [-5.0, 0.0, 5.0])
+    for bad, match in [
+        ("q=1", "expected one of"),
+        ("x=1:2", "start:stop:count"),
+        ("x=a", "not a number"),
+        ("x=0:1:2.5", "integer"),
+        ("x=1,x=2", "twice"),
+        ("", "empty"),
+    ]:
+        with pytest.raises(ConfigError, match=match):
+            parse_grid(bad)
+
+
+def test_cli_eig_table1(capsys, tmp_path):
+    assert main(["eig", "yildiz2012", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "P5" in out and "paper" in out and "log" in out and "saddle" in out
+    assert "rms log(model/paper) = 0.03" in out
+    for f in ("table1.csv", "table1_eigenvalues.csv", "roots.png"):
+        assert (tmp_path / f).stat().st_size > 0
+    rows = list(csv.DictReader((tmp_path / "table1.csv").open()))
+    assert len(rows) == 168
+
+
+def test_cli_eig_grid_and_pose(capsys, tmp_path):
+    code = main(["eig", "yildiz2012", "--grid", "x=-0.1:0.1:7,z=0.34:0.46:6", "--out",
+                 str(tmp_path), "--no-progress"])  # fmt: skip
+    assert code == 0
+    out = capsys.readouterr().out
+    assert "grid poses lie in the workspace" in out and "saddle" in out
+    for f in ("scan.csv", "roots.png", "map.png"):
+        assert (tmp_path / f).stat().st_size > 0
+    assert main(["eig", "yildiz2012", "--pose", "0.01,0,0.42,2,0,5"]) == 0
+    out = capsys.readouterr().out
+    assert "NOT stable" in out and "pose is frozen" in out
+
+
+@pytest.mark.parametrize(
+    "argv, match",
+    [
+        (["eig", "yildiz2012", "--grid", "x=1:2"], "start:stop:count"),
+        (["eig", "yildiz2012", "--grid", "z=1.0", "--no-progress"], "no pose"),
+        (["eig", "yildiz2012", "--pose", "0,0"], "3 or 6"),
+        (["eig", "nonesuch"], "unknown preset"),
+    ],
+)
+def test_cli_eig_errors(capsys, argv, match):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and match in err[0]
+
+
+def test_eig_pose_echo_in_degrees_without_negative_zero(capsys):
+    assert main(["eig", "yildiz2012", "--pose", "0.01,0,0.42,0,0,0"]) == 0
+    first = capsys.readouterr().out.splitlines()[0]
+    assert (
+        first == "pose t = (0.0100, 0.0000, 0.4200) m, angles (xyz) = (0.0000, 0.0000, 0.0000) deg"
+    )
+    assert main(["eig", "yildiz2012", "--pose", "0,0,0.42,5,-3,10", "--convention", "paper"]) == 0
+    first = capsys.readouterr().out.splitlines()[0]
+    assert first.endswith("angles (paper) = (5.0000, -3.0000, 10.0000) deg")
+    assert "-0.0000" not in first
+
+
+def test_eig_pose_outside_the_workspace_warns_per_violation(capsys):
+    assert main(["eig", "yildiz2012", "--pose", "0,0,5"]) == 0
+    cap = capsys.readouterr()
+    warn = [ln for ln in cap.err.splitlines() if ln.startswith("warning: --pose")]
+    assert len(warn) == 6, cap.err
+    assert "leg 1 coordinate 4.9702 m > stroke maximum 0.45 m" in warn[0]
+    assert "pose t = (0.0000, 0.0000, 5.0000) m" in cap.out  # still analysed
+    assert main(["eig", "yildiz2012", "--pose", "0,0,0.42"]) == 0
+    assert "warning" not in capsys.readouterr().err
+
+
+def test_huge_grid_is_refused(capsys):
+    assert main(["eig", "yildiz2012", "--grid", "x=-0.1:0.1:100000,y=-0.1:0.1:100000"]) == 2
+    assert "more than the limit of 1e+07" in capsys.readouterr().err
