@@ -191,7 +191,7 @@ def _run(args) -> int:
             )
         elif plat.name != "yildiz2012":
             print(
-                f"note: {plat.name!r} is not the Table 1 parameter set (spec §3.6: only "
+                f"note: {plat.name!r} is not the Table 1 parameter set (docs/model.md §12: only "
                 "'yildiz2012' reproduces Table 1)"
             )
         print(comp.table())
