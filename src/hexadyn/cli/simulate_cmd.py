@@ -3,12 +3,13 @@
 ::
 
     hexadyn simulate PRESET|FILE (--scenario N | --voltages V1..V6 | --forces F1..F6 |
-                     --inputs file.csv) [--duration T] [--out DIR] [--method Radau]
+                     --inputs file.csv) [--duration T] [--out DIR] [--method compiled]
                      [--rtol R] [--atol A] [--fixed-step H] [--start home|minimum]
-                     [--backend auto|numpy|numba] [--no-stop] [--no-progress]
+                     [--no-stop] [--no-progress]
 
 The run starts at the platform's home pose (``--start minimum``: every leg at its stroke
-minimum), at rest, with the holding currents. It writes
+minimum), at rest, with the holding currents, on :func:`hexadyn.simulate`'s default path
+(the compiled Radau IIA) unless ``--method`` names a scipy solver. It writes
 ``DIR/simulation.csv`` (every signal, :meth:`SimulationResult.to_csv`) and
 ``DIR/simulation.png`` (the papers' Fig. 14–17 layout) and prints a one-screen summary.
 """
@@ -37,7 +38,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     g.add_argument("--inputs", metavar="CSV", help="time series: columns t,V1..V6 or t,F1..F6")
     p.add_argument("--duration", type=float, help="simulated time, s (default 2, or the CSV's)")
     p.add_argument("--out", default="simulation", help="output folder (default: simulation)")
-    p.add_argument("--method", default="Radau", help="solve_ivp method (default Radau)")
+    p.add_argument(
+        "--method",
+        default="compiled",
+        help="compiled (default: the compiled Radau IIA) or a solve_ivp method (Radau, LSODA, ...)",
+    )
     p.add_argument("--rtol", type=float, default=1e-8)
     p.add_argument("--atol", type=float, default=1e-10)
     p.add_argument("--fixed-step", type=float, metavar="H", help="fixed step, s (e.g. 1e-4)")
@@ -48,12 +53,6 @@ def register(sub: argparse._SubParsersAction) -> None:
         default="home",
         choices=["home", "minimum"],
         help="start pose: home (default) or every leg at its stroke minimum",
-    )
-    p.add_argument(
-        "--backend",
-        default="auto",
-        choices=["auto", "numpy", "numba"],
-        help="model evaluation: compiled twin where available (auto), numpy, numba",
     )
     p.add_argument("--no-stop", action="store_true", help="do not stop at the stroke ends")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -68,7 +67,8 @@ def _simulate(args) -> int:
 
     from hexadyn.dynamics import BondGraphModel
     from hexadyn.plotting.simulation import plot_result
-    from hexadyn.simulation.driver import MAX_OUTPUT_SAMPLES, TimeSeries, simulate
+    from hexadyn.simulation.driver import MAX_OUTPUT_SAMPLES, simulate
+    from hexadyn.simulation.inputs import TimeSeries
     from hexadyn.simulation.scenarios import initial_state, scenario
 
     plat = load_platform_arg(args.platform)
@@ -114,7 +114,6 @@ def _simulate(args) -> int:
         fixed_method=args.fixed_method,
         n_points=n_points,
         stop_at_stroke=not args.no_stop,
-        backend=args.backend,
         progress=duration > 1.0 and not args.no_progress,
         description=desc,
     )

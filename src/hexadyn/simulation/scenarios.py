@@ -1,4 +1,4 @@
-"""The papers' four open-loop voltage scenarios ([Y12] §3.1, Fig. 13; spec yildiz-model.md §6).
+"""The papers' four open-loop voltage scenarios ([Y12] §3.1, Fig. 13).
 
 ==========  ==========================  ==========================================
 scenario    legs at 3.662 V (extend)    the others at 3.357 V (the paper's hold)
@@ -9,10 +9,11 @@ scenario    legs at 3.662 V (extend)    the others at 3.357 V (the paper's hold)
 4           4, 5                        1, 2, 3, 6              (Fig. 13d, Fig. 17)
 ==========  ==========================  ==========================================
 
-Each pair shares one platform joint (legs 1–6 at 300°, 2–3 at 60°, 4–5 at 180°, spec §3.4).
+Each pair shares one platform joint (legs 1–6 at 300°, 2–3 at 60°, 4–5 at 180°;
+docs/model.md §13).
 Runs start at home, at rest, with the holding currents of the start pose
 (:func:`initial_state`). Scenario 3 is scenario 2 mirrored in the x–z plane: y, A_x and A_z
-change sign and legs 1…6 map to 2, 1, 6, 5, 4, 3 (errata "Simulation"; :data:`MIRROR_Y`).
+change sign and legs 1…6 map to 2, 1, 6, 5, 4, 3 (:data:`MIRROR_Y`).
 
 The paper's reported responses (Figs. 14–17, text of [Y12] §3.1) are in :data:`PAPER`, with
 the tilts in the papers' printed-matrix angle convention (``"paper"``).
@@ -27,7 +28,9 @@ from numpy.typing import NDArray
 
 from hexadyn.errors import SimulationError
 from hexadyn.pose import Pose
-from hexadyn.simulation.driver import Constant, SimulationResult, simulate
+from hexadyn.simulation.driver import simulate
+from hexadyn.simulation.inputs import Constant
+from hexadyn.simulation.result import SimulationResult
 
 #: the paper's extension and holding voltages, V ([Y12] §3.1)
 V_EXTEND = 3.662
@@ -79,7 +82,7 @@ class Scenario:
 
     @property
     def inputs(self) -> Constant:
-        """The constant voltage schedule for :func:`~hexadyn.simulation.driver`."""
+        """The constant voltage schedule for :func:`~hexadyn.simulate`."""
         return Constant(self.voltages, kind="voltage")
 
     def describe(self) -> str:
@@ -111,7 +114,7 @@ START_POSES = ("home", "minimum")
 
 def minimum_length_pose(platform) -> Pose:
     """The pose with every leg at its stroke minimum (forward kinematics from home); for the
-    ``yildiz2012`` rig t = (0, 0, 0.349253) m, R = E, the unpowered rest position (spec §6.2)."""
+    ``yildiz2012`` rig t = (0, 0, 0.349253) m, R = E, the unpowered rest position."""
     if platform.stroke is None:
         raise SimulationError("start='minimum' needs leg strokes; this platform has none")
     return platform.forward_kinematics(platform.stroke[:, 0].copy())
@@ -122,8 +125,8 @@ def initial_state(model, start: str = "home") -> NDArray[np.float64]:
 
     Parameters
     ----------
-    start : "home" (default, spec §6) or "minimum" (every leg at its stroke minimum, the
-        paper's probable start, spec §6.2 cases B and D)
+    start : "home" (default) or "minimum" (every leg at its stroke minimum, the paper's
+        probable start, docs/model.md §12)
     """
     if start == "minimum":
         return model.state(minimum_length_pose(model.platform))
@@ -137,9 +140,10 @@ def initial_state(model, start: str = "home") -> NDArray[np.float64]:
 
 def calibrate_leg_gravity(model, pose: Pose, voltage: float = V_HOLD):
     """A copy of ``model`` whose gravitating leg mass m_g makes ``voltage`` (V, mean over the
-    legs) hold ``pose`` at rest, as the ``yildiz2012`` preset is calibrated at home (spec
-    §3.5). The holding voltage is affine in m_g, so two evaluations solve it exactly. At the
-    minimum-length pose of ``yildiz2012`` this gives m_g ≈ 0.1651 kg (spec §6.2, case D).
+    legs) hold ``pose`` at rest, as the ``yildiz2012`` preset is calibrated at home
+    (docs/model.md §14). The holding voltage is affine in m_g, so two evaluations solve it
+    exactly. At the minimum-length pose of ``yildiz2012`` this gives m_g ≈ 0.1651 kg
+    (docs/model.md §12).
     """
     m0 = float(model.params.m_g)
     m1 = m0 + 0.1
@@ -158,7 +162,7 @@ def run_scenario(
 ) -> SimulationResult:
     """Simulate scenario ``n`` from :func:`initial_state` (``start``) for ``duration`` s.
 
-    Keyword arguments go to :func:`~hexadyn.simulation.driver` (method, rtol, stop_at_stroke, ...).
+    Keyword arguments go to :func:`~hexadyn.simulate` (method, rtol, stop_at_stroke, ...).
 
     Examples
     --------

@@ -1,4 +1,4 @@
-"""The papers' four scenarios as named inputs ([Y12] Fig. 13; spec §6; errata mirror note)."""
+"""The papers' four scenarios as named inputs ([Y12] §3.1, Fig. 13; scenario 3 mirrors 2)."""
 
 from __future__ import annotations
 
@@ -85,7 +85,7 @@ def test_paper_values_recorded():
 
 
 def test_minimum_length_start_and_gravity_calibration():
-    """Spec §6.2 cases B/D: all legs at 350 mm (z = 0.349253 m), m_g = 0.1651 holds 3.357 V."""
+    """The minimum-length start: all legs at 350 mm (z = 0.349253 m), m_g = 0.1651 holds 3.357 V."""
     model = hd.BondGraphModel(hd.preset("yildiz2012_damped"))
     pose = minimum_length_pose(model.platform)
     np.testing.assert_allclose(model.platform.inverse_kinematics(pose).lengths, 0.35, atol=1e-12)

@@ -1,4 +1,5 @@
-"""hexadyn simulate / hexadyn reproduce at the command line: files, summary, one-line errors."""
+"""hexadyn simulate at the command line (hexadyn.cli.simulate_cmd): files, summary, the
+default compiled path, one-line errors."""
 
 from __future__ import annotations
 
@@ -115,7 +116,7 @@ def test_simulate_csv_missing_column(tmp_path, capsys):
     assert len(err.strip().splitlines()) == 1
 
 
-def test_simulate_from_minimum_length_numpy_backend(tmp_path, capsys):
+def test_simulate_from_minimum_length(tmp_path, capsys):
     rc = main(
         [
             "simulate",
@@ -124,8 +125,6 @@ def test_simulate_from_minimum_length_numpy_backend(tmp_path, capsys):
             "1",
             "--start",
             "minimum",
-            "--backend",
-            "numpy",
             "--duration",
             "0.1",
             "--out",
@@ -134,3 +133,55 @@ def test_simulate_from_minimum_length_numpy_backend(tmp_path, capsys):
     )
     out = capsys.readouterr().out
     assert rc == 0 and "z = 0.35" in out
+    assert "compiled Radau IIA (rtol 1e-08, atol 1e-10)" in out  # the default path
+
+
+def test_simulate_method_names_a_scipy_solver(tmp_path, capsys):
+    argv = ["simulate", "yildiz2012", "--scenario", "2", "--duration", "0.05"]
+    rc = main([*argv, "--method", "LSODA", "--out", str(tmp_path)])
+    assert rc == 0 and "LSODA (rtol 1e-08" in capsys.readouterr().out
+
+
+def _cli_error(argv, tmp_path, capsys, monkeypatch) -> str:
+    monkeypatch.chdir(tmp_path)
+    rc = main(["simulate", "yildiz2012", *argv, "--out", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert rc == 2 and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1
+    return err
+
+
+def test_huge_duration_is_refused_up_front(tmp_path, capsys, monkeypatch):
+    err = _cli_error(["--scenario", "1", "--duration", "1e9"], tmp_path, capsys, monkeypatch)
+    assert "--duration 1e+09 s at --dt 0.005 s" in err
+    assert "2e+11 output samples" in err and "limit of 1e+07" in err
+
+
+def test_tiny_rtol_is_refused_without_a_scipy_warning(tmp_path, capsys, monkeypatch):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        err = _cli_error(
+            ["--scenario", "1", "--duration", "0.01", "--rtol", "1e-20"],
+            tmp_path,
+            capsys,
+            monkeypatch,
+        )
+    assert "rtol = 1e-20 is below" in err and "2.22e-14" in err
+
+
+def test_fixed_step_longer_than_the_run_is_refused(tmp_path, capsys, monkeypatch):
+    err = _cli_error(
+        ["--scenario", "1", "--duration", "0.01", "--fixed-step", "1"],
+        tmp_path,
+        capsys,
+        monkeypatch,
+    )
+    assert "fixed_step h = 1 s is longer than the run (0.01 s)" in err
+
+
+def test_backend_option_is_gone(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["simulate", "yildiz2012", "--scenario", "1", "--backend", "numpy"])
+    assert exc.value.code == 2 and "unrecognized arguments: --backend" in capsys.readouterr().err

@@ -1,0 +1,185 @@
+"""The up-front checks of :func:`hexadyn.simulate`'s arguments.
+
+Everything a run can know before it starts is checked here and raised as a hexadyn error
+naming the value (wrong number of inputs, non-finite values, a non-positive duration, an
+unknown method, tolerances the solvers cannot honour, output grids too large to hold);
+problems during the run are reported in the result instead.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hexadyn.dynamics.model import N_STATE, QUAT
+from hexadyn.errors import ParameterError, SimulationError, StateError, WorkspaceError
+from hexadyn.simulation.inputs import MODES, InputSchedule, TimeSeries, as_input, six_values
+
+#: the most output samples one run may record (t_eval, n_points or fixed steps): 10^7 samples
+#: of the 21 recorded signals are already ~1.7 GB of float64
+MAX_OUTPUT_SAMPLES = 10**7
+#: the smallest relative tolerance the solvers honour (scipy raises it to 100·eps with a warning)
+MIN_RTOL = 100 * np.finfo(float).eps
+FIXED_METHODS = ("radau5", "rk4")
+
+
+def time_span(t_span) -> tuple[float, float]:
+    """(t0, t1) in s from a duration or a pair; SimulationError unless finite and t1 > t0."""
+    if np.isscalar(t_span):
+        t0, t1 = 0.0, float(t_span)
+    else:
+        ts = np.asarray(t_span, dtype=float).reshape(-1)
+        if ts.shape != (2,):
+            raise SimulationError(f"t_span must be a duration or (t0, t1) in s, got {t_span!r}")
+        t0, t1 = float(ts[0]), float(ts[1])
+    if not (math.isfinite(t0) and math.isfinite(t1)):
+        raise SimulationError(f"t_span must be finite, got ({t0}, {t1}) s")
+    if not t1 > t0:
+        raise SimulationError(
+            f"duration must be positive: t_span = ({t0:.6g}, {t1:.6g}) s gives {t1 - t0:.6g} s"
+        )
+    return t0, t1
+
+
+def initial_state(x0: ArrayLike) -> NDArray[np.float64]:
+    """x0 (19,) as floats with its quaternion normalised; StateError if it is not a finite
+    state with a unit quaternion (to 1e-6)."""
+    try:
+        x = np.array(x0, dtype=float).reshape(-1)
+    except (TypeError, ValueError) as exc:
+        raise StateError(f"x0 must be a numeric state vector of {N_STATE} entries") from exc
+    if x.size != N_STATE:
+        raise StateError(
+            f"x0 must have {N_STATE} entries [t(3) | quaternion wxyz(4) | ω(3) | ṫ(3) | i(6)], "
+            f"got {x.size}"
+        )
+    bad = np.flatnonzero(~np.isfinite(x))
+    if bad.size:
+        raise StateError(f"x0[{bad[0]}] = {x[bad[0]]} is not finite")
+    n = float(np.linalg.norm(x[QUAT]))
+    if abs(n - 1.0) > 1e-6:
+        raise StateError(f"x0's quaternion must be a unit quaternion, |q| = {n:.9g}")
+    x[QUAT] /= n
+    return x
+
+
+def schedule_for(inputs: Any, mode: str, t0: float, t1: float, x0) -> InputSchedule:
+    """The InputSchedule of ``inputs`` for a run over (t0, t1) in ``mode``."""
+    if mode not in MODES:
+        raise SimulationError(f"mode must be 'voltage' or 'force', got {mode!r}")
+    # a CSV path says itself what it holds (V or F columns); the mode must then match
+    schedule = as_input(inputs, kind=None if isinstance(inputs, str | Path) else mode)
+    if schedule.kind is not None and schedule.kind != mode:
+        raise StateError(
+            f"the inputs are {schedule.kind}s but mode is {mode!r}; "
+            f"pass mode={schedule.kind!r} or other inputs"
+        )
+    if isinstance(schedule, TimeSeries) and not schedule.hold:
+        lo, hi = schedule.times[0], schedule.times[-1]
+        if t0 < lo - 1e-12 or t1 > hi + 1e-12:
+            raise SimulationError(
+                f"{schedule.source}: the series covers {lo:.6g}–{hi:.6g} s but the run needs "
+                f"{t0:.6g}–{t1:.6g} s (shorten the duration or pass hold=True)"
+            )
+    six_values(f"input at t0 = {t0:g} s", schedule(t0, x0))
+    return schedule
+
+
+def solver_settings(
+    method: str, rtol, atol, max_step, first_step, fixed_step, fixed_method, t0, t1, methods
+) -> None:
+    """Check the tolerances, step limits and method names (``methods``: the adaptive ones)."""
+    for name, v in (("rtol", rtol), ("atol", atol)):
+        if not (np.isscalar(v) and math.isfinite(v) and v > 0):
+            raise ParameterError(f"{name} must be a positive number, got {v!r}")
+    if rtol < MIN_RTOL:
+        raise ParameterError(
+            f"rtol = {rtol:g} is below the smallest relative tolerance the solvers honour, "
+            f"100·eps = {MIN_RTOL:.3g}; pass rtol ≥ {MIN_RTOL:.3g}"
+        )
+    if not (np.isscalar(max_step) and not math.isnan(max_step) and max_step > 0):
+        raise SimulationError(f"max_step must be a positive number, got {max_step!r}")
+    if first_step is not None and not (math.isfinite(first_step) and first_step > 0):
+        raise SimulationError(f"first_step must be a positive time in s, got {first_step!r}")
+    if fixed_step is None:
+        if method not in methods:
+            raise SimulationError(
+                f"unknown method {method!r}; expected one of {', '.join(methods)} "
+                "(or fixed_step=h for a fixed-step run)"
+            )
+        return
+    if not (math.isfinite(fixed_step) and fixed_step > 0):
+        raise SimulationError(f"fixed_step must be a positive time in s, got {fixed_step!r}")
+    if fixed_step > t1 - t0:
+        raise SimulationError(
+            f"fixed_step h = {fixed_step:g} s is longer than the run ({t1 - t0:g} s); "
+            f"pass h ≤ {t1 - t0:g} s (e.g. 1e-4) or a longer duration"
+        )
+    if fixed_method not in FIXED_METHODS:
+        raise SimulationError(
+            f"unknown fixed_method {fixed_method!r}; expected one of {', '.join(FIXED_METHODS)}"
+        )
+
+
+def condition_limit(value) -> float:
+    """The singularity event's condition-number limit (> 1)."""
+    if not (np.isscalar(value) and math.isfinite(value) and value > 1):
+        raise SimulationError(f"singular_condition must be > 1, got {value!r}")
+    return float(value)
+
+
+def output_times(t_eval, n_points, t0: float, t1: float, fixed_step) -> NDArray | None:
+    """The requested output times (M,) in s, or None for every step."""
+    if t_eval is not None and n_points is not None:
+        raise SimulationError("give t_eval or n_points, not both")
+    if n_points is not None:
+        if int(n_points) < 2:
+            raise SimulationError(f"n_points must be ≥ 2, got {n_points}")
+        if int(n_points) > MAX_OUTPUT_SAMPLES:
+            raise SimulationError(
+                f"n_points = {int(n_points):.6g} output samples over {t1 - t0:g} s exceeds the "
+                f"limit of {MAX_OUTPUT_SAMPLES:.0e} samples; ask for fewer points"
+            )
+        return np.linspace(t0, t1, int(n_points))
+    if t_eval is not None:
+        t_out = np.asarray(t_eval, dtype=float).reshape(-1)
+        if t_out.size > MAX_OUTPUT_SAMPLES:
+            raise SimulationError(
+                f"t_eval has {t_out.size} output times, more than the limit of "
+                f"{MAX_OUTPUT_SAMPLES:.0e} samples; ask for fewer times"
+            )
+        if t_out.size == 0 or np.any(np.diff(t_out) <= 0) or t_out[0] < t0 or t_out[-1] > t1:
+            raise SimulationError(
+                f"t_eval must be strictly increasing inside t_span = ({t0:g}, {t1:g}) s, got "
+                f"{t_out.size} times from {t_out.min() if t_out.size else 'none'} to "
+                f"{t_out.max() if t_out.size else 'none'} s"
+            )
+        return t_out
+    if fixed_step is not None and (t1 - t0) / fixed_step > MAX_OUTPUT_SAMPLES:
+        raise SimulationError(
+            f"a fixed-step run records every step: {t1 - t0:g} s / h = {fixed_step:g} s is "
+            f"{(t1 - t0) / fixed_step:.3g} samples, more than the limit of "
+            f"{MAX_OUTPUT_SAMPLES:.0e}; pass n_points or t_eval to thin the output"
+        )
+    return None
+
+
+def start_in_workspace(model, x0, *, stop_at_stroke, stop_at_singularity, cond_limit) -> None:
+    """WorkspaceError if x0's pose violates the platform's limits (the stroke ones only when
+    the run stops at them) or is near a singularity (cond K^L > cond_limit)."""
+    plat = model.platform
+    pose0 = model.pose_of(x0)
+    v = plat.violations(pose0)
+    if stop_at_stroke is False:
+        v = [e for e in v if not e.kind.startswith("stroke")]
+    if v:
+        raise WorkspaceError(f"initial state outside the workspace: {v[0]}")
+    cond0, _ = plat.singularity(pose0)
+    if stop_at_singularity and not cond0 <= cond_limit:
+        raise WorkspaceError(
+            f"initial state near a singularity: cond(K^L) = {cond0:.3e} > {cond_limit:.1e}"
+        )

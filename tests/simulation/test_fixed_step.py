@@ -1,0 +1,73 @@
+"""Fixed-step runs of hexadyn.simulate at the papers' sampling time 1e-4 s ([Y12] §2.3.3):
+the compiled Radau IIA (``fixed_method="radau5"``) and the classical Runge–Kutta scheme
+(``"rk4"``) against adaptive runs; stops located inside a step; what each scheme accepts."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hexadyn.errors import SimulationError
+from hexadyn.simulation.driver import simulate
+from hexadyn.simulation.scenarios import initial_state
+
+
+@pytest.fixture(scope="module")
+def x0(model):
+    return initial_state(model)
+
+
+@pytest.mark.parametrize("fixed_method", ["radau5", "rk4"])
+def test_fixed_step_agrees_with_adaptive(model, x0, fixed_method):
+    """1 s of scenario 1 at h = 1e-4 s against adaptive Radau at rtol 1e-11: ≤ 1e-11 m in
+    leg lengths (the order-5 and order-4 schemes are that accurate at this step)."""
+    duration = 1.0
+    t_eval = np.linspace(0.0, duration, 11)
+    ref = simulate(model, x0, [3.662] * 6, duration, rtol=1e-11, atol=1e-13, t_eval=t_eval)
+    fix = simulate(model, x0, [3.662] * 6, duration, fixed_step=1e-4,
+                   fixed_method=fixed_method, t_eval=t_eval)  # fmt: skip
+    assert fix.status == 0 and fix.method == f"fixed-step {fixed_method}, h = 0.0001 s"
+    np.testing.assert_array_equal(fix.t, ref.t)
+    assert np.max(np.abs(fix.leg_lengths - ref.leg_lengths)) <= 1e-11
+    assert np.max(np.abs(fix.currents - ref.currents)) <= 1e-9
+    assert fix.energy_balance() <= (1e-9 if fixed_method == "radau5" else 1e-7)
+
+
+def test_fixed_step_records_every_step(model, x0):
+    res = simulate(model, x0, [3.662] * 6, 0.01, fixed_step=1e-3)
+    np.testing.assert_allclose(res.t, np.linspace(0.0, 0.01, 11), rtol=0, atol=1e-15)
+    assert res.t[-1] == 0.01
+
+
+@pytest.mark.parametrize("fixed_method", ["radau5", "rk4"])
+def test_fixed_step_stroke_stop_located_like_adaptive(model, fixed_method):
+    """A stroke stop inside a step is located to the adaptive run's time."""
+    x0 = model.state(model.platform.forward_kinematics(np.full(6, 0.3503)))
+    ref = simulate(model, x0, [1.0] * 6, 0.2, rtol=1e-10, atol=1e-12)
+    fix = simulate(model, x0, [1.0] * 6, 0.2, fixed_step=1e-4, fixed_method=fixed_method)
+    assert ref.status == fix.status == 1 and fix.stop_event.kind == "stroke_min"
+    assert fix.stop_event.legs == (1, 2, 3, 4, 5, 6)
+    assert fix.stop_event.time == pytest.approx(ref.stop_event.time, abs=1e-9)
+    assert fix.stop_event.time % 1e-4 > 1e-7  # inside a step, not at a step end
+    np.testing.assert_allclose(fix.leg_lengths[-1], 0.35, atol=1e-12)
+
+
+def test_rk4_takes_callable_inputs_radau5_refuses_them(model, x0):
+    hold = model.holding_voltages(model.platform.home)
+
+    def u(t, x):
+        return hold + 200.0 * (0.4 - x[2])
+
+    res = simulate(model, x0, u, 0.01, fixed_step=1e-4, fixed_method="rk4")
+    assert res.status == 0 and np.max(np.abs(res.pose[:, 2] - 0.4)) < 1e-9
+    with pytest.raises(SimulationError, match="fixed_method='radau5' runs the compiled"):
+        simulate(model, x0, u, 0.01, fixed_step=1e-4)
+
+
+def test_bad_fixed_step_arguments(model, x0):
+    with pytest.raises(SimulationError, match="fixed_step must be a positive time"):
+        simulate(model, x0, [3.0] * 6, 1.0, fixed_step=0.0)
+    with pytest.raises(SimulationError, match="fixed_step h = 1 s is longer than the run"):
+        simulate(model, x0, [3.0] * 6, 0.01, fixed_step=1.0)
+    with pytest.raises(SimulationError, match="unknown fixed_method 'euler'"):
+        simulate(model, x0, [3.0] * 6, 0.01, fixed_step=1e-4, fixed_method="euler")
