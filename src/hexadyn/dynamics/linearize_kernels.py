@@ -9,9 +9,9 @@
   :func:`state_matrix_data` (one pose) takes Ĩ from the model kernel at rest
   (:func:`hexadyn.dynamics.model_kernels._terms`, both leg models) and assembles Φ
   (:func:`_phi_from_inertia`, Cholesky); :func:`state_matrix_batch` is its loop over a
-  leading axis of poses. With
-  s_i a unit vector, K^θ_iᵀK^θ_i = (J_iᵀJ_i − K^L_iᵀK^L_i)/L_i², J_i = [−[q_i]×, E₃], so no
-  K^θ is formed.
+  leading axis of poses. The leg geometry comes from the inverse-kinematics kernels of
+  :mod:`hexadyn.kinematics.ik_kernels`; with s_i a unit vector,
+  K^θ_iᵀK^θ_i = (J_iᵀJ_i − K^L_iᵀK^L_i)/L_i², J_i = [−[q_i]×, E₃], so no K^θ is formed.
 * :func:`minimal_state_matrix`: the 18-state A over z = [δt, δφ, ω, ṫ, i],
   R = exp([δφ]×) R₀ (δφ a base-frame rotation vector), from the 19-state Jacobian
   ∂rhs/∂x by the chain rule: ∂q/∂δφ = ½ [0; δφ] ⊗ q₀ and δφ̇ = J_l(δφ)⁻¹ ω, whose
@@ -38,7 +38,12 @@ from hexadyn.dynamics.params import NOT_PD, OK, ZERO_LEG
 from hexadyn.dynamics.params import R_L as PRM_R_L
 from hexadyn.dynamics.params import R_THETA as PRM_R_THETA
 from hexadyn.dynamics.params import RA as PRM_RA
+from hexadyn.kinematics.ik_kernels import UPS, jacobian_kernel, legs_kernel
 from hexadyn.linalg_kernels import chol_solve6
+
+#: the leg kernel's drive axes and rod lengths (PSS legs only; unused for UPS legs)
+_NO_AXES = np.zeros((6, 3))
+_NO_RODS = np.zeros(6)
 
 __all__ = [
     "NOT_PD",
@@ -73,24 +78,18 @@ def _phi_from_inertia(t, R, b, p, M, R_L, R_th, Kt, La, Ra, PHI):
     by its Cholesky factor). Friction R_L (N·s/m), R_θ (N·m·s/rad); motor Kt (N/A), La (H),
     Ra (Ω). Returns OK, NOT_PD or ZERO_LEG."""
     KL = np.empty((6, 6))
+    q = np.empty((6, 3))
+    s = np.empty((6, 3))
+    L = np.empty(6)
+    ok = np.empty(6, dtype=np.bool_)
+    # inverse kinematics (arms q_i, unit leg vectors s_i, lengths L_i), K^L_i = [q × s, s]
+    if not legs_kernel(UPS, b, p, _NO_AXES, _NO_RODS, t, R, q, np.empty((6, 3)), L, s, s, ok):
+        return ZERO_LEG
+    jacobian_kernel(q, s, KL)
     Fr = np.zeros((6, 6))
     for i in range(6):
-        qx = R[0, 0] * p[i, 0] + R[0, 1] * p[i, 1] + R[0, 2] * p[i, 2]
-        qy = R[1, 0] * p[i, 0] + R[1, 1] * p[i, 1] + R[1, 2] * p[i, 2]
-        qz = R[2, 0] * p[i, 0] + R[2, 1] * p[i, 1] + R[2, 2] * p[i, 2]
-        Sx = qx + t[0] - b[i, 0]
-        Sy = qy + t[1] - b[i, 1]
-        Sz = qz + t[2] - b[i, 2]
-        L2 = Sx * Sx + Sy * Sy + Sz * Sz
-        if L2 == 0.0:
-            return ZERO_LEG
-        L = math.sqrt(L2)
-        sx, sy, sz = Sx / L, Sy / L, Sz / L
-        # K^L_i = [q × s, s]
-        KL[i, 0] = qy * sz - qz * sy
-        KL[i, 1] = qz * sx - qx * sz
-        KL[i, 2] = qx * sy - qy * sx
-        KL[i, 3], KL[i, 4], KL[i, 5] = sx, sy, sz
+        qx, qy, qz = q[i, 0], q[i, 1], q[i, 2]
+        L2 = L[i] * L[i]
         # Fr += (R_L − R_θ/L²) K^L_iᵀK^L_i + (R_θ/L²) J_iᵀJ_i
         c2 = R_th / L2
         c1 = R_L - c2
