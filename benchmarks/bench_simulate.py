@@ -1,118 +1,142 @@
-"""Simulation benchmarks (issue 4): wall time and real-time factor of the papers' scenarios.
+"""Simulation benchmarks: wall time and real-time factor of ``hd.simulate``.
 
-2 s of each scenario on ``yildiz2012`` from home (holding currents), ``simulate`` with Radau
-at rtol 1e-8, atol 1e-10, the model's exact (complex-step) Jacobian and the two energy
-states; no end stops, so every run covers the full 2 s. Real-time factor = simulated time /
-wall time. The numpy model (``backend="numpy"``) and the compiled twin of ``hexadyn.dynamics.compiled``
-(``compile_model``; its ``rhs_aug`` gives the rhs and both energy rates in one call, what
-``backend="auto"`` picks where numba is there), both through scipy's Radau; and
-``method="compiled"``: hexadyn.dynamics.compiled's compiled Radau5 through the same public ``simulate``
-(events, output energies and powers included; best of 3), issue 4's >= 200x. Also the cost
-of one rhs and one power evaluation (what each solver call spends) and the papers' fixed
-1e-4 s step over 0.1 s. About 15 s in all on the 2-core machine.
+* The default path (the compiled Radau IIA, events and output energies included) on 2 s of
+  scenario 2 with ``yildiz2012_damped`` from the scenario's start state, rtol 1e-8, atol
+  1e-10: target ≥ 300× real time, and within 1e-8 m of scipy's Radau at rtol 1e-11.
+* The same default path on 2 s of each scenario on ``yildiz2012`` (no end stops), and
+  scipy's Radau through ``simulate`` for scale.
+* The step-by-step wrapper of ``simulate`` around scipy's solvers (events checked at every
+  step, output energies): LSODA and Radau through ``simulate`` against plain ``solve_ivp``
+  with the same compiled rhs and Jacobian (``model.rhs_aug``, ``model.jacobian``); target
+  ≤ 2× plain.
+* The papers' fixed 1e-4 s step ([Y12] §2.3.3) over 0.1 s, compiled Radau IIA and rk4.
+
+Real-time factor = simulated time / wall time; best of several runs (the machine is shared:
+timings vary with its load).
 """
 
 from __future__ import annotations
 
-import time
+import numpy as np
+from scipy.integrate import solve_ivp
 
 import hexadyn as hd
-from _timing import median_us
+from _timing import best_s, median_us
 from hexadyn.simulation.driver import simulate
 from hexadyn.simulation.scenarios import initial_state, scenario
 
-TARGET = ">= 200x (compiled integrator, performance issue); solve_ivp: errata expects 50-100x"
+TOL = {"rtol": 1e-8, "atol": 1e-10}
+#: the default path's real-time target on 2 s of scenario 2 (yildiz2012_damped)
+TARGET_RT = 300.0
+#: the default path's agreement with scipy's Radau at rtol 1e-11, m
+TARGET_DEV = 1e-8
+#: simulate's step-by-step wrapper against plain solve_ivp with the same rhs and Jacobian
+TARGET_WRAPPER = 2.0
 
 
-def run() -> list[tuple[str, str, str]]:
-    model = hd.BondGraphModel(hd.preset("yildiz2012"))
-    x0 = initial_state(model)
-    rows = []
-    u = scenario(1).voltages
-    t_rhs = median_us(lambda: model.rhs(0.0, x0, u), number=300, repeat=5)
-    t_pow = median_us(lambda: model.power(x0, u), number=300, repeat=5)
-    t_jac = median_us(lambda: model.jacobian(0.0, x0, u), number=50, repeat=5)
-    rows.append(("one model.rhs call", f"{t_rhs:.0f} us", "(no target)"))
-    rows.append(("one model.power call (energy states)", f"{t_pow:.0f} us", "(no target)"))
-    rows.append(("one model.jacobian (complex step)", f"{t_jac:.0f} us", "(no target)"))
-    simulate(model, x0, u, 0.01, backend="numpy")  # warm-up
-    for n in (1, 2, 3, 4):
-        t0 = time.perf_counter()
-        res = simulate(
-            model,
-            x0,
-            scenario(n).inputs,
-            2.0,
-            rtol=1e-8,
-            atol=1e-10,
-            stop_at_stroke=False,
-            backend="numpy",
-        )
-        wall = time.perf_counter() - t0
-        rows.append(
-            (
-                f"scenario {n}, 2 s, Radau rtol 1e-8, numpy model",
-                f"{wall:.2f} s wall = {res.duration / wall:.1f}x real time "
-                f"({res.nfev} rhs, {res.njev} Jacobians, {res.nlu} LU)",
-                TARGET,
-            )
-        )
-    try:  # the compiled model of the performance layer, through the same simulate()
-        from hexadyn.dynamics.compiled import compile_model
+def _plain_solve_ivp(model, x0, u, duration, method):
+    def fun(t, y):
+        return model.rhs_aug(y[:19], u, 0)
 
-        fast = compile_model(model)
-    except Exception as exc:  # numba missing or the layer absent: say so, keep the table
-        rows.append(("simulate with a compiled model", f"unavailable: {exc}", ""))
-        fast = None
-    if fast is not None and getattr(fast, "backend", "") == "numba":
-        simulate(fast, x0, u, 0.01)  # compile / warm-up
-        for n in (1, 2, 3, 4):
-            t0 = time.perf_counter()
-            res = simulate(
-                fast, x0, scenario(n).inputs, 2.0, rtol=1e-8, atol=1e-10, stop_at_stroke=False
-            )
-            wall = time.perf_counter() - t0
-            rows.append(
-                (
-                    f"scenario {n}, 2 s, Radau rtol 1e-8, compiled model (hexadyn.dynamics.compiled)",
-                    f"{wall:.3f} s wall = {res.duration / wall:.0f}x real time",
-                    TARGET,
-                )
-            )
-    if fast is not None and getattr(fast, "backend", "") == "numba":
-        # the public simulate() on the compiled Radau5 (issue 4's >= 200x, errata): best of 3
-        simulate(model, x0, u, 0.01, method="compiled")  # compile / warm-up
-        for n in (1, 2, 3, 4):
-            walls = []
-            for _ in range(3):
-                t0 = time.perf_counter()
-                res = simulate(
-                    model, x0, scenario(n).inputs, 2.0, method="compiled", rtol=1e-8,
-                    atol=1e-10, stop_at_stroke=False,
-                )  # fmt: skip
-                walls.append(time.perf_counter() - t0)
-            wall = min(walls)
-            rows.append(
-                (
-                    f"simulate compiled, scenario {n}, 2 s, rtol 1e-8",
-                    f"{1e3 * wall:.1f} ms wall = {res.duration / wall:.0f}x real time "
-                    f"({len(res.t)} samples, energies and events included)",
-                    ">= 200x (issue 4, errata: compiled integrator)",
-                )
-            )
-    t0 = time.perf_counter()
-    res = simulate(model, x0, u, 0.1, fixed_step=1e-4, fixed_method="rk4", backend="numpy")
-    wall = time.perf_counter() - t0
+    def jac(t, y):
+        J = np.zeros((21, 21))
+        J[:19, :19] = model.jacobian(t, y[:19], u)
+        return J
+
+    kw = {"jac": jac} if method in ("Radau", "BDF", "LSODA") else {}
+    return solve_ivp(fun, (0.0, duration), np.r_[x0, 0.0, 0.0], method=method, **TOL, **kw)
+
+
+def run() -> list[tuple]:
+    rows: list[tuple] = []
+    damped = hd.BondGraphModel(hd.preset("yildiz2012_damped"))
+    x0 = initial_state(damped)
+    u = scenario(2).voltages
+    simulate(damped, x0, u, 0.01)  # compile / load the kernels
+    wall = best_s(lambda: simulate(damped, x0, u, 2.0), 7)
+    res = simulate(damped, x0, u, 2.0)
     rows.append(
         (
-            "scenario 1, 0.1 s, fixed step 1e-4 s (rk4), numpy model",
-            f"{wall:.2f} s wall = {res.duration / wall:.2f}x real time",
-            "(papers' sampling; no target)",
+            "hd.simulate default path, scenario 2, 2 s, yildiz2012_damped",
+            f"{1e3 * wall:.2f} ms wall = {2.0 / wall:.0f}x real time "
+            f"({len(res.t)} steps, {res.nfev} rhs, {res.method})",
+            f">= {TARGET_RT:.0f}x real time",
+            2.0 / wall >= TARGET_RT,
         )
     )
+    grid = np.linspace(0.0, 2.0, 201)
+    ref = simulate(damped, x0, u, 2.0, method="Radau", rtol=1e-11, atol=1e-13, t_eval=grid)
+    dev = float(np.max(np.abs(simulate(damped, x0, u, 2.0, t_eval=grid).position - ref.position)))
+    rows.append(
+        (
+            "default path vs scipy Radau rtol 1e-11 (same run, 201 times)",
+            f"max |Δt| = {dev:.2e} m",
+            f"<= {TARGET_DEV:.0e} m",
+            dev <= TARGET_DEV,
+        )
+    )
+
+    model = hd.BondGraphModel(hd.preset("yildiz2012"))
+    x0 = initial_state(model)
+    for n in (1, 2, 3, 4):
+        v = scenario(n).inputs
+        w = best_s(lambda v=v: simulate(model, x0, v, 2.0, stop_at_stroke=False), 3)
+        rows.append(
+            (
+                f"default path, scenario {n}, 2 s, yildiz2012, no end stops",
+                f"{1e3 * w:.2f} ms wall = {2.0 / w:.0f}x real time",
+                "(for scale)",
+                None,
+            )
+        )
+    v = scenario(2).inputs
+    w = best_s(lambda: simulate(model, x0, v, 2.0, method="Radau", stop_at_stroke=False), 3)
+    rows.append(
+        (
+            "scipy Radau through simulate, scenario 2, 2 s, yildiz2012",
+            f"{1e3 * w:.1f} ms wall = {2.0 / w:.0f}x real time",
+            "(for scale)",
+            None,
+        )
+    )
+
+    # simulate's step-by-step wrapper against plain solve_ivp, same compiled rhs and Jacobian
+    x0 = initial_state(damped)
+    for method in ("LSODA", "Radau"):
+        w_sim = best_s(lambda m=method: simulate(damped, x0, u, 2.0, method=m), 5)
+        w_raw = best_s(lambda m=method: _plain_solve_ivp(damped, x0, u, 2.0, m), 5)
+        ratio = w_sim / w_raw
+        rows.append(
+            (
+                f"simulate(method={method!r}) vs plain solve_ivp, scenario 2, 2 s",
+                f"{1e3 * w_sim:.1f} ms vs {1e3 * w_raw:.1f} ms = {ratio:.2f}x",
+                f"<= {TARGET_WRAPPER:.0f}x plain solve_ivp",
+                ratio <= TARGET_WRAPPER,
+            )
+        )
+
+    t_rhs = median_us(lambda: model.rhs(0.0, x0, u), number=300, repeat=5)
+    t_jac = median_us(lambda: model.jacobian(0.0, x0, u), number=50, repeat=5)
+    rows.append(("one model.rhs call from Python", f"{t_rhs:.1f} us", "(for scale)", None))
+    rows.append(("one model.jacobian (complex step)", f"{t_jac:.1f} us", "(for scale)", None))
+    for fixed_method in ("radau5", "rk4"):
+        w = best_s(
+            lambda fm=fixed_method: simulate(
+                model, x0, scenario(1).inputs, 0.1, fixed_step=1e-4, fixed_method=fm
+            ),
+            2,
+        )
+        rows.append(
+            (
+                f"scenario 1, 0.1 s, fixed step 1e-4 s ({fixed_method})",
+                f"{w:.3f} s wall = {0.1 / w:.2f}x real time",
+                "(the papers' sampling; for scale)",
+                None,
+            )
+        )
     return rows
 
 
 if __name__ == "__main__":
     for r in run():
-        print(" | ".join(r))
+        print(" | ".join(str(c) for c in r))

@@ -5,6 +5,10 @@ symmetry, input schedules, failures reported in the result, bad arguments raised
 from __future__ import annotations
 
 import importlib
+import os
+import subprocess
+import sys
+import textwrap
 
 import numpy as np
 import pytest
@@ -409,3 +413,48 @@ def test_huge_output_grids_are_refused(model, x0):
 def test_tolerances_are_parameter_errors(model, x0, kw, needle):
     with pytest.raises(ParameterError, match=needle):
         simulate(model, x0, [3.662] * 6, 0.01, **kw)
+
+
+# ------------------------------------------------------------------ plain Python
+_PLAIN = textwrap.dedent(
+    """
+    import sys
+    import numpy as np
+    import hexadyn as hd
+    from hexadyn._jit import jit
+
+    assert not hasattr(jit(lambda: 0), "overloads"), "numba compiled despite NUMBA_DISABLE_JIT"
+    m = hd.BondGraphModel(hd.preset("yildiz2012"))
+    x0 = m.state(m.platform.home)
+    out = {}
+    for name, kw in (("compiled", {}), ("LSODA", {"method": "LSODA"}),
+                     ("fixed", {"fixed_step": 1e-3})):
+        r = hd.simulate(m, x0, hd.scenario(2).voltages, 0.01, n_points=3, **kw)
+        out[name] = r.x
+    np.savez(sys.argv[1] + "/out.npz", **out)
+    """
+)
+
+
+@pytest.mark.pure_python
+def test_every_path_runs_as_plain_python(model, x0, tmp_path):
+    """The compiled path, the scipy path and the fixed step run uncompiled
+    (NUMBA_DISABLE_JIT=1, a subprocess) to the compiled results (≤ 1e-12 m, 1e-10 A)."""
+    env = dict(os.environ, NUMBA_DISABLE_JIT="1")
+    run = subprocess.run(
+        [sys.executable, "-c", _PLAIN, str(tmp_path)],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert run.returncode == 0, run.stderr[-3000:]
+    got = np.load(tmp_path / "out.npz")
+    for name, kw in (
+        ("compiled", {}),
+        ("LSODA", {"method": "LSODA"}),
+        ("fixed", {"fixed_step": 1e-3}),
+    ):
+        want = simulate(model, x0, scenario(2).voltages, 0.01, n_points=3, **kw).x
+        np.testing.assert_allclose(got[name][:, :13], want[:, :13], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(got[name][:, 13:], want[:, 13:], rtol=0, atol=1e-10)

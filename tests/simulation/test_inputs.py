@@ -21,8 +21,6 @@ from hexadyn.simulation.inputs import (
     values_at,
 )
 
-pytestmark = pytest.mark.pure_python
-
 
 def test_schedule_values_and_breakpoints():
     r = Ramp(1.0, 2.0, np.zeros(6), np.full(6, 4.0))
