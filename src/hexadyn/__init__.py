@@ -6,8 +6,7 @@ Import as ``import hexadyn as hd``. The public API:
 * leg types: :class:`UPSLegs`, :class:`PSSLegs`
 * the orthogonal 3-2-1 PSS platform (``preset("liu2012")``): :class:`OrthogonalModel`
   (6-DOF), :class:`PlanarModel`; its tracking control in :mod:`hexadyn.control.liu321`
-* dynamics: :class:`BondGraphModel`, :class:`ModelParams`, :class:`PaperLegs`,
-  :class:`LegInertiaModel`
+* dynamics: :class:`BondGraphModel`, :class:`ModelParams`, :class:`PaperLegs`
 * two-body legs and MuJoCo export: :class:`TwoBodyLegs`, :func:`to_mjcf`
   (checks: ``hexadyn verify``)
 * stability: :func:`eigen_analysis`, :func:`stability_scan`, :func:`stability_grid`,
@@ -26,7 +25,6 @@ from hexadyn.dynamics import (
     BondGraphModel,
     Energy,
     InverseDynamics,
-    LegInertiaModel,
     ModelParams,
     PaperLegs,
     Power,
@@ -71,7 +69,6 @@ __all__ = [
     "BondGraphModel",
     "Energy",
     "InverseDynamics",
-    "LegInertiaModel",
     "ModelParams",
     "PaperLegs",
     "Power",

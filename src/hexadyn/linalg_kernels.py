@@ -1,12 +1,9 @@
 """Small numba linear-algebra kernels shared by the compiled code.
 
-:func:`chol_solve6` (symmetric positive definite) serves the two-body leg kernels
-(:mod:`hexadyn.dynamics.two_body_kernels`) and the compiled papers' model
-(:mod:`hexadyn.dynamics.model_kernels`); :func:`lu_solve6` (general, partial pivoting) serves the
-compiled forward kinematics (:mod:`hexadyn.kinematics.fk_kernels`) and closed loop
-(:mod:`hexadyn.control.closed_loop_kernels`). They live here so that ``hexadyn.dynamics.compiled`` imports
-``hexadyn.dynamics`` and never the other way round. Importable without numba (the fast
-modules are collected then); the functions are never called so.
+:func:`chol_solve6` (symmetric positive definite, complex-analytic) serves the model
+kernels (:mod:`hexadyn.dynamics.model_kernels`: Ĩ v̇ = Q); :func:`lu_solve6` (general,
+partial pivoting) serves the inverse dynamics (K^Lᵀ F = Ĩ a − Q), the compiled forward
+kinematics and the compiled closed loop.
 """
 
 from __future__ import annotations
@@ -15,14 +12,7 @@ import math
 
 import numpy as np
 
-try:
-    import numba as nb
-
-    _ijit = nb.njit(cache=True, nogil=True, no_cpython_wrapper=True)
-except ImportError:  # importable without numba; never called then
-
-    def _ijit(f):
-        return f
+from hexadyn._jit import ijit as _ijit
 
 
 @_ijit

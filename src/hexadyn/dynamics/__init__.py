@@ -1,7 +1,7 @@
-"""The papers' dynamic model (spec yildiz-model.md §3–§5): bond-graph bookkeeping, leg
-inertia models, DC motors, :class:`BondGraphModel` and its linearisations."""
+"""The papers' dynamic model (docs/model.md): bond-graph bookkeeping, the leg models
+(papers' legs, two-body legs), DC motors, :class:`BondGraphModel` and its linearisations."""
 
-from hexadyn.dynamics.leg_inertia import LegInertiaModel, PaperLegs
+from hexadyn.dynamics.leg_inertia import PaperLegs
 from hexadyn.dynamics.leg_motion import (
     LegKinematics,
     inertia_matrix,
@@ -39,7 +39,6 @@ __all__ = [
     "BondGraphModel",
     "Energy",
     "InverseDynamics",
-    "LegInertiaModel",
     "LegKinematics",
     "ModelParams",
     "PaperLegs",

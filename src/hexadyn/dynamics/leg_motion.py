@@ -1,18 +1,21 @@
-"""The papers' bond-graph bookkeeping: inertial velocities, T_I, I, Ĩ and the gyristor G.
+"""The papers' bond-graph bookkeeping in numpy: leg kinematics, T_I, Ṫ_I, the 30 × 30 I and
+the platform's gyristor block (docs/model.md §3–§4).
 
-Seed [Y08] eqs. (15)–(21) = [Y12] eqs. (13)–(21), as corrected in spec yildiz-model.md §4.1
-and errata.md ("The papers' dynamic model")::
+[Y08] eqs. (15)–(21) = [Y12] eqs. (13)–(21), as corrected in docs/model.md §13::
 
     q̇_I = [L̇_1, θ̇_1(3), …, L̇_6, θ̇_6(3), ω(3), ṫ(3)]   (30)   = T_I v,  v = [ω, ṫ]
     I    = diag(m_u, I_b E₃, …, m_u, I_b E₃, I_P,world, m_p E₃)  (30 × 30)
     Ĩ    = T_Iᵀ I T_I                                          [Y12] eq. (17)
     G    = T_Iᵀ I Ṫ_I + blockdiag([ω]× I_P,world, 0₃)          [Y12] eq. (18) + the MGY (19–21)
 
-so that Ĩ v̇ = Q − G v and dĨ/dt = G + Gᵀ (errata). I_P,world = R I_P Rᵀ.
+so that Ĩ v̇ = Q − G v and dĨ/dt = G + Gᵀ. I_P,world = R I_P Rᵀ. The equations of motion
+themselves (Ĩ, G v, gravity, friction) are evaluated by the numba kernels
+(:mod:`hexadyn.dynamics.model_kernels`); this module serves the bond-graph views, the
+gyristor matrix G and the leg kinematics bundle of the controllers.
 
-Every function here is written to accept **complex** arrays (no ``abs``, ``norm`` or
-in-place float buffers), so that complex-step differentiation through them is exact
-(:mod:`hexadyn.dynamics.linearize`). Leading batch axes ``...`` are supported.
+Every function here accepts **complex** arrays (no ``abs``, ``norm`` or in-place float
+buffers), so that complex-step differentiation through them is exact. Leading batch axes
+``...`` are supported.
 
 Frames and signs::
 
@@ -41,11 +44,6 @@ def dot(a: Array, b: Array) -> Array:
     return np.sum(a * b, axis=-1)
 
 
-def transpose_times(K: Array, f: Array) -> Array:
-    """Kᵀ f for K (..., m, n), f (..., m) → (..., n) (batched; complex-safe)."""
-    return (f[..., None, :] @ K)[..., 0, :]
-
-
 def rotation_from_quaternion(q: Array) -> Array:
     """R (..., 3, 3) from a scalar-first quaternion (w, x, y, z) (..., 4), using q/|q|.
 
@@ -66,32 +64,13 @@ def rotation_from_quaternion(q: Array) -> Array:
     return R
 
 
-def quaternion_rate(q: Array, omega: Array) -> Array:
-    """q̇ = ½ [0; ω] ⊗ q (Hamilton product, scalar-first), ω in the base frame (spec §0.3).
-
-    Parameters
-    ----------
-    q : (..., 4)  scalar-first quaternion (w, x, y, z), not renormalised
-    omega : (..., 3)  angular velocity in the base frame, rad/s
-
-    Returns
-    -------
-    (..., 4) dq/dt, 1/s
-    """
-    shape = np.broadcast_shapes(q.shape, omega.shape[:-1] + (4,))
-    out = np.empty(shape, dtype=np.result_type(q, omega))
-    out[..., 0] = -0.5 * dot(omega, q[..., 1:])
-    out[..., 1:] = 0.5 * (q[..., :1] * omega + cross(omega, q[..., 1:]))
-    return out
-
-
 @dataclass(frozen=True, eq=False)
 class LegKinematics:
     """Positions, Jacobians and (when a twist is given) velocities of the six UPS legs.
 
-    One bundle is computed per evaluation and handed to the leg-inertia model
-    (:class:`hexadyn.dynamics.leg_inertia.LegInertiaModel`), so that nothing is computed
-    twice. Arrays may carry a leading batch axis and may be complex (complex step).
+    One bundle per pose (and twist): what the bond-graph views, the gyristor matrices of the
+    leg models and the controllers read. Arrays may carry a leading batch axis and may be
+    complex (complex step).
 
     Attributes
     ----------
@@ -198,7 +177,7 @@ def leg_kinematics(
     rotation: Array,
     twist: Array | None = None,
 ) -> LegKinematics:
-    """Leg kinematics of the UPS legs at a pose, optionally with a twist (spec §2.1).
+    """Leg kinematics of the UPS legs at a pose, optionally with a twist (docs/model.md §3).
 
     Parameters
     ----------
@@ -256,7 +235,7 @@ def leg_kinematics(
 
 # ---------------------------------------------------------------------- the 30-entry layer
 def inertial_velocity_matrix(KL: Array, Ktheta: Array) -> Array:
-    """T_I (..., 30, 6) with q̇_I = T_I v, [Y12] eqs. (13)–(16) (spec §4.1).
+    """T_I (..., 30, 6) with q̇_I = T_I v, [Y12] eqs. (13)–(16) (docs/model.md §4).
 
     Rows 4k…4k+3 are [K^L_k; K^θ_k] of leg k (L̇_k, θ̇_k), rows 24…29 are E₆ (ω, ṫ).
 
@@ -279,12 +258,12 @@ def inertial_velocity_matrix_rate(KL_dot: Array, Ktheta_dot: Array) -> Array:
 
 
 def platform_inertia_world(R: Array, I_P: NDArray[np.float64]) -> Array:
-    """I_P,world = R I_P Rᵀ (..., 3, 3), kg·m² (spec §4.1; [Y12] eq. 19 errata item 5)."""
+    """I_P,world = R I_P Rᵀ (..., 3, 3), kg·m² ([Y12] eq. 19, docs/model.md §13)."""
     return R @ I_P @ np.swapaxes(R, -1, -2)
 
 
 def inertia_matrix(R: Array, I_P: NDArray[np.float64], m_p: float, m_u: float, I_b: float) -> Array:
-    """The papers' diagonal inertia I (..., 30, 30), [Y12] eq. (17) / spec §4.1.
+    """The papers' diagonal inertia I (..., 30, 30), [Y12] eq. (17), docs/model.md §4.
 
     I = diag(m_u, I_b E₃, …, m_u, I_b E₃, R I_P Rᵀ, m_p E₃) (kg, kg·m²).
     """
@@ -300,46 +279,13 @@ def inertia_matrix(R: Array, I_P: NDArray[np.float64], m_p: float, m_u: float, I
     return out
 
 
-def platform_virtual_inertia(R: Array, I_P: NDArray[np.float64], m_p: float) -> Array:
-    """The platform's part of Ĩ: blockdiag(R I_P Rᵀ, m_p E₃) (..., 6, 6)."""
-    Iw = platform_inertia_world(R, I_P)
-    out = np.zeros(Iw.shape[:-2] + (6, 6), dtype=Iw.dtype)
-    out[..., :3, :3] = Iw
-    out[..., 3:, 3:] = m_p * np.eye(3)
-    return out
-
-
 def platform_gyristor(R: Array, I_P: NDArray[np.float64], omega: Array) -> Array:
     """The platform's MGY block of G_full: blockdiag([ω]× R I_P Rᵀ, 0₃) (..., 6, 6).
 
     [Y12] eqs. (19)–(21) (the modulated gyrator), written as a matrix on v so that
-    G_platform v = [ω × (I_P,world ω); 0] (errata "Gyristor with the platform block").
+    G_platform v = [ω × (I_P,world ω); 0] (docs/model.md §13).
     """
     Iw = platform_inertia_world(R, I_P)
     out = np.zeros(Iw.shape[:-2] + (6, 6), dtype=Iw.dtype)
     out[..., :3, :3] = skew(omega) @ Iw
     return out
-
-
-def platform_bias(R: Array, I_P: NDArray[np.float64], omega: Array) -> Array:
-    """[ω × (I_P,world ω); 0₃] (..., 6), N·m: the platform's gyroscopic term."""
-    Iw = platform_inertia_world(R, I_P)
-    h = np.einsum("...ij,...j->...i", Iw, omega)
-    return np.concatenate([cross(omega, h), np.zeros_like(h)], axis=-1)
-
-
-def virtual_inertia_product(T_I: Array, inertia: Array) -> Array:
-    """Ĩ = T_Iᵀ I T_I (..., 6, 6) from the 30-entry layer, [Y12] eq. (17) (slow reference)."""
-    return np.swapaxes(T_I, -1, -2) @ inertia @ T_I
-
-
-def gyristor_product(T_I: Array, inertia: Array, T_I_dot: Array, omega: Array) -> Array:
-    """G_full = T_Iᵀ I Ṫ_I + blockdiag([ω]× I_P,world, 0) (..., 6, 6) (slow reference).
-
-    ``inertia`` is the 30×30 I of :func:`inertia_matrix`; its block 24:27 is I_P,world.
-    [Y12] eq. (18) plus the MGY element eqs. (19)–(21) (errata).
-    """
-    G = np.swapaxes(T_I, -1, -2) @ inertia @ T_I_dot
-    G = G + 0.0 * G[..., :1, :1]  # copy, keep dtype
-    G[..., :3, :3] += skew(omega) @ inertia[..., 24:27, 24:27]
-    return G

@@ -1,4 +1,4 @@
-"""MJCF export of a model with two-body legs: :func:`to_mjcf` (spec two-body-leg.md, issue 8).
+"""MJCF export of a model with two-body legs: :func:`to_mjcf` (docs/two-body-leg.md).
 
 The mechanism written for MuJoCo (https://mujoco.readthedocs.io, "XML reference")::
 

@@ -1,157 +1,97 @@
-"""The papers' dynamic model as one object: :class:`BondGraphModel` (spec yildiz-model.md §4).
+"""The papers' dynamic model as one object: :class:`BondGraphModel` (docs/model.md).
 
-State layout (19 entries, ``x``; use the slice constants of this module)::
+The 19-entry state x = [t (m) | quaternion w, x, y, z (scalar first) | ω (rad/s, base frame)
+| ṫ (m/s) | i (A)] and its slice constants (POS, QUAT, OMEGA, VEL, TWIST, CURRENT) are those
+of :mod:`hexadyn.dynamics.state`, re-exported here; R is built from q/|q| (the state is never
+renormalised inside ``rhs``).
 
-    x = [ t (3) | quaternion (w, x, y, z) (4) | ω (3) | ṫ (3) | i (6) ]
-          POS      QUAT  (scalar first!)        OMEGA   VEL     CURRENT
-                                                 └── TWIST ──┘
+Equations (docs/model.md §4–§9): Ĩ v̇ = K^Lᵀ (Kt i − R_L L̇) − R_θ Σ_i K^θ_iᵀ θ̇_i + Q_grav −
+G_full v, La di/dt = V − Ra i − Kt L̇, q̇ = ½ [0; ω] ⊗ q, with Ĩ = T_Iᵀ I T_I ([Y12] eq. 17),
+G_full = T_Iᵀ I Ṫ_I + blockdiag([ω]× I_P,world, 0) (eqs. 18–21), Q_grav = −∇V. Energy balance:
+d/dt (T + V + ½ La Σ i²) = Σ V_i i_i − Ra Σ i² − R_L Σ L̇² − R_θ Σ |θ̇|².
 
-* t: platform COM in the base frame {B}, m;
-* quaternion: platform → base attitude, Hamilton, **scalar first** (scipy's ``as_quat()`` is
-  scalar last); R is built from q/|q|, the state is never renormalised inside ``rhs``;
-* ω: angular velocity **in the base frame**, rad/s (dR/dt = [ω]× R); ṫ: m/s;
-* i: armature currents, A.
-
-Equations (spec §4.1, corrected [Y12] eqs. 13–52)::
-
-    ṫ = ṫ,   q̇ = ½ [0; ω] ⊗ q
-    Ĩ v̇ = K^Lᵀ (Kt i − R_L L̇) − R_θ Σ_i K^θ_iᵀ θ̇_i + Q_grav − G_full v
-    La di/dt = V − Ra i − Kt L̇
-
-with Ĩ = T_Iᵀ I T_I (eq. 17), G_full = T_Iᵀ I Ṫ_I + blockdiag([ω]× I_P,world, 0) (eq. 18 and
-the MGY eqs. 19–21, errata), Q_grav = −∇V, V = m_p g t_z + Σ m_g g (b_iz + c_g L_i s_iz).
-Energy balance: d/dt (T + V + ½ La Σ i²) = Σ V_i i_i − Ra Σ i² − R_L Σ L̇² − R_θ Σ |θ̇|².
+Every number comes from the numba kernels of :mod:`hexadyn.dynamics.model_kernels` (one
+assembly for both leg models, :mod:`hexadyn.dynamics.leg_kernels`); the methods check their
+arguments cheaply and turn the kernels' status codes into hexadyn errors.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexadyn.dynamics import leg_motion as bg
-from hexadyn.dynamics.leg_inertia import LegInertiaModel, PaperLegs
-from hexadyn.dynamics.motors import current_rate, steady_voltage
-from hexadyn.dynamics.params import PARAM_NAMES, ModelParams
+import hexadyn.dynamics.leg_motion as bg
+import hexadyn.dynamics.linearize as _lin
+import hexadyn.dynamics.model_batch as batch
+import hexadyn.dynamics.model_kernels as K
+from hexadyn.dynamics.leg_inertia import PaperLegs
+from hexadyn.dynamics.model_entries import EP, raise_status
+from hexadyn.dynamics.motors import steady_voltage
+from hexadyn.dynamics.params import (
+    BAD_LAYOUT,
+    DATA_PLATFORM,
+    DATA_PRM,
+    PARAM_NAMES,
+    SINGULAR_KL,
+    ModelParams,
+    pack,
+)
+from hexadyn.dynamics.state import (
+    CURRENT,
+    INPUT_NAMES,
+    N_INPUT,
+    N_STATE,
+    OMEGA,
+    POS,
+    QUAT,
+    STATE_NAMES,
+    TWIST,
+    VEL,
+    Energy,
+    InverseDynamics,
+    Power,
+)
+from hexadyn.dynamics.state import contiguous as _contiguous
+from hexadyn.dynamics.state import vector as _vector
+from hexadyn.dynamics.two_body import TwoBodyLegs
 from hexadyn.errors import GeometryError, ParameterError, SingularityError, StateError
 from hexadyn.geometry.platform import Platform
-from hexadyn.kinematics.ik import SINGULAR_CONDITION, singularity_measures
 from hexadyn.legs import UPSLegs
 from hexadyn.pose import Pose
 
-#: slices of the 19-entry state
-POS = slice(0, 3)
-QUAT = slice(3, 7)
-OMEGA = slice(7, 10)
-VEL = slice(10, 13)
-TWIST = slice(7, 13)
-CURRENT = slice(13, 19)
-N_STATE = 19
-#: number of inputs (armature voltages, V)
-N_INPUT = 6
-
-#: labels of the 19 states and of the 6 inputs
-STATE_NAMES: tuple[str, ...] = (
-    "t_x",
-    "t_y",
-    "t_z",
-    "q_w",
-    "q_x",
-    "q_y",
-    "q_z",
-    "omega_x",
-    "omega_y",
-    "omega_z",
-    "v_x",
-    "v_y",
-    "v_z",
-    *(f"i_{k}" for k in range(1, 7)),
-)
-INPUT_NAMES: tuple[str, ...] = tuple(f"V_{k}" for k in range(1, 7))
+__all__ = [
+    "CURRENT",
+    "INPUT_NAMES",
+    "N_INPUT",
+    "N_STATE",
+    "OMEGA",
+    "POS",
+    "QUAT",
+    "SINGULAR_HADAMARD",
+    "STATE_NAMES",
+    "SUPPORTED_LEGS",
+    "TWIST",
+    "VEL",
+    "BondGraphModel",
+    "Energy",
+    "InverseDynamics",
+    "Power",
+]
 
 #: rhs raises SingularityError where |det K^L| / Π_i |K^L_i| (Hadamard ratio, 1 for
 #: orthogonal rows, 0 at a singularity) falls below this value: singular to working precision
-SINGULAR_HADAMARD = 1e-12
+SINGULAR_HADAMARD = K.SINGULAR_HADAMARD
 
+#: the leg models the kernels evaluate
+SUPPORTED_LEGS = (PaperLegs, TwoBodyLegs)
 
-@dataclass(frozen=True)
-class Energy:
-    """Stored energies at a state, J."""
-
-    kinetic: float
-    potential: float
-    magnetic: float
-
-    @property
-    def total(self) -> float:
-        """kinetic + potential + magnetic, J."""
-        return self.kinetic + self.potential + self.magnetic
-
-    def as_dict(self) -> dict[str, float]:
-        return {
-            "kinetic": self.kinetic,
-            "potential": self.potential,
-            "magnetic": self.magnetic,
-            "total": self.total,
-        }
-
-
-@dataclass(frozen=True)
-class Power:
-    """Power flows at a state and input, W.
-
-    ``input`` = Σ V_i i_i; ``resistive`` = Ra Σ i²; ``friction`` = R_L Σ L̇² + R_θ Σ |θ̇|²;
-    ``dissipation`` = resistive + friction. d(Energy.total)/dt = input − dissipation.
-    """
-
-    input: float
-    resistive: float
-    friction: float
-
-    @property
-    def dissipation(self) -> float:
-        """resistive + friction, W."""
-        return self.resistive + self.friction
-
-    def as_dict(self) -> dict[str, float]:
-        return {
-            "input": self.input,
-            "resistive": self.resistive,
-            "friction": self.friction,
-            "dissipation": self.dissipation,
-        }
-
-
-@dataclass(frozen=True, eq=False)
-class InverseDynamics:
-    """Leg forces (N), motor currents (A) and armature voltages (V) that realise an
-    acceleration at a state, each (6,)."""
-
-    forces: NDArray[np.float64]
-    currents: NDArray[np.float64]
-    voltages: NDArray[np.float64]
-
-
-def _vector(name: str, value: ArrayLike, n: int) -> NDArray[np.float64]:
-    try:
-        a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise StateError(f"{name} must be numeric with shape ({n},): {exc}") from exc
-    if a.shape != (n,):
-        raise StateError(f"{name} must have shape ({n},), got {a.shape}")
-    if not np.all(np.isfinite(a)):
-        k = int(np.flatnonzero(~np.isfinite(a))[0])
-        raise StateError(f"{name}[{k}] = {a[k]} is not finite")
-    return a
-
-
-def _hadamard_ratio(KL: NDArray) -> NDArray:
-    """|det K| / Π |rows| (...,): 1 for orthogonal rows, 0 at a singular K."""
-    rows = np.sqrt(np.sum(KL * KL, axis=-1))
-    return np.abs(np.linalg.det(KL)) / np.prod(rows, axis=-1)
+_VOLTAGE_NAMES = ("state x", "input u (voltages)")
+_FORCE_NAMES = ("state x", "leg forces F")
+_ZERO6 = np.zeros(6)
+_F64 = np.dtype(np.float64)
 
 
 class BondGraphModel:
@@ -161,11 +101,11 @@ class BondGraphModel:
     ----------
     platform : hexadyn.Platform
         Geometry with UPS legs. Its ``params["model"]`` (the ``[model]`` table of a preset
-        or file) supplies the parameters.
-    legs : LegInertiaModel, optional
-        The leg inertia model (spec §4.2). Default: :class:`PaperLegs` built from m_u, I_b,
-        m_g, c_g (and rebuilt by :meth:`with_params`). A model given here is kept as is;
-        m_u, I_b, m_g, c_g then do not enter (R_L and R_theta still do).
+        or file) supplies the parameters; a ``[two_body_legs]`` table picks two-body legs.
+    legs : PaperLegs or TwoBodyLegs, optional
+        The leg model (docs/model.md §4, docs/two-body-leg.md). Default: :class:`PaperLegs`
+        built from m_u, I_b, m_g, c_g (and rebuilt by :meth:`with_params`). A model given
+        here is kept as is; m_u, I_b, m_g, c_g then do not enter (R_L and R_theta still do).
     **param_overrides
         Any :class:`ModelParams` field (m_p, I_P, m_u, I_b, m_g, c_g, R_L, R_theta, La, Ra,
         Kt, g), overriding the platform's values.
@@ -173,7 +113,8 @@ class BondGraphModel:
     Raises
     ------
     ParameterError
-        A missing, unknown or out-of-range parameter (errata: valid ranges).
+        A missing, unknown or out-of-range parameter; a leg model other than PaperLegs and
+        TwoBodyLegs.
     GeometryError
         A platform whose legs are not UPS legs.
 
@@ -186,11 +127,14 @@ class BondGraphModel:
     3.357
     """
 
+    #: the evaluation backend (always the numba kernels)
+    backend = "numba"
+
     def __init__(
         self,
         platform: Platform,
         *,
-        legs: LegInertiaModel | None = None,
+        legs: PaperLegs | TwoBodyLegs | None = None,
         **param_overrides: Any,
     ) -> None:
         if not isinstance(platform, Platform):
@@ -207,27 +151,33 @@ class BondGraphModel:
             params = ModelParams.from_mapping(table, **param_overrides)
         except ParameterError as exc:  # name the platform (which file/preset lacks what)
             raise ParameterError(f"platform {platform.name!r}: {exc}") from exc
-        if legs is None and "two_body_legs" in platform.params:  # issue 8: file picks the legs
-            from hexadyn.dynamics.two_body import TwoBodyLegs
-
+        if legs is None and "two_body_legs" in platform.params:  # the file picks the legs
             legs = TwoBodyLegs.from_table(platform.params["two_body_legs"])
         self._init(platform, params, legs)
 
-    def _init(self, platform: Platform, params: ModelParams, legs: LegInertiaModel | None):
-        if legs is not None and not isinstance(legs, LegInertiaModel):
-            raise ParameterError(f"legs must implement LegInertiaModel, got {type(legs).__name__}")
+    def _init(self, platform: Platform, params: ModelParams, legs) -> None:
+        if legs is not None and not isinstance(legs, SUPPORTED_LEGS):
+            raise ParameterError(
+                "BondGraphModel evaluates the papers' legs (hd.PaperLegs) and two-body legs "
+                f"(hd.TwoBodyLegs) in its compiled kernels; got legs={type(legs).__name__}"
+            )
         self._platform = platform
         self._params = params
         self._custom_legs = legs
-        if legs is not None and hasattr(legs, "bind"):  # issue 8: geometry-dependent legs
+        if isinstance(legs, TwoBodyLegs):
             legs = legs.bind(platform)
-        self._legs: LegInertiaModel = legs if legs is not None else PaperLegs.from_params(params)
+        self._legs = legs if legs is not None else PaperLegs.from_params(params)
         self._b = np.array(platform.base_points, dtype=float)
         self._p = np.array(platform.platform_points, dtype=float)
+        if isinstance(self._legs, TwoBodyLegs):
+            self._data = pack(self._b, self._p, params, leg_table=self._legs.leg_table())
+        else:
+            self._data = pack(self._b, self._p, params, papers_legs=self._legs)
+        self._ws = np.zeros(K.N_WS)
 
     @classmethod
     def from_params(
-        cls, platform: Platform, params: ModelParams, *, legs: LegInertiaModel | None = None
+        cls, platform: Platform, params: ModelParams, *, legs: PaperLegs | TwoBodyLegs | None = None
     ) -> BondGraphModel:
         """A model from a platform and a ready :class:`ModelParams` (ignores the file's).
 
@@ -257,9 +207,22 @@ class BondGraphModel:
         return self._params
 
     @property
-    def legs(self) -> LegInertiaModel:
-        """The leg inertia model in use."""
+    def legs(self) -> PaperLegs | TwoBodyLegs:
+        """The leg model in use."""
         return self._legs
+
+    @property
+    def kernel_data(self) -> NDArray[np.float64]:
+        """The packed data vector the kernels read (:func:`hexadyn.dynamics.params.pack`)."""
+        return self._data
+
+    @property
+    def kernel_args(self) -> tuple[NDArray, NDArray, NDArray]:
+        """(base points (6, 3), platform points (6, 3), parameters ``prm``): the ``b, p, prm``
+        arguments of :mod:`hexadyn.dynamics.model_kernels` (e.g. inside other numba code)."""
+        d = self._data
+        b, p = d[:DATA_PLATFORM].reshape(6, 3), d[DATA_PLATFORM:DATA_PRM].reshape(6, 3)
+        return b, p, d[DATA_PRM:]
 
     def with_params(self, **changes: Any) -> BondGraphModel:
         """A copy with changed parameters (re-validated), e.g. ``with_params(m_u=0, I_b=0)``."""
@@ -267,8 +230,8 @@ class BondGraphModel:
             self._platform, self._params.replace(**changes), legs=self._custom_legs
         )
 
-    def with_legs(self, legs: LegInertiaModel | None) -> BondGraphModel:
-        """A copy with another leg inertia model (None: the papers' legs)."""
+    def with_legs(self, legs: PaperLegs | TwoBodyLegs | None) -> BondGraphModel:
+        """A copy with another leg model (None: the papers' legs from the parameters)."""
         return BondGraphModel.from_params(self._platform, self._params, legs=legs)
 
     def __repr__(self) -> str:
@@ -292,7 +255,7 @@ class BondGraphModel:
         twist : (6,) [ω, ṫ], rad/s and m/s, default zero
         currents : (6,) A, default the holding currents of ``pose``
         """
-        pos, R = self._pose(pose)
+        pos, _ = self._pose(pose)
         x = np.empty(N_STATE)
         x[POS] = pos
         x[QUAT] = pose.quaternion(scalar_first=True)
@@ -319,7 +282,8 @@ class BondGraphModel:
             raise StateError(f"state quaternion {x[QUAT].tolist()} is zero")
         return x
 
-    def _pose(self, pose: Pose) -> tuple[NDArray, NDArray]:
+    @staticmethod
+    def _pose(pose: Pose) -> tuple[NDArray, NDArray]:
         if not isinstance(pose, Pose):
             raise StateError(f"expected a hexadyn.Pose, got {type(pose).__name__}")
         return pose.position, pose.rotation
@@ -331,100 +295,48 @@ class BondGraphModel:
         v = None if twist is None else _vector("twist", twist, 6)
         return bg.leg_kinematics(self._b, self._p, pos, R, v)
 
-    # ------------------------------------------------------------------ the core (complex-safe)
-    def _gravity(self, kin: bg.LegKinematics) -> NDArray:
-        """Generalised gravity Q_grav (..., 6): platform weight plus the legs' share."""
-        Q = self._legs.gravity(kin, self._params.g)
-        Q = Q + 0.0  # copy
-        Q[..., 5] = Q[..., 5] - self._params.m_p * self._params.g
-        return Q
+    # ------------------------------------------------------------------ errors
+    def _fail(self, st: int, a, b, names: tuple[str, str], pose=None) -> None:
+        """Raise the hexadyn error of kernel status ``st`` for the arguments (a, b) named
+        ``names``; ``pose`` ((t, R) or a state) locates a singular leg spin."""
+        raise_status(st, float(self._ws[0]), a, b, names, lambda: self._spin_error(pose))
 
-    def _mass(self, kin: bg.LegKinematics, Iw: NDArray | None = None) -> NDArray:
-        """Ĩ (..., 6, 6) = blockdiag(I_P,world, m_p E) + Ĩ_legs ([Y12] eq. 17, blockwise)."""
-        p = self._params
-        if Iw is None:
-            Iw = bg.platform_inertia_world(kin.R, p.I_P)
-        M = self._legs.virtual_inertia(kin) + 0.0  # a fresh array
-        M[..., :3, :3] += Iw
-        for k in range(3, 6):
-            M[..., k, k] += p.m_p
-        return M
-
-    def _bias(self, kin: bg.LegKinematics, Iw: NDArray | None = None) -> NDArray:
-        """G_full v (..., 6): [ω × I_P,world ω; 0] + G_legs v."""
-        p = self._params
-        if Iw is None:
-            Iw = bg.platform_inertia_world(kin.R, p.I_P)
-        w = kin.omega
-        b = self._legs.bias(kin) + 0.0
-        b[..., :3] += bg.cross(w, (Iw @ w[..., None])[..., 0])
-        return b
-
-    def _friction(self, kin: bg.LegKinematics) -> NDArray:
-        """Generalised friction force (..., 6): −R_L K^Lᵀ L̇ − R_θ Σ K^θᵀ θ̇."""
-        p = self._params
-        Q = -p.R_L * bg.transpose_times(kin.KL, kin.Ldot)
-        if p.R_theta != 0.0:
-            th = kin.thetadot
-            Kth = kin.Ktheta
-            Q = Q - p.R_theta * bg.transpose_times(
-                Kth.reshape(Kth.shape[:-3] + (18, 6)), th.reshape(th.shape[:-2] + (18,))
-            )
-        return Q
-
-    def _accel(self, kin: bg.LegKinematics, F: NDArray) -> NDArray:
-        """v̇ (..., 6) from Ĩ v̇ = K^Lᵀ F + Q_fric + Q_grav − G v."""
-        Iw = bg.platform_inertia_world(kin.R, self._params.I_P)
-        rhs = (
-            bg.transpose_times(kin.KL, F)
-            + self._friction(kin)
-            + self._gravity(kin)
-            - self._bias(kin, Iw)
-        )
-        try:
-            return np.linalg.solve(self._mass(kin, Iw), rhs[..., None])[..., 0]
-        except np.linalg.LinAlgError as exc:
-            raise SingularityError(
-                "the virtual inertia Ĩ is singular at this state (the leg model's inertia "
-                "is not positive definite)"
-            ) from exc
-
-    def _rhs_raw(self, x: NDArray, u: NDArray, force_mode: bool = False):
-        """dx/dt (..., 19) without checks; complex-safe and batchable. Returns (dx, kin)."""
-        q = x[..., QUAT]
-        R = bg.rotation_from_quaternion(q)
-        v = x[..., TWIST]
-        kin = bg.leg_kinematics(self._b, self._p, x[..., POS], R, v)
-        p = self._params
-        i = x[..., CURRENT]
-        F = u if force_mode else p.Kt * i
-        dx = np.empty(np.broadcast_shapes(x.shape, u.shape[:-1] + (N_STATE,)), dtype=kin.KL.dtype)
-        dx[..., POS] = x[..., VEL]
-        dx[..., QUAT] = bg.quaternion_rate(q, x[..., OMEGA])
-        dx[..., TWIST] = self._accel(kin, F)
-        if force_mode:
-            dx[..., CURRENT] = 0.0
+    def _spin_error(self, pose) -> None:
+        if isinstance(pose, tuple):
+            t, R = pose
         else:
-            dx[..., CURRENT] = current_rate(u, i, kin.Ldot, p.La, p.Ra, p.Kt)
-        return dx, kin
+            x = np.asarray(pose)
+            t, R = x[POS], bg.rotation_from_quaternion(x[QUAT])
+        S = np.asarray(t) + self._p @ np.asarray(R).T - self._b
+        self._legs.check_spin(S / np.linalg.norm(S, axis=1)[:, None])
 
-    def _check_singular(self, KL: NDArray) -> None:
-        h = float(_hadamard_ratio(KL))
-        if not h >= SINGULAR_HADAMARD:
-            raise SingularityError(
-                f"leg Jacobian K^L is singular at this state (|det K^L|/Π|K^L_i| = {h:.3e} "
-                f"< {SINGULAR_HADAMARD:.0e})"
-            )
+    def _state_call(self, name: str, x, u, mode: int, out, names: tuple[str, str]):
+        """``out`` (an array, or a tuple of arrays) from the entry point ``name`` at (x, u):
+        the compiled entry for float64 arrays, the kernel itself after conversion else."""
+        outs = out if isinstance(out, tuple) else (out,)
+        st = BAD_LAYOUT
+        try:
+            if x.dtype is _F64 and u.dtype is _F64:
+                st = getattr(EP, name)(x, u, self._data, mode, *outs, self._ws)
+        except (AttributeError, TypeError):  # not an ndarray (a list, ...)
+            pass
+        if st == BAD_LAYOUT:  # convert: C-contiguous float64 of the right shape
+            x = _contiguous(names[0], x, (N_STATE,))
+            u = _contiguous(names[1], u, (N_INPUT,))
+            st = EP.kernel(name)(x, u, self._data, mode, *outs, self._ws)
+        if st:
+            self._fail(st, x, u, names, x)
+        return out
 
     # ------------------------------------------------------------------ right-hand sides
     def rhs(self, t: float, x: ArrayLike, u: ArrayLike) -> NDArray[np.float64]:
         """dx/dt (19,) for armature voltages ``u`` (6,), V — the form ``solve_ivp`` wants.
 
-        Ĩ v̇ = Σ_i [K^L_iᵀ F_Li + K^θ_iᵀ M_θi] − m_p g e_z − G v (spec yildiz-model.md §4.1,
-        the junction equations [Y08] (26)–(33), gyristor with the platform block per errata)
-        and La di/dt = V − Ra i − Kt L̇ (§4.1 "Motors"); the quaternion follows q̇ = ½ [0; ω] ⊗ q
-        (ω in the base frame, §2.1). Checks only finiteness and singularity (stroke limits
-        belong to ``simulate``, errata "The papers' dynamic model").
+        Ĩ v̇ = Σ_i [K^L_iᵀ F_Li + K^θ_iᵀ M_θi] − m_p g e_z − G v (the junction equations
+        [Y08] (26)–(33), gyristor with the platform block, docs/model.md §8) and
+        La di/dt = V − Ra i − Kt L̇ (docs/model.md §7); the quaternion follows
+        q̇ = ½ [0; ω] ⊗ q (ω in the base frame). Checks only finiteness and singularity
+        (stroke limits belong to ``simulate``).
 
         Parameters
         ----------
@@ -435,59 +347,81 @@ class BondGraphModel:
         u : array_like, shape (6,)
             Armature voltages, V.
 
-        Returns
-        -------
-        ndarray, shape (19,)
-            dx/dt in the units of x per second.
+        Returns dx/dt (19,) in the units of x per second.
 
         Raises
         ------
         StateError
             Non-finite or mis-shaped x or u, or a zero quaternion.
         SingularityError
-            K^L singular at the state's pose.
+            K^L singular at the state's pose (or Ĩ not positive definite, a leg of zero
+            length, a two-body leg along its first universal-joint axis).
         """
-        x = self._check_state(x)
-        u = _vector("input u (voltages)", u, N_INPUT)
-        dx, kin = self._rhs_raw(x, u)
-        self._check_singular(kin.KL)
-        return dx
+        dx = np.empty(N_STATE)
+        try:
+            if x.dtype is _F64 is u.dtype and not EP.rhs(x, u, self._data, 0, dx, self._ws):
+                return dx
+        except (AttributeError, TypeError):  # not an ndarray: converted below
+            pass
+        return self._state_call("rhs", x, u, 0, dx, _VOLTAGE_NAMES)
 
     def rhs_force(self, t: float, x: ArrayLike, F: ArrayLike) -> NDArray[np.float64]:
         """dx/dt (19,) in force mode: leg forces ``F`` (6,), N, replace Kt·i; di/dt = 0.
 
         The rig's drivers ran in force (current) mode ([Y12] §3). Friction and gravity stay.
         """
-        x = self._check_state(x)
-        F = _vector("leg forces F", F, N_INPUT)
-        dx, kin = self._rhs_raw(x, F, force_mode=True)
-        self._check_singular(kin.KL)
-        return dx
+        dx = np.empty(N_STATE)
+        try:
+            if x.dtype is _F64 is F.dtype and not EP.rhs(x, F, self._data, 1, dx, self._ws):
+                return dx
+        except (AttributeError, TypeError):
+            pass
+        return self._state_call("rhs", x, F, 1, dx, _FORCE_NAMES)
+
+    def rhs_aug(self, x: ArrayLike, u: ArrayLike, mode: int = 0) -> NDArray[np.float64]:
+        """[dx/dt (19), P_in, P_diss] (21,) (W): the rhs plus the energy rates that
+        :func:`hexadyn.simulate` integrates; mode 0 voltages (P_in = Σ V i, P_diss =
+        Ra Σ i² + friction), 1 leg forces (P_in = Σ F L̇, P_diss = friction)."""
+        names = _FORCE_NAMES if mode else _VOLTAGE_NAMES
+        return self._state_call("rhs_aug", x, u, int(mode), np.empty(N_STATE + 2), names)
+
+    def rhs_batch(self, X: ArrayLike, U: ArrayLike, *, mode: str = "voltage") -> NDArray:
+        """dx/dt (N, 19) for states X (N, 19) and inputs U (N, 6) or (6,) (voltages, or leg
+        forces with ``mode="force"``), threaded over N.
+
+        Raises the error of the first bad row (its index in the message).
+        """
+        return batch.rhs(self, X, U, mode)
 
     def forward_dynamics(
         self, pose: Pose, twist: ArrayLike, leg_forces: ArrayLike
     ) -> NDArray[np.float64]:
         """[ω̇, ẗ] (6,) (rad/s², m/s², base frame) under motor leg forces (6,), N.
 
-        Solves Ĩ v̇ = K^Lᵀ F − R_L K^LᵀL̇ − R_θ ΣK^θᵀθ̇ + Q_grav − G_full v (spec §4.1);
-        ``leg_forces`` are the motor forces Kt·i (positive extends the leg); friction and
-        gravity are added by the model.
+        Solves Ĩ v̇ = K^Lᵀ F − R_L K^LᵀL̇ − R_θ ΣK^θᵀθ̇ + Q_grav − G_full v (docs/model.md
+        §8); ``leg_forces`` are the motor forces Kt·i (positive extends the leg); friction
+        and gravity are added by the model.
         """
-        pos, R = self._pose(pose)
-        v = _vector("twist", twist, 6)
-        F = _vector("leg_forces", leg_forces, 6)
-        kin = bg.leg_kinematics(self._b, self._p, pos, R, v)
-        self._check_singular(kin.KL)
-        return self._accel(kin, F)
-
-    def _solve_forces(self, kin: bg.LegKinematics, rhs: NDArray) -> NDArray:
-        cond, _ = singularity_measures(kin.KL)
-        if not cond < SINGULAR_CONDITION:
-            raise SingularityError(
-                f"leg Jacobian K^L is (near) singular: condition number {float(cond):.3e} >= "
-                f"{SINGULAR_CONDITION:.0e}; the leg forces are not determined"
-            )
-        return np.linalg.solve(kin.KL.T, rhs)
+        if not isinstance(pose, Pose):
+            raise StateError(f"expected a hexadyn.Pose, got {type(pose).__name__}")
+        out = np.empty(6)
+        t, R = pose.position, pose.rotation
+        st = BAD_LAYOUT
+        try:
+            if twist.dtype is _F64 and leg_forces.dtype is _F64 and t.ndim == 1:
+                st = EP.forward(t, R, twist, leg_forces, self._data, out, self._ws)
+        except (AttributeError, TypeError):
+            pass
+        if st == BAD_LAYOUT:
+            if pose.is_batch:
+                raise StateError("forward_dynamics takes a single pose")
+            twist = _contiguous("twist", twist, (6,))
+            leg_forces = _contiguous("leg_forces", leg_forces, (6,))
+            t, R = np.ascontiguousarray(t), np.ascontiguousarray(R)
+            st = EP.kernel("forward")(t, R, twist, leg_forces, self._data, out, self._ws)
+        if st:
+            self._fail(st, twist, leg_forces, ("twist", "leg_forces"), (t, R))
+        return out
 
     def inverse_dynamics(
         self, pose: Pose, twist: ArrayLike, accel: ArrayLike
@@ -499,9 +433,34 @@ class BondGraphModel:
         Raises
         ------
         SingularityError
-            cond(K^L) ≥ hexadyn.kinematics.ik.SINGULAR_CONDITION.
+            cond(K^L) ≥ :data:`hexadyn.kinematics.workspace.SINGULAR_CONDITION`.
         """
-        return self.inverse_dynamics_full(pose, twist, accel).forces
+        return self._inverse(pose, twist, accel)[0]
+
+    def _inverse(self, pose: Pose, twist: ArrayLike, accel: ArrayLike):
+        """(F, L̇) of :meth:`inverse_dynamics` (each (6,))."""
+        t, R = self._pose(pose)
+        if pose.is_batch:
+            raise StateError("inverse_dynamics takes a single pose")
+        v = _vector("twist", twist, 6)
+        a = _vector("accel", accel, 6)
+        F, Ld = np.empty(6), np.empty(6)
+        st = BAD_LAYOUT
+        try:
+            st = EP.inverse(t, R, v, a, self._data, F, Ld, self._ws)
+        except TypeError:
+            pass
+        if st == BAD_LAYOUT:
+            t, R = np.ascontiguousarray(t), np.ascontiguousarray(R)
+            st = EP.kernel("inverse")(t, R, v, a, self._data, F, Ld, self._ws)
+        if st == SINGULAR_KL:
+            raise SingularityError(
+                f"leg Jacobian K^L is (near) singular: condition number {self._ws[0]:.3e} >= "
+                f"{K.SINGULAR_CONDITION:.0e}; the leg forces are not determined"
+            )
+        if st:
+            self._fail(st, v, a, ("twist", "accel"), (t, R))
+        return F, Ld
 
     def inverse_dynamics_full(
         self,
@@ -515,50 +474,47 @@ class BondGraphModel:
 
         ``current_rate`` di/dt (6,), A/s, default 0 (steady currents).
         """
-        pos, R = self._pose(pose)
-        v = _vector("twist", twist, 6)
-        a = _vector("accel", accel, 6)
-        kin = bg.leg_kinematics(self._b, self._p, pos, R, v)
-        rhs = self._mass(kin) @ a + self._bias(kin) - self._friction(kin) - self._gravity(kin)
-        F = self._solve_forces(kin, rhs)
+        F, Ld = self._inverse(pose, twist, accel)
         p = self._params
         i = F / p.Kt
         di = None if current_rate is None else _vector("current_rate", current_rate, 6)
-        V = steady_voltage(i, kin.Ldot, p.Ra, p.Kt, p.La, di)
+        V = steady_voltage(i, Ld, p.Ra, p.Kt, p.La, di)
         return InverseDynamics(F, i, V)
 
     # ------------------------------------------------------------------ statics
     def holding_forces(self, pose: Pose) -> NDArray[np.float64]:
         """Leg forces (6,), N, that hold ``pose`` at rest: K^Lᵀ F = −Q_grav."""
-        return self.inverse_dynamics(pose, np.zeros(6), np.zeros(6))
+        return self.inverse_dynamics(pose, _ZERO6, _ZERO6)
 
     def holding_currents(self, pose: Pose) -> NDArray[np.float64]:
         """Currents (6,), A, that hold ``pose`` at rest: F/Kt."""
         return self.holding_forces(pose) / self._params.Kt
 
     def holding_voltages(self, pose: Pose) -> NDArray[np.float64]:
-        """Static-equilibrium armature voltages (6,), V: Ra·i_hold (spec §6.1; 3.357 V)."""
+        """Static-equilibrium armature voltages (6,), V: Ra·i_hold (docs/model.md §10)."""
         return self._params.Ra * self.holding_currents(pose)
+
+    def _terms(self, pose: Pose, twist: NDArray | None = None):
+        """(Ĩ, Q_free, K^L, L̇) at a pose, single ((6, 6), (6,), ...) or batched ((N, ...))."""
+        return batch.terms(self, pose, twist)
 
     def generalized_gravity(self, pose: Pose) -> NDArray[np.float64]:
         """Q_grav (6,) or (N, 6) = −∇V on the twist, N·m | N (platform + legs)."""
-        pos, R = self._pose(pose)
-        return self._gravity(bg.leg_kinematics(self._b, self._p, pos, R))
+        return self._terms(pose)[1]
 
     # ------------------------------------------------------------------ inertia terms
     def virtual_inertia(self, pose: Pose) -> NDArray[np.float64]:
-        """Ĩ = T_Iᵀ I T_I (6, 6) or (N, 6, 6) for a batched pose, [Y12] eq. (17) (blockwise).
+        """Ĩ = T_Iᵀ I T_I (6, 6) or (N, 6, 6) for a batched pose, [Y12] eq. (17) (blockwise),
+        exactly symmetric.
 
         Over v = [ω, ṫ]: kg·m² (ω–ω), kg·m (cross), kg (ṫ–ṫ).
         """
-        pos, R = self._pose(pose)
-        M = self._mass(bg.leg_kinematics(self._b, self._p, pos, R))
-        return 0.5 * (M + np.swapaxes(M, -1, -2))  # exactly symmetric (round-off of R I_P Rᵀ)
+        return self._terms(pose)[0]
 
     def gyristor(self, pose: Pose, twist: ArrayLike) -> NDArray[np.float64]:
         """G_full = T_Iᵀ I Ṫ_I + blockdiag([ω]× I_P,world, 0) (6, 6), [Y12] eqs. (18)–(21).
 
-        So that Ĩ v̇ = Q − G_full v and dĨ/dt = G_full + G_fullᵀ (errata).
+        So that Ĩ v̇ = Q − G_full v and dĨ/dt = G_full + G_fullᵀ (docs/model.md §4).
         """
         kin = self.leg_kinematics(pose, twist)
         p = self._params
@@ -577,81 +533,76 @@ class BondGraphModel:
     def inertia_matrix(self, pose: Pose) -> NDArray[np.float64]:
         """The papers' 30 × 30 diagonal inertia I at a pose (PaperLegs parameters).
 
-        I = diag(m_u, I_b E₃ (per leg), R I_P Rᵀ, m_p E₃), kg and kg m² (spec §4.1,
-        [Y08] (15)–(20), [Y12] (13)–(18)); returns ndarray, shape (30, 30).
+        I = diag(m_u, I_b E₃ (per leg), R I_P Rᵀ, m_p E₃), kg and kg m² ([Y08] (15)–(20),
+        [Y12] (13)–(18)); returns ndarray, shape (30, 30).
         """
         _, R = self._pose(pose)
         p = self._params
         return bg.inertia_matrix(R, p.I_P, p.m_p, p.m_u, p.I_b)
 
     # ------------------------------------------------------------------ energy and power
+    def _energy_power(self, x, u, mode: int) -> tuple[NDArray, NDArray]:
+        names = _FORCE_NAMES if mode else _VOLTAGE_NAMES
+        return self._state_call("energy_power", x, u, mode, (np.empty(3), np.empty(3)), names)
+
     def energy(self, x: ArrayLike) -> Energy:
         """Kinetic ½vᵀĨv, potential (zero at z = 0) and magnetic ½La Σi² energy, J.
 
-        ``x`` : state, shape (19,). The potential is V = m_p g t_z + Σ m_g g (b_iz + c_g L_i
-        s_iz) (spec §4.1, gravity from one potential); returns :class:`Energy` (floats, J).
+        ``x`` : state, shape (19,). The potential is V = m_p g t_z + Σ_i V_leg,i
+        (docs/model.md §5, gravity from one potential); returns :class:`Energy` (floats, J).
         """
-        x = self._check_state(x)
-        R = bg.rotation_from_quaternion(x[QUAT])
-        v = x[TWIST]
-        kin = bg.leg_kinematics(self._b, self._p, x[POS], R, v)
-        p = self._params
-        Iw = bg.platform_inertia_world(R, p.I_P)
-        w, td = v[:3], v[3:]
-        T = 0.5 * (w @ Iw @ w + p.m_p * td @ td) + float(self._legs.kinetic_energy(kin))
-        U = p.m_p * p.g * x[2] + float(self._legs.potential_energy(kin, p.g))
-        i = x[CURRENT]
-        return Energy(float(T), float(U), float(0.5 * p.La * i @ i))
+        E, _ = self._energy_power(x, _ZERO6, 0)
+        return Energy(float(E[0]), float(E[1]), float(E[2]))
 
     def power(self, x: ArrayLike, u: ArrayLike) -> Power:
         """Input Σ V·i, resistive Ra Σ i², friction R_L ΣL̇² + R_θ Σ|θ̇|², W.
 
         ``x`` : state, shape (19,); ``u`` : voltages, shape (6,), V. Along :meth:`rhs`,
-        dE/dt = input − resistive − friction exactly (the power balance of spec §4.1 / errata
-        "power-balance test"); returns :class:`Power` (floats, W).
+        dE/dt = input − resistive − friction exactly (docs/model.md §9); returns
+        :class:`Power` (floats, W).
         """
-        x = self._check_state(x)
-        u = _vector("input u (voltages)", u, N_INPUT)
-        R = bg.rotation_from_quaternion(x[QUAT])
-        kin = bg.leg_kinematics(self._b, self._p, x[POS], R, x[TWIST])
-        p = self._params
-        i = x[CURRENT]
-        fric = p.R_L * float(kin.Ldot @ kin.Ldot) + p.R_theta * float(np.sum(kin.thetadot**2))
-        return Power(float(u @ i), float(p.Ra * i @ i), fric)
+        _, P = self._energy_power(x, u, 0)
+        return Power(float(P[0]), float(P[1]), float(P[2]))
 
     def power_force(self, x: ArrayLike, F: ArrayLike) -> Power:
         """Powers in force mode (:meth:`rhs_force`), W: input = Σ F_i L̇_i (mechanical),
         resistive = 0, friction as in :meth:`power`. Then d(kinetic + potential)/dt =
         input − dissipation (the currents, hence the magnetic energy, stay constant)."""
-        x = self._check_state(x)
-        F = _vector("leg forces F", F, N_INPUT)
-        R = bg.rotation_from_quaternion(x[QUAT])
-        kin = bg.leg_kinematics(self._b, self._p, x[POS], R, x[TWIST])
-        p = self._params
-        fric = p.R_L * float(kin.Ldot @ kin.Ldot) + p.R_theta * float(np.sum(kin.thetadot**2))
-        return Power(float(F @ kin.Ldot), 0.0, fric)
+        _, P = self._energy_power(x, F, 1)
+        return Power(float(P[0]), 0.0, float(P[2]))
+
+    def energy_power_batch(
+        self, X: ArrayLike, U: ArrayLike, *, mode: str = "voltage"
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """(E, P), each (N, 3), of N states X (N, 19) under inputs U (N, 6) or (6,) (voltages,
+        V, or leg forces, N, with ``mode="force"``) in one compiled call (what
+        :func:`hexadyn.simulate` records at every output sample): E = kinetic, potential,
+        magnetic (J, :meth:`energy` row by row), P = input, resistive, friction (W,
+        :meth:`power` or :meth:`power_force`)."""
+        return batch.energy_power(self, X, U, mode)
 
     # ------------------------------------------------------------------ linearisation
-    def state_matrix(self, pose: Pose) -> NDArray[np.float64]:
-        """The papers' Φ (12, 12) over [ω, ṫ, i] at rest at ``pose`` ([Y12] eq. 52, spec §5)."""
-        from hexadyn.dynamics.linearize import state_matrix
+    def jacobian(self, t: float, x: ArrayLike, u: ArrayLike) -> NDArray[np.float64]:
+        """∂rhs/∂x (19, 19) at (x, u), exact (complex step through the kernel, the current
+        columns analytic); for stiff integrators."""
+        J = np.empty((N_STATE, N_STATE))
+        return self._state_call("jacobian", x, u, 0, J, _VOLTAGE_NAMES)
 
-        return state_matrix(self, pose)
+    def jacobian_force(self, t: float, x: ArrayLike, F: ArrayLike) -> NDArray[np.float64]:
+        """∂rhs_force/∂x (19, 19) in force mode, exact."""
+        J = np.empty((N_STATE, N_STATE))
+        return self._state_call("jacobian", x, F, 1, J, _FORCE_NAMES)
+
+    def state_matrix(self, pose: Pose) -> NDArray[np.float64]:
+        """The papers' Φ (12, 12) over [ω, ṫ, i] at rest at ``pose`` ([Y12] eq. 52,
+        docs/model.md §11)."""
+        return _lin.state_matrix(self, pose)
 
     def input_matrix(self, pose: Pose | None = None) -> NDArray[np.float64]:
-        """The voltage input matrix (12, 6) = [0; E₆/La] of Φ (spec §5)."""
-        from hexadyn.dynamics.linearize import input_matrix
-
-        return input_matrix(self, pose)
+        """The voltage input matrix (12, 6) = [0; E₆/La] of Φ (docs/model.md §11)."""
+        return _lin.input_matrix(self, pose)
 
     def linearize(self, x: ArrayLike, u: ArrayLike) -> tuple[NDArray, NDArray]:
-        """Full linearisation (A (18, 18), B (18, 6)) over [δt, δφ, ω, ṫ, i] (spec §5)."""
-        from hexadyn.dynamics.linearize import linearize
-
-        return linearize(self, x, u)
-
-    def jacobian(self, t: float, x: ArrayLike, u: ArrayLike) -> NDArray[np.float64]:
-        """∂rhs/∂x (19, 19) at (x, u), exact (complex step); for stiff integrators."""
-        from hexadyn.dynamics.linearize import jacobian
-
-        return jacobian(self, x, u)
+        """Full linearisation (A (18, 18), B (18, 6)) over [δt, δφ, ω, ṫ, i]
+        (docs/model.md §11)."""
+        return _lin.linearize(self, x, u)

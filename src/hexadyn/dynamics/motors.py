@@ -1,43 +1,30 @@
-"""The linear DC motor of each leg (the seed's GY element; spec yildiz-model.md §4.1).
+"""The linear DC motor of each leg (the papers' GY element; docs/model.md §7).
 
-    La di_i/dt = V_i − Ra i_i − Kt L̇_i        (corrects [Y12] eq. 22 / [Y08] eq. 24, errata 2)
+    La di_i/dt = V_i − Ra i_i − Kt L̇_i        (the corrected [Y12] eq. 22 / [Y08] eq. 24)
     F_i        = Kt i_i                        axial force, positive extends the leg
 
-Kt is both the force constant (N/A) and the back-EMF constant (V·s/m). Complex-safe.
+Kt is both the force constant (N/A) and the back-EMF constant (V·s/m). The motor equation
+itself is evaluated by the model kernels (:mod:`hexadyn.dynamics.model_kernels`); this
+module inverts it for the inverse dynamics.
 """
 
 from __future__ import annotations
 
-from numpy.typing import NDArray
-
-Array = NDArray
+from numpy.typing import ArrayLike, NDArray
 
 
-def motor_force(i: Array, Kt: float) -> Array:
-    """Axial leg force F = Kt i (..., 6), N, from currents i (..., 6), A."""
-    return Kt * i
-
-
-def back_emf(Ldot: Array, Kt: float) -> Array:
-    """Back-EMF Kt L̇ (..., 6), V, from leg rates L̇ (..., 6), m/s."""
-    return Kt * Ldot
-
-
-def current_rate(V: Array, i: Array, Ldot: Array, La: float, Ra: float, Kt: float) -> Array:
-    """di/dt = (V − Ra i − Kt L̇)/La (..., 6), A/s.
+def steady_voltage(
+    i: ArrayLike, Ldot: ArrayLike, Ra: float, Kt: float, La: float = 0.0, di_dt=None
+) -> NDArray:
+    """V = Ra i + Kt L̇ (+ La di/dt) (..., 6), V: the voltage that gives di/dt (default 0).
 
     Parameters
     ----------
-    V : (..., 6) armature voltages, V
     i : (..., 6) currents, A
     Ldot : (..., 6) leg rates, m/s
-    La, Ra, Kt : H, Ω, N/A
+    Ra, Kt, La : Ω, N/A, H
+    di_dt : (..., 6) current rates, A/s, or None (steady currents)
     """
-    return (V - Ra * i - Kt * Ldot) / La
-
-
-def steady_voltage(i: Array, Ldot: Array, Ra: float, Kt: float, La: float = 0.0, di_dt=None):
-    """V = Ra i + Kt L̇ (+ La di/dt) (..., 6), V: the voltage that gives di/dt (default 0)."""
     V = Ra * i + Kt * Ldot
     if di_dt is not None:
         V = V + La * di_dt

@@ -1,14 +1,19 @@
-"""Physical parameters of the papers' dynamic model, frozen and validated (spec §3.5–§3.6).
+"""Physical parameters of the papers' dynamic model and the kernels' packed data layout.
 
-The parameters live apart from the state (style.md "parameters apart from state"). A
-:class:`ModelParams` is built from the ``[model]`` table of a preset or geometry file
-(:data:`hexadyn.geometry.files.MODEL_KEYS`) and checked against the valid ranges of errata.md
-("The papers' dynamic model"):
+:class:`ModelParams` is the frozen, validated set of the ``[model]`` table of a preset or
+geometry file; the names, units and valid ranges live in :mod:`hexadyn.parameters`
+(docs/model.md, "Parameters"). The parameters live apart from the state.
 
-* m_p, La, Ra, Kt > 0;
-* I_P symmetric positive definite;
-* m_u, I_b, m_g, R_L, R_theta ≥ 0 (zero masses are legal: the massless-leg limit);
-* 0 ≤ c_g ≤ 1; g ≥ 0.
+The numba kernels (:mod:`hexadyn.dynamics.model_kernels`) read one float64 vector per model,
+packed by :func:`pack` and laid out once here::
+
+    data = [ b (6 × 3) | p (6 × 3) | prm (N_PRM) | leg table (6 × N_LEG), two-body legs only ]
+             DATA_BASE   DATA_PLATFORM  DATA_PRM      DATA_LEGS
+
+``prm`` slots are the module constants :data:`M_P` … :data:`I_P` (the kernels read them by
+name); the leg table holds the per-leg constants of the one leg formula both leg models
+share (:mod:`hexadyn.dynamics.leg_kernels`). The papers' legs have no table: their leg
+constants are the scalars m_u, I_b, m_g, c_g of ``prm``.
 """
 
 from __future__ import annotations
@@ -19,128 +24,115 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from hexadyn.errors import ParameterError
+from hexadyn.parameters import PARAM_NAMES, check_unknown, check_values, validated
 
-#: the field names of :class:`ModelParams`, in the order of spec §3.6
-PARAM_NAMES: tuple[str, ...] = (
-    "m_p",
-    "I_P",
-    "m_u",
-    "I_b",
-    "m_g",
-    "c_g",
-    "R_L",
-    "R_theta",
-    "La",
-    "Ra",
-    "Kt",
-    "g",
-)
+__all__ = ["PARAM_NAMES", "ModelParams", "check_values", "pack"]
 
-_UNITS = {
-    "m_p": "kg",
-    "I_P": "kg m^2",
-    "m_u": "kg",
-    "I_b": "kg m^2",
-    "m_g": "kg",
-    "c_g": "",
-    "R_L": "N s/m",
-    "R_theta": "N m s/rad",
-    "La": "H",
-    "Ra": "ohm",
-    "Kt": "N/A",
-    "g": "m/s^2",
+# ---------------------------------------------------------------------- kernel layout
+#: slots of the parameter vector ``prm``: platform mass (kg), the papers' leg (m_u kg, I_b
+#: kg m², m_g kg, c_g), friction (R_L N s/m, R_theta N m s/rad), motor (La H, Ra ohm,
+#: Kt N/A), gravity g (m/s²); I_P row-major in the 9 slots from :data:`I_P`
+M_P, M_U, I_B, M_G, C_G, R_L, R_THETA, LA, RA, KT, G = range(11)
+I_P = 11
+#: length of ``prm`` (the papers' legs); a two-body ``prm`` has the leg table appended
+N_PRM = 20
+#: the ``prm`` slot of each :class:`ModelParams` field (I_P: the first of its 9 slots)
+PRM_SLOTS: dict[str, int] = {
+    "m_p": M_P,
+    "m_u": M_U,
+    "I_b": I_B,
+    "m_g": M_G,
+    "c_g": C_G,
+    "R_L": R_L,
+    "R_theta": R_THETA,
+    "La": LA,
+    "Ra": RA,
+    "Kt": KT,
+    "g": G,
+    "I_P": I_P,
 }
 
-_POSITIVE = ("m_p", "La", "Ra", "Kt")
-_NONNEGATIVE = ("m_u", "I_b", "m_g", "R_L", "R_theta", "g")
+#: columns of the leg table (6, N_LEG), one row per leg, for the one leg formula
+#: T_i = ½ ȧᵀ M_a ȧ, M_a = m_a u uᵀ + (J(L)/L²)(E − u uᵀ) + I_ax r rᵀ,
+#: J(L) = J₀ + m_J (L − d_J)², V_i = g (m b_z + m_S S_z + w u_z) (docs/two-body-leg.md):
+#: axial mass m_a (kg), J₀ (kg m²), m_J (kg), d_J (m), spin inertia I_ax (kg m²), leg mass
+#: m (kg), joint mass m_S (kg), first moment w (kg m), first universal-joint axis e₁ (3),
+#: the spin tolerance (sin² below which the spin is singular; < 0: not checked)
+(
+    LEG_AXIAL_MASS,
+    LEG_J0,
+    LEG_J_MASS,
+    LEG_J_OFFSET,
+    LEG_SPIN_INERTIA,
+    LEG_MASS,
+    LEG_JOINT_MASS,
+    LEG_MOMENT,
+    LEG_E1,
+) = range(9)
+LEG_SPIN_TOL = LEG_E1 + 3
+N_LEG = LEG_SPIN_TOL + 1
+
+#: offsets of the packed data vector
+DATA_BASE = 0
+DATA_PLATFORM = 18
+DATA_PRM = 36
+DATA_LEGS = DATA_PRM + N_PRM
+#: length of the data vector of the papers' legs (a two-body one adds 6 × N_LEG)
+N_DATA = DATA_LEGS
+
+#: status codes the kernels return (the model turns them into hexadyn errors; BAD_LAYOUT:
+#: an argument is not a C-contiguous array, the caller converts it and calls again)
+OK, BAD_STATE, BAD_INPUT, ZERO_QUAT, SINGULAR_KL, NOT_PD, ZERO_LEG, BAD_SHAPE, SPIN = range(9)
+BAD_LAYOUT = 9
 
 
-def _scalar(name: str, value: Any) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError) as exc:
-        raise ParameterError(f"model parameter {name} = {value!r} is not a number") from exc
-    if not np.isfinite(v):
-        raise ParameterError(f"model parameter {name} = {v} is not finite")
-    return v
-
-
-def _inertia(value: Any) -> NDArray[np.float64]:
-    try:
-        a = np.array(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise ParameterError(f"model parameter I_P = {value!r} is not numeric") from exc
-    if a.shape == (3,):
-        a = np.diag(a)
-    if a.shape != (3, 3):
-        raise ParameterError(
-            f"model parameter I_P must be 3 principal values or a 3×3 matrix (kg m^2), "
-            f"got shape {a.shape}"
-        )
-    if not np.all(np.isfinite(a)):
-        raise ParameterError(f"model parameter I_P = {a.tolist()} is not finite")
-    asym = float(np.abs(a - a.T).max())
-    if asym > 1e-12 * max(1.0, float(np.abs(a).max())):
-        raise ParameterError(
-            f"model parameter I_P = {a.tolist()} is not symmetric (|I − Iᵀ| = {asym:.3g})"
-        )
-    a = 0.5 * (a + a.T)
-    lam_min = float(np.linalg.eigvalsh(a)[0])
-    if lam_min <= 0.0:
-        raise ParameterError(
-            f"model parameter I_P = {a.tolist()} kg m^2 is not positive definite "
-            f"(smallest eigenvalue {lam_min:.6g} <= 0)"
-        )
-    a.setflags(write=False)
-    return a
-
-
-def _validated(name: str, value: Any) -> Any:
-    """One parameter checked against its range (errata "Zero masses are legal"): a float, or
-    I_P as a read-only symmetric positive definite (3, 3) array; else ParameterError."""
-    if name == "I_P":
-        return _inertia(value)
-    v = _scalar(name, value)
-    unit = _UNITS[name]
-    if name in _POSITIVE and not v > 0.0:
-        raise ParameterError(f"model parameter {name} = {v:g} {unit} must be > 0")
-    if name in _NONNEGATIVE and not v >= 0.0:
-        raise ParameterError(f"model parameter {name} = {v:g} {unit} must be >= 0")
-    if name == "c_g" and not 0.0 <= v <= 1.0:
-        raise ParameterError(f"model parameter c_g = {v:g} must lie in [0, 1]")
-    return v
-
-
-def check_values(values: Mapping[str, Any]) -> None:
-    """Range-check the parameters present in a (possibly partial) ``[model]`` table.
+def pack(
+    base_points: ArrayLike,
+    platform_points: ArrayLike,
+    params: ModelParams,
+    papers_legs: Any = None,
+    leg_table: ArrayLike | None = None,
+) -> NDArray[np.float64]:
+    """The kernels' data vector of one model (layout: module docstring).
 
     Parameters
     ----------
-    values : mapping of name -> value (SI, spec §3.6 symbols)
-        Any subset of :data:`PARAM_NAMES`; missing names are not an error here (they are
-        when a model is built, :meth:`ModelParams.from_mapping`).
+    base_points, platform_points : (6, 3), m
+    params : ModelParams
+    papers_legs : PaperLegs or None
+        Where given, its m_u, I_b, m_g, c_g fill the leg slots of ``prm`` (else those of
+        ``params``).
+    leg_table : (6, N_LEG) or None
+        The two-body leg constants (:meth:`hexadyn.TwoBodyLegs.leg_table`); None for the
+        papers' legs.
 
-    Raises
-    ------
-    ParameterError
-        An unknown name, or a value out of its range (m_p, La, Ra, Kt > 0; m_u, I_b, m_g,
-        R_L, R_theta, g ≥ 0; 0 ≤ c_g ≤ 1; I_P symmetric positive definite).
+    Returns
+    -------
+    ndarray, shape (N_DATA,) or (N_DATA + 6 N_LEG,), C-contiguous float64
     """
-    unknown = sorted(set(values) - set(PARAM_NAMES))
-    if unknown:
-        raise ParameterError(
-            f"unknown model parameter(s) {unknown}; valid names: {list(PARAM_NAMES)}"
-        )
-    for name, value in values.items():
-        _validated(name, value)
+    legs = params if papers_legs is None else papers_legs
+    n = N_DATA if leg_table is None else N_DATA + 6 * N_LEG
+    data = np.zeros(n)
+    data[DATA_BASE:DATA_PLATFORM] = np.asarray(base_points, dtype=float).reshape(18)
+    data[DATA_PLATFORM:DATA_PRM] = np.asarray(platform_points, dtype=float).reshape(18)
+    prm = data[DATA_PRM:DATA_LEGS]
+    for name in ("m_p", "R_L", "R_theta", "La", "Ra", "Kt", "g"):
+        prm[PRM_SLOTS[name]] = getattr(params, name)
+    if leg_table is None:
+        for name in ("m_u", "I_b", "m_g", "c_g"):
+            prm[PRM_SLOTS[name]] = getattr(legs, name)
+    else:
+        data[DATA_LEGS:] = np.asarray(leg_table, dtype=float).reshape(6 * N_LEG)
+    prm[I_P : I_P + 9] = np.asarray(params.I_P, dtype=float).reshape(9)
+    return data
 
 
 @dataclass(frozen=True, eq=False)
 class ModelParams:
-    """The papers' model parameters (SI), spec §3.6 symbols.
+    """The papers' model parameters (SI, [Y12] symbols; ranges: :mod:`hexadyn.parameters`).
 
     Attributes
     ----------
@@ -193,7 +185,7 @@ class ModelParams:
 
     def __post_init__(self) -> None:
         for name in PARAM_NAMES:
-            object.__setattr__(self, name, _validated(name, getattr(self, name)))
+            object.__setattr__(self, name, validated(name, getattr(self, name)))
 
     @classmethod
     def from_mapping(cls, values: Mapping[str, Any], **overrides: Any) -> ModelParams:
@@ -206,11 +198,7 @@ class ModelParams:
         """
         merged = dict(values)
         merged.update(overrides)
-        unknown = sorted(set(merged) - set(PARAM_NAMES))
-        if unknown:
-            raise ParameterError(
-                f"unknown model parameter(s) {unknown}; valid names: {list(PARAM_NAMES)}"
-            )
+        check_unknown(merged)
         missing = [k for k in PARAM_NAMES if k not in merged]
         if missing:
             raise ParameterError(
@@ -221,11 +209,7 @@ class ModelParams:
 
     def replace(self, **changes: Any) -> ModelParams:
         """A changed, re-validated copy."""
-        unknown = sorted(set(changes) - set(PARAM_NAMES))
-        if unknown:
-            raise ParameterError(
-                f"unknown model parameter(s) {unknown}; valid names: {list(PARAM_NAMES)}"
-            )
+        check_unknown(changes)
         return dataclasses.replace(self, **changes)
 
     def as_dict(self) -> dict[str, Any]:

@@ -1,7 +1,7 @@
 """The two-body UPS leg: cylinder on the base universal joint, piston on the platform joint.
 
-Spec two-body-leg.md (all); it plugs into :class:`hexadyn.BondGraphModel` through the
-:class:`~hexadyn.dynamics.leg_inertia.LegInertiaModel` interface (yildiz-model.md §4.2)::
+docs/two-body-leg.md describes the leg; :class:`TwoBodyLegs` holds its parameters and plugs
+into :class:`hexadyn.BondGraphModel`::
 
     legs = hd.TwoBodyLegs(cyl_mass=0.44, cyl_com=0.12, cyl_inertia_perp=3.4e-3,
                           cyl_inertia_axial=1.4e-4, pis_mass=0.135, pis_com=0.125,
@@ -20,26 +20,24 @@ Frames and signs (index i of the leg dropped; base frame {B}, z up)::
                     b ● ──── e₁: first universal-joint axis, fixed in {B}
                         e₂ ⊥ e₁, e₂ ⊥ u: second axis, turns with the cylinder
 
-Reduction used here (exact; it follows from the spec's per-body formulas): every leg
-velocity is linear in the platform-joint velocity ȧ = A ν, A = [−[q]×, I₃], so each leg is
-a 3-DOF holonomic system in a with kinetic energy ½ ȧᵀ M_a ȧ,
+Every leg velocity is linear in the platform-joint velocity ȧ = A ν, A = [−[q]×, I₃], so each
+leg is a 3-DOF holonomic system in a with kinetic energy ½ ȧᵀ M_a ȧ,
 
     M_a = m_p u uᵀ + (J / L²) P + I_ax r rᵀ,       P = I₃ − u uᵀ,
     J   = m_c d_c² + m_p (L − d_p)² + I⊥,c + I⊥,p,  I_ax = I_ax,c + I_ax,p,
     r   = k (e₁ × u) / L,  k = c / (1 − c²),  c = u · e₁,  leg spin σ = r · ȧ,
 
-i.e. T_leg = ½ m_p L̇² + ½ J |ω_⊥|² + ½ I_ax σ² (spec: v_c = d_c u̇, v_p = L̇ u + (L − d_p) u̇,
-ω_L = ω_⊥ + σ u, slender bodies I = I⊥ P + I_ax u uᵀ). The legs' share of the equation of
-motion is Σ_i A_iᵀ (M_a ä_i + C_a ȧ_i + ∇_a V_i) with ä = A ν̇ + ω × (ω × q) and C_a the
-Christoffel matrix of M_a (C_a + C_aᵀ = Ṁ_a), so that
+i.e. T_leg = ½ m_p L̇² + ½ J |ω_⊥|² + ½ I_ax σ² (v_c = d_c u̇, v_p = L̇ u + (L − d_p) u̇,
+ω_L = ω_⊥ + σ u, slender bodies I = I⊥ P + I_ax u uᵀ). The equations of motion come from
+the one leg formula of :mod:`hexadyn.dynamics.leg_kernels` with the constants of
+:meth:`TwoBodyLegs.leg_table` (the papers' leg is another set of constants); this module
+keeps the leg's description, its velocities and the gyristor matrix
+G_legs = Σ_i A_iᵀ (M_a Ȧ_i + C_a A_i) (C_a the Christoffel matrix of M_a), so that
+dĨ_legs/dt = G_legs + G_legsᵀ. With ``spin=False`` (the textbook no-spin leg, ω_L = ω_⊥)
+the I_ax terms vanish.
 
-    Ĩ_legs = Σ_i m_p K^L_iᵀK^L_i + J_i K^θ_iᵀK^θ_i + I_ax ρ_iᵀρ_i,   ρ_i = r_iᵀ A_i,
-    G_legs = Σ_i A_iᵀ (M_a Ȧ_i + C_a A_i),   dĨ_legs/dt = G_legs + G_legsᵀ,
-
-the same bookkeeping as the papers' leg ([Y12] eqs. 17–18: m_u → m_p, I_b → J(L)) plus the
-spin term. With ``spin=False`` (the textbook no-spin leg, ω_L = ω_⊥) the I_ax terms vanish.
-
-Every method is complex-analytic (complex-step linearisation) and accepts leading batch axes.
+The velocity helpers and :meth:`TwoBodyLegs.gyristor` are complex-analytic and accept
+leading batch axes.
 """
 
 from __future__ import annotations
@@ -51,21 +49,24 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexadyn.dynamics.leg_motion import LegKinematics, cross, dot, skew
+from hexadyn.dynamics.params import (
+    LEG_AXIAL_MASS,
+    LEG_E1,
+    LEG_J0,
+    LEG_J_MASS,
+    LEG_J_OFFSET,
+    LEG_JOINT_MASS,
+    LEG_MASS,
+    LEG_MOMENT,
+    LEG_SPIN_INERTIA,
+    LEG_SPIN_TOL,
+    N_LEG,
+)
 from hexadyn.errors import ParameterError, SingularityError
 from hexadyn.parameters import PARAMETER_NAMES as _PARAMETER_NAMES
-from hexadyn.parameters import TOML_KINDS
+from hexadyn.parameters import TOML_KINDS, TWO_BODY_NONNEGATIVE, TWO_BODY_UNITS
 
 Array = NDArray
-
-
-def _kernels():
-    """The numba kernels module, or None without numba."""
-    try:
-        from hexadyn.dynamics import two_body_kernels as k
-    except ImportError:
-        return None
-    return k
-
 
 #: the spin is singular where the leg is parallel to its first universal-joint axis; the
 #: models raise where 1 − (u·e₁)² = sin²∠(u, e₁) falls below this (∠ < 0.057°)
@@ -74,19 +75,6 @@ SPIN_SINGULAR = 1e-6
 #: the keyword names of :class:`TwoBodyLegs` that take a scalar or six values (SI); defined
 #: in hexadyn.parameters, which hexadyn.geometry.files reads too
 PARAMETER_NAMES: tuple[str, ...] = _PARAMETER_NAMES
-
-_UNITS = {
-    "cyl_mass": "kg",
-    "pis_mass": "kg",
-    "cyl_com": "m",
-    "pis_com": "m",
-    "cyl_length": "m",
-    "pis_length": "m",
-    "cyl_inertia_perp": "kg m^2",
-    "cyl_inertia_axial": "kg m^2",
-    "pis_inertia_perp": "kg m^2",
-    "pis_inertia_axial": "kg m^2",
-}
 
 
 def _six(name: str, value: ArrayLike) -> NDArray[np.float64]:
@@ -112,7 +100,8 @@ def _nonneg(name: str, a: NDArray) -> None:
     if np.any(a < 0.0):
         k = int(np.flatnonzero(a < 0.0)[0])
         raise ParameterError(
-            f"leg parameter {name}[{k}] (leg {k + 1}) = {a[k]:g} {_UNITS[name]} must be >= 0"
+            f"leg parameter {name}[{k}] (leg {k + 1}) = {a[k]:g} {TWO_BODY_UNITS[name]} "
+            "must be >= 0"
         )
 
 
@@ -139,7 +128,7 @@ def _unit_axes(value: ArrayLike) -> NDArray[np.float64]:
 
 
 def default_ujoint_axes(home_leg_vectors: ArrayLike) -> NDArray:
-    """The spec's default first universal-joint axes e₁ (6, 3) (two-body-leg.md, errata).
+    """The default first universal-joint axes e₁ (6, 3) (docs/two-body-leg.md §1).
 
     e₁ = normalize(u_home × e_z): horizontal and perpendicular to the home leg; e_x where the
     home leg is vertical (|u_home × e_z| < 1e-9).
@@ -157,7 +146,7 @@ def default_ujoint_axes(home_leg_vectors: ArrayLike) -> NDArray:
 
 
 class TwoBodyLegs:
-    """Two rigid bodies per UPS leg (spec two-body-leg.md): the leg-inertia model of issue 8.
+    """Two rigid bodies per UPS leg (docs/two-body-leg.md): cylinder and piston.
 
     Parameters
     ----------
@@ -171,19 +160,15 @@ class TwoBodyLegs:
         Slender-body central inertias, perpendicular and about the leg axis, kg·m² (≥ 0):
         I_k = I⊥ (I₃ − u uᵀ) + I_ax u uᵀ in {B}.
     ujoint_axis : (6, 3) or (3,) or None
-        First universal-joint axis e₁ per leg in {B} (normalised here). None: the spec
-        default normalize(u_home × e_z), e_x for a vertical home leg, resolved when the legs
-        are given to a model (:meth:`bind`).
+        First universal-joint axis e₁ per leg in {B} (normalised here). None: the default
+        normalize(u_home × e_z), e_x for a vertical home leg, resolved when the legs are
+        given to a model (:meth:`bind`).
     spin : bool
         True (default): the leg spin σ imposed by the universal joint; False: ω_L = ω_⊥
         (the textbook assumption, exact when the axial inertias vanish).
     cyl_length, pis_length : float or (6,) or None
         Optional body lengths, m (> 0); when given, the COM distances must lie in
-        [0, length] (errata "Two-body legs").
-    backend : {"auto", "numpy", "numba"}
-        "auto": compiled kernels (:mod:`hexadyn.dynamics.two_body_kernels`) for single real
-        states when numba imports, numpy otherwise (batches, the complex step); "numpy":
-        always the numpy formulas (the reference); "numba": require numba.
+        [0, length].
 
     Raises
     ------
@@ -218,7 +203,6 @@ class TwoBodyLegs:
         spin: bool = True,
         cyl_length: ArrayLike | None = None,
         pis_length: ArrayLike | None = None,
-        backend: str = "auto",
     ) -> None:
         vals = dict(
             cyl_mass=cyl_mass,
@@ -232,7 +216,7 @@ class TwoBodyLegs:
         )
         for name, v in vals.items():
             a = _six(name, v)
-            if name not in ("cyl_com", "pis_com"):
+            if name in TWO_BODY_NONNEGATIVE:
                 _nonneg(name, a)
             setattr(self, "_" + name, a)
         for body, length in (("cyl", cyl_length), ("pis", pis_length)):
@@ -260,11 +244,6 @@ class TwoBodyLegs:
         self._spin = bool(spin)
         self._axes = None if ujoint_axis is None else _unit_axes(ujoint_axis)
         self._axes_given = ujoint_axis is not None  # else: the default, per platform
-        if backend not in ("auto", "numpy", "numba"):
-            raise ParameterError(f"backend = {backend!r}; expected 'auto', 'numpy' or 'numba'")
-        if backend == "numba" and _kernels() is None:
-            raise ParameterError("backend='numba' needs numba: pip install 'hexadyn[fast]'")
-        self._backend = backend
         self._derive()
 
     def _derive(self) -> None:
@@ -275,8 +254,6 @@ class TwoBodyLegs:
         self._has_spin = bool(self._spin and np.any(self._Iax != 0.0))
         self._mcdc = self._cyl_mass * self._cyl_com  # first moments, kg m
         self._mpdp = self._pis_mass * self._pis_com
-        self._cache: tuple | None = None  # (kin, (Ĩ, bias, unit-g gravity)) of the last state
-        self._lp: NDArray | None = None  # the kernels' per-leg table (after binding)
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -296,8 +273,8 @@ class TwoBodyLegs:
     def bind(self, platform) -> TwoBodyLegs:
         """The legs with their universal-joint axes resolved for ``platform`` (a copy).
 
-        :class:`hexadyn.BondGraphModel` calls this. With ``ujoint_axis=None`` the spec default
-        is taken at ``platform.home``; the spin is checked non-singular there.
+        :class:`hexadyn.BondGraphModel` calls this. With ``ujoint_axis=None`` the default axes
+        are taken at ``platform.home``; the spin is checked non-singular there.
 
         Raises
         ------
@@ -308,8 +285,6 @@ class TwoBodyLegs:
         """
         new = object.__new__(TwoBodyLegs)
         new.__dict__.update(self.__dict__)
-        new._cache = None
-        new._lp = None
         home = platform.home
         if home is None:
             if not self._axes_given:
@@ -342,7 +317,7 @@ class TwoBodyLegs:
 
     def parameters(self) -> dict[str, Any]:
         """All parameters as a dict of (6,) arrays, plus spin, the lengths (or None) and
-        ujoint_axis as given (None: the spec default, taken per platform by :meth:`bind`);
+        ujoint_axis as given (None: the default, taken per platform by :meth:`bind`);
         ``TwoBodyLegs(**legs.parameters())`` rebuilds the legs."""
         out: dict[str, Any] = {k: np.array(getattr(self, "_" + k)) for k in PARAMETER_NAMES}
         out["cyl_length"] = None if self._cyl_length is None else np.array(self._cyl_length)
@@ -351,19 +326,13 @@ class TwoBodyLegs:
         out["spin"] = self._spin
         return out
 
-    @property
-    def backend(self) -> str:
-        """ "auto" (compiled kernels for single real states when numba imports), "numpy" or
-        "numba"."""
-        return self._backend
-
     def with_masses_scaled(self, factor: float) -> TwoBodyLegs:
         """A copy with every mass and inertia multiplied by ``factor`` (≥ 0) (e.g. 0)."""
         p = self.parameters()
         for k in PARAMETER_NAMES:
             if k not in ("cyl_com", "pis_com"):
                 p[k] = p[k] * float(factor)
-        return TwoBodyLegs(**p, backend=self._backend)
+        return TwoBodyLegs(**p)
 
     def __repr__(self) -> str:
         def f(a):
@@ -433,73 +402,39 @@ class TwoBodyLegs:
         vp = kin.Ldot[..., None] * kin.s + (kin.L - self._pis_com)[..., None] * ud
         return vc, vp
 
-    # ------------------------------------------------------------------ the interface
-    def _leg_table(self) -> NDArray[np.float64]:
-        """The kernels' per-leg table (6, 8): [m_p, d_p, m_c d_c² + I⊥, I_ax, m_c d_c − m_p d_p,
-        e₁]."""
-        lp = np.empty((6, 8))
-        lp[:, 0] = self._m_p
-        lp[:, 1] = self._pis_com
-        lp[:, 2] = self._cyl_mass * self._cyl_com**2 + self._Iperp
-        lp[:, 3] = self._Iax
-        lp[:, 4] = self._mcdc - self._mpdp
-        lp[:, 5:] = self._e1()
-        return lp
+    # ------------------------------------------------------------------ kernel constants
+    def leg_table(self) -> NDArray[np.float64]:
+        """The constants of the one leg formula of :mod:`hexadyn.dynamics.leg_kernels`, one
+        row per leg, (6, N_LEG) (columns: ``hexadyn.dynamics.params.LEG_*``): axial mass m_p,
+        J(L) = m_c d_c² + I⊥,c + I⊥,p + m_p (L − d_p)², spin inertia I_ax (0 with
+        ``spin=False``), leg mass m_c + m_p, joint mass m_p, first moment m_c d_c − m_p d_p
+        (kg m), e₁, and the spin tolerance (:data:`SPIN_SINGULAR`; −1 where no leg has
+        axial inertia, as the spin then does not enter).
 
-    def _compiled(self, kin: LegKinematics):
-        """(Ĩ, bias or None, unit-g gravity) from the numba kernel for one real state, cached
-        per kinematics bundle; None where the numpy path applies (batch, complex, no numba,
-        backend="numpy")."""
-        if self._backend == "numpy" or kin.L.ndim != 1 or kin.L.dtype != np.float64:
-            return None
-        c = self._cache
-        if c is not None and c[0] is kin:
-            return c[1]
-        K = _kernels()
-        if K is None:
-            return None
-        if self._lp is None:
-            self._lp = self._leg_table()
-        tw = kin.v is not None
-        M = np.empty((6, 6))
-        h = np.empty(6)
-        Qg = np.empty(6)
-        info = np.zeros(2)
-        z = np.zeros((6, 3))
-        st = K.leg_terms(
-            np.ascontiguousarray(kin.q),
-            np.ascontiguousarray(kin.S),
-            np.ascontiguousarray(kin.Sdot) if tw else z,
-            np.ascontiguousarray(kin.v[:3]) if tw else z[0],
-            self._lp,
-            SPIN_SINGULAR if self._has_spin else -1.0,
-            tw,
-            M,
-            h,
-            Qg,
-            info,
-        )
-        if st != K.OK:
-            self._spin_terms(kin)  # raises the numpy path's error message
-            raise SingularityError(f"two-body leg kernel failed at this state (status {st})")
-        out = (M, h if tw else None, Qg)
-        self._cache = (kin, out)
-        return out
+        Raises
+        ------
+        ParameterError
+            Legs with the default axes that are not bound to a platform yet.
+        """
+        lt = np.zeros((6, N_LEG))
+        lt[:, LEG_AXIAL_MASS] = self._m_p
+        lt[:, LEG_J0] = self._cyl_mass * self._cyl_com**2 + self._Iperp
+        lt[:, LEG_J_MASS] = self._m_p
+        lt[:, LEG_J_OFFSET] = self._pis_com
+        lt[:, LEG_SPIN_INERTIA] = self._Iax
+        lt[:, LEG_MASS] = self._cyl_mass + self._pis_mass
+        lt[:, LEG_JOINT_MASS] = self._m_p
+        lt[:, LEG_MOMENT] = self._mcdc - self._mpdp
+        lt[:, LEG_E1 : LEG_E1 + 3] = self._e1()
+        lt[:, LEG_SPIN_TOL] = SPIN_SINGULAR if self._has_spin else -1.0
+        return lt
 
-    def virtual_inertia(self, kin: LegKinematics) -> Array:
-        """Σ_i m_p K^L_iᵀK^L_i + J_i K^θ_iᵀK^θ_i + I_ax ρ_iᵀρ_i (..., 6, 6) (module docstring;
-        the legs' part of [Y12] eq. (17) for two-body legs), kg / kg·m / kg·m²."""
-        c = self._compiled(kin)
-        if c is not None:
-            return c[0].copy()
-        KL, Kt = kin.KL, kin.Ktheta
-        out = np.einsum("...k,...ki,...kj->...ij", self._m_p + 0.0 * kin.L, KL, KL)
-        out = out + np.einsum("...k,...kai,...kaj->...ij", self._J(kin.L), Kt, Kt)
+    def check_spin(self, unit_vectors: ArrayLike) -> None:
+        """Raise :class:`SingularityError` (naming the leg) where a leg direction u_i (6, 3)
+        is (nearly) parallel to its first universal-joint axis: sin²∠(u, e₁) <
+        :data:`SPIN_SINGULAR` (only where the spin enters: some axial inertia)."""
         if self._has_spin:
-            _, _, _, _, _, r = self._spin_terms(kin)
-            rho = np.concatenate([cross(kin.q, r), r], axis=-1)
-            out = out + np.einsum("k,...ki,...kj->...ij", self._Iax, rho, rho)
-        return out
+            self._check_spin(dot(np.asarray(unit_vectors), self._e1()))
 
     def _leg_mass(self, kin: LegKinematics):
         """M_a (..., 6, 3, 3) and its parts (φ, r)."""
@@ -565,178 +500,3 @@ class TwoBodyLegs:
         Ad = np.concatenate([-skew(qd), np.zeros(qd.shape + (3,), dtype=qd.dtype)], -1)
         inner = M @ Ad + C @ A
         return np.einsum("...kai,...kaj->...ij", A, inner)
-
-    def _bias_force(self, kin: LegKinematics) -> Array:
-        """f_i = M_a α_i + C_a ȧ_i (..., 6, 3), N: the legs' velocity-product force at a_i."""
-        u, L, Ld = kin.s, kin.L, kin.Ldot
-        ud = kin.sdot()
-        ad = kin.Sdot
-        wv = kin.omega[..., None, :]
-        alpha = cross(wv, cross(wv, kin.q))
-        phi = self._J(L) / L**2
-        phip = self._phi_prime(L)
-        ud2 = dot(ud, ud)
-        ua = dot(u, alpha)
-        mp = self._m_p
-        # M_a α + c1 + c2  (c1 + c2 = (m_p − φ) L |u̇|² u + φ' L (L̇ u̇ − ½ L |u̇|² u))
-        f = (
-            (mp * ua + (mp - phi) * L * ud2 - 0.5 * phip * L**2 * ud2)[..., None] * u
-            + phi[..., None] * (alpha - ua[..., None] * u)
-            + (phip * L * Ld)[..., None] * ud
-        )
-        if self._has_spin:
-            e1, c, den, k, ex, r = self._spin_terms(kin)
-            kp = (1.0 + c * c) / den**2
-            wsp = dot(ex, ad) / L  # e₁·ω_⊥
-            sig = k * wsp
-            cdot = dot(ud, e1)
-            rdot = (
-                (kp * cdot)[..., None] * ex / L[..., None]
-                + k[..., None] * cross(np.broadcast_to(e1, ud.shape), ud) / L[..., None]
-                - r * (Ld / L)[..., None]
-            )
-
-            def proj(x):
-                return x - dot(u, x)[..., None] * u
-
-            axe = cross(ad, np.broadcast_to(e1, ad.shape))
-            JrT_ad = (
-                (kp * wsp)[..., None] * proj(np.broadcast_to(e1, u.shape))
-                + (k / L)[..., None] * proj(axe)
-                - (k * wsp)[..., None] * u
-            ) / L[..., None]
-            Iax = self._Iax
-            f = f + Iax[..., None] * (
-                dot(r, alpha)[..., None] * r
-                + sig[..., None] * rdot
-                + dot(rdot, ad)[..., None] * r
-                - sig[..., None] * JrT_ad
-            )
-        return f
-
-    def bias(self, kin: LegKinematics) -> Array:
-        """G_legs v = Σ_i [q_i × f_i; f_i] (..., 6), f_i = M_a ω×(ω×q_i) + C_a ȧ_i, N·m | N."""
-        kin.require_twist()
-        c = self._compiled(kin)
-        if c is not None:
-            return c[1].copy()
-        f = self._bias_force(kin)
-        return np.concatenate([np.sum(cross(kin.q, f), axis=-2), np.sum(f, axis=-2)], axis=-1)
-
-    def gravity(self, kin: LegKinematics, g: float) -> Array:
-        """−∂V_legs/∂pose on the twist = −Σ_i [q_i × ∇_a V_i; ∇_a V_i] (..., 6), N·m | N."""
-        c = self._compiled(kin)
-        if c is not None:
-            return g * c[2]
-        f = self._grad_potential(kin, g)
-        return -np.concatenate([np.sum(cross(kin.q, f), axis=-2), np.sum(f, axis=-2)], axis=-1)
-
-    def _grad_potential(self, kin: LegKinematics, g: float) -> Array:
-        """∇_a V_i (..., 6, 3), N: g [m_p e_z + w (e_z − u_z u)], w = (m_c d_c − m_p d_p)/L."""
-        u, L = kin.s, kin.L
-        w = (self._mcdc - self._mpdp) / L
-        f = (w[..., None] * (-u[..., 2:3] * u)) * g
-        f = f + 0.0
-        f[..., 2] = f[..., 2] + g * (self._m_p + w)
-        return f
-
-    def potential_energy(self, kin: LegKinematics, g: float) -> Array:
-        """Σ_i g [(m_c + m_p) b_iz + m_c d_c u_iz + m_p (L_i − d_p) u_iz] (...), J (zero at
-        z = 0)."""
-        bz = kin.base_points[:, 2]
-        uz = kin.s[..., 2]
-        mc, mp = self._cyl_mass, self._m_p
-        return g * np.sum(
-            (mc + mp) * bz + self._mcdc * uz + mp * (kin.L - self._pis_com) * uz, axis=-1
-        )
-
-    def kinetic_energy(self, kin: LegKinematics) -> Array:
-        """Σ_i ½ m_p L̇_i² + ½ J_i |ω_⊥,i|² + ½ I_ax σ_i² (...), J."""
-        kin.require_twist()
-        T = 0.5 * np.sum(
-            self._m_p * kin.Ldot**2 + self._J(kin.L) * dot(kin.thetadot, kin.thetadot), axis=-1
-        )
-        if self._has_spin:
-            sig = self.spin_rate(kin)
-            T = T + 0.5 * np.sum(self._Iax * sig**2, axis=-1)
-        return T
-
-
-class CompiledForwardDynamics:
-    """``model.forward_dynamics`` for a model with :class:`TwoBodyLegs`, in one numba kernel.
-
-    The leg kinematics, the legs' and the platform's inertia, bias and gravity, the friction
-    (R_L on L̇, R_θ on θ̇), the K^L singularity test and the Cholesky solve of
-    :meth:`hexadyn.BondGraphModel.forward_dynamics` for one state, compiled
-    (:func:`hexadyn.dynamics.two_body_kernels.forward_dynamics`); the same results to
-    round-off (tests/test_two_body_fast.py). Parameters are copied at construction.
-
-    Parameters
-    ----------
-    model : hexadyn.BondGraphModel with TwoBodyLegs
-
-    Raises
-    ------
-    ParameterError
-        numba missing, or legs that are not two-body legs.
-
-    Examples
-    --------
-    >>> import hexadyn as hd
-    >>> model = hd.BondGraphModel(hd.preset("yildiz2012_twobody"))
-    >>> fd = CompiledForwardDynamics(model)
-    >>> h = model.platform.home
-    >>> F = model.holding_forces(h)
-    >>> bool(np.abs(fd(h, np.zeros(6), F)).max() < 1e-12)
-    True
-    """
-
-    def __init__(self, model) -> None:
-        from hexadyn.dynamics.model import SINGULAR_HADAMARD
-
-        K = _kernels()
-        if K is None:
-            raise ParameterError("CompiledForwardDynamics needs numba: pip install 'hexadyn[fast]'")
-        legs = model.legs
-        if not isinstance(legs, TwoBodyLegs):
-            raise ParameterError(
-                f"CompiledForwardDynamics needs TwoBodyLegs, got {type(legs).__name__}"
-            )
-        self._K = K
-        self._model = model
-        p = model.params
-        self._prm = np.r_[p.m_p, p.R_L, p.R_theta, p.g, np.asarray(p.I_P, float).reshape(9)]
-        self._lp = legs._leg_table()
-        self._spin_tol = SPIN_SINGULAR if legs._has_spin else -1.0
-        self._had = SINGULAR_HADAMARD
-        self._b = np.ascontiguousarray(model.platform.base_points, dtype=float)
-        self._p = np.ascontiguousarray(model.platform.platform_points, dtype=float)
-        self._out = np.empty(6)
-        self._info = np.zeros(2)
-
-    def __call__(self, pose, twist: ArrayLike, leg_forces: ArrayLike) -> NDArray[np.float64]:
-        """[ω̇, ẗ] (6,), rad/s² and m/s², under motor leg forces (6,), N (as the model)."""
-        v = np.asarray(twist, dtype=float)
-        F = np.asarray(leg_forces, dtype=float)
-        if v.shape != (6,) or F.shape != (6,):
-            raise ParameterError("twist and leg_forces must have shape (6,)")
-        out = np.empty(6)
-        st = self._K.forward_dynamics(
-            pose.position,
-            pose.rotation,
-            v,
-            F,
-            self._b,
-            self._p,
-            self._prm,
-            self._lp,
-            self._spin_tol,
-            self._had,
-            out,
-            self._info,
-        )
-        if st != self._K.OK:
-            # the numpy model raises the detailed error (singular K^L, spin, ...)
-            self._model.forward_dynamics(pose, v, F)
-            raise SingularityError(f"two-body forward dynamics failed (status {st})")
-        return out

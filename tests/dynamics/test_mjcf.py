@@ -1,5 +1,5 @@
-"""MJCF export (issue 8): structure, MuJoCo loading, and the two-body leg against MuJoCo's
-rigid solve on random workspace states."""
+"""MJCF export (hexadyn.dynamics.mjcf): structure, MuJoCo loading, and the model's kernels with
+two-body legs against MuJoCo's rigid solve on random workspace states."""
 
 from __future__ import annotations
 
@@ -103,16 +103,11 @@ def test_loads_home_and_hold(model):
     assert np.allclose(d.ctrl, F, rtol=1e-12)
 
 
-@pytest.mark.parametrize("which", ["preset", "per_leg", "per_leg_numpy"])
+@pytest.mark.parametrize("which", ["preset", "per_leg"])
 def test_rigid_solve_agrees(model, which):
     """≥ 50 random workspace states: forward dynamics = MuJoCo's rigid solve to ≤ 1e-9 rel."""
     pytest.importorskip("mujoco")
-    if which == "preset":
-        m = model
-    elif which == "per_leg":
-        m = model.with_legs(per_leg_legs(3))
-    else:  # the numpy formulas (the reference), not the numba leg kernel
-        m = model.with_legs(hd.TwoBodyLegs(**per_leg_legs(3).parameters(), backend="numpy"))
+    m = model if which == "preset" else model.with_legs(per_leg_legs(3))
     m = m.with_params(R_theta=0.0)  # R_L maps exactly to slide damping, R_θ does not
     states = random_states(m.platform, 50, seed=1, twist_scale=2.0)
     res = compare_with_mujoco(m, states)
@@ -123,7 +118,8 @@ def test_rigid_solve_agrees(model, which):
 
 
 def test_leg_spin_matches_mujoco(model):
-    """ω_L = ω_⊥ + σ u (spec "Leg spin") equals MuJoCo's cylinder angular velocity."""
+    """ω_L = ω_⊥ + σ u (docs/two-body-leg.md "Leg spin") equals MuJoCo's cylinder angular
+    velocity."""
     pytest.importorskip("mujoco")
     m = model.with_legs(per_leg_legs(5))
     mech = MujocoMechanism(m)
@@ -133,7 +129,7 @@ def test_leg_spin_matches_mujoco(model):
         assert np.abs(wl - mech.leg_angular_velocities()).max() <= 1e-13 * np.abs(wl).max()
         sig = m.legs.spin_rate(m.leg_kinematics(pose, tw))
         assert np.abs(sig).max() > 1e-3  # the spin is really exercised
-        # both bodies turn together; COM velocities as the spec's v_c, v_p
+        # both bodies turn together; COM velocities v_c, v_p
         wp, vp_mj = mech.body_velocities("pis")
         _, vc_mj = mech.body_velocities("cyl")
         vc, vp = m.legs.body_com_velocities(m.leg_kinematics(pose, tw))

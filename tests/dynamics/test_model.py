@@ -1,12 +1,17 @@
-"""BondGraphModel: equations of motion against independent computations, energy balance,
-linearisation against finite differences, state helpers and bad input."""
+"""BondGraphModel: equations of motion against independent computations (Newton–Euler,
+Euler–Lagrange), energy balance, the Jacobian and linearisation against finite differences,
+reference values of the papers' model, leg models, state helpers and bad input."""
+
+import doctest
 
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
 import hexadyn as hd
+from hexadyn.dynamics import leg_inertia, leg_motion, model_entries, params, state
 from hexadyn.dynamics import model as mm
+from hexadyn.dynamics.model import CURRENT, TWIST
 from hexadyn.rotations import exp_so3
 
 
@@ -110,7 +115,11 @@ def test_matches_euler_lagrange(model):
         Mdot_qd = np.einsum("kij,k,j->i", dM, qd, qd)
         dT = 0.5 * np.einsum("kij,i,j->k", dM, qd, qd)
         kin = model.leg_kinematics(pose, twist)
-        Q = kin.KL.T @ (model.params.Kt * cur) + model._friction(kin) + model._gravity(kin)
+        p = model.params
+        friction = -p.R_L * kin.KL.T @ kin.Ldot - p.R_theta * np.einsum(
+            "kai,ka->i", kin.Ktheta, kin.thetadot
+        )
+        Q = kin.KL.T @ (p.Kt * cur) + friction + model.generalized_gravity(pose)
         qdd = np.linalg.solve(mass(np.zeros(6)), Q - Mdot_qd + dT)
         a = model.forward_dynamics(pose, twist, model.params.Kt * cur)
         np.testing.assert_allclose(a, qdd, rtol=0, atol=1e-9 * np.abs(a).max())
@@ -128,20 +137,20 @@ def test_instantaneous_power_balance(model):
 
 
 def test_power_balance_integrated_2s(plat):
-    """errata conditions: yildiz2012_damped, V_i = V_hold,i + 0.2 sin(2πt + i), 2 s,
-    input and dissipated energies as extra ODE states, relative residual ≤ 1e-9."""
+    """yildiz2012_damped, V_i = V_hold,i + 0.2 sin(2πt + i), 2 s, input and dissipated
+    energies as extra ODE states (rhs_aug), relative residual ≤ 1e-9."""
     m = hd.BondGraphModel(plat)
     home = plat.home
     Vh = m.holding_voltages(home)
     k = np.arange(1, 7)
-    p = m.params
 
     def f(t, y):
         V = Vh + 0.2 * np.sin(2 * np.pi * t + k)
-        dx, kin = m._rhs_raw(y[:19], V)
-        i = y[mm.CURRENT]
-        diss = p.Ra * i @ i + p.R_L * kin.Ldot @ kin.Ldot + p.R_theta * np.sum(kin.thetadot**2)
-        return np.concatenate([dx, [V @ i, diss]])
+        out = m.rhs_aug(y[:19], V)
+        P = m.power(y[:19], V)  # the same rates as power()
+        assert out[19] == pytest.approx(P.input, rel=1e-13, abs=1e-300)
+        assert out[20] == pytest.approx(P.dissipation, rel=1e-13)
+        return out
 
     x0 = m.state(home)
     sol = solve_ivp(
@@ -152,7 +161,7 @@ def test_power_balance_integrated_2s(plat):
     dE = m.energy(xe).total - m.energy(x0).total
     E_in, E_diss = sol.y[19, -1], sol.y[20, -1]
     assert E_in > 1.0 and E_diss > 1.0
-    assert np.abs(xe[:3] - x0[:3]).max() < 1e-3  # stays put (errata)
+    assert np.abs(xe[:3] - x0[:3]).max() < 1e-3  # stays put
     assert abs(dE - E_in + E_diss) / max(E_in, E_diss, abs(dE)) <= 1e-9
 
 
@@ -308,36 +317,6 @@ def test_state_matrix_is_the_linearisation_at_rest(model):
 
 
 # --------------------------------------------------------------------------- bad input
-def test_bad_params(plat):
-    for kw, word in [
-        ({"m_p": 0.0}, "m_p"),
-        ({"La": -1.0}, "La"),
-        ({"Ra": 0.0}, "Ra"),
-        ({"Kt": 0.0}, "Kt"),
-        ({"m_u": -0.1}, "m_u"),
-        ({"I_b": -1e-3}, "I_b"),
-        ({"m_g": -1.0}, "m_g"),
-        ({"R_L": -1.0}, "R_L"),
-        ({"R_theta": -1.0}, "R_theta"),
-        ({"c_g": 1.5}, "c_g"),
-        ({"m_p": float("nan")}, "m_p"),
-        ({"I_P": [0.01, -0.01, 0.01]}, "I_P"),
-        ({"I_P": [[0.01, 0.002, 0], [0, 0.01, 0], [0, 0, 0.01]]}, "symmetric"),
-        ({"I_P": [0.01, 0.01]}, "I_P"),
-        ({"mass": 1.0}, "mass"),
-    ]:
-        with pytest.raises(hd.ParameterError, match=word):
-            hd.BondGraphModel(plat, **kw)
-    with pytest.raises(hd.ParameterError, match="La"):
-        hd.BondGraphModel(plat).with_params(La=0.0)
-    # zero masses are legal (errata)
-    hd.BondGraphModel(plat, m_u=0.0, I_b=0.0, m_g=0.0, R_L=0.0, R_theta=0.0, c_g=0.0)
-    # a platform without a [model] table: names the missing keys
-    bare = plat.replace(params={})
-    with pytest.raises(hd.ParameterError, match="missing"):
-        hd.BondGraphModel(bare)
-
-
 def test_bad_state_and_inputs(plat):
     m = hd.BondGraphModel(plat)
     x = m.state(plat.home)
@@ -370,3 +349,227 @@ def test_singular_pose(plat):
         m.holding_voltages(pose)
     with pytest.raises(hd.SingularityError):
         m.forward_dynamics(pose, np.zeros(6), np.zeros(6))
+
+
+# --------------------------------------------------------------------------- leg models, more checks
+def _power_residual(m, x, V):
+    f = m.rhs(0.0, x, V)
+    h = 1e-6
+    dE = (m.energy(x + h * f).total - m.energy(x - h * f).total) / (2 * h)
+    P = m.power(x, V)
+    return abs(dE - (P.input - P.dissipation)) / max(abs(P.input), P.dissipation)
+
+
+def test_other_leg_models_are_refused(plat):
+    class OwnLegs:  # the old duck-typed leg interface: no kernels evaluate it
+        def virtual_inertia(self, kin):
+            return np.zeros((6, 6))
+
+    for legs in (object(), OwnLegs()):
+        with pytest.raises(hd.ParameterError, match=r"hd\.PaperLegs.*hd\.TwoBodyLegs"):
+            hd.BondGraphModel(plat, legs=legs)
+    assert mm.SUPPORTED_LEGS == (hd.PaperLegs, hd.TwoBodyLegs)
+
+
+def test_given_papers_legs_are_kept(plat):
+    m = hd.BondGraphModel(plat)
+    legs = hd.PaperLegs(m_u=0.2, I_b=0.01, m_g=0.1, c_g=0.4)
+    own = hd.BondGraphModel(plat, legs=legs)
+    assert own.legs is legs
+    # with_params keeps a given leg model; with_legs(None) returns to the parameters' legs
+    assert own.with_params(R_L=0.1).legs is legs
+    assert own.with_legs(None).legs == hd.PaperLegs.from_params(m.params)
+    x = m.state(plat.home, [1, -2, 1.5, 0.1, 0, 0])
+    V = m.holding_voltages(plat.home)
+    same = hd.BondGraphModel(plat, legs=hd.PaperLegs.from_params(m.params))
+    np.testing.assert_array_equal(same.rhs(0, x, V), m.rhs(0, x, V))
+    assert np.abs(own.rhs(0, x, V) - m.rhs(0, x, V)).max() > 1e-3
+    assert _power_residual(own, x, V) < 1e-8
+
+
+def test_pss_platform_rejected():
+    names = [n for n in hd.presets() if "liu" in n]
+    if not names:
+        pytest.skip("no PSS preset available")
+    with pytest.raises(hd.GeometryError, match="UPS"):
+        hd.BondGraphModel(hd.preset(names[0]), **_yildiz_params())
+
+
+def _yildiz_params():
+    return dict(hd.preset("yildiz2012").params["model"])
+
+
+def test_state_matrix_P6_and_pairing():
+    m = hd.BondGraphModel(hd.preset("yildiz2012"))
+    lam = np.sort(np.linalg.eigvals(m.state_matrix(hd.Pose.identity([0.0, 0.0, 0.35]))).real)
+    np.testing.assert_allclose(lam[6:], [-28.62, -25.72, -25.72, -14.90, -3.37, -3.37], atol=0.006)
+    # electrical and mechanical roots pair to about −Ra/La
+    np.testing.assert_allclose(lam[:6] + lam[6:][::-1], -10.0 / 0.0015, rtol=1e-3)
+
+
+def test_damped_saddle_at_home(plat):
+    m = hd.BondGraphModel(plat)
+    A, _ = m.linearize(m.state(plat.home), m.holding_voltages(plat.home))
+    lam = np.linalg.eigvals(A)
+    up = np.sort(lam.real[lam.real > 0])[::-1]
+    # +0.78 (sway, ×2), +0.48 (yaw), +0.11 (heave)
+    np.testing.assert_allclose(up, [0.78, 0.78, 0.48, 0.11], atol=0.01)
+
+
+def test_leg_kinematics_batched_equals_single(plat):
+    m = hd.BondGraphModel(plat)
+    poses = hd.Pose.from_angles(
+        np.array([[0.0, 0.0, 0.4], [0.01, 0.02, 0.38]]), np.array([[0, 0, 0], [0.1, 0, -0.1]])
+    )
+    kb = m.leg_kinematics(poses)
+    for k in range(2):
+        ks = m.leg_kinematics(poses[k])
+        np.testing.assert_allclose(kb.KL[k], ks.KL, atol=0)
+        np.testing.assert_allclose(kb.Ktheta[k], ks.Ktheta, atol=0)
+    np.testing.assert_allclose(
+        m.generalized_gravity(poses)[1], m.generalized_gravity(poses[1]), atol=1e-15
+    )
+
+
+def test_force_mode_holds_with_holding_forces(plat):
+    m = hd.BondGraphModel(plat)
+    x = m.state(plat.home)
+    dx = m.rhs_force(0.0, x, m.holding_forces(plat.home))
+    assert np.abs(dx[TWIST]).max() < 1e-12 and np.all(dx[CURRENT] == 0)
+
+
+def test_force_mode_power_balance(plat):
+    m = hd.BondGraphModel(plat)
+    x = m.state(
+        hd.Pose.from_angles([0.01, 0.0, 0.41], [0.02, -0.01, 0.03]), [1, -2, 1.5, 0.1, 0, 0]
+    )
+    F = m.holding_forces(plat.home) + np.arange(6.0)
+    f = m.rhs_force(0.0, x, F)
+    h = 1e-6
+    dE = (m.energy(x + h * f).total - m.energy(x - h * f).total) / (2 * h)
+    P = m.power_force(x, F)
+    assert P.resistive == 0.0
+    assert abs(dE - (P.input - P.dissipation)) < 1e-8 * max(abs(P.input), P.dissipation)
+
+
+def test_scenario1_dz_at_1s():
+    """Scenario 1 (all legs 3.662 V) from home, `yildiz2012`: dz(1 s) = 30.1209 mm,
+    integrated with the exact Jacobian."""
+    from scipy.integrate import solve_ivp
+
+    m = hd.BondGraphModel(hd.preset("yildiz2012"))
+    u = np.full(6, 3.662)
+    sol = solve_ivp(
+        lambda t, x: m.rhs(t, x, u),
+        (0.0, 1.0),
+        m.state(m.platform.home),
+        method="Radau",
+        rtol=1e-8,
+        atol=1e-10,
+        jac=lambda t, x: m.jacobian(t, x, u),
+    )
+    assert sol.success
+    assert (sol.y[2, -1] - 0.4) * 1e3 == pytest.approx(30.1209, abs=2e-4)
+
+
+@pytest.mark.parametrize("mod", [params, leg_motion, leg_inertia, mm, model_entries, state])
+def test_doctests(mod):
+    res = doctest.testmod(mod, optionflags=doctest.NORMALIZE_WHITESPACE | doctest.ELLIPSIS)
+    assert res.failed == 0
+
+
+def test_property_forward_inverse_roundtrip_and_gyristor_identity():
+    from hypothesis import given
+    from hypothesis import strategies as st
+
+    m = hd.BondGraphModel(hd.preset("yildiz2012_damped"), I_P=[0.02, 0.015, 0.01], R_L=0.3)
+    f = st.floats(-1.0, 1.0)
+
+    @given(st.tuples(*[f] * 6), st.tuples(*[f] * 6), st.tuples(*[f] * 6))
+    def check(a, b, c):
+        pose = hd.Pose.from_angles(
+            np.array([0.0, 0.0, 0.4]) + 0.04 * np.array(a[:3]), 0.15 * np.array(a[3:])
+        )
+        v = 2.0 * np.array(b)
+        F = m.holding_forces(pose) + 5.0 * np.array(c)
+        acc = m.forward_dynamics(pose, v, F)
+        np.testing.assert_allclose(m.inverse_dynamics(pose, v, acc), F, rtol=1e-9, atol=1e-9)
+        # the platform's gyroscopic block does no work: vᵀ G_full v = vᵀ G_legs v
+        G = m.gyristor(pose, v)
+        G_legs = m.legs.gyristor(m.leg_kinematics(pose, v))
+        assert abs(v @ G @ v - v @ G_legs @ v) < 1e-12
+
+    check()
+
+
+# --------------------------------------------------------------------------- reference values
+@pytest.fixture(scope="module")
+def paper():
+    """The papers' model on the ``yildiz2012`` preset."""
+    return hd.BondGraphModel(hd.preset("yildiz2012"))
+
+
+def test_holding_voltage_home(paper):
+    V = paper.holding_voltages(paper.platform.home)
+    assert V.shape == (6,)
+    np.testing.assert_allclose(V, 3.35704154, rtol=1e-8)
+    # F = 3.693 N, i = 0.3357 A per leg at home (docs/model.md §10)
+    np.testing.assert_allclose(paper.holding_forces(paper.platform.home), 3.693, atol=5e-4)
+
+
+def test_state_matrix_P5(paper):
+    Phi = paper.state_matrix(hd.Pose.identity([0.0, 0.0, 0.45]))
+    lam = np.linalg.eigvals(Phi)
+    assert np.max(np.abs(lam.imag)) < 1e-6 * np.max(np.abs(lam))
+    lam = np.sort(lam.real)
+    mech = lam[6:]
+    elec = lam[:6]
+    np.testing.assert_allclose(mech, [-30.62, -27.40, -27.40, -11.14, -2.28, -2.28], atol=0.006)
+    ref_elec = [-6664.4, -6664.4, -6655.6, -6639.4, -6639.4, -6636.2]
+    np.testing.assert_allclose(elec, ref_elec, rtol=0.01)
+    np.testing.assert_allclose(elec, ref_elec, atol=0.06)
+    assert np.all(elec > -6664 * 1.01) and np.all(elec < -6636 * 0.99)
+
+
+def test_open_loop_saddle_at_home(paper):
+    home = paper.platform.home
+    A, B = paper.linearize(paper.state(home), paper.holding_voltages(home))
+    assert A.shape == (18, 18) and B.shape == (18, 6)
+    lam = np.linalg.eigvals(A)
+    unstable = np.sort(lam.real[lam.real > 0])[::-1]
+    assert len(unstable) == 4
+    np.testing.assert_allclose(unstable[:3], [4.4, 4.4, 2.8], atol=0.05)
+    assert abs(unstable[3] - 0.12) < 0.01
+
+
+def test_geometric_stiffness_is_the_hessian_of_the_potential(paper):
+    """A dynamics-free check: at home under constant (holding) leg forces, the
+    Hessian of U = V_grav − Σ F_i L_i in (δφ, δt) has eigenvalues −52 (×2, lateral),
+    −7.8 (heave), −0.72 (yaw), +0.11 (×2, tilt); and the linearisation's pose block is
+    −Ĩ⁻¹ times that Hessian."""
+    from hexadyn.rotations import exp_so3
+
+    home = paper.platform.home
+    F = paper.holding_forces(home)
+
+    def U(z):
+        pose = hd.Pose.from_matrix(home.position + z[3:], exp_so3(z[:3]) @ home.rotation)
+        x = paper.state(pose, currents=np.zeros(6))
+        return paper.energy(x).potential - F @ paper.platform.actuator_coordinates(pose)
+
+    h = 1e-4
+    E = np.eye(6) * h
+    H = np.array(
+        [
+            [
+                (U(E[i] + E[j]) - U(E[i] - E[j]) - U(E[j] - E[i]) + U(-E[i] - E[j])) / (4 * h * h)
+                for j in range(6)
+            ]
+            for i in range(6)
+        ]
+    )
+    lam = np.linalg.eigvalsh(H)
+    np.testing.assert_allclose(lam, [-52.0, -52.0, -7.8, -0.72, 0.11, 0.11], rtol=0.02)
+    A, _ = paper.linearize(paper.state(home), paper.holding_voltages(home))
+    K = -paper.virtual_inertia(home) @ A[6:12, 0:6][:, [3, 4, 5, 0, 1, 2]]
+    np.testing.assert_allclose(K, H, rtol=0, atol=1e-6 * np.abs(H).max())

@@ -1,4 +1,5 @@
-"""Bond-graph bookkeeping: T_I, Ṫ_I, I, Ĩ and the gyristor (spec yildiz-model.md §4.1)."""
+"""Bond-graph bookkeeping (hexadyn.dynamics.leg_motion): T_I, Ṫ_I, I and the gyristor, and the
+kernels' Ĩ and G·v against the 30-entry products ([Y12] eqs. 13–21, docs/model.md §4)."""
 
 import numpy as np
 import pytest
@@ -6,6 +7,12 @@ import pytest
 import hexadyn as hd
 from hexadyn.dynamics import leg_motion as bg
 from hexadyn.rotations import exp_so3
+from reference.numpy_model import (
+    gyristor_product,
+    platform_virtual_inertia,
+    quaternion_rate,
+    virtual_inertia_product,
+)
 
 
 @pytest.fixture(scope="module")
@@ -50,7 +57,7 @@ def test_virtual_inertia_spd_1000_poses(model):
     assert np.all(lam[:, 0] > 0.0)
     # the platform alone bounds Ĩ from below: Ĩ − blockdiag(I_P,world, m_p E) is PSD
     p = model.params
-    base = bg.platform_virtual_inertia(poses.rotation, p.I_P, p.m_p)
+    base = platform_virtual_inertia(poses.rotation, p.I_P, p.m_p)
     assert np.all(np.linalg.eigvalsh(M - base)[:, 0] > -1e-14)
     # the same values one pose at a time
     for k in (0, 17, 999):
@@ -91,20 +98,26 @@ def test_blockwise_equals_30x30_products(model):
         Td = model.inertial_velocity_matrix_rate(pose, v)
         Ibig = model.inertia_matrix(pose)
         assert Ibig.shape == (30, 30)
-        M = bg.virtual_inertia_product(T, Ibig)
-        G = bg.gyristor_product(T, Ibig, Td, v[:3])
+        M = virtual_inertia_product(T, Ibig)
+        G = gyristor_product(T, Ibig, Td, v[:3])
         np.testing.assert_allclose(model.virtual_inertia(pose), M, rtol=0, atol=1e-15)
         Gm = model.gyristor(pose, v)
         np.testing.assert_allclose(Gm, G, rtol=0, atol=1e-14 * np.abs(G).max())
-        # the cheap bias G v used by rhs
+        # the kernels' G v (Q_free = Q_grav + Q_fric − G v) is this gyristor times v
         kin = model.leg_kinematics(pose, v)
         p = model.params
-        bias = bg.platform_bias(kin.R, p.I_P, kin.omega) + model.legs.bias(kin)
-        np.testing.assert_allclose(bias, Gm @ v, rtol=0, atol=1e-14 * np.abs(Gm @ v).max())
+        Q_fric = -p.R_L * kin.KL.T @ kin.Ldot - p.R_theta * np.einsum(
+            "kai,ka->i", kin.Ktheta, kin.thetadot
+        )
+        _, Q_free, _, _ = model._terms(pose, v)
+        Q_grav = model.generalized_gravity(pose)
+        bias = Q_grav + Q_fric - Q_free
+        scale = max(np.abs(Q_grav).max(), np.abs(Q_free).max(), np.abs(Gm @ v).max())
+        np.testing.assert_allclose(bias, Gm @ v, rtol=0, atol=1e-14 * scale)
 
 
 def test_inertia_rate_equals_G_plus_GT(model):
-    """dĨ/dt (central FD along the motion) = G_full + G_fullᵀ (errata)."""
+    """dĨ/dt (central FD along the motion) = G_full + G_fullᵀ (docs/model.md §4)."""
     h = 1e-5
     for pose, v in cases(model, 20, 5):
         fd = (
@@ -127,8 +140,8 @@ def test_quaternion_rate_matches_rotation_rate():
         R = bg.rotation_from_quaternion(q)
         h = 1e-6
         Rd = (
-            bg.rotation_from_quaternion(q + h * bg.quaternion_rate(q, w))
-            - bg.rotation_from_quaternion(q - h * bg.quaternion_rate(q, w))
+            bg.rotation_from_quaternion(q + h * quaternion_rate(q, w))
+            - bg.rotation_from_quaternion(q - h * quaternion_rate(q, w))
         ) / (2 * h)
         np.testing.assert_allclose(Rd, bg.skew(w) @ R, atol=1e-9)
         np.testing.assert_allclose(

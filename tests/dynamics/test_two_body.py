@@ -1,5 +1,6 @@
-"""Two-body legs (issue 8, spec two-body-leg.md): interface invariants, an independent Kane
-reference, energy, the zero-mass limit, presets/files and bad input."""
+"""Two-body legs (docs/two-body-leg.md): the leg terms' invariants, the kernels against an
+independent per-body Kane reference, energy, the zero-mass limit, presets/files, the TOML key
+list and bad input."""
 
 from __future__ import annotations
 
@@ -10,10 +11,14 @@ from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
 import hexadyn as hd
+from hexadyn import parameters as keys
 from hexadyn.dynamics import leg_motion as bg
+from hexadyn.dynamics import model_batch_kernels as KB
 from hexadyn.dynamics.model import N_STATE, QUAT, TWIST
 from hexadyn.dynamics.two_body import TwoBodyLegs, default_ujoint_axes
 from hexadyn.geometry.platform import platform_from_dict
+from reference.numpy_model import platform_bias, platform_virtual_inertia
+from reference.two_body_numpy import TwoBodyNumpy
 
 H = 1e-30  # complex step
 G = 9.81
@@ -83,11 +88,39 @@ def models(plat):
     }
 
 
+def kernel_terms(model, pos, R, v=None):
+    """(Ĩ, Q_free) from the model kernel at a (possibly complex) pose and twist."""
+    dt = np.result_type(pos, R, np.float64 if v is None else v)
+    T = np.asarray(pos, dtype=dt)[None]
+    Rs = np.asarray(R, dtype=dt)[None]
+    V = np.zeros((1, 6), dtype=dt) if v is None else np.asarray(v, dtype=dt)[None]
+    M, Q = np.empty((1, 6, 6), dtype=dt), np.empty((1, 6), dtype=dt)
+    KL, Ld = np.empty((1, 6, 6), dtype=dt), np.empty((1, 6), dtype=dt)
+    st = np.zeros(1, dtype=np.int64)
+    KB.terms_batch(T, Rs, V, model.kernel_data, M, Q, KL, Ld, st)
+    assert st[0] == 0
+    return M[0], Q[0]
+
+
+def kernel_leg_terms(model, pose, v):
+    """The legs' Ĩ_legs and h_legs = G_legs v − Q_grav,legs from the kernel (no friction)."""
+    m = model.with_params(R_L=0.0, R_theta=0.0)
+    p = m.params
+    M, Q = kernel_terms(m, pose.position, pose.rotation, v)
+    M_legs = M - platform_virtual_inertia(pose.rotation, p.I_P, p.m_p)
+    h = -Q - platform_bias(pose.rotation, p.I_P, v[:3])
+    h[5] -= p.m_p * p.g
+    return M_legs, h
+
+
 # ---------------------------------------------------------------------- interface invariants
 @pytest.mark.parametrize("which", ["rig", "per_leg", "tilted_axes", "no_spin"])
 def test_interface_invariants(plat, which):
+    """The reference leg terms: Ĩ_legs PSD, G v = bias, dĨ/dt = G + Gᵀ with the product's
+    gyristor matrix, gravity = −∇V, T = ½ vᵀĨv; and the kernel equals them."""
     model = models(plat)[which]
-    legs = model.legs
+    gyr = model.legs.gyristor
+    legs = TwoBodyNumpy(model.legs)
     rng = np.random.default_rng(11)
     b, p = model._b, model._p
     for _ in range(5):
@@ -95,8 +128,12 @@ def test_interface_invariants(plat, which):
         v = rng.normal(0, 1.0, 6)
         kin = model.leg_kinematics(pose, v)
         M = legs.virtual_inertia(kin)
-        Gm = legs.gyristor(kin)
+        Gm = gyr(kin)
         bias = legs.bias(kin)
+        Mk, hk = kernel_leg_terms(model, pose, v)
+        assert np.abs(Mk - M).max() <= 1e-13 * np.abs(M).max()
+        hr = bias - legs.gravity(kin, model.params.g)
+        assert np.abs(hk - hr).max() <= 1e-13 * np.abs(hr).max()
         # symmetric positive semi-definite
         assert np.abs(M - M.T).max() <= 1e-16 * np.abs(M).max() + 1e-18
         assert np.linalg.eigvalsh(M).min() >= -1e-15
@@ -127,7 +164,6 @@ def test_batched_kinematics_match_single(plat):
     batch = hd.Pose.stack(poses)
     Mb = model.virtual_inertia(batch)
     for k, ps in enumerate(poses):
-        # the batch runs the numpy formulas, a single state the compiled kernel (if numba)
         assert np.abs(Mb[k] - model.virtual_inertia(ps)).max() <= 1e-14 * np.abs(Mb[k]).max()
     Qb = model.generalized_gravity(batch)
     for k, ps in enumerate(poses):
@@ -136,7 +172,7 @@ def test_batched_kinematics_match_single(plat):
 
 # ---------------------------------------------------------------------- independent Kane form
 def _leg_velocities(nu, q, u, L, e1, dc, dp, spin):
-    """Spec "Per-leg kinematics" and "Body COM velocities" for one leg at twist nu."""
+    """docs/two-body-leg.md "Per-leg kinematics" and "Body COM velocities", one leg at nu."""
     ad = nu[3:] + np.cross(nu[:3], q)
     Ld = u @ ad
     ud = (ad - Ld * u) / L
@@ -148,11 +184,11 @@ def _leg_velocities(nu, q, u, L, e1, dc, dp, spin):
 
 
 def kane_reference(legs: TwoBodyLegs, kin, g: float):
-    """M_legs and h_legs (incl. gravity) from the spec's per-body formulas, body by body.
+    """M_legs and h_legs (incl. gravity) from the per-body formulas, body by body.
 
-    Written from two-body-leg.md directly (partial velocities by evaluating the velocity
-    formulas at unit twists; bias accelerations from the spec's second derivatives),
-    sharing nothing with the implementation but the leg kinematics.
+    Written from docs/two-body-leg.md directly (partial velocities by evaluating the velocity
+    formulas at unit twists; bias accelerations from its second derivatives), sharing
+    nothing with the implementation but the leg kinematics.
     """
     par = legs.parameters()
     e1s = legs.ujoint_axis
@@ -175,7 +211,7 @@ def kane_reference(legs: TwoBodyLegs, kin, g: float):
         W = np.array([c[5] for c in cols]).T
         ad, Ld, ud, wp, sig, wL, vc, vp = _leg_velocities(nu, *args)
         w = nu[:3]
-        # bias accelerations (ν̇ = 0), spec "Second derivatives"
+        # bias accelerations (ν̇ = 0), "Second derivatives"
         add = np.cross(w, np.cross(w, q))
         Ldd = u @ add + L * (ud @ ud)
         udd = (add - Ldd * u - 2 * Ld * ud) / L
@@ -206,16 +242,20 @@ def kane_reference(legs: TwoBodyLegs, kin, g: float):
 def test_against_kane_reference(plat, which):
     model = models(plat)[which]
     legs = model.legs
+    ref = TwoBodyNumpy(legs)
     rng = np.random.default_rng(21)
     for _ in range(5):
         pose = random_pose(plat, rng)
         v = rng.normal(0, 1.5, 6)
         kin = model.leg_kinematics(pose, v)
         Mr, hr = kane_reference(legs, kin, G)
-        M = legs.virtual_inertia(kin)
-        hm = legs.bias(kin) - legs.gravity(kin, G)
-        assert np.abs(M - Mr).max() <= 1e-14 * np.abs(Mr).max()
+        M, hm = kernel_leg_terms(model, pose, v)
+        assert np.abs(M - Mr).max() <= 1e-13 * np.abs(Mr).max()
         assert np.abs(hm - hr).max() <= 1e-13 * np.abs(hr).max()
+        # the numpy reference too
+        assert np.abs(ref.virtual_inertia(kin) - Mr).max() <= 1e-14 * np.abs(Mr).max()
+        hn = ref.bias(kin) - ref.gravity(kin, G)
+        assert np.abs(hn - hr).max() <= 1e-13 * np.abs(hr).max()
 
 
 def test_spin_off_equals_spin_without_axial_inertia(plat):
@@ -232,12 +272,12 @@ def test_spin_off_equals_spin_without_axial_inertia(plat):
 
 # ---------------------------------------------------------------------- energy
 def _energy_cs(model, pose, v, h):
-    """T + V along the motion at complex time h (complex-safe pieces of the model)."""
+    """(Ĩ from the kernel, V from the reference) along the motion at complex time h."""
     pos, R = moved(pose, v, h)
     kin = bg.leg_kinematics(model._b, model._p, pos, R)
     p = model.params
-    V = p.m_p * p.g * pos[2] + model.legs.potential_energy(kin, p.g)
-    return kin, V
+    V = p.m_p * p.g * pos[2] + TwoBodyNumpy(model.legs).potential_energy(kin, p.g)
+    return kernel_terms(model, pos, R)[0], V
 
 
 @pytest.mark.parametrize("which", ["rig", "per_leg", "tilted_axes", "no_spin"])
@@ -250,8 +290,8 @@ def test_power_balance_at_random_states(plat, which):
         pose, v, F = random_pose(plat, rng), rng.normal(0, 1.0, 6), rng.normal(0, 5, 6)
         vd = model.forward_dynamics(pose, v, F)
         M = model.virtual_inertia(pose)
-        kin_c, Vc = _energy_cs(model, pose, v, 1j * H)
-        Mdot = model._mass(kin_c).imag / H
+        M_c, Vc = _energy_cs(model, pose, v, 1j * H)
+        Mdot = M_c.imag / H
         dT = v @ M @ vd + 0.5 * v @ Mdot @ v
         dV = Vc.imag / H
         PF = F @ model.leg_kinematics(pose, v).Ldot
@@ -303,7 +343,7 @@ def test_zero_masses_equal_papers_massless_legs(plat):
         u = rng.normal(3, 1, 6)
         d_p, d_t = paper0.rhs(0, x, u), two0.rhs(0, x, u)
         assert np.abs(d_t - d_p).max() <= 1e-12 * np.abs(d_p).max()
-    # and the massless legs leave the rigid-platform Newton–Euler equations (spec)
+    # and the massless legs leave the rigid-platform Newton–Euler equations
     p = base.params
     pose, v, F = random_pose(plat, rng), rng.normal(0, 1, 6), rng.normal(0, 5, 6)
     m0 = two0.with_params(R_L=0.0, R_theta=0.0)
@@ -318,7 +358,7 @@ def test_zero_masses_equal_papers_massless_legs(plat):
 
 # ---------------------------------------------------------------------- whole model with it
 def test_jacobian_complex_step_matches_fd(plat):
-    """The complex-step linearisation runs through the two-body legs (complex-analytic)."""
+    """The kernel's complex-step Jacobian with two-body legs against finite differences."""
     model = hd.BondGraphModel(hd.preset("yildiz2012_twobody"))
     rng = np.random.default_rng(1)
     x = model.state(random_pose(plat, rng), rng.normal(0, 0.5, 6))
@@ -457,9 +497,8 @@ def test_bad_shapes_and_values():
 
 def test_unbound_and_homeless(plat):
     legs = TwoBodyLegs(**RIG)
-    kin = hd.BondGraphModel(plat).leg_kinematics(plat.home)
     with pytest.raises(hd.ParameterError, match="not bound to a platform"):
-        legs.virtual_inertia(kin)
+        legs.leg_table()
     homeless = hd.Platform.from_points(plat.base_points, plat.platform_points)
     with pytest.raises(hd.ParameterError, match="has none: give ujoint_axis"):
         legs.bind(homeless)
@@ -514,13 +553,24 @@ def test_property_kane_and_power(seed, spin, tilt, twist):
     F = rng.normal(0, 5, 6)
     kin = model.leg_kinematics(pose, v)
     Mr, hr = kane_reference(model.legs, kin, G)
-    M = model.legs.virtual_inertia(kin)
-    hm = model.legs.bias(kin) - model.legs.gravity(kin, G)
+    M, hm = kernel_leg_terms(model, pose, v)
     assert np.abs(M - Mr).max() <= 1e-12 * np.abs(Mr).max()
     assert np.abs(hm - hr).max() <= 1e-12 * np.abs(hr).max()
     vd = model.forward_dynamics(pose, v, F)
-    kin_c, Vc = _energy_cs(model, pose, v, 1j * H)
-    dT = v @ model.virtual_inertia(pose) @ vd + 0.5 * v @ (model._mass(kin_c).imag / H) @ v
+    M_c, Vc = _energy_cs(model, pose, v, 1j * H)
+    dT = v @ model.virtual_inertia(pose) @ vd + 0.5 * v @ (M_c.imag / H) @ v
     PF = F @ kin.Ldot
     dV = Vc.imag / H
     assert abs(dT + dV - PF) <= 1e-11 * max(abs(dT), abs(dV), abs(PF))
+
+
+# ---------------------------------------------------------------------- the TOML key list
+def test_from_table_accepts_exactly_the_toml_keys():
+    """The [two_body_legs] TOML keys and TwoBodyLegs share one key list."""
+    table = dict.fromkeys(keys.PARAMETER_NAMES, 0.1)
+    legs = hd.TwoBodyLegs.from_table({**table, "cyl_length": 0.3, "pis_length": 0.25})
+    assert isinstance(legs, hd.TwoBodyLegs)
+    with pytest.raises(hd.ParameterError, match=r"unknown \[two_body_legs\] key\(s\) \['nope'\]"):
+        hd.TwoBodyLegs.from_table({**table, "nope": 1.0})
+    with pytest.raises(hd.ParameterError, match="missing"):
+        hd.TwoBodyLegs.from_table({"cyl_mass": 0.1})
