@@ -49,16 +49,9 @@ from hexadyn.geometry.presets import preset, presets
 from hexadyn.kinematics.ik import LegState
 from hexadyn.legs import PSSLegs, UPSLegs
 from hexadyn.pose import Pose
-from hexadyn.simulation.driver import (
-    Constant,
-    Piecewise,
-    Ramp,
-    SimulationResult,
-    Step,
-    StopEvent,
-    TimeSeries,
-    simulate,
-)
+from hexadyn.simulation.driver import simulate
+from hexadyn.simulation.inputs import Constant, Piecewise, Ramp, Step, TimeSeries
+from hexadyn.simulation.result import SimulationResult, StopEvent
 from hexadyn.simulation.scenarios import Scenario, run_scenario, scenario
 
 __version__ = "0.1.0"

@@ -41,33 +41,14 @@ from hexadyn.simulation import arguments as check
 from hexadyn.simulation.arguments import MAX_OUTPUT_SAMPLES, MIN_RTOL
 from hexadyn.simulation.compiled_path import run_compiled
 from hexadyn.simulation.events import Events
-from hexadyn.simulation.inputs import (  # the schedules: re-exported for hexadyn's namespace
-    Constant,
-    Piecewise,
-    Ramp,
-    Step,
-    TimeSeries,
-    linear_piece,
-)
+from hexadyn.simulation.inputs import linear_piece
 from hexadyn.simulation.model_problem import has_kernels, run_data
 from hexadyn.simulation.result import SimulationResult, StopEvent
 from hexadyn.simulation.run_record import Recorder, RunFailure
 from hexadyn.simulation.signals import build_result
 from hexadyn.simulation.stepwise import SOLVERS, AugmentedProblem, run_rk4, run_scipy
 
-__all__ = [
-    "MAX_OUTPUT_SAMPLES",
-    "METHODS",
-    "MIN_RTOL",
-    "Constant",
-    "Piecewise",
-    "Ramp",
-    "SimulationResult",
-    "Step",
-    "StopEvent",
-    "TimeSeries",
-    "simulate",
-]
+__all__ = ["MAX_OUTPUT_SAMPLES", "METHODS", "MIN_RTOL", "simulate"]
 
 #: the adaptive methods by name: the compiled Radau IIA and scipy's solvers
 METHODS = ("compiled", *SOLVERS)
