@@ -138,22 +138,40 @@ def test_plain_callable_runs_in_the_python_loop(model, ref_circle):
     assert track(model, ref_circle, "ctc", duration=0.02).info["loop"] == "continuous"
 
 
-def test_runs_compiled_needs_a_named_controller_on_papers_legs(model, ref_circle):
+class _Wrapped:
+    """A plant the loop kernels do not know (no kernel data): rhs, state and params only."""
+
+    def __init__(self, model):
+        self.model, self.params = model, model.params
+
+    def rhs(self, t, x, u):
+        return self.model.rhs(t, x, u)
+
+    def state(self, *args):
+        return self.model.state(*args)
+
+
+def test_runs_compiled_needs_a_named_controller_and_kernel_models(model, ref_circle):
     ctl = ComputedTorque(model, ref_circle)
     assert runs_compiled(ctl, model)
     assert not runs_compiled(lambda t, x: ctl(t, x), model)
-
-    class MyLegs(hd.PaperLegs):  # a leg model without loop kernels
-        pass
-
-    lg = model.legs
-    other = model.with_legs(MyLegs(lg.m_u, lg.I_b, lg.m_g, lg.c_g))
+    other = _Wrapped(model)
     assert not runs_compiled(ctl, other)
     with pytest.raises(ParameterError, match="covers ComputedTorque, JointPD and LQR"):
-        sampled_run(ctl, other, other.state(model.platform.home), 0.01, RATE,
+        sampled_run(ctl, other, model.state(model.platform.home), 0.01, RATE,
                     v_limit=None, substeps=4, stroke=None)  # fmt: skip
-    r = track(model, ref_circle, "ctc", plant=other, duration=0.01, rate=RATE)
+    kw = dict(duration=0.02, rate=RATE)
+    r = track(model, ref_circle, "ctc", plant=other, **kw)
     assert r.info["loop"] == "python"
+    _assert_same(r, track(model, ref_circle, "ctc", **kw))
+
+
+def test_two_body_legs_run_compiled():
+    m2 = hd.BondGraphModel(hd.preset("yildiz2012_twobody"))
+    traj = default_circle(m2)
+    fast = track(m2, traj, "ctc", duration=0.2, rate=RATE)
+    assert fast.info["loop"] == "compiled"
+    _assert_same(fast, _reference_run(m2, traj, "ctc", duration=0.2))
 
 
 @pytest.mark.parametrize("bad", ["nan_current", "zero_quaternion"])

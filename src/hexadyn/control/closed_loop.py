@@ -2,17 +2,17 @@
 
 A sampled run (``rate`` given) of :class:`~hexadyn.control.controllers.ComputedTorque`,
 :class:`~hexadyn.control.controllers.JointPD` or :class:`~hexadyn.control.controllers.LQR`
-on the papers' model (legs :class:`~hexadyn.dynamics.leg_inertia.PaperLegs`) is one compiled
-call, :func:`sampled_run` (:func:`hexadyn.control.closed_loop_kernels.sampled_loop`): the
+on a :class:`~hexadyn.dynamics.model.BondGraphModel` (papers' or two-body legs) is one
+compiled call, :func:`sampled_run` (:func:`hexadyn.control.closed_loop_kernels.sampled_loop`): the
 reference is sampled on the control grid once, before the loop; at each sample the optional
 leg-length noise (drawn before the loop from the seeded generator) is applied, the controller
 computes the voltages, they are clipped at ±v_limit and held while the plant is advanced by
 RK4 sub-steps short enough for the −Ra/La electrical pole; the run stops where a leg leaves
 its stroke.
 
-Plain callables ``V = f(t, x)``, and leg models the compiled loop does not cover, run the
-same zero-order hold in Python (:func:`hexadyn.control.tracking.simulate_closed_loop`, about
-250× slower); continuous runs (no ``rate``) integrate the controller with ``solve_ivp``.
+Plain callables ``V = f(t, x)``, and plants that are not BondGraphModels, run the same
+zero-order hold in Python (:func:`hexadyn.control.tracking.simulate_closed_loop`, about
+60× slower); continuous runs (no ``rate``) integrate the controller with ``solve_ivp``.
 """
 
 from __future__ import annotations
@@ -41,15 +41,14 @@ from hexadyn.control.trajectories import (
     check_workspace,
     circle,
 )
-from hexadyn.dynamics.compiled import _params_vector
-from hexadyn.dynamics.leg_inertia import PaperLegs
 from hexadyn.dynamics.model import POS, QUAT, BondGraphModel
-from hexadyn.dynamics.model_kernels import (
+from hexadyn.dynamics.model_kernels import SINGULAR_HADAMARD
+from hexadyn.dynamics.params import (
     BAD_INPUT,
     BAD_STATE,
     NOT_PD,
-    SINGULAR_HADAMARD,
     SINGULAR_KL,
+    SPIN,
     ZERO_LEG,
     ZERO_QUAT,
 )
@@ -78,8 +77,8 @@ def default_circle(model: Any, radius: float = 0.02, frequency: float = 0.5) -> 
 # --------------------------------------------------------------------------- compiled loop
 def has_loop_kernels(model: Any) -> bool:
     """True if the compiled loop covers ``model`` as controller model or plant: a
-    BondGraphModel with the papers' legs."""
-    return isinstance(model, BondGraphModel) and type(model.legs) is PaperLegs
+    :class:`~hexadyn.dynamics.model.BondGraphModel` (papers' or two-body legs)."""
+    return isinstance(model, BondGraphModel)
 
 
 def runs_compiled(controller: Any, plant: Any) -> bool:
@@ -89,21 +88,6 @@ def runs_compiled(controller: Any, plant: Any) -> bool:
         type(controller) in _KINDS
         and has_loop_kernels(controller.model)
         and has_loop_kernels(plant)
-    )
-
-
-def _kernel_data(model: Any) -> NDArray[np.float64]:
-    """The packed [base points (18), platform points (18), parameters (20)] of the model's
-    kernels."""
-    plat = model.platform
-    return np.ascontiguousarray(
-        np.concatenate(
-            [
-                np.asarray(plat.base_points, dtype=float).ravel(),
-                np.asarray(plat.platform_points, dtype=float).ravel(),
-                _params_vector(model),
-            ]
-        )
     )
 
 
@@ -171,8 +155,8 @@ def sampled_run(
     """
     if not runs_compiled(controller, plant):
         raise ParameterError(
-            "the compiled closed loop covers ComputedTorque, JointPD and LQR on the papers' "
-            f"model (PaperLegs); got {type(controller).__name__} on {type(plant).__name__}"
+            "the compiled closed loop covers ComputedTorque, JointPD and LQR on a "
+            f"BondGraphModel; got {type(controller).__name__} on {type(plant).__name__}"
         )
     kind = _KINDS[type(controller)]
     cmodel = controller.model
@@ -204,7 +188,7 @@ def sampled_run(
     X, U, UR = np.empty((n, 19)), np.empty((n, 6)), np.empty((n, 6))
     info = np.zeros(4)
     status = kc.sampled_loop(
-        kind, x0, TR, RR, VR, AR, kp, kd, gain_i, K, _kernel_data(cmodel), _kernel_data(plant),
+        kind, x0, TR, RR, VR, AR, kp, kd, gain_i, K, cmodel.kernel_data, plant.kernel_data,
         Ts, nsteps, int(substeps), -1.0 if v_limit is None else float(v_limit), st_arr,
         has_stroke, nz, has_noise, X, U, UR, info,
     )  # fmt: skip
@@ -234,6 +218,8 @@ def sampled_run(
 
 
 def _describe(status: int, info: float) -> str:
+    """The cause of a kernel status of :mod:`hexadyn.dynamics.params` (``info``: the bad
+    index or the Hadamard ratio of K^L)."""
     if status == BAD_STATE:
         return f"state x[{int(info)}] is not finite"
     if status == BAD_INPUT:
@@ -249,6 +235,8 @@ def _describe(status: int, info: float) -> str:
         return "the virtual inertia Ĩ is not positive definite"
     if status == ZERO_LEG:
         return "a leg has zero length"
+    if status == SPIN:
+        return "a two-body leg's spin is singular (its axis along the first joint axis e₁)"
     return f"compiled kernel status {status}"  # pragma: no cover
 
 
@@ -310,8 +298,8 @@ def track(
         workspace is rejected with the first infeasible time and leg.
     controller : "pd" | "ctc" | "lqr" | controller instance | callable V = f(t, x)
         The named controllers and ComputedTorque / JointPD / LQR instances run sampled
-        loops compiled (1 kHz, 4 s of the circle: ≈ 60× real time); any other callable runs
-        in a Python loop, one call per sample (≈ 0.2× real time).
+        loops compiled (1 kHz, 4 s of the circle: ≈ 45× real time); any other callable runs
+        in a Python loop, one call per sample (≈ 0.7× real time, 60× slower).
     duration : float, s
         Default: the trajectory's own duration, else 2 s.
     x0 : (19,), optional

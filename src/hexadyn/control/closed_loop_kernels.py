@@ -13,9 +13,9 @@ run them:
 * motor inversion V = Ra i_d + Kt L̇ + k_i (i_d − i), i_d = F/Kt (:func:`_motor_voltages`;
   the motor equation of docs/model.md with La di_d/dt neglected).
 
-Inverse dynamics of the papers' model ([Y12] eq. (17), docs/model.md: K^Lᵀ F = Ĩ a + G v −
-Q_fric − Q_grav) reuses the forward-dynamics kernel: with F = 0,
-:func:`hexadyn.dynamics.model_kernels._accel` returns a₀ = Ĩ⁻¹ b₀ and leaves the Cholesky
+Inverse dynamics of the model ([Y12] eq. (17), docs/model.md: K^Lᵀ F = Ĩ a − Q_free, both
+leg models) reuses the forward-dynamics kernel: with F = 0,
+:func:`hexadyn.dynamics.model_kernels._accel` returns a₀ = Ĩ⁻¹ Q_free and leaves the Cholesky
 factor C (Ĩ = C Cᵀ) in the lower triangle of its scratch matrix, so K^Lᵀ F = C Cᵀ (a − a₀),
 and F comes from an LU solve (partial pivoting) with K^Lᵀ.
 
@@ -36,23 +36,22 @@ Controller kinds: :data:`CTC` 0, :data:`PD` 1, :data:`LQR` 2. Run status (return
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from hexadyn._jit import ijit as _ijit
 from hexadyn._jit import jit as _jit
 from hexadyn.dynamics.model_kernels import (
-    OK,
     SINGULAR_HADAMARD,
-    SINGULAR_KL,
     _accel,
     _check_inputs,
     _hadamard,
     _rhs_core,
     _rot_from_quat,
+    _unpack,
 )
+from hexadyn.dynamics.params import KT, OK, RA, SINGULAR_KL
 from hexadyn.kinematics.fk_kernels import FK_OK, ups_newton_fk
+from hexadyn.kinematics.ik_kernels import UPS, jacobian_kernel, legs_kernel
 from hexadyn.linalg_kernels import lu_solve6
 from hexadyn.rotations import matrix_from_angles_xyz_kernel, rotvec_from_matrix_kernel
 
@@ -127,39 +126,33 @@ def _lqr_voltages(t, R, v, cur, tr, Rr, vr, uff, iff, K, u):
 
 @_ijit
 def _legs(t, R, v, b, p, L, Ld):
-    """Leg lengths L (6,) and rates L̇ = K^L v (6,) at pose (t, R) and twist v."""
+    """Leg lengths L (6,) and rates L̇ = K^L v (6,) at pose (t, R) and twist v
+    (:func:`hexadyn.kinematics.ik_kernels.legs_kernel`, :func:`~hexadyn.kinematics.ik_kernels.
+    jacobian_kernel`)."""
+    q = np.empty((6, 3))
+    P = np.empty((6, 3))
+    unit = np.empty((6, 3))
+    grad = np.empty((6, 3))
+    ok = np.empty(6, dtype=np.bool_)
+    KL = np.empty((6, 6))
+    legs_kernel(UPS, b, p, unit, L, t, R, q, P, L, unit, grad, ok)  # (e, c: unused for UPS)
+    jacobian_kernel(q, grad, KL)
     for i in range(6):
-        qx = R[0, 0] * p[i, 0] + R[0, 1] * p[i, 1] + R[0, 2] * p[i, 2]
-        qy = R[1, 0] * p[i, 0] + R[1, 1] * p[i, 1] + R[1, 2] * p[i, 2]
-        qz = R[2, 0] * p[i, 0] + R[2, 1] * p[i, 1] + R[2, 2] * p[i, 2]
-        Sx = qx + t[0] - b[i, 0]
-        Sy = qy + t[1] - b[i, 1]
-        Sz = qz + t[2] - b[i, 2]
-        li = math.sqrt(Sx * Sx + Sy * Sy + Sz * Sz)
-        L[i] = li
-        if li == 0.0:
-            Ld[i] = 0.0
-            continue
-        sx, sy, sz = Sx / li, Sy / li, Sz / li
-        Ld[i] = (
-            (qy * sz - qz * sy) * v[0]
-            + (qz * sx - qx * sz) * v[1]
-            + (qx * sy - qy * sx) * v[2]
-            + sx * v[3]
-            + sy * v[4]
-            + sz * v[5]
-        )
+        s = 0.0
+        for k in range(6):
+            s += KL[i, k] * v[k]
+        Ld[i] = s
 
 
 @_ijit
-def _inverse_dynamics(t, R, v, a, b, p, prm, F, ws):
-    """Motor forces F (6,) that give v̇ = a at (t, R, v): K^Lᵀ F = Ĩ a − b₀ (module doc).
+def _inverse_dynamics(t, R, v, a, b, p, prm, F, Ld, ws):
+    """Motor forces F (6,) that give v̇ = a at (t, R, v): K^Lᵀ F = Ĩ (a − a₀) (module doc); the
+    leg rates L̇ (6,) into Ld.
 
-    Returns a status of :mod:`hexadyn.dynamics.model_kernels`; ws[0] the Hadamard ratio of K^L.
+    Returns a status of :mod:`hexadyn.dynamics.params`; ws[0] the Hadamard ratio of K^L.
     """
     zero = np.zeros(6)
     acc0 = np.empty(6)
-    Ld = np.empty(6)
     KL = np.empty((6, 6))
     M = np.empty((6, 6))
     r = np.empty(6)
@@ -204,15 +197,13 @@ def _control(kind, t, R, v, cur, tr, Rr, vr, ar, kp, kd, kc, K, b, p, prm, u, ws
     kp, kd (6,) outer-loop gains (CTC 1/s², 1/s; PD N/m, N·s/m); kc current gain, V/A;
     K (6, 18) LQR gain. Returns a kernel status (ws[0] its info).
     """
-    Kt, Ra = prm[9], prm[8]
+    Kt, Ra = prm[KT], prm[RA]
     F = np.empty(6)
-    L = np.empty(6)
     Ld = np.empty(6)
     if kind == LQR:  # feed-forward from the inverse dynamics along the reference
-        st = _inverse_dynamics(tr, Rr, vr, ar, b, p, prm, F, ws)
+        st = _inverse_dynamics(tr, Rr, vr, ar, b, p, prm, F, Ld, ws)
         if st != OK:
             return st
-        _legs(tr, Rr, vr, b, p, L, Ld)
         uff = np.empty(6)
         iff = np.empty(6)
         _motor_voltages(F, Ld, cur, Ra, Kt, 0.0, uff)
@@ -220,23 +211,24 @@ def _control(kind, t, R, v, cur, tr, Rr, vr, ar, kp, kd, kc, K, b, p, prm, u, ws
             iff[k] = F[k] / Kt
         _lqr_voltages(t, R, v, cur, tr, Rr, vr, uff, iff, K, u)
         return OK
-    _legs(t, R, v, b, p, L, Ld)
     if kind == CTC:
         e = np.empty(6)
         a = np.empty(6)
         _pose_error(tr, Rr, t, R, e)
         _ctc_accel(e, v, vr, ar, kp, kd, a)
-        st = _inverse_dynamics(t, R, v, a, b, p, prm, F, ws)
+        st = _inverse_dynamics(t, R, v, a, b, p, prm, F, Ld, ws)
         if st != OK:
             return st
     else:  # PD with gravity compensation
         zero = np.zeros(6)
         hold = np.empty(6)
-        st = _inverse_dynamics(t, R, zero, zero, b, p, prm, hold, ws)
+        st = _inverse_dynamics(t, R, zero, zero, b, p, prm, hold, Ld, ws)
         if st != OK:
             return st
+        L = np.empty(6)
         Lr = np.empty(6)
         Ldr = np.empty(6)
+        _legs(t, R, v, b, p, L, Ld)
         _legs(tr, Rr, vr, b, p, Lr, Ldr)
         _pd_forces(hold, kp, kd, Lr, L, Ldr, Ld, F)
     _motor_voltages(F, Ld, cur, Ra, Kt, kc, u)
@@ -316,18 +308,15 @@ def sampled_loop(
     """The whole zero-order-hold loop (module doc) in one call.
 
     x0 (19,); reference per sample j = 0…nsteps: TR (n, 3) m, RR (n, 3, 3), VR (n, 6)
-    [ω, ṫ], AR (n, 6) [ω̇, ẗ]; cdata / pdata (56,) packed [b, p, prm] of the controller's
-    model and of the plant; Ts s; ``substeps`` RK4 steps per period; vlim V (≤ 0: no limit);
+    [ω, ṫ], AR (n, 6) [ω̇, ẗ]; cdata / pdata the packed kernel data of the controller's
+    model and of the plant (``BondGraphModel.kernel_data``); Ts s; ``substeps`` RK4 steps
+    per period; vlim V (≤ 0: no limit);
     stroke (6, 2) m checked at each sample if has_stroke; noise (n, 6) m added to the
     measured leg lengths if has_noise. Writes X (n, 19), applied U (n, 6), raw UR (n, 6) per
     sample and info (4,); returns the run status.
     """
-    cb = cdata[0:18].reshape((6, 3))
-    cp = cdata[18:36].reshape((6, 3))
-    cprm = cdata[36:56]
-    pb = pdata[0:18].reshape((6, 3))
-    pp = pdata[18:36].reshape((6, 3))
-    pprm = pdata[36:56]
+    cb, cp, cprm = _unpack(cdata)
+    pb, pp, pprm = _unpack(pdata)
     x = x0.copy()
     u = np.empty(6)
     ur = np.empty(6)
