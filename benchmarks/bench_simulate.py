@@ -17,6 +17,8 @@ timings vary with its load).
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 from scipy.integrate import solve_ivp
 
@@ -32,6 +34,17 @@ TARGET_RT = 300.0
 TARGET_DEV = 1e-8
 #: simulate's step-by-step wrapper against plain solve_ivp with the same rhs and Jacobian
 TARGET_WRAPPER = 2.0
+
+
+def _best_cpu_s(fn, repeat: int) -> float:
+    """Best CPU time of this process over ``repeat`` calls, s (the machine is shared: the
+    wall time also counts the other jobs' share of the cores)."""
+    best = np.inf
+    for _ in range(repeat):
+        t0 = time.process_time()
+        fn()
+        best = min(best, time.process_time() - t0)
+    return best
 
 
 def _plain_solve_ivp(model, x0, u, duration, method):
@@ -53,13 +66,14 @@ def run() -> list[tuple]:
     x0 = initial_state(damped)
     u = scenario(2).voltages
     simulate(damped, x0, u, 0.01)  # compile / load the kernels
-    wall = best_s(lambda: simulate(damped, x0, u, 2.0), 7)
+    wall = best_s(lambda: simulate(damped, x0, u, 2.0), 15)
+    cpu = _best_cpu_s(lambda: simulate(damped, x0, u, 2.0), 15)
     res = simulate(damped, x0, u, 2.0)
     rows.append(
         (
             "hd.simulate default path, scenario 2, 2 s, yildiz2012_damped",
             f"{1e3 * wall:.2f} ms wall = {2.0 / wall:.0f}x real time "
-            f"({len(res.t)} steps, {res.nfev} rhs, {res.method})",
+            f"(CPU {1e3 * cpu:.2f} ms; {len(res.t)} steps, {res.nfev} rhs, {res.method})",
             f">= {TARGET_RT:.0f}x real time",
             2.0 / wall >= TARGET_RT,
         )

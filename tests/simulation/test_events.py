@@ -53,6 +53,9 @@ def test_singular_values_equal_lapack():
 
 
 def test_margins_equal_the_kinematics_layer(model):
+    """The stroke margin and leg lengths equal the kinematics layer's; the singularity
+    margin is exact near (and past) the limit, and far from it a positive lower bound
+    within log10(6) of the exact one."""
     plat = model.platform
     data = run_data(model, "voltage", stroke=plat.stroke, cond_limit=1e6)
     Y = _random_states(model, 50)
@@ -66,8 +69,12 @@ def test_margins_equal_the_kinematics_layer(model):
         c = st.coordinates[k]
         m = np.min(np.minimum(c - plat.stroke[:, 0], plat.stroke[:, 1] - c))
         assert g[0] == pytest.approx(m, abs=1e-15)
-        assert g[1] == pytest.approx(6.0 - np.log10(cond[k]), abs=1e-13)
-        assert lengths_and_condition(y, data, L) == pytest.approx(cond[k], rel=1e-13)
+        exact = 6.0 - np.log10(cond[k])
+        assert 0.0 < g[1] <= exact + 1e-13 and g[1] >= exact - np.log10(6.0) - 1e-13
+        near = run_data(model, "voltage", stroke=plat.stroke, cond_limit=0.999 * cond[k])
+        platform_events(0.0, y, near, g)
+        assert g[1] == pytest.approx(np.log10(0.999), abs=1e-13)
+        assert lengths_and_condition(y, near, L) == pytest.approx(cond[k], rel=1e-13)
         np.testing.assert_allclose(L, c, rtol=0, atol=1e-15)
 
 

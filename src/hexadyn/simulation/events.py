@@ -6,7 +6,10 @@ Two event functions g_k(y) ≥ 0 inside, both evaluated by one compiled kernel
 * k = 0, **stroke**: min over the legs of min(L_i − L_min,i, L_max,i − L_i), m (the
   inclusive stroke ``platform.stroke``; constant 1 when the platform has none);
 * k = 1, **singularity**: log10(limit) − log10(cond K^L), with cond K^L = σ_max/σ_min of
-  the leg Jacobian ([Y08] eq. (11)).
+  the leg Jacobian ([Y08] eq. (11)). Far from the limit the kernel takes the cheap bound
+  cond K^L ≤ ‖K^L‖_F ‖(K^L)⁻¹‖_F (≤ 6 cond K^L) instead of the singular values: the margin
+  it gives is positive and smaller than the exact one, so every sign — all that decides a
+  crossing — is exact, and near the limit (where a crossing is located) the value is too.
 
 An event fires where g_k falls from ≥ 0 to < 0 inside a step. The compiled integrator takes
 :func:`platform_events` (``EVENT_SIG``) and locates the crossing on its collocation
@@ -30,7 +33,7 @@ from hexadyn._jit import ijit, jit, jit_sig
 from hexadyn.kinematics.ik_kernels import UPS, jacobian_kernel, legs_kernel
 from hexadyn.rotations import matrix_from_quat_wxyz_kernel
 from hexadyn.simulation.problem_data import LOG_COND_LIMIT, STROKE_ON
-from hexadyn.simulation.radau5_tableau import EVENT_SIG
+from hexadyn.simulation.radau5_tableau import EVENT_SIG, lu_factor, lu_solve
 from hexadyn.simulation.result import StopEvent
 
 #: the event functions, in the order of g
@@ -88,6 +91,31 @@ def singular_value_range(A):
 
 
 @ijit
+def condition_bound(K):
+    """‖K‖_F ‖K⁻¹‖_F (an upper bound of cond₂ K, at most n times it) of a square matrix by
+    one LU factorisation; ∞ if a pivot is zero."""
+    n = K.shape[0]
+    A = K.copy()
+    piv = np.empty(n, dtype=np.int64)
+    if not lu_factor(A, piv):
+        return math.inf
+    fro = 0.0
+    for i in range(n):
+        for j in range(n):
+            fro += K[i, j] * K[i, j]
+    inv = 0.0
+    e = np.empty(n)
+    for j in range(n):
+        for i in range(n):
+            e[i] = 0.0
+        e[j] = 1.0
+        lu_solve(A, piv, e)
+        for i in range(n):
+            inv += e[i] * e[i]
+    return math.sqrt(fro * inv)
+
+
+@ijit
 def leg_geometry(y, data, L, K):
     """Leg lengths L (6,) (m) and the leg Jacobian K^L (6, 6) at the state y (pose y[0:7]);
     base and platform joints from ``data``. Returns False if a leg has zero length."""
@@ -120,11 +148,16 @@ def margins(y, data, g):
         g[0] = m
     else:
         g[0] = 1.0
+    log_limit = data[LOG_COND_LIMIT]
+    bound = condition_bound(K)
+    if bound < math.inf and math.log10(bound) < log_limit:
+        g[1] = log_limit - math.log10(bound)  # > 0, ≤ the exact margin
+        return 0
     smax, smin = singular_value_range(K)
     if smin > 0.0 and smax < math.inf:
-        g[1] = data[LOG_COND_LIMIT] - math.log10(smax / smin)
+        g[1] = log_limit - math.log10(smax / smin)
     else:
-        g[1] = data[LOG_COND_LIMIT] - _LOG_COND_SINGULAR
+        g[1] = log_limit - _LOG_COND_SINGULAR
     return 0
 
 
