@@ -236,7 +236,9 @@ def test_step_then_stroke_stop_matches_radau(model, x0):
     ref = simulate(model, x0, u, 2.5, method="Radau", **KW)
     comp = simulate(model, x0, u, 2.5, **KW)
     assert ref.status == comp.status == 1
-    assert (comp.events[-1].kind, comp.events[-1].leg) == (ref.events[-1].kind, ref.events[-1].leg)
+    # legs 4 and 5 reach the limit together (the mirror symmetry): both are named
+    assert (comp.events[-1].kind, comp.events[-1].legs) == ("stroke_max", (4, 5))
+    assert ref.events[-1].legs == (4, 5)
     assert comp.t[-1] == pytest.approx(ref.t[-1], abs=1e-8)
     assert np.max(np.abs(comp.x[-1, :3] - ref.x[-1, :3])) <= 1e-8
 

@@ -149,7 +149,8 @@ def test_stroke_stop_time_and_leg_agree_between_paths(model, x0, n):
     comp = hd.simulate(model, x0, u, 2.0, rtol=1e-11, atol=1e-13)
     er, ec = ref.stop_event, comp.stop_event
     assert ref.status == comp.status == 1
-    assert (ec.kind, ec.leg, ec.legs) == (er.kind, er.leg, er.legs)
+    assert (ec.kind, ec.legs) == (er.kind, er.legs)  # symmetric legs: all of them named
+    assert ec.leg in ec.legs and ec.legs == tuple(scenario(n).extended)
     assert abs(ec.time - er.time) <= 1e-9, f"scenario {n}: Δt_stop = {ec.time - er.time:.2e}"
     assert comp.leg_lengths[-1, ec.leg - 1] == pytest.approx(ec.limit, abs=1e-12)
 
