@@ -2,7 +2,7 @@
 
 Each input segment (between two breakpoints of the schedule) is one call of the generic
 compiled Radau IIA integrator (:func:`hexadyn.simulation.radau5_solve.solve_radau5`) on the
-papers' model (:mod:`hexadyn.simulation.model_problem`), with the stop events
+bond-graph model's kernels (:mod:`hexadyn.simulation.model_problem`), with the stop events
 (:func:`hexadyn.simulation.events.platform_events`) located inside it on the collocation
 polynomial: adaptive steps by default, or the constant step of a fixed-step run
 (``fixed_method="radau5"``). Each segment starts afresh (first step, Jacobian), as a

@@ -1,4 +1,4 @@
-"""Whole runs of the papers' model in compiled code, below :func:`hexadyn.simulate`.
+"""Whole runs of the bond-graph model in compiled code, below :func:`hexadyn.simulate`.
 
 :func:`integrate` runs one constant-input span in one call of the generic compiled Radau IIA
 (:func:`hexadyn.simulation.radau5_solve.solve_radau5` on

@@ -10,11 +10,11 @@ Integration paths (``method``):
 * ``"compiled"`` (default): the compiled Radau IIA of order 5 (Hairer's RADAU5,
   :mod:`hexadyn.simulation.radau5`) on the model's compiled kernels, each input segment in
   one compiled call with the stop events located inside it
-  (:mod:`hexadyn.simulation.compiled_path`). It covers the papers' model
-  (:func:`hexadyn.simulation.model_problem.has_kernels`) under schedules that are constant
-  or linear between breakpoints (every :mod:`hexadyn.simulation.inputs` schedule but a
-  callable); other models or callable inputs run scipy's ``Radau`` instead, which is the
-  same method stepped from Python.
+  (:mod:`hexadyn.simulation.compiled_path`). It covers the bond-graph model with either leg
+  model (:func:`hexadyn.simulation.model_problem.has_kernels`) under schedules that are
+  constant or linear between breakpoints (every :mod:`hexadyn.simulation.inputs` schedule
+  but a callable); other models or callable inputs run scipy's ``Radau`` instead, the same
+  method stepped from Python.
 * a :func:`scipy.integrate.solve_ivp` method by name ("Radau", "BDF", "LSODA", "RK45",
   "RK23", "DOP853"), stepped from Python (:mod:`hexadyn.simulation.stepwise`).
 * ``fixed_step=h``: a constant step, e.g. the papers' sampling time 1e-4 s ([Y12] §2.3.3):
@@ -63,9 +63,9 @@ def _progress_bar(t0: float, t1: float):
     return tqdm(total=total, unit="ms", desc="simulating (simulated ms)", leave=False)
 
 
-def _not_compiled_reason(model, pieces) -> str:
+def _not_compiled_reason(model) -> str:
     if not has_kernels(model):
-        return f"the model is a {type(model).__name__} without the papers' compiled kernels"
+        return f"the model is a {type(model).__name__}, not a BondGraphModel"
     return "the inputs are a callable (not constant or linear between breakpoints)"
 
 
@@ -98,8 +98,8 @@ def simulate(
     ----------
     model : BondGraphModel
         Provides ``platform``, ``rhs(t, x, u)`` / ``rhs_force(t, x, F)``, ``energy(x)``,
-        ``power(x, u)`` and (optional, used by implicit solvers) ``jacobian(t, x, u)``; the
-        papers' model runs on its compiled kernels instead.
+        ``power(x, u)`` and (optional, used by implicit solvers) ``jacobian(t, x, u)``; a
+        BondGraphModel runs on its compiled kernels instead.
     x0 : (19,) initial state (layout of :mod:`hexadyn.dynamics.model`); e.g.
         ``model.state(pose)``, which starts at rest with the holding currents.
     inputs : constant (6,), an :class:`~hexadyn.simulation.inputs.InputSchedule`, a callable
@@ -113,8 +113,8 @@ def simulate(
         so at equal rtol it takes fewer steps than scipy's Radau.
     max_step, first_step : s, the largest and the first step.
     fixed_step : s, optional: integrate with this constant step instead, with
-        ``fixed_method`` "radau5" (compiled Radau IIA, implicit, order 5, L-stable; the
-        papers' model with non-callable inputs) or "rk4" (explicit, stable only for
+        ``fixed_method`` "radau5" (compiled Radau IIA, implicit, order 5, L-stable; a
+        BondGraphModel with non-callable inputs) or "rk4" (explicit, stable only for
         h·|λ| ≤ 2.78: at h = 1e-4 s the electrical poles give 0.67).
     t_eval : (M,) output times, s, or ``n_points``: M equally spaced output times. Default:
         the integrator's own steps.
@@ -175,9 +175,9 @@ def simulate(
     compiled = kernels and all(p is not None for p in pieces)
     if fixed_step is not None and fixed_method == "radau5" and not compiled:
         raise SimulationError(
-            "fixed_method='radau5' runs the compiled Radau IIA, which covers the papers' "
-            "model under inputs that are constant or linear between breakpoints; here "
-            f"{_not_compiled_reason(model, pieces)}: use fixed_method='rk4'"
+            "fixed_method='radau5' runs the compiled Radau IIA, which covers the "
+            "BondGraphModel under inputs that are constant or linear between breakpoints; "
+            f"here {_not_compiled_reason(model)}: use fixed_method='rk4'"
         )
     stroke = model.platform.stroke
     data = run_data(model, mode, stroke=stroke, cond_limit=cond_limit)

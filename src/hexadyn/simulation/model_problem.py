@@ -1,4 +1,4 @@
-"""The papers' model as a problem of the generic compiled Radau IIA integrator.
+"""The bond-graph model as a problem of the generic compiled Radau IIA integrator.
 
 The augmented state of a simulation is y (21,) = [x (19) | E_in, E_diss (J)]: the model's
 states and the two energy states (the integrals of the input power and the dissipated
