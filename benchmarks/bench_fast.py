@@ -1,7 +1,8 @@
-"""Compiled hot paths (issue 10, hexadyn.dynamics.compiled) on `yildiz2012`; about 25 s on the 2-core VM.
+"""Compiled hot paths on `yildiz2012` (the model kernels, hexadyn.dynamics.model_kernels);
+about 25 s on the 2-core VM.
 
-* µs per call from Python of the compiled rhs, forward dynamics and exact 19 × 19 Jacobian,
-  and the numpy twins: median (min–max) over 7 repeats;
+* µs per call from Python of the model's rhs, forward dynamics and exact 19 × 19 Jacobian:
+  median (min–max) over 7 repeats, beside MuJoCo's mj_forward;
 * per-state cost of the batched rhs (100 000 states), 1 thread and all threads;
 * MuJoCo's ``mj_forward`` on ``hd.to_mjcf`` of the two-body preset (same run), if mujoco is
   installed;
@@ -10,7 +11,7 @@
   rhs/Jacobian through Python callbacks; if installed), the compiled Radau5 (one call) and
   ``simulate(method="compiled")``; best of 3; the position error of each integrator at 2 s
   against a tight reference (rtol 1e-12);
-* numba compile: cold (empty cache, a subprocess) for compile_model (rhs + Jacobian), warm
+* numba compile: cold (empty cache, a subprocess) for the model's rhs + Jacobian, warm
   (cache) for everything; the full cold compile (≈ 35 s) only with HEXADYN_BENCH_COLD=1;
 * stability scan poses/s (compiled Φ, eigenvalues on both cores) and batched IK poses/s;
 * the fixed-rate closed loop (``hexadyn.simulation.compiled_run.closed_loop``) at 100 Hz and 1 kHz;
@@ -54,10 +55,11 @@ _COLD = r"""
 import time
 t0 = time.perf_counter()
 import numpy as np, hexadyn as hd
-from hexadyn.dynamics.compiled import compile_model
 m = hd.BondGraphModel(hd.preset("yildiz2012"))
 t1 = time.perf_counter()
-f = compile_model(m)
+x0 = m.state(m.platform.home)
+m.rhs(0.0, x0, np.ones(6)); m.jacobian(0.0, x0, np.ones(6))
+f = m
 t2 = time.perf_counter()
 if FULL:
     from hexadyn.simulation.compiled_run import integrate
@@ -101,31 +103,32 @@ def _mujoco_rows(rows):
     dd.qvel[:] = 0.01
     s = _stats(lambda: mujoco.mj_forward(mm, dd), 5000)
     rows.append(("MuJoCo mj_forward (two-body six-leg MJCF, same run)", _fmt(s), "reference"))
-    try:
-        from hexadyn.dynamics.two_body import CompiledForwardDynamics
-
-        fd2 = CompiledForwardDynamics(m2)
-        h = m2.platform.home
-        F = m2.holding_forces(h)
-        v = np.full(6, 0.01)
-        fd2(h, v, F)
-        s2 = _stats(lambda: fd2(h, v, F), 20000)
+    h = m2.platform.home
+    F = m2.holding_forces(h)
+    v = np.full(6, 0.01)
+    x2 = m2.state(h, v)
+    u2 = m2.holding_voltages(h)
+    for name, fn in (
+        ("rhs", lambda: m2.rhs(0.0, x2, u2)),
+        ("forward_dynamics", lambda: m2.forward_dynamics(h, v, F)),
+    ):
+        fn()
+        s2 = _stats(fn, 20000)
         rows.append(
             (
-                "two-body forward_dynamics, compiled (issue 8's kernel)",
+                f"two-body legs: model.{name}",
                 _fmt(s2) + f" = {s2[0] / s[0]:.2f} × mj_forward",
-                "<= 1 × mj_forward",
+                "<= 0.3 × mj_forward",
             )
         )
-    except Exception as exc:  # the two-body kernel is another engineer's; report, go on
-        rows.append(("two-body forward_dynamics, compiled", f"unavailable: {exc}", "-"))
     return s[0]
 
 
 def _cvode(sksundae, fast, u):
     """CVODE BDF (scikit-sundae) on the compiled rhs and exact Jacobian via callbacks."""
+    import hexadyn.dynamics.model_kernels as k
+
     b, p, prm = fast.kernel_args
-    k = fast._k
     ws = np.zeros(k.N_WS)
     J19 = np.empty((19, 19))
 
@@ -210,15 +213,12 @@ def _scenario_rows(rows, model, fast):
 
 
 def run() -> list[tuple[str, str, str]]:
-    from hexadyn.dynamics.compiled import compile_model
     from hexadyn.dynamics.linearize import state_matrices as phi_batch
     from hexadyn.kinematics.ik import inverse_kinematics_batch
 
     rows: list[tuple[str, str, str]] = []
     model = hd.BondGraphModel(hd.preset("yildiz2012"))
-    fast = compile_model(model)
-    if fast.backend != "numba":
-        return [("hexadyn.dynamics.compiled", "numba not installed: numpy path only", "-")]
+    fast = model  # the model evaluates with the kernels itself
     home = model.platform.home
     rng = np.random.default_rng(0)
     x = model.state(home, twist=rng.normal(0, 0.2, 6))
@@ -228,37 +228,18 @@ def run() -> list[tuple[str, str, str]]:
 
     # -- per call
     s_rhs = _stats(lambda: fast.rhs(0.0, x, u), 20000)
-    rows.append(("rhs, compiled, one call from Python", _fmt(s_rhs), "<= 2 µs (0.2 × mj_forward)"))
-    rows.append(("rhs, numpy twin", _fmt(_stats(lambda: model.rhs(0.0, x, u), 200, 5)), "-"))
+    rows.append(("model.rhs, one call from Python", _fmt(s_rhs), "<= 0.3 × mj_forward"))
     s_fd = _stats(lambda: fast.forward_dynamics(home, v, F), 20000)
-    rows.append(("forward_dynamics, compiled", _fmt(s_fd), "-"))
+    rows.append(("model.forward_dynamics", _fmt(s_fd), "<= 3 µs"))
     s_j = _stats(lambda: fast.jacobian(0.0, x, u), 2000)
-    rows.append(("Jacobian 19x19 exact, compiled", _fmt(s_j), "-"))
-    rows.append(
-        (
-            "Jacobian 19x19, numpy twin (complex step)",
-            _fmt(_stats(lambda: model.jacobian(0.0, x, u), 50, 5)),
-            "-",
-        )
-    )
+    rows.append(("model.jacobian 19x19 exact (complex step in the kernel)", _fmt(s_j), "-"))
 
-    # -- the other compiled models: two-body legs (issue 8) and the 3-2-1 platform
-    m2 = hd.BondGraphModel(hd.preset("yildiz2012_twobody"))
-    f2 = compile_model(m2)
-    x2 = m2.state(m2.platform.home, twist=rng.normal(0, 0.2, 6))
-    u2 = m2.holding_voltages(m2.platform.home)
-    s2 = _stats(lambda: f2.rhs(0.0, x2, u2), 20000)
-    rows.append(("rhs, two-body legs, compiled (FastTwoBodyModel)", _fmt(s2), "-"))
-    s2n = _stats(lambda: m2.rhs(0.0, x2, u2), 100, 5)
-    rows.append(("rhs, two-body legs, numpy", _fmt(s2n), "-"))
+    # -- the 3-2-1 platform (two-body legs: beside mj_forward below)
     m3 = hd.OrthogonalModel(hd.preset("liu2012"))
-    f3 = compile_model(m3)
     x3 = m3.state(m3.platform.home, rng.normal(0, 0.1, 6))
     F3 = m3.equilibrium_forces(m3.platform.home)
-    s3 = _stats(lambda: f3.rhs(0.0, x3, F3), 20000)
-    rows.append(("rhs, 3-2-1 platform, compiled", _fmt(s3), "-"))
-    s3n = _stats(lambda: m3.rhs(0.0, x3, F3), 2000, 5)
-    rows.append(("rhs, 3-2-1 platform, numpy", _fmt(s3n), "-"))
+    s3 = _stats(lambda: m3.rhs(0.0, x3, F3), 20000)
+    rows.append(("rhs, 3-2-1 platform", _fmt(s3), "-"))
 
     # -- batched
     import numba
@@ -312,14 +293,14 @@ def run() -> list[tuple[str, str, str]]:
         imp, cm, total = _compile_times(d, full)
         rows.append(
             (
-                "numba cold compile: compile_model (rhs + Jacobian)"
+                "numba cold compile: model rhs + Jacobian"
                 + (" / everything" if full else ""),
                 f"{cm:.1f} s" + (f" / {total:.1f} s" if full else ""),
                 "-",
             )
         )
         _, cm2, total2 = _compile_times(d, full)
-        rows.append(("numba warm start (cache): compile_model", f"{cm2:.2f} s", "-"))
+        rows.append(("numba warm start (cache): model rhs + Jacobian", f"{cm2:.2f} s", "-"))
 
     # -- stability scan and batched IK
     m = 20_000

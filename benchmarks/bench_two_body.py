@@ -1,10 +1,11 @@
-"""Benchmark of the two-body leg (issue 8): µs per ``forward_dynamics`` for the papers' leg and
-the two-body leg, beside MuJoCo's ``mj_forward`` on the exported MJCF, in the same run.
+"""Benchmark of the model kernels against MuJoCo: µs per ``model.rhs`` and
+``model.forward_dynamics`` (one call from Python, argument checks included) for the papers'
+leg and the two-body leg, beside MuJoCo's ``mj_forward`` on the exported two-body MJCF, in
+the same run.
 
 Run alone: ``.venv/bin/python benchmarks/bench_two_body.py``; benchmarks/run.py collects
-``run()``. Target (issue 8): two-body forward dynamics ≤ 1 × mj_forward. The model's
-``forward_dynamics`` (leg terms from the numba kernel when numba imports, the rest numpy) is
-reported beside :class:`hexadyn.dynamics.two_body.CompiledForwardDynamics` (all in one kernel).
+``run()``. Target: ``rhs`` and ``forward_dynamics`` ≤ 0.3 × mj_forward (and
+``forward_dynamics`` ≤ 3 µs).
 """
 
 from __future__ import annotations
@@ -22,52 +23,50 @@ def run() -> list[tuple[str, str, str]]:
     pose = hd.Pose.from_angles(home.position + [0.005, -0.004, 0.01], [0.03, -0.02, 0.05])
     twist = np.array([0.1, -0.2, 0.3, 0.01, 0.02, -0.03])
     F = two.holding_forces(home) + 0.5
-    t_paper = median_us(lambda: paper.forward_dynamics(pose, twist, F), 300, 5)
-    t_two = median_us(lambda: two.forward_dynamics(pose, twist, F), 300, 5)
-    rows = [
-        ("two-body: forward_dynamics, papers' leg (numpy)", f"{t_paper:.1f} µs", "-"),
-    ]
+    u = two.holding_voltages(home) + 0.1
+    calls = {}
+    for name, m in (("papers' leg", paper), ("two-body leg", two)):
+        x = m.state(pose, twist)
+        m.rhs(0.0, x, u)
+        m.forward_dynamics(pose, twist, F)  # compile / load the kernels
+        calls[name] = (
+            median_us(lambda m=m, x=x: m.rhs(0.0, x, u), 20000, 7),
+            median_us(lambda m=m: m.forward_dynamics(pose, twist, F), 20000, 7),
+        )
     try:
         import mujoco
     except ImportError:
-        rows.append(
-            (
-                "two-body: forward_dynamics, two-body leg (numpy + leg kernel)",
-                f"{t_two:.1f} µs",
-                "-",
-            )
-        )
-        rows.append(("two-body: mj_forward (MuJoCo)", "mujoco not installed", "-"))
+        rows = []
+        for name, (t_rhs, t_fd) in calls.items():
+            rows.append((f"model.rhs, {name}", f"{t_rhs:.2f} µs", "-"))
+            rows.append((f"model.forward_dynamics, {name}", f"{t_fd:.2f} µs", "≤ 3 µs"))
+        rows.append(("mj_forward (MuJoCo)", "mujoco not installed", "-"))
         return rows
     from hexadyn.analysis.verify import MujocoMechanism
 
     mech = MujocoMechanism(two.with_params(R_theta=0.0))
     mech.set_state(pose, twist, F)
     m, d = mech.m, mech.d
-    t_mj = median_us(lambda: mujoco.mj_forward(m, d), 2000, 5)
-    rows.append(
-        (
-            "two-body: forward_dynamics, two-body leg (numpy + leg kernel)",
-            f"{t_two:.1f} µs = {t_two / t_mj:.0f} × mj_forward",
-            "≤ 1 × mj_forward",
-        )
-    )
-    try:
-        from hexadyn.dynamics.two_body import CompiledForwardDynamics
-
-        cfd = CompiledForwardDynamics(two)
-        cfd(pose, twist, F)  # compile
-        t_c = median_us(lambda: cfd(pose, twist, F), 2000, 5)
+    t_mj = median_us(lambda: mujoco.mj_forward(m, d), 5000, 7)
+    rows = []
+    for name, (t_rhs, t_fd) in calls.items():
+        ok_rhs = "ok" if t_rhs <= 0.3 * t_mj else "NOT MET"
+        ok_fd = "ok" if t_fd <= 0.3 * t_mj and t_fd <= 3.0 else "NOT MET"
         rows.append(
             (
-                "two-body: CompiledForwardDynamics (numba, one kernel)",
-                f"{t_c:.1f} µs = {t_c / t_mj:.2f} × mj_forward",
-                "≤ 1 × mj_forward",
+                f"model.rhs, {name}",
+                f"{t_rhs:.2f} µs = {t_rhs / t_mj:.2f} × mj_forward",
+                f"≤ 0.3 × mj_forward: {ok_rhs}",
             )
         )
-    except hd.ParameterError as exc:  # numba missing
-        rows.append(("two-body: CompiledForwardDynamics (numba)", str(exc), "-"))
-    rows.append(("two-body: mj_forward on the exported MJCF", f"{t_mj:.1f} µs", "reference"))
+        rows.append(
+            (
+                f"model.forward_dynamics, {name}",
+                f"{t_fd:.2f} µs = {t_fd / t_mj:.2f} × mj_forward",
+                f"≤ 0.3 × mj_forward and ≤ 3 µs: {ok_fd}",
+            )
+        )
+    rows.append(("mj_forward on the exported two-body MJCF", f"{t_mj:.2f} µs", "reference"))
     return rows
 
 

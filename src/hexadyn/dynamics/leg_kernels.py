@@ -117,64 +117,64 @@ def add_leg_inertia(M, qx, qy, qz, m00, m01, m02, m11, m12, m22):
 
 
 @_ijit
-def leg_terms(prm, i, g, R_L, R_th, qx, qy, qz, ux, uy, uz, L, Vx, Vy, Vz, wx, wy, wz, M, Q):
+def leg_terms(prm, i, g, R_L, R_th, qx, qy, qz, ux, uy, uz, L, iL, Vx, Vy, Vz, wx, wy, wz, M, Q):
     """Leg i's inertia (M += Aᵀ M_a A, upper triangle) and free generalised force
-    (Q += [q × f_a; f_a], module docstring) at the joint vector q = R p_i, unit leg vector u
-    and leg length L, joint velocity V = ω × q + ṫ, platform rate ω. Returns (L̇_i, ok), ok
-    False where the spin is singular (nothing is added then)."""
+    (Q += [q × f_a; f_a], module docstring) at the joint vector q = R p_i, unit leg vector u,
+    leg length L (iL = 1/L), joint velocity V = ω × q + ṫ, platform rate ω. Returns
+    (L̇_i, ok), ok False where the spin is singular (nothing is added then)."""
     ma, J0, mJ, dJ, Iax, _, mS, w, e1x, e1y, e1z, _ = leg_constants(prm, i)
     c, den, ok = spin_factor(prm, i, ux, uy, uz)
     if not ok:
         return 0.0 * L, ok
     L2 = L * L
+    iL2 = iL * iL
     dL = L - dJ
     J = J0 + mJ * dL * dL
-    phi = J / L2
-    phip = 2.0 * mJ * dL / L2 - 2.0 * J / (L2 * L)
-    k = 0.0 * c
-    rx = ry = rz = k
-    exx = e1y * uz - e1z * uy
-    exy = e1z * ux - e1x * uz
-    exz = e1x * uy - e1y * ux
-    if Iax != 0.0:
-        k = c / den
-        rx, ry, rz = k * exx / L, k * exy / L, k * exz / L
+    phi = J * iL2
+    phip = 2.0 * iL2 * (mJ * dL - J * iL)
     d = ma - phi
-    add_leg_inertia(
-        M,
-        qx,
-        qy,
-        qz,
-        d * ux * ux + phi + Iax * rx * rx,
-        d * ux * uy + Iax * rx * ry,
-        d * ux * uz + Iax * rx * rz,
-        d * uy * uy + phi + Iax * ry * ry,
-        d * uy * uz + Iax * ry * rz,
-        d * uz * uz + phi + Iax * rz * rz,
-    )
+    # M_a = m_a u uᵀ + φ (E − u uᵀ) (+ I_ax r rᵀ below)
+    m00, m01, m02 = d * ux * ux + phi, d * ux * uy, d * ux * uz
+    m11, m12, m22 = d * uy * uy + phi, d * uy * uz, d * uz * uz + phi
     # velocities: L̇ = u·ȧ, u̇ = (ȧ − L̇ u)/L; centripetal α = ω × (ω × q)
     ld = ux * Vx + uy * Vy + uz * Vz
-    udx, udy, udz = (Vx - ld * ux) / L, (Vy - ld * uy) / L, (Vz - ld * uz) / L
+    udx, udy, udz = (Vx - ld * ux) * iL, (Vy - ld * uy) * iL, (Vz - ld * uz) * iL
     wq = wx * qx + wy * qy + wz * qz
     w2 = wx * wx + wy * wy + wz * wz
     alx, aly, alz = wx * wq - qx * w2, wy * wq - qy * w2, wz * wq - qz * w2
     ud2 = udx * udx + udy * udy + udz * udz
     ua = ux * alx + uy * aly + uz * alz
-    # bias f = M_a α + C_a ȧ (closed form of the Christoffel term)
-    cu = ma * ua + d * L * ud2 - 0.5 * phip * L2 * ud2
-    cd = phip * L * ld
-    fx = cu * ux + phi * (alx - ua * ux) + cd * udx
-    fy = cu * uy + phi * (aly - ua * uy) + cd * udy
-    fz = cu * uz + phi * (alz - ua * uz) + cd * udz
-    if Iax != 0.0:
+    # bias f = M_a α + C_a ȧ (closed form of the Christoffel term), plus gravity
+    # ∇_a V = g [m_S e_z + w (e_z − u_z u)/L] and friction −R_L L̇ u − (R_θ/L) u̇ (all at a)
+    wl = g * w * iL
+    cu = ma * ua + d * L * ud2 - 0.5 * phip * L2 * ud2 - wl * uz + R_L * ld - phi * ua
+    cd = phip * L * ld + R_th * iL
+    fx = cu * ux + phi * alx + cd * udx
+    fy = cu * uy + phi * aly + cd * udy
+    fz = cu * uz + phi * alz + cd * udz + g * mS + wl
+    if Iax != 0.0:  # the leg spin σ = r·ȧ, r = k (e₁ × u)/L
+        exx = e1y * uz - e1z * uy
+        exy = e1z * ux - e1x * uz
+        exz = e1x * uy - e1y * ux
+        k = c / den
+        kl = k * iL
+        rx, ry, rz = kl * exx, kl * exy, kl * exz
+        m00 += Iax * rx * rx
+        m01 += Iax * rx * ry
+        m02 += Iax * rx * rz
+        m11 += Iax * ry * ry
+        m12 += Iax * ry * rz
+        m22 += Iax * rz * rz
         kp = (1.0 + c * c) / (den * den)
-        wsp = (exx * Vx + exy * Vy + exz * Vz) / L
+        wsp = (exx * Vx + exy * Vy + exz * Vz) * iL
         sig = k * wsp
         cdot = udx * e1x + udy * e1y + udz * e1z
         # ṙ = (k' ċ (e₁ × u) + k e₁ × u̇)/L − r L̇/L
-        rdx = (kp * cdot * exx + k * (e1y * udz - e1z * udy)) / L - rx * ld / L
-        rdy = (kp * cdot * exy + k * (e1z * udx - e1x * udz)) / L - ry * ld / L
-        rdz = (kp * cdot * exz + k * (e1x * udy - e1y * udx)) / L - rz * ld / L
+        kc = kp * cdot
+        ldl = ld * iL
+        rdx = (kc * exx + k * (e1y * udz - e1z * udy)) * iL - rx * ldl
+        rdy = (kc * exy + k * (e1z * udx - e1x * udz)) * iL - ry * ldl
+        rdz = (kc * exz + k * (e1x * udy - e1y * udx)) * iL - rz * ldl
         # (∂r/∂a)ᵀ ȧ = (k' σ_e P e₁ + (k/L) P(ȧ × e₁) − k σ_e u)/L, σ_e = (e₁ × u)·ȧ/L
         pex, pey, pez = e1x - c * ux, e1y - c * uy, e1z - c * uz
         axx = Vy * e1z - Vz * e1y
@@ -182,19 +182,16 @@ def leg_terms(prm, i, g, R_L, R_th, qx, qy, qz, ux, uy, uz, L, Vx, Vy, Vz, wx, w
         axz = Vx * e1y - Vy * e1x
         uax = ux * axx + uy * axy + uz * axz
         pax, pay, paz = axx - uax * ux, axy - uax * uy, axz - uax * uz
-        jx = (kp * wsp * pex + k / L * pax - k * wsp * ux) / L
-        jy = (kp * wsp * pey + k / L * pay - k * wsp * uy) / L
-        jz = (kp * wsp * pez + k / L * paz - k * wsp * uz) / L
+        a1, a2, a3 = kp * wsp * iL, kl * iL, k * wsp * iL
+        jx = a1 * pex + a2 * pax - a3 * ux
+        jy = a1 * pey + a2 * pay - a3 * uy
+        jz = a1 * pez + a2 * paz - a3 * uz
         ra = rx * alx + ry * aly + rz * alz
         rda = rdx * Vx + rdy * Vy + rdz * Vz
-        fx += Iax * (ra * rx + sig * rdx + rda * rx - sig * jx)
-        fy += Iax * (ra * ry + sig * rdy + rda * ry - sig * jy)
-        fz += Iax * (ra * rz + sig * rdz + rda * rz - sig * jz)
-    # gravity ∇_a V = g [m_S e_z + w (e_z − u_z u)/L]; friction −R_L L̇ u − (R_θ/L) u̇
-    wl = g * w / L
-    fx += wl * (-uz * ux) + R_L * ld * ux + R_th * udx / L
-    fy += wl * (-uz * uy) + R_L * ld * uy + R_th * udy / L
-    fz += g * mS + wl * (1.0 - uz * uz) + R_L * ld * uz + R_th * udz / L
+        fx += Iax * ((ra + rda) * rx + sig * (rdx - jx))
+        fy += Iax * ((ra + rda) * ry + sig * (rdy - jy))
+        fz += Iax * ((ra + rda) * rz + sig * (rdz - jz))
+    add_leg_inertia(M, qx, qy, qz, m00, m01, m02, m11, m12, m22)
     Q[0] -= qy * fz - qz * fy
     Q[1] -= qz * fx - qx * fz
     Q[2] -= qx * fy - qy * fx

@@ -31,7 +31,8 @@ import math
 import numpy as np
 
 from hexadyn._jit import ijit, jit
-from hexadyn.dynamics.model_kernels import N_WS, _terms, _unpack, inverse_dynamics_entry, jacobian
+from hexadyn.dynamics.model_kernels import N_WS, _terms, _unpack, jacobian
+from hexadyn.dynamics.model_pose_kernels import inverse_dynamics_entry
 from hexadyn.dynamics.params import KT as PRM_KT
 from hexadyn.dynamics.params import LA as PRM_LA
 from hexadyn.dynamics.params import NOT_PD, OK, ZERO_LEG

@@ -1,10 +1,13 @@
-"""The compiled entry points of :mod:`hexadyn.dynamics.model_kernels` that
-:class:`hexadyn.BondGraphModel` calls, and the hexadyn errors of the kernels' status codes.
+"""The compiled entry points of :mod:`hexadyn.dynamics.model_kernels` and
+:mod:`hexadyn.dynamics.model_pose_kernels` that :class:`hexadyn.BondGraphModel` calls, and
+the hexadyn errors of the kernels' status codes.
 
 An entry point is the compiled function of one kernel for the canonical argument types
-(C-contiguous float64 arrays, an int mode; read-only arrays for a Pose's position and
-rotation): calling it skips numba's per-call type dispatch. Other argument types raise
-TypeError there; the model then converts them and calls the kernel itself.
+(float64 arrays, an int mode; read-only arrays for a Pose's position and rotation): calling
+it skips numba's per-call type dispatch. It does not check its arguments' types, so the
+model passes it only float64 arrays (a dtype test), and the kernel checks the layout
+(strides) and returns BAD_LAYOUT for a strided view; the model then converts the arguments
+and calls the kernel itself (non-arrays, e.g. lists, raise TypeError at the entry).
 """
 
 from __future__ import annotations
@@ -13,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 import hexadyn.dynamics.model_kernels as K
+import hexadyn.dynamics.model_pose_kernels as KP
 from hexadyn.dynamics.params import (
     BAD_INPUT,
     BAD_SHAPE,
@@ -91,8 +95,8 @@ class EntryPoints:
         "rhs_aug": (K.rhs_aug_entry, "aug"),
         "jacobian": (K.jacobian_entry, "jacobian"),
         "energy_power": (K.energy_power_entry, "energy"),
-        "forward": (K.forward_dynamics_entry, "forward"),
-        "inverse": (K.inverse_dynamics_entry, "inverse"),
+        "forward": (KP.forward_dynamics_entry, "forward"),
+        "inverse": (KP.inverse_dynamics_entry, "inverse"),
     }
 
     def __getattr__(self, name: str):

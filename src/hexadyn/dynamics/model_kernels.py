@@ -1,6 +1,7 @@
-"""numba kernels of :class:`hexadyn.BondGraphModel`: the right-hand side, its exact Jacobian,
-forward and inverse dynamics, energies and powers, for both leg models (docs/model.md §4–§10,
-docs/two-body-leg.md).
+"""numba kernels of :class:`hexadyn.BondGraphModel`: the assembly of the equation of motion,
+the right-hand side, its exact Jacobian, energies and powers, for both leg models
+(docs/model.md §4–§10, docs/two-body-leg.md; forward and inverse dynamics at a pose:
+:mod:`hexadyn.dynamics.model_pose_kernels`).
 
 One assembly serves every kernel (:func:`_terms`)::
 
@@ -58,7 +59,6 @@ from hexadyn.dynamics.params import (
 )
 from hexadyn.kinematics.workspace import SINGULAR_CONDITION
 from hexadyn.linalg_kernels import chol_solve6 as _chol_solve
-from hexadyn.linalg_kernels import lu_solve6
 
 __all__ = [
     "BAD_INPUT",
@@ -153,14 +153,25 @@ def _strided(a, b):
 
 
 @_ijit
+def _row_times_inertia(R, prm, r):
+    """Row r of R I_P (I_P row-major in prm from slot I_P)."""
+    r0, r1, r2 = R[r, 0], R[r, 1], R[r, 2]
+    return (
+        r0 * prm[I_P] + r1 * prm[I_P + 3] + r2 * prm[I_P + 6],
+        r0 * prm[I_P + 1] + r1 * prm[I_P + 4] + r2 * prm[I_P + 7],
+        r0 * prm[I_P + 2] + r1 * prm[I_P + 5] + r2 * prm[I_P + 8],
+    )
+
+
+@_ijit
 def _terms(t, R, v, b, p, prm, KL, M, Q, Ld):
     """Ĩ into M (6, 6, symmetric), Q_free into Q (6,), K^L into KL, L̇ into Ld at the pose
     (t (3,), R (3, 3)) and twist v = [ω, ṫ] (6,) (module docstring). Returns a status."""
     g, fr_L, fr_th, m_p = prm[G], prm[R_L], prm[R_THETA], prm[M_P]
     for r in range(6):
-        Q[r] = 0.0 * v[0]
+        Q[r] = 0.0
         for c in range(6):
-            M[r, c] = 0.0 * v[0]
+            M[r, c] = 0.0
     wx, wy, wz = v[0], v[1], v[2]
     for i in range(6):
         px, py, pz = p[i, 0], p[i, 1], p[i, 2]
@@ -174,7 +185,8 @@ def _terms(t, R, v, b, p, prm, KL, M, Q, Ld):
         if L2.real == 0.0:
             return ZERO_LEG
         L = np.sqrt(L2)
-        ux, uy, uz = Sx / L, Sy / L, Sz / L
+        iL = 1.0 / L
+        ux, uy, uz = Sx * iL, Sy * iL, Sz * iL
         # K^L_i = [q × u, u]
         KL[i, 0] = qy * uz - qz * uy
         KL[i, 1] = qz * ux - qx * uz
@@ -184,37 +196,30 @@ def _terms(t, R, v, b, p, prm, KL, M, Q, Ld):
         Vy = wz * qx - wx * qz + v[4]
         Vz = wx * qy - wy * qx + v[5]
         ld, ok = leg_terms(
-            prm, i, g, fr_L, fr_th, qx, qy, qz, ux, uy, uz, L, Vx, Vy, Vz, wx, wy, wz, M, Q
+            prm, i, g, fr_L, fr_th, qx, qy, qz, ux, uy, uz, L, iL, Vx, Vy, Vz, wx, wy, wz, M, Q
         )
         if not ok:
             return SPIN
         Ld[i] = ld
-    # platform: R I_P Rᵀ (upper triangle), m_p E, gyroscopic −ω × (R I_P Rᵀ ω), weight
-    for r in range(3):
-        for c in range(r, 3):
-            a = 0.0 * R[0, 0]
-            for k in range(3):
-                rk = 0.0 * R[0, 0]
-                for j in range(3):
-                    rk += R[r, j] * prm[I_P + 3 * j + k]
-                a += rk * R[c, k]
-            M[r, c] += a
-        M[3 + r, 3 + r] += m_p
-    h0 = h1 = h2 = 0.0 * wx
-    for r in range(3):
-        a = 0.0 * wx
-        for k in range(3):
-            rk = 0.0 * R[0, 0]
-            for j in range(3):
-                rk += R[r, j] * prm[I_P + 3 * j + k]
-            ak = R[0, k] * wx + R[1, k] * wy + R[2, k] * wz
-            a += rk * ak
-        if r == 0:
-            h0 = a
-        elif r == 1:
-            h1 = a
-        else:
-            h2 = a
+    # platform: A = R I_P; Iw = A Rᵀ (upper triangle), m_p E; gyroscopic −ω × (A Rᵀ ω); weight
+    a00, a01, a02 = _row_times_inertia(R, prm, 0)
+    a10, a11, a12 = _row_times_inertia(R, prm, 1)
+    a20, a21, a22 = _row_times_inertia(R, prm, 2)
+    M[0, 0] += a00 * R[0, 0] + a01 * R[0, 1] + a02 * R[0, 2]
+    M[0, 1] += a00 * R[1, 0] + a01 * R[1, 1] + a02 * R[1, 2]
+    M[0, 2] += a00 * R[2, 0] + a01 * R[2, 1] + a02 * R[2, 2]
+    M[1, 1] += a10 * R[1, 0] + a11 * R[1, 1] + a12 * R[1, 2]
+    M[1, 2] += a10 * R[2, 0] + a11 * R[2, 1] + a12 * R[2, 2]
+    M[2, 2] += a20 * R[2, 0] + a21 * R[2, 1] + a22 * R[2, 2]
+    for r in range(3, 6):
+        M[r, r] += m_p
+    # Rᵀ ω, then h = A (Rᵀ ω) = I_P,world ω
+    b0 = R[0, 0] * wx + R[1, 0] * wy + R[2, 0] * wz
+    b1 = R[0, 1] * wx + R[1, 1] * wy + R[2, 1] * wz
+    b2 = R[0, 2] * wx + R[1, 2] * wy + R[2, 2] * wz
+    h0 = a00 * b0 + a01 * b1 + a02 * b2
+    h1 = a10 * b0 + a11 * b1 + a12 * b2
+    h2 = a20 * b0 + a21 * b1 + a22 * b2
     Q[0] -= wy * h2 - wz * h1
     Q[1] -= wz * h0 - wx * h2
     Q[2] -= wx * h1 - wy * h0
@@ -299,10 +304,12 @@ def _rhs_checked(x, u, b, p, prm, mode, dx, ws, Ld):
     if st != OK:
         ws[0] = k
         return st
-    KL = np.empty((6, 6))
+    w = np.empty(108)  # one scratch block: R (9), F, rhs, acc (6 each), K^L, M (36 each)
+    R = w[0:9].reshape((3, 3))
+    KL = w[27:63].reshape((6, 6))
     st = _rhs_core(
-        x, u, b, p, prm, mode, dx, np.empty((3, 3)), Ld, np.empty(6), KL, np.empty((6, 6)),
-        np.empty(6), np.empty(6),
+        x, u, b, p, prm, mode, dx, R, Ld, w[9:15], KL, w[63:99].reshape((6, 6)), w[15:21],
+        w[21:27],
     )  # fmt: skip
     if st != OK:
         return st
@@ -566,93 +573,3 @@ def jacobian_entry(x, u, data, mode, J, ws):
         return st
     b, p, prm = _unpack(data)
     return jacobian(x, u, b, p, prm, mode, J, ws)
-
-
-@_jit
-def forward_dynamics(t, R, v, F, b, p, prm, out, info):
-    """[ω̇, ẗ] (6,) into out under motor forces F (6,), N; status, ``info[0]`` the Hadamard
-    ratio of K^L."""
-    KL = np.empty((6, 6))
-    st = _accel(t, R, v, F, b, p, prm, out, np.empty(6), KL, np.empty((6, 6)), np.empty(6))
-    if st != OK:
-        return st
-    h = _hadamard(KL)
-    info[0] = h
-    if not h >= SINGULAR_HADAMARD:
-        return SINGULAR_KL
-    return OK
-
-
-@_ijit
-def _check_pose_twist(t, R, v, w, ws):
-    """Shape check of (t (3,), R (3, 3), v (6,), w (6,)) and finiteness of v and w
-    (BAD_STATE: v, BAD_INPUT: w; the index into ws[0])."""
-    if t.shape[0] != 3 or R.shape[0] != 3 or R.shape[1] != 3 or v.shape[0] != 6:
-        return BAD_SHAPE
-    if w.shape[0] != 6:
-        return BAD_SHAPE
-    if _strided(t, v) or _strided(w, w) or R.strides[0] != 24 or R.strides[1] != 8:
-        return BAD_LAYOUT
-    for k in range(6):
-        if not math.isfinite(v[k]):
-            ws[0] = k
-            return BAD_STATE
-    for k in range(6):
-        if not math.isfinite(w[k]):
-            ws[0] = k
-            return BAD_INPUT
-    return OK
-
-
-@_jit
-def forward_dynamics_entry(t, R, v, F, data, out, ws):
-    """Python entry of :func:`forward_dynamics`: shapes and finiteness of the twist v and the
-    leg forces F checked (BAD_STATE / BAD_INPUT, index in ws[0])."""
-    st = _check_pose_twist(t, R, v, F, ws)
-    if st != OK:
-        return st
-    b, p, prm = _unpack(data)
-    return forward_dynamics(t, R, v, F, b, p, prm, out, ws)
-
-
-@_jit
-def inverse_dynamics_entry(t, R, v, a, data, F, Ld, ws):
-    """Motor leg forces F (6,), N, that give the acceleration a = [ω̇, ẗ] (6,) at (t, R, v):
-    K^Lᵀ F = Ĩ a − Q_free; the leg rates L̇ (6,) into Ld. SINGULAR_KL (the condition number
-    of K^L in ws[0]) where cond(K^L) ≥ :data:`SINGULAR_CONDITION`."""
-    st = _check_pose_twist(t, R, v, a, ws)
-    if st != OK:
-        return st
-    b, p, prm = _unpack(data)
-    KL = np.empty((6, 6))
-    M = np.empty((6, 6))
-    Q = np.empty(6)
-    st = _terms(t, R, v, b, p, prm, KL, M, Q, Ld)
-    if st != OK:
-        return st
-    sv = np.linalg.svd(KL)[1]
-    cond = sv[0] / sv[5] if sv[5] > 0.0 else np.inf
-    ws[0] = cond
-    if not cond < SINGULAR_CONDITION:
-        return SINGULAR_KL
-    rhs = np.empty(6)
-    KT_ = np.empty((6, 6))
-    for r in range(6):
-        a_r = -Q[r]
-        for c in range(6):
-            a_r += M[r, c] * a[c]
-            KT_[r, c] = KL[c, r]
-        rhs[r] = a_r
-    if not lu_solve6(KT_, rhs, F):
-        return SINGULAR_KL
-    return OK
-
-
-@_jit
-def terms_entry(t, R, v, data, M, Q, KL, Ld):
-    """Ĩ (6, 6), Q_free (6,), K^L (6, 6) and L̇ (6,) at one real pose and twist (the pieces
-    of :func:`_terms` for the model's accessors). Returns a status."""
-    if t.shape[0] != 3 or R.shape[0] != 3 or R.shape[1] != 3 or v.shape[0] != 6:
-        return BAD_SHAPE
-    b, p, prm = _unpack(data)
-    return _terms(t, R, v, b, p, prm, KL, M, Q, Ld)
