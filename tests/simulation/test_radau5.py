@@ -154,40 +154,6 @@ def fails_late(t, y, data, dy):
     return 0
 
 
-try:  # the papers' model and its model-specific port, for the same-steps check
-    import hexadyn as hd
-    from hexadyn.dynamics import model_kernels as K
-    from hexadyn.dynamics.compiled import compile_model
-    from hexadyn.simulation import model_radau5 as PORT
-    from hexadyn.simulation.compiled_run import integrate
-    from hexadyn.simulation.scenarios import initial_state, scenario
-except ImportError:  # pragma: no cover - the model modules moved
-    K = None
-
-if K is not None:
-    # data = [u (6) | mode | the kernels' packed b, p, prm (56) | stroke (6, 2) row-major]
-
-    @nb.njit(RHS_SIG, cache=True)
-    def model_rhs(t, y, data, dydt):
-        b, p, prm = K._unpack(data[7:63])
-        return K.rhs_aug(y, data[0:6], b, p, prm, int(data[6]), dydt, np.empty(K.N_WS))
-
-    @nb.njit(JAC_SIG, cache=True)
-    def model_jac(t, y, data, J):
-        b, p, prm = K._unpack(data[7:63])
-        J19 = np.empty((19, 19))
-        st = K.jacobian(y[:19].copy(), data[0:6], b, p, prm, int(data[6]), J19, np.empty(K.N_WS))
-        J[:19, :19] = J19
-        return st
-
-    @nb.njit(EVENT_SIG, cache=True)
-    def model_stroke(t, y, data, g):
-        b, p, prm = K._unpack(data[7:63])
-        lim = data[63:75].reshape((6, 2))
-        g[0] = PORT._stroke_margin(y, b, p, lim, np.empty((3, 3)), np.zeros(1, np.int64))
-        return 0
-
-
 def kaps_exact(t):
     t = np.asarray(t, dtype=float)
     return np.stack([np.exp(-2.0 * t), np.exp(-t)], axis=-1)
@@ -409,29 +375,6 @@ def test_event_directions(direction, times):
     )  # fmt: skip
     assert r.status == DONE and r.t[-1] == 10.0
     assert r.t_events == pytest.approx(np.pi * np.array(times), abs=1e-9)
-
-
-# ---- the papers' model: the same steps as the model-specific port
-
-
-@pytest.mark.skipif(K is None, reason="the model kernels are not where this test looks")
-@pytest.mark.parametrize("stroke", [True, None])
-def test_same_steps_as_the_model_port(stroke):
-    fm = compile_model(hd.BondGraphModel(hd.preset("yildiz2012")))
-    x0 = initial_state(fm)
-    u = np.array(scenario(2).voltages, dtype=float)
-    old = integrate(fm, x0, u, (0.0, 2.0), rtol=1e-8, atol=1e-10, stroke=stroke)
-    data = np.concatenate([u, [0.0], fm._data, fm.platform.stroke.reshape(-1)])
-    ev = {"events": model_stroke, "n_events": 1, "direction": -1} if stroke else {}
-    new = solve_radau5(model_rhs, model_jac, (0.0, 2.0), np.r_[x0, 0.0, 0.0], data, rtol=1e-8,
-                       atol=1e-10, max_steps=1_000_000, **ev)  # fmt: skip
-    assert new.status == old.status == (EVENT if stroke else DONE)
-    assert np.array_equal(new.t[:-1], old.t[:-1]) and new.t[-1] == pytest.approx(
-        old.t[-1], abs=1e-14
-    )
-    assert np.allclose(new.y, old.y, rtol=1e-12, atol=1e-300)
-    assert np.allclose(new.cont, old.cont, rtol=1e-12, atol=1e-300)
-    assert all(new.stats[k] == old.stats[k] for k in COUNTS)
 
 
 # ---- fixed step, continuation, failures

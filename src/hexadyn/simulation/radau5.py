@@ -6,9 +6,8 @@ three-stage Radau IIA collocation, simplified Newton on the transformed stage sy
 real and one complex n × n LU), the embedded error estimate (second solve after a first or
 rejected step), Gustafsson's predictive step control, Jacobian reuse while the Newton
 contraction θ is small, continuous output by the collocation polynomial, and events located
-on it by the Illinois method. The numerics are those of the model-specific port
-:mod:`hexadyn.simulation.model_radau5`, operation for operation: for the same rhs the same
-steps (bitwise on the papers' scenarios).
+on it by the Illinois method. (It replaced a port wired to the papers' model; on the
+papers' scenarios it gave the same steps, bitwise, before that port was removed.)
 
 The problem enters as numba first-class functions of explicit signatures
 (:mod:`hexadyn.simulation.radau5_tableau`); :func:`radau5` is compiled once with an explicit
@@ -574,13 +573,3 @@ def radau5(
     counts[5] = nstep
     counts[6] = nsol
     return status, T[:m], Y[:m], CONT[:m], ANCH[:m], TE[:q], YE[:q], IE[:q], counts, hnext, J
-
-
-def __getattr__(name: str):
-    """:func:`solve_radau5` and :class:`Radau5Result` from :mod:`.radau5_solve` (lazily:
-    that module imports this one)."""
-    if name in ("solve_radau5", "Radau5Result"):
-        from . import radau5_solve
-
-        return getattr(radau5_solve, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

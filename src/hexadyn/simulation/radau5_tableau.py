@@ -6,8 +6,7 @@ Differential Equations II*, 2nd ed., Springer 1996, §IV.8; their code radau5.f)
 c = ((4 − √6)/10, (4 + √6)/10, 1), the eigenvalues of A⁻¹ (one real, γ = 1/U1, one complex
 pair α ± iβ), the transformation T (and T⁻¹) that block-diagonalises A⁻¹, and the
 coefficients DD of the embedded error estimate — the values of radau5.f (RADCOR, ESTRAD),
-digit for digit as in the model-specific port :mod:`hexadyn.simulation.model_radau5`, so that
-both give the same steps for the same right-hand side.
+digit for digit.
 
 The numba signatures of the functions a problem hands the integrator (:data:`RHS_SIG`,
 :data:`JAC_SIG`, :data:`EVENT_SIG`, described in :mod:`hexadyn.simulation.radau5`) and
