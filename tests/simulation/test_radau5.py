@@ -466,11 +466,12 @@ def test_second_process_loads_the_cache():
         """
         import numba as nb, numpy as np
         from hexadyn.simulation import radau5 as R
+        from hexadyn.simulation.radau5_solve import solve_radau5
         @nb.njit(R.RHS_SIG)
         def decay(t, y, data, dy):
             dy[0] = -y[0]
             return 0
-        r = R.solve_radau5(decay, None, (0.0, 1.0), [1.0], rtol=1e-8, atol=1e-8)
+        r = solve_radau5(decay, None, (0.0, 1.0), [1.0], rtol=1e-8, atol=1e-8)
         print(len(R.radau5.stats.cache_hits), len(R.radau5.stats.cache_misses),
               len(R.dense_eval.stats.cache_hits), r.status, abs(r.y[-1, 0] - np.exp(-1.0)))
         """
