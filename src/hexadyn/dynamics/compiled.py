@@ -21,6 +21,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+import hexadyn.dynamics.model_kernels as _model_kernels
+from hexadyn.dynamics.leg_inertia import PaperLegs
+from hexadyn.dynamics.model import BondGraphModel
+from hexadyn.dynamics.two_body import TwoBodyLegs
 from hexadyn.errors import HexadynError
 
 
@@ -35,24 +39,16 @@ def numba_available() -> bool:
 
 def _kernels():
     """The kernels module of the model."""
-    from hexadyn.dynamics import model_kernels
-
-    return model_kernels
+    return _model_kernels
 
 
 def supports(model: Any) -> bool:
     """True for a BondGraphModel with the papers' legs (exact type PaperLegs)."""
-    from hexadyn.dynamics.leg_inertia import PaperLegs
-    from hexadyn.dynamics.model import BondGraphModel
-
     return isinstance(model, BondGraphModel) and type(model.legs) is PaperLegs
 
 
 def supports_two_body(model: Any) -> bool:
     """True for a BondGraphModel with two-body legs."""
-    from hexadyn.dynamics.model import BondGraphModel
-    from hexadyn.dynamics.two_body import TwoBodyLegs
-
     return isinstance(model, BondGraphModel) and isinstance(model.legs, TwoBodyLegs)
 
 

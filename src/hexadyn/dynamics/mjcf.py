@@ -30,6 +30,8 @@ from xml.sax.saxutils import escape
 import numpy as np
 from numpy.typing import NDArray
 
+from hexadyn.dynamics.model import BondGraphModel
+from hexadyn.dynamics.two_body import TwoBodyLegs
 from hexadyn.errors import HexadynError, ParameterError
 
 __all__ = ["to_mjcf", "leg_joint_names"]
@@ -91,9 +93,6 @@ def to_mjcf(model, *, name: str | None = None, timestep: float = 1e-4) -> str:
     >>> xml.count("<connect")
     6
     """
-    from hexadyn.dynamics.model import BondGraphModel
-    from hexadyn.dynamics.two_body import TwoBodyLegs
-
     if not isinstance(model, BondGraphModel):
         raise ParameterError(f"to_mjcf needs a hexadyn.BondGraphModel, got {type(model).__name__}")
     legs = model.legs
