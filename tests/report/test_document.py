@@ -7,7 +7,9 @@ import pytest
 
 import hexadyn as hd
 from hexadyn.report import document as report
-from hexadyn.report.document import compare_at_dz, reproduce
+from hexadyn.report.document import reproduce
+from hexadyn.report import scenarios
+from hexadyn.report.scenarios import compare_at_dz
 
 
 class _Fake:
@@ -36,16 +38,16 @@ def test_compare_at_first_crossing_else_largest_dz():
 
 
 def test_sections_hook_and_index(tmp_path, monkeypatch):
-    monkeypatch.setattr(report, "SCENARIO_DURATION", 0.2)
-    monkeypatch.setattr(report, "SCENARIO_DT", 0.02)
-    monkeypatch.setattr(report, "FIGURE_DPI", 30)
+    monkeypatch.setattr(scenarios, "SCENARIO_DURATION", 0.2)
+    monkeypatch.setattr(scenarios, "SCENARIO_DT", 0.02)
+    monkeypatch.setattr(scenarios, "FIGURE_DPI", 30)
     printed = []
     index = reproduce(
         tmp_path,
         sections=[
-            "hexadyn.report.document:overview_section",
+            "hexadyn.report.overview:overview_section",
             "hexadyn.no_such_module:report_section",
-            "hexadyn.report.document:scenarios_section",
+            "hexadyn.report.scenarios:scenarios_section",
         ],
         echo=printed.append,
     )
@@ -57,7 +59,7 @@ def test_sections_hook_and_index(tmp_path, monkeypatch):
     assert "largest dz" in text  # 0.2 s never reaches the paper's rises
     assert "| independent ref., yildiz2012_damped | 27 mm at 2.70 s: (+0.231, +0.131) |" in text
     for n in (1, 2, 3, 4):
-        for p in (c.label for c in report.SCENARIO_RUNS):
+        for p in (c.label for c in scenarios.SCENARIO_RUNS):
             assert f"](scenario{n}_{p}.png)" in text
             assert (tmp_path / f"scenario{n}_{p}.png").stat().st_size > 1000
         assert (tmp_path / f"scenario{n}_compare.png").exists()

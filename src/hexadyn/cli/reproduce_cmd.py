@@ -1,7 +1,7 @@
 """``hexadyn reproduce``: the main job (what ``make demo`` runs).
 
-Runs every section of :data:`hexadyn.report.document.REPORT_SECTIONS` (the holding voltage, Table 1,
-the papers' four voltage scenarios on ``yildiz2012`` and ``yildiz2012_damped``), writes
+Runs every section of :data:`hexadyn.report.document.REPORT_SECTIONS` (the holding voltage,
+Table 1, the papers' four voltage scenarios on ``yildiz2012`` and ``yildiz2012_damped``), writes
 ``<out>/index.md`` with every figure and the paper-versus-hexadyn tables, and prints the
 tables.
 """

@@ -20,8 +20,8 @@ REPORT_VIEWS = ("leg-motor", "full", "reduced", "mgy")
 def report_section(out_dir: Path, preset: str = "yildiz2012") -> str:
     """Write the diagrams into ``out_dir/bondgraph`` and return the Markdown section."""
     import hexadyn as hd
-    from hexadyn.bondgraph.causality import assign_causality
     from hexadyn.bondgraph.bond_values import evaluate
+    from hexadyn.bondgraph.causality import assign_causality
     from hexadyn.bondgraph.drawing import render_all_views
     from hexadyn.bondgraph.stewart import stewart_graph
 
