@@ -127,9 +127,6 @@ class BondGraphModel:
     3.357
     """
 
-    #: the evaluation backend (always the numba kernels)
-    backend = "numba"
-
     def __init__(
         self,
         platform: Platform,
