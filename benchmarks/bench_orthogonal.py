@@ -1,8 +1,9 @@
-"""Benchmarks of the 3-2-1 platform (issue 6): model ``rhs`` µs and tracking-run wall time.
+"""Benchmarks of the 3-2-1 platform: model ``rhs`` µs and tracking-run wall time.
 
 Run alone: ``.venv/bin/python benchmarks/bench_orthogonal.py``; benchmarks/run.py collects
-``run()``. Plain numpy, ``liu2012`` preset. The tracking runs are the spec's nominal
-scenario (liu321.md §8–§9: scaled ellipse s = 0.05, exact-model computed torque) for 5 s of
+``run()``. ``liu2012`` preset; the 6-DOF model runs its numba kernels, the planar model is
+numpy. The tracking runs are the nominal scenario of docs/orthogonal.md (the scaled
+ellipse s = 0.05, exact-model computed torque) for 5 s of
 simulated time (DOP853, rtol 1e-10 / atol 1e-12 continuous; RK4 per sample at 1 kHz ZOH);
 the real-time factor is simulated time / wall time. About 10 s in all.
 """
@@ -19,7 +20,7 @@ from hexadyn.control.liu321 import OrthogonalComputedTorque, run_tracking, scale
 from hexadyn.control.tracking import design_gains
 
 
-def run() -> list[tuple[str, str, str]]:
+def run() -> list[tuple]:
     plat = hd.preset("liu2012")
     model = hd.OrthogonalModel(plat)
     planar = hd.PlanarModel(plat)
@@ -32,9 +33,9 @@ def run() -> list[tuple[str, str, str]]:
     t_planar = median_us(lambda: planar.rhs(0.0, xp, up), 2000)
     t_ctl = median_us(lambda: ctl(0.3, x), 1000)
     rows = [
-        ("3-2-1 rhs, 6-DOF (numpy)", f"{t_rhs:.1f} µs", "-"),
-        ("3-2-1 rhs, planar (numpy)", f"{t_planar:.1f} µs", "-"),
-        ("3-2-1 computed-torque law, 6-DOF", f"{t_ctl:.1f} µs", "-"),
+        ("3-2-1 rhs, 6-DOF", f"{t_rhs:.2f} µs", "≤ 3 µs", t_rhs <= 3.0),
+        ("3-2-1 rhs, planar (numpy)", f"{t_planar:.1f} µs", "(for scale)", None),
+        ("3-2-1 computed-torque law, 6-DOF", f"{t_ctl:.1f} µs", "(for scale)", None),
     ]
     T = 5.0
     for label, kw in (
@@ -49,7 +50,8 @@ def run() -> list[tuple[str, str, str]]:
             (
                 f"tracking run {T:g} s, {label}",
                 f"{wall:.2f} s wall ({T / wall:.2g}× real time)",
-                "-",
+                "(for scale)",
+                None,
             )
         )
     return rows
@@ -57,4 +59,4 @@ def run() -> list[tuple[str, str, str]]:
 
 if __name__ == "__main__":
     for row in run():
-        print(" | ".join(row))
+        print(" | ".join(str(c) for c in row))

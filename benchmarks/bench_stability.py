@@ -16,7 +16,7 @@ import hexadyn as hd
 from _timing import best_s
 
 
-def run() -> list[tuple[str, str, str]]:
+def run() -> list[tuple]:
     model = hd.BondGraphModel(hd.preset("yildiz2012"))
     rng = np.random.default_rng(0)
     n = 20_000
@@ -30,12 +30,14 @@ def run() -> list[tuple[str, str, str]]:
     t_one = best_s(lambda: [hd.eigen_analysis(model, pose) for _ in range(200)]) / 200
     return [
         (f"stability_scan Φ eigenvalues ({n} poses)", f"{n / t_phi:,.0f} poses/s",
-         ">= 10,000 poses/s"),
-        (f"stability_scan full=True, Φ + 18x18 ({n} poses)", f"{n / t_full:,.0f} poses/s", "-"),
-        ("eigen_analysis, one pose (eig + modes + full)", f"{t_one * 1e6:,.0f} µs", "-"),
+         ">= 65,000 poses/s", n / t_phi >= 65_000),
+        (f"stability_scan full=True, Φ + 18x18 ({n} poses)", f"{n / t_full:,.0f} poses/s",
+         "(for scale)", None),
+        ("eigen_analysis, one pose (eig + modes + full)", f"{t_one * 1e6:,.0f} µs",
+         "(for scale)", None),
     ]  # fmt: skip
 
 
 if __name__ == "__main__":
     for row in run():
-        print(" | ".join(row))
+        print(" | ".join(str(c) for c in row))

@@ -16,7 +16,7 @@ import hexadyn as hd
 from _timing import median_us
 
 
-def run() -> list[tuple[str, str, str]]:
+def run() -> list[tuple]:
     two = hd.BondGraphModel(hd.preset("yildiz2012_twobody"))
     paper = two.with_legs(None)
     home = two.platform.home
@@ -38,9 +38,9 @@ def run() -> list[tuple[str, str, str]]:
     except ImportError:
         rows = []
         for name, (t_rhs, t_fd) in calls.items():
-            rows.append((f"model.rhs, {name}", f"{t_rhs:.2f} µs", "-"))
-            rows.append((f"model.forward_dynamics, {name}", f"{t_fd:.2f} µs", "≤ 3 µs"))
-        rows.append(("mj_forward (MuJoCo)", "mujoco not installed", "-"))
+            rows.append((f"model.rhs, {name}", f"{t_rhs:.2f} µs", "-", None))
+            rows.append((f"model.forward_dynamics, {name}", f"{t_fd:.2f} µs", "≤ 3 µs", t_fd <= 3))
+        rows.append(("mj_forward (MuJoCo)", "mujoco not installed", "-", None))
         return rows
     from hexadyn.analysis.verify import MujocoMechanism
 
@@ -50,26 +50,26 @@ def run() -> list[tuple[str, str, str]]:
     t_mj = median_us(lambda: mujoco.mj_forward(m, d), 5000, 7)
     rows = []
     for name, (t_rhs, t_fd) in calls.items():
-        ok_rhs = "ok" if t_rhs <= 0.3 * t_mj else "NOT MET"
-        ok_fd = "ok" if t_fd <= 0.3 * t_mj and t_fd <= 3.0 else "NOT MET"
         rows.append(
             (
                 f"model.rhs, {name}",
                 f"{t_rhs:.2f} µs = {t_rhs / t_mj:.2f} × mj_forward",
-                f"≤ 0.3 × mj_forward: {ok_rhs}",
+                "≤ 0.3 × mj_forward",
+                t_rhs <= 0.3 * t_mj,
             )
         )
         rows.append(
             (
                 f"model.forward_dynamics, {name}",
                 f"{t_fd:.2f} µs = {t_fd / t_mj:.2f} × mj_forward",
-                f"≤ 0.3 × mj_forward and ≤ 3 µs: {ok_fd}",
+                "≤ 0.3 × mj_forward and ≤ 3 µs",
+                t_fd <= 0.3 * t_mj and t_fd <= 3.0,
             )
         )
-    rows.append(("mj_forward on the exported two-body MJCF", f"{t_mj:.2f} µs", "reference"))
+    rows.append(("mj_forward on the exported two-body MJCF", f"{t_mj:.2f} µs", "(reference)", None))
     return rows
 
 
 if __name__ == "__main__":
     for row in run():
-        print(" | ".join(row))
+        print(" | ".join(str(c) for c in row))

@@ -15,7 +15,6 @@ import pytest
 
 import hexadyn as hd
 import hexadyn.dynamics.orthogonal.kernels as k
-from hexadyn.dynamics.compiled import compile_model
 from hexadyn.dynamics.orthogonal.model import (
     angles_xyz,
     rate_matrix,
@@ -76,8 +75,6 @@ def close(a, b, tol=TOL):
     return np.max(np.abs(a - b)) <= tol * max(np.max(np.abs(b)), 1e-300)
 
 
-def test_compile_model_returns_the_model_itself(model):
-    assert compile_model(model) is model
 
 
 def test_rhs_matches_reference_on_1000_states(model, ref):
