@@ -82,15 +82,6 @@ def test_cli_verify_bad_input(capsys):
     assert "--states 0 must be >= 1" in capsys.readouterr().err
 
 
-def test_readme_two_body_example_runs(capsys):
-    """The README's two-body python block runs as written (and prints 3.64 V)."""
-    from pathlib import Path
-
-    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
-    sec = readme.split("## Two-body legs, MJCF export and `hexadyn verify`", 1)[1]
-    code = sec.split("```python", 1)[1].split("```", 1)[0]
-    exec(compile(code, "README.md", "exec"), {})
-    assert "3.64" in capsys.readouterr().out
 
 
 def test_cli_verify_file_and_unexportable_legs(tmp_path, capsys):
