@@ -82,8 +82,6 @@ def test_cli_verify_bad_input(capsys):
     assert "--states 0 must be >= 1" in capsys.readouterr().err
 
 
-
-
 def test_cli_verify_file_and_unexportable_legs(tmp_path, capsys):
     pytest.importorskip("mujoco")
     from hexadyn.geometry.presets import preset_path

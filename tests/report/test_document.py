@@ -7,8 +7,8 @@ import pytest
 
 import hexadyn as hd
 from hexadyn.report import document as report
-from hexadyn.report.document import reproduce
 from hexadyn.report import scenarios
+from hexadyn.report.document import reproduce
 from hexadyn.report.scenarios import compare_at_dz
 
 

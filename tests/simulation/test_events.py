@@ -9,6 +9,7 @@ import pytest
 
 import hexadyn as hd
 from hexadyn.kinematics import ik as kin
+from hexadyn.kinematics.workspace import STROKE_ROUNDOFF
 from hexadyn.simulation.events import (
     Events,
     lengths_and_condition,
@@ -16,7 +17,12 @@ from hexadyn.simulation.events import (
     singular_value_range,
 )
 from hexadyn.simulation.model_problem import run_data
-from hexadyn.simulation.scenarios import initial_state, scenario
+from hexadyn.simulation.scenarios import (
+    calibrate_leg_gravity,
+    initial_state,
+    minimum_length_pose,
+    scenario,
+)
 
 KW = dict(rtol=1e-10, atol=1e-12)
 
@@ -68,7 +74,7 @@ def test_margins_equal_the_kinematics_layer(model):
         assert platform_events(0.0, y, data, g) == 0
         c = st.coordinates[k]
         m = np.min(np.minimum(c - plat.stroke[:, 0], plat.stroke[:, 1] - c))
-        assert g[0] == pytest.approx(m, abs=1e-15)
+        assert g[0] == pytest.approx(m + STROKE_ROUNDOFF, abs=1e-15)
         exact = 6.0 - np.log10(cond[k])
         assert 0.0 < g[1] <= exact + 1e-13 and g[1] >= exact - np.log10(6.0) - 1e-13
         near = run_data(model, "voltage", stroke=plat.stroke, cond_limit=0.999 * cond[k])
@@ -172,3 +178,20 @@ def test_singularity_stop_mid_motion_matches_radau(model, x0):
     on = hd.simulate(model, x0, u, 1.5, stop_at_singularity=False, **kw)
     assert on.status == 0 and [e.kind for e in on.events] == ["singularity"]
     assert on.events[0].time == pytest.approx(comp.stop_event.time, abs=1e-12)
+
+
+def test_a_run_started_on_a_stroke_limit_does_not_report_round_off_as_leaving_it():
+    """Every leg exactly at 350 mm (the inclusive minimum) at t = 0: the held legs first
+    rise and leave the stroke only at 0.0534 s; the default path and scipy's Radau agree
+    (without the round-off band the compiled path reported all six legs at t ≈ 1e-6 s)."""
+    m = hd.BondGraphModel(hd.preset("yildiz2012_damped"))
+    pose = minimum_length_pose(m.platform)
+    m = calibrate_leg_gravity(m, pose)
+    found = {}
+    for method in ("compiled", "Radau"):
+        r = hd.run_scenario(m, 2, 0.1, start="minimum", stop_at_stroke=False, method=method)
+        first = r.events[0]
+        found[method] = first.time
+        assert first.kind == "stroke_min" and first.legs == (2, 5)
+    assert found["compiled"] == pytest.approx(found["Radau"], abs=1e-8)
+    assert 0.05 < found["compiled"] < 0.06

@@ -8,10 +8,10 @@
 * :mod:`.render` — pure-matplotlib drawings (SVG/PNG), :func:`render_all_views`.
 """
 
-from hexadyn.bondgraph.causality import CausalConflict, CausalityResult, assign_causality
 from hexadyn.bondgraph.bond_values import BondValues, evaluate
-from hexadyn.bondgraph.graph import Bond, BondGraph, BondGraphError, Element, Modulation
+from hexadyn.bondgraph.causality import CausalConflict, CausalityResult, assign_causality
 from hexadyn.bondgraph.drawing import render, render_all_views, render_view, save
+from hexadyn.bondgraph.graph import Bond, BondGraph, BondGraphError, Element, Modulation
 from hexadyn.bondgraph.stewart import VIEWS, all_views, mechanism_graph, mgy_graph, stewart_graph
 
 __all__ = [

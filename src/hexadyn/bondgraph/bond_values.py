@@ -6,8 +6,8 @@ forces for a force-driven graph) and returns :class:`BondValues`. The flows come
 kinematics (v = [ω, ṫ], L̇_i = K^L_i v, θ̇_i = K^θ_i v, currents i); the efforts from the
 model's accelerations (``model.rhs``): the I elements' efforts are the momentum rates
 (m_u L̈_i with L̈_i = K^L_i v̇ + K̇^L_i v, I_b θ̈_i, R I_P Rᵀ ω̇, m_p ẗ, La di/dt, Ĩ v̇), the
-R elements' R·flow, the sources' gravity ([Y12] eq. (29); docs/model.md) and V_i. Nothing in the junction
-structure is solved for, so every junction law is a check of the model:
+R elements' R·flow, the sources' gravity ([Y12] eq. (29); docs/model.md) and V_i.
+Nothing in the junction structure is solved for, so every junction law is a check of the model:
 
 * 1-junctions: Σ±e = 0 (the equations of motion at 1(ω), 1(ṫ), the leg and motor loops);
 * 0-junctions: Σ±f = 0 (the velocity composition L̇_i = K^L_i[1..3] ω + K^L_i[4..6] ṫ);

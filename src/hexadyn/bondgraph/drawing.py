@@ -330,8 +330,8 @@ def render_view(
 
     ``model`` is a BondGraphModel (needed for values) or a Platform (structure only).
     """
-    from hexadyn.bondgraph.causality import assign_causality
     from hexadyn.bondgraph.bond_values import evaluate
+    from hexadyn.bondgraph.causality import assign_causality
     from hexadyn.bondgraph.stewart import stewart_graph
 
     g = stewart_graph(model, view, leg=leg, drive=drive)

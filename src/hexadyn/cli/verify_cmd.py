@@ -1,4 +1,4 @@
-"""``hexadyn verify PRESET|FILE``: user-facing cross-checks of the dynamic model (docs/two-body-leg.md).
+"""``hexadyn verify PRESET|FILE``: user-facing cross-checks of the model (docs/two-body-leg.md).
 
 Prints a table of residuals, each with what it compares and its bound (power balance along
 a short run, the papers' leg against massless two-body legs, the two-body leg against

@@ -12,6 +12,10 @@ from numpy.typing import NDArray
 
 #: default condition-number threshold of K^L above which a pose is reported near-singular
 SINGULAR_CONDITION = 1e6
+#: a leg coordinate this close (m) to an inclusive stroke limit counts as on it: evaluating
+#: a 0.35 m leg length rounds to ~1e-16 m, and a run started exactly at a limit must not
+#: report the round-off of its first step as the leg leaving its stroke
+STROKE_ROUNDOFF = 1e-14
 
 
 def singularity_measures(K: NDArray[np.float64]) -> tuple[NDArray, NDArray]:

@@ -42,6 +42,7 @@ __all__ = [
     "plot_result",
 ]
 
+
 def plot_energy(result, *, ax=None) -> list:
     """Energy balance (J): input, dissipated, stored change and the residual ×1e6."""
     ax = axes_or_new(ax)

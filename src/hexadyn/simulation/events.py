@@ -31,8 +31,9 @@ from scipy import optimize
 
 from hexadyn._jit import ijit, jit, jit_sig
 from hexadyn.kinematics.ik_kernels import UPS, jacobian_kernel, legs_kernel
+from hexadyn.kinematics.workspace import STROKE_ROUNDOFF
 from hexadyn.rotations import matrix_from_quat_wxyz_kernel
-from hexadyn.simulation.problem_data import LOG_COND_LIMIT, STROKE_ON
+from hexadyn.simulation.problem_data import LOG_COND_LIMIT, STROKE_FIRST, STROKE_ON
 from hexadyn.simulation.radau5_tableau import EVENT_SIG, lu_factor, lu_solve
 from hexadyn.simulation.result import StopEvent
 
@@ -144,8 +145,10 @@ def margins(y, data, g):
     if data[STROKE_ON] != 0.0:
         m = math.inf
         for i in range(6):
-            m = min(m, L[i] - data[18 + 2 * i], data[19 + 2 * i] - L[i])
-        g[0] = m
+            lo = data[STROKE_FIRST + 2 * i]
+            hi = data[STROKE_FIRST + 2 * i + 1]
+            m = min(m, L[i] - lo, hi - L[i])
+        g[0] = m + STROKE_ROUNDOFF
     else:
         g[0] = 1.0
     log_limit = data[LOG_COND_LIMIT]

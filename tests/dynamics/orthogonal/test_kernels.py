@@ -75,8 +75,6 @@ def close(a, b, tol=TOL):
     return np.max(np.abs(a - b)) <= tol * max(np.max(np.abs(b)), 1e-300)
 
 
-
-
 def test_rhs_matches_reference_on_1000_states(model, ref):
     X, F = random_states(model, N)
     A = np.array([model.rhs(0.0, x, f) for x, f in zip(X, F, strict=True)])
