@@ -21,9 +21,8 @@ test: $(STAMP)
 	$(PY) -m pytest -q src tests
 	NUMBA_DISABLE_JIT=1 $(PY) -m pytest -q -p no:cacheprovider -m pure_python tests
 
-# the slow checks too (HEXADYN_SLOW=1 turns on the long-running tests)
-test-all: $(STAMP)
-	HEXADYN_SLOW=1 $(MAKE) test
+# the tests, then every benchmark beside its target (pass/fail; timings depend on the load)
+test-all: test bench
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check src tests benchmarks tools
