@@ -42,17 +42,16 @@ from hexadyn._jit import ijit as _ijit
 from hexadyn._jit import jit as _jit
 from hexadyn.dynamics.model_kernels import (
     SINGULAR_HADAMARD,
-    _accel,
     _check_inputs,
     _hadamard,
     _rhs_core,
     _rot_from_quat,
     _unpack,
 )
+from hexadyn.dynamics.model_pose_kernels import inverse_dynamics_core
 from hexadyn.dynamics.params import KT, OK, RA, SINGULAR_KL
 from hexadyn.kinematics.fk_kernels import FK_OK, ups_newton_fk
 from hexadyn.kinematics.ik_kernels import UPS, jacobian_kernel, legs_kernel
-from hexadyn.linalg_kernels import lu_solve6
 from hexadyn.rotations import matrix_from_angles_xyz_kernel, rotvec_from_matrix_kernel
 
 CTC, PD, LQR = 0, 1, 2
@@ -146,47 +145,19 @@ def _legs(t, R, v, b, p, L, Ld):
 
 @_ijit
 def _inverse_dynamics(t, R, v, a, b, p, prm, F, Ld, ws):
-    """Motor forces F (6,) that give v̇ = a at (t, R, v): K^Lᵀ F = Ĩ (a − a₀) (module doc); the
-    leg rates L̇ (6,) into Ld.
-
-    Returns a status of :mod:`hexadyn.dynamics.params`; ws[0] the Hadamard ratio of K^L.
-    """
-    zero = np.zeros(6)
-    acc0 = np.empty(6)
+    """Motor forces F (6,) that give v̇ = a at (t, R, v) (the model's inverse dynamics,
+    :func:`hexadyn.dynamics.model_pose_kernels.inverse_dynamics_core`); the leg rates L̇ (6,)
+    into Ld. Returns a status of :mod:`hexadyn.dynamics.params`; ws[0] the Hadamard ratio of
+    K^L (the per-sample singularity check, cheaper than the condition number)."""
     KL = np.empty((6, 6))
-    M = np.empty((6, 6))
-    r = np.empty(6)
-    st = _accel(t, R, v, zero, b, p, prm, acc0, Ld, KL, M, r)
-    if st != OK:
+    st = inverse_dynamics_core(t, R, v, a, b, p, prm, F, Ld, KL)
+    if st != OK and st != SINGULAR_KL:
         return st
     h = _hadamard(KL)
     ws[0] = h
     if not h >= SINGULAR_HADAMARD:
         return SINGULAR_KL
-    # y = Cᵀ (a − a₀), z = C y  (C lower, in M)
-    d = np.empty(6)
-    for k in range(6):
-        d[k] = a[k] - acc0[k]
-    y = np.empty(6)
-    for i in range(6):
-        s = 0.0
-        for k in range(i, 6):
-            s += M[k, i] * d[k]
-        y[i] = s
-    z = np.empty(6)
-    for i in range(6):
-        s = 0.0
-        for k in range(i + 1):
-            s += M[i, k] * y[k]
-        z[i] = s
-    # solve K^Lᵀ F = z (LU with partial pivoting)
-    A = np.empty((6, 6))
-    for i in range(6):
-        for j in range(6):
-            A[i, j] = KL[j, i]
-    if not lu_solve6(A, z, F):
-        return SINGULAR_KL
-    return OK
+    return st
 
 
 @_ijit

@@ -77,26 +77,16 @@ def forward_dynamics_entry(t, R, v, F, data, out, ws):
     return forward_dynamics(t, R, v, F, b, p, prm, out, ws)
 
 
-@_jit
-def inverse_dynamics_entry(t, R, v, a, data, F, Ld, ws):
-    """Motor leg forces F (6,), N, that give the acceleration a = [ω̇, ẗ] (6,) at (t, R, v):
-    K^Lᵀ F = Ĩ a − Q_free; the leg rates L̇ (6,) into Ld. SINGULAR_KL (the condition number
-    of K^L in ws[0]) where cond(K^L) ≥ :data:`SINGULAR_CONDITION`."""
-    st = _check_pose_twist(t, R, v, a, ws)
-    if st != OK:
-        return st
-    b, p, prm = _unpack(data)
-    KL = np.empty((6, 6))
+@_ijit
+def inverse_dynamics_core(t, R, v, a, b, p, prm, F, Ld, KL):
+    """Motor leg forces F (6,), N, that give a = [ω̇, ẗ] (6,) at (t, R, v): K^Lᵀ F = Ĩ a −
+    Q_free ([Y12] eq. (35) solved for the leg forces); L̇ (6,) into Ld, K^L (6, 6) into KL.
+    No conditioning check (callers check cond K^L or its Hadamard ratio); returns a status."""
     M = np.empty((6, 6))
     Q = np.empty(6)
     st = _terms(t, R, v, b, p, prm, KL, M, Q, Ld)
     if st != OK:
         return st
-    sv = np.linalg.svd(KL)[1]
-    cond = sv[0] / sv[5] if sv[5] > 0.0 else np.inf
-    ws[0] = cond
-    if not cond < SINGULAR_CONDITION:
-        return SINGULAR_KL
     rhs = np.empty(6)
     KT_ = np.empty((6, 6))
     for r in range(6):
@@ -108,6 +98,27 @@ def inverse_dynamics_entry(t, R, v, a, data, F, Ld, ws):
     if not lu_solve6(KT_, rhs, F):
         return SINGULAR_KL
     return OK
+
+
+@_jit
+def inverse_dynamics_entry(t, R, v, a, data, F, Ld, ws):
+    """Motor leg forces F (6,), N, that give the acceleration a = [ω̇, ẗ] (6,) at (t, R, v):
+    K^Lᵀ F = Ĩ a − Q_free; the leg rates L̇ (6,) into Ld. SINGULAR_KL (the condition number
+    of K^L in ws[0]) where cond(K^L) ≥ :data:`SINGULAR_CONDITION`."""
+    st = _check_pose_twist(t, R, v, a, ws)
+    if st != OK:
+        return st
+    b, p, prm = _unpack(data)
+    KL = np.empty((6, 6))
+    st = inverse_dynamics_core(t, R, v, a, b, p, prm, F, Ld, KL)
+    if st != OK and st != SINGULAR_KL:
+        return st
+    sv = np.linalg.svd(KL)[1]
+    cond = sv[0] / sv[5] if sv[5] > 0.0 else np.inf
+    ws[0] = cond
+    if not cond < SINGULAR_CONDITION:
+        return SINGULAR_KL
+    return st
 
 
 @_jit
