@@ -109,8 +109,9 @@ def simulate(
     method : "compiled" (default; the compiled Radau IIA where it applies, else scipy's
         Radau: module docstring) or a :func:`scipy.integrate.solve_ivp` method name.
     rtol, atol : tolerances (relative; absolute in state units), for the energy states too.
-        The compiled Radau IIA maps them as radau5.f does (a local tolerance 0.1·rtol^(2/3)),
-        so at equal rtol it takes fewer steps than scipy's Radau.
+        On every path they are the local error tolerances, as for scipy's Radau: the
+        compiled Radau IIA undoes radau5.f's own map (rtol → 0.1·rtol^(2/3)) so that equal
+        tolerances mean equal accuracy.
     max_step, first_step : s, the largest and the first step.
     fixed_step : s, optional: integrate with this constant step instead, with
         ``fixed_method`` "radau5" (compiled Radau IIA, implicit, order 5, L-stable; a
