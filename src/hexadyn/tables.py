@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexadyn.errors import ConfigError
+from hexadyn.output_files import atomic_open
 
 
 def read_csv_columns(path: str | Path, columns: list[str]) -> NDArray[np.float64]:
@@ -84,21 +85,19 @@ def format_value(v: float) -> str:
 
 
 def write_csv(path: str | Path, header: list[str], rows: NDArray[np.float64]) -> None:
-    """Write ``rows`` (N, len(header)) under ``header`` to ``path``, losslessly.
+    """Write ``rows`` (N, len(header)) under ``header`` to ``path``, losslessly and
+    atomically (:func:`hexadyn.output_files.atomic_open`: the file is whole or untouched).
 
     Raises
     ------
     ConfigError
         The file cannot be written (the message names the path).
     """
-    try:
-        with open(path, "w", newline="", encoding="utf-8") as fh:
-            w = csv.writer(fh)
-            w.writerow(header)
-            for r in rows:
-                w.writerow([format_value(v) for v in r])
-    except OSError as exc:
-        raise ConfigError(f"cannot write {str(path)!r}: {exc.strerror}") from exc
+    with atomic_open(path) as fh:
+        w = csv.writer(fh)
+        w.writerow(header)
+        for r in rows:
+            w.writerow([format_value(v) for v in r])
 
 
 __all__ = ["format_value", "read_csv_columns", "write_csv"]

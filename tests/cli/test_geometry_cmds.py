@@ -84,9 +84,11 @@ def _write_csv(path, header, rows):
 
 
 def _read_csv(path):
+    """(header, numeric columns): the text column ``violation`` (last, if any) left out."""
     with open(path, newline="") as fh:
         r = list(csv.reader(fh))
-    return r[0], np.array(r[1:], dtype=float)
+    n = len(r[0]) - (r[0][-1] == "violation")
+    return r[0], np.array([row[:n] for row in r[1:]], dtype=float)
 
 
 def test_ik_then_fk_batch_csv(capsys, tmp_path):
@@ -101,9 +103,11 @@ def test_ik_then_fk_batch_csv(capsys, tmp_path):
     code, out, _ = run(capsys, "ik", "yildiz2012", "--csv", str(poses), "--deg", "--out", str(legs))
     assert code == 0 and "wrote 6 rows" in out
     header, data = _read_csv(legs)
-    assert header == ["x", "y", "z", "a", "b", "c", "L1", "L2", "L3", "L4", "L5", "L6"]
+    assert header[:12] == ["x", "y", "z", "a", "b", "c", "L1", "L2", "L3", "L4", "L5", "L6"]
+    assert header[12:] == ["feasible", "violation"]
     ref = plat.inverse_kinematics(hd.Pose.from_angles(rows[:, :3], rows[:, 3:], degrees=True))
-    np.testing.assert_allclose(data[:, 6:], ref.lengths, rtol=1e-11)
+    np.testing.assert_allclose(data[:, 6:12], ref.lengths, rtol=1e-11)
+    assert np.all(data[:, 12] == 1)
     # stdout variant is CSV too
     code, out, _ = run(capsys, "ik", "yildiz2012", "--csv", str(poses), "--deg")
     assert out.splitlines()[0] == ",".join(header) and len(out.splitlines()) == 7
@@ -242,7 +246,7 @@ def test_csv_round_trip_is_lossless(capsys, tmp_path):
     assert _run(capsys, ["ik", "yildiz2012", "--csv", str(poses), "--out", str(legs)])[0] == 0
     assert _run(capsys, ["fk", "yildiz2012", "--csv", str(legs), "--out", str(back)])[0] == 0
     a = np.loadtxt(poses, delimiter=",", skiprows=1)
-    L = np.loadtxt(legs, delimiter=",", skiprows=1)[:, 6:]
+    L = np.loadtxt(legs, delimiter=",", skiprows=1, usecols=range(6, 12))
     plat = hd.preset("yildiz2012")
     exact = plat.inverse_kinematics(hd.Pose.from_angles(a[:, :3], a[:, 3:])).lengths
     assert np.array_equal(L, exact)  # bit-exact: no 12-significant-digit rounding
@@ -278,3 +282,42 @@ def test_pss_platform_points_to_track_and_ik_fk_info(argv, capsys, tmp_path, mon
     assert rc == 2 and len(err.strip().splitlines()) == 1
     assert f"hexadyn {argv[0]} needs extensible (UPS) legs" in err
     assert "`hexadyn track liu2012`" in err and "`hexadyn ik/fk/info liu2012`" in err
+
+
+def test_batch_ik_flags_infeasible_rows_and_exits_1(capsys, tmp_path):
+    poses, legs = tmp_path / "poses.csv", tmp_path / "legs.csv"
+    # row 2 at home, row 3 (line 3) far above the strokes (L ≈ 0.88 m > 0.45 m)
+    poses.write_text("x,y,z,a,b,c\n0,0,0.42,0,0,0\n0,0,0.9,0,0,0\n")
+    argv = ["ik", "yildiz2012", "--csv", str(poses), "--out", str(legs)]
+    code, out, err = run(capsys, *argv)
+    assert code == 1 and "wrote 2 rows" in out
+    assert err.count("\n") == 1
+    assert "warning: 1 of 2 poses are outside the workspace" in err
+    assert "line 3: leg 1 coordinate" in err and "> stroke maximum 0.45 m" in err
+    with open(legs, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert [r["feasible"] for r in rows] == ["1", "0"]
+    assert rows[0]["violation"] == ""
+    assert rows[1]["violation"].count("stroke maximum 0.45 m") == 6
+    code, _, err = run(capsys, *argv, "--force", "--allow-infeasible")
+    assert code == 0 and "1 of 2 poses" in err and "exit 1" not in err
+    # printed to stdout: the same columns, the same exit code
+    code, out, _ = run(capsys, "ik", "yildiz2012", "--csv", str(poses))
+    assert code == 1 and out.splitlines()[0].endswith(",L6,feasible,violation")
+    assert ",0,leg 1 coordinate " in out.splitlines()[2]
+
+
+@pytest.mark.parametrize("value", ["1e308", "-1e300"])
+def test_batch_ik_rejects_absurd_poses_with_the_line(capsys, tmp_path, value):
+    poses = tmp_path / "poses.csv"
+    poses.write_text(f"x,y,z,a,b,c\n0,0,0.42,0,0,0\n{value},0,0.42,0,0,0\n")
+    code, out, err = run(capsys, "ik", "yildiz2012", "--csv", str(poses), "--out",
+                         str(tmp_path / "o.csv"))  # fmt: skip
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert f"poses.csv, line 3: pose {float(value):g}, 0, 0.42" in err
+    assert not (tmp_path / "o.csv").exists()
+
+
+def test_single_pose_rejects_an_absurd_angle(capsys):
+    code, _, err = run(capsys, "ik", "yildiz2012", "--pose", "0", "0", "0.42", "1e300", "0", "0")
+    assert code == 2 and "--pose: pose 0, 0, 0.42, 1e+300" in err

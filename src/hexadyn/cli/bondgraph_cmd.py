@@ -8,7 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from hexadyn.cli.common import load_platform_arg
+from hexadyn.bondgraph.graph import BondGraphError
+from hexadyn.cli.common import add_force_argument, check_outputs, load_platform_arg
 from hexadyn.errors import StateError
 
 _STATE_HELP = (
@@ -46,6 +47,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", default="bondgraph.svg", help="output file .svg/.png/.pdf")
     p.add_argument("--png", action="store_true", help="also write a PNG beside the output")
     p.add_argument("--no-causality", action="store_true", help="do not draw causal strokes")
+    add_force_argument(p)
     p.set_defaults(func=_run)
 
 
@@ -111,12 +113,21 @@ def _run(args) -> int:
     from hexadyn.bondgraph.bond_values import evaluate
     from hexadyn.bondgraph.drawing import render, save
     from hexadyn.bondgraph.stewart import VIEWS, stewart_graph
+    from hexadyn.output_files import atomic_path
 
     if args.input is not None and args.state is None:
         raise StateError(
             f"--input {args.input!r} sets the inputs at the annotated state: give --state too "
             "(e.g. --state rest)"
         )
+    out_path = Path(args.out)
+    if out_path.suffix.lower() not in (".svg", ".png", ".pdf"):
+        raise BondGraphError(f"--out {args.out!r}: use a .svg, .png or .pdf file name")
+    outputs = [out_path]
+    if args.png and out_path.suffix.lower() != ".png":
+        outputs.append(out_path.with_suffix(".png"))
+    state_file = Path(args.state) if args.state is not None and Path(args.state).is_file() else None
+    check_outputs(outputs, force=args.force, inputs=[state_file])
     plat = load_platform_arg(args.preset)
     model = x = u = None
     g = stewart_graph(plat, args.view, leg=args.leg, drive=args.drive)  # structure errors first
@@ -148,8 +159,14 @@ def _run(args) -> int:
             f"dissipated {s['dissipated']:.6g} W"
         )
     fig = render(g, values=values, causality=not args.no_causality)
-    out = save(fig, args.out)
-    print(f"  written: {out}")
-    if args.png and out.suffix.lower() != ".png":
-        print(f"  written: {save(fig, out.with_suffix('.png'))}")
+    try:
+        out_path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise BondGraphError(
+            f"cannot create the folder {str(out_path.parent)!r}: {exc.strerror}"
+        ) from exc
+    for path in outputs:
+        with atomic_path(path) as tmp:
+            save(fig, tmp)
+        print(f"  written: {path}")
     return 0

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import argparse
+import os
+from collections.abc import Iterable
 from pathlib import Path
 
 from hexadyn.errors import ConfigError, GeometryError
@@ -19,6 +22,45 @@ def load_platform_arg(spec: str) -> Platform:
     raise ConfigError(
         f"unknown preset or file {spec!r}; presets: {', '.join(presets())}; or give a .toml path"
     )
+
+
+def add_force_argument(parser: argparse.ArgumentParser) -> None:
+    """The ``--force`` flag of every command that writes files."""
+    parser.add_argument("--force", action="store_true", help="overwrite existing output files")
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        return a.resolve() == b.resolve()
+
+
+def check_outputs(
+    outputs: Iterable[str | Path], *, force: bool, inputs: Iterable[str | Path | None] = ()
+) -> None:
+    """Refuse to write over an input file, or over an existing file unless ``force``.
+
+    Run before any work, so that a refused command costs nothing. The files themselves are
+    then written atomically (:mod:`hexadyn.output_files`).
+
+    Raises
+    ------
+    ConfigError
+        An output is one of the ``inputs``, is an existing folder, or exists and ``force``
+        is False; the message names the file (and ``--force``).
+    """
+    ins = [Path(p) for p in inputs if p is not None]
+    for out in map(Path, outputs):
+        for src in ins:
+            if _same_file(out, src):
+                raise ConfigError(
+                    f"output {str(out)!r} is the input file; write the output elsewhere"
+                )
+        if out.is_dir():
+            raise ConfigError(f"output {str(out)!r} is a folder; give a file name")
+        if out.exists() and not force:
+            raise ConfigError(f"output {str(out)!r} exists; pass --force to overwrite it")
 
 
 def require_ups_legs(plat: Platform, command: str) -> None:

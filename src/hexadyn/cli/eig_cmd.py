@@ -21,7 +21,12 @@ from pathlib import Path
 
 import numpy as np
 
-from hexadyn.cli.common import load_platform_arg, require_ups_legs
+from hexadyn.cli.common import (
+    add_force_argument,
+    check_outputs,
+    load_platform_arg,
+    require_ups_legs,
+)
 from hexadyn.errors import ConfigError
 
 _GRID_NAMES = ("x", "y", "z", "gamma", "theta", "upsilon")
@@ -59,6 +64,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--out", metavar="DIR", help="write CSV files and plots into DIR")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_force_argument(p)
     p.set_defaults(func=_run)
 
 
@@ -96,6 +102,35 @@ def parse_grid(spec: str) -> dict[str, np.ndarray]:
     return out
 
 
+def _planned_outputs(args) -> list[str]:
+    """The file names ``--out DIR`` will receive, known before any work."""
+    if args.pose is not None:
+        return ["roots.png"]
+    if args.grid is not None:
+        axes = parse_grid(args.grid)
+        two_axes = sum(len(v) > 1 for v in axes.values()) >= 2
+        return ["scan.csv", "roots.png"] + (["map.png"] if two_axes else [])
+    return ["table1.csv", "table1_eigenvalues.csv", "roots.png"]
+
+
+def _save_figure(fig, path: Path) -> Path:
+    """``fig`` as a PNG at ``path``, written atomically."""
+    from hexadyn.output_files import atomic_path
+
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=120, format="png")
+    return path
+
+
+def _save_table(to_csv, path: Path) -> Path:
+    """``to_csv(file)`` (an analysis result's writer) into ``path``, atomically."""
+    from hexadyn.output_files import atomic_path
+
+    with atomic_path(path) as tmp:
+        to_csv(tmp)
+    return path
+
+
 def _run(args) -> int:
     from hexadyn.analysis.eigen import eigen_analysis
     from hexadyn.analysis.scan import stability_grid
@@ -109,7 +144,13 @@ def _run(args) -> int:
     model = BondGraphModel(plat)
     out = Path(args.out) if args.out else None
     if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
+        if out.exists() and not out.is_dir():
+            raise ConfigError(f"--out {str(out)!r} is a file; give a folder")
+        check_outputs([out / n for n in _planned_outputs(args)], force=args.force)
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise ConfigError(f"cannot create the folder {str(out)!r}: {exc.strerror}") from exc
     progress = not args.no_progress
     written: list[Path] = []
 
@@ -132,8 +173,7 @@ def _run(args) -> int:
 
             matplotlib.use("Agg")
             fig, _ = plot_roots(res, full=True)
-            written.append(out / "roots.png")
-            fig.savefig(written[-1], dpi=120)
+            written.append(_save_figure(fig, out / "roots.png"))
     elif args.grid is not None:
         axes = parse_grid(args.grid)
         kw = dict(axes)
@@ -160,7 +200,7 @@ def _run(args) -> int:
             import matplotlib
 
             matplotlib.use("Agg")
-            written.append(scan.to_csv(out / "scan.csv"))
+            written.append(_save_table(scan.to_csv, out / "scan.csv"))
             sub = np.linspace(0, len(scan) - 1, min(len(scan), 200)).astype(int)
             fig, _ = plot_roots(
                 scan.select(sub),
@@ -168,8 +208,7 @@ def _run(args) -> int:
                 title=f"Roots of Φ (pose frozen) at {len(sub)} of the grid poses"
                 + (" and the full linearisation's pose modes (x)" if full else ""),
             )
-            written.append(out / "roots.png")
-            fig.savefig(written[-1], dpi=120)
+            written.append(_save_figure(fig, out / "roots.png"))
             varying = [k for k, v in scan.grid.items() if len(v) > 1]
             if len(varying) >= 2:
                 ax2 = tuple(varying[:2])
@@ -178,8 +217,7 @@ def _run(args) -> int:
                 else:
                     m = plot_stability_map(scan, "slowest_mechanical", axes=ax2)
                     fig = m.figure
-                written.append(out / "map.png")
-                fig.savefig(written[-1], dpi=120)
+                written.append(_save_figure(fig, out / "map.png"))
             else:
                 print("(map.png needs two grid axes with more than one value)")
     else:
@@ -199,11 +237,10 @@ def _run(args) -> int:
             import matplotlib
 
             matplotlib.use("Agg")
-            written.append(comp.to_csv(out / "table1.csv"))
-            written.append(comp.scan.to_csv(out / "table1_eigenvalues.csv"))
+            written.append(_save_table(comp.to_csv, out / "table1.csv"))
+            written.append(_save_table(comp.scan.to_csv, out / "table1_eigenvalues.csv"))
             fig, _ = plot_roots(comp, labels=[r.name for r in comp.rows], paper=True, full=True)
-            written.append(out / "roots.png")
-            fig.savefig(written[-1], dpi=120)
+            written.append(_save_figure(fig, out / "roots.png"))
     for w in written:
         print(f"wrote {w}")
     return 0

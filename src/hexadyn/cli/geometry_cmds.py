@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import argparse
+import csv
+import sys
 
 import numpy as np
 
-from hexadyn.cli.common import load_platform_arg
+from hexadyn.cli.common import add_force_argument, check_outputs, load_platform_arg
 from hexadyn.errors import ConfigError, KinematicsError
 from hexadyn.geometry.presets import presets
+from hexadyn.output_files import atomic_open
 from hexadyn.pose import Pose
 from hexadyn.tables import format_value, read_csv_columns, write_csv
 
@@ -44,7 +47,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--convention", default="xyz", choices=["xyz", "paper", "zyx"], help=CONVENTION_HELP
     )
     p.add_argument("--strict", action="store_true", help="fail if a limit is broken")
+    p.add_argument(
+        "--allow-infeasible",
+        action="store_true",
+        help="--csv: exit 0 even when rows break a limit (they are flagged all the same)",
+    )
     p.add_argument("--out", help="output CSV (with --csv)")
+    add_force_argument(p)
     p.set_defaults(func=_ik)
 
     p = sub.add_parser("fk", help="forward kinematics: actuator coordinates -> pose")
@@ -58,6 +67,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--continuation", action="store_true", help="branch-safe continuation")
     p.add_argument("--out", help="output CSV (with --csv)")
+    add_force_argument(p)
     p.set_defaults(func=_fk)
 
 
@@ -77,6 +87,35 @@ def _info(args) -> int:
 def _check_out(args) -> None:
     if args.out and args.csv is None:
         raise ConfigError(f"--out {args.out} needs --csv INPUT (batch mode)")
+    if args.out:
+        check_outputs([args.out], force=args.force, inputs=[args.csv])
+
+
+#: the largest position (m) and angle (rad) a pose row may hold: beyond them the numbers are
+#: no physical pose, and the angles' sines have lost every digit
+MAX_POSITION = 1e6
+MAX_ANGLE = 1e6
+
+
+def _check_pose_rows(rows: np.ndarray, source: str, degrees: bool) -> None:
+    """KinematicsError naming the first row whose position or angle is beyond the bounds."""
+    ang = np.deg2rad(rows[:, 3:]) if degrees else rows[:, 3:]
+    bad = (np.abs(rows[:, :3]) > MAX_POSITION).any(axis=1) | (np.abs(ang) > MAX_ANGLE).any(axis=1)
+    if bad.any():
+        k = int(np.flatnonzero(bad)[0])
+        where = f"{source}, line {k + 2}" if source else "--pose"
+        raise KinematicsError(
+            f"{where}: pose {', '.join(f'{v:g}' for v in rows[k])} is beyond |position| ≤ "
+            f"{MAX_POSITION:g} m and |angle| ≤ {MAX_ANGLE:g} rad: not a pose of a rig"
+        )
+
+
+def _row_violations(plat, pose: Pose, feasible: np.ndarray) -> list[str]:
+    """Per row: "" when feasible, else every broken limit (leg and limit), "; "-joined."""
+    return [
+        "" if ok else "; ".join(str(v) for v in plat.violations(pose[k]))
+        for k, ok in enumerate(feasible)
+    ]
 
 
 def _ik(args) -> int:
@@ -86,6 +125,7 @@ def _ik(args) -> int:
         rows = np.array([args.pose])
     else:
         rows = read_csv_columns(args.csv, POSE_COLUMNS)
+    _check_pose_rows(rows, args.csv or "", args.deg)
     pose = Pose.from_angles(rows[:, :3], rows[:, 3:], args.convention, degrees=args.deg)
     st = plat.inverse_kinematics(pose, strict=args.strict)
     coords = st.coordinates
@@ -97,13 +137,34 @@ def _ik(args) -> int:
         for item in v:
             print(f"warning: {item}")
         return 0
+    feasible = np.atleast_1d(plat.in_workspace(pose)) & np.isfinite(coords).all(axis=1)
+    why = _row_violations(plat, pose, feasible)
+    header = POSE_COLUMNS + LEG_COLUMNS + ["feasible", "violation"]
+    lines = (
+        [format_value(v) for v in r] + [str(int(ok)), text]
+        for r, ok, text in zip(np.c_[rows, coords], feasible, why, strict=True)
+    )
     if args.out:
-        write_csv(args.out, POSE_COLUMNS + LEG_COLUMNS, np.c_[rows, coords])
+        with atomic_open(args.out) as fh:
+            w = csv.writer(fh)
+            w.writerow(header)
+            w.writerows(lines)
         print(f"wrote {len(rows)} rows to {args.out}")
     else:
-        print(",".join(POSE_COLUMNS + LEG_COLUMNS))
-        for r in np.c_[rows, coords]:
-            print(",".join(format_value(v) for v in r))
+        w = csv.writer(sys.stdout, lineterminator="\n")
+        w.writerow(header)
+        w.writerows(lines)
+    n_bad = int((~feasible).sum())
+    if n_bad:
+        k = int(np.flatnonzero(~feasible)[0])
+        print(
+            f"warning: {n_bad} of {len(rows)} poses are outside the workspace (first: "
+            f"{args.csv}, line {k + 2}: {why[k].split('; ')[0]}); see the feasible and "
+            "violation columns"
+            + ("" if args.allow_infeasible else "; exit 1 (--allow-infeasible to accept)"),
+            file=sys.stderr,
+        )
+        return 0 if args.allow_infeasible else 1
     return 0
 
 

@@ -19,7 +19,12 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from hexadyn.cli.common import load_platform_arg, require_ups_legs
+from hexadyn.cli.common import (
+    add_force_argument,
+    check_outputs,
+    load_platform_arg,
+    require_ups_legs,
+)
 from hexadyn.errors import SimulationError
 
 
@@ -56,6 +61,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--no-stop", action="store_true", help="do not stop at the stroke ends")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_force_argument(p)
     p.add_argument(
         "--convention", default="xyz", choices=["xyz", "paper", "zyx"], help="plotted angles"
     )
@@ -66,11 +72,17 @@ def _simulate(args) -> int:
     import numpy as np
 
     from hexadyn.dynamics import BondGraphModel
+    from hexadyn.output_files import atomic_path
     from hexadyn.plotting.simulation import plot_result
     from hexadyn.simulation.driver import MAX_OUTPUT_SAMPLES, simulate
     from hexadyn.simulation.inputs import TimeSeries
     from hexadyn.simulation.scenarios import initial_state, scenario
 
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise SimulationError(f"--out {str(out)!r} is a file; give a folder")
+    csv_path, png = out / "simulation.csv", out / "simulation.png"
+    check_outputs([csv_path, png], force=args.force, inputs=[args.inputs])
     plat = load_platform_arg(args.platform)
     require_ups_legs(plat, "simulate")
     model = BondGraphModel(plat)
@@ -117,12 +129,14 @@ def _simulate(args) -> int:
         progress=duration > 1.0 and not args.no_progress,
         description=desc,
     )
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    csv_path = res.to_csv(out / "simulation.csv")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise SimulationError(f"cannot create the folder {str(out)!r}: {exc.strerror}") from exc
+    res.to_csv(csv_path)
     fig = plot_result(res, convention=args.convention)
-    png = out / "simulation.png"
-    fig.savefig(png, dpi=90)
+    with atomic_path(png) as tmp:
+        fig.savefig(tmp, dpi=90, format="png")
     print(res.summary())
     print(f"wrote {csv_path} and {png}")
     return 0 if res.success else 1

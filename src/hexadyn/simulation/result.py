@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexadyn.dynamics.model import QUAT
+from hexadyn.output_files import atomic_open
 from hexadyn.rotations import angles_from_matrix, matrix_from_quat_wxyz
 from hexadyn.simulation.result_plot import plot_result
 
@@ -216,11 +217,13 @@ class SimulationResult:
 
         Units: s, m, rad (angles in the default ``"xyz"`` convention), m/s, rad/s, A, V, N,
         J, W. The voltage columns ``t, V1..V6`` make the file usable as an input series.
+        The file is written atomically (:func:`hexadyn.output_files.atomic_open`): whole, or
+        the previous file untouched.
         """
         cols = self.columns()
         path = Path(path)
         data = np.column_stack(list(cols.values()))
-        with path.open("w", newline="", encoding="utf-8") as fh:
+        with atomic_open(path) as fh:
             w = csv.writer(fh)
             w.writerow(list(cols))
             for row in data:
