@@ -16,6 +16,6 @@ def test_section_states_the_causality_argument_and_links_figures(tmp_path):
     assert "12 storage elements in derivative causality" in md
     assert "every storage element has integral causality" in md
     for view in REPORT_VIEWS:
-        assert f"bondgraph/bondgraph_{view}.png" in md
-        ET.parse(tmp_path / "bondgraph" / f"bondgraph_{view}.svg")
-        assert (tmp_path / "bondgraph" / f"bondgraph_{view}.png").stat().st_size > 1000
+        assert f"](bondgraph/bondgraph_{view}.svg)" in md  # the image the page shows
+        svg = ET.parse(tmp_path / "bondgraph" / f"bondgraph_{view}.svg").getroot()
+        assert len(list(svg.iter())) > 100  # a drawing, not an empty page
