@@ -185,3 +185,12 @@ def test_backend_option_is_gone(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
         main(["simulate", "yildiz2012", "--scenario", "1", "--backend", "numpy"])
     assert exc.value.code == 2 and "unrecognized arguments: --backend" in capsys.readouterr().err
+
+
+def test_unstable_rk4_step_is_refused_naming_h_the_pole_and_the_limit(tmp_path, capsys):
+    argv = ["simulate", "yildiz2012", "--voltages", *["3.357"] * 6, "--duration", "0.2"]
+    rc = main([*argv, "--fixed-step", "1e-3", "--fixed-method", "rk4", "--out", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1
+    assert "h = 0.001 s is unstable for rk4" in err and "6666.67 1/s" in err and "2.785" in err
+    assert list(tmp_path.iterdir()) == []

@@ -71,3 +71,24 @@ def test_bad_fixed_step_arguments(model, x0):
         simulate(model, x0, [3.0] * 6, 0.01, fixed_step=1.0)
     with pytest.raises(SimulationError, match="unknown fixed_method 'euler'"):
         simulate(model, x0, [3.0] * 6, 0.01, fixed_step=1e-4, fixed_method="euler")
+
+
+def test_rk4_step_beyond_the_electrical_pole_limit_is_refused(model, x0):
+    # h·Ra/La = 1e-3 · 6 667 = 6.7 > 2.785: the run used to exit "stopped at the stroke
+    # maximum at 6.5 ms" with 8e4 A currents and a balance error of 1.1
+    with pytest.raises(SimulationError) as info:
+        simulate(model, x0, [3.357] * 6, 0.2, fixed_step=1e-3, fixed_method="rk4")
+    msg = str(info.value)
+    assert "h = 0.001 s" in msg and "Ra/La = 6666.67 1/s" in msg and "2.785" in msg
+    assert "h ≤ 0.000418 s" in msg
+    # the limit is the model's own: a smaller inductance makes 1e-4 s unstable too
+    fast = model.with_params(La=model.params.La / 10)
+    with pytest.raises(SimulationError, match="h·\\|λ\\| = 6.667 > 2.785"):
+        simulate(fast, fast.state(fast.platform.home), [3.357] * 6, 0.01, fixed_step=1e-4,
+                 fixed_method="rk4")  # fmt: skip
+    # Radau IIA is A-stable and force mode has no electrical pole: no check
+    res = simulate(model, x0, [3.357] * 6, 0.01, fixed_step=1e-3, fixed_method="radau5")
+    assert res.status == 0
+    res = simulate(model, x0, model.holding_forces(model.platform.home), 0.01, mode="force",
+                   fixed_step=1e-3, fixed_method="rk4")  # fmt: skip
+    assert res.success

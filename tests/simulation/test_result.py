@@ -106,3 +106,34 @@ def test_stop_event_sentences():
     sing = StopEvent("singularity", 0.1, None, 1e6, 1e6)
     assert str(sing) == "near-singular pose at t = 0.100000 s: cond(K^L) reached 1e+06"
     assert str(StopEvent("solver", 0.2)) == "solver at t = 0.200000 s"
+
+
+def test_energy_balance_is_nan_not_zero_for_non_finite_energies(res):
+    import copy
+
+    bad = copy.copy(res)
+    bad.energy = dict(res.energy, input=np.full_like(res.t, np.nan))
+    assert np.isnan(bad.energy_balance())
+    assert "relative balance error nan" in bad.summary()
+    bad.energy = dict(res.energy, stored=np.full_like(res.t, np.inf))
+    assert np.isnan(bad.energy_balance())
+
+
+def test_a_run_breaking_the_energy_balance_is_reported_as_failed(model, monkeypatch):
+    from hexadyn.simulation import arguments
+
+    x0 = model.state(model.platform.home)
+    # the unstable rk4 run (h·Ra/La = 6.7), let past the step check: it used to exit 0
+    # "stopped: legs reached their stroke maximum at 6.5 ms" with a balance error of 1.1
+    monkeypatch.setattr(arguments, "explicit_step_stable", lambda *a: None)
+    out = simulate(model, x0, [3.357] * 6, 0.2, fixed_step=1e-3, fixed_method="rk4")
+    assert out.status == -1 and not out.success
+    assert out.message.startswith("failed: relative energy balance error 1.07e+00 exceeds 0.001")
+    assert "outcome: stopped: legs 1, 2, 3, 4, 5, 6 reached their stroke maximum" in out.message
+    assert out.events[-1].kind == "energy_balance"
+    # an adaptive run is held to max(1e-6, 100·rtol); a tighter bound is the caller's
+    tight = simulate(model, x0, scenario(2).inputs, 0.2, n_points=5, energy_tolerance=1e-15)
+    assert tight.status == -1 and "exceeds 1e-15" in tight.message
+    assert simulate(model, x0, scenario(2).inputs, 0.2, n_points=5).status == 0
+    with pytest.raises(hd.ParameterError, match="energy_tolerance"):
+        simulate(model, x0, [3.357] * 6, 0.05, energy_tolerance=-1)

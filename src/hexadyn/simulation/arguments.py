@@ -25,6 +25,32 @@ MAX_OUTPUT_SAMPLES = 10**7
 #: the smallest relative tolerance the solvers honour (scipy raises it to 100·eps with a warning)
 MIN_RTOL = 100 * np.finfo(float).eps
 FIXED_METHODS = ("radau5", "rk4")
+#: the real-axis stability limit h·|λ| of the classical Runge–Kutta scheme: |R(z)| ≤ 1 on
+#: the negative real axis for z ≥ −2.785 (Hairer & Wanner, Solving ODEs II, §IV.2)
+RK4_REAL_STABILITY_LIMIT = 2.785
+#: the largest relative power-balance error of an adaptive run at rtol ≤ 1e-8 counted as a
+#: success (the compiled Radau IIA at the default tolerances stays near 1e-12; an unstable or
+#: diverged run is O(1)); looser tolerances get 100·rtol
+ENERGY_BALANCE_LIMIT = 1e-6
+#: the same for fixed-step runs, which control no error: it catches instability, not
+#: inaccuracy (rk4 at the papers' 1e-4 s gives 1e-9 … 1.5e-4 on the scenarios and stroke stops)
+FIXED_STEP_BALANCE_LIMIT = 1e-3
+
+
+def energy_bound(energy_tolerance, rtol: float, fixed_step) -> float:
+    """The relative power-balance bound of a run: ``energy_tolerance`` if given (> 0; inf
+    accepts any balance), else :data:`FIXED_STEP_BALANCE_LIMIT` for a fixed step and
+    max(:data:`ENERGY_BALANCE_LIMIT`, 100·rtol) for an adaptive run."""
+    if energy_tolerance is None:
+        if fixed_step is not None:
+            return FIXED_STEP_BALANCE_LIMIT
+        return max(ENERGY_BALANCE_LIMIT, 100.0 * float(rtol))
+    if not (np.isscalar(energy_tolerance) and energy_tolerance > 0):
+        raise ParameterError(
+            f"energy_tolerance must be > 0 (inf accepts any balance) or None, got "
+            f"{energy_tolerance!r}"
+        )
+    return float(energy_tolerance)
 
 
 def time_span(t_span) -> tuple[float, float]:
@@ -123,6 +149,35 @@ def solver_settings(
         raise SimulationError(
             f"unknown fixed_method {fixed_method!r}; expected one of {', '.join(FIXED_METHODS)}"
         )
+
+
+def fastest_electrical_pole(model) -> float | None:
+    """|λ| of the fastest electrical pole, max over the legs of Ra/La (1/s), or None for a
+    model without armature parameters. The full linearisation's electrical poles lie near
+    −Ra/La ([Y12] Table 1: ≈ −6 640 1/s on ``yildiz2012``, Ra/La = 6 667 1/s)."""
+    params = getattr(model, "params", None)
+    Ra, La = getattr(params, "Ra", None), getattr(params, "La", None)
+    if Ra is None or La is None:
+        return None
+    rate = np.asarray(Ra, dtype=float) / np.asarray(La, dtype=float)
+    return float(np.max(rate)) if rate.size else None
+
+
+def explicit_step_stable(model, h: float, fixed_method: str, mode: str) -> None:
+    """SimulationError unless the explicit ``fixed_method``'s step ``h`` keeps h·|λ| of the
+    fastest electrical pole inside its real-axis stability limit. The implicit Radau IIA is
+    A-stable (no limit); in force mode the currents are frozen (no electrical pole)."""
+    if fixed_method != "rk4" or mode != "voltage":
+        return
+    pole = fastest_electrical_pole(model)
+    if pole is None or not h * pole > RK4_REAL_STABILITY_LIMIT:
+        return
+    raise SimulationError(
+        f"fixed_step h = {h:g} s is unstable for rk4: the fastest electrical pole "
+        f"|λ| = Ra/La = {pole:.6g} 1/s gives h·|λ| = {h * pole:.4g} > {RK4_REAL_STABILITY_LIMIT} "
+        f"(the scheme's stability limit); pass h ≤ {RK4_REAL_STABILITY_LIMIT / pole:.3g} s or "
+        "fixed_method='radau5' (A-stable)"
+    )
 
 
 def condition_limit(value) -> float:

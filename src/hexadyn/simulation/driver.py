@@ -38,7 +38,7 @@ from numpy.typing import ArrayLike
 
 from hexadyn.errors import SimulationError
 from hexadyn.simulation import arguments as check
-from hexadyn.simulation.arguments import MAX_OUTPUT_SAMPLES, MIN_RTOL
+from hexadyn.simulation.arguments import ENERGY_BALANCE_LIMIT, MAX_OUTPUT_SAMPLES, MIN_RTOL
 from hexadyn.simulation.compiled_path import run_compiled
 from hexadyn.simulation.events import Events
 from hexadyn.simulation.inputs import linear_piece
@@ -48,7 +48,7 @@ from hexadyn.simulation.run_record import Recorder, RunFailure
 from hexadyn.simulation.signals import build_result
 from hexadyn.simulation.stepwise import SOLVERS, AugmentedProblem, run_rk4, run_scipy
 
-__all__ = ["MAX_OUTPUT_SAMPLES", "METHODS", "MIN_RTOL", "simulate"]
+__all__ = ["ENERGY_BALANCE_LIMIT", "MAX_OUTPUT_SAMPLES", "METHODS", "MIN_RTOL", "simulate"]
 
 #: the adaptive methods by name: the compiled Radau IIA and scipy's solvers
 METHODS = ("compiled", *SOLVERS)
@@ -67,6 +67,27 @@ def _not_compiled_reason(model) -> str:
     if not has_kernels(model):
         return f"the model is a {type(model).__name__}, not a BondGraphModel"
     return "the inputs are a callable (not constant or linear between breakpoints)"
+
+
+def _check_energy_balance(res: SimulationResult, bound: float) -> None:
+    """Mark ``res`` failed (status −1) when its relative power balance is NaN or above
+    ``bound``. Round-off of the stored energy (10·eps·|E|) is allowed on top, so that a run
+    in which no energy moves (a hold at rest) is not judged by 1e-16 / 1e-16."""
+    balance = res.energy_balance()
+    e = res.energy
+    scale = max(
+        abs(e["input"][-1]), abs(e["dissipated"][-1]), abs(e["stored"][-1] - e["stored"][0])
+    )
+    floor = 10 * np.finfo(float).eps * max(np.max(np.abs(e["stored"])), scale)
+    residual = abs(res.energy_residual()[-1])
+    if np.isfinite(balance) and residual <= bound * scale + floor:
+        return
+    res.events.append(StopEvent("energy_balance", float(res.t[-1]), terminal=True))
+    res.status = -1
+    res.message = (
+        f"failed: relative energy balance error {balance:.2e} exceeds {bound:g}: the "
+        f"integration is not to be trusted (outcome: {res.message})"
+    )
 
 
 def simulate(
@@ -91,6 +112,7 @@ def simulate(
     check_workspace: bool = True,
     progress: bool = False,
     description: str = "",
+    energy_tolerance: float | None = None,
 ) -> SimulationResult:
     """Integrate the model from ``x0`` under ``inputs`` over ``t_span``.
 
@@ -116,7 +138,8 @@ def simulate(
     fixed_step : s, optional: integrate with this constant step instead, with
         ``fixed_method`` "radau5" (compiled Radau IIA, implicit, order 5, L-stable; a
         BondGraphModel with non-callable inputs) or "rk4" (explicit, stable only for
-        h·|λ| ≤ 2.78: at h = 1e-4 s the electrical poles give 0.67).
+        h·|λ| ≤ 2.785: at h = 1e-4 s the electrical poles give 0.67; a longer step is
+        refused up front, naming h, the pole Ra/La and the limit).
     t_eval : (M,) output times, s, or ``n_points``: M equally spaced output times. Default:
         the integrator's own steps.
     stop_at_stroke : stop when a leg leaves its inclusive stroke ``platform.stroke``; False
@@ -125,6 +148,12 @@ def simulate(
     check_workspace : raise :class:`~hexadyn.WorkspaceError` if x0 is outside the workspace.
     progress : show a tqdm progress bar over simulated time (stderr).
     description : a title kept in the result.
+    energy_tolerance : the largest relative power-balance error
+        (:meth:`SimulationResult.energy_balance`) of a run that counts as finished or
+        stopped; above it, or NaN, the run is reported as failed (status −1, the message
+        names the balance). None (default): max(1e-6, 100·rtol) for adaptive runs, 1e-3
+        for fixed steps (they control no error; the bound catches instability); ``inf``
+        accepts any balance.
 
     Returns
     -------
@@ -158,6 +187,9 @@ def simulate(
     check.solver_settings(
         method, rtol, atol, max_step, first_step, fixed_step, fixed_method, t0, t1, METHODS
     )
+    if fixed_step is not None:
+        check.explicit_step_stable(model, fixed_step, fixed_method, mode)
+    balance_bound = check.energy_bound(energy_tolerance, rtol, fixed_step)
     cond_limit = check.condition_limit(singular_condition)
     if check_workspace:
         check.start_in_workspace(
@@ -222,8 +254,11 @@ def simulate(
             rec.bar.close()
 
     T, Y = rec.arrays()
-    return build_result(
+    res = build_result(
         model, schedule, T, Y, mode, status, message, events.found,
         method=label, counts=(rec.nfev, rec.njev, rec.nlu),
         wall=time.perf_counter() - wall0, description=description,
     )  # fmt: skip
+    if res.status >= 0:
+        _check_energy_balance(res, balance_bound)
+    return res

@@ -34,7 +34,8 @@ class StopEvent:
 
     Attributes
     ----------
-    kind : {"stroke_min", "stroke_max", "singularity", "non-finite", "solver", "error"}
+    kind : {"stroke_min", "stroke_max", "singularity", "non-finite", "solver", "error",
+        "energy_balance"} (the last: the run's power balance broke ``energy_tolerance``)
     time : float, s
     leg : int or None, 1-based leg number (stroke events)
     limit : float or None (m for strokes; the condition-number threshold)
@@ -173,8 +174,15 @@ class SimulationResult:
 
     def energy_balance(self) -> float:
         """Relative power-balance error at the end of the run:
-        |ΔE_stored − E_in + E_diss| / max(E_in, E_diss, |ΔE_stored|) (docs/model.md)."""
+        |ΔE_stored − E_in + E_diss| / max(E_in, E_diss, |ΔE_stored|) (docs/model.md).
+
+        NaN when an energy is not finite (a diverged run): a balance that cannot be computed
+        is never reported as 0. 0 when no energy moved at all (every term exactly 0).
+        """
         e = self.energy
+        ends = (e["stored"][0], e["stored"][-1], e["input"][-1], e["dissipated"][-1])
+        if not np.all(np.isfinite(ends)):
+            return float("nan")
         d = e["stored"][-1] - e["stored"][0]
         scale = max(abs(e["input"][-1]), abs(e["dissipated"][-1]), abs(d))
         if scale == 0.0:
