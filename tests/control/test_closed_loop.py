@@ -20,6 +20,7 @@ from hexadyn.control.controllers import ComputedTorque, make_controller
 from hexadyn.control.tracking import Gains, pd_error_response
 from hexadyn.control.trajectories import Hold, StepReference, Trajectory, circle
 from hexadyn.errors import HexadynError, ParameterError, SimulationError
+from hexadyn.rotations import matrix_from_angles
 from reference import closed_loop_numpy as ref
 
 TOL = 1e-9  # m / rad
@@ -157,7 +158,9 @@ def test_runs_compiled_needs_a_named_controller_and_kernel_models(model, ref_cir
     assert not runs_compiled(lambda t, x: ctl(t, x), model)
     other = _Wrapped(model)
     assert not runs_compiled(ctl, other)
-    with pytest.raises(ParameterError, match="covers ComputedTorque, JointPD and LQR"):
+    with pytest.raises(
+        ParameterError, match="covers CompiledController, ComputedTorque, JointPD and LQR"
+    ):
         sampled_run(ctl, other, model.state(model.platform.home), 0.01, RATE,
                     v_limit=None, substeps=4, stroke=None)  # fmt: skip
     kw = dict(duration=0.02, rate=RATE)
@@ -205,7 +208,10 @@ def test_reference_sampling_matches_the_trajectory(model, ref_circle):
 
     times = np.arange(51) * 0.01
     for traj in (ref_circle, step, Own()):
-        TR, RR, VR, AR = sample_reference(traj, times)
+        REF = sample_reference(traj, times)
+        assert REF.shape == (times.size, 18) and REF.flags.c_contiguous
+        TR, VR, AR = REF[:, :3], REF[:, 6:12], REF[:, 12:]
+        RR = hd.Pose(TR, matrix_from_angles(REF[:, 3:6])).rotation
         pose = traj.pose(times)
         assert np.max(np.abs(TR - pose.position)) < 1e-15
         assert np.max(np.abs(RR - pose.rotation)) < 1e-14
@@ -304,7 +310,7 @@ def test_bad_arguments(model, ref_circle):
         track(model, ref_circle, "ctc", duration=0.1, noise=1e-5)
     with pytest.raises(ParameterError, match="duration"):
         track(model, ref_circle, "ctc", duration=-1.0)
-    with pytest.raises(ParameterError, match="name or callable"):
+    with pytest.raises(ParameterError, match="a CompiledController or a callable"):
         track(model, ref_circle, 3, duration=0.1)
 
 

@@ -9,6 +9,8 @@
 * :mod:`hexadyn.control.controllers` — the Stewart platform's voltage-limited controllers
   (joint PD with gravity compensation, task-space computed torque, LQR), their laws written
   once in :mod:`hexadyn.control.closed_loop_kernels`.
+* :mod:`hexadyn.control.compiled` — :class:`~hexadyn.control.compiled.CompiledController`:
+  a user's numba controller step, run by the compiled sampled loop like the built-in ones.
 * :mod:`hexadyn.control.closed_loop` — :func:`~hexadyn.control.closed_loop.track`: Stewart
   runs, sampled ones in one compiled call.
 * :mod:`hexadyn.control.liu321` — the orthogonal 3-2-1 platform's scenario and computed-torque
@@ -16,6 +18,12 @@
 """
 
 from hexadyn.control.closed_loop import default_circle, track
+from hexadyn.control.compiled import (
+    CONTROLLER_SIG,
+    CompiledController,
+    leg_lengths,
+    reference_leg_lengths,
+)
 from hexadyn.control.controllers import LQR, ComputedTorque, JointPD, Saturation
 from hexadyn.control.metrics import StewartTracking, TrackingResult, tracking_metrics
 from hexadyn.control.tracking import (
@@ -36,7 +44,9 @@ from hexadyn.control.trajectories import (
 )
 
 __all__ = [
+    "CONTROLLER_SIG",
     "LQR",
+    "CompiledController",
     "ComputedTorque",
     "Ellipse",
     "Gains",
@@ -53,7 +63,9 @@ __all__ = [
     "check_workspace",
     "default_circle",
     "design_gains",
+    "leg_lengths",
     "pd_error_response",
+    "reference_leg_lengths",
     "simulate_closed_loop",
     "track",
     "tracking_metrics",

@@ -1,9 +1,12 @@
 """Closed-loop runs of the Stewart platform: :func:`track`.
 
-A sampled run (``rate`` given) of :class:`~hexadyn.control.controllers.ComputedTorque`,
+A sampled run (``rate`` given) of a
+:class:`~hexadyn.control.compiled.CompiledController` (a user's numba step) or of
+:class:`~hexadyn.control.controllers.ComputedTorque`,
 :class:`~hexadyn.control.controllers.JointPD` or :class:`~hexadyn.control.controllers.LQR`
-on a :class:`~hexadyn.dynamics.model.BondGraphModel` (papers' or two-body legs) is one
-compiled call, :func:`sampled_run` (:func:`hexadyn.control.closed_loop_kernels.sampled_loop`): the
+(the same mechanism: :func:`~hexadyn.control.compiled.builtin_controller`) on a
+:class:`~hexadyn.dynamics.model.BondGraphModel` (papers' or two-body legs) is one compiled
+call, :func:`sampled_run` (:func:`hexadyn.control.closed_loop_kernels.sampled_loop`): the
 reference is sampled on the control grid once, before the loop; at each sample the optional
 leg-length noise (drawn before the loop from the seeded generator) is applied, the controller
 computes the voltages, they are clipped at ±v_limit and held while the plant is advanced by
@@ -12,7 +15,7 @@ its stroke.
 
 Plain callables ``V = f(t, x)``, and plants that are not BondGraphModels, run the same
 zero-order hold in Python (:func:`hexadyn.control.tracking.simulate_closed_loop`, about
-60× slower); continuous runs (no ``rate``) integrate the controller with ``solve_ivp``.
+40× slower); continuous runs (no ``rate``) integrate the controller with ``solve_ivp``.
 """
 
 from __future__ import annotations
@@ -23,6 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 import hexadyn.control.closed_loop_kernels as kc
+from hexadyn.control.compiled import CompiledController, builtin_controller, reference_vector
 from hexadyn.control.controllers import (
     LQR,
     V_LIMIT,
@@ -37,7 +41,6 @@ from hexadyn.control.trajectories import (
     LABELS,
     UNITS,
     Trajectory,
-    angular_rates,
     check_workspace,
     circle,
 )
@@ -62,8 +65,8 @@ from hexadyn.errors import (
 from hexadyn.pose import Pose
 from hexadyn.rotations import matrix_from_quat_wxyz, quat_wxyz_from_matrix
 
-#: controller class -> kind of the compiled loop
-_KINDS = {ComputedTorque: kc.CTC, JointPD: kc.PD, LQR: kc.LQR}
+#: the built-in controller classes the compiled loop runs by :func:`builtin_controller`
+_BUILTIN = (ComputedTorque, JointPD, LQR)
 
 
 def default_circle(model: Any, radius: float = 0.02, frequency: float = 0.5) -> Trajectory:
@@ -82,42 +85,22 @@ def has_loop_kernels(model: Any) -> bool:
 
 
 def runs_compiled(controller: Any, plant: Any) -> bool:
-    """True if :func:`sampled_run` covers ``controller`` (a ComputedTorque, JointPD or LQR —
-    exact type — whose model has loop kernels) on ``plant``."""
-    return (
-        type(controller) in _KINDS
-        and has_loop_kernels(controller.model)
-        and has_loop_kernels(plant)
-    )
+    """True if :func:`sampled_run` covers ``controller`` on ``plant``: a
+    :class:`~hexadyn.control.compiled.CompiledController`, or a ComputedTorque, JointPD or LQR
+    (exact type) whose model has loop kernels, on a plant with loop kernels."""
+    if not has_loop_kernels(plant):
+        return False
+    if isinstance(controller, CompiledController):
+        return True
+    return type(controller) in _BUILTIN and has_loop_kernels(controller.model)
 
 
-def sample_reference(
-    trajectory: Trajectory, T: NDArray
-) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-    """Reference position (n, 3) m, rotation (n, 3, 3), twist (n, 6) and acceleration (n, 6)
-    at times T (n,) s: one ``evaluate`` where the trajectory derives its pose, twist and
-    acceleration from it (the :class:`Trajectory` methods), else its own methods."""
-    cls = type(trajectory)
-    n = T.size
-    if all(getattr(cls, k) is getattr(Trajectory, k) for k in ("pose", "twist", "accel")):
-        q, qd, qdd = (np.broadcast_to(a, (n, 6)) for a in trajectory.evaluate(T))
-        w, wd = angular_rates(q[:, 3:], qd[:, 3:], qdd[:, 3:])
-        pos = q[:, :3]
-        R = np.empty((n, 3, 3))
-        kc.rotations_xyz(np.ascontiguousarray(q[:, 3:]), R)
-        tw, ac = np.concatenate([w, qd[:, :3]], axis=1), np.concatenate([wd, qdd[:, :3]], axis=1)
-    else:
-        ref = trajectory.pose(T)
-        pos, R, tw, ac = ref.position, ref.rotation, trajectory.twist(T), trajectory.accel(T)
-    shapes = ((n, 3), (n, 3, 3), (n, 6), (n, 6))
-    return tuple(
-        np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), sh))
-        for a, sh in zip((pos, R, tw, ac), shapes, strict=True)
-    )
-
-
-def _six(v: Any) -> NDArray[np.float64]:
-    return np.ascontiguousarray(np.broadcast_to(np.asarray(v, dtype=float), (6,)), dtype=float)
+def sample_reference(trajectory: Trajectory, T: NDArray) -> NDArray[np.float64]:
+    """The reference at times T (n,) s as rows (n, 18): position (3) m, xyz angles (3) rad,
+    twist [ω; ṫ] (6), acceleration [ω̇; ẗ] (6) — the ``ref`` a controller step receives. One
+    ``evaluate`` where the trajectory derives its pose, twist and acceleration from it (the
+    :class:`Trajectory` methods), else its own methods."""
+    return reference_vector(trajectory, T)
 
 
 def sampled_run(
@@ -131,23 +114,28 @@ def sampled_run(
     substeps: int,
     stroke: NDArray | None,
     noise: NDArray | None = None,
+    model: Any | None = None,
+    trajectory: Trajectory | None = None,
 ) -> ControlLoopRun:
-    """Run ``controller`` (ComputedTorque, JointPD or LQR) sampled at ``rate`` Hz with a
-    zero-order hold on ``plant`` for ``duration`` s (samples t_j = j/rate, j = 0 … ⌊duration·
-    rate⌋), in one compiled call.
+    """Run ``controller`` sampled at ``rate`` Hz with a zero-order hold on ``plant`` for
+    ``duration`` s (samples t_j = j/rate, j = 0 … ⌊duration·rate⌋), in one compiled call.
 
-    ``substeps`` RK4 steps per period; voltages clipped at ±``v_limit`` V (None: no limit);
-    the run stops at the first sample where a leg length of the controller's platform is
-    outside ``stroke`` (6, 2) m (None: no check). ``noise`` (n, 6) m, one row per sample, is
-    added to the leg lengths the controller measures (the measured pose is their forward
-    kinematics). Returns the samples with the applied and the raw voltages.
+    ``controller`` is a :class:`~hexadyn.control.compiled.CompiledController` (then ``model``,
+    whose platform measures the leg lengths, and ``trajectory`` are needed) or a
+    ComputedTorque, JointPD or LQR (its own model and trajectory by default). ``substeps``
+    RK4 steps per period; voltages clipped at ±``v_limit`` V (None: no limit); the run stops
+    at the first sample where a leg length of the model's platform is outside ``stroke``
+    (6, 2) m (None: no check). ``noise`` (n, 6) m, one row per sample, is added to the leg
+    lengths the controller measures (the measured pose is their forward kinematics). Returns
+    the samples with the applied and the raw voltages and the controller state z.
 
     Raises
     ------
     ParameterError
-        A controller or plant the compiled loop does not cover (:func:`runs_compiled`).
+        A controller or plant the compiled loop does not cover (:func:`runs_compiled`), or a
+        user step that returned a non-zero status.
     SingularityError
-        The controller's inverse dynamics met a singular K^L or Ĩ.
+        A built-in controller's inverse dynamics met a singular K^L or Ĩ.
     KinematicsError
         Forward kinematics of the noisy leg lengths failed.
     SimulationError
@@ -155,48 +143,51 @@ def sampled_run(
     """
     if not runs_compiled(controller, plant):
         raise ParameterError(
-            "the compiled closed loop covers ComputedTorque, JointPD and LQR on a "
-            f"BondGraphModel; got {type(controller).__name__} on {type(plant).__name__}"
+            "the compiled closed loop covers CompiledController, ComputedTorque, JointPD and "
+            f"LQR on a BondGraphModel; got {type(controller).__name__} on "
+            f"{type(plant).__name__}"
         )
-    kind = _KINDS[type(controller)]
-    cmodel = controller.model
+    builtin = not isinstance(controller, CompiledController)
+    if builtin:
+        model = controller.model if model is None else model
+        trajectory = controller.trajectory if trajectory is None else trajectory
+        controller = builtin_controller(controller)
+    if model is None or trajectory is None:
+        raise ParameterError("a CompiledController's run needs the model and the trajectory")
+    if not has_loop_kernels(model):
+        raise ParameterError(f"the measuring model must be a BondGraphModel, got {model!r}")
     Ts = 1.0 / rate
     nsteps = int(np.floor(duration / Ts + 1e-9))
     T = np.arange(nsteps + 1) * Ts
     n = T.size
-    TR, RR, VR, AR = sample_reference(controller.trajectory, T)
-    K = np.zeros((6, 18))
-    gain_i = 0.0
-    kp, kd = np.zeros(6), np.zeros(6)
-    if kind == kc.CTC:
-        kp, kd = controller.outer_gains
-        gain_i = float(controller.current_gain)
-    elif kind == kc.PD:
-        kp, kd = controller.leg_gains
-        gain_i = float(controller.current_gain)
-    else:
-        K = np.ascontiguousarray(controller.K, dtype=float)
+    REF = sample_reference(trajectory, T)
     has_stroke = stroke is not None
-    st_arr = np.ascontiguousarray(stroke if has_stroke else np.zeros((6, 2)), dtype=float)
+    st_arr = np.array(stroke if has_stroke else np.zeros((6, 2)), dtype=float, order="C")
     has_noise = noise is not None
-    nz = np.ascontiguousarray(noise if has_noise else np.zeros((1, 6)), dtype=float)
+    nz = np.array(noise if has_noise else np.zeros((1, 6)), dtype=float, order="C")
     if has_noise and nz.shape != (n, 6):
         raise ParameterError(f"noise must have shape ({n}, 6), one row per sample; got {nz.shape}")
     x0 = np.ascontiguousarray(x0, dtype=float)
     if x0.shape != (19,):
         raise StateError(f"x0 must have shape (19,), got {x0.shape}")
     X, U, UR = np.empty((n, 19)), np.empty((n, 6)), np.empty((n, 6))
+    z = np.zeros(controller.n_state)
+    Z = np.empty((n, controller.n_state))
     info = np.zeros(4)
     status = kc.sampled_loop(
-        kind, x0, TR, RR, VR, AR, kp, kd, gain_i, K, cmodel.kernel_data, plant.kernel_data,
-        Ts, nsteps, int(substeps), -1.0 if v_limit is None else float(v_limit), st_arr,
-        has_stroke, nz, has_noise, X, U, UR, info,
+        controller.function, x0, REF, z, controller.params, model.kernel_data,
+        plant.kernel_data, Ts, nsteps, int(substeps), -1.0 if v_limit is None else float(v_limit),
+        st_arr, has_stroke, nz, has_noise, X, U, UR, Z, info,
     )  # fmt: skip
     rows, j = int(info[0]), int(info[3])
     if status == kc.CTL_FAILED:
-        raise SingularityError(
-            f"controller's inverse dynamics failed at t = {T[j]:.6g} s: "
-            + _describe(int(info[1]), info[2])
+        if builtin:
+            raise SingularityError(
+                f"controller's inverse dynamics failed at t = {T[j]:.6g} s: "
+                + _describe(int(info[1]), info[2])
+            )
+        raise ParameterError(
+            f"controller {controller.name} returned status {int(info[1])} at t = {T[j]:.6g} s"
         )
     if status == kc.PLANT_FAILED:
         raise SimulationError(
@@ -212,9 +203,8 @@ def sampled_run(
     if status == kc.STOPPED:
         st, msg = "stopped", f"stop condition reached at t = {T[rows - 1]:.6g} s"
     nfev = 4 * int(substeps) * (rows - 1)
-    return ControlLoopRun(
-        T[:rows], X[:rows], U[:rows], np.zeros((rows, 0)), st, msg, nfev, u_raw=UR[:rows]
-    )
+    zrec = Z[:rows] if not builtin else np.zeros((rows, 0))
+    return ControlLoopRun(T[:rows], X[:rows], U[:rows], zrec, st, msg, nfev, u_raw=UR[:rows])
 
 
 def _describe(status: int, info: float) -> str:
@@ -267,6 +257,18 @@ class _NoisyMeasurement:
         return self.controller(t, self.measure(t, x))
 
 
+class _Recorded:
+    """A saturated controller that records its raw command at every call (one per sample)."""
+
+    def __init__(self, sat: Saturation) -> None:
+        self.sat, self.raw = sat, []
+
+    def __call__(self, t: float, x: NDArray) -> NDArray:
+        u = self.sat.raw(t, x)
+        self.raw.append(u)
+        return u if self.sat.v_limit is None else np.clip(u, -self.sat.v_limit, self.sat.v_limit)
+
+
 def track(
     model: Any,
     trajectory: Trajectory,
@@ -296,10 +298,12 @@ def track(
     trajectory : Trajectory
         Checked against strokes and joint limits first (``check``): a reference leaving the
         workspace is rejected with the first infeasible time and leg.
-    controller : "pd" | "ctc" | "lqr" | controller instance | callable V = f(t, x)
-        The named controllers and ComputedTorque / JointPD / LQR instances run sampled
-        loops compiled (1 kHz, 4 s of the circle: ≈ 45× real time); any other callable runs
-        in a Python loop, one call per sample (≈ 0.7× real time, 60× slower).
+    controller : "pd" | "ctc" | "lqr" | controller instance | CompiledController | callable
+        The named controllers, ComputedTorque / JointPD / LQR instances and
+        :class:`~hexadyn.control.compiled.CompiledController` (a user's numba step) run
+        sampled loops compiled (1 kHz, 4 s of the circle: ≈ 50× real time); a plain callable
+        ``V = f(t, x)`` runs in a Python loop, one call per sample (≈ 1× real time, about
+        40× slower).
     duration : float, s
         Default: the trajectory's own duration, else 2 s.
     x0 : (19,), optional
@@ -340,11 +344,16 @@ def track(
         check_workspace(plat, trajectory, duration, what="reference trajectory")
     if isinstance(controller, str):
         ctl = make_controller(model, trajectory, controller, **controller_kw)
-    elif callable(controller):
+    elif callable(controller) or isinstance(controller, CompiledController):
         ctl = controller
     else:
-        raise ParameterError(f"controller must be a name or callable, got {controller!r}")
-    sat = Saturation(ctl, v_limit)
+        raise ParameterError(
+            f"controller must be a name, a CompiledController or a callable, got {controller!r}"
+        )
+    compiled_step = isinstance(ctl, CompiledController)
+    if compiled_step and not rate:
+        raise ParameterError("a CompiledController is a sampled controller: give rate (Hz)")
+    sat = Saturation(ctl.bind(trajectory, rate) if compiled_step else ctl, v_limit)
     if x0 is None:
         home = plat.home if plat.home is not None else trajectory.pose(0.0)
         x0 = plant.state(home)
@@ -367,14 +376,17 @@ def track(
             loop = "compiled"
             run = sampled_run(
                 ctl, plant, x0, duration, rate, v_limit=v_limit, substeps=substeps,
-                stroke=plat.stroke, noise=draws,
+                stroke=plat.stroke, noise=draws, model=model if compiled_step else None,
+                trajectory=trajectory if compiled_step else None,
             )  # fmt: skip
         else:
             loop = "python"
-            seen = sat if draws is None else _NoisyMeasurement(sat, _leg_noise(plat, draws, rate))
+            rec = _Recorded(sat)
+            seen = rec if draws is None else _NoisyMeasurement(rec, _leg_noise(plat, draws, rate))
             run = simulate_closed_loop(
                 plant.rhs, ZeroOrderHold(seen, rate), x0, duration, stop=stop, substeps=substeps
             )
+            run.u_raw = np.array(rec.raw[: run.t.size]).reshape(run.t.size, -1)
     else:
         loop = "continuous"
         run = simulate_closed_loop(
@@ -387,7 +399,12 @@ def track(
     U_raw = run.u_raw
     if U_raw is None:  # the raw command at the recorded samples (noise-free measurement)
         U_raw = np.array([sat.raw(t, x) for t, x in zip(T, X, strict=True)])
-    name = controller if isinstance(controller, str) else type(controller).__name__
+    if isinstance(controller, str):
+        name = controller
+    elif compiled_step:
+        name = ctl.name
+    else:
+        name = type(controller).__name__
     return StewartTracking(
         t=T,
         q=q,

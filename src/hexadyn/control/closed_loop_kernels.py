@@ -22,14 +22,18 @@ and F comes from an LU solve (partial pivoting) with K^Lᵀ.
 :func:`sampled_loop` runs the whole zero-order-hold loop in one call: at each sample
 t_j = j·T_s the state is checked, the optional leg-length measurement noise is applied
 (measured pose = forward kinematics of the noisy lengths, from the true pose), the controller
-computes six voltages from the pre-sampled reference, they are clipped at ±v_limit and held
-while the plant is advanced by ``substeps`` classical RK4 steps of the model's rhs kernel
-(:func:`hexadyn.dynamics.model_kernels._rhs_core`), and the run stops at the first sample
-where a leg is outside its stroke.
+— any compiled function of :data:`CONTROLLER_SIG`, passed as a numba first-class function —
+computes six voltages from the measured state and the pre-sampled reference, they are
+clipped at ±v_limit and held while the plant is advanced by ``substeps`` classical RK4 steps
+of the model's rhs kernel (:func:`hexadyn.dynamics.model_kernels._rhs_core`), and the run
+stops at the first sample where a leg is outside its stroke. The built-in controllers are
+one such function, :func:`builtin_step`; users write their own
+(:class:`hexadyn.control.compiled.CompiledController`), with :func:`leg_lengths` and
+:func:`reference_leg_lengths` for joint-space laws.
 
 Controller kinds: :data:`CTC` 0, :data:`PD` 1, :data:`LQR` 2. Run status (returned):
 :data:`DONE` 0, :data:`STOPPED` 1 (a leg left its stroke at a sample), :data:`CTL_FAILED` 2
-(the controller's inverse dynamics failed), :data:`PLANT_FAILED` 3 (the plant's rhs failed),
+(the controller returned a non-zero status), :data:`PLANT_FAILED` 3 (the plant's rhs failed),
 :data:`MEASURE_FAILED` 4 (forward kinematics of the noisy leg lengths failed); ``info`` =
 [rows written, kernel status, kernel info, sample index].
 """
@@ -40,6 +44,8 @@ import numpy as np
 
 from hexadyn._jit import ijit as _ijit
 from hexadyn._jit import jit as _jit
+from hexadyn._jit import jit_sig as _jit_sig
+from hexadyn._jit import nb
 from hexadyn.dynamics.model_kernels import (
     SINGULAR_HADAMARD,
     _check_inputs,
@@ -52,12 +58,17 @@ from hexadyn.dynamics.model_pose_kernels import inverse_dynamics_core
 from hexadyn.dynamics.params import KT, OK, RA, SINGULAR_KL
 from hexadyn.kinematics.fk_kernels import FK_OK, ups_newton_fk
 from hexadyn.kinematics.ik_kernels import UPS, jacobian_kernel, legs_kernel
-from hexadyn.rotations import matrix_from_angles_xyz_kernel, rotvec_from_matrix_kernel
+from hexadyn.rotations import (
+    matrix_from_angles_xyz_kernel,
+    quat_wxyz_from_matrix_kernel,
+    rotvec_from_matrix_kernel,
+)
 
 CTC, PD, LQR = 0, 1, 2
 DONE, STOPPED, CTL_FAILED, PLANT_FAILED, MEASURE_FAILED = 0, 1, 2, 3, 4
 #: forward kinematics of the noisy leg lengths: tolerance (m) and iteration limit
 FK_TOL, FK_MAX_ITER = 1e-12, 50
+_V = nb.types.float64[::1]
 
 
 # --------------------------------------------------------------------------- pieces
@@ -271,24 +282,95 @@ def rotations_xyz(A, R):
         matrix_from_angles_xyz_kernel(A[k, 0], A[k, 1], A[k, 2], R[k])
 
 
+# --------------------------------------------------------------------------- controller steps
+#: ``status = step(t, x (19,), ref (18,), z (n_state,), p (k,), u (6,))``: a controller of the
+#: sampled loop (module doc); C-contiguous float64 arrays, status 0 for success
+CONTROLLER_SIG = nb.types.int64(nb.types.float64, _V, _V, _V, _V, _V)
+#: the parameter vector of :func:`builtin_step`: [kind, k_i, K_P (6), K_D (6), K (6×18 row
+#: major), the controller model's kernel data]
+P_KIND, P_KC, P_KP, P_KD, P_K, P_DATA = 0, 1, 2, 8, 14, 122
+
+
 @_jit
+def leg_lengths(x, data):
+    """Leg lengths L (6,) m and rates L̇ (6,) m/s at the model state x (19,) = [t | q_wxyz | ω |
+    ṫ | i] of the platform in ``data`` (``BondGraphModel.kernel_data``)."""
+    b, p, _ = _unpack(data)
+    R = np.empty((3, 3))
+    _rot_from_quat(x[3:7], R)
+    L = np.empty(6)
+    Ld = np.empty(6)
+    _legs(x[0:3], R, x[7:13], b, p, L, Ld)
+    return L, Ld
+
+
+@_jit
+def reference_leg_lengths(ref, data):
+    """Leg lengths L (6,) m and rates L̇ (6,) m/s of the reference ref (18,) = [position (3),
+    xyz angles (3), twist [ω; ṫ] (6), acceleration (6)] on the platform in ``data``."""
+    b, p, _ = _unpack(data)
+    R = np.empty((3, 3))
+    matrix_from_angles_xyz_kernel(ref[3], ref[4], ref[5], R)
+    L = np.empty(6)
+    Ld = np.empty(6)
+    _legs(ref[0:3], R, ref[6:12], b, p, L, Ld)
+    return L, Ld
+
+
+@_jit_sig(CONTROLLER_SIG)
+def builtin_step(t, x, ref, z, p, u):
+    """The built-in controllers as a controller step: kind p[P_KIND] (:data:`CTC`, :data:`PD`,
+    :data:`LQR`), gains and the controller model's data packed as :data:`P_KIND` … :data:`P_DATA`
+    say (:func:`_control`). z (1,) receives the kernel info of a failure (the Hadamard ratio of
+    K^L). Returns a status of :mod:`hexadyn.dynamics.params`."""
+    kind = int(p[P_KIND])
+    K = p[P_K:P_DATA].reshape((6, 18))
+    cb, cp, cprm = _unpack(p[P_DATA:])
+    R = np.empty((3, 3))
+    Rr = np.empty((3, 3))
+    _rot_from_quat(x[3:7], R)
+    matrix_from_angles_xyz_kernel(ref[3], ref[4], ref[5], Rr)
+    ws = np.zeros(2)
+    st = _control(
+        kind, x[0:3], R, x[7:13], x[13:19], ref[0:3], Rr, ref[6:12], ref[12:18],
+        p[P_KP:P_KD], p[P_KD:P_K], p[P_KC], K, cb, cp, cprm, u, ws,
+    )  # fmt: skip
+    if st != OK and z.shape[0] > 0:
+        z[0] = ws[0]
+    return st
+
+
+# --------------------------------------------------------------------------- the loop
+_M = nb.types.float64[:, ::1]
+#: the argument types of :func:`sampled_loop`
+LOOP_ARGS = (
+    nb.types.FunctionType(CONTROLLER_SIG), _V, _M, _V, _V, _V, _V, nb.types.float64,
+    nb.types.int64, nb.types.int64, nb.types.float64, _M, nb.types.boolean, _M,
+    nb.types.boolean, _M, _M, _M, _M, _V,
+)  # fmt: skip
+
+
+@_jit_sig(nb.types.int64(*LOOP_ARGS))
 def sampled_loop(
-    kind, x0, TR, RR, VR, AR, kp, kd, kc, K, cdata, pdata, Ts, nsteps, substeps, vlim,
-    stroke, has_stroke, noise, has_noise, X, U, UR, info,
+    step, x0, REF, z, p, cdata, pdata, Ts, nsteps, substeps, vlim, stroke, has_stroke,
+    noise, has_noise, X, U, UR, Z, info,
 ):  # fmt: skip
     """The whole zero-order-hold loop (module doc) in one call.
 
-    x0 (19,); reference per sample j = 0…nsteps: TR (n, 3) m, RR (n, 3, 3), VR (n, 6)
-    [ω, ṫ], AR (n, 6) [ω̇, ẗ]; cdata / pdata the packed kernel data of the controller's
-    model and of the plant (``BondGraphModel.kernel_data``); Ts s; ``substeps`` RK4 steps
-    per period; vlim V (≤ 0: no limit);
-    stroke (6, 2) m checked at each sample if has_stroke; noise (n, 6) m added to the
-    measured leg lengths if has_noise. Writes X (n, 19), applied U (n, 6), raw UR (n, 6) per
-    sample and info (4,); returns the run status.
+    ``step`` a controller of :data:`CONTROLLER_SIG` with its state z (n_state,), updated in
+    place, and parameters p; x0 (19,); REF (n, 18) the reference per sample j = 0…nsteps
+    [position m, xyz angles rad, twist [ω, ṫ], acceleration [ω̇, ẗ]]; cdata / pdata the packed
+    kernel data of the controller's model (measurement and stroke) and of the plant
+    (``BondGraphModel.kernel_data``); Ts s; ``substeps`` RK4 steps per period; vlim V (≤ 0: no
+    limit); stroke (6, 2) m checked at each sample if has_stroke; noise (n, 6) m added to the
+    measured leg lengths if has_noise. Writes X (n, 19), applied U (n, 6), raw UR (n, 6) and
+    the controller state Z (n, n_state) per sample (before the step) and info (4,); returns
+    the run status.
     """
-    cb, cp, cprm = _unpack(cdata)
+    cb, cp, _ = _unpack(cdata)
     pb, pp, pprm = _unpack(pdata)
     x = x0.copy()
+    xm = np.empty(19)
     u = np.empty(6)
     ur = np.empty(6)
     k1 = np.empty(19)
@@ -302,8 +384,10 @@ def sampled_loop(
     L = np.empty(6)
     Ld = np.empty(6)
     Lm = np.empty(6)
+    qm = np.empty(4)
     h = Ts / substeps
     zero6 = np.zeros(6)
+    nz = z.shape[0]
     sR = np.empty((3, 3))
     sLd = np.empty(6)
     sF = np.empty(6)
@@ -321,6 +405,8 @@ def sampled_loop(
         _rot_from_quat(x[3:7], Rs)
         for k in range(3):
             ts[k] = x[k]
+        for k in range(19):
+            xm[k] = x[k]
         if has_noise:  # measured pose: FK of the noisy leg lengths, from the true pose
             _legs(ts, Rs, x[7:13], cb, cp, Lm, Ld)
             for k in range(6):
@@ -331,19 +417,18 @@ def sampled_loop(
                 info[1] = fk
                 info[3] = j
                 return MEASURE_FAILED
-            st = _control(
-                kind, tm, Rm, x[7:13], x[13:19], TR[j], RR[j], VR[j], AR[j], kp, kd, kc, K,
-                cb, cp, cprm, ur, ws,
-            )  # fmt: skip
-        else:
-            st = _control(
-                kind, ts, Rs, x[7:13], x[13:19], TR[j], RR[j], VR[j], AR[j], kp, kd, kc, K,
-                cb, cp, cprm, ur, ws,
-            )  # fmt: skip
+            quat_wxyz_from_matrix_kernel(Rm, qm)
+            for k in range(3):
+                xm[k] = tm[k]
+            for k in range(4):
+                xm[3 + k] = qm[k]
+        for k in range(nz):
+            Z[j, k] = z[k]
+        st = step(j * Ts, xm, REF[j], z, p, ur)
         if st != OK:
             info[0] = j
             info[1] = st
-            info[2] = ws[0]
+            info[2] = z[0] if nz > 0 else 0.0
             info[3] = j
             return CTL_FAILED
         for k in range(6):
@@ -393,6 +478,7 @@ def sampled_loop(
 
 
 __all__ = [
+    "CONTROLLER_SIG",
     "CTC",
     "CTL_FAILED",
     "DONE",
@@ -401,11 +487,14 @@ __all__ = [
     "PD",
     "PLANT_FAILED",
     "STOPPED",
+    "builtin_step",
     "ctc_acceleration",
+    "leg_lengths",
     "lqr_voltages",
     "motor_voltages",
     "pd_forces",
     "pose_error",
+    "reference_leg_lengths",
     "rotations_xyz",
     "sampled_loop",
 ]
