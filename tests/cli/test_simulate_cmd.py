@@ -194,3 +194,30 @@ def test_unstable_rk4_step_is_refused_naming_h_the_pole_and_the_limit(tmp_path, 
     assert rc == 2 and err.count("\n") == 1
     assert "h = 0.001 s is unstable for rk4" in err and "6666.67 1/s" in err and "2.785" in err
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    ("times", "start", "end"),
+    [((-1.0, 0.5, 2.0), -1.0, 2.0), ((5.0, 5.1, 5.2), 5.0, 5.2), ((-1.0, -0.5, 0.0), -1.0, 0.0)],
+)
+def test_inputs_default_duration_is_the_series_span(tmp_path, capsys, times, start, end):
+    csv = tmp_path / "in.csv"
+    rows = "".join(f"{t},3.357,3.357,3.357,3.357,3.357,3.357\n" for t in times)
+    csv.write_text("t,V1,V2,V3,V4,V5,V6\n" + rows)
+    argv = ["simulate", "yildiz2012", "--inputs", str(csv), "--dt", "0.05", "--no-progress"]
+    rc = main([*argv, "--out", str(tmp_path / "o")])
+    out = capsys.readouterr().out
+    assert rc == 0, out
+    assert f"reached the end of the run at t = {end:.6f} s" in out
+    t = np.loadtxt(tmp_path / "o" / "simulation.csv", delimiter=",", skiprows=1)[:, 0]
+    assert t[0] == pytest.approx(start) and t[-1] == pytest.approx(end)
+
+
+def test_inputs_duration_past_the_series_end_names_the_span(tmp_path, capsys):
+    csv = tmp_path / "in.csv"
+    csv.write_text("t,V1,V2,V3,V4,V5,V6\n5,3,3,3,3,3,3\n5.2,3,3,3,3,3,3\n")
+    rc = main(["simulate", "yildiz2012", "--inputs", str(csv), "--duration", "1",
+               "--out", str(tmp_path / "o")])  # fmt: skip
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "hold=True" not in err
+    assert "--duration 1 s runs past the end of" in err and "t = 5 … 5.2 s (0.2 s" in err

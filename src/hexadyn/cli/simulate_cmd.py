@@ -41,7 +41,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     g.add_argument("--voltages", nargs=6, type=float, metavar="V", help="six constant voltages, V")
     g.add_argument("--forces", nargs=6, type=float, metavar="F", help="six leg forces, N")
     g.add_argument("--inputs", metavar="CSV", help="time series: columns t,V1..V6 or t,F1..F6")
-    p.add_argument("--duration", type=float, help="simulated time, s (default 2, or the CSV's)")
+    p.add_argument(
+        "--duration",
+        type=float,
+        help="simulated time, s (default 2; with --inputs the series' span, from its first "
+        "time stamp)",
+    )
     p.add_argument("--out", default="simulation", help="output folder (default: simulation)")
     p.add_argument(
         "--method",
@@ -99,10 +104,22 @@ def _simulate(args) -> int:
         mode = inputs.kind
         desc = f"{args.inputs} on {plat.name}"
     duration = args.duration
-    if duration is None:
-        duration = float(inputs.times[-1]) if isinstance(inputs, TimeSeries) else 2.0
-    if not (np.isfinite(duration) and duration > 0):
+    if duration is not None and not (np.isfinite(duration) and duration > 0):
         raise SimulationError(f"--duration must be a positive time in s, got {duration}")
+    if isinstance(inputs, TimeSeries):
+        # the run starts at the series' first time stamp and, by default, covers all of it
+        first, last = float(inputs.times[0]), float(inputs.times[-1])
+        span = last - first
+        if duration is None:
+            duration = span
+        elif duration > span * (1 + 1e-12):
+            raise SimulationError(
+                f"--duration {duration:g} s runs past the end of {args.inputs}: the series "
+                f"covers t = {first:g} … {last:g} s ({span:g} s, the run starts at its first "
+                f"time stamp); pass --duration ≤ {span:g} or extend the series"
+            )
+    elif duration is None:
+        duration = 2.0
     if not (np.isfinite(args.dt) and args.dt > 0):
         raise SimulationError(f"--dt must be a positive time in s, got {args.dt}")
     n_points = max(2, int(round(duration / args.dt)) + 1)
