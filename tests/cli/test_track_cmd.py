@@ -88,3 +88,20 @@ def test_options_that_do_not_apply_are_refused(argv, needle, capsys):
 def test_duration_zero_or_negative_is_refused_in_both_branches(platform, value, capsys):
     err = _err(["track", platform, "--duration", value], capsys)
     assert f"duration must be > 0 s, got {float(value):g} s (--duration)" in err
+
+
+def test_track_refuses_to_overwrite_without_force(tmp_path, capsys):
+    """A second run into the same folder is refused before any work (the first run's files
+    are untouched); --force writes them again, atomically (no temporary file is left)."""
+    argv = ["track", "yildiz2012", "--duration", "0.2", "--out", str(tmp_path)]
+    assert main(argv) == 0
+    before = (tmp_path / "tracking.csv").read_bytes()
+    capsys.readouterr()
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert "tracking.csv" in err and "--force" in err
+    assert (tmp_path / "tracking.csv").read_bytes() == before
+    assert main([*argv, "--force"]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "errors.png", "tracking.csv", "tracking.png", "voltages.png"
+    ]  # fmt: skip

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hexadyn.cli.common import load_platform_arg
+from hexadyn.cli.common import add_force_argument, check_outputs, load_platform_arg
 from hexadyn.control.closed_loop import default_circle, track
 from hexadyn.control.liu321 import (
     NOMINAL_SCALE,
@@ -34,6 +34,7 @@ from hexadyn.control.trajectories import Ellipse, Sampled, Sinusoid, StepReferen
 from hexadyn.dynamics.model import BondGraphModel
 from hexadyn.errors import HexadynError, ParameterError
 from hexadyn.geometry.platform import Platform
+from hexadyn.output_files import atomic_path
 
 TRAJECTORIES = ("circle", "sine", "step", "ellipse")
 CONTROLLERS = ("pd", "ctc", "lqr")
@@ -74,6 +75,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--rate", type=float, default=None, help="zero-order-hold control rate, Hz")
     p.add_argument("--duration", type=float, default=None, help="run length, s")
     p.add_argument("--out", default=None, help="folder for tracking.csv and the plots")
+    add_force_argument(p)
     p.add_argument("--omega-n", type=float, default=10.0, help="gain design ω_n, rad/s")
     p.add_argument("--zeta", type=float, default=1.0, help="gain design damping ratio")
     p.add_argument("--pid", action="store_true", help="PID outer loop (triple pole at -ω_n)")
@@ -143,7 +145,22 @@ def _pss_trajectory(name: str, scale: float):
     return Sampled.from_csv(path), False
 
 
+def _check_out(args, figure: str) -> None:
+    """Refuse existing outputs (unless --force) and an output that is the trajectory file,
+    before any work (the files are then written atomically)."""
+    if args.out:
+        out = Path(args.out)
+        names = ("tracking.csv", "tracking.png", "errors.png", figure)
+        check_outputs([out / n for n in names], force=args.force, inputs=[args.trajectory])
+
+
+def _save(fig, path: Path) -> None:
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=120, format="png")
+
+
 def _track_pss(plat: Platform, args, defaults: dict) -> int:
+    _check_out(args, "forces.png")
     traj_name = args.trajectory or defaults.get("trajectory", "ellipse")
     controller = args.controller or defaults.get("controller", "ctc")
     model = args.model or defaults.get("model", "full")
@@ -210,7 +227,7 @@ def _track_pss(plat: Platform, args, defaults: dict) -> int:
         import matplotlib.pyplot as plt
 
         fig = plot_inputs(res, title=f"drive forces ({title})")
-        fig.savefig(Path(args.out) / "forces.png", dpi=120)
+        _save(fig, Path(args.out) / "forces.png")
         plt.close(fig)
     return 0
 
@@ -224,10 +241,10 @@ def _write_outputs(res, out: Path, title: str) -> None:
     out.mkdir(parents=True, exist_ok=True)
     res.to_csv(out / "tracking.csv")
     fig = plot_tracking(res, title=f"tracking ({title})")
-    fig.savefig(out / "tracking.png", dpi=120)
+    _save(fig, out / "tracking.png")
     plt.close(fig)
     fig = plot_errors(res, title=f"tracking error ({title})")
-    fig.savefig(out / "errors.png", dpi=120)
+    _save(fig, out / "errors.png")
     plt.close(fig)
     print(f"  wrote {out / 'tracking.csv'}, {out / 'tracking.png'}, {out / 'errors.png'}")
 
@@ -254,6 +271,7 @@ def _ups_trajectory(name: str, plat: Platform, scale: float, model):
 
 def _track_ups(plat: Platform, args, defaults: dict) -> int:
     """The Stewart platform: :func:`hexadyn.control.closed_loop.track`."""
+    _check_out(args, "voltages.png")
     if args.model not in (None, "full"):
         raise ParameterError(f"--model {args.model} is for the 3-2-1 platform only")
     if plat.home is None:
@@ -297,7 +315,7 @@ def _track_ups(plat: Platform, args, defaults: dict) -> int:
         out = Path(args.out)
         _write_outputs(res, out, f"{plat.name}: {traj_name}, {controller}")
         fig = plot_voltages(res)
-        fig.savefig(out / "voltages.png", dpi=120)
+        _save(fig, out / "voltages.png")
         plt.close(fig)
     return 0
 

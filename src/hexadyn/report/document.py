@@ -27,6 +27,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from hexadyn.errors import ConfigError
+from hexadyn.output_files import write_text
 from hexadyn.report.markdown import plain
 
 #: the report's sections, in order: "module:function", each ``section(out_dir) -> str``
@@ -90,5 +91,5 @@ def reproduce(
             echo(plain(text))
     parts.append(f"\n---\nTotal time {time.perf_counter() - t0:.1f} s.\n")
     index = out / "index.md"
-    index.write_text("\n".join(parts), encoding="utf-8")
+    write_text(index, "\n".join(parts))
     return index
