@@ -33,7 +33,7 @@ from hexadyn._jit import ijit, jit, jit_sig
 from hexadyn.kinematics.ik_kernels import UPS, jacobian_kernel, legs_kernel
 from hexadyn.kinematics.workspace import STROKE_ROUNDOFF
 from hexadyn.rotations import matrix_from_quat_wxyz_kernel
-from hexadyn.simulation.problem_data import LOG_COND_LIMIT, STROKE_FIRST, STROKE_ON
+from hexadyn.simulation.problem_data import BASE, LOG_COND_LIMIT, PLATFORM, STROKE_FIRST, STROKE_ON
 from hexadyn.simulation.radau5_tableau import EVENT_SIG, lu_factor, lu_solve
 from hexadyn.simulation.result import StopEvent
 
@@ -122,8 +122,8 @@ def leg_geometry(y, data, L, K):
     base and platform joints from ``data``. Returns False if a leg has zero length."""
     R = np.empty((3, 3))
     matrix_from_quat_wxyz_kernel(y[3:7], R)
-    b = data[30:48].reshape((6, 3))
-    p = data[48:66].reshape((6, 3))
+    b = data[BASE].reshape((6, 3))
+    p = data[PLATFORM].reshape((6, 3))
     q = np.empty((6, 3))
     P = np.empty((6, 3))
     unit = np.empty((6, 3))

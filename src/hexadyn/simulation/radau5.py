@@ -41,9 +41,8 @@ import math
 import numpy as np
 
 from hexadyn._jit import jit_sig
-
-from . import radau5_tableau as _tab
-from .radau5_tableau import (  # noqa: F401 - the public names of the integrator
+from hexadyn.simulation import radau5_tableau as _tab
+from hexadyn.simulation.radau5_tableau import (  # noqa: F401 - the integrator's public names
     DONE,
     EVENT,
     EVENT_SIG,
@@ -125,7 +124,7 @@ def radau5(
     CONT = np.zeros((cap, 4, n))
     ANCH = np.zeros((cap, 2))
     T[0] = t0
-    Y[0, :] = y0
+    _tab.set_row(Y, 0, y0)
     m = 1
     TE = np.empty(4)
     YE = np.empty((4, n))
@@ -482,7 +481,7 @@ def radau5(
                     TE[q] = cand_t[c]
                     IE[q] = cand_k[c]
                     _tab.dense_point(cont, cand_t[c], x, hold, ytmp)
-                    YE[q, :] = ytmp
+                    _tab.set_row(YE, q, ytmp)
                     q += 1
                     if ev_term[cand_k[c]] != 0:
                         status = EVENT
@@ -490,8 +489,8 @@ def radau5(
                 if status == EVENT:
                     T, Y, CONT, ANCH = _tab.grow_steps(T, Y, CONT, ANCH, m)
                     T[m] = TE[q - 1]
-                    Y[m, :] = YE[q - 1]
-                    CONT[m, :, :] = cont
+                    _tab.set_row(Y, m, YE[q - 1])
+                    _tab.set_block(CONT, m, cont)
                     ANCH[m, 0] = x
                     ANCH[m, 1] = hold
                     m += 1
@@ -501,8 +500,8 @@ def radau5(
                     g_old[k] = g_new[k]
             T, Y, CONT, ANCH = _tab.grow_steps(T, Y, CONT, ANCH, m)
             T[m] = x
-            Y[m, :] = y
-            CONT[m, :, :] = cont
+            _tab.set_row(Y, m, y)
+            _tab.set_block(CONT, m, cont)
             ANCH[m, 0] = x
             ANCH[m, 1] = hold
             m += 1

@@ -15,9 +15,17 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexadyn.errors import SimulationError, StateError
-
-from .radau5 import EVENT_SIG, JAC_SIG, NO_EVENTS, NO_JAC, RHS_SIG, STATUS, dense_eval, radau5
-from .radau5_tableau import as_function
+from hexadyn.simulation.radau5 import (
+    EVENT_SIG,
+    JAC_SIG,
+    NO_EVENTS,
+    NO_JAC,
+    RHS_SIG,
+    STATUS,
+    dense_eval,
+    radau5,
+)
+from hexadyn.simulation.radau5_tableau import as_function
 
 #: the keys of :attr:`Radau5Result.stats`, radau5.f's NFCN, NJAC, NDEC, NACCPT, NREJCT,
 #: NSTEP, NSOL

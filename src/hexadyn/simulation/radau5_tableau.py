@@ -202,11 +202,32 @@ def dense_point(cont, s_abs, x, hold, out):
 
 @_ijit
 def grow(a, n):
-    """A copy of ``a`` with room for at least n rows (doubling)."""
+    """A copy of ``a`` (C-ordered) with room for at least n rows (doubling).
+
+    An element loop over the flat views rather than ``out[:m] = a``: numba's broadcasting
+    slice assignment costs ~1.5 s of cold compile per array rank, this nothing measurable."""
     shape = (max(2 * a.shape[0], n),) + a.shape[1:]
     out = np.empty(shape, dtype=a.dtype)
-    out[: a.shape[0]] = a
+    src = a.reshape(-1)
+    dst = out.reshape(-1)
+    for i in range(src.shape[0]):
+        dst[i] = src[i]
     return out
+
+
+@_ijit
+def set_row(A, i, v):
+    """A[i, :] = v by an element loop (see :func:`grow` on slice assignment)."""
+    for j in range(v.shape[0]):
+        A[i, j] = v[j]
+
+
+@_ijit
+def set_block(A, i, B):
+    """A[i, :, :] = B by an element loop."""
+    for j in range(B.shape[0]):
+        for k in range(B.shape[1]):
+            A[i, j, k] = B[j, k]
 
 
 @_ijit
