@@ -34,16 +34,26 @@ def chol_solve6(M, rhs, out):
                 a -= M[i, k] * M[j, k]
             M[i, j] = a / d
     for i in range(6):
-        a = rhs[i]
-        for k in range(i):
-            a -= M[i, k] * out[k]
-        out[i] = a / M[i, i]
-    for i in range(5, -1, -1):
-        a = out[i]
-        for k in range(i + 1, 6):
-            a -= M[k, i] * out[k]
-        out[i] = a / M[i, i]
+        out[i] = rhs[i]
+    chol_substitute6(M, out)
     return True
+
+
+@_ijit
+def chol_substitute6(C, col):
+    """Solve C Cᵀ y = col in place, C (6, 6) the lower Cholesky factor (lower triangle read):
+    the forward and back substitutions of :func:`chol_solve6`, for a factor already made
+    (generic dtype)."""
+    for i in range(6):
+        a = col[i]
+        for k in range(i):
+            a -= C[i, k] * col[k]
+        col[i] = a / C[i, i]
+    for i in range(5, -1, -1):
+        a = col[i]
+        for k in range(i + 1, 6):
+            a -= C[k, i] * col[k]
+        col[i] = a / C[i, i]
 
 
 @_ijit

@@ -40,7 +40,7 @@ from hexadyn.dynamics.params import R_L as PRM_R_L
 from hexadyn.dynamics.params import R_THETA as PRM_R_THETA
 from hexadyn.dynamics.params import RA as PRM_RA
 from hexadyn.kinematics.ik_kernels import UPS, jacobian_kernel, legs_kernel
-from hexadyn.linalg_kernels import chol_solve6
+from hexadyn.linalg_kernels import chol_solve6, chol_substitute6
 
 #: the leg kernel's drive axes and rod lengths (PSS legs only; unused for UPS legs)
 _NO_AXES = np.zeros((6, 3))
@@ -56,21 +56,6 @@ __all__ = [
     "state_matrix_batch",
     "state_matrix_data",
 ]
-
-
-@ijit
-def _cholesky_substitute(C, col):
-    """Solve C Cᵀ y = col in place (C (6, 6): the lower Cholesky factor; lower triangle read)."""
-    for i in range(6):
-        a = col[i]
-        for m in range(i):
-            a -= C[i, m] * col[m]
-        col[i] = a / C[i, i]
-    for i in range(5, -1, -1):
-        a = col[i]
-        for m in range(i + 1, 6):
-            a -= C[m, i] * col[m]
-        col[i] = a / C[i, i]
 
 
 @ijit
@@ -136,7 +121,7 @@ def _phi_from_inertia(t, R, b, p, M, R_L, R_th, Kt, La, Ra, PHI):
         # columns of Ĩ⁻¹ [Fr, K^Lᵀ]
         for i in range(6):
             col[i] = Fr[i, j] if j < 6 else KL[j - 6, i]
-        _cholesky_substitute(M, col)
+        chol_substitute6(M, col)
         for i in range(6):
             PHI[i, j] = -col[i] if j < 6 else Kt * col[i]
     for i in range(6):

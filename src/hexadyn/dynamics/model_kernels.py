@@ -59,6 +59,8 @@ from hexadyn.dynamics.params import (
 )
 from hexadyn.kinematics.workspace import SINGULAR_CONDITION
 from hexadyn.linalg_kernels import chol_solve6 as _chol_solve
+from hexadyn.linalg_kernels import chol_substitute6
+from hexadyn.rotations import matrix_from_quat_wxyz_kernel as _rot_from_quat
 
 __all__ = [
     "BAD_INPUT",
@@ -84,22 +86,6 @@ SINGULAR_HADAMARD = 1e-12
 #: size of the real work vector ``ws`` (ws[0] returns the bad index, the Hadamard ratio or
 #: the condition number)
 N_WS = 2
-
-
-@_ijit
-def _rot_from_quat(q, R):
-    """R (3, 3) from a scalar-first quaternion using q/|q| (2/(q·q), analytic)."""
-    w, x, y, z = q[0], q[1], q[2], q[3]
-    s = 2.0 / (w * w + x * x + y * y + z * z)
-    R[0, 0] = 1 - s * (y * y + z * z)
-    R[0, 1] = s * (x * y - w * z)
-    R[0, 2] = s * (x * z + w * y)
-    R[1, 0] = s * (x * y + w * z)
-    R[1, 1] = 1 - s * (x * x + z * z)
-    R[1, 2] = s * (y * z - w * x)
-    R[2, 0] = s * (x * z - w * y)
-    R[2, 1] = s * (y * z + w * x)
-    R[2, 2] = 1 - s * (x * x + y * y)
 
 
 @_ijit
@@ -542,16 +528,7 @@ def jacobian(x, u, b, p, prm, mode, J, ws):
     for j in range(6):
         for i in range(6):
             col[i] = Kt * Kr[j, i] if mode == 0 else 0.0
-        for i in range(6):
-            a = col[i]
-            for k in range(i):
-                a -= Mr[i, k] * col[k]
-            col[i] = a / Mr[i, i]
-        for i in range(5, -1, -1):
-            a = col[i]
-            for k in range(i + 1, 6):
-                a -= Mr[k, i] * col[k]
-            col[i] = a / Mr[i, i]
+        chol_substitute6(Mr, col)
         for i in range(7):
             J[i, 13 + j] = 0.0
         for i in range(6):
