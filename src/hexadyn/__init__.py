@@ -18,6 +18,7 @@ Import as ``import hexadyn as hd``. The public API:
 """
 
 from hexadyn.analysis.eigen import EigenAnalysis, eigen_analysis
+from hexadyn.analysis.iosystem import to_iosystem
 from hexadyn.analysis.scan import StabilityScan, stability_grid, stability_scan
 from hexadyn.analysis.statespace import to_statespace
 from hexadyn.analysis.table1 import table1_points
@@ -91,6 +92,7 @@ __all__ = [
     "stability_scan",
     "table1_points",
     "to_statespace",
+    "to_iosystem",
     "Constant",
     "Piecewise",
     "Ramp",
