@@ -6,15 +6,21 @@ use them (:class:`hexadyn.dynamics.params.ModelParams`, :class:`hexadyn.TwoBodyL
 TOML reader (:mod:`hexadyn.geometry.files`, which must not import the dynamics) read the
 names and ranges from here.
 
-``[model]`` (SI; [Y12] §2 symbols):
+``[model]`` (SI; [Y12] §2 symbols) — the sign each parameter needs, and its physical range
+(:data:`PARAM_RANGES`, closed intervals):
 
-* m_p, La, Ra, Kt > 0;
-* I_P symmetric positive definite (3 principal values or a 3 × 3 matrix);
-* m_u, I_b, m_g, R_L, R_theta, g ≥ 0 (zero masses are legal: the massless-leg limit);
-* 0 ≤ c_g ≤ 1.
+* m_p > 0, in [1e-6, 1e5] kg;
+* I_P symmetric positive definite (3 principal values or a 3 × 3 matrix), its principal
+  moments in [1e-12, 1e6] kg m²;
+* m_u, m_g ≥ 0, in [0, 1e5] kg; I_b ≥ 0, in [0, 1e6] kg m² (zero masses are legal: the
+  massless-leg limit);
+* R_L in [0, 1e7] N s/m; R_theta in [0, 1e5] N m s/rad;
+* La in [1e-7, 10] H; Ra in [1e-4, 1e4] Ω; Kt in [1e-4, 1e5] N/A;
+* g in [0, 100] m/s² (0: no gravity, e.g. in orbit); 0 ≤ c_g ≤ 1.
 
-``[two_body_legs]``: masses and inertias ≥ 0, COM distances any real value (a COM may lie
-beyond its joint), body lengths > 0; each a scalar or six values (one per leg).
+``[two_body_legs]`` (:data:`TWO_BODY_RANGES`): masses in [0, 1e5] kg, inertias in [0, 1e6]
+kg m², COM distances in [−100, 100] m (a COM may lie beyond its joint), body lengths > 0, in
+[1e-6, 100] m; each a scalar or six values (one per leg).
 """
 
 from __future__ import annotations
@@ -66,10 +72,60 @@ NONNEGATIVE: tuple[str, ...] = ("m_u", "I_b", "m_g", "R_L", "R_theta", "g")
 #: the closed interval of the COM fraction c_g
 UNIT_INTERVAL: tuple[str, ...] = ("c_g",)
 
+# Physical ranges. They exist to reject garbage (a 1e300 kg platform, a 1e-300 H armature
+# gives 300-digit eigenvalues and no error), not to judge a design, so each one is wide
+# enough for every real Stewart platform, from micro-positioners with a platform of a few
+# grams and voice-coil legs to 15-tonne flight and ship-motion simulators, with one to three
+# decades of margin either side:
+# * masses: a 1 mg platform is below any micro-positioner, 1e5 kg (100 t) above the
+#   heaviest motion systems (15 t flight simulators, 50 t heavy-duty hexapods); a leg mass
+#   may be 0 (the massless-leg limit) but never above the largest platform;
+# * inertias: 1e5 kg at a 3 m radius is ~1e6 kg m^2; a gram-scale platform a few mm across
+#   is ~1e-8 kg m^2 (the 1e-12 floor: 1 mg at 1 mm);
+# * viscous friction: critical damping 2 sqrt(k m) of a 15 t hydraulic leg (k ~ 1e8 N/m)
+#   is ~2e6 N s/m, so R_L <= 1e7 N s/m; R_theta <= 1e5 N m s/rad likewise for the joints;
+# * armature: La from 0.1 uH (small voice coils) to 10 H (large wound motors, typically
+#   1e-3 ... 0.1 H); Ra from 0.1 mOhm (big servo motors ~10 mOhm) to 10 kOhm; the force
+#   constant Kt (motor torque constant x screw and gear ratio) from 1e-4 N/A (micro voice
+#   coils ~1 N/A) to 1e5 N/A (geared ball-screw legs ~1e4 N/A);
+# * g from 0 (no gravity, in orbit) to 100 m/s^2 (ten Earth gravities; the Moon's 1.62 and
+#   Jupiter's 24.8 are inside).
+#: ``[model]`` scalar -> its physical range (low, high), closed, SI units of
+#: :data:`PARAM_UNITS`; for I_P the range of its principal moments
+PARAM_RANGES: dict[str, tuple[float, float]] = {
+    "m_p": (1e-6, 1e5),
+    "I_P": (1e-12, 1e6),
+    "m_u": (0.0, 1e5),
+    "I_b": (0.0, 1e6),
+    "m_g": (0.0, 1e5),
+    "c_g": (0.0, 1.0),
+    "R_L": (0.0, 1e7),
+    "R_theta": (0.0, 1e5),
+    "La": (1e-7, 10.0),
+    "Ra": (1e-4, 1e4),
+    "Kt": (1e-4, 1e5),
+    "g": (0.0, 100.0),
+}
+
+
+def range_text(lo: float, hi: float, unit: str) -> str:
+    """A range as the error messages print it, e.g. ``[0.0001, 100000] N/A``."""
+    return f"[{lo:g}, {hi:g}]" + (f" {unit}" if unit else "")
+
+
+def _outside(kind: str, name: str, value: str, lo: float, hi: float, unit: str) -> str:
+    u = f" {unit}" if unit else ""
+    return f"{kind} {name} = {value}{u} is outside its physical range {range_text(lo, hi, unit)}"
+
 
 def _scalar(name: str, value: Any) -> float:
     try:
         v = float(value)
+    except OverflowError as exc:
+        raise ParameterError(
+            f"model parameter {name} = {str(value)[:12]}… ({len(str(value))} digits) is too "
+            "large for a float"
+        ) from exc
     except (TypeError, ValueError) as exc:
         raise ParameterError(f"model parameter {name} = {value!r} is not a number") from exc
     if not np.isfinite(v):
@@ -80,7 +136,7 @@ def _scalar(name: str, value: Any) -> float:
 def _inertia(value: Any) -> NDArray[np.float64]:
     try:
         a = np.array(value, dtype=float)
-    except (TypeError, ValueError) as exc:
+    except (TypeError, ValueError, OverflowError) as exc:
         raise ParameterError(f"model parameter I_P = {value!r} is not numeric") from exc
     if a.shape == (3,):
         a = np.diag(a)
@@ -97,11 +153,19 @@ def _inertia(value: Any) -> NDArray[np.float64]:
             f"model parameter I_P = {a.tolist()} is not symmetric (|I − Iᵀ| = {asym:.3g})"
         )
     a = 0.5 * (a + a.T)
-    lam_min = float(np.linalg.eigvalsh(a)[0])
+    lam = np.linalg.eigvalsh(a)
+    lam_min = float(lam[0])
     if lam_min <= 0.0:
         raise ParameterError(
             f"model parameter I_P = {a.tolist()} kg m^2 is not positive definite "
             f"(smallest eigenvalue {lam_min:.6g} <= 0)"
+        )
+    lo, hi = PARAM_RANGES["I_P"]
+    if not (lam[0] >= lo and lam[-1] <= hi):
+        bad = float(lam[0] if lam[0] < lo else lam[-1])
+        raise ParameterError(
+            _outside("model parameter", "I_P principal moment", f"{bad:g}", lo, hi, "kg m^2")
+            + f" (I_P = {a.tolist()})"
         )
     a.setflags(write=False)
     return a
@@ -114,18 +178,23 @@ def validated(name: str, value: Any) -> Any:
     Raises
     ------
     ParameterError
-        A non-numeric or non-finite value, or one out of its range (module docstring).
+        A non-numeric or non-finite value, one of the wrong sign, or one outside its
+        physical range (:data:`PARAM_RANGES`).
     """
     if name == "I_P":
         return _inertia(value)
     v = _scalar(name, value)
     unit = PARAM_UNITS[name]
+    lo, hi = PARAM_RANGES[name]
+    within = f" (physical range {range_text(lo, hi, unit)})"
     if name in POSITIVE and not v > 0.0:
-        raise ParameterError(f"model parameter {name} = {v:g} {unit} must be > 0")
+        raise ParameterError(f"model parameter {name} = {v:g} {unit} must be > 0" + within)
     if name in NONNEGATIVE and not v >= 0.0:
-        raise ParameterError(f"model parameter {name} = {v:g} {unit} must be >= 0")
+        raise ParameterError(f"model parameter {name} = {v:g} {unit} must be >= 0" + within)
     if name in UNIT_INTERVAL and not 0.0 <= v <= 1.0:
         raise ParameterError(f"model parameter {name} = {v:g} must lie in [0, 1]")
+    if not lo <= v <= hi:
+        raise ParameterError(_outside("model parameter", name, f"{v:g}", lo, hi, unit))
     return v
 
 
@@ -151,8 +220,9 @@ def check_values(values: Mapping[str, Any]) -> None:
     Raises
     ------
     ParameterError
-        An unknown name, or a value out of its range (m_p, La, Ra, Kt > 0; m_u, I_b, m_g,
-        R_L, R_theta, g ≥ 0; 0 ≤ c_g ≤ 1; I_P symmetric positive definite).
+        An unknown name, or a value of the wrong sign (m_p, La, Ra, Kt > 0; m_u, I_b, m_g,
+        R_L, R_theta, g ≥ 0; 0 ≤ c_g ≤ 1; I_P symmetric positive definite) or outside its
+        physical range (:data:`PARAM_RANGES`).
 
     Examples
     --------
@@ -161,6 +231,11 @@ def check_values(values: Mapping[str, Any]) -> None:
     Traceback (most recent call last):
     ...
     hexadyn.errors.ParameterError: model parameter c_g = 2 must lie in [0, 1]
+    >>> try:
+    ...     check_values({"Kt": 1e300})
+    ... except ParameterError as exc:
+    ...     print(exc)
+    model parameter Kt = 1e+300 N/A is outside its physical range [0.0001, 100000] N/A
     """
     check_unknown(values)
     for name, value in values.items():
@@ -202,6 +277,44 @@ TWO_BODY_UNITS: dict[str, str] = {
 TWO_BODY_NONNEGATIVE: tuple[str, ...] = tuple(
     k for k in PARAMETER_NAMES if k not in ("cyl_com", "pis_com")
 )
+
+#: two-body leg parameter -> its physical range (low, high), closed, SI units of
+#: :data:`TWO_BODY_UNITS`: the masses and inertias as for ``[model]`` (:data:`PARAM_RANGES`:
+#: a leg body is never heavier than the heaviest platform), the COM distances within 100 m
+#: of their joint either way and the body lengths from 1 um to 100 m (the legs of the
+#: largest motion simulators are a few metres long)
+TWO_BODY_RANGES: dict[str, tuple[float, float]] = {
+    "cyl_mass": (0.0, 1e5),
+    "pis_mass": (0.0, 1e5),
+    "cyl_com": (-100.0, 100.0),
+    "pis_com": (-100.0, 100.0),
+    "cyl_length": (1e-6, 100.0),
+    "pis_length": (1e-6, 100.0),
+    "cyl_inertia_perp": (0.0, 1e6),
+    "cyl_inertia_axial": (0.0, 1e6),
+    "pis_inertia_perp": (0.0, 1e6),
+    "pis_inertia_axial": (0.0, 1e6),
+}
+
+
+def check_two_body_range(name: str, values: NDArray[np.float64]) -> None:
+    """Raise :class:`ParameterError` naming the first leg whose ``name`` value (a finite (6,)
+    array, SI) lies outside :data:`TWO_BODY_RANGES`."""
+    lo, hi = TWO_BODY_RANGES[name]
+    bad = (values < lo) | (values > hi)
+    if np.any(bad):
+        k = int(np.flatnonzero(bad)[0])
+        raise ParameterError(
+            _outside(
+                "leg parameter",
+                f"{name}[{k}] (leg {k + 1})",
+                f"{values[k]:g}",
+                lo,
+                hi,
+                TWO_BODY_UNITS[name],
+            )
+        )
+
 
 #: every [two_body_legs] key -> its TOML kind (see hexadyn.geometry.files.EXTRA_SECTIONS)
 TOML_KINDS: dict[str, str] = {

@@ -10,6 +10,7 @@ import pytest
 from hexadyn.cli import main
 from hexadyn.cli.eig_cmd import parse_grid
 from hexadyn.errors import ConfigError
+from hexadyn.geometry.presets import preset_path
 
 
 def test_parse_grid():
@@ -94,3 +95,18 @@ def test_eig_pose_outside_the_workspace_warns_per_violation(capsys):
 def test_huge_grid_is_refused(capsys):
     assert main(["eig", "yildiz2012", "--grid", "x=-0.1:0.1:100000,y=-0.1:0.1:100000"]) == 2
     assert "more than the limit of 1e+07" in capsys.readouterr().err
+
+
+def test_eig_refuses_a_rig_file_with_an_unphysical_parameter(capsys, tmp_path):
+    text = preset_path("yildiz2012").read_text()
+    assert "\nKt = 11.0 " in text
+    rig = tmp_path / "rig.toml"
+    rig.write_text(text.replace("\nKt = 11.0 ", "\nKt = 1e300 ", 1))
+    assert main(["eig", str(rig), "--out", str(tmp_path / "out")]) == 2
+    cap = capsys.readouterr()
+    err = cap.err.strip().splitlines()
+    assert len(err) == 1, cap.err
+    assert (
+        "rig.toml [model]: model parameter Kt = 1e+300 N/A is outside its physical range" in err[0]
+    )
+    assert not (tmp_path / "out").exists()

@@ -4,6 +4,7 @@ data layout (hexadyn.dynamics.params) and how a model takes its parameters."""
 from __future__ import annotations
 
 import doctest
+import re
 
 import numpy as np
 import pytest
@@ -19,6 +20,10 @@ def test_names_units_and_ranges_cover_every_parameter():
     assert set(parameters.PARAM_UNITS) == set(parameters.PARAM_NAMES)
     ranged = set(parameters.POSITIVE) | set(parameters.NONNEGATIVE) | set(parameters.UNIT_INTERVAL)
     assert ranged | {"I_P"} == set(parameters.PARAM_NAMES)
+    assert set(parameters.PARAM_RANGES) == set(parameters.PARAM_NAMES)
+    assert set(parameters.TWO_BODY_RANGES) == set(parameters.TWO_BODY_UNITS)
+    for lo, hi in (*parameters.PARAM_RANGES.values(), *parameters.TWO_BODY_RANGES.values()):
+        assert np.isfinite(lo) and np.isfinite(hi) and lo < hi
     assert set(parameters.TWO_BODY_UNITS) == set(parameters.PARAMETER_NAMES) | set(
         parameters.LENGTH_NAMES
     )
@@ -157,3 +162,125 @@ def test_as_dict_and_repr_round_trip(model):
 def test_doctests(mod):
     res = doctest.testmod(mod, optionflags=doctest.NORMALIZE_WHITESPACE | doctest.ELLIPSIS)
     assert res.failed == 0
+
+
+#: (name, a value just too small, a value too large, the too-small value as printed):
+#: every [model] parameter has a lower and an upper physical bound (hexadyn.parameters)
+OUT_OF_RANGE = [
+    ("m_p", 1e-300, 1e300, "m_p = 1e-300 kg is outside its physical range [1e-06, 100000] kg"),
+    ("I_P", [1e-300, 0.02, 0.02], [1e300, 1e300, 1e300], "I_P principal moment = 1e-300"),
+    ("m_u", -1e-9, 2e5, "m_u = -1e-09 kg must be >= 0 (physical range [0, 100000] kg)"),
+    ("I_b", -1e-9, 2e6, "I_b = -1e-09 kg m^2 must be >= 0"),
+    ("m_g", -1e-9, 2e5, "m_g = -1e-09 kg must be >= 0"),
+    ("c_g", -1e-9, 1.0 + 1e-9, "c_g = -1e-09 must lie in [0, 1]"),
+    ("R_L", -1e-9, 2e7, "R_L = -1e-09 N s/m must be >= 0"),
+    ("R_theta", -1e-9, 2e5, "R_theta = -1e-09 N m s/rad must be >= 0"),
+    ("La", 1e-300, 11.0, "La = 1e-300 H is outside its physical range [1e-07, 10] H"),
+    ("Ra", 1e-5, 2e4, "Ra = 1e-05 ohm is outside its physical range [0.0001, 10000] ohm"),
+    ("Kt", 1e-5, 1e300, "Kt = 1e-05 N/A is outside its physical range [0.0001, 100000] N/A"),
+    ("g", -1e-9, 1e300, "g = -1e-09 m/s^2 must be >= 0 (physical range [0, 100] m/s^2)"),
+]
+
+#: the upper-bound messages of the same values
+TOO_LARGE_TEXT = {
+    "m_p": "m_p = 1e+300 kg is outside its physical range [1e-06, 100000] kg",
+    "I_P": "I_P principal moment = 1e+300 kg m^2 is outside its physical range [1e-12, 1e+06]",
+    "m_u": "m_u = 200000 kg is outside its physical range [0, 100000] kg",
+    "I_b": "I_b = 2e+06 kg m^2 is outside its physical range [0, 1e+06] kg m^2",
+    "m_g": "m_g = 200000 kg is outside its physical range [0, 100000] kg",
+    "c_g": "c_g = 1 must lie in [0, 1]",
+    "R_L": "R_L = 2e+07 N s/m is outside its physical range [0, 1e+07] N s/m",
+    "R_theta": "R_theta = 200000 N m s/rad is outside its physical range [0, 100000] N m s/rad",
+    "La": "La = 11 H is outside its physical range [1e-07, 10] H",
+    "Ra": "Ra = 20000 ohm is outside its physical range [0.0001, 10000] ohm",
+    "Kt": "Kt = 1e+300 N/A is outside its physical range [0.0001, 100000] N/A",
+    "g": "g = 1e+300 m/s^2 is outside its physical range [0, 100] m/s^2",
+}
+
+
+def test_out_of_range_table_covers_every_parameter():
+    assert [row[0] for row in OUT_OF_RANGE] == list(parameters.PARAM_NAMES)
+    assert set(TOO_LARGE_TEXT) == set(parameters.PARAM_NAMES)
+
+
+@pytest.mark.parametrize("size", ["too small", "too large"])
+@pytest.mark.parametrize(("name", "small", "large", "small_text"), OUT_OF_RANGE)
+def test_every_model_parameter_has_lower_and_upper_bounds(name, small, large, small_text, size):
+    value, text = (small, small_text) if size == "too small" else (large, TOO_LARGE_TEXT[name])
+    base = ModelParams.from_mapping(hd.preset("yildiz2012").params["model"])
+    with pytest.raises(ParameterError) as info:
+        base.replace(**{name: value})
+    assert text in str(info.value)
+    with pytest.raises(ParameterError, match=f"model parameter {name}"):
+        ModelParams.from_mapping(hd.preset("yildiz2012").params["model"], **{name: value})
+    with pytest.raises(ParameterError, match=f"model parameter {name}"):
+        parameters.check_values({name: value})
+
+
+def test_with_params_validates_like_model_params():
+    model = hd.BondGraphModel(hd.preset("yildiz2012"))
+    for kw, text in [
+        ({"Kt": 1e300}, "Kt = 1e+300 N/A is outside its physical range [0.0001, 100000] N/A"),
+        ({"La": 1e-300}, "La = 1e-300 H is outside its physical range"),
+        ({"m_p": 1e300}, "m_p = 1e+300 kg is outside"),
+        ({"g": 1e300}, "g = 1e+300 m/s^2 is outside"),
+    ]:
+        with pytest.raises(ParameterError, match=re.escape(text)):
+            model.with_params(**kw)
+        with pytest.raises(ParameterError, match=re.escape(text)):
+            hd.BondGraphModel(model.platform, **kw)
+
+
+def test_range_bounds_themselves_are_accepted():
+    base = ModelParams.from_mapping(hd.preset("yildiz2012").params["model"])
+    for name, (lo, hi) in parameters.PARAM_RANGES.items():
+        for v in (lo, hi):
+            if name == "I_P":
+                assert base.replace(I_P=[v, v, v]).I_P[0, 0] == v
+            elif v > 0.0 or name not in parameters.POSITIVE:
+                assert getattr(base.replace(**{name: v}), name) == v
+
+
+def test_every_preset_lies_within_the_ranges():
+    for name in hd.presets():
+        plat = hd.preset(name)
+        table = plat.params.get("model")
+        if table is not None:
+            parameters.check_values(table)
+        legs = plat.params.get("two_body_legs")
+        if legs is not None:
+            hd.TwoBodyLegs.from_table(legs)
+
+
+def test_an_integer_too_large_for_a_float_is_a_parameter_error():
+    with pytest.raises(ParameterError, match=r"m_p = 100000000000… \(401 digits\) is too large"):
+        parameters.check_values({"m_p": 10**400})
+
+
+@pytest.mark.parametrize(
+    ("name", "value", "text"),
+    [
+        (
+            "cyl_mass",
+            1e300,
+            "cyl_mass[0] (leg 1) = 1e+300 kg is outside its physical range [0, 100000] kg",
+        ),  # fmt: skip
+        ("pis_mass", -1e-9, "pis_mass[0] (leg 1) = -1e-09 kg must be >= 0"),
+        ("cyl_com", 1e3, "cyl_com[0] (leg 1) = 1000 m is outside its physical range [-100, 100]"),
+        ("pis_com", -1e3, "pis_com[0] (leg 1) = -1000 m is outside its physical range"),
+        ("cyl_inertia_perp", 2e6, "cyl_inertia_perp[0] (leg 1) = 2e+06 kg m^2 is outside"),
+        ("pis_inertia_axial", -1e-9, "pis_inertia_axial[0] (leg 1) = -1e-09 kg m^2 must be >= 0"),
+        (
+            "cyl_length",
+            1e3,
+            "cyl_length[0] (leg 1) = 1000 m is outside its physical range [1e-06, 100] m",
+        ),  # fmt: skip
+        ("pis_length", 1e-300, "pis_length[0] (leg 1) = 1e-300 m is outside"),
+    ],
+)
+def test_two_body_leg_parameters_have_physical_ranges(name, value, text):
+    table = dict(hd.preset("yildiz2012_twobody").params["two_body_legs"])
+    table[name] = [*([value] * 1), *([table[name]] * 5)]
+    with pytest.raises(ParameterError) as info:
+        hd.TwoBodyLegs.from_table(table)
+    assert text in str(info.value)

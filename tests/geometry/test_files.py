@@ -1,6 +1,7 @@
 """TOML geometry files (hexadyn.geometry.files): schema validation naming the file, table and
 key, range checks of [model] on load, the presets, and Platform.from_toml / from_dict."""
 
+import re
 import tomllib
 
 import numpy as np
@@ -195,3 +196,36 @@ def test_negative_joint_limit_in_degrees(tmp_path):
         hd.ConfigError, match=r"\[limits\]: key 'base_joint_deg' = -45 deg must be > 0"
     ):
         hd.Platform.from_toml(f)
+
+
+def _toml_value(value: object) -> str:
+    return (
+        "[" + ", ".join(repr(float(v)) for v in value) + "]"
+        if isinstance(value, list)
+        else repr(value)
+    )
+
+
+@pytest.mark.parametrize(
+    ("key", "value"),
+    [
+        ("m_p", 1e-300), ("m_p", 1e300), ("I_P", [1e-300, 0.02, 0.02]),
+        ("I_P", [1e300, 1e300, 1e300]),
+        ("m_u", -1e-9), ("m_u", 2e5), ("I_b", -1e-9), ("I_b", 2e6),
+        ("m_g", -1e-9), ("m_g", 2e5), ("c_g", -1e-9), ("c_g", 1.5),
+        ("R_L", -1e-9), ("R_L", 2e7), ("R_theta", -1e-9), ("R_theta", 2e5),
+        ("La", 1e-300), ("La", 11.0), ("Ra", 1e-5), ("Ra", 2e4),
+        ("Kt", 1e-5), ("Kt", 1e300), ("g", -1e-9), ("g", 1e300),
+    ],
+)  # fmt: skip
+def test_model_values_outside_their_physical_range_name_file_and_key(tmp_path, key, value):
+    text = PRESET.read_text()
+    bad, n = re.subn(rf"(?m)^{key} = [^#\n]*", f"{key} = {_toml_value(value)} ", text, count=1)
+    assert n == 1
+    f = tmp_path / "rig.toml"
+    f.write_text(bad)
+    with pytest.raises(hd.ConfigError) as info:
+        hd.Platform.from_toml(f)
+    msg = str(info.value)
+    assert "rig.toml [model]: model parameter " + key in msg, msg
+    assert "physical range" in msg or "must lie in [0, 1]" in msg, msg

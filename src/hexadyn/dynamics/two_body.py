@@ -64,7 +64,12 @@ from hexadyn.dynamics.params import (
 )
 from hexadyn.errors import ParameterError, SingularityError
 from hexadyn.parameters import PARAMETER_NAMES as _PARAMETER_NAMES
-from hexadyn.parameters import TOML_KINDS, TWO_BODY_NONNEGATIVE, TWO_BODY_UNITS
+from hexadyn.parameters import (
+    TOML_KINDS,
+    TWO_BODY_NONNEGATIVE,
+    TWO_BODY_UNITS,
+    check_two_body_range,
+)
 
 Array = NDArray
 
@@ -80,7 +85,7 @@ PARAMETER_NAMES: tuple[str, ...] = _PARAMETER_NAMES
 def _six(name: str, value: ArrayLike) -> NDArray[np.float64]:
     try:
         a = np.array(value, dtype=float)
-    except (TypeError, ValueError) as exc:
+    except (TypeError, ValueError, OverflowError) as exc:
         raise ParameterError(f"leg parameter {name} = {value!r} is not numeric") from exc
     if a.ndim == 0:
         a = np.full(6, float(a))
@@ -173,7 +178,8 @@ class TwoBodyLegs:
     Raises
     ------
     ParameterError
-        A negative mass or inertia, a non-finite value, a COM outside its body, a bad axis.
+        A negative mass or inertia, a non-finite value, one outside its physical range
+        (:data:`hexadyn.parameters.TWO_BODY_RANGES`), a COM outside its body, a bad axis.
     SingularityError
         (from the model methods) a leg parallel to its first universal-joint axis.
 
@@ -218,6 +224,7 @@ class TwoBodyLegs:
             a = _six(name, v)
             if name in TWO_BODY_NONNEGATIVE:
                 _nonneg(name, a)
+            check_two_body_range(name, a)
             setattr(self, "_" + name, a)
         for body, length in (("cyl", cyl_length), ("pis", pis_length)):
             name = f"{body}_length"
@@ -228,6 +235,7 @@ class TwoBodyLegs:
             if np.any(ln <= 0.0):
                 k = int(np.flatnonzero(ln <= 0.0)[0])
                 raise ParameterError(f"leg parameter {name}[{k}] = {ln[k]:g} m must be > 0")
+            check_two_body_range(name, ln)
             d = getattr(self, f"_{body}_com")
             bad = (d < 0.0) | (d > ln)
             if np.any(bad):
