@@ -10,10 +10,13 @@ Import as ``import hexadyn as hd``. The public API:
 * two-body legs and MuJoCo export: :class:`TwoBodyLegs`, :func:`to_mjcf`
   (checks: ``hexadyn verify``)
 * stability: :func:`eigen_analysis`, :func:`stability_scan`, :func:`stability_grid`,
-  :func:`to_statespace`, :func:`table1_points`
+  :func:`to_statespace`, :func:`table1_points`; the nonlinear model for python-control:
+  :func:`to_iosystem`
 * simulation: :func:`simulate`, :class:`SimulationResult`, input schedules
   :class:`Constant`, :class:`Step`, :class:`Ramp`, :class:`Piecewise`, :class:`TimeSeries`;
   the papers' scenarios :func:`scenario`, :func:`run_scenario`
+* control: :mod:`hexadyn.control` (controllers, the compiled sampled loop, user
+  :class:`~hexadyn.control.CompiledController`)
 * errors: :class:`HexadynError` and its subclasses
 """
 
