@@ -229,3 +229,15 @@ def test_model_values_outside_their_physical_range_name_file_and_key(tmp_path, k
     msg = str(info.value)
     assert "rig.toml [model]: model parameter " + key in msg, msg
     assert "physical range" in msg or "must lie in [0, 1]" in msg, msg
+
+
+@pytest.mark.parametrize(("key", "value"), [("cyl_mass", 1e300), ("pis_com", -1e3)])
+def test_two_body_ranges_are_checked_on_load_naming_the_file(tmp_path, key, value):
+    """An absurd [two_body_legs] value is refused when the file is read (ConfigError naming
+    the file, the table and the leg), not later when a model is built."""
+    text = preset_path("yildiz2012_twobody").read_text(encoding="utf-8")
+    text = re.sub(rf"(?m)^{key}\s*=.*$", f"{key} = {value!r}", text)
+    path = tmp_path / "rig.toml"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(hd.ConfigError, match=rf"rig.toml \[two_body_legs\]: leg parameter {key}"):
+        hd.Platform.from_toml(str(path))

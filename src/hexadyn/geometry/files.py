@@ -58,7 +58,7 @@ import numpy as np
 
 from hexadyn.errors import ConfigError, HexadynError
 from hexadyn.legs import PSSLegs, UPSLegs
-from hexadyn.parameters import PARAM_NAMES, check_values
+from hexadyn.parameters import PARAM_NAMES, TWO_BODY_RANGES, check_two_body_range, check_values
 from hexadyn.parameters import TOML_KINDS as _TWO_BODY_TOML_KINDS
 from hexadyn.pose import Pose
 
@@ -328,6 +328,8 @@ def platform_arguments(data: Mapping[str, Any], source: str = "<dict>") -> dict[
                 raise _err(source, f"[{sec}] must be a table")
             _check_keys(m, set(keys), w)
             params[sec] = {k: _read_value(keys[k], v, k, w) for k, v in m.items()}
+            if sec == "two_body_legs":
+                _check_two_body(params[sec], w)
 
     return {
         "base_points": b,
@@ -355,3 +357,13 @@ def read_toml(path: str | Path) -> dict[str, Any]:
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: not valid TOML: {exc}") from exc
     return data
+
+
+def _check_two_body(values: Mapping[str, Any], where: str) -> None:
+    """The physical ranges of the [two_body_legs] values at load time, naming the file."""
+    for key, value in values.items():
+        if key in TWO_BODY_RANGES:
+            try:
+                check_two_body_range(key, np.broadcast_to(np.asarray(value, dtype=float), (6,)))
+            except HexadynError as exc:
+                raise ConfigError(f"{where}: {exc}") from exc
