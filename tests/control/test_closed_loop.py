@@ -327,3 +327,20 @@ def test_bad_arguments(model, ref_circle):
 def test_bad_rate_or_noise(model, ref_circle, kw, needle):
     with pytest.raises(ParameterError, match=needle):
         track(model, ref_circle, "ctc", duration=0.01, **kw)
+
+
+def test_the_stewart_namespace_runs_the_same_track():
+    """``from hexadyn.control import stewart as cs`` (earlier versions' module) gives the same
+    functions: a 1 kHz run through ``cs.track`` equals one through ``closed_loop.track``."""
+    import numpy as np
+
+    import hexadyn as hd
+    from hexadyn.control import closed_loop
+    from hexadyn.control import stewart as cs
+
+    assert cs.track is closed_loop.track and cs.default_circle is closed_loop.default_circle
+    model = hd.BondGraphModel(hd.preset("yildiz2012"))
+    ref = cs.default_circle(model)
+    a = cs.track(model, ref, "pd", duration=0.1, rate=1000.0)
+    b = closed_loop.track(model, ref, "pd", duration=0.1, rate=1000.0)
+    assert np.array_equal(a.q, b.q) and np.array_equal(a.u, b.u)
