@@ -352,3 +352,63 @@ def test_fk_input_errors():
         y.forward_kinematics([0.4] * 5 + [np.nan])
     with pytest.raises(hd.KinematicsError, match="guess must be a single pose"):
         y.forward_kinematics(L2, guess=hd.Pose.identity([[0, 0, 0.4]] * 2))
+
+
+def _yawed(deg):
+    """yildiz2012 at home height yawed by ``deg`` about the COM (90°: exactly singular)."""
+    pose = hd.Pose.from_angles(Y12.home.position, [0.0, 0.0, np.deg2rad(deg)])
+    return pose, Y12.inverse_kinematics(pose).lengths
+
+
+def test_fk_at_an_exactly_singular_pose_raises_or_flags():
+    """At the yaw of 90° about the COM (cond K^L ≈ 1e16) Newton from home stops ≈ 1e-6 rad
+    away with cond ≈ 1.6e7 at the solution: a SingularityError naming cond and the bound by
+    default, the pose with the flag on request, accepted under a raised bound."""
+    pose, L = _yawed(90.0)
+    assert Y12.singularity(pose)[0] > 1e15
+    with pytest.raises(hd.SingularityError, match=r"cond\(K\^L\) = 1\.\d+e\+07 > 1\.0e\+06"):
+        Y12.forward_kinematics(L, check_stroke=False)
+    with pytest.raises(hd.SingularityError, match=r"> 1\.0e\+06"):
+        Y12.forward_kinematics(L, check_stroke=False, continuation=True)
+    back, info = Y12.forward_kinematics(L, check_stroke=False, return_info=True)
+    assert info.near_singular and info.bound == 1e6 and info.condition > 1e7
+    assert info.residual < 1e-12
+    err = np.abs(back.rotation - pose.rotation).max()
+    assert 1e-8 < err < 1e-5  # the inaccuracy the flag warns of, far above cond·1e-16
+    back2, info2 = Y12.forward_kinematics(
+        L, check_stroke=False, max_condition=1e8, return_info=True
+    )
+    assert not info2.near_singular and info2.condition == info.condition
+    Y12.forward_kinematics(L, check_stroke=False, max_condition=1e8)  # no raise
+    with pytest.raises(KinematicsError, match="max_condition = 0.5 must be >= 1"):
+        Y12.forward_kinematics(L, max_condition=0.5)
+
+
+@pytest.mark.parametrize("deg, cond", [(80.0, 1.0e2), (89.0, 1.0e3), (89.9, 1.0e4)])
+def test_fk_error_follows_the_condition_number(deg, cond):
+    """Below the bound the pose error is at most about cond(K^L)·1e-16 (m, rad)."""
+    pose, L = _yawed(deg)
+    back, info = Y12.forward_kinematics(L, check_stroke=False, return_info=True)
+    assert not info.near_singular
+    assert info.condition == pytest.approx(cond, rel=0.05)
+    assert info.condition == pytest.approx(Y12.singularity(pose)[0], rel=1e-6)
+    err = max(
+        np.abs(back.rotation - pose.rotation).max(), np.abs(back.position - pose.position).max()
+    )
+    assert err <= info.condition * 1e-16
+
+
+def test_fk_info_of_a_regular_pose_and_a_batch():
+    L = Y12.inverse_kinematics(Y12.home).lengths
+    pose, info = Y12.forward_kinematics(L, return_info=True)
+    assert isinstance(info, fk.FKInfo)
+    assert info.condition == pytest.approx(float(Y12.singularity(Y12.home)[0]), rel=1e-9)
+    assert info.condition < 100 and not info.near_singular and info.iterations >= 0
+    assert isinstance(pose, Pose) and not pose.is_batch
+    rows = np.stack([L, _yawed(89.0)[1], _yawed(90.0)[1]])
+    poses, infos = Y12.forward_kinematics(rows, check_stroke=False, return_info=True)
+    assert len(poses) == 3 and infos.condition.shape == (3,)
+    np.testing.assert_array_equal(infos.near_singular, [False, False, True])
+    with pytest.raises(hd.SingularityError):
+        Y12.forward_kinematics(rows, check_stroke=False)
+    assert isinstance(Y12.forward_kinematics(rows[:2], check_stroke=False), Pose)

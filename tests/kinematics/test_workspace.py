@@ -102,3 +102,35 @@ def test_joint_angle_limits():
     assert tp.violations(pose)[0].kind == "platform_joint"
     with pytest.raises(hd.GeometryError, match="joint_limits"):
         Y12.replace(joint_limits=[-1.0, 0.5])
+
+
+def test_fk_at_an_inclusive_stroke_limit_is_inside_everywhere():
+    """FK of lengths exactly at a stroke limit gives a pose whose IK lies an ulp outside it
+    (0.45000000000000007 m on yildiz2012); every workspace check accepts it, within
+    STROKE_ROUNDOFF, and a pose 1e-9 m outside is still rejected by all of them."""
+    top = Y12.forward_kinematics(Y12.stroke[:, 1].copy())
+    L = Y12.inverse_kinematics(top).coordinates
+    assert np.all(L >= 0.45) and np.any(L > 0.45)  # the round-off this is about
+    assert np.all(L - 0.45 <= ws.STROKE_ROUNDOFF)
+    assert bool(Y12.in_workspace(top)) and Y12.violations(top) == []
+    Y12.check_pose(top)
+    Y12.inverse_kinematics(top, strict=True)
+    assert np.all(Y12.in_workspace(hd.Pose.stack([top, Y12.home])))
+    np.testing.assert_allclose(Y12.forward_kinematics(L).position, top.position, atol=1e-15)
+    for limit, kind in ((0.45 + 1e-9, "stroke_max"), (0.35 - 1e-9, "stroke_min")):
+        out = Y12.forward_kinematics(np.full(6, limit), check_stroke=False)  # 1e-9 m outside
+        assert not bool(Y12.in_workspace(out))
+        assert {v.kind for v in Y12.violations(out)} == {kind}
+        with pytest.raises(hd.WorkspaceError, match=kind.replace("_m", " m")):
+            Y12.inverse_kinematics(out, strict=True)
+        with pytest.raises(hd.WorkspaceError, match="outside its stroke"):
+            Y12.forward_kinematics(Y12.inverse_kinematics(out).coordinates)
+
+
+def test_outside_stroke_tolerance():
+    stroke = np.tile([0.35, 0.45], (6, 1))
+    tol = ws.STROKE_ROUNDOFF
+    c = np.array([0.35 - tol, 0.45 + tol, 0.35 - 3 * tol, 0.45 + 3 * tol, 0.4, 0.45])
+    below, above = ws.outside_stroke(c, stroke)
+    np.testing.assert_array_equal(below, [False, False, True, False, False, False])
+    np.testing.assert_array_equal(above, [False, False, False, True, False, False])

@@ -460,3 +460,16 @@ def test_every_path_runs_as_plain_python(model, x0, tmp_path):
         want = simulate(model, x0, scenario(2).voltages, 0.01, n_points=3, **kw).x
         np.testing.assert_allclose(got[name][:, :13], want[:, :13], rtol=0, atol=1e-12)
         np.testing.assert_allclose(got[name][:, 13:], want[:, 13:], rtol=0, atol=1e-10)
+
+
+def test_start_exactly_at_a_stroke_limit(model):
+    """FK of lengths at the inclusive stroke maximum gives a pose an ulp outside it; the
+    start check accepts it (STROKE_ROUNDOFF) and the run starts; 1e-9 m outside does not."""
+    plat = model.platform
+    top = plat.forward_kinematics(plat.stroke[:, 1].copy())
+    assert np.any(plat.inverse_kinematics(top).coordinates > plat.stroke[:, 1])
+    res = simulate(model, model.state(top), model.holding_voltages(top), 0.01)
+    assert res.t[0] == 0.0 and res.t[-1] > 0.0
+    out = plat.forward_kinematics(plat.stroke[:, 1] + 1e-9, check_stroke=False)
+    with pytest.raises(WorkspaceError, match="initial state outside the workspace"):
+        simulate(model, model.state(out), model.holding_voltages(out), 0.01)

@@ -380,24 +380,37 @@ class Platform:
         tol: float = 1e-12,
         max_iter: int = 50,
         check_stroke: bool = True,
-    ) -> Pose:
+        max_condition: float = ws.SINGULAR_CONDITION,
+        return_info: bool = False,
+    ) -> Pose | tuple[Pose, fkin.FKInfo]:
         """The pose with the given actuator coordinates (leg lengths for UPS legs), m.
 
         ``coordinates``: shape (6,) or (N, 6), m; returns a Pose (position (3,) or (N, 3), m).
         Newton–Raphson on ρ(pose) = coordinates with the Jacobian K^L ([Y08] eq. 11) from
-        ``guess`` (default: :attr:`home`) to |Δρ|₂ < ``tol`` (m; this
-        bounds every leg's error; without the polishing step below the pose error would be
-        about cond(K^L)·tol, with it about cond(K^L)·1e-16).
+        ``guess`` (default: :attr:`home`) to |Δρ|₂ < ``tol`` (m; this bounds every leg's
+        error), then one polishing Newton step (:func:`hexadyn.kinematics.fk.newton_fk`, a
+        compiled kernel for both leg types). The pose error is then at most about
+        cond(K^L)·1e-16 (m, rad) while cond ≤ 1e6; measured on yildiz2012 at home height,
+        yawed towards the singular 90° about the COM: 2e-15 rad at cond 1e2, 3e-13 rad at
+        1e4, 3.4e-12 rad (1.5e-13 m) at 1e5. Nearer the singularity the error is set by the
+        stop test, not by cond: 2e-7 rad (7e-9 m) at cond 1e7, and at the exactly singular
+        pose (cond 1e16) 1.1e-6 rad and 4.8e-8 m, returned with cond ≈ 1.6e7 at the solution.
         ``continuation=True`` walks from the guess to the target without ever changing the
         sign of det K (no jump to another assembly branch). A batch (N, 6) of coordinates is
-        solved one by one, each from the previous solution. After the stop one polishing
-        Newton step takes the pose to round-off (:func:`hexadyn.kinematics.fk.newton_fk`,
-        a compiled kernel for both leg types).
+        solved one by one, each from the previous solution.
+
+        Every solution's conditioning is checked: where cond(K^L) > ``max_condition``
+        (default :data:`~hexadyn.kinematics.workspace.SINGULAR_CONDITION`, 1e6) it raises
+        :class:`SingularityError`, unless ``return_info=True``, which returns
+        ``(pose, info)`` with :class:`hexadyn.kinematics.fk.FKInfo` (``condition``,
+        ``near_singular``, iterations, residual; arrays (N,) for a batch) and flags instead.
 
         Raises
         ------
         WorkspaceError
             Coordinates outside the strokes (unless ``check_stroke=False``).
+        SingularityError
+            cond(K^L) > ``max_condition`` at a solution (unless ``return_info=True``).
         KinematicsError
             No guess and no home, or no convergence (residual and iterations named).
         """
@@ -409,6 +422,8 @@ class Platform:
             raise KinematicsError(f"forward kinematics tolerance tol = {tol} m must be > 0")
         if int(max_iter) != max_iter or max_iter < 0:
             raise KinematicsError(f"max_iter = {max_iter} must be a non-negative integer")
+        if not max_condition >= 1.0:
+            raise KinematicsError(f"max_condition = {max_condition} must be >= 1")
         if rho.shape[-1:] != (6,) or rho.ndim > 2:
             raise KinematicsError(f"expected six actuator coordinates, got shape {rho.shape}")
         if not np.all(np.isfinite(rho)):
@@ -421,23 +436,39 @@ class Platform:
             )
         if guess.is_batch:
             raise KinematicsError("the forward-kinematics guess must be a single pose")
-        if rho.ndim == 2:
-            poses = []
-            g = guess
-            for row in rho:
-                g = self.forward_kinematics(
-                    row,
-                    g,
-                    continuation=continuation,
-                    tol=tol,
-                    max_iter=max_iter,
-                    check_stroke=check_stroke,
-                )
-                poses.append(g)
-            return Pose.stack(poses)
+        poses, infos = [], []
+        for row in np.atleast_2d(rho):
+            guess, info = self._fk_one(row, guess, continuation, tol, max_iter, check_stroke)
+            info = dataclasses.replace(
+                info, near_singular=not info.condition <= max_condition, bound=max_condition
+            )
+            if info.near_singular and not return_info:
+                raise fkin.singular_solution_error(info)
+            poses.append(guess)
+            infos.append(info)
+        if rho.ndim == 1:
+            pose, info = poses[0], infos[0]
+        else:
+            pose = Pose.stack(poses)
+            info = fkin.FKInfo(
+                *(np.array([getattr(x, k) for x in infos]) for k in fkin.FK_INFO_ARRAYS),
+                bound=max_condition,
+            )
+        return (pose, info) if return_info else pose
+
+    def _fk_one(
+        self,
+        rho: NDArray,
+        guess: Pose,
+        continuation: bool,
+        tol: float,
+        max_iter: int,
+        check_stroke: bool,
+    ) -> tuple[Pose, fkin.FKInfo]:
+        """One FK solve of :meth:`forward_kinematics` (its info not yet against a bound)."""
         if check_stroke and self.stroke is not None:
             lo, hi = self.stroke[:, 0], self.stroke[:, 1]
-            outside = (rho < lo) | (rho > hi)
+            outside = np.logical_or(*ws.outside_stroke(rho, self.stroke))
             if outside.any():
                 i = int(np.flatnonzero(outside)[0])
                 raise WorkspaceError(
@@ -445,20 +476,14 @@ class Platform:
                     f"[{lo[i]:.6g}, {hi[i]:.6g}] m"
                 )
         solver = fkin.continuation_fk if continuation else fkin.newton_fk
-        pose, _, _ = solver(
-            self.legs,
-            self.base_points,
-            self.platform_points,
-            rho,
-            guess,
-            tol=tol,
-            max_iter=max_iter,
-        )
-        return pose
+        b, p = self.base_points, self.platform_points
+        pose, it, res = solver(self.legs, b, p, rho, guess, tol=tol, max_iter=max_iter)
+        return pose, fkin.solution_info(self.legs, b, p, pose, it, res, np.inf)
 
     # ---------------------------------------------------------------- workspace
     def violations(self, pose: Pose, *, _state: kin.LegState | None = None) -> list[Violation]:
-        """Every stroke and joint-angle limit broken at a single pose."""
+        """Every stroke and joint-angle limit broken at a single pose (a coordinate within
+        :data:`~hexadyn.kinematics.workspace.STROKE_ROUNDOFF` of a stroke limit is on it)."""
         if pose.is_batch:
             raise KinematicsError(
                 "violations() takes a single pose; use in_workspace() for batches"
@@ -474,13 +499,14 @@ class Platform:
         for i in range(6):
             if not st.reachable[i]:
                 out.append(Violation(i + 1, "unreachable", np.nan, np.nan))
-        if self.stroke is not None:
+        if self.stroke is not None:  # inclusive up to ws.STROKE_ROUNDOFF
+            below, above = ws.outside_stroke(st.coordinates, self.stroke)
             for i in range(6):
-                c = st.coordinates[i]
-                if c < self.stroke[i, 0]:
-                    out.append(Violation(i + 1, "stroke_min", float(c), float(self.stroke[i, 0])))
-                elif c > self.stroke[i, 1]:
-                    out.append(Violation(i + 1, "stroke_max", float(c), float(self.stroke[i, 1])))
+                c = float(st.coordinates[i])
+                if below[i]:
+                    out.append(Violation(i + 1, "stroke_min", c, float(self.stroke[i, 0])))
+                elif above[i]:
+                    out.append(Violation(i + 1, "stroke_max", c, float(self.stroke[i, 1])))
         if self.joint_limits is not None:
             ab, ap = self._joint_angles(st, pose.rotation)
             for i in range(6):

@@ -9,14 +9,73 @@ singularity. :meth:`hexadyn.Platform.forward_kinematics` wraps them.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from numpy.typing import NDArray
 
 from hexadyn.errors import KinematicsError, SingularityError
 from hexadyn.kinematics import fk_kernels as fkk
 from hexadyn.kinematics.ik import coordinates_and_jacobian, leg_arrays
+from hexadyn.kinematics.workspace import singularity_measures
 from hexadyn.legs import LegSet
 from hexadyn.pose import Pose
+
+
+@dataclass(frozen=True)
+class FKInfo:
+    """How well a forward-kinematics solution is determined (single pose: floats; a batch
+    of N: arrays (N,)).
+
+    Attributes
+    ----------
+    condition : cond(K^L) = σ_max/σ_min at the solution (∞ where exactly singular)
+    smallest_singular_value : σ_min of K^L at the solution (mixed units: m and m/rad)
+    iterations : Newton iterations (the polishing step not counted)
+    residual : |ρ(pose) − target|₂ at the stop, m
+    near_singular : condition above the bound the solve was asked to respect
+    bound : that bound
+    """
+
+    condition: float | NDArray[np.float64]
+    smallest_singular_value: float | NDArray[np.float64]
+    iterations: int | NDArray[np.int64]
+    residual: float | NDArray[np.float64]
+    near_singular: bool | NDArray[np.bool_]
+    bound: float
+
+
+#: the FKInfo fields that become arrays (N,) for a batch
+FK_INFO_ARRAYS = ("condition", "smallest_singular_value", "iterations", "residual", "near_singular")
+
+
+def solution_info(
+    legs: LegSet,
+    base_points: NDArray[np.float64],
+    platform_points: NDArray[np.float64],
+    pose: Pose,
+    iterations: int,
+    residual: float,
+    bound: float,
+) -> FKInfo:
+    """The :class:`FKInfo` of a single solved pose: the SVD of K^L there against ``bound``."""
+    _, K, _ = coordinates_and_jacobian(
+        legs, base_points, platform_points, pose.position, pose.rotation
+    )
+    cond, smin = singularity_measures(K)
+    cond, smin = float(cond), float(smin)
+    return FKInfo(cond, smin, int(iterations), float(residual), not cond <= bound, float(bound))
+
+
+def singular_solution_error(info: FKInfo) -> SingularityError:
+    """The error of a solution too near a singularity (names cond(K^L) and the bound)."""
+    return SingularityError(
+        f"forward kinematics: the solution is near-singular, cond(K^L) = "
+        f"{info.condition:.3e} > {info.bound:.1e} (smallest singular value "
+        f"{info.smallest_singular_value:.3e}); its error may reach cond(K^L)·1e-16 and, "
+        f"near an exact singularity, 1e-6 (m, rad). Pass max_condition to accept it, or "
+        f"return_info=True to get the pose with the flag"
+    )
 
 
 def _fk_failure(code: int, it: int, residual: float, tol: float, max_iter: int) -> Exception:
@@ -66,8 +125,11 @@ def newton_fk(
     (default), one more full Newton step is taken and kept only if it lowers the residual
     (one Jacobian, one solve, one IK): the stop leaves a pose error up to about cond(K)·tol,
     the polished pose is at round-off, about cond(K)·ε (≈ 1e-16 on the presets instead of
-    ≈ 1e-12 at tol = 1e-12). The polish is not counted in the iterations, and ``tol`` keeps
-    its meaning (the stop test; the returned residual is below it).
+    ≈ 1e-12 at tol = 1e-12). That holds while cond(K) ≲ 1e6: at and near an exact
+    singularity the residual is quadratic in the pose error, which stays about √tol-sized
+    (≈ 1e-6 rad, 5e-8 m on yildiz2012 at tol = 1e-12) with cond(K) ≈ 1e7 at the returned
+    pose (:func:`solution_info` reports it). The polish is not counted in the iterations,
+    and ``tol`` keeps its meaning (the stop test; the returned residual is below it).
 
     Runs the compiled kernel :func:`hexadyn.kinematics.fk_kernels.newton_fk_kernel`
     (UPS and PSS legs; ≈ 3 µs per solve in the kernel).

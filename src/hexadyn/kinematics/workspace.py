@@ -13,9 +13,21 @@ from numpy.typing import NDArray
 #: default condition-number threshold of K^L above which a pose is reported near-singular
 SINGULAR_CONDITION = 1e6
 #: a leg coordinate this close (m) to an inclusive stroke limit counts as on it: evaluating
-#: a 0.35 m leg length rounds to ~1e-16 m, and a run started exactly at a limit must not
-#: report the round-off of its first step as the leg leaving its stroke
+#: a 0.35 m leg length rounds to ~1e-16 m, so the lengths of a pose found by forward
+#: kinematics at a limit may lie an ulp outside it, and a run started exactly at a limit must
+#: not report the round-off of its first step as the leg leaving its stroke. Used by
+#: :func:`outside_stroke` (``Platform.in_workspace``, ``violations``, ``check_pose``, strict
+#: IK, the start check of ``simulate``) and by the stroke events of the simulation.
 STROKE_ROUNDOFF = 1e-14
+
+
+def outside_stroke(
+    coordinates: NDArray[np.float64], stroke: NDArray[np.float64]
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """(below, above) masks (..., 6): coordinates (m) more than :data:`STROKE_ROUNDOFF` below
+    the minimum or above the maximum of their inclusive stroke (6, 2), m."""
+    c = np.asarray(coordinates, dtype=float)
+    return c < stroke[:, 0] - STROKE_ROUNDOFF, c > stroke[:, 1] + STROKE_ROUNDOFF
 
 
 def singularity_measures(K: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
@@ -60,12 +72,14 @@ def within_limits(
     joint_limits: NDArray[np.float64] | None = None,
 ) -> NDArray[np.bool_]:
     """Mask (...) of poses where every leg reaches its joint, every coordinate (..., 6) lies
-    in its stroke (6, 2) (m, inclusive; None: no limits) and, if given, the joint angles of
-    :func:`joint_angles` are within ``joint_limits`` (base, platform), rad."""
+    in its stroke (6, 2) (m, inclusive up to :data:`STROKE_ROUNDOFF`; None: no limits) and,
+    if given, the joint angles of :func:`joint_angles` are within ``joint_limits`` (base,
+    platform), rad."""
     ok = np.all(reachable, axis=-1)
     c = np.where(reachable, coordinates, 0.0)
     if stroke is not None:
-        ok &= np.all((c >= stroke[:, 0]) & (c <= stroke[:, 1]), axis=-1)
+        below, above = outside_stroke(c, stroke)
+        ok &= ~np.any(below | above, axis=-1)
     if joint_limits is not None and angles is not None:
         ok &= np.all(angles[0] <= joint_limits[0], axis=-1)
         ok &= np.all(angles[1] <= joint_limits[1], axis=-1)
