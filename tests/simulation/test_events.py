@@ -10,11 +10,11 @@ import pytest
 import hexadyn as hd
 from hexadyn.kinematics import ik as kin
 from hexadyn.kinematics.workspace import STROKE_ROUNDOFF
+from hexadyn.linalg_kernels import singular_value_range
 from hexadyn.simulation.events import (
     Events,
     lengths_and_condition,
     platform_events,
-    singular_value_range,
 )
 from hexadyn.simulation.model_problem import run_data
 from hexadyn.simulation.scenarios import (

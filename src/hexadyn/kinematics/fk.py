@@ -9,6 +9,7 @@ singularity. :meth:`hexadyn.Platform.forward_kinematics` wraps them.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,7 +18,6 @@ from numpy.typing import NDArray
 from hexadyn.errors import KinematicsError, SingularityError
 from hexadyn.kinematics import fk_kernels as fkk
 from hexadyn.kinematics.ik import coordinates_and_jacobian, leg_arrays
-from hexadyn.kinematics.workspace import singularity_measures
 from hexadyn.legs import LegSet
 from hexadyn.pose import Pose
 
@@ -58,12 +58,14 @@ def solution_info(
     residual: float,
     bound: float,
 ) -> FKInfo:
-    """The :class:`FKInfo` of a single solved pose: the SVD of K^L there against ``bound``."""
-    _, K, _ = coordinates_and_jacobian(
-        legs, base_points, platform_points, pose.position, pose.rotation
+    """The :class:`FKInfo` of a single solved pose: the singular values of K^L there against
+    ``bound``, in one compiled call (:func:`~hexadyn.kinematics.fk_kernels.
+    solution_singular_values`: ~3 µs, against ~50 µs for IK + numpy's SVD from Python)."""
+    kind, e, c = leg_arrays(legs)
+    smax, smin = fkk.solution_singular_values(
+        kind, base_points, platform_points, e, c, pose.position, pose.rotation
     )
-    cond, smin = singularity_measures(K)
-    cond, smin = float(cond), float(smin)
+    cond = smax / smin if smin > 0.0 else math.inf
     return FKInfo(cond, smin, int(iterations), float(residual), not cond <= bound, float(bound))
 
 

@@ -31,7 +31,7 @@ import numpy as np
 
 from hexadyn._jit import ijit, jit
 from hexadyn.kinematics.ik_kernels import UPS, jacobian_kernel, legs_kernel
-from hexadyn.linalg_kernels import lu_solve6
+from hexadyn.linalg_kernels import lu_solve6, singular_value_range
 from hexadyn.rotations import exp_so3_kernel, reorthonormalise_kernel
 
 #: status codes of :func:`newton_fk_kernel`
@@ -133,3 +133,18 @@ def ups_newton_fk(b, p, target, t0, R0, tol, max_iter, polish):
     return newton_fk_kernel(
         UPS, b, p, np.zeros((6, 3)), np.zeros(6), target, t0, R0, tol, max_iter, polish
     )
+
+
+@jit
+def solution_singular_values(kind, b, p, e, c, t, R):
+    """(σ_max, σ_min) of K^L at the pose (t (3,), R (3, 3)): the conditioning that forward
+    kinematics reports with its solution, in one compiled call (NaN, NaN where a leg cannot
+    reach). Singular values by one-sided Jacobi (:func:`hexadyn.linalg_kernels.
+    singular_value_range`)."""
+    q, P, rho = np.empty((6, 3)), np.empty((6, 3)), np.empty(6)
+    unit, grad, ok = np.empty((6, 3)), np.empty((6, 3)), np.empty(6, dtype=np.bool_)
+    K = np.empty((6, 6))
+    if not legs_kernel(kind, b, p, e, c, t, R, q, P, rho, unit, grad, ok):
+        return math.nan, math.nan
+    jacobian_kernel(q, grad, K)
+    return singular_value_range(K)

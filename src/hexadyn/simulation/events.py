@@ -32,6 +32,7 @@ from scipy import optimize
 from hexadyn._jit import ijit, jit, jit_sig
 from hexadyn.kinematics.ik_kernels import UPS, jacobian_kernel, legs_kernel
 from hexadyn.kinematics.workspace import STROKE_ROUNDOFF
+from hexadyn.linalg_kernels import singular_value_range
 from hexadyn.rotations import matrix_from_quat_wxyz_kernel
 from hexadyn.simulation.problem_data import BASE, LOG_COND_LIMIT, PLATFORM, STROKE_FIRST, STROKE_ON
 from hexadyn.simulation.radau5_tableau import EVENT_SIG, lu_factor, lu_solve
@@ -47,48 +48,6 @@ ZERO_LEG = 6
 _LOG_COND_SINGULAR = 400.0
 #: legs within this distance (m) of the stop's limit are named with it (symmetric runs)
 SAME_LIMIT = 1e-9
-
-
-@jit
-def singular_value_range(A):
-    """(σ_max, σ_min) of a square matrix by one-sided Jacobi rotations (Hestenes), which
-    gives the singular values to high relative accuracy (Demmel & Veselić 1992). A is
-    overwritten (its columns orthogonalised)."""
-    n = A.shape[0]
-    for _ in range(60):
-        rotated = False
-        for i in range(n - 1):
-            for j in range(i + 1, n):
-                alpha = 0.0
-                beta = 0.0
-                gamma = 0.0
-                for k in range(n):
-                    alpha += A[k, i] * A[k, i]
-                    beta += A[k, j] * A[k, j]
-                    gamma += A[k, i] * A[k, j]
-                if gamma == 0.0 or abs(gamma) <= 1e-16 * math.sqrt(alpha * beta):
-                    continue
-                rotated = True
-                zeta = (beta - alpha) / (2.0 * gamma)
-                t = math.copysign(1.0, zeta) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
-                c = 1.0 / math.sqrt(1.0 + t * t)
-                s = c * t
-                for k in range(n):
-                    a = A[k, i]
-                    A[k, i] = c * a - s * A[k, j]
-                    A[k, j] = s * a + c * A[k, j]
-        if not rotated:
-            break
-    smax = 0.0
-    smin = math.inf
-    for j in range(n):
-        v = 0.0
-        for k in range(n):
-            v += A[k, j] * A[k, j]
-        v = math.sqrt(v)
-        smax = max(smax, v)
-        smin = min(smin, v)
-    return smax, smin
 
 
 @ijit
