@@ -103,3 +103,26 @@ def test_cli_verify_no_mujoco(capsys):
     assert main(["verify", "yildiz2012", "--states", "2", "--duration", "0.02", "--no-mujoco"]) == 0
     out = capsys.readouterr().out
     assert out.count("skipped") == 4 and "power balance (run)" in out
+
+
+def test_state_count_is_bounded_with_an_estimate():
+    """More random states than max_states (default 1e5) are refused before any work, naming
+    the estimated time and memory; max_states raises or lifts the bound."""
+    with pytest.raises(hd.ParameterError) as exc:
+        V.verify(hd.preset("yildiz2012"), n_states=100_000_000)
+    msg = str(exc.value)
+    assert "n_states = 1e+08 random states would take about 1e+05 s and 140 GiB" in msg
+    assert "limit of 1e+05 states" in msg
+    with pytest.raises(hd.ParameterError, match="limit of 3 states"):
+        V.check_states(4, 3)
+    V.check_states(100_000_000, None)
+    with pytest.raises(hd.ParameterError, match="integer >= 1"):
+        V.check_states(0)
+
+
+def test_cli_refuses_too_many_states_at_once(capsys):
+    assert main(["verify", "yildiz2012", "--states", "100000000"]) == 2
+    err = capsys.readouterr().err
+    assert "1e+08 random states" in err and "--max-states" in err
+    assert main(["verify", "yildiz2012", "--states", "5", "--max-states", "4"]) == 2
+    assert "limit of 4 states" in capsys.readouterr().err

@@ -221,3 +221,51 @@ def test_inputs_duration_past_the_series_end_names_the_span(tmp_path, capsys):
     err = capsys.readouterr().err
     assert rc == 2 and err.count("\n") == 1 and "hold=True" not in err
     assert "--duration 1 s runs past the end of" in err and "t = 5 … 5.2 s (0.2 s" in err
+
+
+def test_fixed_step_count_is_refused_up_front(tmp_path, capsys, monkeypatch):
+    """--fixed-step 1e-9 over 2 s is 2e9 steps (the output is thinned to --dt, which does
+    not bound the work): refused at once; --max-steps raises the bound."""
+    err = _cli_error(["--scenario", "1", "--fixed-step", "1e-9"], tmp_path, capsys, monkeypatch)
+    assert "2e+09 steps of work, more than the limit of 1e+08" in err and "--max-steps" in err
+    argv = ["--scenario", "1", "--duration", "2e-6", "--fixed-step", "1e-9", "--dt", "1e-6"]
+    err = _cli_error([*argv, "--max-steps", "1000"], tmp_path, capsys, monkeypatch)
+    assert "2e+03 steps" in err
+    rc = main(["simulate", "yildiz2012", *argv, "--max-steps", "1e4", "--out", str(tmp_path)])
+    assert rc == 0 and "status 0" in capsys.readouterr().out
+
+
+def test_output_memory_is_refused_up_front(tmp_path, capsys, monkeypatch):
+    argv = ["--scenario", "1", "--duration", "0.1", "--max-memory", "1e-6"]
+    err = _cli_error(argv, tmp_path, capsys, monkeypatch)
+    assert "GiB of result arrays, more than the limit of 1e-06 GiB" in err
+    assert "--max-memory" in err
+
+
+def test_no_stop_run_names_its_stroke_excursion(tmp_path, capsys):
+    argv = ["simulate", "yildiz2012", "--voltages", *["0"] * 6, "--duration", "1", "--no-stop"]
+    assert main([*argv, "--out", str(tmp_path)]) == 0
+    status = next(ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("status"))
+    assert status.startswith("status 0: reached the end of the run at t = 1.000000 s; legs")
+    assert "stroke minimum 0.35 m" in status and "went on outside the stroke" in status
+
+
+def test_convention_applies_to_the_printed_angles(tmp_path, capsys):
+    """The summary's final angles follow --convention, as the plot does."""
+    from hexadyn.cli.simulate_cmd import summary_in_convention
+    from hexadyn.simulation.driver import simulate
+    from hexadyn.simulation.scenarios import initial_state, scenario
+
+    argv = ["simulate", "yildiz2012", "--scenario", "2", "--duration", "0.3"]
+    for conv in ("paper", "zyx"):
+        assert main([*argv, "--convention", conv, "--out", str(tmp_path), "--force"]) == 0
+        out = capsys.readouterr().out
+        line = next(ln for ln in out.splitlines() if ln.startswith("final angles"))
+        assert line.startswith(f"final angles (rad, {conv}): A_x = ")
+    model = __import__("hexadyn").BondGraphModel(__import__("hexadyn").preset("yildiz2012"))
+    res = simulate(model, initial_state(model), scenario(2).inputs, 0.3, n_points=61)
+    a = res.angles("zyx")[-1]
+    text = summary_in_convention(res, "zyx")
+    assert f"A_x = {a[0]:+.6f}, A_y = {a[1]:+.6f}, A_z = {a[2]:+.6f}" in text
+    assert summary_in_convention(res, "xyz") == res.summary()
+    assert not np.allclose(res.angles("zyx")[-1], res.angles("xyz")[-1])

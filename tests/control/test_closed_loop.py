@@ -10,6 +10,7 @@ from scipy.linalg import expm
 
 import hexadyn as hd
 from hexadyn.control.closed_loop import (
+    check_run_size,
     default_circle,
     runs_compiled,
     sample_reference,
@@ -344,3 +345,28 @@ def test_the_stewart_namespace_runs_the_same_track():
     a = cs.track(model, ref, "pd", duration=0.1, rate=1000.0)
     b = closed_loop.track(model, ref, "pd", duration=0.1, rate=1000.0)
     assert np.array_equal(a.q, b.q) and np.array_equal(a.u, b.u)
+
+
+# --------------------------------------------------------------------------- resource bounds
+def test_oversized_runs_are_refused_before_allocating(model, ref_circle):
+    """--rate 1e9 over 0.2 s (2e8 samples) and 1e6 s continuous are refused at once, naming
+    the estimate and the limit; max_memory / max_steps raise the limits."""
+    import time
+
+    t = time.perf_counter()
+    with pytest.raises(ParameterError) as exc:
+        track(model, ref_circle, duration=0.2, rate=1e9)
+    assert "2e+08 samples would need about 134 GiB" in str(exc.value)
+    assert "limit of 2 GiB" in str(exc.value)
+    with pytest.raises(ParameterError, match="2e\\+08 samples would need about 134 GiB"):
+        track(model, ref_circle, duration=1e6, check=False)
+    assert time.perf_counter() - t < 1.0
+    # the memory limit raised, the work limit (RK4 sub-steps) still refuses; both raised: ok
+    with pytest.raises(ParameterError, match="2e\\+08 steps of work, more than the limit of 1e"):
+        check_run_size(model, 0.2, 1e9, 0.005, max_memory=200.0)
+    check_run_size(model, 0.2, 1e9, 0.005, max_memory=200.0, max_steps=None)
+    with pytest.raises(ParameterError, match="limit of 1e-06 GiB"):
+        track(model, ref_circle, duration=0.01, rate=1000, max_memory=1e-6)
+    with pytest.raises(ParameterError, match="steps of work, more than the limit of 10"):
+        track(model, ref_circle, duration=0.01, rate=1000, max_steps=10)
+    assert track(model, ref_circle, duration=0.01, rate=1000, max_memory=1e-3).t.size == 11

@@ -473,3 +473,53 @@ def test_start_exactly_at_a_stroke_limit(model):
     out = plat.forward_kinematics(plat.stroke[:, 1] + 1e-9, check_stroke=False)
     with pytest.raises(WorkspaceError, match="initial state outside the workspace"):
         simulate(model, model.state(out), model.holding_voltages(out), 0.01)
+
+
+# --------------------------------------------------------------------------- resource bounds
+def test_fixed_step_count_is_bounded_even_with_thinned_output(model, x0):
+    """h = 1e-9 s over 2 s is 2e9 steps: refused before the run, also when n_points (or
+    t_eval) thin the output to a few samples."""
+    u = [3.357] * 6
+    for kw in ({"n_points": 101}, {"t_eval": np.linspace(0.0, 2.0, 5)}):
+        with pytest.raises(ParameterError) as exc:
+            simulate(model, x0, u, 2.0, fixed_step=1e-9, **kw)
+        msg = str(exc.value)
+        assert "2e+09 steps" in msg and "limit of 1e+08" in msg and "max_steps" in msg
+    with pytest.raises(SimulationError, match="records every step"):
+        simulate(model, x0, u, 2.0, fixed_step=1e-9)
+
+
+def test_max_steps_raises_or_lifts_the_step_bound(model, x0):
+    u = [3.357] * 6
+    with pytest.raises(ParameterError, match="2e\\+03 steps of work, more than the limit of 1e"):
+        simulate(model, x0, u, 2e-6, fixed_step=1e-9, n_points=5, max_steps=1000)
+    res = simulate(model, x0, u, 2e-6, fixed_step=1e-9, n_points=5, max_steps=None)
+    assert res.status == 0 and res.t.size == 5
+
+
+def test_output_memory_is_estimated_and_bounded(model, x0):
+    """The result arrays (about 800 B a sample) are estimated before the run; max_memory
+    (GiB) sets the bound."""
+    u = [3.357] * 6
+    with pytest.raises(ParameterError) as exc:
+        simulate(model, x0, u, 2.0, n_points=9_000_000)
+    assert "9e+06 samples would need about 5.97 GiB" in str(exc.value)
+    assert "limit of 2 GiB" in str(exc.value)
+    with pytest.raises(ParameterError, match="limit of 1e-06 GiB"):
+        simulate(model, x0, u, 0.01, n_points=101, max_memory=1e-6)
+    assert simulate(model, x0, u, 0.01, n_points=101, max_memory=1e-3).t.size == 101
+    with pytest.raises(ParameterError, match="max_memory must be > 0"):
+        simulate(model, x0, u, 0.01, n_points=11, max_memory=-1.0)
+
+
+def test_a_run_on_past_the_stroke_says_so_in_its_message(model, x0):
+    """stop_at_stroke=False: the run reaches its end (status 0) and the message names the
+    first stroke crossing recorded in result.events."""
+    res = simulate(model, x0, [0.0] * 6, 1.0, n_points=11, stop_at_stroke=False)
+    ev = [e for e in res.events if e.kind == "stroke_min"]
+    assert res.status == 0 and len(ev) == 1 and not ev[0].terminal
+    assert res.message.startswith("reached the end of the run at t = 1.000000 s; ")
+    assert f"stroke minimum 0.35 m at t = {ev[0].time:.6f} s" in res.message
+    assert "went on outside the stroke" in res.message
+    inside = simulate(model, x0, [3.357] * 6, 0.05, n_points=6, stop_at_stroke=False)
+    assert inside.message == "reached the end of the run at t = 0.050000 s"

@@ -38,13 +38,36 @@ from hexadyn.errors import ParameterError, SimulationError
 from hexadyn.pose import Pose
 
 __all__ = [
+    "MAX_STATES",
     "Residual",
     "VerifyReport",
     "MujocoMechanism",
+    "check_states",
     "generic_two_body_legs",
     "random_states",
     "verify",
 ]
+
+
+#: the default bound on ``n_states`` (``max_states``): each state costs about 1 ms of
+#: checks (measured on yildiz2012: 45 states in 0.06 s without MuJoCo) and about 1.5 kB
+MAX_STATES = 100_000
+#: seconds and bytes of one verification state, for the estimate in the refusal
+SECONDS_PER_STATE, BYTES_PER_STATE = 1e-3, 1500
+
+
+def check_states(n_states: int, max_states: int | None = MAX_STATES) -> None:
+    """ParameterError unless 1 ≤ ``n_states`` ≤ ``max_states`` (None: no upper bound); the
+    refusal names the estimated work and memory and the limit."""
+    if isinstance(n_states, bool) or not isinstance(n_states, int | np.integer) or n_states < 1:
+        raise ParameterError(f"n_states must be an integer >= 1, got {n_states!r}")
+    if max_states is not None and n_states > max_states:
+        raise ParameterError(
+            f"n_states = {n_states:.3g} random states would take about "
+            f"{n_states * SECONDS_PER_STATE:.3g} s and {n_states * BYTES_PER_STATE / 2**30:.3g} "
+            f"GiB, more than the limit of {max_states:.3g} states; ask for fewer or raise the "
+            "limit (max_states= or --max-states)"
+        )
 
 
 def _require_mujoco():
@@ -427,13 +450,17 @@ def verify(
     seed: int = 0,
     duration: float = 0.3,
     use_mujoco: bool = True,
+    max_states: int | None = MAX_STATES,
 ) -> VerifyReport:
     """Run the cross-checks for ``platform`` (a :class:`~hexadyn.Platform`) and return the rows.
 
     The model is ``BondGraphModel(platform)`` (the file's legs). The MuJoCo rows use the
     file's two-body legs, or :func:`generic_two_body_legs` where the file has the papers'
     legs, with R_θ = 0 (MuJoCo's hinge damping is not the model's R_θ; R_L maps exactly).
+    ``n_states`` above ``max_states`` (default :data:`MAX_STATES`; None: no bound) is refused
+    before any work, naming the estimate (:func:`check_states`).
     """
+    check_states(n_states, max_states)
     model = BondGraphModel(platform)
     states = random_states(platform, n_states, seed=seed)
     file_two_body = isinstance(model.legs, TwoBodyLegs)

@@ -68,9 +68,38 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     add_force_argument(p)
     p.add_argument(
-        "--convention", default="xyz", choices=["xyz", "paper", "zyx"], help="plotted angles"
+        "--convention",
+        default="xyz",
+        choices=["xyz", "paper", "zyx"],
+        help="angles of the printed summary and the plot",
+    )
+    p.add_argument(
+        "--max-memory",
+        type=float,
+        default=2.0,
+        metavar="GiB",
+        help="refuse a run whose result arrays would exceed this, GiB (default 2)",
+    )
+    p.add_argument(
+        "--max-steps",
+        type=float,
+        default=1e8,
+        help="refuse a fixed-step run of more steps than this (default 1e8)",
     )
     p.set_defaults(func=_simulate)
+
+
+def summary_in_convention(res, convention: str) -> str:
+    """``res.summary()`` with its final angles in ``convention`` (xyz, paper or zyx), the
+    convention the plot uses."""
+    lines = res.summary().splitlines()
+    if convention == "xyz":
+        return "\n".join(lines)
+    a = res.angles(convention)[-1]
+    angles = (
+        f"final angles (rad, {convention}): A_x = {a[0]:+.6f}, A_y = {a[1]:+.6f}, A_z = {a[2]:+.6f}"
+    )
+    return "\n".join(angles if ln.startswith("final angles") else ln for ln in lines)
 
 
 def _simulate(args) -> int:
@@ -145,6 +174,8 @@ def _simulate(args) -> int:
         stop_at_stroke=not args.no_stop,
         progress=duration > 1.0 and not args.no_progress,
         description=desc,
+        max_memory=args.max_memory,
+        max_steps=args.max_steps,
     )
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -154,6 +185,6 @@ def _simulate(args) -> int:
     fig = plot_result(res, convention=args.convention)
     with atomic_path(png) as tmp:
         fig.savefig(tmp, dpi=90, format="png")
-    print(res.summary())
+    print(summary_in_convention(res, args.convention))
     print(f"wrote {csv_path} and {png}")
     return 0 if res.success else 1

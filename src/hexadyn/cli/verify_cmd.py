@@ -25,6 +25,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("platform", metavar="PRESET|FILE", help="preset name or TOML geometry file")
     p.add_argument("--states", type=int, default=50, help="random workspace states (default 50)")
+    p.add_argument(
+        "--max-states",
+        type=int,
+        default=100_000,
+        help="refuse more --states than this (about 1 ms and 1.5 kB each; default 100000)",
+    )
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument(
         "--duration", type=float, default=0.3, help="power-balance run length, s (default 0.3)"
@@ -34,12 +40,13 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _verify(args) -> int:
-    from hexadyn.analysis.verify import verify
+    from hexadyn.analysis.verify import check_states, verify
     from hexadyn.cli.common import load_platform_arg, require_ups_legs
     from hexadyn.errors import ParameterError
 
     if args.states < 1:
         raise ParameterError(f"--states {args.states} must be >= 1")
+    check_states(args.states, args.max_states)
     if not args.duration > 0:
         raise ParameterError(f"--duration {args.duration} s must be > 0")
     plat = load_platform_arg(args.platform)
@@ -50,6 +57,7 @@ def _verify(args) -> int:
         seed=args.seed,
         duration=args.duration,
         use_mujoco=not args.no_mujoco,
+        max_states=args.max_states,
     )
     print(report.table())
     return 0 if report.passed else 1

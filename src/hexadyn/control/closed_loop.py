@@ -64,6 +64,12 @@ from hexadyn.errors import (
 )
 from hexadyn.pose import Pose
 from hexadyn.rotations import matrix_from_quat_wxyz, quat_wxyz_from_matrix
+from hexadyn.simulation.arguments import MAX_MEMORY_GIB, MAX_STEPS, check_resources
+
+#: bytes one sample of a run holds, float64: t, the reference (18), the states (19), the
+#: applied and raw voltages and the noise (6 each) of the loop, then the result's q, q_des
+#: (6 each), poses (12), angles and the controller state (a few)
+TRACK_BYTES_PER_SAMPLE = 8 * 90
 
 #: the built-in controller classes the compiled loop runs by :func:`builtin_controller`
 _BUILTIN = (ComputedTorque, JointPD, LQR)
@@ -269,6 +275,45 @@ class _Recorded:
         return u if self.sat.v_limit is None else np.clip(u, -self.sat.v_limit, self.sat.v_limit)
 
 
+def rk4_substeps(plant: Any, rate: float) -> int:
+    """RK4 sub-steps per sample period 1/rate s: short enough for the −Ra/La electrical
+    pole (h·Ra/La ≤ 2)."""
+    p = plant.params
+    return max(1, int(np.ceil((1.0 / rate) * float(np.max(p.Ra / p.La)) / 2.0)))
+
+
+def check_run_size(
+    plant: Any,
+    duration: float,
+    rate: float | None,
+    dt_out: float,
+    *,
+    max_memory: float | None = MAX_MEMORY_GIB,
+    max_steps: float | None = MAX_STEPS,
+) -> None:
+    """ParameterError, before anything is allocated, when a :func:`track` run of
+    ``duration`` s at ``rate`` Hz (None: continuous, one sample per ``dt_out`` s) would need
+    more than ``max_memory`` GiB of sample arrays or more than ``max_steps`` RK4 sub-steps;
+    the message names the estimate and the limit."""
+    if rate:
+        samples = np.floor(duration * rate + 1e-9) + 1.0
+        steps = samples * rk4_substeps(plant, rate)
+        what = f"tracking {duration:g} s at {rate:g} Hz"
+    else:
+        if not (np.isfinite(dt_out) and dt_out > 0):
+            raise ParameterError(f"output spacing dt_out = {dt_out} s must be > 0")
+        samples, steps = np.floor(duration / dt_out) + 2.0, 0.0
+        what = f"tracking {duration:g} s sampled every {dt_out:g} s"
+    check_resources(
+        what,
+        samples=samples,
+        bytes_per_sample=TRACK_BYTES_PER_SAMPLE,
+        steps=steps,
+        max_memory=max_memory,
+        max_steps=max_steps,
+    )
+
+
 def track(
     model: Any,
     trajectory: Trajectory,
@@ -287,6 +332,8 @@ def track(
     method: str = "LSODA",
     check: bool = True,
     bands: float = 1e-4,
+    max_memory: float | None = MAX_MEMORY_GIB,
+    max_steps: float | None = MAX_STEPS,
     **controller_kw: Any,
 ) -> StewartTracking:
     """Run ``trajectory`` in closed loop on the Stewart model.
@@ -322,6 +369,16 @@ def track(
         Continuous runs: ``solve_ivp`` method (default LSODA, which switches to its stiff
         BDF mode for the −Ra/La electrical poles: about 4× faster than Radau here), tolerances
         and output spacing (s).
+    bands : float, m and rad
+        The settling band of the result's :meth:`~StewartTracking.summary` and
+        :meth:`~StewartTracking.report` (default 1e-4: 0.1 mm / 0.1 mrad).
+    max_memory : float or None, GiB
+        Refuse, before anything is allocated, a run whose samples (⌊duration·rate⌋ + 1, or
+        duration/dt_out + 1 continuous; :data:`TRACK_BYTES_PER_SAMPLE` each) would need
+        more (default 2 GiB); None: no bound.
+    max_steps : float or None
+        Refuse a sampled run of more RK4 sub-steps (samples × sub-steps) than this (default
+        1e8); None: no bound.
 
     Returns
     -------
@@ -340,6 +397,7 @@ def track(
         raise ParameterError(f"measurement noise σ = {noise} m must be finite and >= 0")
     if noise and not rate:
         raise ParameterError("measurement noise needs a sampled controller: give rate (Hz)")
+    check_run_size(plant, duration, rate, dt_out, max_memory=max_memory, max_steps=max_steps)
     if check:
         check_workspace(plat, trajectory, duration, what="reference trajectory")
     if isinstance(controller, str):
@@ -368,8 +426,7 @@ def track(
         )
 
     if rate:
-        p = plant.params
-        substeps = max(1, int(np.ceil((1.0 / rate) * (p.Ra / p.La) / 2.0)))
+        substeps = rk4_substeps(plant, rate)
         n = int(np.floor(duration * rate + 1e-9)) + 1
         draws = np.random.default_rng(seed).normal(0.0, noise, (n, 6)) if noise else None
         if runs_compiled(ctl, plant):
@@ -424,8 +481,11 @@ def track(
 
 
 __all__ = [
+    "TRACK_BYTES_PER_SAMPLE",
+    "check_run_size",
     "default_circle",
     "has_loop_kernels",
+    "rk4_substeps",
     "runs_compiled",
     "sample_reference",
     "sampled_run",

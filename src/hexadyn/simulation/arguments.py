@@ -35,6 +35,48 @@ ENERGY_BALANCE_LIMIT = 1e-6
 #: the same for fixed-step runs, which control no error: it catches instability, not
 #: inaccuracy (rk4 at the papers' 1e-4 s gives 1e-9 … 1.5e-4 on the scenarios and stroke stops)
 FIXED_STEP_BALANCE_LIMIT = 1e-3
+#: the default bound on the result arrays one run may allocate, GiB (``max_memory``)
+MAX_MEMORY_GIB = 2.0
+#: the default bound on the integration steps (or controller samples) of one run
+#: (``max_steps``): 10^8 RK4 steps of the compiled loop are minutes of work
+MAX_STEPS = 10**8
+#: bytes one output sample of :func:`hexadyn.simulate` holds: the 21 recorded signals while
+#: it runs, then the result's t, x (19), inputs, pose, twist, leg lengths and rates,
+#: currents, voltages, leg forces (6 each), float64 (measured: 624 B for the result)
+RESULT_BYTES_PER_SAMPLE = 8 * (21 + 1 + 19 + 8 * 6)
+
+
+def check_resources(
+    what: str,
+    *,
+    samples: float,
+    bytes_per_sample: float,
+    steps: float = 0.0,
+    max_memory: float | None = MAX_MEMORY_GIB,
+    max_steps: float | None = MAX_STEPS,
+    memory_option: str = "max_memory=GiB or --max-memory GiB",
+    steps_option: str = "max_steps= or --max-steps",
+) -> None:
+    """Refuse a run before it allocates: ParameterError when ``samples`` × ``bytes_per_sample``
+    exceeds ``max_memory`` GiB, or ``steps`` (the work: integration steps or samples)
+    exceeds ``max_steps``. The message names the estimate, the limit and the option that
+    raises it (``memory_option``, ``steps_option``); None disables a bound."""
+    for name, v in (("max_memory", max_memory), ("max_steps", max_steps)):
+        if v is not None and not (np.isscalar(v) and v > 0 and not math.isnan(v)):
+            raise ParameterError(f"{name} must be > 0 (or None: no bound), got {v!r}")
+    gib = float(samples) * float(bytes_per_sample) / 2**30
+    if max_memory is not None and gib > max_memory:
+        raise ParameterError(
+            f"{what}: {float(samples):.3g} samples would need about {gib:.3g} GiB of result "
+            f"arrays, more than the limit of {max_memory:g} GiB; shorten the run, sample it "
+            f"more coarsely or raise the limit ({memory_option})"
+        )
+    if max_steps is not None and steps > max_steps:
+        raise ParameterError(
+            f"{what}: {float(steps):.3g} steps of work, more than the limit of "
+            f"{max_steps:.3g}; shorten the run, use a longer step or raise the limit "
+            f"({steps_option})"
+        )
 
 
 def energy_bound(energy_tolerance, rtol: float, fixed_step) -> float:
@@ -221,6 +263,44 @@ def output_times(t_eval, n_points, t0: float, t1: float, fixed_step) -> NDArray 
             f"{MAX_OUTPUT_SAMPLES:.0e}; pass n_points or t_eval to thin the output"
         )
     return None
+
+
+def step_count(t0: float, t1: float, fixed_step: float | None, max_steps: float | None) -> None:
+    """Refuse (:func:`check_resources`) a fixed-step run of more than ``max_steps`` steps,
+    whatever its output is thinned to. Adaptive runs choose their steps themselves."""
+    check_resources(
+        f"a run over {t1 - t0:g} s" + ("" if fixed_step is None else f" at h = {fixed_step:g} s"),
+        samples=0.0,
+        bytes_per_sample=RESULT_BYTES_PER_SAMPLE,
+        steps=0.0 if fixed_step is None else (t1 - t0) / fixed_step,
+        max_memory=None,
+        max_steps=max_steps,
+    )
+
+
+def run_size(
+    t_out: NDArray | None,
+    t0: float,
+    t1: float,
+    fixed_step: float | None,
+    max_memory: float | None,
+) -> None:
+    """Refuse (:func:`check_resources`) a run whose output (``t_out``, or every fixed step)
+    would hold more than ``max_memory`` GiB. The output of an adaptive run without
+    ``t_out`` (its own steps) is not known before it runs."""
+    if t_out is not None:
+        samples = float(t_out.size)
+    elif fixed_step is not None:
+        samples = (t1 - t0) / fixed_step + 1.0
+    else:
+        samples = 0.0
+    check_resources(
+        f"a run over {t1 - t0:g} s",
+        samples=samples,
+        bytes_per_sample=RESULT_BYTES_PER_SAMPLE,
+        max_memory=max_memory,
+        max_steps=None,
+    )
 
 
 def start_in_workspace(model, x0, *, stop_at_stroke, stop_at_singularity, cond_limit) -> None:

@@ -38,7 +38,13 @@ from numpy.typing import ArrayLike
 
 from hexadyn.errors import SimulationError
 from hexadyn.simulation import arguments as check
-from hexadyn.simulation.arguments import ENERGY_BALANCE_LIMIT, MAX_OUTPUT_SAMPLES, MIN_RTOL
+from hexadyn.simulation.arguments import (
+    ENERGY_BALANCE_LIMIT,
+    MAX_MEMORY_GIB,
+    MAX_OUTPUT_SAMPLES,
+    MAX_STEPS,
+    MIN_RTOL,
+)
 from hexadyn.simulation.compiled_path import run_compiled
 from hexadyn.simulation.events import Events
 from hexadyn.simulation.inputs import linear_piece
@@ -48,7 +54,15 @@ from hexadyn.simulation.run_record import Recorder, RunFailure
 from hexadyn.simulation.signals import build_result
 from hexadyn.simulation.stepwise import SOLVERS, AugmentedProblem, run_rk4, run_scipy
 
-__all__ = ["ENERGY_BALANCE_LIMIT", "MAX_OUTPUT_SAMPLES", "METHODS", "MIN_RTOL", "simulate"]
+__all__ = [
+    "ENERGY_BALANCE_LIMIT",
+    "MAX_MEMORY_GIB",
+    "MAX_OUTPUT_SAMPLES",
+    "MAX_STEPS",
+    "METHODS",
+    "MIN_RTOL",
+    "simulate",
+]
 
 #: the adaptive methods by name: the compiled Radau IIA and scipy's solvers
 METHODS = ("compiled", *SOLVERS)
@@ -67,6 +81,15 @@ def _not_compiled_reason(model) -> str:
     if not has_kernels(model):
         return f"the model is a {type(model).__name__}, not a BondGraphModel"
     return "the inputs are a callable (not constant or linear between breakpoints)"
+
+
+def _stroke_excursion(found: list[StopEvent]) -> str:
+    """The message tail of a run that went on past the stroke (``stop_at_stroke=False``): the
+    first crossing recorded, or "" if the legs stayed inside their strokes."""
+    for ev in found:
+        if ev.kind in ("stroke_min", "stroke_max"):
+            return f"; {ev} and the run went on outside the stroke (not stopped there)"
+    return ""
 
 
 def _check_energy_balance(res: SimulationResult, bound: float) -> None:
@@ -113,6 +136,8 @@ def simulate(
     progress: bool = False,
     description: str = "",
     energy_tolerance: float | None = None,
+    max_memory: float | None = MAX_MEMORY_GIB,
+    max_steps: float | None = MAX_STEPS,
 ) -> SimulationResult:
     """Integrate the model from ``x0`` under ``inputs`` over ``t_span``.
 
@@ -154,6 +179,11 @@ def simulate(
         names the balance). None (default): max(1e-6, 100·rtol) for adaptive runs, 1e-3
         for fixed steps (they control no error; the bound catches instability); ``inf``
         accepts any balance.
+    max_memory : GiB, the most result arrays the run may allocate (default 2; about
+        800 B per output sample); a larger request is refused before the run, naming the
+        estimate. None: no bound.
+    max_steps : the most fixed steps a run may take (default 1e8), whatever ``n_points``
+        or ``t_eval`` thin the output to. None: no bound.
 
     Returns
     -------
@@ -200,6 +230,8 @@ def simulate(
             cond_limit=cond_limit,
         )
     t_out = check.output_times(t_eval, n_points, t0, t1, fixed_step)
+    check.step_count(t0, t1, fixed_step, max_steps)
+    check.run_size(t_out, t0, t1, fixed_step, max_memory)
 
     breaks = sorted(b for b in schedule.breakpoints if t0 < b < t1)
     segments = list(zip([t0, *breaks], [*breaks, t1], strict=True))
@@ -242,6 +274,8 @@ def simulate(
                 )  # fmt: skip
         if stop is not None:
             status, message = 1, f"stopped: {stop}"
+        elif not stop_at_stroke:
+            message += _stroke_excursion(events.found)
     except RunFailure as fail:
         events.found.append(StopEvent(fail.kind, fail.t, fail.leg, terminal=True))
         status, message = -1, f"failed: {fail.message}"
