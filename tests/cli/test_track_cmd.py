@@ -105,3 +105,38 @@ def test_track_refuses_to_overwrite_without_force(tmp_path, capsys):
     assert sorted(p.name for p in tmp_path.iterdir()) == [
         "errors.png", "tracking.csv", "tracking.png", "voltages.png"
     ]  # fmt: skip
+
+
+def test_stewart_header_prints_the_api_gains_and_the_band_of_the_summary(capsys):
+    """The default ω_n is the API's 20 rad/s, printed; the settle column is computed with the
+    0.1 mm / 0.1 mrad band that is printed, the same as report()."""
+    from hexadyn.control.closed_loop import default_circle, track
+    from hexadyn.dynamics.model import BondGraphModel
+
+    argv = ["track", "yildiz2012", "--duration", "1", "--rate", "1000"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "gains: PD: K_P = 400.0 1/s², K_D = 40.0 1/s (omega_n = 20 rad/s, zeta = 1)" in out
+    assert "last exit from a 0.1 mm / 0.1 mrad band" in out
+    row = next(ln for ln in out.splitlines() if ln.split()[:2] == ["x", "m"])
+    model = BondGraphModel(hd.preset("yildiz2012"))
+    res = track(model, default_circle(model), duration=1.0, rate=1000)
+    settle = res.report(0.5)["errors"]["x"]["settle"]
+    assert float(row.split()[-1]) == pytest.approx(settle, abs=1e-3)
+    assert main([*argv[:3], "0.1", "--controller", "pd"]) == 0
+    assert "omega_n = 20 rad/s, zeta = 1" in capsys.readouterr().out
+    assert main([*argv[:3], "0.1", "--omega-n", "15"]) == 0
+    assert "omega_n = 15 rad/s" in capsys.readouterr().out
+    err = _err([*argv[:3], "0.1", "--controller", "lqr", "--omega-n", "15"], capsys)
+    assert "no effect with --controller lqr" in err
+
+
+def test_oversized_track_runs_are_refused_at_once(capsys):
+    err = _err(["track", "yildiz2012", "--duration", "0.2", "--rate", "1e9"], capsys)
+    assert "2e+08 samples would need about 134 GiB" in err and "--max-memory" in err
+    err = _err(["track", "yildiz2012", "--duration", "1e6"], capsys)
+    assert "134 GiB" in err and "limit of 2 GiB" in err
+    argv = ["track", "yildiz2012", "--duration", "0.2", "--rate", "1e9", "--max-memory", "200"]
+    assert "2e+08 steps of work" in _err(argv, capsys)
+    err = _err(["track", "yildiz2012", "--duration", "0.1", "--max-memory", "1e-6"], capsys)
+    assert "limit of 1e-06 GiB" in err

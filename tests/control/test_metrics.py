@@ -66,3 +66,26 @@ def test_stewart_tracking_saturation_energy_and_peak():
     assert "first at t = 1 s" in r.summary(0.0) and "±10 V" in r.summary(0.0)
     unlimited = StewartTracking(**{**r.__dict__, "v_limit": None})
     assert not unlimited.saturated.any() and "voltage limit: none" in unlimited.summary(0.0)
+
+
+def test_summary_and_report_use_the_band_they_print():
+    """The settling band of summary() is the run's own (info["bands"]), named in the table,
+    and the same as report()'s; a result without one uses DEFAULT_BAND (1 mm / 1 mrad)."""
+    from hexadyn.control.metrics import DEFAULT_BAND, StewartTracking, TrackingResult
+
+    t = np.linspace(0.0, 2.0, 201)
+    e = 0.1 * np.exp(-5 * t)[:, None] * np.ones((1, 2))
+    kw = dict(t=t, q=-e, q_des=np.zeros_like(e), u=np.zeros((t.size, 6)), labels=("x", "y"),
+              units=("m", "m"), input_labels=tuple(f"V{i}" for i in range(1, 7)))  # fmt: skip
+    res = StewartTracking(**kw, info={"bands": 1e-4}, x=np.zeros((t.size, 19)))
+    # |0.1 e^{-5t}| = 1e-4 at t = 1.38 s, = 1e-3 at t = 0.92 s
+    settle = res.report(0.0)["errors"]["x"]["settle"]
+    assert settle == pytest.approx(1.39, abs=1e-12)
+    text = res.summary(0.0)
+    assert "last exit from a 0.1 mm / 0.1 mrad band" in text
+    row = next(ln for ln in text.splitlines() if ln.split()[0] == "x")
+    assert float(row.split()[-1]) == pytest.approx(settle, abs=1e-3)
+    plain = TrackingResult(**kw)
+    assert plain.bands == DEFAULT_BAND == 1e-3
+    assert "last exit from a 1 mm / 1 mrad band" in plain.summary(0.0)
+    assert plain.metrics(0.0)["x"]["settle"] == pytest.approx(0.93, abs=1e-12)

@@ -35,9 +35,16 @@ from hexadyn.dynamics.model import BondGraphModel
 from hexadyn.errors import HexadynError, ParameterError
 from hexadyn.geometry.platform import Platform
 from hexadyn.output_files import atomic_path
+from hexadyn.simulation.arguments import MAX_MEMORY_GIB, MAX_STEPS
 
 TRAJECTORIES = ("circle", "sine", "step", "ellipse")
 CONTROLLERS = ("pd", "ctc", "lqr")
+
+#: the gain design of the Stewart platform's ctc and pd when --omega-n / --zeta are not
+#: given: the API's (ComputedTorque's design_gains(20, 1), JointPD's omega_n = 20)
+UPS_OMEGA_N = 20.0
+#: the same for the 3-2-1 platform (:func:`hexadyn.control.liu321.run_tracking`)
+PSS_OMEGA_N = 10.0
 
 #: per-preset defaults; platforms not named here use :data:`KIND_DEFAULTS` by leg kind
 DEFAULTS: dict[str, dict[str, object]] = {
@@ -76,10 +83,29 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--duration", type=float, default=None, help="run length, s")
     p.add_argument("--out", default=None, help="folder for tracking.csv and the plots")
     add_force_argument(p)
-    p.add_argument("--omega-n", type=float, default=10.0, help="gain design ω_n, rad/s")
+    p.add_argument(
+        "--omega-n",
+        type=float,
+        default=None,
+        help="gain design ω_n, rad/s (default: the API's, 20 for the Stewart platform's "
+        "ctc and pd, 10 for the 3-2-1 platform)",
+    )
     p.add_argument("--zeta", type=float, default=1.0, help="gain design damping ratio")
     p.add_argument("--pid", action="store_true", help="PID outer loop (triple pole at -ω_n)")
     p.add_argument("--noise", type=float, default=0.0, help="position noise σ (m, rad); --rate")
+    p.add_argument(
+        "--max-memory",
+        type=float,
+        default=MAX_MEMORY_GIB,
+        metavar="GiB",
+        help=f"refuse a run whose sample arrays exceed this, GiB (default {MAX_MEMORY_GIB:g})",
+    )
+    p.add_argument(
+        "--max-steps",
+        type=float,
+        default=MAX_STEPS,
+        help=f"refuse a sampled run of more RK4 sub-steps than this (default {MAX_STEPS:.0e})",
+    )
     p.add_argument(
         "--plant-error",
         type=float,
@@ -191,7 +217,7 @@ def _track_pss(plat: Platform, args, defaults: dict) -> int:
         scale=scale,
         duration=duration,
         q0=q0,
-        omega_n=args.omega_n,
+        omega_n=PSS_OMEGA_N if args.omega_n is None else args.omega_n,
         zeta=args.zeta,
         integral=args.pid,
         rate=args.rate,
@@ -210,7 +236,7 @@ def _track_pss(plat: Platform, args, defaults: dict) -> int:
     )
     t_from = res.t[-1] - 2 * np.pi if res.t[-1] > 4 * np.pi else 0.7
     t_from = min(t_from, float(res.t[-1]))
-    print(f"  errors over t >= {t_from:.3g} s (settle: last exit from a 1 mm / 1 mrad band):")
+    print(f"  errors over t >= {t_from:.3g} s:")
     for line in res.summary(t_from).splitlines():
         print("  " + line)
     print(f"  max rod tilt {res.info['max_tilt_deg']:.1f} deg")
@@ -269,6 +295,30 @@ def _ups_trajectory(name: str, plat: Platform, scale: float, model):
     return Sampled.from_csv(path)
 
 
+def _ups_gains(args, controller: str) -> tuple[dict, str]:
+    """The controller keywords of ``--omega-n`` / ``--zeta`` (default: the API's ω_n =
+    20 rad/s, ζ = 1) and the gains in words for the header."""
+    omega_n = UPS_OMEGA_N if args.omega_n is None else float(args.omega_n)
+    if controller == "ctc":
+        gains = design_gains(omega_n, args.zeta, integral=args.pid)
+        return {"gains": gains}, gains.describe()
+    if controller == "pd":
+        words = (
+            f"leg-space PD, K_P = m_eff omega_n², K_D = 2 zeta omega_n m_eff "
+            f"(omega_n = {omega_n:g} rad/s, zeta = {args.zeta:g})"
+        )
+        return {"omega_n": omega_n, "zeta": args.zeta}, words
+    if args.omega_n is not None or args.zeta != 1.0:
+        raise ParameterError(
+            "--omega-n and --zeta set the ctc and pd gain design; the lqr controller has "
+            "its own weights (no effect with --controller lqr)"
+        )
+    return {}, (
+        "LQR on the linearisation at home, Bryson's-rule weights (1 mm, 10 mrad, 0.1 m/s, "
+        "1 rad/s, 1 A; 1 V)"
+    )
+
+
 def _track_ups(plat: Platform, args, defaults: dict) -> int:
     """The Stewart platform: :func:`hexadyn.control.closed_loop.track`."""
     _check_out(args, "voltages.png")
@@ -293,20 +343,20 @@ def _track_ups(plat: Platform, args, defaults: dict) -> int:
     traj = _ups_trajectory(traj_name, plat, scale, model)
     default = 4.0 if traj_name == "circle" else float(traj.duration or 2.0)
     duration = _duration(args, default)
-    kw = {}
-    if controller == "ctc":
-        kw["gains"] = design_gains(args.omega_n, args.zeta, integral=args.pid)
-    elif controller == "pd":
-        kw = {"omega_n": args.omega_n, "zeta": args.zeta}
-    res = track(model, traj, controller, duration=duration, rate=args.rate, noise=args.noise, **kw)
+    kw, gains = _ups_gains(args, controller)
+    res = track(
+        model, traj, controller, duration=duration, rate=args.rate, noise=args.noise,
+        max_memory=args.max_memory, max_steps=args.max_steps, **kw,
+    )  # fmt: skip
     print(
         f"hexadyn track {plat.name}: trajectory {traj_name} (scale {scale:g}), controller "
         f"{controller}, duration {duration:g} s, "
         + (f"zero-order hold at {args.rate:g} Hz" if args.rate else "continuous")
         + (f", leg-length noise {args.noise:g} m" if args.noise else "")
     )
+    print(f"  gains: {gains}")
     t_from = min(1.0, 0.5 * duration)
-    print(f"  errors over t >= {t_from:.3g} s (settle: last exit from a 0.1 mm / 0.1 mrad band):")
+    print(f"  errors over t >= {t_from:.3g} s:")
     for line in res.summary(t_from).splitlines():
         print("  " + line)
     if args.out:

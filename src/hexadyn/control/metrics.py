@@ -23,6 +23,18 @@ from hexadyn.dynamics.model import CURRENT
 from hexadyn.errors import ParameterError
 from hexadyn.tables import write_csv
 
+#: the settling band of a result that names none (``info["bands"]``), m and rad
+DEFAULT_BAND = 1e-3
+
+
+def describe_band(bands: ArrayLike, labels: Sequence[str] = ()) -> str:
+    """The settling band in words, in mm and mrad: "0.1 mm / 0.1 mrad" for one value (m for
+    positions, rad for angles), else one entry per coordinate ("x 0.1, y 0.2, …" ×1e-3)."""
+    b = np.asarray(bands, dtype=float).reshape(-1)
+    if b.size == 1 or np.all(b == b[0]):
+        return f"{1e3 * b[0]:g} mm / {1e3 * b[0]:g} mrad"
+    return ", ".join(f"{n} {1e3 * v:g}e-3" for n, v in zip(labels, b, strict=False))
+
 
 def tracking_metrics(
     t: NDArray,
@@ -82,19 +94,28 @@ class TrackingResult:
     def error(self) -> NDArray[np.float64]:
         return self.q_des - self.q
 
-    def metrics(self, t_from: float | None = None, bands: ArrayLike = 1e-3):
+    @property
+    def bands(self) -> ArrayLike:
+        """The settling band of the run (m for positions, rad for angles; a scalar or one per
+        coordinate): ``info["bands"]``, else :data:`DEFAULT_BAND`."""
+        return self.info.get("bands", DEFAULT_BAND)
+
+    def metrics(self, t_from: float | None = None, bands: ArrayLike | None = None):
         """:func:`tracking_metrics`; default ``t_from``: the last 2π s if the run is longer,
-        else its second half."""
+        else its second half; default ``bands``: the run's own (:attr:`bands`)."""
         if t_from is None:
             T = float(self.t[-1])
             t_from = T - 2 * np.pi if T > 4 * np.pi else 0.5 * T
+        bands = self.bands if bands is None else bands
         return tracking_metrics(self.t, self.error, self.labels, t_from=t_from, bands=bands)
 
     def summary(self, t_from: float | None = None) -> str:
-        """A table of RMS / max error and settling time per coordinate, and the peak input."""
+        """A table of RMS / max error and settling time per coordinate (the run's band,
+        :attr:`bands`, named in the table), and the peak input."""
         m = self.metrics(t_from)
         lines = [
-            f"{'coord':>6} {'unit':>4} {'RMS error':>12} {'max |error|':>12} {'settle [s]':>10}"
+            f"settle: the last exit from a {describe_band(self.bands, self.labels)} band",
+            f"{'coord':>6} {'unit':>4} {'RMS error':>12} {'max |error|':>12} {'settle [s]':>10}",
         ]
         for name, unit in zip(self.labels, self.units, strict=True):
             r = m[name]
@@ -128,6 +149,12 @@ class StewartTracking(TrackingResult):
     v_limit: float | None = 10.0
 
     @property
+    def bands(self) -> ArrayLike:
+        """The settling band: ``info["bands"]`` (:func:`~hexadyn.control.closed_loop.track`'s
+        ``bands``), else 1e-4 (0.1 mm / 0.1 mrad)."""
+        return self.info.get("bands", 1e-4)
+
+    @property
     def saturated(self) -> NDArray[np.bool_]:
         """(N,) True where any commanded voltage exceeded the limit."""
         if self.v_limit is None or self.u_raw is None:
@@ -157,7 +184,7 @@ class StewartTracking(TrackingResult):
     def report(self, t_from: float | None = None) -> dict[str, Any]:
         """Metrics: per-coordinate RMS / max error / settling time, peak voltage, saturated
         fraction, energy used."""
-        m = self.metrics(t_from, bands=self.info.get("bands", 1e-4))
+        m = self.metrics(t_from)
         return {
             "errors": m,
             "peak_voltage": self.peak_voltage,
@@ -183,4 +210,10 @@ class StewartTracking(TrackingResult):
         return base + "\n" + "\n".join(extra)
 
 
-__all__ = ["StewartTracking", "TrackingResult", "tracking_metrics"]
+__all__ = [
+    "DEFAULT_BAND",
+    "StewartTracking",
+    "TrackingResult",
+    "describe_band",
+    "tracking_metrics",
+]
