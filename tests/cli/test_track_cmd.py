@@ -140,3 +140,10 @@ def test_oversized_track_runs_are_refused_at_once(capsys):
     assert "2e+08 steps of work" in _err(argv, capsys)
     err = _err(["track", "yildiz2012", "--duration", "0.1", "--max-memory", "1e-6"], capsys)
     assert "limit of 1e-06 GiB" in err
+
+
+def test_oversized_3_2_1_runs_are_refused_at_once(capsys):
+    err = _err(["track", "liu2012", "--duration", "1e7"], capsys)
+    assert "1e+09 samples would need about" in err and "limit of 2 GiB" in err
+    err = _err(["track", "liu2012", "--duration", "1", "--rate", "1e9"], capsys)
+    assert "1e+09 samples" in err

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from hexadyn.cli.common import add_force_argument, check_outputs, load_platform_arg
-from hexadyn.control.closed_loop import default_circle, track
+from hexadyn.control.closed_loop import TRACK_BYTES_PER_SAMPLE, default_circle, track
 from hexadyn.control.liu321 import (
     NOMINAL_SCALE,
     initial_coordinates,
@@ -35,7 +35,7 @@ from hexadyn.dynamics.model import BondGraphModel
 from hexadyn.errors import HexadynError, ParameterError
 from hexadyn.geometry.platform import Platform
 from hexadyn.output_files import atomic_path
-from hexadyn.simulation.arguments import MAX_MEMORY_GIB, MAX_STEPS
+from hexadyn.simulation.arguments import MAX_MEMORY_GIB, MAX_STEPS, check_resources
 
 TRAJECTORIES = ("circle", "sine", "step", "ellipse")
 CONTROLLERS = ("pd", "ctc", "lqr")
@@ -45,6 +45,8 @@ CONTROLLERS = ("pd", "ctc", "lqr")
 UPS_OMEGA_N = 20.0
 #: the same for the 3-2-1 platform (:func:`hexadyn.control.liu321.run_tracking`)
 PSS_OMEGA_N = 10.0
+#: the output spacing of a continuous 3-2-1 run (run_tracking's dt_out), s
+PSS_DT_OUT = 0.01
 
 #: per-preset defaults; platforms not named here use :data:`KIND_DEFAULTS` by leg kind
 DEFAULTS: dict[str, dict[str, object]] = {
@@ -185,6 +187,21 @@ def _save(fig, path: Path) -> None:
         fig.savefig(tmp, dpi=120, format="png")
 
 
+def _check_pss_size(args, duration: float) -> None:
+    """Refuse a 3-2-1 run whose samples (one per 1/rate s, else per 0.01 s: run_tracking's
+    output spacing) would exceed --max-memory GiB or --max-steps, before any work."""
+    step = 1.0 / args.rate if args.rate else PSS_DT_OUT
+    samples = float(np.floor(duration / step)) + 2.0
+    check_resources(
+        f"tracking {duration:g} s sampled every {step:g} s",
+        samples=samples,
+        bytes_per_sample=TRACK_BYTES_PER_SAMPLE,
+        steps=samples if args.rate else 0.0,
+        max_memory=args.max_memory,
+        max_steps=args.max_steps,
+    )
+
+
 def _track_pss(plat: Platform, args, defaults: dict) -> int:
     _check_out(args, "forces.png")
     traj_name = args.trajectory or defaults.get("trajectory", "ellipse")
@@ -203,6 +220,7 @@ def _track_pss(plat: Platform, args, defaults: dict) -> int:
             f"--perturb sets the out-of-plane offset of --model planar-on-full; it has no "
             f"effect with --model {model}"
         )
+    _check_pss_size(args, duration)
     traj, is_ellipse = _pss_trajectory(traj_name, scale)
     q0 = None
     if model == "planar-on-full":
