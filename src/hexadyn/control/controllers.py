@@ -92,8 +92,8 @@ def forces_to_voltages(
     """Voltages (6,), V, that make the motors produce leg forces ``forces`` (6,), N, at
     state x (19,): V = Ra F/Kt + Kt L̇ + k_i (F/Kt − i) (La di_d/dt neglected)."""
     x = _c(x)
-    kin = model.leg_kinematics(_pose_of(x), x[TWIST])
-    return _voltages(model, x, _c(forces, (6,)), kin.Ldot, current_gain)
+    _, Ld = kc.leg_lengths(x, model.kernel_data)  # L̇ = K^L v, compiled
+    return _voltages(model, x, _c(forces, (6,)), Ld, current_gain)
 
 
 def _voltages(model: Any, x: NDArray, F: NDArray, Ld: NDArray, current_gain: float) -> NDArray:
@@ -178,7 +178,7 @@ class ComputedTorque:
     def __call__(self, t: float, x: NDArray) -> NDArray[np.float64]:
         x = _c(x)
         F = _c(self.forces(t, x))
-        Ld = self.model.leg_kinematics(_pose_of(x), x[TWIST]).Ldot
+        _, Ld = kc.leg_lengths(x, self.model.kernel_data)  # L̇ = K^L v, compiled
         return _voltages(self.model, x, F, Ld, self.current_gain)
 
 
