@@ -47,12 +47,11 @@ from hexadyn._jit import jit as _jit
 from hexadyn._jit import jit_sig as _jit_sig
 from hexadyn._jit import nb
 from hexadyn.dynamics.model_kernels import (
-    SINGULAR_HADAMARD,
     _check_inputs,
-    _hadamard,
     _rhs_core,
     _rot_from_quat,
     _unpack,
+    kl_status,
 )
 from hexadyn.dynamics.model_pose_kernels import inverse_dynamics_core
 from hexadyn.dynamics.params import KT, OK, RA, SINGULAR_KL
@@ -164,11 +163,8 @@ def _inverse_dynamics(t, R, v, a, b, p, prm, F, Ld, ws):
     st = inverse_dynamics_core(t, R, v, a, b, p, prm, F, Ld, KL)
     if st != OK and st != SINGULAR_KL:
         return st
-    h = _hadamard(KL)
-    ws[0] = h
-    if not h >= SINGULAR_HADAMARD:
-        return SINGULAR_KL
-    return st
+    kst = kl_status(KL, ws)
+    return kst if kst != OK else st
 
 
 @_ijit
@@ -233,10 +229,7 @@ def _plant(first, x, u, b, p, prm, dx, ws, R, Ld, F, KL, M, r, acc):
     if st != OK:
         return st
     if first:
-        h = _hadamard(KL)
-        ws[0] = h
-        if not h >= SINGULAR_HADAMARD:
-            return SINGULAR_KL
+        return kl_status(KL, ws)
     return OK
 
 

@@ -122,6 +122,17 @@ def _hadamard(KL):
 
 
 @_ijit
+def kl_status(KL, ws):
+    """The model's singularity test of K^L (6, 6): OK, or SINGULAR_KL where the Hadamard
+    ratio |det K^L| / Π|K^L_i| is below :data:`SINGULAR_HADAMARD`; the ratio into ws[0]."""
+    h = _hadamard(KL)
+    ws[0] = h
+    if not h >= SINGULAR_HADAMARD:
+        return SINGULAR_KL
+    return OK
+
+
+@_ijit
 def _unpack(data):
     """(b (6, 3), p (6, 3), prm) views of a packed data vector."""
     return (
@@ -299,11 +310,7 @@ def _rhs_checked(x, u, b, p, prm, mode, dx, ws, Ld):
     )  # fmt: skip
     if st != OK:
         return st
-    h = _hadamard(KL)
-    ws[0] = h
-    if not h >= SINGULAR_HADAMARD:
-        return SINGULAR_KL
-    return OK
+    return kl_status(KL, ws)
 
 
 @_jit
@@ -453,6 +460,18 @@ def power(x, u, b, p, prm, out):
     out[2] = _friction_power(x, b, p, prm)
 
 
+@_ijit
+def _checked_entry(x, u, ws):
+    """The layout and value checks of the Python entries: BAD_LAYOUT for strided x or u, the
+    status of :func:`_check_inputs` (bad index into ws[0]), else OK."""
+    if _strided(x, u):
+        return BAD_LAYOUT
+    st, k = _check_inputs(x, u)
+    if st != OK:
+        ws[0] = k
+    return st
+
+
 @_jit
 def energy_power_entry(x, u, data, mode, E, P, ws):
     """Energies E (3,), J, and powers P (3,), W, of one real state (shape- and
@@ -460,11 +479,8 @@ def energy_power_entry(x, u, data, mode, E, P, ws):
     [Σ F L̇, 0, friction] (mode 1)."""
     if x.shape[0] != 19 or u.shape[0] != 6:
         return BAD_SHAPE
-    if _strided(x, u):
-        return BAD_LAYOUT
-    st, k = _check_inputs(x, u)
+    st = _checked_entry(x, u, ws)
     if st != OK:
-        ws[0] = k
         return st
     b, p, prm = _unpack(data)
     energy(x, b, p, prm, E)
@@ -542,11 +558,8 @@ def jacobian_entry(x, u, data, mode, J, ws):
     """Python entry of :func:`jacobian` (packed data, shape-checked)."""
     if x.shape[0] != 19 or u.shape[0] != 6 or J.shape[0] != 19 or J.shape[1] != 19:
         return BAD_SHAPE
-    if _strided(x, u):
-        return BAD_LAYOUT
-    st, k = _check_inputs(x, u)
+    st = _checked_entry(x, u, ws)
     if st != OK:
-        ws[0] = k
         return st
     b, p, prm = _unpack(data)
     return jacobian(x, u, b, p, prm, mode, J, ws)

@@ -18,12 +18,11 @@ from hexadyn._jit import ijit as _ijit
 from hexadyn._jit import jit as _jit
 from hexadyn.dynamics.model_kernels import (
     SINGULAR_CONDITION,
-    SINGULAR_HADAMARD,
     _accel,
-    _hadamard,
     _strided,
     _terms,
     _unpack,
+    kl_status,
 )
 from hexadyn.dynamics.params import BAD_INPUT, BAD_LAYOUT, BAD_SHAPE, BAD_STATE, OK, SINGULAR_KL
 from hexadyn.linalg_kernels import lu_solve6
@@ -38,11 +37,7 @@ def forward_dynamics(t, R, v, F, b, p, prm, out, info):
     st = _accel(t, R, v, F, b, p, prm, out, w[0:6], KL, w[48:84].reshape((6, 6)), w[6:12])
     if st != OK:
         return st
-    h = _hadamard(KL)
-    info[0] = h
-    if not h >= SINGULAR_HADAMARD:
-        return SINGULAR_KL
-    return OK
+    return kl_status(KL, info)
 
 
 @_ijit
