@@ -111,7 +111,8 @@ def check_page(path: str | Path, *, animation_frame: str | None = None) -> PageC
 
             ctx.route("**/*", on_route)
             page.on(
-                "console", lambda m: out.console_errors.append(m.text) if m.type == "error" else None
+                "console",
+                lambda m: out.console_errors.append(m.text) if m.type == "error" else None,
             )
             page.on("pageerror", lambda e: out.console_errors.append(str(e)))
             page.goto(url, wait_until="load")

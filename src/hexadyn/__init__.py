@@ -17,6 +17,7 @@ Import as ``import hexadyn as hd``. The public API:
   the papers' scenarios :func:`scenario`, :func:`run_scenario`
 * control: :mod:`hexadyn.control` (controllers, the compiled sampled loop, user
   :class:`~hexadyn.control.CompiledController`)
+* views: :func:`plot_platform` (3-D view at a pose), :func:`animate` (GIF, MP4, HTML)
 * errors: :class:`HexadynError` and its subclasses
 """
 
@@ -52,6 +53,8 @@ from hexadyn.geometry.platform import Platform, Violation
 from hexadyn.geometry.presets import preset, presets
 from hexadyn.kinematics.ik import LegState
 from hexadyn.legs import PSSLegs, UPSLegs
+from hexadyn.plotting.animation import animate
+from hexadyn.plotting.platform_view import plot_platform
 from hexadyn.pose import Pose
 from hexadyn.simulation.driver import simulate
 from hexadyn.simulation.inputs import Constant, Piecewise, Ramp, Step, TimeSeries
@@ -107,4 +110,6 @@ __all__ = [
     "run_scenario",
     "scenario",
     "simulate",
+    "animate",
+    "plot_platform",
 ]

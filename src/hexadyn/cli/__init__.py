@@ -23,6 +23,8 @@ COMMAND_MODULES = [
     "hexadyn.cli.eig_cmd",
     "hexadyn.cli.bondgraph_cmd",
     "hexadyn.cli.verify_cmd",
+    "hexadyn.cli.show_cmd",
+    "hexadyn.cli.animate_cmd",
 ]
 
 

@@ -120,13 +120,19 @@ def _from_tracking(res: TrackingResult, platform: Platform | None) -> Motion:
             f"{TRACKING_POSE + (PLANAR_POSE,)}"
         )
     names = ("x", "y", "z") if labels[0] == "x" else ("X", "Y", "Z")
-    pos = {names[k]: 1e3 * pose[:, k] for k in range(3)}
-    pos.update({f"{names[k]}_des": 1e3 * ref[:, k] for k in range(3)})
+    start = ref[0, :3]  # positions relative to the reference's start (mm-scale motions)
+    pos = {f"d{names[k]}": 1e3 * (pose[:, k] - start[k]) for k in range(3)}
+    pos.update({f"d{names[k]}_des": 1e3 * (ref[:, k] - start[k]) for k in range(3)})
     err = np.asarray(res.error, dtype=float)
     err_curves = {f"e_{lab}": err[:, k] * 1e3 for k, lab in enumerate(labels)}
     inputs = {lab: res.u[:, k] for k, lab in enumerate(res.input_labels)}
     panels = [
-        Panel("position and reference", "mm", pos, dashed=tuple(k for k in pos if "_des" in k)),
+        Panel(
+            "position (solid) and reference (dashed) from the reference's start",
+            "mm",
+            pos,
+            dashed=tuple(k for k in pos if "_des" in k),
+        ),
         Panel("tracking error", "mm, mrad", err_curves),
         Panel("inputs", res.input_unit, inputs),
     ]
@@ -139,8 +145,11 @@ def _from_tracking(res: TrackingResult, platform: Platform | None) -> Motion:
     x = getattr(res, "x", None)
     if kt is not None and x is not None:
         forces = float(kt) * np.asarray(x, dtype=float)[:, CURRENT]
-    title = res.info.get("controller", "tracking") if isinstance(res.info, dict) else "tracking"
-    return Motion(res.t, pose, platform, forces, panels, f"tracking ({title})")
+    info = res.info if isinstance(res.info, dict) else {}
+    ctl = info.get("controller") or getattr(info.get("setup"), "controller", None)
+    name = f"{platform.name}: " if platform is not None else ""
+    title = f"{name}tracking" + (f" ({ctl})" if ctl else "")
+    return Motion(res.t, pose, platform, forces, panels, title)
 
 
 def _header(path: Path) -> list[str]:

@@ -129,7 +129,7 @@ def draw_scene(
     face = Poly3DCollection([ol[:-1]], facecolor=PLATFORM_COLOUR, alpha=0.25, edgecolor="none")
     ax.add_collection3d(face)
     (edge,) = ax.plot(ol[:, 0], ol[:, 1], ol[:, 2], color=PLATFORM_COLOUR, lw=2.0)
-    cyl_w, pis_w = (7.0, 3.0) if scene.kind == "ups" else (9.0, 2.2)
+    cyl_w, pis_w = (7.0, 3.0) if scene.kind == "ups" else (9.0, 3.5)
     cyl_c = CYLINDER_COLOUR if scene.kind == "ups" else "0.3"
     pis_c = PISTON_COLOUR if scene.kind == "ups" else CYLINDER_COLOUR
     cylinders, pistons = [], []
@@ -207,7 +207,7 @@ def plot_platform(
 
     Raises
     ------
-    GeometryError
+    WorkspaceError
         A leg cannot reach its platform joint at ``pose``.
 
     Examples

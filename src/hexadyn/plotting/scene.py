@@ -26,7 +26,6 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from hexadyn.errors import GeometryError
 from hexadyn.geometry.platform import Platform
 from hexadyn.legs import PSSLegs
 from hexadyn.pose import Pose
@@ -161,19 +160,14 @@ def platform_scene(plat: Platform, pose: Pose) -> Scene:
 
     Raises
     ------
-    GeometryError
+    WorkspaceError
         A leg cannot reach its platform joint at one of the poses (PSS: rod shorter than
-        the joint's distance from the drive axis); the message names the leg and the pose.
+        the joint's distance from the drive axis); from :meth:`Platform.inverse_kinematics`,
+        naming the leg and the pose.
     """
     if not pose.is_batch:
         pose = Pose(pose.position[None, :], pose.rotation[None, :, :])
     st = plat.inverse_kinematics(pose)
-    if not np.all(st.reachable):
-        m, i = np.argwhere(~st.reachable)[0]
-        raise GeometryError(
-            f"leg {i + 1} cannot reach its platform joint at pose {m} "
-            f"(position {np.round(pose.position[m], 6).tolist()} m)"
-        )
     M = pose.position.shape[0]
     b = np.asarray(st.base_joints, dtype=float).reshape(M, 6, 3)
     P = np.asarray(st.platform_joints, dtype=float).reshape(M, 6, 3)
