@@ -31,6 +31,10 @@ CHROMIUM_ARGS = [
     "--use-angle=swiftshader",
     "--enable-unsafe-swiftshader",
 ]
+#: the slider's readout ("t = 0.000 s"): the first label of plotly's slider
+_CURRENT_VALUE = (
+    "() => (document.querySelector('.slider-container text.slider-label') || {}).textContent"
+)
 INSTALL_HINT = "apt-get install chromium && pip install playwright"
 
 
@@ -130,20 +134,14 @@ def check_page(path: str | Path, *, animation_frame: str | None = None) -> PageC
             canvas = frame.locator(".gl-container canvas").first
             before = _png_array(canvas.screenshot())
             out.canvas_std = float(before.std())
-            label0 = frame.evaluate(
-                "() => (document.querySelector('.slider-container .current-value-text')"
-                " || {}).textContent || ''"
-            )
+            label0 = frame.evaluate(_CURRENT_VALUE)
             rail = frame.locator(".slider-rail-touch-rect").first
             rb = rail.bounding_box()
             rail.click(position={"x": 0.85 * rb["width"], "y": rb["height"] / 2})
             page.wait_for_timeout(1500)
             after = _png_array(canvas.screenshot())
             out.slider_change = float(np.abs(after - before).mean())
-            label1 = frame.evaluate(
-                "() => (document.querySelector('.slider-container .current-value-text')"
-                " || {}).textContent || ''"
-            )
+            label1 = frame.evaluate(_CURRENT_VALUE)
             out.slider_labels = (label0, label1)
         finally:
             ctx.close()
