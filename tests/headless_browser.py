@@ -81,6 +81,29 @@ def _png_array(png: bytes) -> np.ndarray:
     return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=float)
 
 
+def _canvas_shooter(page, frame, in_iframe: bool):
+    """A function that screenshots the 3-D canvas as an (H, W, 3) array. In an iframe the
+    canvas is cut out of a viewport screenshot (an element screenshot inside a file://
+    frame waits for a stability that the frame never reports)."""
+    canvas = frame.locator(".gl-container canvas").first
+    if not in_iframe:
+        return lambda: _png_array(canvas.screenshot())
+    el = frame.frame_element()
+    el.scroll_into_view_if_needed()
+    page.wait_for_timeout(300)
+
+    def shoot():
+        fb = el.bounding_box()
+        cb = frame.evaluate(
+            "() => { const r = document.querySelector('.gl-container canvas')"
+            ".getBoundingClientRect(); return [r.left, r.top, r.width, r.height]; }"
+        )
+        clip = {"x": fb["x"] + cb[0], "y": fb["y"] + cb[1], "width": cb[2], "height": cb[3]}
+        return _png_array(page.screenshot(clip=clip))
+
+    return shoot
+
+
 def check_page(path: str | Path, *, animation_frame: str | None = None) -> PageCheck:
     """Open ``path`` offline and run the checks.
 
@@ -131,15 +154,15 @@ def check_page(path: str | Path, *, animation_frame: str | None = None) -> PageC
             frame.wait_for_selector(".gl-container canvas", timeout=30000)
             frame.wait_for_selector(".slider-rail-rect", timeout=30000)
             page.wait_for_timeout(1500)
-            canvas = frame.locator(".gl-container canvas").first
-            before = _png_array(canvas.screenshot())
+            shoot = _canvas_shooter(page, frame, animation_frame is not None)
+            before = shoot()
             out.canvas_std = float(before.std())
             label0 = frame.evaluate(_CURRENT_VALUE)
             rail = frame.locator(".slider-rail-touch-rect").first
             rb = rail.bounding_box()
             rail.click(position={"x": 0.85 * rb["width"], "y": rb["height"] / 2})
             page.wait_for_timeout(1500)
-            after = _png_array(canvas.screenshot())
+            after = shoot()
             out.slider_change = float(np.abs(after - before).mean())
             label1 = frame.evaluate(_CURRENT_VALUE)
             out.slider_labels = (label0, label1)

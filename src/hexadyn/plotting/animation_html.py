@@ -398,14 +398,14 @@ def animation_figure(
         key = "legend" if r == 0 else f"legend{r + 1}"
         fig.update_layout(
             {
-                key: dict(
+                key: dict(  # inside the panel, top right: clear of the panel's title
                     x=1.0,
                     xanchor="right",
                     y=dom[1],
-                    yanchor="bottom",
+                    yanchor="top",
                     orientation="h",
                     font=dict(size=9),
-                    bgcolor="rgba(255,255,255,0.6)",
+                    bgcolor="rgba(255,255,255,0.75)",
                 )
             }
         )

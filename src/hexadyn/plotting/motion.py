@@ -128,7 +128,7 @@ def _from_tracking(res: TrackingResult, platform: Platform | None) -> Motion:
     inputs = {lab: res.u[:, k] for k, lab in enumerate(res.input_labels)}
     panels = [
         Panel(
-            "position (solid) and reference (dashed) from the reference's start",
+            "position from the reference start (dashed: reference)",
             "mm",
             pos,
             dashed=tuple(k for k in pos if "_des" in k),

@@ -10,6 +10,7 @@ from hexadyn.control.closed_loop import default_circle, track
 from hexadyn.control.plots import plot_errors, plot_tracking, plot_voltages
 from hexadyn.dynamics.model import BondGraphModel
 from hexadyn.geometry.presets import preset as load_preset
+from hexadyn.report.runs import add_run
 
 
 def report_section(out_dir: Path, preset: str = "yildiz2012", duration: float = 2.0) -> str:
@@ -20,6 +21,7 @@ def report_section(out_dir: Path, preset: str = "yildiz2012", duration: float = 
     model = BondGraphModel(load_preset(preset))
     ref = default_circle(model)
     res = track(model, ref, "ctc", duration=duration)
+    add_run("closed_loop", "computed torque on the 20 mm, 0.5 Hz circle", res, model.platform)
     out = Path(out_dir)
     figs = {
         "control_tracking.png": plot_tracking(res, title="computed torque, 20 mm 0.5 Hz circle"),

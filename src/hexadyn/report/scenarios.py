@@ -14,6 +14,7 @@ from hexadyn.dynamics.model import BondGraphModel
 from hexadyn.geometry.presets import preset
 from hexadyn.plotting.simulation import plot_compare, plot_result
 from hexadyn.report.markdown import table as markdown_table
+from hexadyn.report.runs import add_run
 from hexadyn.simulation.scenarios import (
     PAPER,
     calibrate_leg_gravity,
@@ -243,6 +244,8 @@ def scenarios_section(out_dir: Path) -> str:
     configs = SCENARIO_RUNS
     labels = [c.label for c in configs]
     runs = run_scenarios(configs, SCENARIO_DURATION, dt=SCENARIO_DT)
+    for (name, n), res in runs.items():  # animated in index.html
+        add_run(f"scenario{n}_{name}", f"{scenario(n).describe()} — {name}", res)
     figs = []
     for (name, n), res in runs.items():
         fig = plot_result(
