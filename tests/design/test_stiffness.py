@@ -1,0 +1,144 @@
+"""hd.stiffness against an independent spring-leg potential (tests/reference/spring_legs.py):
+the eigenvalues of K equal those of the finite-difference Hessian to <= 1e-6 relative."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.linalg
+from reference.spring_legs import SpringLegs
+
+import hexadyn as hd
+from hexadyn.design.stiffness import stiffness
+from hexadyn.errors import ParameterError, SingularityError, WorkspaceError
+
+K_LEGS = np.array([2e6, 1.5e6, 1e6, 3e6, 2.5e6, 1.2e6])  # N/m, unequal on purpose
+
+
+def _eig_rel_error(A, B):
+    a, b = np.linalg.eigvalsh(A), np.linalg.eigvalsh(B)
+    return np.max(np.abs(a - b) / np.abs(b))
+
+
+def _reference(plat, pose, k, weight, **kw):
+    legs = plat.legs
+    pss = isinstance(legs, hd.PSSLegs)
+    ref = SpringLegs(
+        "pss" if pss else "ups",
+        plat.base_points,
+        plat.platform_points,
+        pose.position,
+        pose.rotation,
+        k,
+        axes=legs.axes if pss else None,
+        rods=legs.rod_lengths if pss else None,
+        weight=weight,
+        **kw,
+    )
+    F = ref.rest_from_equilibrium()
+    return ref, F
+
+
+@pytest.fixture(scope="module")
+def stewart():
+    return hd.BondGraphModel(hd.preset("yildiz2012"))
+
+
+@pytest.fixture(scope="module")
+def orthogonal():
+    return hd.OrthogonalModel(hd.preset("liu2012"))
+
+
+TILTED = hd.Pose.from_angles([0.02, -0.015, 0.55], [0.05, -0.04, 0.1])
+
+
+@pytest.mark.parametrize("pose", [None, TILTED], ids=["home", "tilted"])
+@pytest.mark.parametrize("payload", [0.0, 25.0])
+def test_stewart_matches_spring_leg_hessian(stewart, pose, payload):
+    pose = stewart.platform.home if pose is None else pose
+    res = stiffness(stewart, pose, K_LEGS, payload=payload)
+    m = stewart.params.m_p + payload
+    ref, F = _reference(stewart.platform, pose, K_LEGS, m * np.array([0, 0, -stewart.params.g]))
+    np.testing.assert_allclose(res.leg_forces, F, rtol=1e-10)
+    assert _eig_rel_error(res.matrix, ref.hessian()) <= 1e-6
+    # the load-dependent term matters at this load (else the check could not fail)
+    bare = stiffness(stewart, pose, K_LEGS, preload=False, payload=payload)
+    assert _eig_rel_error(bare.matrix, ref.hessian()) > 1e-5
+
+
+def test_stewart_joint_stiffness(stewart):
+    kb, kp = np.full(6, 300.0), np.linspace(100.0, 600.0, 6)
+    res = stiffness(stewart, TILTED, K_LEGS, joint_stiffness=(kb, kp))
+    g = np.array([0, 0, -stewart.params.g]) * stewart.params.m_p
+    ref, _ = _reference(stewart.platform, TILTED, K_LEGS, g, kb=kb, kp=kp)
+    assert _eig_rel_error(res.matrix, ref.hessian()) <= 1e-6
+
+
+def test_without_preload_is_jt_k_j(stewart):
+    res = stiffness(stewart, TILTED, K_LEGS, preload=False)
+    ref, _ = _reference(stewart.platform, TILTED, K_LEGS, np.zeros(3))
+    J = ref.coordinate_jacobian()
+    np.testing.assert_allclose(res.matrix, J.T @ np.diag(K_LEGS) @ J, rtol=1e-9, atol=1e-6)
+    assert _eig_rel_error(res.matrix, ref.hessian()) <= 1e-6
+    np.testing.assert_array_equal(res.leg_forces, 0.0)
+
+
+@pytest.mark.parametrize(
+    "pose",
+    [None, hd.Pose.from_angles([0.01, -0.02, 0.005], [0.03, 0.02, -0.05])],
+    ids=["home", "moved"],
+)
+def test_orthogonal_matches_spring_leg_hessian(orthogonal, pose):
+    pose = orthogonal.platform.home if pose is None else pose
+    res = stiffness(orthogonal, pose, K_LEGS)
+    w = orthogonal.mass * np.array([0, 0, -orthogonal.g])
+    ref, F = _reference(orthogonal.platform, pose, K_LEGS, w)
+    np.testing.assert_allclose(res.leg_forces, F, rtol=1e-10, atol=1e-12)
+    assert _eig_rel_error(res.matrix, ref.hessian()) <= 1e-6
+
+
+def test_natural_frequencies_of_the_rigid_body(stewart, orthogonal):
+    """f = √λ / 2π of K φ = ω² M φ, M = blockdiag(R I Rᵀ, m E) of a rigid body at its COM."""
+    for model, m, inertia in (
+        (stewart, stewart.params.m_p + 10.0, stewart.params.I_P),
+        (orthogonal, orthogonal.mass + 10.0, orthogonal.inertia),
+    ):
+        pose = TILTED if model is stewart else model.platform.home
+        res = stiffness(model, pose, K_LEGS, payload=10.0)
+        R = pose.rotation
+        M = scipy.linalg.block_diag(R @ inertia @ R.T, m * np.eye(3))
+        lam = scipy.linalg.eigh(res.matrix, M, eigvals_only=True)
+        np.testing.assert_allclose(res.natural_frequencies, np.sqrt(lam) / (2 * np.pi), rtol=1e-9)
+        assert np.all(np.diff(res.natural_frequencies) >= 0)
+        phi = res.mode_shapes
+        np.testing.assert_allclose(phi.T @ M @ phi, np.eye(6), atol=1e-9)
+
+
+def test_result_table_and_plot(stewart, tmp_path):
+    res = stiffness(stewart, None, 1e6)
+    df = res.to_pandas()
+    assert list(df["mode"]) == [1, 2, 3, 4, 5, 6]
+    np.testing.assert_allclose(df["frequency_Hz"], res.natural_frequencies)
+    assert "t_z_m" in df.columns
+    np.testing.assert_allclose(res.compliance @ res.matrix, np.eye(6), atol=1e-9)
+    fig = res.plot()
+    fig.savefig(tmp_path / "stiffness.png")
+
+
+def test_bad_inputs(stewart, orthogonal):
+    with pytest.raises(ParameterError, match="leg_stiffness of leg 3 = -1.0 N/m"):
+        stiffness(stewart, None, [1, 1, -1, 1, 1, 1])
+    with pytest.raises(ParameterError, match="six numbers"):
+        stiffness(stewart, None, [1, 2])
+    with pytest.raises(ParameterError, match="UPS legs"):
+        stiffness(orthogonal, None, 1e6, joint_stiffness=(1.0, 1.0))
+    with pytest.raises(ParameterError, match="payload mass -1.0 kg"):
+        stiffness(stewart, None, 1e6, payload=-1.0)
+    with pytest.raises(ParameterError, match="BondGraphModel"):
+        stiffness(stewart.platform, None, 1e6)
+    with pytest.raises(WorkspaceError):
+        stiffness(orthogonal, hd.Pose([0.0, 0.0, 0.5], np.eye(3)), 1e6)
+    # a soft spring under a heavy load: unstable, said in one line
+    res = stiffness(stewart, None, 1.0, payload=500.0)
+    with pytest.raises(SingularityError, match="unstable"):
+        res.natural_frequencies
