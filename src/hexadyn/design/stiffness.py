@@ -112,7 +112,7 @@ class StiffnessResult:
         return pd.DataFrame(data)
 
     def plot(self, *, fig=None):
-        """Two panels: the natural frequencies (Hz, log scale) and the mode shapes (each
+        """Two panels: the natural frequencies (Hz) and the mode shapes (each
         normalised to its largest component), with the stiffness diagonal in the title."""
         import matplotlib.pyplot as plt
 
@@ -120,7 +120,7 @@ class StiffnessResult:
         ax1, ax2 = fig.subplots(1, 2, width_ratios=(1, 1.4))
         f = self.natural_frequencies
         ax1.bar(np.arange(1, 7), f, color="tab:blue")
-        ax1.set_yscale("log")
+        ax1.set_ylim(0, 1.15 * f[-1])
         ax1.set_xlabel("mode")
         ax1.set_ylabel("natural frequency (Hz)")
         for j, v in enumerate(f):
