@@ -77,14 +77,57 @@ def spring_leg_model(model: Model, payload: Any = None) -> Model:
 
 
 def gravity_vector(model: Model) -> NDArray[np.float64]:
-    """Gravity (3,), m/s², base frame (both models: −g e_z)."""
-    g = model.params.g if isinstance(model, BondGraphModel) else model.g
-    return np.array([0.0, 0.0, -float(g)])
+    """Gravity (3,), m/s², base frame: the model's gravity vector where it has one, else
+    −g e_z."""
+    params = model.params if isinstance(model, BondGraphModel) else model
+    vec = getattr(params, "gravity", None)
+    if vec is not None and np.ndim(vec) == 1:
+        return np.array(vec, dtype=float)
+    return np.array([0.0, 0.0, -float(params.g)])
 
 
-def platform_mass(model: Model) -> float:
-    """Mass (kg) of the platform body (with any payload added by :func:`with_payload`)."""
-    return float(model.params.m_p if isinstance(model, BondGraphModel) else model.mass)
+def rigid_body(model: Model) -> tuple[float, NDArray[np.float64]]:
+    """(mass, kg; COM (3,), m, platform frame) of the platform body with its payload."""
+    rb = getattr(model, "rigid_body", None)
+    if rb is not None and not callable(rb):
+        return float(rb[0]), np.array(rb[1], dtype=float)
+    m = model.params.m_p if isinstance(model, BondGraphModel) else model.mass
+    return float(m), np.zeros(3)
+
+
+#: the actuator limits the analyses compare with, and their units
+LIMIT_UNITS = {"force": "N", "speed": "m/s", "current": "A", "voltage": "V", "power": "W"}
+
+
+def actuator_limits(model: Model, **given: Any) -> dict[str, NDArray[np.float64] | None]:
+    """The symmetric actuator limits (6,) per quantity of :data:`LIMIT_UNITS` (None where
+    not known): the keywords given (None: not given), else the platform's
+    ``params["actuator_limits"]`` table.
+
+    Raises
+    ------
+    ParameterError
+        An unknown quantity, or a limit that is not finite and > 0.
+    """
+    table = dict(model.platform.params.get("actuator_limits", {}) or {})
+    bad = set(given) - set(LIMIT_UNITS)
+    if bad:
+        raise ParameterError(f"unknown actuator limit(s) {sorted(bad)}; known: {list(LIMIT_UNITS)}")
+    out: dict[str, NDArray[np.float64] | None] = {}
+    for name, unit in LIMIT_UNITS.items():
+        v = given.get(name)
+        v = table.get(name) if v is None else v
+        if v is None:
+            out[name] = None
+            continue
+        a = np.broadcast_to(np.asarray(v, dtype=float), (6,)).copy()
+        for i, x in enumerate(a):
+            if not (np.isfinite(x) and x > 0):
+                raise ParameterError(
+                    f"{name} limit of leg {i + 1} = {x} {unit} must be finite and > 0"
+                )
+        out[name] = a
+    return out
 
 
 def single_pose(pose: Any, what: str = "pose") -> Pose:

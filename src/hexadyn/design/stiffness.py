@@ -190,8 +190,8 @@ def stiffness(
         kp = _per_leg("platform joint stiffness", joint_stiffness[1], "N·m/rad", positive=False)
     loaded = mech.spring_leg_model(model, payload)
     F = mech.holding_forces(loaded, pose) if preload else np.zeros(6)
-    weight = mech.platform_mass(loaded) * mech.gravity_vector(loaded) if preload else np.zeros(3)
-    com = np.zeros(3)  # the platform frame sits at the COM of platform and payload
+    mass, com = mech.rigid_body(loaded)
+    weight = mass * mech.gravity_vector(loaded) if preload else np.zeros(3)
     kind, e, c = leg_arrays(plat.legs)
     Kmat = np.empty((6, 6))
     st = stiffness_kernel(
