@@ -17,6 +17,9 @@ Import as ``import hexadyn as hd``. The public API:
   the papers' scenarios :func:`scenario`, :func:`run_scenario`
 * control: :mod:`hexadyn.control` (controllers, the compiled sampled loop, user
   :class:`~hexadyn.control.CompiledController`)
+* design analyses (docs/design.md): :func:`stiffness`, :func:`workspace`,
+  :func:`orientation_workspace`, :func:`load_capacity`, :func:`actuator_requirements`,
+  :func:`dexterity_map`
 * errors: :class:`HexadynError` and its subclasses
 """
 
@@ -25,6 +28,11 @@ from hexadyn.analysis.iosystem import to_iosystem
 from hexadyn.analysis.scan import StabilityScan, stability_grid, stability_scan
 from hexadyn.analysis.statespace import to_statespace
 from hexadyn.analysis.table1 import table1_points
+from hexadyn.design.dexterity import DexterityMap, dexterity_map
+from hexadyn.design.load import LoadCapacityResult, load_capacity
+from hexadyn.design.requirements import RequirementsResult, actuator_requirements
+from hexadyn.design.stiffness import StiffnessResult, stiffness
+from hexadyn.design.workspace import orientation_workspace, workspace
 from hexadyn.dynamics import (
     BondGraphModel,
     Energy,
@@ -107,4 +115,14 @@ __all__ = [
     "run_scenario",
     "scenario",
     "simulate",
+    "DexterityMap",
+    "LoadCapacityResult",
+    "RequirementsResult",
+    "StiffnessResult",
+    "actuator_requirements",
+    "dexterity_map",
+    "load_capacity",
+    "orientation_workspace",
+    "stiffness",
+    "workspace",
 ]

@@ -20,8 +20,10 @@ def stewart():
 
 def _poses(model):
     home = model.platform.home
-    return hd.Pose.from_angles(home.position + [[0, 0, 0], [0.05, -0.03, 0.01], [-0.08, 0.02, -0.01]],
-                               [[0, 0, 0], [0.05, 0, 0.1], [0, -0.06, 0]])
+    return hd.Pose.from_angles(
+        home.position + [[0, 0, 0], [0.05, -0.03, 0.01], [-0.08, 0.02, -0.01]],
+        [[0, 0, 0], [0.05, 0, 0.1], [0, -0.06, 0]],
+    )
 
 
 def test_payload_capacity_puts_a_leg_on_its_limit(stewart):
@@ -50,7 +52,9 @@ def test_force_capacity_is_the_worst_over_directions(stewart):
         per_unit = np.linalg.solve(K.T, np.vstack([np.zeros((3, 20000)), d.T])).T  # (D, 6)
         # bisection-free: the largest f with |F0 + f per_unit| <= limit, per direction
         with np.errstate(divide="ignore"):
-            f = np.min(np.where(per_unit > 0, (150 - F0) / per_unit, (150 + F0) / -per_unit), axis=1)
+            f = np.min(
+                np.where(per_unit > 0, (150 - F0) / per_unit, (150 + F0) / -per_unit), axis=1
+            )
         assert res.force_capacity[k] <= f.min() * (1 + 1e-12)
         assert res.force_capacity[k] >= 0.995 * f.min()
         w = res.worst_direction[k]

@@ -29,14 +29,18 @@ def test_trajectory_signals(stewart):
     np.testing.assert_allclose(res.signals["current"][k], full.forces / p.Kt, rtol=1e-12)
     # L̇ by differences of the leg lengths along the trajectory
     L = np.array([stewart.platform.actuator_coordinates(tr.pose(s)) for s in t[k - 1 : k + 2]])
-    np.testing.assert_allclose(res.signals["speed"][k], (L[2] - L[0]) / (t[k + 1] - t[k - 1]), rtol=1e-4)
+    np.testing.assert_allclose(
+        res.signals["speed"][k], (L[2] - L[0]) / (t[k + 1] - t[k - 1]), rtol=1e-4
+    )
     i = res.signals["current"]
     di = (i[k + 1] - i[k - 1]) / (t[k + 1] - t[k - 1])
     V = p.Ra * i[k] + p.Kt * res.signals["speed"][k] + p.La * di
     np.testing.assert_allclose(res.signals["voltage"][k], V, rtol=1e-12)
     np.testing.assert_allclose(res.signals["power"], res.signals["voltage"] * i)
     # RMS of a sampled signal ≈ its mean-square root
-    np.testing.assert_allclose(res.rms("force"), np.sqrt(np.mean(res.signals["force"] ** 2, axis=0)), rtol=1e-2)
+    np.testing.assert_allclose(
+        res.rms("force"), np.sqrt(np.mean(res.signals["force"] ** 2, axis=0)), rtol=1e-2
+    )
     # the limit 4.966 N sits between the legs' peaks: some pass, some fail
     peaks = res.peak("force")
     np.testing.assert_array_equal(res.passed, peaks <= 4.966)
@@ -63,7 +67,10 @@ def test_orthogonal_trajectory():
     tr = circle(np.zeros(6), 0.01, 1.0)
     res = actuator_requirements(model, tr, times=np.linspace(0, 1, 51), force_limit=50)
     assert set(res.signals) == {"force", "speed", "power"}
-    np.testing.assert_allclose(res.signals["force"][7], model.inverse_dynamics(tr.pose(0.14), tr.twist(0.14), tr.accel(0.14)))
+    np.testing.assert_allclose(
+        res.signals["force"][7],
+        model.inverse_dynamics(tr.pose(0.14), tr.twist(0.14), tr.accel(0.14)),
+    )
     assert res.passed.all()
 
 

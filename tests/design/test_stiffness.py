@@ -6,11 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import scipy.linalg
-from reference.spring_legs import SpringLegs
 
 import hexadyn as hd
 from hexadyn.design.stiffness import stiffness
 from hexadyn.errors import ParameterError, SingularityError, WorkspaceError
+from reference.spring_legs import SpringLegs
 
 K_LEGS = np.array([2e6, 1.5e6, 1e6, 3e6, 2.5e6, 1.2e6])  # N/m, unequal on purpose
 
@@ -141,4 +141,4 @@ def test_bad_inputs(stewart, orthogonal):
     # a soft spring under a heavy load: unstable, said in one line
     res = stiffness(stewart, None, 1.0, payload=500.0)
     with pytest.raises(SingularityError, match="unstable"):
-        res.natural_frequencies
+        _ = res.natural_frequencies

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from reference.spring_legs import SpringLegs
 
 import hexadyn as hd
 from hexadyn.design.workspace import orientation_workspace, tilt_torsion_matrix, workspace
@@ -136,7 +135,9 @@ def test_orientation_solid_angle_within_monte_carlo():
 
 def test_tilt_torsion_normal():
     R = tilt_torsion_matrix(np.array([0.3]), np.array([0.2]), 0.1)[0]
-    np.testing.assert_allclose(R @ [0, 0, 1], [np.cos(0.3) * np.sin(0.2), np.sin(0.3) * np.sin(0.2), np.cos(0.2)])
+    np.testing.assert_allclose(
+        R @ [0, 0, 1], [np.cos(0.3) * np.sin(0.2), np.sin(0.3) * np.sin(0.2), np.cos(0.2)]
+    )
     np.testing.assert_allclose(R.T @ R, np.eye(3), atol=1e-15)
 
 

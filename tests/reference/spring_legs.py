@@ -37,8 +37,21 @@ class SpringLegs:
     The rest lengths make the reference pose an equilibrium (:meth:`rest_from_equilibrium`).
     """
 
-    def __init__(self, legs, b, p, t0, R0, k, *, axes=None, rods=None, kb=None, kp=None,
-                 weight=(0.0, 0.0, 0.0)):
+    def __init__(
+        self,
+        legs,
+        b,
+        p,
+        t0,
+        R0,
+        k,
+        *,
+        axes=None,
+        rods=None,
+        kb=None,
+        kp=None,
+        weight=(0.0, 0.0, 0.0),
+    ):
         self.legs, self.b, self.p = legs, np.asarray(b, float), np.asarray(p, float)
         self.t0, self.R0 = np.asarray(t0, float), np.asarray(R0, float)
         self.k = np.asarray(k, float)

@@ -18,8 +18,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from hexadyn.design.kernels import hadamard_batch
 from hexadyn.design.workspace import _check_resolution, default_bounds, evaluate_poses, platform_arg
-from hexadyn.errors import GeometryError, ParameterError
 from hexadyn.dynamics.model_kernels import SINGULAR_HADAMARD
+from hexadyn.errors import GeometryError, ParameterError
 from hexadyn.rotations import matrix_from_angles
 
 _PLANES = {"xy": (0, 1, 2), "xz": (0, 2, 1), "yz": (1, 2, 0)}
@@ -91,7 +91,9 @@ class DexterityMap:
         fig.colorbar(im1, ax=axs[0], label="cond K^L")
         im2 = axs[1].imshow(had.T, origin="lower", extent=ext, cmap="viridis")
         fig.colorbar(im2, ax=axs[1], label="|det K^L| / Π|K^L_i|")
-        for ax, title in zip(axs, ("dexterity: condition number", "singularity distance"), strict=True):
+        for ax, title in zip(
+            axs, ("dexterity: condition number", "singularity distance"), strict=True
+        ):
             ax.set_xlabel(f"{'xyz'[a]} (mm)")
             ax.set_ylabel(f"{'xyz'[b]} (mm)")
             ax.set_title(f"{title} at {'xyz'[c]} = {1e3 * self.offset:.4g} mm", fontsize=10)
@@ -136,7 +138,9 @@ def dexterity_map(
         bounds = (box[a], box[b])
     bd = np.asarray(bounds, dtype=float)
     if bd.shape != (2, 2) or not np.all(np.isfinite(bd)) or np.any(bd[:, 1] <= bd[:, 0]):
-        raise ParameterError(f"bounds must be ((u_min, u_max), (v_min, v_max)) m, got {bd.tolist()}")
+        raise ParameterError(
+            f"bounds must be ((u_min, u_max), (v_min, v_max)) m, got {bd.tolist()}"
+        )
     grid = _grid(plat, R, bd, n, a, b, c, offset)
     if bounds_given is None and grid[2].any():  # crop to the workspace, one point wider
         box = []

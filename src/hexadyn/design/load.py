@@ -143,8 +143,10 @@ class LoadCapacityResult:
         ].min()
         for ax, (col, lab) in zip(
             axs,
-            (("payload_capacity_kg", "payload capacity (kg)"),
-             ("force_capacity_N", "force capacity, worst direction (N)")),
+            (
+                ("payload_capacity_kg", "payload capacity (kg)"),
+                ("force_capacity_N", "force capacity, worst direction (N)"),
+            ),
             strict=True,
         ):
             sc = ax.scatter(low["x_mm"], low["y_mm"], c=low[col], s=40, cmap="viridis")
@@ -159,9 +161,7 @@ class LoadCapacityResult:
 def _trajectory_forces(model, trajectory: Trajectory, times: NDArray) -> NDArray:
     poses = trajectory.pose(times)
     V, A = trajectory.twist(times), trajectory.accel(times)
-    return np.stack(
-        [mech.inverse_dynamics(model, poses[k], V[k], A[k]) for k in range(times.size)]
-    )
+    return np.stack([mech.inverse_dynamics(model, poses[k], V[k], A[k]) for k in range(times.size)])
 
 
 def sample_times(trajectory: Trajectory, times: ArrayLike | None, dt: float = 0.01) -> NDArray:
@@ -264,6 +264,8 @@ def load_capacity(
         s, leg = _headroom(T0, T1, Fmax)
         k = int(np.argmin(s))
         res.update(
-            trajectory_payload=float(s[k]), trajectory_time=float(t[k]), trajectory_leg=int(leg[k]) + 1
+            trajectory_payload=float(s[k]),
+            trajectory_time=float(t[k]),
+            trajectory_leg=int(leg[k]) + 1,
         )
     return LoadCapacityResult(**res)

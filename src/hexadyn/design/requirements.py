@@ -110,7 +110,9 @@ class RequirementsResult:
                 lim = self.limits.get(n)
                 txt = f"{self.peak(n)[i]:.4g}" + ("" if lim is None else f" / {lim[i]:.4g}")
                 cells.append(f"{txt:>22}")
-            lines.append(f"{i + 1:>3} " + "".join(cells) + ("  pass" if self.passed[i] else "  FAIL"))
+            lines.append(
+                f"{i + 1:>3} " + "".join(cells) + ("  pass" if self.passed[i] else "  FAIL")
+            )
         lines.append("(peak |value| / limit; no limit given where only the peak is shown)")
         return "\n".join(lines)
 

@@ -31,8 +31,10 @@ TWIST_UNITS = ("rad", "rad", "rad", "m", "m", "m")
 
 
 def _per_leg(name: str, value: ArrayLike, unit: str, *, positive: bool) -> NDArray[np.float64]:
-    a = np.broadcast_to(np.asarray(value, dtype=float), (6,)).copy() if np.ndim(value) == 0 else (
-        np.asarray(value, dtype=float)
+    a = (
+        np.broadcast_to(np.asarray(value, dtype=float), (6,)).copy()
+        if np.ndim(value) == 0
+        else (np.asarray(value, dtype=float))
     )
     if a.shape != (6,):
         raise ParameterError(f"{name} must be a number or six numbers ({unit}), got {a.shape}")

@@ -117,7 +117,9 @@ def default_bounds(plat: Platform, rotation: NDArray[np.float64]) -> NDArray[np.
 def _check_bounds(bounds: ArrayLike) -> NDArray[np.float64]:
     b = np.asarray(bounds, dtype=float)
     if b.shape != (3, 2) or not np.all(np.isfinite(b)):
-        raise ParameterError(f"bounds must be [[xmin, xmax], [ymin, ymax], [zmin, zmax]] m, got {b.shape}")
+        raise ParameterError(
+            f"bounds must be [[xmin, xmax], [ymin, ymax], [zmin, zmax]] m, got {b.shape}"
+        )
     for k, (lo, hi) in enumerate(b):
         if not hi > lo:
             raise ParameterError(f"bounds of {'xyz'[k]}: max {hi} m <= min {lo} m")
@@ -156,7 +158,9 @@ class WorkspaceResult:
     @property
     def bounds(self) -> NDArray[np.float64]:
         """The box (3, 2) the fine grid covers, m."""
-        return np.array([[a[0] - 0.5 * (a[1] - a[0]), a[-1] + 0.5 * (a[1] - a[0])] for a in self.axes])
+        return np.array(
+            [[a[0] - 0.5 * (a[1] - a[0]), a[-1] + 0.5 * (a[1] - a[0])] for a in self.axes]
+        )
 
     def to_pandas(self):
         """One row per cell: ``x_m``, ``y_m``, ``z_m``, ``inside``, ``condition``."""
@@ -188,15 +192,18 @@ class WorkspaceResult:
             frac = self.inside.mean(axis=other)
             frac = np.where(frac > 0, frac, np.nan)
             ext = [mm[i][0], mm[i][-1], mm[j][0], mm[j][-1]]
-            im = ax.imshow(frac.T, origin="lower", extent=ext, vmin=0, vmax=1, aspect="equal",
-                           cmap="viridis")
+            im = ax.imshow(
+                frac.T, origin="lower", extent=ext, vmin=0, vmax=1, aspect="equal", cmap="viridis"
+            )
             ax.set_xlabel(f"{names[i]} (mm)")
             ax.set_ylabel(f"{names[j]} (mm)")
             ax.set_title(f"{names[i]}–{names[j]} projection")
-        fig.colorbar(im, ax=axs, label="fraction of the cells inside along the projected axis",
-                     shrink=0.8)
+        fig.colorbar(
+            im, ax=axs, label="fraction of the cells inside along the projected axis", shrink=0.8
+        )
         fig.suptitle(
-            f"translational workspace: {self.volume * 1e6:.4g} cm³ (cond K^L ≤ {self.max_condition:g})"
+            f"translational workspace: {self.volume * 1e6:.4g} cm³ "
+            f"(cond K^L ≤ {self.max_condition:g})"
         )
         return fig
 
@@ -270,9 +277,7 @@ def workspace(
         box = np.stack([lo, hi], axis=1)
         axes, inside, cond = _grid_volume(plat, R, box, n, cmax)
     cell = float(np.prod((box[:, 1] - box[:, 0]) / n))
-    return WorkspaceResult(
-        float(inside.sum()) * cell, R, axes, inside, cond, cell, cmax
-    )
+    return WorkspaceResult(float(inside.sum()) * cell, R, axes, inside, cond, cell, cmax)
 
 
 def tilt_torsion_matrix(azimuth: ArrayLike, tilt: ArrayLike, torsion: float = 0.0) -> NDArray:
@@ -350,9 +355,14 @@ class OrientationWorkspaceResult:
         az_edges = np.concatenate([self.azimuth - 0.5 * h, [self.azimuth[-1] + 0.5 * h]])
         c = np.where(self.inside, self.condition, np.nan)
         finite = c[np.isfinite(c)]
-        norm = LogNorm(vmin=max(1.0, finite.min()), vmax=max(finite.max(), 1.01)) if finite.size else None
-        m = ax.pcolormesh(az_edges, np.rad2deg(self.tilt_edges), c, cmap="viridis", norm=norm,
-                          shading="flat")
+        norm = (
+            LogNorm(vmin=max(1.0, finite.min()), vmax=max(finite.max(), 1.01))
+            if finite.size
+            else None
+        )
+        m = ax.pcolormesh(
+            az_edges, np.rad2deg(self.tilt_edges), c, cmap="viridis", norm=norm, shading="flat"
+        )
         top = np.rad2deg(max(self.max_tilt * 1.15, self.tilt_edges[1]))
         ax.set_ylim(0, top)
         ax.set_title(
@@ -411,7 +421,9 @@ def orientation_workspace(
         raise ParameterError(f"position must be three finite numbers (m), got {t.tolist()}")
     if not np.isfinite(torsion):
         raise ParameterError(f"torsion = {torsion} rad is not finite")
-    n_tilt, n_az = (_check_resolution(nm, v) for nm, v in zip(("n_tilt", "n_azimuth"), resolution, strict=True))
+    n_tilt, n_az = (
+        _check_resolution(nm, v) for nm, v in zip(("n_tilt", "n_azimuth"), resolution, strict=True)
+    )
     cmax = _check_condition(max_condition)
     coarse = _tilt_grid(plat, t, torsion, 0.0, np.pi, 90, 36, cmax)
     rows = np.flatnonzero(coarse[3].any(axis=1))
