@@ -1,0 +1,242 @@
+"""``hexadyn design``: the design analyses of a rig (docs/design.md).
+
+::
+
+    hexadyn design stiffness    PRESET|FILE --leg-stiffness N_PER_M [--pose ...] [--payload KG]
+                                [--no-preload]
+    hexadyn design workspace    PRESET|FILE [--orientation A,B,C] [--resolution N]
+                                [--max-condition C] [--orientation-at X,Y,Z]
+    hexadyn design load         PRESET|FILE --force-limit N [--resolution N] [--circle R,F]
+    hexadyn design requirements PRESET|FILE [--circle R,F] [--duration S] [--force-limit N]
+                                [--current-limit A] [--voltage-limit V] [--speed-limit M_PER_S]
+    hexadyn design dexterity    PRESET|FILE [--plane xy|xz|yz] [--resolution N]
+
+Every sub-command prints its result and takes ``--csv FILE`` (the result's table) and
+``--plot FILE`` (its figure, PNG). Angles are typed in degrees; positions in metres. A
+Stewart platform (UPS legs) uses the bond-graph model, a 3-2-1 platform (PSS legs) the
+orthogonal model.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from hexadyn.cli.common import add_force_argument, check_outputs, load_platform_arg
+from hexadyn.control.trajectories import circle
+from hexadyn.design.dexterity import dexterity_map
+from hexadyn.design.load import load_capacity
+from hexadyn.design.requirements import actuator_requirements
+from hexadyn.design.stiffness import stiffness
+from hexadyn.design.workspace import orientation_workspace, workspace
+from hexadyn.dynamics.model import BondGraphModel
+from hexadyn.dynamics.orthogonal.model import OrthogonalModel
+from hexadyn.errors import ConfigError
+from hexadyn.legs import UPSLegs
+from hexadyn.output_files import atomic_path
+from hexadyn.pose import Pose
+
+
+def _numbers(text: str, name: str, counts: tuple[int, ...]) -> np.ndarray:
+    try:
+        v = np.array([float(s) for s in text.split(",")])
+    except ValueError as exc:
+        raise ConfigError(f"{name} {text!r}: expected comma-separated numbers") from exc
+    if v.size not in counts or not np.all(np.isfinite(v)):
+        raise ConfigError(
+            f"{name} {text!r}: expected {' or '.join(map(str, counts))} finite numbers"
+        )
+    return v
+
+
+def _common(p: argparse.ArgumentParser) -> None:
+    p.add_argument("platform", metavar="PRESET|FILE", help="preset name or TOML file")
+    p.add_argument("--csv", metavar="FILE", help="write the result's table as CSV")
+    p.add_argument("--plot", metavar="FILE", help="write the result's figure (PNG)")
+    add_force_argument(p)
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "design",
+        help="design analyses: stiffness, workspace, load, actuator requirements, dexterity",
+        description=__doc__.split("::")[0].strip(),
+    )
+    dsub = p.add_subparsers(dest="analysis", metavar="ANALYSIS", required=True)
+    s = dsub.add_parser("stiffness", help="Cartesian stiffness and natural frequencies")
+    _common(s)
+    s.add_argument(
+        "--leg-stiffness",
+        type=float,
+        required=True,
+        metavar="N_PER_M",
+        help="axial stiffness of each leg, N/m",
+    )
+    s.add_argument("--pose", metavar="X,Y,Z[,A,B,C]", help="m and degrees (xyz); default home")
+    s.add_argument(
+        "--payload",
+        type=float,
+        default=0.0,
+        metavar="KG",
+        help="payload mass at the platform origin, kg",
+    )
+    s.add_argument("--no-preload", action="store_true", help="leave out the load-dependent term")
+    s.set_defaults(func=_stiffness)
+    w = dsub.add_parser("workspace", help="translational (m³) and orientation (sr) workspace")
+    _common(w)
+    w.add_argument(
+        "--orientation", metavar="A,B,C", default="0,0,0", help="fixed orientation, degrees (xyz)"
+    )
+    w.add_argument("--resolution", type=int, default=41, help="cells per axis")
+    w.add_argument("--max-condition", type=float, default=1e3, help="bound on cond K^L")
+    w.add_argument(
+        "--orientation-at",
+        metavar="X,Y,Z",
+        help="the orientation workspace (sr) at this position (m) instead",
+    )
+    w.set_defaults(func=_workspace)
+    ld = dsub.add_parser("load", help="payload and force capacity within the force limits")
+    _common(ld)
+    ld.add_argument("--force-limit", type=float, required=True, metavar="N", help="|F_i| limit")
+    ld.add_argument("--resolution", type=int, default=9, help="workspace cells per axis")
+    ld.add_argument("--circle", metavar="R,F", help="also along a circle: radius m, frequency Hz")
+    ld.set_defaults(func=_load)
+    r = dsub.add_parser("requirements", help="actuator peaks and RMS along a circle")
+    _common(r)
+    r.add_argument(
+        "--circle",
+        metavar="R,F",
+        default="0.02,0.5",
+        help="x-y circle about home: radius m, frequency Hz (default 0.02,0.5)",
+    )
+    r.add_argument("--duration", type=float, help="s, default one period")
+    for name, unit in (
+        ("force", "N"),
+        ("speed", "m/s"),
+        ("current", "A"),
+        ("voltage", "V"),
+        ("power", "W"),
+    ):
+        r.add_argument(f"--{name}-limit", type=float, metavar=unit, help=f"{name} limit, {unit}")
+    r.set_defaults(func=_requirements)
+    d = dsub.add_parser("dexterity", help="cond K^L and singularity-distance maps on a plane")
+    _common(d)
+    d.add_argument("--plane", choices=["xy", "xz", "yz"], default="xy")
+    d.add_argument("--resolution", type=int, default=61, help="points per axis")
+    d.set_defaults(func=_dexterity)
+
+
+def _model(plat):
+    return BondGraphModel(plat) if isinstance(plat.legs, UPSLegs) else OrthogonalModel(plat)
+
+
+def _start(args):
+    check_outputs([f for f in (args.csv, args.plot) if f], force=args.force, inputs=[args.platform])
+    return load_platform_arg(args.platform)
+
+
+def _finish(args, result, text: str) -> int:
+    print(text)
+    if args.csv:
+        with atomic_path(args.csv) as tmp:
+            result.to_pandas().to_csv(tmp, index=False)
+        print(f"wrote {args.csv}")
+    if args.plot:
+        import matplotlib.pyplot as plt
+
+        fig = result.plot()
+        with atomic_path(args.plot) as tmp:
+            fig.savefig(tmp, dpi=120, format="png")
+        plt.close(fig)
+        print(f"wrote {args.plot}")
+    return 0
+
+
+def _circle(model, text: str):
+    r, f = _numbers(text, "--circle", (2,))
+    home = model.platform.home
+    centre = np.r_[home.position, home.angles()]
+    return circle(centre, r, f)
+
+
+def _stiffness(args) -> int:
+    plat = _start(args)
+    pose = None
+    if args.pose:
+        v = _numbers(args.pose, "--pose", (3, 6))
+        pose = Pose.from_angles(v[:3], v[3:] if v.size == 6 else np.zeros(3), degrees=True)
+    res = stiffness(
+        _model(plat), pose, args.leg_stiffness, not args.no_preload, payload=args.payload
+    )
+    lines = [
+        f"stiffness of {plat.name} (leg stiffness {args.leg_stiffness:g} N/m, "
+        f"payload {args.payload:g} kg, {'with' if res.preload else 'without'} preload)",
+        "K on [ω (rad); t (m)]: N·m/rad | N/rad | N/m",
+        np.array2string(res.matrix, precision=5, max_line_width=120),
+        "natural frequencies (Hz): " + ", ".join(f"{f:.5g}" for f in res.natural_frequencies),
+    ]
+    return _finish(args, res, "\n".join(lines))
+
+
+def _workspace(args) -> int:
+    plat = _start(args)
+    if args.orientation_at:
+        t = _numbers(args.orientation_at, "--orientation-at", (3,))
+        res = orientation_workspace(plat, t, max_condition=args.max_condition)
+        text = (
+            f"orientation workspace of {plat.name} at {t.tolist()} m: {res.solid_angle:.6g} sr "
+            f"of platform-normal directions (tilt-and-torsion, torsion 0), largest tilt "
+            f"{np.rad2deg(res.max_tilt):.4g} deg"
+        )
+        return _finish(args, res, text)
+    ang = np.deg2rad(_numbers(args.orientation, "--orientation", (3,)))
+    res = workspace(plat, ang, resolution=args.resolution, max_condition=args.max_condition)
+    text = (
+        f"translational workspace of {plat.name} at orientation {args.orientation} deg: "
+        f"{res.volume:.6g} m³ ({res.inside.sum()} cells of {res.cell_volume:.3g} m³, "
+        f"cond K^L <= {args.max_condition:g})"
+    )
+    return _finish(args, res, text)
+
+
+def _load(args) -> int:
+    plat = _start(args)
+    model = _model(plat)
+    tr = _circle(model, args.circle) if args.circle else None
+    res = load_capacity(
+        model, force_limit=args.force_limit, resolution=args.resolution, trajectory=tr
+    )
+    return _finish(args, res, res.summary())
+
+
+def _requirements(args) -> int:
+    plat = _start(args)
+    model = _model(plat)
+    tr = _circle(model, args.circle)
+    if args.duration is not None:
+        if not (np.isfinite(args.duration) and args.duration > 0):
+            raise ConfigError(f"--duration {args.duration} s must be > 0")
+        tr.duration = args.duration
+    res = actuator_requirements(
+        model,
+        tr,
+        force_limit=args.force_limit,
+        speed_limit=args.speed_limit,
+        current_limit=args.current_limit,
+        voltage_limit=args.voltage_limit,
+        power_limit=args.power_limit,
+    )
+    return _finish(args, res, res.summary())
+
+
+def _dexterity(args) -> int:
+    plat = _start(args)
+    res = dexterity_map(plat, plane=args.plane, resolution=args.resolution)
+    c = res.condition[res.inside]
+    text = (
+        f"dexterity of {plat.name} on the {args.plane} plane at {res.offset:.4g} m: "
+        f"cond K^L {c.min():.4g} .. {c.max():.4g}; Hadamard ratio "
+        f"{res.hadamard[res.inside].min():.3g} .. {res.hadamard[res.inside].max():.3g}"
+    )
+    return _finish(args, res, text)

@@ -1,0 +1,73 @@
+"""``hexadyn design``: each analysis runs, prints the API's numbers, writes CSV and PNG,
+refuses bad input in one line (hexadyn.cli.design_cmd)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import hexadyn as hd
+from hexadyn.cli import main
+
+
+def test_stiffness_prints_the_api_frequencies(tmp_path, capsys):
+    csv, png = tmp_path / "k.csv", tmp_path / "k.png"
+    assert (
+        main(
+            [
+                "design",
+                "stiffness",
+                "yildiz2012",
+                "--leg-stiffness",
+                "1e6",
+                "--payload",
+                "5",
+                "--csv",
+                str(csv),
+                "--plot",
+                str(png),
+            ]
+        )
+        == 0
+    )
+    out = capsys.readouterr().out
+    f = hd.stiffness(hd.BondGraphModel(hd.preset("yildiz2012")), None, 1e6, payload=5.0)
+    assert ", ".join(f"{v:.5g}" for v in f.natural_frequencies) in out
+    np.testing.assert_allclose(pd.read_csv(csv)["frequency_Hz"], f.natural_frequencies)
+    assert png.stat().st_size > 0
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["workspace", "yildiz2012", "--resolution", "11"],
+        ["workspace", "yildiz2012", "--orientation-at", "0,0,0.4"],
+        ["load", "yildiz2012", "--force-limit", "200", "--resolution", "5"],
+        ["requirements", "yildiz2012", "--voltage-limit", "10", "--duration", "0.5"],
+        ["requirements", "liu2012", "--circle", "0.01,1", "--force-limit", "50"],
+        ["dexterity", "liu2012", "--resolution", "9"],
+    ],
+)
+def test_analyses_run(args, tmp_path, capsys):
+    if args[:2] == ["dexterity", "liu2012"]:  # no strokes: refused in one line
+        assert main(["design", *args]) == 2
+        assert "no stroke limits" in capsys.readouterr().err
+        return
+    csv = tmp_path / "out.csv"
+    assert main(["design", *args, "--csv", str(csv)]) == 0
+    assert len(pd.read_csv(csv)) > 0
+
+
+def test_bad_input_one_line(tmp_path, capsys):
+    assert main(["design", "stiffness", "yildiz2012", "--leg-stiffness", "0"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "must be finite and > 0" in err
+    assert (
+        main(["design", "stiffness", "yildiz2012", "--leg-stiffness", "1e6", "--pose", "1,2"]) == 2
+    )
+    assert "expected 3 or 6" in capsys.readouterr().err
+    out = tmp_path / "x.csv"
+    out.write_text("keep")
+    assert main(["design", "workspace", "yildiz2012", "--csv", str(out)]) == 2
+    assert "--force" in capsys.readouterr().err and out.read_text() == "keep"
