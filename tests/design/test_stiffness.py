@@ -142,3 +142,56 @@ def test_bad_inputs(stewart, orthogonal):
     res = stiffness(stewart, None, 1.0, payload=500.0)
     with pytest.raises(SingularityError, match="unstable"):
         _ = res.natural_frequencies
+
+
+@pytest.mark.parametrize("legs", ["ups", "pss"])
+def test_kernel_weight_at_an_offset_com(stewart, orthogonal, legs):
+    """The kernel's weight term with the COM off the frame origin and a tilted gravity vector
+    (what a rig with a COM offset gives it), against the reference potential."""
+    from hexadyn.design.kernels import stiffness_kernel
+    from hexadyn.kinematics.ik import leg_arrays
+
+    model = stewart if legs == "ups" else orthogonal
+    plat = model.platform
+    pose = TILTED if legs == "ups" else plat.home
+    weight = 30.0 * np.array([0.8, -1.1, -9.7])  # N
+    com = np.array([0.03, -0.02, 0.05])  # m, platform frame
+    ref, F = _reference(plat, pose, K_LEGS, weight, com=com)
+    kind, e, c = leg_arrays(plat.legs)
+    K = np.empty((6, 6))
+    z6 = np.zeros(6)
+    st = stiffness_kernel(
+        kind,
+        np.array(plat.base_points),
+        np.array(plat.platform_points),
+        e,
+        c,
+        np.array(pose.position),
+        np.array(pose.rotation),
+        K_LEGS,
+        z6,
+        z6,
+        F,
+        weight,
+        com,
+        K,
+    )
+    assert st == 0
+    assert _eig_rel_error(K, ref.hessian()) <= 1e-6
+    st = stiffness_kernel(
+        kind,
+        np.array(plat.base_points),
+        np.array(plat.platform_points),
+        e,
+        c,
+        np.array(pose.position),
+        np.array(pose.rotation),
+        K_LEGS,
+        z6,
+        z6,
+        F,
+        np.zeros(3),
+        com,
+        K,
+    )
+    assert _eig_rel_error(K, ref.hessian()) > 1e-6  # the weight term is seen

@@ -33,7 +33,8 @@ class SpringLegs:
 
     legs: "ups" (coordinate |P − b|) or "pss" (slider Δl with |P − C⁰ − Δl e| = c, the
     branch with e·(P − C) > 0); k (6,) N/m; kb, kp (6,) N·m/rad joint bending springs (UPS,
-    at rest at the reference pose); weight (3,) = m g, N, acting at the platform origin.
+    at rest at the reference pose); weight (3,) = m g, N, acting at the point ``com`` (3,),
+    m, of the platform frame (default its origin).
     The rest lengths make the reference pose an equilibrium (:meth:`rest_from_equilibrium`).
     """
 
@@ -51,6 +52,7 @@ class SpringLegs:
         kb=None,
         kp=None,
         weight=(0.0, 0.0, 0.0),
+        com=(0.0, 0.0, 0.0),
     ):
         self.legs, self.b, self.p = legs, np.asarray(b, float), np.asarray(p, float)
         self.t0, self.R0 = np.asarray(t0, float), np.asarray(R0, float)
@@ -60,6 +62,7 @@ class SpringLegs:
         self.kb = np.zeros(6) if kb is None else np.asarray(kb, float)
         self.kp = np.zeros(6) if kp is None else np.asarray(kp, float)
         self.weight = np.asarray(weight, float)
+        self.com = np.asarray(com, float)
         self.rest = self.coordinates(np.zeros(6))
         self.s0 = self.unit(np.zeros(6))
 
@@ -87,8 +90,8 @@ class SpringLegs:
     def potential(self, x):
         rho = self.coordinates(x)
         U = 0.5 * np.sum(self.k * (rho - self.rest) ** 2)
-        t, _ = self.pose(x)
-        U = U - self.weight @ t
+        t, R = self.pose(x)
+        U = U - self.weight @ (t + R @ self.com)
         if self.legs == "ups" and (np.any(self.kb) or np.any(self.kp)):
             s = self.unit(x)
             Rrel = expm_so3(x[:3])
@@ -111,11 +114,12 @@ class SpringLegs:
         )
 
     def rest_from_equilibrium(self):
-        """Rest lengths ρ⁰ = ρ(x⁰) + F/k with Jᵀ F = −(weight on x), so ∇U(0) = 0; returns
+        """Rest lengths ρ⁰ = ρ(x⁰) + F/k with Jᵀ F = −(the weight's wrench), so ∇U(0) = 0; returns
         the static leg forces F (6,), N (positive extends the leg)."""
         J = self.coordinate_jacobian()
-        rhs = np.concatenate([np.zeros(3), self.weight])  # ∇U(0) = −Jᵀ F − [0; weight] = 0
-        F = np.linalg.solve(J.T, -rhs)
+        arm = self.R0 @ self.com  # the weight's moment about the origin, base frame
+        rhs = np.concatenate([np.cross(arm, self.weight), self.weight])
+        F = np.linalg.solve(J.T, -rhs)  # ∇U(0) = −Jᵀ F − [c′ × w; w] = 0
         self.rest = self.coordinates(np.zeros(6)) + F / self.k
         return F
 
