@@ -47,10 +47,12 @@ def test_stiffness_prints_the_api_frequencies(tmp_path, capsys):
         ["requirements", "yildiz2012", "--voltage-limit", "10", "--duration", "0.5"],
         ["requirements", "liu2012", "--circle", "0.01,1", "--force-limit", "50"],
         ["dexterity", "liu2012", "--resolution", "9"],
+        ["dexterity", "liu2012", "--resolution", "9", "--bounds=-0.02,0.02,-0.02,0.02"],
+        ["workspace", "liu2012", "--resolution", "9", "--bounds=-.02,.02,-.02,.02,-.02,.02"],
     ],
 )
 def test_analyses_run(args, tmp_path, capsys):
-    if args[:2] == ["dexterity", "liu2012"]:  # no strokes: refused in one line
+    if args == ["dexterity", "liu2012", "--resolution", "9"]:  # no strokes, no bounds
         assert main(["design", *args]) == 2
         assert "no stroke limits" in capsys.readouterr().err
         return

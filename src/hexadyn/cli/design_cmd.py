@@ -91,6 +91,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     w.add_argument("--resolution", type=int, default=41, help="cells per axis")
     w.add_argument("--max-condition", type=float, default=1e3, help="bound on cond K^L")
     w.add_argument(
+        "--bounds",
+        metavar="XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX",
+        help="box to search, m (needed without strokes)",
+    )
+    w.add_argument(
         "--orientation-at",
         metavar="X,Y,Z",
         help="the orientation workspace (sr) at this position (m) instead",
@@ -124,6 +129,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     _common(d)
     d.add_argument("--plane", choices=["xy", "xz", "yz"], default="xy")
     d.add_argument("--resolution", type=int, default=61, help="points per axis")
+    d.add_argument(
+        "--bounds",
+        metavar="UMIN,UMAX,VMIN,VMAX",
+        help="the plane's two axes, m (needed without strokes)",
+    )
     d.set_defaults(func=_dexterity)
 
 
@@ -191,7 +201,12 @@ def _workspace(args) -> int:
         )
         return _finish(args, res, text)
     ang = np.deg2rad(_numbers(args.orientation, "--orientation", (3,)))
-    res = workspace(plat, ang, resolution=args.resolution, max_condition=args.max_condition)
+    bounds = None
+    if args.bounds:
+        bounds = _numbers(args.bounds, "--bounds", (6,)).reshape(3, 2)
+    res = workspace(
+        plat, ang, bounds=bounds, resolution=args.resolution, max_condition=args.max_condition
+    )
     text = (
         f"translational workspace of {plat.name} at orientation {args.orientation} deg: "
         f"{res.volume:.6g} m³ ({res.inside.sum()} cells of {res.cell_volume:.3g} m³, "
@@ -232,7 +247,10 @@ def _requirements(args) -> int:
 
 def _dexterity(args) -> int:
     plat = _start(args)
-    res = dexterity_map(plat, plane=args.plane, resolution=args.resolution)
+    bounds = None
+    if args.bounds:
+        bounds = _numbers(args.bounds, "--bounds", (4,)).reshape(2, 2)
+    res = dexterity_map(plat, plane=args.plane, resolution=args.resolution, bounds=bounds)
     c = res.condition[res.inside]
     text = (
         f"dexterity of {plat.name} on the {args.plane} plane at {res.offset:.4g} m: "

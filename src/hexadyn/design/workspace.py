@@ -96,8 +96,8 @@ def default_bounds(plat: Platform, rotation: NDArray[np.float64]) -> NDArray[np.
     intersection. GeometryError if the platform has no strokes."""
     if plat.stroke is None:
         raise GeometryError(
-            f"platform {plat.name!r} has no stroke limits: give bounds=[[xmin, xmax], [ymin, "
-            "ymax], [zmin, zmax]] (m)"
+            f"platform {plat.name!r} has no stroke limits: give the box to search, "
+            "bounds=[[xmin, xmax], [ymin, ymax], [zmin, zmax]] m (--bounds on the command line)"
         )
     q = plat.platform_points @ rotation.T
     if isinstance(plat.legs, UPSLegs):
