@@ -102,7 +102,7 @@ def test_joint_limits_and_condition_bound_shrink_the_workspace():
 
 def test_orthogonal_platform_with_bounds():
     plat = hd.preset("liu2012")
-    with pytest.raises(GeometryError, match="no stroke limits: give bounds"):
+    with pytest.raises(GeometryError, match="no stroke limits: give the box to search"):
         workspace(plat)
     plat = plat.replace(stroke=[-0.05, 0.05])
     res = workspace(plat, resolution=21, max_condition=50.0)
