@@ -186,6 +186,7 @@ def load_capacity(
     trajectory: Trajectory | None = None,
     times: ArrayLike | None = None,
     resolution: int = 9,
+    payload: Any = None,
 ) -> LoadCapacityResult:
     """The largest payload and external force within the actuator force limits.
 
@@ -200,6 +201,12 @@ def load_capacity(
     trajectory : Trajectory, optional
         Also the largest payload along it (inverse dynamics at ``times``, default every
         0.01 s over its duration).
+    resolution : int
+        Workspace cells per axis of the default poses.
+    payload : hexadyn.Payload, optional
+        The shape of the payload (COM, inertia per kg), scaled in mass with its inertia, in
+        place of any payload the model has; default a point mass added at the platform COM.
+        The capacities are in kg of this payload.
 
     Raises
     ------
@@ -221,7 +228,16 @@ def load_capacity(
         raise ParameterError(f"poses must be a hexadyn.Pose, got {type(poses).__name__}")
     if not poses.is_batch:
         poses = Pose(poses.position[None], poses.rotation[None])
-    unit = mech.with_payload(model, 1.0)
+    if mech.is_rigid_payload(payload):
+        per_unit = mech.payload_mass(payload)
+        if not per_unit > 0:
+            raise ParameterError(f"payload mass {per_unit} kg must be > 0 (a payload shape)")
+        unit = mech.with_payload(model, payload)  # ParameterError where the model takes none
+        model = model.with_payload(None)
+    else:
+        if payload is not None:
+            raise ParameterError(f"payload must be a hexadyn.Payload (a shape), got {payload!r}")
+        per_unit, unit = 1.0, mech.with_payload(model, 1.0)
     F0 = np.stack([mech.holding_forces(model, p) for p in poses])
     F1 = np.stack([mech.holding_forces(unit, p) for p in poses]) - F0
     over = np.abs(F0) > Fmax
@@ -232,6 +248,7 @@ def load_capacity(
             f"{Fmax[i]:.6g} N force limit without payload"
         )
     m_cap, m_leg = _headroom(F0, F1, Fmax)
+    m_cap = m_cap * per_unit
     K = mech.actuator_jacobian(model, poses)  # (N, 6, 6)
     unit_forces = np.broadcast_to(np.vstack([np.zeros((3, 3)), np.eye(3)]), (K.shape[0], 6, 3))
     G = np.linalg.solve(np.swapaxes(K, -1, -2), unit_forces)  # leg forces (N) per N of force
@@ -264,7 +281,7 @@ def load_capacity(
         s, leg = _headroom(T0, T1, Fmax)
         k = int(np.argmin(s))
         res.update(
-            trajectory_payload=float(s[k]),
+            trajectory_payload=float(s[k]) * per_unit,
             trajectory_time=float(t[k]),
             trajectory_leg=int(leg[k]) + 1,
         )

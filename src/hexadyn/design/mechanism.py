@@ -3,8 +3,9 @@ models: the Stewart platform's :class:`~hexadyn.BondGraphModel` (UPS legs) and t
 platform's :class:`~hexadyn.OrthogonalModel` (PSS legs, massless rods and drives).
 
 Every number comes from the models' own methods (inverse dynamics, holding forces, the
-actuator Jacobian); this module only picks the method of the mechanism at hand and adds a
-payload (:func:`with_payload`, the one place where a payload enters a model).
+actuator Jacobian); this module only picks the method of the mechanism at hand, adds a
+payload (:func:`with_payload`, the one place where a payload enters a model) and reads the
+actuator limits (:func:`actuator_limits`).
 """
 
 from __future__ import annotations
@@ -39,16 +40,24 @@ def platform_of(model: Model) -> Platform:
     return model.platform
 
 
+def is_rigid_payload(payload: Any) -> bool:
+    """True for a rigid payload object (mass, COM and inertia: ``hexadyn.Payload``)."""
+    return all(hasattr(payload, a) for a in ("mass", "com", "inertia"))
+
+
 def payload_mass(payload: Any) -> float:
-    """The mass (kg) of a payload: None → 0, a number (a point mass at the platform frame
-    origin) → itself; ParameterError for a negative or non-finite mass."""
+    """The mass (kg) of a payload: None → 0, a rigid payload → its mass, a number (a point
+    mass added to the platform body) → itself; ParameterError for a negative or non-finite
+    mass."""
     if payload is None:
         return 0.0
+    if is_rigid_payload(payload):
+        return float(payload.mass)
     try:
         m = float(payload)
     except (TypeError, ValueError) as exc:
         raise ParameterError(
-            f"payload must be a mass in kg (a point mass at the platform origin), got {payload!r}"
+            f"payload must be a mass in kg or a hexadyn.Payload, got {payload!r}"
         ) from exc
     if not (np.isfinite(m) and m >= 0):
         raise ParameterError(f"payload mass {m} kg must be finite and >= 0")
@@ -56,8 +65,21 @@ def payload_mass(payload: Any) -> float:
 
 
 def with_payload(model: Model, payload: Any) -> Model:
-    """The model carrying ``payload``: a mass (kg) at the platform frame origin, added to the
-    platform mass (its own inertia about the origin is zero, so I_P is unchanged)."""
+    """The model carrying ``payload`` — the one place where a payload enters a model.
+
+    * a number m (kg): a point mass added to the platform body (m_p + m, BondGraphModel;
+      M + m, OrthogonalModel), at the platform's COM, so the inertia about it is unchanged;
+    * a rigid payload (``hexadyn.Payload``: mass, COM, inertia) on a model that takes one
+      (``model.with_payload``): that payload, in place of any the model had.
+    """
+    if payload is None:
+        return model
+    if is_rigid_payload(payload):
+        if not hasattr(model, "with_payload"):
+            raise ParameterError(
+                f"{type(model).__name__} takes a payload as a mass (kg) at the platform COM only"
+            )
+        return model.with_payload(payload)
     m = payload_mass(payload)
     if m == 0.0:
         return model
@@ -101,22 +123,23 @@ LIMIT_UNITS = {"force": "N", "speed": "m/s", "current": "A", "voltage": "V", "po
 
 def actuator_limits(model: Model, **given: Any) -> dict[str, NDArray[np.float64] | None]:
     """The symmetric actuator limits (6,) per quantity of :data:`LIMIT_UNITS` (None where
-    not known): the keywords given (None: not given), else the platform's
-    ``params["actuator_limits"]`` table.
+    not known): the keywords given (None: not given), else the platform's ``[actuator]``
+    table (``force_max`` N, ``speed_max`` m/s, ``current_max`` A, ``voltage_max`` V,
+    ``power_max`` W).
 
     Raises
     ------
     ParameterError
         An unknown quantity, or a limit that is not finite and > 0.
     """
-    table = dict(model.platform.params.get("actuator_limits", {}) or {})
+    table = dict(model.platform.params.get("actuator", {}) or {})
     bad = set(given) - set(LIMIT_UNITS)
     if bad:
         raise ParameterError(f"unknown actuator limit(s) {sorted(bad)}; known: {list(LIMIT_UNITS)}")
     out: dict[str, NDArray[np.float64] | None] = {}
     for name, unit in LIMIT_UNITS.items():
         v = given.get(name)
-        v = table.get(name) if v is None else v
+        v = table.get(f"{name}_max") if v is None else v
         if v is None:
             out[name] = None
             continue

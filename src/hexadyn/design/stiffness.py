@@ -161,8 +161,9 @@ def stiffness(
     joint_stiffness : (base, platform), each float or (6,), N·m/rad, optional
         Isotropic bending stiffness of the base and platform joints, at rest at ``pose``
         (UPS legs only).
-    payload : float, optional
-        Payload mass, kg, at the platform frame origin.
+    payload : float or hexadyn.Payload, optional
+        A mass (kg) added to the platform body at its COM, or a rigid payload where the model
+        takes one (:func:`hexadyn.design.mechanism.with_payload`).
 
     Returns
     -------
