@@ -36,6 +36,7 @@ from hexadyn.dynamics import (
 from hexadyn.dynamics.mjcf import to_mjcf
 from hexadyn.dynamics.orthogonal.model import OrthogonalModel
 from hexadyn.dynamics.orthogonal.planar import PlanarModel
+from hexadyn.dynamics.payload import Payload
 from hexadyn.dynamics.two_body import TwoBodyLegs
 from hexadyn.errors import (
     ConfigError,
@@ -62,6 +63,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "TwoBodyLegs",
+    "Payload",
     "to_mjcf",
     "BondGraphModel",
     "Energy",

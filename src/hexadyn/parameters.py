@@ -16,7 +16,11 @@ names and ranges from here.
   massless-leg limit);
 * R_L in [0, 1e7] N s/m; R_theta in [0, 1e5] N m s/rad;
 * La in [1e-7, 10] H; Ra in [1e-4, 1e4] Ω; Kt in [1e-4, 1e5] N/A;
-* g in [0, 100] m/s² (0: no gravity, e.g. in orbit); 0 ≤ c_g ≤ 1.
+* g in [0, 100] m/s² (0: no gravity, e.g. in orbit); 0 ≤ c_g ≤ 1;
+* gravity: a vector γ (m/s², base frame), |γ| in [0, 100] m/s²; g is its magnitude
+  (a scalar g alone means γ = (0, 0, −g));
+* I_P (and a payload's inertia) realisable: principal moments obeying the triangle
+  inequality λ_i ≤ λ_j + λ_k (:func:`check_realisable`).
 
 ``[two_body_legs]`` (:data:`TWO_BODY_RANGES`): masses in [0, 1e5] kg, inertias in [0, 1e6]
 kg m², COM distances in [−100, 100] m (a COM may lie beyond its joint), body lengths > 0, in
@@ -48,6 +52,7 @@ PARAM_NAMES: tuple[str, ...] = (
     "Ra",
     "Kt",
     "g",
+    "gravity",
 )
 
 #: the SI unit of each ``[model]`` parameter ("" for the dimensionless c_g)
@@ -64,6 +69,25 @@ PARAM_UNITS: dict[str, str] = {
     "Ra": "ohm",
     "Kt": "N/A",
     "g": "m/s^2",
+    "gravity": "m/s^2",
+}
+
+#: a typical value or range of each ``[model]`` parameter, for the messages that name a
+#: missing one (small lab rigs to motion simulators)
+PARAM_TYPICAL: dict[str, str] = {
+    "m_p": "0.5 ... 2000 kg (a lab rig ~1 kg, a flight simulator ~1500 kg)",
+    "I_P": "m_p r^2 / 4 ... m_p r^2 / 2 kg m^2 for a disc of radius r",
+    "m_u": "0.05 ... 50 kg (the moving rod / motor shaft of one leg)",
+    "I_b": "m_leg L^2 / 12 ... m_leg L^2 / 3 kg m^2",
+    "m_g": "0.1 ... 100 kg (the mass of one leg)",
+    "c_g": "0.3 ... 0.7 (0.5: a uniform leg)",
+    "R_L": "0 ... 1e3 N s/m",
+    "R_theta": "0 ... 1 N m s/rad",
+    "La": "1e-4 ... 1e-2 H",
+    "Ra": "0.1 ... 20 ohm",
+    "Kt": "1 ... 1e4 N/A (motor torque constant times the screw and gear ratio)",
+    "g": "9.81 m/s^2",
+    "gravity": "[0, 0, -9.81] m/s^2",
 }
 
 #: ``[model]`` parameters that must be > 0, and those that must be ≥ 0
@@ -105,6 +129,7 @@ PARAM_RANGES: dict[str, tuple[float, float]] = {
     "Ra": (1e-4, 1e4),
     "Kt": (1e-4, 1e5),
     "g": (0.0, 100.0),
+    "gravity": (0.0, 100.0),
 }
 
 
@@ -167,6 +192,59 @@ def _inertia(value: Any) -> NDArray[np.float64]:
             _outside("model parameter", "I_P principal moment", f"{bad:g}", lo, hi, "kg m^2")
             + f" (I_P = {a.tolist()})"
         )
+    return check_realisable("model parameter I_P", a)
+
+
+def check_realisable(name: str, inertia: Any, *, semidefinite: bool = False) -> NDArray:
+    """A symmetric (3, 3) inertia checked for realisability: positive definite (positive
+    semi-definite with ``semidefinite``, e.g. a point mass) and principal moments obeying
+    the triangle inequality λ_i ≤ λ_j + λ_k (to 1e-9 λ_max): every rigid body's do. Returns
+    a read-only symmetrised copy.
+
+    Raises
+    ------
+    ParameterError
+        Naming the inertia, its principal moments and the limit broken.
+    """
+    a = np.array(inertia, dtype=float)
+    asym = float(np.abs(a - a.T).max())
+    if asym > 1e-12 * max(1.0, float(np.abs(a).max())):
+        raise ParameterError(f"{name} = {a.tolist()} is not symmetric (|I − Iᵀ| = {asym:.3g})")
+    a = 0.5 * (a + a.T)
+    lam = np.linalg.eigvalsh(a)
+    tol = 1e-9 * max(float(abs(lam[-1])), 1e-300)
+    if (lam[0] < -tol) if semidefinite else (lam[0] <= 0.0):
+        kind = "positive semi-definite" if semidefinite else "positive definite"
+        raise ParameterError(
+            f"{name} = {a.tolist()} kg m^2 is not {kind} (smallest eigenvalue {lam[0]:.6g})"
+        )
+    if lam[2] > lam[0] + lam[1] + tol:
+        raise ParameterError(
+            f"{name} principal moments {np.round(lam, 12).tolist()} kg m^2 are not realisable: "
+            f"the largest {lam[2]:.6g} exceeds the sum of the other two {lam[0] + lam[1]:.6g} "
+            "(triangle inequality of a rigid body)"
+        )
+    a.setflags(write=False)
+    return a
+
+
+def _gravity(value: Any) -> NDArray[np.float64]:
+    try:
+        a = np.array(value, dtype=float).reshape(-1)
+    except (TypeError, ValueError, OverflowError) as exc:
+        raise ParameterError(f"model parameter gravity = {value!r} is not numeric") from exc
+    if a.shape != (3,) or not np.all(np.isfinite(a)):
+        raise ParameterError(
+            f"model parameter gravity must be three finite numbers [gx, gy, gz] (m/s^2), "
+            f"got {np.asarray(value).tolist()}"
+        )
+    lo, hi = PARAM_RANGES["gravity"]
+    n = float(np.linalg.norm(a))
+    if n > hi:
+        raise ParameterError(
+            f"model parameter gravity = {a.tolist()} m/s^2: "
+            + _outside("its magnitude", "|gravity|", f"{n:g}", lo, hi, "m/s^2")
+        )
     a.setflags(write=False)
     return a
 
@@ -183,6 +261,8 @@ def validated(name: str, value: Any) -> Any:
     """
     if name == "I_P":
         return _inertia(value)
+    if name == "gravity":
+        return _gravity(value)
     v = _scalar(name, value)
     unit = PARAM_UNITS[name]
     lo, hi = PARAM_RANGES[name]

@@ -19,7 +19,7 @@ from hexadyn.errors import ParameterError
 def test_names_units_and_ranges_cover_every_parameter():
     assert set(parameters.PARAM_UNITS) == set(parameters.PARAM_NAMES)
     ranged = set(parameters.POSITIVE) | set(parameters.NONNEGATIVE) | set(parameters.UNIT_INTERVAL)
-    assert ranged | {"I_P"} == set(parameters.PARAM_NAMES)
+    assert ranged | {"I_P", "gravity"} == set(parameters.PARAM_NAMES)
     assert set(parameters.PARAM_RANGES) == set(parameters.PARAM_NAMES)
     assert set(parameters.TWO_BODY_RANGES) == set(parameters.TWO_BODY_UNITS)
     for lo, hi in (*parameters.PARAM_RANGES.values(), *parameters.TWO_BODY_RANGES.values()):
@@ -76,9 +76,12 @@ def test_pack_lays_out_points_parameters_and_leg_table():
     for name, slot in kp.PRM_SLOTS.items():
         if name == "I_P":
             np.testing.assert_array_equal(prm[slot : slot + 9], p.I_P.ravel())
+        elif name == "gravity":
+            np.testing.assert_array_equal(prm[slot : slot + 3], [0.0, 0.0, -p.g])
         else:
             assert prm[slot] == getattr(p, name), name
-    assert set(kp.PRM_SLOTS) == set(parameters.PARAM_NAMES)
+    assert set(kp.PRM_SLOTS) == set(parameters.PARAM_NAMES) - {"g"}  # g = |gravity|
+    np.testing.assert_array_equal(prm[kp.COM : kp.COM + 3], plat.com)
     np.testing.assert_array_equal(model.kernel_data, data)
     # two-body legs: the leg table follows prm
     two = hd.BondGraphModel(hd.preset("yildiz2012_twobody"))
@@ -179,6 +182,7 @@ OUT_OF_RANGE = [
     ("Ra", 1e-5, 2e4, "Ra = 1e-05 ohm is outside its physical range [0.0001, 10000] ohm"),
     ("Kt", 1e-5, 1e300, "Kt = 1e-05 N/A is outside its physical range [0.0001, 100000] N/A"),
     ("g", -1e-9, 1e300, "g = -1e-09 m/s^2 must be >= 0 (physical range [0, 100] m/s^2)"),
+    ("gravity", [0.0, 0.0], [0.0, 0.0, -101.0], "gravity must be three finite numbers"),
 ]
 
 #: the upper-bound messages of the same values
@@ -195,6 +199,7 @@ TOO_LARGE_TEXT = {
     "Ra": "Ra = 20000 ohm is outside its physical range [0.0001, 10000] ohm",
     "Kt": "Kt = 1e+300 N/A is outside its physical range [0.0001, 100000] N/A",
     "g": "g = 1e+300 m/s^2 is outside its physical range [0, 100] m/s^2",
+    "gravity": "|gravity| = 101 m/s^2 is outside its physical range [0, 100] m/s^2",
 }
 
 
@@ -237,6 +242,8 @@ def test_range_bounds_themselves_are_accepted():
         for v in (lo, hi):
             if name == "I_P":
                 assert base.replace(I_P=[v, v, v]).I_P[0, 0] == v
+            elif name == "gravity":
+                assert base.replace(gravity=[0.0, v, 0.0]).g == v
             elif v > 0.0 or name not in parameters.POSITIVE:
                 assert getattr(base.replace(**{name: v}), name) == v
 

@@ -28,7 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexadyn.bondgraph.graph import BondGraph, BondGraphError
-from hexadyn.errors import StateError
+from hexadyn.errors import ParameterError, StateError
 
 #: default tolerance of :meth:`BondValues.check` (relative)
 TOLERANCE = 1e-12
@@ -66,6 +66,14 @@ class Context:
     def __post_init__(self) -> None:
         m = self.model
         p = m.params
+        mass, com, _ = m.rigid_body
+        vertical = np.allclose(p.gravity, [0.0, 0.0, -p.g], rtol=0.0, atol=1e-12 * max(p.g, 1.0))
+        if np.any(com != 0.0) or mass != p.m_p or not vertical:
+            raise ParameterError(
+                "the bond graph is drawn for the papers' rig: platform COM at the frame origin "
+                f"(got {com.tolist()} m), no payload and gravity along -z (got "
+                f"{p.gravity.tolist()} m/s^2); the model's own methods cover the general rig"
+            )
         x, dx = self.x, self.dx
         self.v = x[7:13].copy()
         self.vdot = dx[7:13].copy()

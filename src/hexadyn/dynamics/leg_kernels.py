@@ -6,7 +6,7 @@ a 3-DOF system in its platform joint a with kinetic energy ½ ȧᵀ M_a ȧ and p
 
     M_a = m_a u uᵀ + φ (E − u uᵀ) + I_ax r rᵀ,     φ = J(L)/L²,  J(L) = J₀ + m_J (L − d_J)²,
     r   = k (e₁ × u)/L,  k = c/(1 − c²),  c = u·e₁        (the leg spin σ = r·ȧ),
-    V_a = g (m b_z + m_S S_z + w u_z).
+    V_a = −γ·(m b + m_S S + w u)      (γ the gravity vector; −g e_z: g (m b_z + m_S S_z + w u_z)).
 
 The papers' leg ([Y12] eqs. 13–18: ½ m_u L̇² + ½ I_b |θ̇|², V = m_g g (b_z + c_g S_z)) is
 m_a = m_u, J₀ = I_b, m_J = d_J = I_ax = 0, m = m_g, m_S = c_g m_g, w = 0; the two-body leg
@@ -117,10 +117,13 @@ def add_leg_inertia(M, qx, qy, qz, m00, m01, m02, m11, m12, m22):
 
 
 @_ijit
-def leg_terms(prm, i, g, R_L, R_th, qx, qy, qz, ux, uy, uz, L, iL, Vx, Vy, Vz, wx, wy, wz, M, Q):
+def leg_terms(
+    prm, i, gx, gy, gz, R_L, R_th, qx, qy, qz, ux, uy, uz, L, iL, Vx, Vy, Vz, wx, wy, wz, M, Q
+):
     """Leg i's inertia (M += Aᵀ M_a A, upper triangle) and free generalised force
     (Q += [q × f_a; f_a], module docstring) at the joint vector q = R p_i, unit leg vector u,
-    leg length L (iL = 1/L), joint velocity V = ω × q + ṫ, platform rate ω. Returns
+    leg length L (iL = 1/L), joint velocity V = ω × q + ṫ, platform rate ω, gravity vector
+    γ = (gx, gy, gz) (m/s², base frame). Returns
     (L̇_i, ok), ok False where the spin is singular (nothing is added then)."""
     ma, J0, mJ, dJ, Iax, _, mS, w, e1x, e1y, e1z, _ = leg_constants(prm, i)
     c, den, ok = spin_factor(prm, i, ux, uy, uz)
@@ -145,13 +148,15 @@ def leg_terms(prm, i, g, R_L, R_th, qx, qy, qz, ux, uy, uz, L, iL, Vx, Vy, Vz, w
     ud2 = udx * udx + udy * udy + udz * udz
     ua = ux * alx + uy * aly + uz * alz
     # bias f = M_a α + C_a ȧ (closed form of the Christoffel term), plus gravity
-    # ∇_a V = g [m_S e_z + w (e_z − u_z u)/L] and friction −R_L L̇ u − (R_θ/L) u̇ (all at a)
-    wl = g * w * iL
-    cu = ma * ua + d * L * ud2 - 0.5 * phip * L2 * ud2 - wl * uz + R_L * ld - phi * ua
+    # ∇_a V = −m_S γ − w (γ − (u·γ) u)/L and friction −R_L L̇ u − (R_θ/L) u̇ (all at a)
+    wl = w * iL
+    cu = ma * ua + d * L * ud2 - 0.5 * phip * L2 * ud2 + wl * (ux * gx + uy * gy + uz * gz)
+    cu = cu + R_L * ld - phi * ua
     cd = phip * L * ld + R_th * iL
-    fx = cu * ux + phi * alx + cd * udx
-    fy = cu * uy + phi * aly + cd * udy
-    fz = cu * uz + phi * alz + cd * udz + g * mS + wl
+    gs = mS + wl
+    fx = cu * ux + phi * alx + cd * udx - gs * gx
+    fy = cu * uy + phi * aly + cd * udy - gs * gy
+    fz = cu * uz + phi * alz + cd * udz - gs * gz
     if Iax != 0.0:  # the leg spin σ = r·ȧ, r = k (e₁ × u)/L
         exx = e1y * uz - e1z * uy
         exy = e1z * ux - e1x * uz
@@ -202,9 +207,9 @@ def leg_terms(prm, i, g, R_L, R_th, qx, qy, qz, ux, uy, uz, L, iL, Vx, Vy, Vz, w
 
 
 @_ijit
-def leg_energy(prm, i, g, bz, Sz, L, Vx, Vy, Vz, ld, ux, uy, uz):
-    """(kinetic ½ ȧᵀ M_a ȧ, potential g (m b_z + m_S S_z + w u_z), friction power weight
-    |u̇|²) of leg i (J, J, 1/s²) at a real state."""
+def leg_energy(prm, i, gx, gy, gz, bx, by, bz, Sx, Sy, Sz, L, Vx, Vy, Vz, ld, ux, uy, uz):
+    """(kinetic ½ ȧᵀ M_a ȧ, potential −γ·(m b + m_S S + w u), friction power weight |u̇|²)
+    of leg i (J, J, 1/s²) at a real state; γ = (gx, gy, gz) the gravity vector, m/s²."""
     ma, J0, mJ, dJ, Iax, m, mS, w, e1x, e1y, e1z, _ = leg_constants(prm, i)
     dL = L - dJ
     phi = (J0 + mJ * dL * dL) / (L * L)
@@ -219,5 +224,6 @@ def leg_energy(prm, i, g, bz, Sz, L, Vx, Vy, Vz, ld, ux, uy, uz):
             / L
         )
         T += 0.5 * Iax * sig * sig
-    U = g * (m * bz + mS * Sz + w * uz)
+    U = -(gx * (m * bx + mS * Sx + w * ux) + gy * (m * by + mS * Sy + w * uy))
+    U = U - gz * (m * bz + mS * Sz + w * uz)
     return T, U, perp / (L * L)

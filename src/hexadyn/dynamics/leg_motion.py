@@ -234,27 +234,38 @@ def leg_kinematics(
 
 
 # ---------------------------------------------------------------------- the 30-entry layer
-def inertial_velocity_matrix(KL: Array, Ktheta: Array) -> Array:
+def inertial_velocity_matrix(KL: Array, Ktheta: Array, com_arm: Array | None = None) -> Array:
     """T_I (..., 30, 6) with q̇_I = T_I v, [Y12] eqs. (13)–(16) (docs/model.md §4).
 
-    Rows 4k…4k+3 are [K^L_k; K^θ_k] of leg k (L̇_k, θ̇_k), rows 24…29 are E₆ (ω, ṫ).
+    Rows 4k…4k+3 are [K^L_k; K^θ_k] of leg k (L̇_k, θ̇_k), rows 24…29 are [E₃, 0; −[r]×, E₃]
+    (ω and the COM velocity ṫ + ω × r; E₆ for the COM at the frame origin, r = 0).
 
     Parameters
     ----------
     KL : (..., 6, 6)  K^L
     Ktheta : (..., 6, 3, 6)  K^θ
+    com_arm : (..., 3) or None
+        r = R c, the COM arm in the base frame, m (None: 0).
     """
     legs = np.concatenate([KL[..., :, None, :], Ktheta], axis=-2)  # (..., 6, 4, 6)
     legs = legs.reshape(legs.shape[:-3] + (24, 6))
-    eye = np.broadcast_to(np.eye(6), legs.shape[:-2] + (6, 6))
-    return np.concatenate([legs, eye], axis=-2)
+    plat = np.array(np.broadcast_to(np.eye(6), legs.shape[:-2] + (6, 6)), dtype=legs.dtype)
+    if com_arm is not None:
+        plat[..., 3:, :3] = -skew(np.asarray(com_arm))
+    return np.concatenate([legs, plat], axis=-2)
 
 
-def inertial_velocity_matrix_rate(KL_dot: Array, Ktheta_dot: Array) -> Array:
-    """Ṫ_I (..., 30, 6), analytic (the papers differentiated T_I numerically)."""
+def inertial_velocity_matrix_rate(
+    KL_dot: Array, Ktheta_dot: Array, com_arm_rate: Array | None = None
+) -> Array:
+    """Ṫ_I (..., 30, 6), analytic (the papers differentiated T_I numerically); the COM rows
+    [0, 0; −[ṙ]×, 0] with ṙ = ω × r (``com_arm_rate``, m/s; None: 0)."""
     legs = np.concatenate([KL_dot[..., :, None, :], Ktheta_dot], axis=-2)
     legs = legs.reshape(legs.shape[:-3] + (24, 6))
-    return np.concatenate([legs, np.zeros(legs.shape[:-2] + (6, 6), legs.dtype)], axis=-2)
+    plat = np.zeros(legs.shape[:-2] + (6, 6), legs.dtype)
+    if com_arm_rate is not None:
+        plat[..., 3:, :3] = -skew(np.asarray(com_arm_rate))
+    return np.concatenate([legs, plat], axis=-2)
 
 
 def platform_inertia_world(R: Array, I_P: NDArray[np.float64]) -> Array:
@@ -279,13 +290,26 @@ def inertia_matrix(R: Array, I_P: NDArray[np.float64], m_p: float, m_u: float, I
     return out
 
 
-def platform_gyristor(R: Array, I_P: NDArray[np.float64], omega: Array) -> Array:
-    """The platform's MGY block of G_full: blockdiag([ω]× R I_P Rᵀ, 0₃) (..., 6, 6).
+def platform_gyristor(
+    R: Array,
+    I_P: NDArray[np.float64],
+    omega: Array,
+    m_p: float = 0.0,
+    com: NDArray[np.float64] | None = None,
+) -> Array:
+    """The platform's block of G_full (..., 6, 6): the MGY blockdiag([ω]× R I_P Rᵀ, 0₃) and,
+    for a COM c off the frame origin, m_p A_cᵀ Ȧ_c (A_c = [−[r]×, E₃], r = R c).
 
     [Y12] eqs. (19)–(21) (the modulated gyrator), written as a matrix on v so that
-    G_platform v = [ω × (I_P,world ω); 0] (docs/model.md §13).
+    G_platform v = [ω × (I_P,world ω) + m_p r × α; m_p α], α = ω × (ω × r)
+    (docs/model.md §5, §13).
     """
     Iw = platform_inertia_world(R, I_P)
     out = np.zeros(Iw.shape[:-2] + (6, 6), dtype=Iw.dtype)
     out[..., :3, :3] = skew(omega) @ Iw
+    if com is not None and np.any(com):
+        r = R @ np.asarray(com, dtype=float)
+        r_dot = np.cross(omega, r)
+        out[..., :3, :3] -= m_p * skew(r) @ skew(r_dot)
+        out[..., 3:, :3] -= m_p * skew(r_dot)
     return out

@@ -3,8 +3,9 @@
 The mechanism written for MuJoCo (https://mujoco.readthedocs.io, "XML reference")::
 
     worldbody
-    ├── platform        <freejoint>; COM at the body origin, mass m_p, inertia I_P (body
-    │                   frame), sites p1..p6 at the platform joints; placed at the home pose
+    ├── platform        <freejoint>; the rigid body of the platform and its payload: mass,
+    │                   COM (inertial pos) and inertia in the platform frame; sites p1..p6
+    │                   at the platform joints; placed at the home pose
     ├── cyl1 (at b_1)   hinge u1_1 (axis e₁, fixed in the base), hinge u1_2 (axis e₂ =
     │   │               normalize(u_home × e₁), turns with the first): the universal joint
     │   └── pis1        slide s1 along the leg (qpos = L − L_home), site a1 at the platform
@@ -129,7 +130,8 @@ def to_mjcf(model, *, name: str | None = None, timestep: float = 1e-4) -> str:
         raise ParameterError(
             "to_mjcf writes universal joints, which impose the leg spin: use spin=True"
         )
-    lam = np.linalg.eigvalsh(np.asarray(p.I_P, dtype=float))
+    m_body, c_body, I_body = model.rigid_body  # platform + payload, platform frame
+    lam = np.linalg.eigvalsh(I_body)
     if lam[2] > (lam[0] + lam[1]) * (1 + 1e-12):
         raise ParameterError(
             f"platform inertia I_P (principal {lam.tolist()} kg m^2) breaks the triangle "
@@ -144,7 +146,7 @@ def to_mjcf(model, *, name: str | None = None, timestep: float = 1e-4) -> str:
     w("       (cylinder: universal joint = two hinges; piston: slide), spherical joints as")
     w("       equality connects, force motors on the slides. SI units. -->")
     w('  <compiler angle="radian" autolimits="true"/>')
-    w(f'  <option timestep="{_f(timestep)}" gravity="0 0 {_f(-p.g)}" integrator="implicitfast">')
+    w(f'  <option timestep="{_f(timestep)}" gravity="{_vec(p.gravity)}" integrator="implicitfast">')
     w('    <flag contact="disable"/>')
     w("  </option>")
     w("  <default>")
@@ -159,7 +161,10 @@ def to_mjcf(model, *, name: str | None = None, timestep: float = 1e-4) -> str:
     quat = home.quaternion(scalar_first=True)
     w(f'    <body name="platform" pos="{_vec(home.position)}" quat="{_vec(quat)}">')
     w("      <freejoint/>")
-    w(f'      <inertial pos="0 0 0" mass="{_f(p.m_p)}" fullinertia="{_fullinertia(p.I_P)}"/>')
+    w(
+        f'      <inertial pos="{_vec(c_body)}" mass="{_f(m_body)}" '
+        f'fullinertia="{_fullinertia(I_body)}"/>'
+    )
     rad = 1.05 * float(np.max(np.linalg.norm(pp[:, :2], axis=1)))
     w(f'      <geom type="cylinder" size="{_f(rad)} 0.005" rgba=".3 .5 .8 .6"/>')
     for k in range(6):

@@ -39,6 +39,7 @@ from hexadyn.dynamics.params import (
     ModelParams,
     pack,
 )
+from hexadyn.dynamics.payload import Payload, rigid_body
 from hexadyn.dynamics.state import (
     CURRENT,
     INPUT_NAMES,
@@ -152,29 +153,40 @@ class BondGraphModel:
             legs = TwoBodyLegs.from_table(platform.params["two_body_legs"])
         self._init(platform, params, legs)
 
-    def _init(self, platform: Platform, params: ModelParams, legs) -> None:
+    def _init(self, platform: Platform, params: ModelParams, legs, payload=None) -> None:
         if legs is not None and not isinstance(legs, SUPPORTED_LEGS):
             raise ParameterError(
                 "BondGraphModel evaluates the papers' legs (hd.PaperLegs) and two-body legs "
                 f"(hd.TwoBodyLegs) in its compiled kernels; got legs={type(legs).__name__}"
             )
+        if payload is not None and not isinstance(payload, Payload):
+            raise ParameterError(f"payload must be a hexadyn.Payload, got {type(payload).__name__}")
         self._platform = platform
         self._params = params
+        self._payload = payload
         self._custom_legs = legs
         if isinstance(legs, TwoBodyLegs):
             legs = legs.bind(platform)
         self._legs = legs if legs is not None else PaperLegs.from_params(params)
         self._b = np.array(platform.base_points, dtype=float)
         self._p = np.array(platform.platform_points, dtype=float)
+        body = {"com": platform.com, "payload": payload}
         if isinstance(self._legs, TwoBodyLegs):
-            self._data = pack(self._b, self._p, params, leg_table=self._legs.leg_table())
+            self._data = pack(self._b, self._p, params, leg_table=self._legs.leg_table(), **body)
         else:
-            self._data = pack(self._b, self._p, params, papers_legs=self._legs)
+            self._data = pack(self._b, self._p, params, papers_legs=self._legs, **body)
+        # the rigid body the kernels see: mass (kg), COM (m) and inertia (kg m²), platform frame
+        self._body = rigid_body(params.m_p, platform.com, params.I_P, payload)
         self._ws = np.zeros(K.N_WS)
 
     @classmethod
     def from_params(
-        cls, platform: Platform, params: ModelParams, *, legs: PaperLegs | TwoBodyLegs | None = None
+        cls,
+        platform: Platform,
+        params: ModelParams,
+        *,
+        legs: PaperLegs | TwoBodyLegs | None = None,
+        payload: Payload | None = None,
     ) -> BondGraphModel:
         """A model from a platform and a ready :class:`ModelParams` (ignores the file's).
 
@@ -189,7 +201,7 @@ class BondGraphModel:
         obj = cls.__new__(cls)
         if not isinstance(platform.legs, UPSLegs):
             raise GeometryError("BondGraphModel models extensible (UPS) legs")
-        obj._init(platform, params, legs)
+        obj._init(platform, params, legs, payload)
         return obj
 
     # ------------------------------------------------------------------ properties
@@ -202,6 +214,18 @@ class BondGraphModel:
     def params(self) -> ModelParams:
         """The frozen parameters."""
         return self._params
+
+    @property
+    def payload(self) -> Payload | None:
+        """The payload fixed to the platform, or None."""
+        return self._payload
+
+    @property
+    def rigid_body(self) -> tuple[float, NDArray[np.float64], NDArray[np.float64]]:
+        """(mass kg, COM (3,) m, inertia about the COM (3, 3) kg m²) of the platform with its
+        payload, in the platform frame: what the kernels integrate."""
+        m, c, inertia = self._body
+        return m, c.copy(), inertia.copy()
 
     @property
     def legs(self) -> PaperLegs | TwoBodyLegs:
@@ -224,12 +248,25 @@ class BondGraphModel:
     def with_params(self, **changes: Any) -> BondGraphModel:
         """A copy with changed parameters (re-validated), e.g. ``with_params(m_u=0, I_b=0)``."""
         return BondGraphModel.from_params(
-            self._platform, self._params.replace(**changes), legs=self._custom_legs
+            self._platform,
+            self._params.replace(**changes),
+            legs=self._custom_legs,
+            payload=self._payload,
         )
 
     def with_legs(self, legs: PaperLegs | TwoBodyLegs | None) -> BondGraphModel:
         """A copy with another leg model (None: the papers' legs from the parameters)."""
-        return BondGraphModel.from_params(self._platform, self._params, legs=legs)
+        return BondGraphModel.from_params(
+            self._platform, self._params, legs=legs, payload=self._payload
+        )
+
+    def with_payload(self, payload: Payload | None) -> BondGraphModel:
+        """A copy carrying ``payload`` (a :class:`hexadyn.Payload`; None removes it). The
+        platform and its parameters are unchanged; the kernels integrate the combined rigid
+        body (:func:`hexadyn.dynamics.payload.rigid_body`)."""
+        return BondGraphModel.from_params(
+            self._platform, self._params, legs=self._custom_legs, payload=payload
+        )
 
     def __repr__(self) -> str:
         return (
@@ -514,18 +551,19 @@ class BondGraphModel:
         So that Ĩ v̇ = Q − G_full v and dĨ/dt = G_full + G_fullᵀ (docs/model.md §4).
         """
         kin = self.leg_kinematics(pose, twist)
-        p = self._params
-        return bg.platform_gyristor(kin.R, p.I_P, kin.omega) + self._legs.gyristor(kin)
+        m, c, inertia = self._body
+        return bg.platform_gyristor(kin.R, inertia, kin.omega, m, c) + self._legs.gyristor(kin)
 
     def inertial_velocity_matrix(self, pose: Pose) -> NDArray[np.float64]:
         """T_I (30, 6) at a pose ([Y12] eqs. 13–16)."""
         kin = self.leg_kinematics(pose)
-        return bg.inertial_velocity_matrix(kin.KL, kin.Ktheta)
+        return bg.inertial_velocity_matrix(kin.KL, kin.Ktheta, kin.R @ self._body[1])
 
     def inertial_velocity_matrix_rate(self, pose: Pose, twist: ArrayLike) -> NDArray[np.float64]:
         """Ṫ_I (30, 6) along the twist, analytic."""
         kin = self.leg_kinematics(pose, twist)
-        return bg.inertial_velocity_matrix_rate(kin.KL_dot(), kin.Ktheta_dot())
+        r_dot = np.cross(kin.omega, kin.R @ self._body[1])
+        return bg.inertial_velocity_matrix_rate(kin.KL_dot(), kin.Ktheta_dot(), r_dot)
 
     def inertia_matrix(self, pose: Pose) -> NDArray[np.float64]:
         """The papers' 30 × 30 diagonal inertia I at a pose (PaperLegs parameters).
@@ -535,7 +573,8 @@ class BondGraphModel:
         """
         _, R = self._pose(pose)
         p = self._params
-        return bg.inertia_matrix(R, p.I_P, p.m_p, p.m_u, p.I_b)
+        m, _, inertia = self._body
+        return bg.inertia_matrix(R, inertia, m, p.m_u, p.I_b)
 
     # ------------------------------------------------------------------ energy and power
     def _energy_power(self, x, u, mode: int) -> tuple[NDArray, NDArray]:

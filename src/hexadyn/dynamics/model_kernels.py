@@ -5,8 +5,12 @@ the right-hand side, its exact Jacobian, energies and powers, for both leg model
 
 One assembly serves every kernel (:func:`_terms`)::
 
-    Ĩ      = blockdiag(R I_P Rᵀ, m_p E₃) + Σ_i A_iᵀ M_a,i A_i              [Y12] eq. (17)
-    Q_free = −[ω × (R I_P Rᵀ ω); 0] − m_p g e₆ + Σ_i [q_i × f_i; f_i]       G v, Q_grav, Q_fric
+    Ĩ      = blockdiag(R I_P Rᵀ, 0) + A_cᵀ m_p A_c + Σ_i A_iᵀ M_a,i A_i     [Y12] eq. (17)
+    Q_free = −[ω × (R I_P Rᵀ ω); 0] − [r × f_c; f_c] + Σ_i [q_i × f_i; f_i]  G v, Q_grav, Q_fric
+    f_c    = m_p (ω × (ω × r) − γ),   r = R c,   A = [−[·]×, E₃]
+
+(c the COM in the platform frame, γ the gravity vector in the base frame; with c = 0 and
+γ = −g e_z the papers' blockdiag(R I_P Rᵀ, m_p E₃) and −m_p g e₆; docs/model.md §5),
     Ĩ v̇ = K^Lᵀ F + Q_free,       F = Kt i (voltage mode) or the given leg forces,
 
 with the leg terms M_a,i, f_i of :mod:`hexadyn.dynamics.leg_kernels` (the papers' legs and
@@ -32,14 +36,16 @@ import numpy as np
 
 from hexadyn._jit import ijit as _ijit
 from hexadyn._jit import jit as _jit
-from hexadyn.dynamics.leg_kernels import leg_energy, leg_terms
+from hexadyn.dynamics.leg_kernels import add_leg_inertia, leg_energy, leg_terms
 from hexadyn.dynamics.params import (
     BAD_INPUT,
     BAD_LAYOUT,
     BAD_SHAPE,
     BAD_STATE,
+    COM,
     DATA_PLATFORM,
     DATA_PRM,
+    GRAVITY,
     I_P,
     KT,
     LA,
@@ -55,7 +61,6 @@ from hexadyn.dynamics.params import (
     SPIN,
     ZERO_LEG,
     ZERO_QUAT,
-    G,
 )
 from hexadyn.kinematics.workspace import SINGULAR_CONDITION
 from hexadyn.linalg_kernels import chol_solve6 as _chol_solve
@@ -164,7 +169,8 @@ def _row_times_inertia(R, prm, r):
 def _terms(t, R, v, b, p, prm, KL, M, Q, Ld):
     """Ĩ into M (6, 6, symmetric), Q_free into Q (6,), K^L into KL, L̇ into Ld at the pose
     (t (3,), R (3, 3)) and twist v = [ω, ṫ] (6,) (module docstring). Returns a status."""
-    g, fr_L, fr_th, m_p = prm[G], prm[R_L], prm[R_THETA], prm[M_P]
+    gx, gy, gz = prm[GRAVITY], prm[GRAVITY + 1], prm[GRAVITY + 2]
+    fr_L, fr_th, m_p = prm[R_L], prm[R_THETA], prm[M_P]
     for r in range(6):
         Q[r] = 0.0
         for c in range(6):
@@ -193,12 +199,19 @@ def _terms(t, R, v, b, p, prm, KL, M, Q, Ld):
         Vy = wz * qx - wx * qz + v[4]
         Vz = wx * qy - wy * qx + v[5]
         ld, ok = leg_terms(
-            prm, i, g, fr_L, fr_th, qx, qy, qz, ux, uy, uz, L, iL, Vx, Vy, Vz, wx, wy, wz, M, Q
-        )
+            prm, i, gx, gy, gz, fr_L, fr_th, qx, qy, qz, ux, uy, uz, L, iL, Vx, Vy, Vz, wx, wy,
+            wz, M, Q,
+        )  # fmt: skip
         if not ok:
             return SPIN
         Ld[i] = ld
-    # platform: A = R I_P; Iw = A Rᵀ (upper triangle), m_p E; gyroscopic −ω × (A Rᵀ ω); weight
+    # platform: A = R I_P; Iw = A Rᵀ (upper triangle); the mass m_p at the COM r = R c as
+    # Aᵀ m_p E₃ A (A = [−[r]×, E₃], the leg-joint map); gyroscopic −ω × (A Rᵀ ω); the weight
+    # and the centripetal force at the COM, f = m_p (α − γ), α = ω × (ω × r), as [r × f; f]
+    cx, cy, cz = prm[COM], prm[COM + 1], prm[COM + 2]
+    rx = R[0, 0] * cx + R[0, 1] * cy + R[0, 2] * cz
+    ry = R[1, 0] * cx + R[1, 1] * cy + R[1, 2] * cz
+    rz = R[2, 0] * cx + R[2, 1] * cy + R[2, 2] * cz
     a00, a01, a02 = _row_times_inertia(R, prm, 0)
     a10, a11, a12 = _row_times_inertia(R, prm, 1)
     a20, a21, a22 = _row_times_inertia(R, prm, 2)
@@ -208,8 +221,7 @@ def _terms(t, R, v, b, p, prm, KL, M, Q, Ld):
     M[1, 1] += a10 * R[1, 0] + a11 * R[1, 1] + a12 * R[1, 2]
     M[1, 2] += a10 * R[2, 0] + a11 * R[2, 1] + a12 * R[2, 2]
     M[2, 2] += a20 * R[2, 0] + a21 * R[2, 1] + a22 * R[2, 2]
-    for r in range(3, 6):
-        M[r, r] += m_p
+    add_leg_inertia(M, rx, ry, rz, m_p, 0.0, 0.0, m_p, 0.0, m_p)
     # Rᵀ ω, then h = A (Rᵀ ω) = I_P,world ω
     b0 = R[0, 0] * wx + R[1, 0] * wy + R[2, 0] * wz
     b1 = R[0, 1] * wx + R[1, 1] * wy + R[2, 1] * wz
@@ -220,7 +232,17 @@ def _terms(t, R, v, b, p, prm, KL, M, Q, Ld):
     Q[0] -= wy * h2 - wz * h1
     Q[1] -= wz * h0 - wx * h2
     Q[2] -= wx * h1 - wy * h0
-    Q[5] -= m_p * g
+    wr = wx * rx + wy * ry + wz * rz
+    w2 = wx * wx + wy * wy + wz * wz
+    fx = m_p * (wx * wr - rx * w2 - gx)
+    fy = m_p * (wy * wr - ry * w2 - gy)
+    fz = m_p * (wz * wr - rz * w2 - gz)
+    Q[0] -= ry * fz - rz * fy
+    Q[1] -= rz * fx - rx * fz
+    Q[2] -= rx * fy - ry * fx
+    Q[3] -= fx
+    Q[4] -= fy
+    Q[5] -= fz
     for r in range(6):
         for c in range(r):
             M[r, c] = M[c, r]
@@ -412,7 +434,11 @@ def energy(x, b, p, prm, out):
     ½m_p|ṫ|² + Σ ½ȧᵀM_aȧ, m_p g t_z + Σ V_a (zero at z = 0), ½La Σi²."""
     R = np.empty((3, 3))
     _rot_from_quat(x[3:7], R)
-    m_p, g = prm[M_P], prm[G]
+    m_p = prm[M_P]
+    gx, gy, gz = prm[GRAVITY], prm[GRAVITY + 1], prm[GRAVITY + 2]
+    arm = np.empty(3)  # the COM arm R c
+    for k in range(3):
+        arm[k] = R[k, 0] * prm[COM] + R[k, 1] * prm[COM + 1] + R[k, 2] * prm[COM + 2]
     # platform: ωᵀ R I_P Rᵀ ω = (Rᵀω)ᵀ I_P (Rᵀω)
     wb = np.empty(3)
     for k in range(3):
@@ -421,8 +447,12 @@ def energy(x, b, p, prm, out):
     for r in range(3):
         for c in range(3):
             T += wb[r] * prm[I_P + 3 * r + c] * wb[c]
-    T = 0.5 * T + 0.5 * m_p * (x[10] * x[10] + x[11] * x[11] + x[12] * x[12])
-    U = m_p * g * x[2]
+    # the COM velocity ṫ + ω × r; the potential −m_p γ·(t + r)
+    vx = x[10] + x[8] * arm[2] - x[9] * arm[1]
+    vy = x[11] + x[9] * arm[0] - x[7] * arm[2]
+    vz = x[12] + x[7] * arm[1] - x[8] * arm[0]
+    T = 0.5 * T + 0.5 * m_p * (vx * vx + vy * vy + vz * vz)
+    U = -m_p * (gx * (x[0] + arm[0]) + gy * (x[1] + arm[1]) + gz * (x[2] + arm[2]))
     for i in range(6):
         qx = R[0, 0] * p[i, 0] + R[0, 1] * p[i, 1] + R[0, 2] * p[i, 2]
         qy = R[1, 0] * p[i, 0] + R[1, 1] * p[i, 1] + R[1, 2] * p[i, 2]
@@ -436,7 +466,10 @@ def energy(x, b, p, prm, out):
         Vy = x[9] * qx - x[7] * qz + x[11]
         Vz = x[7] * qy - x[8] * qx + x[12]
         ld = ux * Vx + uy * Vy + uz * Vz
-        Ti, Ui, _ = leg_energy(prm, i, g, b[i, 2], Sz, L, Vx, Vy, Vz, ld, ux, uy, uz)
+        Ti, Ui, _ = leg_energy(
+            prm, i, gx, gy, gz, b[i, 0], b[i, 1], b[i, 2], Sx, Sy, Sz, L, Vx, Vy, Vz, ld, ux, uy,
+            uz,
+        )  # fmt: skip
         T += Ti
         U += Ui
     mag = 0.0

@@ -26,20 +26,27 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hexadyn.dynamics.payload import Payload, rigid_body
 from hexadyn.errors import ParameterError
 from hexadyn.parameters import PARAM_NAMES, check_unknown, check_values, validated
 
 __all__ = ["PARAM_NAMES", "ModelParams", "check_values", "pack"]
 
 # ---------------------------------------------------------------------- kernel layout
-#: slots of the parameter vector ``prm``: platform mass (kg), the papers' leg (m_u kg, I_b
-#: kg m², m_g kg, c_g), friction (R_L N s/m, R_theta N m s/rad), motor (La H, Ra ohm,
-#: Kt N/A), gravity g (m/s²); I_P row-major in the 9 slots from :data:`I_P`
-M_P, M_U, I_B, M_G, C_G, R_L, R_THETA, LA, RA, KT, G = range(11)
-I_P = 11
+#: slots of the parameter vector ``prm``: the rigid body's mass (kg; platform plus payload),
+#: the papers' leg (m_u kg, I_b kg m², m_g kg, c_g), friction (R_L N s/m, R_theta
+#: N m s/rad), motor (La H, Ra ohm, Kt N/A); the gravity vector γ (m/s², base frame) in the
+#: 3 slots from :data:`GRAVITY`; the inertia about the body's COM (platform frame, kg m²)
+#: row-major in the 9 slots from :data:`I_P`; the body's COM c (m, platform frame) in the
+#: 3 slots from :data:`COM`
+M_P, M_U, I_B, M_G, C_G, R_L, R_THETA, LA, RA, KT = range(10)
+GRAVITY = 10
+I_P = 13
+COM = 22
 #: length of ``prm`` (the papers' legs); a two-body ``prm`` has the leg table appended
-N_PRM = 20
-#: the ``prm`` slot of each :class:`ModelParams` field (I_P: the first of its 9 slots)
+N_PRM = 25
+#: the ``prm`` slot of each :class:`ModelParams` field (I_P, gravity: the first of their 9
+#: and 3 slots; g is |gravity| and has no slot of its own)
 PRM_SLOTS: dict[str, int] = {
     "m_p": M_P,
     "m_u": M_U,
@@ -51,7 +58,7 @@ PRM_SLOTS: dict[str, int] = {
     "La": LA,
     "Ra": RA,
     "Kt": KT,
-    "g": G,
+    "gravity": GRAVITY,
     "I_P": I_P,
 }
 
@@ -95,6 +102,8 @@ def pack(
     params: ModelParams,
     papers_legs: Any = None,
     leg_table: ArrayLike | None = None,
+    com: ArrayLike | None = None,
+    payload: Payload | None = None,
 ) -> NDArray[np.float64]:
     """The kernels' data vector of one model (layout: module docstring).
 
@@ -108,6 +117,11 @@ def pack(
     leg_table : (6, N_LEG) or None
         The two-body leg constants (:meth:`hexadyn.TwoBodyLegs.leg_table`); None for the
         papers' legs.
+    com : (3,) or None
+        The platform's COM in the platform frame, m (default the frame origin).
+    payload : Payload or None
+        A payload fixed to the platform: the M_P, COM and I_P slots then hold the combined
+        rigid body (:func:`hexadyn.dynamics.payload.rigid_body`).
 
     Returns
     -------
@@ -119,14 +133,18 @@ def pack(
     data[DATA_BASE:DATA_PLATFORM] = np.asarray(base_points, dtype=float).reshape(18)
     data[DATA_PLATFORM:DATA_PRM] = np.asarray(platform_points, dtype=float).reshape(18)
     prm = data[DATA_PRM:DATA_LEGS]
-    for name in ("m_p", "R_L", "R_theta", "La", "Ra", "Kt", "g"):
+    for name in ("R_L", "R_theta", "La", "Ra", "Kt"):
         prm[PRM_SLOTS[name]] = getattr(params, name)
+    m, c, inertia = rigid_body(params.m_p, np.zeros(3) if com is None else com, params.I_P, payload)
+    prm[M_P] = m
+    prm[COM : COM + 3] = c
+    prm[GRAVITY : GRAVITY + 3] = params.gravity
     if leg_table is None:
         for name in ("m_u", "I_b", "m_g", "c_g"):
             prm[PRM_SLOTS[name]] = getattr(legs, name)
     else:
         data[DATA_LEGS:] = np.asarray(leg_table, dtype=float).reshape(6 * N_LEG)
-    prm[I_P : I_P + 9] = np.asarray(params.I_P, dtype=float).reshape(9)
+    prm[I_P : I_P + 9] = inertia.reshape(9)
     return data
 
 
@@ -157,7 +175,11 @@ class ModelParams:
         Armature inductance (H), resistance (Ω) and force / back-EMF constant (N/A = V·s/m),
         all > 0.
     g : float
-        Gravitational acceleration, m/s² (≥ 0), acting along −e_z of the base frame.
+        Magnitude of the gravitational acceleration, m/s² (≥ 0): |gravity|.
+    gravity : (3,) ndarray
+        The gravitational acceleration γ in the base frame, m/s² (default (0, 0, −g); a
+        tilted or wall-mounted base: any direction). Given alone, g becomes |γ|; given with
+        g, |γ| must equal g; :meth:`replace` with g alone keeps γ's direction.
 
     Examples
     --------
@@ -182,10 +204,19 @@ class ModelParams:
     Ra: float
     Kt: float
     g: float
+    gravity: NDArray[np.float64] | None = None
 
     def __post_init__(self) -> None:
+        if self.gravity is None:
+            object.__setattr__(self, "gravity", (0.0, 0.0, -float(validated("g", self.g))))
         for name in PARAM_NAMES:
             object.__setattr__(self, name, validated(name, getattr(self, name)))
+        n = float(np.linalg.norm(self.gravity))
+        if abs(n - self.g) > 1e-9 * max(self.g, 1.0):
+            raise ParameterError(
+                f"model parameters g = {self.g:g} m/s^2 and |gravity| = {n:g} m/s^2 "
+                f"(gravity = {self.gravity.tolist()}) disagree: give one of them"
+            )
 
     @classmethod
     def from_mapping(cls, values: Mapping[str, Any], **overrides: Any) -> ModelParams:
@@ -197,8 +228,16 @@ class ModelParams:
             An unknown key, a missing key (naming all missing), or a value out of range.
         """
         merged = dict(values)
+        # an override of g or of gravity replaces both of the table's
+        if "g" in overrides and "gravity" not in overrides:
+            merged.pop("gravity", None)
+        if "gravity" in overrides and "g" not in overrides:
+            merged.pop("g", None)
         merged.update(overrides)
         check_unknown(merged)
+        if "gravity" in merged and "g" not in merged:
+            merged["g"] = float(np.linalg.norm(validated("gravity", merged["gravity"])))
+        merged.setdefault("gravity", None)
         missing = [k for k in PARAM_NAMES if k not in merged]
         if missing:
             raise ParameterError(
@@ -210,16 +249,26 @@ class ModelParams:
     def replace(self, **changes: Any) -> ModelParams:
         """A changed, re-validated copy."""
         check_unknown(changes)
+        changes = dict(changes)
+        if "g" in changes and "gravity" not in changes:  # keep the direction of γ
+            g = validated("g", changes["g"])
+            n = float(np.linalg.norm(self.gravity))
+            unit = self.gravity / n if n > 0.0 else np.array([0.0, 0.0, -1.0])
+            changes["gravity"] = g * unit
+        elif "gravity" in changes and "g" not in changes:
+            changes["g"] = float(np.linalg.norm(validated("gravity", changes["gravity"])))
         return dataclasses.replace(self, **changes)
 
     def as_dict(self) -> dict[str, Any]:
         """The parameters as a plain dict (I_P as a (3, 3) array copy)."""
         return {
-            k: (np.array(getattr(self, k)) if k == "I_P" else getattr(self, k)) for k in PARAM_NAMES
+            k: (np.array(getattr(self, k)) if k in ("I_P", "gravity") else getattr(self, k))
+            for k in PARAM_NAMES
         }
 
     def __repr__(self) -> str:
         body = ", ".join(
-            f"{k}={self.I_P.tolist() if k == 'I_P' else getattr(self, k)!r}" for k in PARAM_NAMES
+            f"{k}={getattr(self, k).tolist() if k in ('I_P', 'gravity') else getattr(self, k)!r}"
+            for k in PARAM_NAMES
         )
         return f"ModelParams({body})"

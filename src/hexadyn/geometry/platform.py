@@ -113,7 +113,10 @@ class Platform:
     base_points : (6, 3) ndarray
         Base joints b_i in the base frame, m (PSS legs: slider hinges at zero stroke, C_i⁰).
     platform_points : (6, 3) ndarray
-        Platform joints p_i in the platform frame (origin at the platform COM), m.
+        Platform joints p_i in the platform frame, m.
+    com : (3,) ndarray
+        The platform's centre of mass in the platform frame, m (default the frame origin;
+        the dynamics take it from here, docs/rig.md).
     legs : UPSLegs or PSSLegs
         The leg type; its actuator coordinate and Jacobian row.
     stroke : (6, 2) ndarray or None
@@ -141,10 +144,19 @@ class Platform:
     name: str = "custom"
     description: str = ""
     params: Mapping[str, Any] = field(default_factory=dict)
+    com: NDArray[np.float64] | None = None
 
     def __post_init__(self) -> None:
         b = _points("base_points", self.base_points)
         p = _points("platform_points", self.platform_points)
+        c = np.zeros(3) if self.com is None else np.array(self.com, dtype=float).reshape(-1)
+        if c.shape != (3,) or not np.all(np.isfinite(c)):
+            raise GeometryError(
+                f"com must be three finite numbers (m, platform frame), got "
+                f"{np.asarray(self.com).tolist()}"
+            )
+        c.setflags(write=False)
+        object.__setattr__(self, "com", c)
         object.__setattr__(self, "base_points", b)
         object.__setattr__(self, "platform_points", p)
         object.__setattr__(self, "stroke", _stroke(self.stroke))
@@ -225,6 +237,7 @@ class Platform:
         name: str = "custom",
         description: str = "",
         params: Mapping[str, Any] | None = None,
+        com: ArrayLike | None = None,
     ) -> Platform:
         """Platform from explicit joint points.
 
@@ -233,7 +246,9 @@ class Platform:
         base_points : array_like (6, 3)
             Base joints b_i, base frame, m.
         platform_points : array_like (6, 3)
-            Platform joints p_i, platform frame (origin at the COM), m.
+            Platform joints p_i, platform frame, m.
+        com : (3,) array_like, optional
+            The platform's centre of mass in the platform frame, m. Default the origin.
         stroke : (min, max) or (6, 2), optional
             Inclusive actuator range, m. Default: no limits.
         home : Pose, optional
@@ -260,6 +275,7 @@ class Platform:
             name=name,
             description=description,
             params=params or {},
+            com=com,
         )
 
     @classmethod
