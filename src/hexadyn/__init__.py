@@ -18,6 +18,9 @@ Import as ``import hexadyn as hd``. The public API:
 * control: :mod:`hexadyn.control` (controllers, the compiled sampled loop, user
   :class:`~hexadyn.control.CompiledController`)
 * views: :func:`plot_platform` (3-D view at a pose), :func:`animate` (GIF, MP4, HTML)
+* design analyses (docs/design.md): :func:`stiffness`, :func:`workspace`,
+  :func:`orientation_workspace`, :func:`load_capacity`, :func:`actuator_requirements`,
+  :func:`dexterity_map`
 * errors: :class:`HexadynError` and its subclasses
 """
 
@@ -26,6 +29,11 @@ from hexadyn.analysis.iosystem import to_iosystem
 from hexadyn.analysis.scan import StabilityScan, stability_grid, stability_scan
 from hexadyn.analysis.statespace import to_statespace
 from hexadyn.analysis.table1 import table1_points
+from hexadyn.design.dexterity import DexterityMap, dexterity_map
+from hexadyn.design.load import LoadCapacityResult, load_capacity
+from hexadyn.design.requirements import RequirementsResult, actuator_requirements
+from hexadyn.design.stiffness import StiffnessResult, stiffness
+from hexadyn.design.workspace import orientation_workspace, workspace
 from hexadyn.dynamics import (
     BondGraphModel,
     Energy,
@@ -37,6 +45,7 @@ from hexadyn.dynamics import (
 from hexadyn.dynamics.mjcf import to_mjcf
 from hexadyn.dynamics.orthogonal.model import OrthogonalModel
 from hexadyn.dynamics.orthogonal.planar import PlanarModel
+from hexadyn.dynamics.payload import Payload
 from hexadyn.dynamics.two_body import TwoBodyLegs
 from hexadyn.errors import (
     ConfigError,
@@ -65,6 +74,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "TwoBodyLegs",
+    "Payload",
     "to_mjcf",
     "BondGraphModel",
     "Energy",
@@ -112,4 +122,14 @@ __all__ = [
     "simulate",
     "animate",
     "plot_platform",
+    "DexterityMap",
+    "LoadCapacityResult",
+    "RequirementsResult",
+    "StiffnessResult",
+    "actuator_requirements",
+    "dexterity_map",
+    "load_capacity",
+    "orientation_workspace",
+    "stiffness",
+    "workspace",
 ]

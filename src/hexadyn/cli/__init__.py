@@ -25,6 +25,7 @@ COMMAND_MODULES = [
     "hexadyn.cli.verify_cmd",
     "hexadyn.cli.show_cmd",
     "hexadyn.cli.animate_cmd",
+    "hexadyn.cli.design_cmd",
 ]
 
 
