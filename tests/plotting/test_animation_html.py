@@ -18,16 +18,19 @@ def test_frames_carry_the_scene(rising):
     m = rising()
     fig = animation_figure(m, max_frames=10)
     idx, scene, *_ = animation_frames(m, 10)
-    assert len(fig.frames) == 10
-    steps = fig.layout.sliders[0].steps
-    assert [s.label for s in steps] == [f"{m.t[k]:.3f}" for k in idx]
-    last = fig.frames[-1]
-    pj = [d for d in last.data if d.name == "joints"][0]
-    got = np.c_[pj.x, pj.y, pj.z][6:]
+    assert len(fig["frames"]) == 10
+    steps = fig["layout"]["sliders"][0]["steps"]
+    assert [s["label"] for s in steps] == [f"{m.t[k]:.3f}" for k in idx]
+    last = fig["frames"][-1]
+    pj = [d for d in last["data"] if d.get("name") == "joints"][0]
+    got = np.c_[pj["x"], pj["y"], pj["z"]][6:]
     np.testing.assert_allclose(got, scene.platform_joints[-1], atol=1e-5)  # 5 decimals, m
     # the cursor of the time plot sits at the frame's time
-    cursor = last.data[-1]
-    assert cursor.x[0] == pytest.approx(m.t[idx[-1]], abs=1e-5)
+    cursor = last["data"][-1]
+    assert cursor["x"][0] == pytest.approx(m.t[idx[-1]], abs=1e-5)
+    # and each frame updates exactly the traces it names, of the types they have
+    types = [fig["data"][i]["type"] for i in last["traces"]]
+    assert types == [d["type"] for d in last["data"]]
 
 
 def test_page_is_self_contained(tmp_path, rising):

@@ -63,7 +63,8 @@ def test_sections_hook_and_index(tmp_path, monkeypatch):
             assert f"](scenario{n}_{p}.png)" in text
             assert (tmp_path / f"scenario{n}_{p}.png").stat().st_size > 1000
         assert (tmp_path / f"scenario{n}_compare.png").exists()
-    assert len(printed) == 3 and not any("![" in p for p in printed)
+    assert len(printed) == 4 and not any("![" in p for p in printed)
+    assert printed[-1].startswith("index.html and 12 animations: ")
 
 
 def test_default_sections_resolve():

@@ -59,13 +59,13 @@ def _segments(seg) -> tuple[list, list, list]:
 
 
 def _dynamic(scene: Scene, m: int, rgba) -> list[dict]:
-    """The moving traces of frame m, in a fixed order (plotly trace dicts)."""
-    import plotly.graph_objects as go
-
+    """The moving traces of frame m, in a fixed order, as plain plotly trace dicts (the
+    frames are not validated one by one: :func:`write_animation_html`)."""
     ol = scene.platform_outline[m]
     K = ol.shape[0] - 1
     out = [
-        go.Mesh3d(
+        dict(
+            type="mesh3d",
             x=_r(ol[:-1, 0]),
             y=_r(ol[:-1, 1]),
             z=_r(ol[:-1, 2]),
@@ -77,7 +77,8 @@ def _dynamic(scene: Scene, m: int, rgba) -> list[dict]:
             hoverinfo="skip",
             name="platform",
         ),
-        go.Scatter3d(
+        dict(
+            type="scatter3d",
             x=_r(ol[:, 0]),
             y=_r(ol[:, 1]),
             z=_r(ol[:, 2]),
@@ -93,7 +94,8 @@ def _dynamic(scene: Scene, m: int, rgba) -> list[dict]:
         cyl_col = _CYL if (pss or rgba is None) else _rgb(rgba[m, i])
         pis_col = (_rgb(rgba[m, i]) if rgba is not None else _CYL) if pss else _PIS
         out.append(
-            go.Scatter3d(
+            dict(
+                type="scatter3d",
                 x=_r(p[:, 0]),
                 y=_r(p[:, 1]),
                 z=_r(p[:, 2]),
@@ -104,7 +106,8 @@ def _dynamic(scene: Scene, m: int, rgba) -> list[dict]:
             )
         )
         out.append(
-            go.Scatter3d(
+            dict(
+                type="scatter3d",
                 x=_r(c[:, 0]),
                 y=_r(c[:, 1]),
                 z=_r(c[:, 2]),
@@ -116,7 +119,8 @@ def _dynamic(scene: Scene, m: int, rgba) -> list[dict]:
         )
     joints = np.concatenate([scene.base_joints[m], scene.platform_joints[m]])
     out.append(
-        go.Scatter3d(
+        dict(
+            type="scatter3d",
             x=_r(joints[:, 0]),
             y=_r(joints[:, 1]),
             z=_r(joints[:, 2]),
@@ -130,7 +134,8 @@ def _dynamic(scene: Scene, m: int, rgba) -> list[dict]:
     for k in range(3):
         e = np.stack([o, o + A[:, k]])
         out.append(
-            go.Scatter3d(
+            dict(
+                type="scatter3d",
                 x=_r(e[:, 0]),
                 y=_r(e[:, 1]),
                 z=_r(e[:, 2]),
@@ -202,8 +207,9 @@ def animation_figure(
 
     Returns
     -------
-    plotly.graph_objects.Figure
-        Frames named by their index; the slider's readout is the frame's time, s.
+    dict
+        The plotly figure as a dict (``data``, ``layout``, ``frames``); frames named by
+        their index, the slider's labels the frames' times, s.
     """
     import plotly.graph_objects as go
     from plotly.subplots import make_subplots
@@ -260,7 +266,7 @@ def animation_figure(
         )
     first_dynamic = len(fig.data)
     for tr in _dynamic(scene, 0, rgba):
-        fig.add_trace(tr, row=1, col=1)
+        fig.add_trace(tr, row=1, col=1)  # validated once, here
     n_dyn = len(fig.data) - first_dynamic
     t = motion.t
     stride = max(1, int(np.ceil(t.size / MAX_CURVE_POINTS)))
@@ -306,9 +312,8 @@ def animation_figure(
     for m, k in enumerate(idx):
         data = _dynamic(scene, m, rgba)
         tk = round(float(t[k]), DECIMALS)
-        data += [go.Scatter(x=[tk, tk], y=list(s)) for s in cursor_spans]
-        frames.append(go.Frame(data=data, traces=dyn_ids + cursor_ids, name=str(m)))
-    fig.frames = frames
+        data += [dict(type="scatter", x=[tk, tk], y=list(s)) for s in cursor_spans]
+        frames.append(dict(data=data, traces=dyn_ids + cursor_ids, name=str(m)))
     steps = [
         dict(
             method="animate",
@@ -412,7 +417,9 @@ def animation_figure(
     for ann in fig.layout.annotations:  # the subplot titles, left-aligned on their panels
         ann.update(x=ann.x - 0.5 * 0.44 + 0.005, xanchor="left", font=dict(size=12))
     fig.update_xaxes(title_text="t [s]", row=n, col=2)
-    return fig
+    out = fig.to_dict()
+    out["frames"] = frames
+    return out
 
 
 def write_plotlyjs(path: str | Path) -> Path:
@@ -437,7 +444,11 @@ def write_animation_html(
     such as ``"../assets/plotly.min.js"`` references a local copy instead
     (:func:`write_plotlyjs`)."""
     fig = animation_figure(motion, color_by=color_by, max_frames=max_frames, panels=panels)
-    html = fig.to_html(
+    import plotly.io as pio
+
+    html = pio.to_html(
+        fig,
+        validate=False,  # the frames are plain dicts; the traces were validated once
         include_plotlyjs=True if plotlyjs is None else plotlyjs,
         full_html=True,
         auto_play=False,
