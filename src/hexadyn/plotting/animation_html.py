@@ -345,19 +345,6 @@ def animation_figure(
             camera=dict(eye=dict(x=eye[0], y=eye[1], z=eye[2])),
             uirevision="keep",
         ),
-        sliders=[
-            dict(
-                active=0,
-                steps=steps,
-                x=0.06,
-                len=0.9,
-                y=-0.13,
-                yanchor="top",
-                pad=dict(t=10),
-                font=dict(color="rgba(0,0,0,0)"),  # no label under each of the many steps
-                currentvalue=dict(prefix="t = ", suffix=" s", font=dict(size=14, color="black")),
-            )
-        ],
         updatemenus=[
             dict(
                 type="buttons",
@@ -419,6 +406,20 @@ def animation_figure(
     fig.update_xaxes(title_text="t [s]", row=n, col=2)
     out = fig.to_dict()
     out["frames"] = frames
+    # the slider (one step per frame) as a plain dict too: validating it costs ~0.4 s
+    out["layout"]["sliders"] = [
+        dict(
+            active=0,
+            steps=steps,
+            x=0.06,
+            len=0.9,
+            y=-0.13,
+            yanchor="top",
+            pad=dict(t=10),
+            font=dict(color="rgba(0,0,0,0)"),  # no label under each of the many steps
+            currentvalue=dict(prefix="t = ", suffix=" s", font=dict(size=14, color="black")),
+        )
+    ]
     return out
 
 
