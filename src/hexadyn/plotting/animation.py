@@ -158,23 +158,34 @@ def _panel_figure(motion, chosen, height_in):
 
 def _write_video(motion, out, suffix, color_by, max_frames, fps, chosen) -> Path:
     """GIF / MP4: the time plots are drawn once and the cursor is painted on a copy per
-    frame; only the 3-D view is redrawn by matplotlib each frame (≈ 0.1 s a frame)."""
+    frame; only the 3-D view and the clock are redrawn by matplotlib each frame."""
     from matplotlib.cm import ScalarMappable
     from matplotlib.figure import Figure
+    from matplotlib.ticker import MaxNLocator
     from PIL import Image, ImageDraw
 
     idx, scene, mode, rgba, cm, norm, label = animation_frames(motion, max_frames, color_by)
     height = 5.4
-    fig3 = Figure(figsize=(5.8, height), dpi=VIDEO_DPI)
-    ax3 = fig3.add_axes((0.0, 0.1, 1.0, 0.82), projection="3d")
-    art = draw_scene(ax3, scene, 0, leg_colours=None if rgba is None else rgba[0], labels=False)
-    fig3.text(0.02, 0.97, motion.title, fontsize=10, va="top")
-    clock = fig3.text(0.02, 0.91, "", fontsize=11, family="monospace", va="top")
+    W3 = 5.8
+    # the static parts (title, colour bar, time plots) are drawn once; per frame only the
+    # 3-D view and the clock, cut out of their own figure and pasted on a copy
+    fig0 = Figure(figsize=(W3, height), dpi=VIDEO_DPI)
+    fig0.text(0.02, 0.97, motion.title, fontsize=10, va="top")
     if cm is not None:
-        cax = fig3.add_axes((0.2, 0.07, 0.6, 0.025))
-        cb = fig3.colorbar(ScalarMappable(norm=norm, cmap=cm), cax=cax, orientation="horizontal")
+        cax = fig0.add_axes((0.2, 0.07, 0.6, 0.025))
+        cb = fig0.colorbar(ScalarMappable(norm=norm, cmap=cm), cax=cax, orientation="horizontal")
         cb.set_label(label, fontsize=8)
         cb.ax.tick_params(labelsize=7)
+    static_left = _rgb_image(fig0)
+    fig3 = Figure(figsize=(W3, height), dpi=VIDEO_DPI)
+    box3 = (0.0, 0.1, 1.0, 0.82)  # the 3-D view's part of the figure (fractions)
+    ax3 = fig3.add_axes(box3, projection="3d")
+    art = draw_scene(ax3, scene, 0, leg_colours=None if rgba is None else rgba[0], labels=False)
+    for axis in (ax3.xaxis, ax3.yaxis, ax3.zaxis):
+        axis.set_major_locator(MaxNLocator(4))  # fewer tick labels to draw per frame
+    clock = fig3.text(0.02, 0.91, "", fontsize=11, family="monospace", va="top")
+    w3, h3 = static_left.size
+    crop = (0, int(round(h3 * (1 - box3[1] - box3[3]))), w3, int(round(h3 * (1 - box3[1]))))
     figp, axes = _panel_figure(motion, chosen, height)
     panel_img = _rgb_image(figp)
     H = panel_img.height
@@ -184,15 +195,15 @@ def _write_video(motion, out, suffix, color_by, max_frames, fps, chosen) -> Path
     for m, k in enumerate(idx):
         art.update(scene, m, None if rgba is None else rgba[m])
         clock.set_text(f"t = {t[k]:6.3f} s")
-        left = _rgb_image(fig3)
+        img = Image.new("RGB", (w3 + panel_img.width, max(h3, H)), "white")
+        img.paste(static_left, (0, 0))
+        img.paste(_rgb_image(fig3).crop(crop), crop[:2])
         right = panel_img.copy()
         draw = ImageDraw.Draw(right)
         for ax, bb in zip(axes, boxes, strict=True):
             x = float(ax.transData.transform((t[k], 0.0))[0])
             draw.line([(x, H - bb.y1), (x, H - bb.y0)], fill=(0, 0, 0), width=1)
-        img = Image.new("RGB", (left.width + right.width, max(left.height, H)), "white")
-        img.paste(left, (0, 0))
-        img.paste(right, (left.width, 0))
+        img.paste(right, (w3, 0))
         frames.append(img)
     span = float(t[idx[-1]] - t[idx[0]])
     if fps is None:
