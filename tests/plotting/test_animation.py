@@ -68,6 +68,8 @@ def test_bad_outputs(tmp_path, monkeypatch, rising):
         hd.animate(m, tmp_path / "run.avi")
     with pytest.raises(ConfigError, match="does not exist"):
         hd.animate(m, tmp_path / "nowhere" / "run.gif")
+    with pytest.raises(ConfigError, match=r"panels \[5\] out of range: the run has 1 time plots"):
+        hd.animate(m, tmp_path / "run.gif", panels=[5])
     with pytest.raises(ConfigError, match="at least 2"):
         hd.animate(m, tmp_path / "run.gif", max_frames=1)
     monkeypatch.setattr(shutil, "which", lambda name: None)

@@ -107,6 +107,12 @@ def animate(
     if max_frames < 2:
         raise ConfigError(f"max_frames must be at least 2, got {max_frames}")
     chosen = list(range(min(3, len(motion.panels)))) if panels is None else list(panels)
+    bad = [k for k in chosen if not 0 <= k < len(motion.panels)]
+    if bad:
+        raise ConfigError(
+            f"panels {bad} out of range: the run has {len(motion.panels)} time plots "
+            f"({', '.join(p.title for p in motion.panels)})"
+        )
     if suffix == ".html":
         return write_animation_html(
             motion, out, color_by=color_by, max_frames=max_frames, panels=chosen
