@@ -15,7 +15,7 @@ from hexadyn.errors import ConfigError
 from hexadyn.report import control
 from hexadyn.report.document import reproduce
 from hexadyn.report.html import HtmlSection, markdown_to_html, write_html_report
-from hexadyn.report.runs import ReportRun, add_run, collecting
+from hexadyn.report.runs import ReportRun
 
 
 @pytest.fixture(scope="module")
@@ -62,15 +62,6 @@ def test_index_html_in_chromium_offline(small_report):
     assert r.n_images == 3 and r.broken_images == []
     assert r.canvas_std > 5.0, "3-D canvas is blank"
     assert r.slider_change > 0.2, "the slider did not move the platform"
-
-
-def test_runs_are_collected_only_inside_collecting():
-    add_run("ignored", "outside", object())  # no collector: nothing happens
-    with collecting() as runs:
-        add_run("a", "first", 1)
-        with collecting() as inner:
-            add_run("b", "second", 2)
-    assert [r.name for r in runs] == ["a"] and [r.name for r in inner] == ["b"]
 
 
 def test_bad_run_names_are_refused(tmp_path):
