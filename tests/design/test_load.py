@@ -96,3 +96,20 @@ def test_table_plot_and_errors(stewart, tmp_path):
         load_capacity(stewart, force_limit=-5.0)
     with pytest.raises(WorkspaceError, match="exceeds the 1 N force limit"):
         load_capacity(stewart, stewart.platform.home, force_limit=1.0)
+
+
+def test_payload_shape_and_file_limits(stewart):
+    """A payload shape (hd.Payload, scaled in mass and inertia) and the force limit of the rig
+    file's [actuator] table."""
+    plat = stewart.platform
+    plat = plat.replace(params={**plat.params, "actuator": {"force_max": np.full(6, 150.0)}})
+    model = hd.BondGraphModel(plat).with_params(gravity=[0.5, 0.0, -9.8])
+    shape = hd.Payload(2.0, [0.03, 0.0, 0.04], [0.01, 0.02, 0.03])
+    poses = _poses(model)
+    res = load_capacity(model, poses, payload=shape)
+    np.testing.assert_array_equal(res.force_limit, 150.0)
+    for k in range(3):
+        s = res.payload_capacity[k] / shape.mass
+        scaled = hd.Payload(shape.mass * s, shape.com, shape.inertia * s)
+        F = model.with_payload(scaled).holding_forces(poses[k])
+        assert np.max(np.abs(F)) == pytest.approx(150.0, rel=1e-9)

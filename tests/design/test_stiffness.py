@@ -195,3 +195,33 @@ def test_kernel_weight_at_an_offset_com(stewart, orthogonal, legs):
         K,
     )
     assert _eig_rel_error(K, ref.hessian()) > 1e-6  # the weight term is seen
+
+
+def _skew(v):
+    return np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+
+
+def test_rigid_payload_at_an_offset_and_tilted_gravity(stewart):
+    """A rigid payload off the frame origin under a tilted gravity vector: K against the
+    reference potential (the weight at the combined COM), the frequencies against the rigid
+    body's mass matrix on the twist (COM at c′ = R c from the origin)."""
+    gravity = np.array([0.6, -0.4, -9.7])
+    mass, com, inertia = 20.0, np.array([0.02, -0.01, 0.05]), np.diag([0.1, 0.12, 0.15])
+    model = stewart.with_params(gravity=gravity)
+    res = stiffness(model, TILTED, K_LEGS, payload=hd.Payload(mass, com, inertia))
+    m_p, I_p = stewart.params.m_p, stewart.params.I_P  # yildiz2012: platform COM at the origin
+    m = m_p + mass
+    c = mass * com / m  # combined COM, platform frame
+    ref, F = _reference(stewart.platform, TILTED, K_LEGS, m * gravity, com=c)
+    np.testing.assert_allclose(res.leg_forces, F, rtol=1e-9)
+    assert _eig_rel_error(res.matrix, ref.hessian()) <= 1e-6
+    # rigid-body mass matrix about the frame origin, on [ω; ṫ]
+    d_p, d = -c, com - c
+    I_c = I_p + m_p * (d_p @ d_p * np.eye(3) - np.outer(d_p, d_p))
+    I_c = I_c + inertia + mass * (d @ d * np.eye(3) - np.outer(d, d))
+    R = TILTED.rotation
+    C = _skew(R @ c)
+    M = np.block([[R @ I_c @ R.T + m * C.T @ C, m * C], [m * C.T, m * np.eye(3)]])
+    np.testing.assert_allclose(res.mass_matrix, M, rtol=1e-10, atol=1e-12)
+    lam = scipy.linalg.eigh(res.matrix, M, eigvals_only=True)
+    np.testing.assert_allclose(res.natural_frequencies, np.sqrt(lam) / (2 * np.pi), rtol=1e-9)
