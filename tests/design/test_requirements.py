@@ -79,3 +79,26 @@ def test_bad_motion(stewart):
         actuator_requirements(stewart, np.zeros(3))
     with pytest.raises(ParameterError, match="voltage limit of leg 1 = 0.0 V"):
         actuator_requirements(stewart, circle(np.zeros(6), 0.01, 1.0), voltage_limit=0.0)
+
+
+def test_orthogonal_tracking_run():
+    """A 3-2-1 tracking run: forces are its inputs, speeds the differences of the drive
+    coordinates (checked against the drive rates K v of the run's reference, which it tracks
+    closely)."""
+    from hexadyn.control.liu321 import run_tracking, scaled_ellipse
+
+    plat = hd.preset("liu2012")
+    run = run_tracking(plat, duration=3.0, dt_out=0.005)
+    model = hd.OrthogonalModel(plat)
+    res = actuator_requirements(model, run, force_limit=1e3)
+    np.testing.assert_array_equal(res.signals["force"], run.u)
+    k = run.t >= 2.0  # after the start-up transient
+    rates = []
+    ref = scaled_ellipse()
+    for s in run.t[k]:
+        pose = ref.pose(s)
+        rates.append(model.jacobian(pose) @ ref.twist(s))
+    np.testing.assert_allclose(res.signals["speed"][k], np.array(rates), atol=1e-5)  # m/s
+    assert res.passed.all()
+    with pytest.raises(ParameterError, match="OrthogonalModel"):
+        actuator_requirements(hd.BondGraphModel(hd.preset("yildiz2012")), run)

@@ -1,8 +1,9 @@
 """Actuator requirements along a motion: leg forces, speeds, currents, voltages and
 electrical power, peak and RMS per leg, against the actuator limits (docs/design.md §4).
 
-The motion is a :class:`~hexadyn.SimulationResult`, a Stewart tracking run
-(:func:`hexadyn.control.closed_loop.track`) or a reference
+The motion is a :class:`~hexadyn.SimulationResult`, a tracking run (the Stewart platform's
+:func:`hexadyn.control.closed_loop.track`, or the 3-2-1 platform's in coordinates) or a
+reference
 :class:`~hexadyn.control.trajectories.Trajectory`. For a trajectory the leg forces come from
 the model's inverse dynamics, the currents i = F/Kt and the voltages from the motor equation
 V = Ra i + Kt L̇ + La di/dt (:func:`hexadyn.dynamics.motors.steady_voltage`, di/dt by
@@ -18,7 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexadyn.control.metrics import StewartTracking
+from hexadyn.control.metrics import StewartTracking, TrackingResult
 from hexadyn.control.trajectories import Trajectory
 from hexadyn.design import mechanism as mech
 from hexadyn.design.load import sample_times
@@ -163,7 +164,10 @@ def actuator_requirements(
     Parameters
     ----------
     model : BondGraphModel or OrthogonalModel
-    motion : SimulationResult, StewartTracking or Trajectory
+    motion : SimulationResult, StewartTracking, TrackingResult or Trajectory
+        A 3-2-1 platform's tracking run (:func:`hexadyn.control.liu321.run_tracking`, a
+        TrackingResult in coordinates) gives its drive speeds by second-order differences of
+        the drive coordinates (the run records no velocities).
     times : (N,) s, optional
         Sample times of a trajectory (default every 0.01 s over its duration).
     force_limit, speed_limit, current_limit, voltage_limit, power_limit : float or (6,)
@@ -209,6 +213,20 @@ def actuator_requirements(
             "power": motion.u * i,
         }
         t, source = motion.t, "a tracking run"
+    elif isinstance(motion, TrackingResult):
+        if stewart or motion.q.shape[1:] != (6,) or motion.u.shape[1:] != (6,):
+            raise ParameterError(
+                "a tracking run in coordinates needs the OrthogonalModel and the full 6-DOF "
+                f"run (q and u of six columns), got q {motion.q.shape}, u {motion.u.shape}"
+            )
+        if motion.t.size < 3:
+            raise ParameterError(f"a tracking run of {motion.t.size} samples: need >= 3")
+        t = motion.t
+        poses = [model.pose_from_coordinates(q) for q in motion.q]
+        rho = np.stack([model.platform.actuator_coordinates(p) for p in poses])
+        speed = np.gradient(rho, t, axis=0, edge_order=2)  # the run keeps no velocities
+        signals = {"force": motion.u, "speed": speed, "power": motion.u * speed}
+        source = "a tracking run"
     elif isinstance(motion, Trajectory):
         t = sample_times(motion, times)
         poses = motion.pose(t)
