@@ -6,12 +6,12 @@
                                 [--no-preload]
     hexadyn design workspace    PRESET|FILE [--orientation A,B,C] [--resolution N]
                                 [--max-condition C] [--orientation-at X,Y,Z]
-    hexadyn design load         PRESET|FILE --force-limit N [--resolution N] [--circle R,F]
+    hexadyn design load         PRESET|FILE [--force-limit N] [--resolution N] [--circle R,F]
     hexadyn design requirements PRESET|FILE [--circle R,F] [--duration S] [--force-limit N]
                                 [--current-limit A] [--voltage-limit V] [--speed-limit M_PER_S]
     hexadyn design dexterity    PRESET|FILE [--plane xy|xz|yz] [--resolution N]
 
-Every sub-command prints its result and takes ``--csv FILE`` (the result's table) and
+The limits default to the rig file's ``[actuator]`` table. Every sub-command prints its result and takes ``--csv FILE`` (the result's table) and
 ``--plot FILE`` (its figure, PNG). Angles are typed in degrees; positions in metres. A
 Stewart platform (UPS legs) uses the bond-graph model, a 3-2-1 platform (PSS legs) the
 orthogonal model.
@@ -103,7 +103,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     w.set_defaults(func=_workspace)
     ld = dsub.add_parser("load", help="payload and force capacity within the force limits")
     _common(ld)
-    ld.add_argument("--force-limit", type=float, required=True, metavar="N", help="|F_i| limit")
+    ld.add_argument(
+        "--force-limit", type=float, metavar="N", help="|F_i| limit (default: the file's force_max)"
+    )
     ld.add_argument("--resolution", type=int, default=9, help="workspace cells per axis")
     ld.add_argument("--circle", metavar="R,F", help="also along a circle: radius m, frequency Hz")
     ld.set_defaults(func=_load)

@@ -218,7 +218,10 @@ def load_capacity(
     model = mech.check_model(model)
     Fmax = mech.actuator_limits(model, force=force_limit)["force"]
     if Fmax is None:
-        raise ParameterError("no actuator force limit: give force_limit (N)")
+        raise ParameterError(
+            "no actuator force limit: give force_limit (N; --force-limit on the command line) "
+            "or force_max in the rig file's [actuator] table"
+        )
     if poses is None:
         w = workspace(model.platform, model.platform.home.angles(), resolution=resolution)
         X, Y, Z = np.meshgrid(*w.axes, indexing="ij")
