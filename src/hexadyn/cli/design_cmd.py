@@ -11,10 +11,10 @@
                                 [--current-limit A] [--voltage-limit V] [--speed-limit M_PER_S]
     hexadyn design dexterity    PRESET|FILE [--plane xy|xz|yz] [--resolution N]
 
-The limits default to the rig file's ``[actuator]`` table. Every sub-command prints its result and takes ``--csv FILE`` (the result's table) and
-``--plot FILE`` (its figure, PNG). Angles are typed in degrees; positions in metres. A
-Stewart platform (UPS legs) uses the bond-graph model, a 3-2-1 platform (PSS legs) the
-orthogonal model.
+The limits default to the rig file's ``[actuator]`` table. Every sub-command prints its
+result and takes ``--csv FILE`` (the result's table) and ``--plot FILE`` (its figure, PNG).
+Angles are typed in degrees; positions in metres. A Stewart platform (UPS legs) uses the
+bond-graph model, a 3-2-1 platform (PSS legs) the orthogonal model.
 """
 
 from __future__ import annotations
