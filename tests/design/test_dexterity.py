@@ -11,6 +11,7 @@ from hexadyn.design.dexterity import dexterity_map
 from hexadyn.errors import ParameterError
 
 
+@pytest.mark.pure_python
 @pytest.mark.parametrize("name", ["yildiz2012", "liu2012"])
 def test_measures_match_definitions(name, tmp_path):
     plat = hd.preset(name)

@@ -66,6 +66,7 @@ def test_stewart_matches_spring_leg_hessian(stewart, pose, payload):
     assert _eig_rel_error(bare.matrix, ref.hessian()) > 1e-5
 
 
+@pytest.mark.pure_python
 def test_stewart_joint_stiffness(stewart):
     kb, kp = np.full(6, 300.0), np.linspace(100.0, 600.0, 6)
     res = stiffness(stewart, TILTED, K_LEGS, joint_stiffness=(kb, kp))
@@ -144,6 +145,7 @@ def test_bad_inputs(stewart, orthogonal):
         _ = res.natural_frequencies
 
 
+@pytest.mark.pure_python
 @pytest.mark.parametrize("legs", ["ups", "pss"])
 def test_kernel_weight_at_an_offset_com(stewart, orthogonal, legs):
     """The kernel's weight term with the COM off the frame origin and a tilted gravity vector
