@@ -9,7 +9,7 @@ import pytest
 import hexadyn as hd
 from hexadyn.control.trajectories import circle
 from hexadyn.design.requirements import actuator_requirements
-from hexadyn.errors import ParameterError
+from hexadyn.errors import ParameterError, WorkspaceError
 
 
 @pytest.fixture(scope="module")
@@ -72,6 +72,13 @@ def test_orthogonal_trajectory():
         model.inverse_dynamics(tr.pose(0.14), tr.twist(0.14), tr.accel(0.14)),
     )
     assert res.passed.all()
+
+
+def test_trajectory_outside_the_workspace(stewart):
+    home = stewart.platform.home
+    far = circle(np.r_[home.position, 0, 0, 0], 0.3, 0.5)
+    with pytest.raises(WorkspaceError, match="outside the workspace at t = "):
+        actuator_requirements(stewart, far)
 
 
 def test_bad_motion(stewart):

@@ -227,3 +227,12 @@ def test_rigid_payload_at_an_offset_and_tilted_gravity(stewart):
     np.testing.assert_allclose(res.mass_matrix, M, rtol=1e-10, atol=1e-12)
     lam = scipy.linalg.eigh(res.matrix, M, eigvals_only=True)
     np.testing.assert_allclose(res.natural_frequencies, np.sqrt(lam) / (2 * np.pi), rtol=1e-9)
+
+
+def test_two_body_legs_give_the_same_spring_model(stewart):
+    """The spring-leg model keeps only the platform: a two-body-leg model of the same rig
+    has the same stiffness and frequencies."""
+    two = hd.BondGraphModel(hd.preset("yildiz2012_twobody"))
+    a, b = stiffness(two, TILTED, K_LEGS), stiffness(stewart, TILTED, K_LEGS)
+    np.testing.assert_allclose(a.matrix, b.matrix, rtol=1e-12, atol=1e-6)
+    np.testing.assert_allclose(a.natural_frequencies, b.natural_frequencies, rtol=1e-12)

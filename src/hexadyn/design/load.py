@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexadyn.control.trajectories import Trajectory
+from hexadyn.control.trajectories import Trajectory, check_workspace
 from hexadyn.design import mechanism as mech
 from hexadyn.design.workspace import workspace
 from hexadyn.errors import ParameterError, WorkspaceError
@@ -178,6 +178,14 @@ def sample_times(trajectory: Trajectory, times: ArrayLike | None, dt: float = 0.
     return t
 
 
+def trajectory_samples(platform, trajectory: Trajectory, times: ArrayLike | None) -> NDArray:
+    """:func:`sample_times`, after checking that the trajectory stays in the platform's
+    workspace over them (WorkspaceError naming the first time and limit it breaks)."""
+    t = sample_times(trajectory, times)
+    check_workspace(platform, trajectory, float(t[-1] - t[0]), t0=float(t[0]))
+    return t
+
+
 def load_capacity(
     model: Any,
     poses: Pose | None = None,
@@ -272,7 +280,7 @@ def load_capacity(
         worst_direction=worst,
     )
     if trajectory is not None:
-        t = sample_times(trajectory, times)
+        t = trajectory_samples(model.platform, trajectory, times)
         T0 = _trajectory_forces(model, trajectory, t)
         T1 = _trajectory_forces(unit, trajectory, t) - T0
         if np.any(np.abs(T0) > Fmax):

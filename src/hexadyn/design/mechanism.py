@@ -93,8 +93,8 @@ def spring_leg_model(model: Model, payload: Any = None) -> Model:
     inertia the stiffness analysis uses. BondGraphModel: the papers' legs with m_u = I_b =
     m_g = 0 (two-body legs replaced); OrthogonalModel: its rods are massless already."""
     model = with_payload(check_model(model), payload)
-    if isinstance(model, BondGraphModel):
-        return model.with_legs(None).with_params(m_u=0.0, I_b=0.0, m_g=0.0)
+    if isinstance(model, BondGraphModel):  # zero leg masses first: two-body rigs need none
+        return model.with_params(m_u=0.0, I_b=0.0, m_g=0.0, c_g=0.5).with_legs(None)
     return model
 
 

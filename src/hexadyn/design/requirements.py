@@ -22,7 +22,7 @@ from numpy.typing import ArrayLike, NDArray
 from hexadyn.control.metrics import StewartTracking, TrackingResult
 from hexadyn.control.trajectories import Trajectory
 from hexadyn.design import mechanism as mech
-from hexadyn.design.load import sample_times
+from hexadyn.design.load import trajectory_samples
 from hexadyn.dynamics.model import BondGraphModel
 from hexadyn.dynamics.motors import steady_voltage
 from hexadyn.dynamics.state import CURRENT, POS, QUAT, TWIST
@@ -228,7 +228,7 @@ def actuator_requirements(
         signals = {"force": motion.u, "speed": speed, "power": motion.u * speed}
         source = "a tracking run"
     elif isinstance(motion, Trajectory):
-        t = sample_times(motion, times)
+        t = trajectory_samples(model.platform, motion, times)
         poses = motion.pose(t)
         V, A = motion.twist(t), motion.accel(t)
         F = np.stack([mech.inverse_dynamics(model, poses[k], V[k], A[k]) for k in range(t.size)])
