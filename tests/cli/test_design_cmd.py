@@ -3,6 +3,8 @@ refuses bad input in one line (hexadyn.cli.design_cmd)."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -73,3 +75,25 @@ def test_bad_input_one_line(tmp_path, capsys):
     out.write_text("keep")
     assert main(["design", "workspace", "yildiz2012", "--csv", str(out)]) == 2
     assert "--force" in capsys.readouterr().err and out.read_text() == "keep"
+
+
+RIGS = sorted((Path(__file__).resolve().parents[1] / "data" / "rigs").glob("*.toml"))
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not RIGS, reason="the outside rig files are not in this checkout")
+@pytest.mark.parametrize("rig", RIGS, ids=[r.stem for r in RIGS])
+def test_every_analysis_on_the_outside_rigs(rig, capsys):
+    """The outside rigs (COM offsets, payloads, tilted gravity, two-body legs, per-leg limits
+    from their [actuator] tables) run through every analysis."""
+    home = hd.Platform.from_toml(rig).home.position
+    at = ",".join(repr(float(v)) for v in home)
+    for args in (
+        ["stiffness", str(rig), "--leg-stiffness", "1e8"],
+        ["workspace", str(rig), "--resolution", "15"],
+        ["workspace", str(rig), "--orientation-at", at],
+        ["load", str(rig), "--resolution", "5"],
+        ["requirements", str(rig), "--circle", "0.0005,0.5"],
+        ["dexterity", str(rig), "--resolution", "15"],
+    ):
+        assert main(["design", *args]) == 0, capsys.readouterr().err
