@@ -55,6 +55,13 @@ PARAM_NAMES: tuple[str, ...] = (
     "gravity",
 )
 
+#: parameters that enter only some models and modes, None where not given: the papers'
+#: legs' m_u, I_b, m_g, c_g (not with two-body legs) and the motor's La, Ra, Kt (not in
+#: force mode); the others enter every model
+LEG_PARAMS: tuple[str, ...] = ("m_u", "I_b", "m_g", "c_g")
+MOTOR_PARAMS: tuple[str, ...] = ("La", "Ra", "Kt")
+OPTIONAL: tuple[str, ...] = (*LEG_PARAMS, *MOTOR_PARAMS)
+
 #: the SI unit of each ``[model]`` parameter ("" for the dimensionless c_g)
 PARAM_UNITS: dict[str, str] = {
     "m_p": "kg",
@@ -86,7 +93,7 @@ PARAM_TYPICAL: dict[str, str] = {
     "La": "1e-4 ... 1e-2 H",
     "Ra": "0.1 ... 20 ohm",
     "Kt": "1 ... 1e4 N/A (motor torque constant times the screw and gear ratio)",
-    "g": "9.81 m/s^2",
+    "g": "9.81 m/s^2; or the vector gravity = [gx, gy, gz]",
     "gravity": "[0, 0, -9.81] m/s^2",
 }
 
@@ -131,6 +138,16 @@ PARAM_RANGES: dict[str, tuple[float, float]] = {
     "g": (0.0, 100.0),
     "gravity": (0.0, 100.0),
 }
+
+
+def missing_text(names: Any) -> str:
+    """The missing parameters named with their units and typical values, e.g.
+    ``Kt (N/A; typical 1 ... 1e4 N/A ...)``, joined by "; "."""
+    parts = []
+    for k in names:
+        unit = PARAM_UNITS[k] or "dimensionless"
+        parts.append(f"{k} ({unit}; typical {PARAM_TYPICAL[k]})")
+    return "; ".join(parts)
 
 
 def range_text(lo: float, hi: float, unit: str) -> str:
@@ -259,6 +276,8 @@ def validated(name: str, value: Any) -> Any:
         A non-numeric or non-finite value, one of the wrong sign, or one outside its
         physical range (:data:`PARAM_RANGES`).
     """
+    if value is None and name in OPTIONAL:
+        return None
     if name == "I_P":
         return _inertia(value)
     if name == "gravity":

@@ -115,8 +115,29 @@ def test_from_params_accepts_model_params():
 def test_missing_parameters_name_the_platform():
     plat = hd.preset("yildiz2012")
     bare = hd.Platform.from_points(plat.base_points, plat.platform_points, home=plat.home)
-    with pytest.raises(ParameterError, match=r"platform '.*': model parameter\(s\) \['m_p'"):
+    with pytest.raises(ParameterError, match=r"platform '.*': model parameter\(s\) m_p \(kg;"):
         hd.BondGraphModel(bare)
+    # the papers' legs need m_u, I_b, m_g, c_g; two-body legs do not; force mode needs no
+    # motor constants, voltage mode names them with unit and typical range
+    table = dict(plat.params["model"])
+    for k in ("m_u", "I_b", "m_g", "c_g", "La", "Ra", "Kt"):
+        del table[k]
+    two = hd.preset("yildiz2012_twobody")
+    bare = plat.replace(params={"model": table})
+    with pytest.raises(ParameterError, match=r"model parameter\(s\) m_u \(kg; typical"):
+        hd.BondGraphModel(bare)
+    m = hd.BondGraphModel(bare.replace(params={**two.params, "model": table}))
+    F = m.holding_forces(plat.home)
+    assert np.all(F > 0) and np.all(m.state(plat.home)[13:] == 0.0)
+    assert np.all(np.isfinite(m.rhs_force(0.0, m.state(plat.home), F)))
+    for call in (
+        lambda: m.holding_voltages(plat.home),
+        lambda: m.rhs(0.0, m.state(plat.home), np.zeros(6)),
+        lambda: m.state_matrix(plat.home),
+        lambda: hd.simulate(m, m.state(plat.home), np.zeros(6), 0.1),
+    ):
+        with pytest.raises(ParameterError, match=r"La \(H; typical .*Kt \(N/A; typical"):
+            call()
     with pytest.raises(ParameterError, match="platform 'yildiz2012': model parameter m_p = -1"):
         hd.BondGraphModel(plat, m_p=-1.0)
 

@@ -72,7 +72,7 @@ def test_presets_load_and_round_trip(name):
     "edit, match",
     [
         (("version = 1", ""), "missing key 'version'"),
-        (("version = 1", "version = 2"), "key 'version' = 2; this hexadyn reads version 1"),
+        (("version = 1", "version = 3"), "key .version. = 3; this hexadyn reads versions 1 and 2"),
         (("version = 1", 'version = "1"'), "key 'version' = '1'"),
         (("version = 1", "version = 1\ncolour = 'red'"), "unknown key 'colour'"),
         (("base_radius = 0.5", "base_radius = 0.5\nradius = 1"), r"\[geometry\]: unknown key 'radius'"),
@@ -145,7 +145,7 @@ def test_platform_from_dict_and_plain_arguments():
     kw = files.platform_arguments(data, "mem")
     assert set(kw) == {
         "base_points", "platform_points", "legs", "stroke", "home", "joint_limits", "name",
-        "description", "params",
+        "description", "params", "com",
     }  # fmt: skip
     assert kw["base_points"].shape == (6, 3) and isinstance(kw["legs"], hd.UPSLegs)
     assert isinstance(kw["home"], hd.Pose) and kw["stroke"].shape == (6, 2)

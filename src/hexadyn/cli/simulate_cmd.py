@@ -33,10 +33,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         "simulate",
         help="simulate a run (a paper scenario, constant voltages/forces or a CSV series)",
         description="Open-loop simulation from home at rest with the holding currents; writes "
-        "simulation.csv and simulation.png into --out and prints a summary.",
+        "simulation.csv and simulation.png into --out and prints a summary. Without an input "
+        "option the start pose's holding voltages (holding leg forces where the rig file has "
+        "no motor constants) drive it.",
     )
     p.add_argument("platform", help="preset name or TOML file (needs a [model] section)")
-    g = p.add_mutually_exclusive_group(required=True)
+    g = p.add_mutually_exclusive_group()  # none given: hold the start pose
     g.add_argument("--scenario", type=int, choices=[1, 2, 3, 4], help="the papers' scenario")
     g.add_argument("--voltages", nargs=6, type=float, metavar="V", help="six constant voltages, V")
     g.add_argument("--forces", nargs=6, type=float, metavar="F", help="six leg forces, N")
@@ -128,6 +130,14 @@ def _simulate(args) -> int:
         inputs, desc = np.array(args.voltages), f"constant voltages on {plat.name}"
     elif args.forces is not None:
         inputs, desc, mode = np.array(args.forces), f"constant leg forces on {plat.name}", "force"
+    elif args.inputs is None:  # no input given: hold the start pose (holding voltages/forces)
+        x_start = initial_state(model, args.start)
+        pose = model.pose_of(x_start)
+        if model.params.has_motor:
+            inputs, desc = model.holding_voltages(pose), f"holding voltages on {plat.name}"
+        else:
+            inputs, mode = model.holding_forces(pose), "force"
+            desc = f"holding forces on {plat.name}"
     else:
         inputs = TimeSeries.from_csv(args.inputs)
         mode = inputs.kind

@@ -61,6 +61,7 @@ from hexadyn.dynamics.two_body import TwoBodyLegs
 from hexadyn.errors import GeometryError, ParameterError, SingularityError, StateError
 from hexadyn.geometry.platform import Platform
 from hexadyn.legs import UPSLegs
+from hexadyn.parameters import LEG_PARAMS, missing_text
 from hexadyn.pose import Pose
 
 __all__ = [
@@ -109,7 +110,10 @@ class BondGraphModel:
         here is kept as is; m_u, I_b, m_g, c_g then do not enter (R_L and R_theta still do).
     **param_overrides
         Any :class:`ModelParams` field (m_p, I_P, m_u, I_b, m_g, c_g, R_L, R_theta, La, Ra,
-        Kt, g), overriding the platform's values.
+        Kt, g, gravity), overriding the platform's values.
+
+    The platform's COM offset (:attr:`Platform.com`) and a ``[payload]`` table of its file
+    enter the rigid body the kernels integrate (:meth:`with_payload` changes the payload).
 
     Raises
     ------
@@ -151,7 +155,10 @@ class BondGraphModel:
             raise ParameterError(f"platform {platform.name!r}: {exc}") from exc
         if legs is None and "two_body_legs" in platform.params:  # the file picks the legs
             legs = TwoBodyLegs.from_table(platform.params["two_body_legs"])
-        self._init(platform, params, legs)
+        payload = None
+        if "payload" in platform.params:  # the file's [payload] table
+            payload = Payload(**platform.params["payload"])
+        self._init(platform, params, legs, payload)
 
     def _init(self, platform: Platform, params: ModelParams, legs, payload=None) -> None:
         if legs is not None and not isinstance(legs, SUPPORTED_LEGS):
@@ -167,6 +174,14 @@ class BondGraphModel:
         self._custom_legs = legs
         if isinstance(legs, TwoBodyLegs):
             legs = legs.bind(platform)
+        if legs is None:
+            missing = [k for k in LEG_PARAMS if getattr(params, k) is None]
+            if missing:
+                raise ParameterError(
+                    f"platform {platform.name!r}: model parameter(s) {missing_text(missing)} "
+                    "missing: the papers' legs need them (or give two-body legs, a "
+                    "[two_body_legs] table)"
+                )
         self._legs = legs if legs is not None else PaperLegs.from_params(params)
         self._b = np.array(platform.base_points, dtype=float)
         self._p = np.array(platform.platform_points, dtype=float)
@@ -178,6 +193,7 @@ class BondGraphModel:
         # the rigid body the kernels see: mass (kg), COM (m) and inertia (kg m²), platform frame
         self._body = rigid_body(params.m_p, platform.com, params.I_P, payload)
         self._ws = np.zeros(K.N_WS)
+        self._motor = params.has_motor
 
     @classmethod
     def from_params(
@@ -287,16 +303,18 @@ class BondGraphModel:
         ----------
         pose : Pose (single)
         twist : (6,) [ω, ṫ], rad/s and m/s, default zero
-        currents : (6,) A, default the holding currents of ``pose``
+        currents : (6,) A, default the holding currents of ``pose`` (0 for a model without
+            motor constants, which runs in force mode only)
         """
         pos, _ = self._pose(pose)
         x = np.empty(N_STATE)
         x[POS] = pos
         x[QUAT] = pose.quaternion(scalar_first=True)
         x[TWIST] = 0.0 if twist is None else _vector("twist", twist, 6)
-        x[CURRENT] = (
-            self.holding_currents(pose) if currents is None else _vector("currents", currents, 6)
-        )
+        if currents is not None:
+            x[CURRENT] = _vector("currents", currents, 6)
+        else:  # without motor constants (force mode only) the currents do not enter: 0
+            x[CURRENT] = self.holding_currents(pose) if self._motor else 0.0
         return x
 
     def pose_of(self, x: ArrayLike) -> Pose:
@@ -391,6 +409,8 @@ class BondGraphModel:
             K^L singular at the state's pose (or Ĩ not positive definite, a leg of zero
             length, a two-body leg along its first universal-joint axis).
         """
+        if not self._motor:
+            self._params.require_motor("rhs (voltage mode)")
         dx = np.empty(N_STATE)
         try:
             if x.dtype is _F64 is u.dtype and not EP.rhs(x, u, self._data, 0, dx, self._ws):
@@ -417,6 +437,8 @@ class BondGraphModel:
         :func:`hexadyn.simulate` integrates; mode 0 voltages (P_in = Σ V i, P_diss =
         Ra Σ i² + friction), 1 leg forces (P_in = Σ F L̇, P_diss = friction)."""
         names = _FORCE_NAMES if mode else _VOLTAGE_NAMES
+        if not mode:
+            self._params.require_motor("rhs_aug (voltage mode)")
         return self._state_call("rhs_aug", x, u, int(mode), np.empty(N_STATE + 2), names)
 
     def rhs_batch(self, X: ArrayLike, U: ArrayLike, *, mode: str = "voltage") -> NDArray:
@@ -508,6 +530,7 @@ class BondGraphModel:
 
         ``current_rate`` di/dt (6,), A/s, default 0 (steady currents).
         """
+        self._params.require_motor("inverse_dynamics_full")
         F, Ld = self._inverse(pose, twist, accel)
         p = self._params
         i = F / p.Kt
@@ -522,10 +545,12 @@ class BondGraphModel:
 
     def holding_currents(self, pose: Pose) -> NDArray[np.float64]:
         """Currents (6,), A, that hold ``pose`` at rest: F/Kt."""
+        self._params.require_motor("holding_currents")
         return self.holding_forces(pose) / self._params.Kt
 
     def holding_voltages(self, pose: Pose) -> NDArray[np.float64]:
         """Static-equilibrium armature voltages (6,), V: Ra·i_hold (docs/model.md §10)."""
+        self._params.require_motor("holding_voltages")
         return self._params.Ra * self.holding_currents(pose)
 
     def _terms(self, pose: Pose, twist: NDArray | None = None):
@@ -597,6 +622,7 @@ class BondGraphModel:
         dE/dt = input − resistive − friction exactly (docs/model.md §9); returns
         :class:`Power` (floats, W).
         """
+        self._params.require_motor("power (voltage mode)")
         _, P = self._energy_power(x, u, 0)
         return Power(float(P[0]), float(P[1]), float(P[2]))
 
@@ -621,6 +647,7 @@ class BondGraphModel:
     def jacobian(self, t: float, x: ArrayLike, u: ArrayLike) -> NDArray[np.float64]:
         """∂rhs/∂x (19, 19) at (x, u), exact (complex step through the kernel, the current
         columns analytic); for stiff integrators."""
+        self._params.require_motor("jacobian (voltage mode)")
         J = np.empty((N_STATE, N_STATE))
         return self._state_call("jacobian", x, u, 0, J, _VOLTAGE_NAMES)
 
@@ -632,13 +659,16 @@ class BondGraphModel:
     def state_matrix(self, pose: Pose) -> NDArray[np.float64]:
         """The papers' Φ (12, 12) over [ω, ṫ, i] at rest at ``pose`` ([Y12] eq. 52,
         docs/model.md §11)."""
+        self._params.require_motor("state_matrix")
         return _lin.state_matrix(self, pose)
 
     def input_matrix(self, pose: Pose | None = None) -> NDArray[np.float64]:
         """The voltage input matrix (12, 6) = [0; E₆/La] of Φ (docs/model.md §11)."""
+        self._params.require_motor("input_matrix")
         return _lin.input_matrix(self, pose)
 
     def linearize(self, x: ArrayLike, u: ArrayLike) -> tuple[NDArray, NDArray]:
         """Full linearisation (A (18, 18), B (18, 6)) over [δt, δφ, ω, ṫ, i]
         (docs/model.md §11)."""
+        self._params.require_motor("linearize (voltage mode)")
         return _lin.linearize(self, x, u)

@@ -28,7 +28,16 @@ from numpy.typing import ArrayLike, NDArray
 
 from hexadyn.dynamics.payload import Payload, rigid_body
 from hexadyn.errors import ParameterError
-from hexadyn.parameters import PARAM_NAMES, check_unknown, check_values, validated
+from hexadyn.parameters import (
+    LEG_PARAMS,
+    MOTOR_PARAMS,
+    OPTIONAL,
+    PARAM_NAMES,
+    check_unknown,
+    check_values,
+    missing_text,
+    validated,
+)
 
 __all__ = ["PARAM_NAMES", "ModelParams", "check_values", "pack"]
 
@@ -134,14 +143,21 @@ def pack(
     data[DATA_PLATFORM:DATA_PRM] = np.asarray(platform_points, dtype=float).reshape(18)
     prm = data[DATA_PRM:DATA_LEGS]
     for name in ("R_L", "R_theta", "La", "Ra", "Kt"):
-        prm[PRM_SLOTS[name]] = getattr(params, name)
+        value = getattr(params, name)  # motor constants not given (force mode only): 0
+        prm[PRM_SLOTS[name]] = 0.0 if value is None else value
     m, c, inertia = rigid_body(params.m_p, np.zeros(3) if com is None else com, params.I_P, payload)
     prm[M_P] = m
     prm[COM : COM + 3] = c
     prm[GRAVITY : GRAVITY + 3] = params.gravity
     if leg_table is None:
         for name in ("m_u", "I_b", "m_g", "c_g"):
-            prm[PRM_SLOTS[name]] = getattr(legs, name)
+            value = getattr(legs, name)
+            if value is None:
+                raise ParameterError(
+                    f"model parameter(s) {missing_text(LEG_PARAMS)} missing: the papers' legs "
+                    "need all four (or give two-body legs, a [two_body_legs] table)"
+                )
+            prm[PRM_SLOTS[name]] = value
     else:
         data[DATA_LEGS:] = np.asarray(leg_table, dtype=float).reshape(6 * N_LEG)
     prm[I_P : I_P + 9] = inertia.reshape(9)
@@ -171,8 +187,11 @@ class ModelParams:
         Viscous friction on L̇, N·s/m (≥ 0).
     R_theta : float
         Viscous friction on θ̇ (relative to the base), N·m·s/rad (≥ 0).
-    La, Ra, Kt : float
+    m_u, I_b, m_g, c_g
+        None where not given: they enter only the papers' legs (not two-body legs).
+    La, Ra, Kt : float or None
         Armature inductance (H), resistance (Ω) and force / back-EMF constant (N/A = V·s/m),
+        None where not given (force mode only: :meth:`BondGraphModel.rhs_force`),
         all > 0.
     g : float
         Magnitude of the gravitational acceleration, m/s² (≥ 0): |gravity|.
@@ -194,15 +213,15 @@ class ModelParams:
 
     m_p: float
     I_P: NDArray[np.float64]
-    m_u: float
-    I_b: float
-    m_g: float
-    c_g: float
+    m_u: float | None
+    I_b: float | None
+    m_g: float | None
+    c_g: float | None
     R_L: float
     R_theta: float
-    La: float
-    Ra: float
-    Kt: float
+    La: float | None
+    Ra: float | None
+    Kt: float | None
     g: float
     gravity: NDArray[np.float64] | None = None
 
@@ -238,13 +257,30 @@ class ModelParams:
         if "gravity" in merged and "g" not in merged:
             merged["g"] = float(np.linalg.norm(validated("gravity", merged["gravity"])))
         merged.setdefault("gravity", None)
+        for k in OPTIONAL:
+            merged.setdefault(k, None)
         missing = [k for k in PARAM_NAMES if k not in merged]
         if missing:
             raise ParameterError(
-                f"model parameter(s) {missing} missing: give them in the [model] table of the "
-                "platform's file/preset or as keyword arguments"
+                f"model parameter(s) {missing_text(missing)} missing: give them in the "
+                "[model] table of the platform's file/preset or as keyword arguments"
             )
         return cls(**{k: merged[k] for k in PARAM_NAMES})
+
+    @property
+    def has_motor(self) -> bool:
+        """True where La, Ra and Kt are all given (voltage mode possible)."""
+        return all(getattr(self, k) is not None for k in MOTOR_PARAMS)
+
+    def require_motor(self, what: str) -> None:
+        """Raise :class:`ParameterError` naming the missing motor constants (unit, typical
+        value) where ``what`` (e.g. "rhs (voltage mode)") needs them."""
+        missing = [k for k in MOTOR_PARAMS if getattr(self, k) is None]
+        if missing:
+            raise ParameterError(
+                f"model parameter(s) {missing_text(missing)} missing: {what} drives the DC "
+                "motors; give them in the [model] table, or use force mode (leg forces)"
+            )
 
     def replace(self, **changes: Any) -> ModelParams:
         """A changed, re-validated copy."""

@@ -57,19 +57,30 @@ from typing import Any
 import numpy as np
 
 from hexadyn.errors import ConfigError, HexadynError
+from hexadyn.geometry import rig_tables
 from hexadyn.legs import PSSLegs, UPSLegs
 from hexadyn.parameters import PARAM_NAMES, TWO_BODY_RANGES, check_two_body_range, check_values
 from hexadyn.parameters import TOML_KINDS as _TWO_BODY_TOML_KINDS
-from hexadyn.pose import Pose
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
+#: the schema versions this reader accepts (version 1 files are still read)
+SCHEMA_VERSIONS = (1, 2)
 
 _NUM = (int, float)
 
 #: keys of the optional [model] section (:data:`hexadyn.parameters.PARAM_NAMES`) and their
 #: shape: "scalar" or "I" (3 principal values or a 3×3 matrix); ranges are checked on load
 #: (:func:`hexadyn.parameters.check_values`).
-MODEL_KEYS: dict[str, str] = {k: "I" if k == "I_P" else "scalar" for k in PARAM_NAMES}
+MODEL_KEYS: dict[str, str] = {
+    k: "I" if k == "I_P" else "3" if k == "gravity" else "scalar" for k in PARAM_NAMES
+}
+#: keys that need ``version = 2``, by table
+V2_KEYS: dict[str, set[str]] = {
+    "geometry": {"com", "shared_base_joints", "shared_platform_joints"},
+    "model": {"gravity"},
+}
+#: tables that need ``version = 2``
+V2_TABLES = {"actuator", "payload"}
 
 #: further optional sections other layers may register: name -> {key: kind}; a kind is
 #: "scalar", "scalar6" (scalar or six values), "str", "bool", "I" or "points6"
@@ -84,7 +95,18 @@ EXTRA_SECTIONS: dict[str, dict[str, str]] = {
     "two_body_legs": dict(_TWO_BODY_TOML_KINDS),
 }
 
-_TOP = {"version", "name", "description", "geometry", "stroke", "home", "limits", "model"}
+_TOP = {
+    "version",
+    "name",
+    "description",
+    "geometry",
+    "stroke",
+    "home",
+    "limits",
+    "model",
+    "actuator",
+    "payload",
+}
 _GEOM = {
     "legs",
     "base_points",
@@ -101,6 +123,9 @@ _GEOM = {
     "platform_z",
     "axes",
     "rod_length",
+    "com",
+    "shared_base_joints",
+    "shared_platform_joints",
 }
 
 
@@ -209,9 +234,17 @@ def platform_arguments(data: Mapping[str, Any], source: str = "<dict>") -> dict[
     allowed_top = _TOP | set(EXTRA_SECTIONS)
     _check_keys(data, allowed_top, source)
     if "version" not in data:
-        raise _err(source, "missing key 'version' (schema version, expected 1)")
-    if data["version"] != SCHEMA_VERSION or isinstance(data["version"], bool):
-        raise _err(source, f"key 'version' = {data['version']!r}; this hexadyn reads version 1")
+        raise _err(source, f"missing key 'version' (schema version, {SCHEMA_VERSION} or 1)")
+    version = data["version"]
+    if isinstance(version, bool) or version not in SCHEMA_VERSIONS:
+        raise _err(source, f"key 'version' = {version!r}; this hexadyn reads versions 1 and 2")
+    for table, keys in V2_KEYS.items():
+        for k in keys:
+            if version < 2 and isinstance(data.get(table), dict) and k in data[table]:
+                raise _err(f"{source} [{table}]", f"key {k!r} needs version = 2")
+    for table in V2_TABLES:
+        if version < 2 and table in data:
+            raise _err(source, f"table [{table}] needs version = 2")
     name = data.get("name", Path(source).stem)
     desc = data.get("description", "")
     for k, v in (("name", name), ("description", desc)):
@@ -226,11 +259,13 @@ def platform_arguments(data: Mapping[str, Any], source: str = "<dict>") -> dict[
     if kind not in ("ups", "pss"):
         raise _err(where, f"key 'legs' = {kind!r}; expected 'ups' or 'pss'")
     explicit = "base_points" in g or "platform_points" in g
+    own = {"legs", "base_points", "platform_points", "axes", "rod_length", "com"}
+    own |= {"shared_base_joints", "shared_platform_joints"}
     if explicit:
         for k in ("base_points", "platform_points"):
             if k not in g:
                 raise _err(where, f"missing key {k!r}")
-        radial = _GEOM - {"legs", "base_points", "platform_points", "axes", "rod_length"}
+        radial = _GEOM - own
         for k in radial:
             if k in g:
                 raise _err(where, f"key {k!r} cannot be combined with explicit joint points")
@@ -251,6 +286,10 @@ def platform_arguments(data: Mapping[str, Any], source: str = "<dict>") -> dict[
         pz = _number(g.get("platform_z", 0.0), "platform_z", where)
         b = np.c_[rb * np.cos(A), rb * np.sin(A), np.full(6, bz)]
         p = np.c_[rp * np.cos(a), rp * np.sin(a), np.full(6, pz)]
+    if version >= 2:  # coincident joints only where declared shared
+        for side, pts in (("base", b), ("platform", p)):
+            rig_tables.check_shared_joints(pts, g.get(f"shared_{side}_joints"), side, where)
+    com = _vector(g["com"], "com", where, 3) if "com" in g else None
     if kind == "pss":
         for k in ("axes", "rod_length"):
             if k not in g:
@@ -284,15 +323,8 @@ def platform_arguments(data: Mapping[str, Any], source: str = "<dict>") -> dict[
         w = f"{source} [home]"
         if not isinstance(h, dict):
             raise _err(source, "[home] must be a table")
-        _check_keys(h, {"position", "angles_deg", "convention"}, w)
-        if "position" not in h:
-            raise _err(w, "missing key 'position'")
-        pos = _vector(h["position"], "position", w, 3)
-        ang = _vector(h.get("angles_deg", [0.0, 0.0, 0.0]), "angles_deg", w, 3)
-        conv = h.get("convention", "xyz")
-        if conv not in ("xyz", "paper", "zyx"):
-            raise _err(w, f"key 'convention' = {conv!r}; expected 'xyz', 'paper' or 'zyx'")
-        home = Pose.from_angles(pos, ang, conv, degrees=True)
+        _check_keys(h, {"position", "angles_deg", "convention", "quaternion", "matrix"}, w)
+        home = rig_tables.home_pose(h, w, version, _vector)
 
     limits = None
     if "limits" in data:
@@ -320,6 +352,19 @@ def platform_arguments(data: Mapping[str, Any], source: str = "<dict>") -> dict[
             check_values(params["model"])
         except HexadynError as exc:
             raise ConfigError(f"{w}: {exc}") from exc
+    if "actuator" in data:
+        if not isinstance(data["actuator"], dict):
+            raise _err(source, "[actuator] must be a table")
+        w = f"{source} [actuator]"
+        params["actuator"] = rig_tables.actuator_limits(data["actuator"], w, _scalar_or_six)
+    if "payload" in data:
+        m = data["payload"]
+        w = f"{source} [payload]"
+        if not isinstance(m, dict):
+            raise _err(source, "[payload] must be a table")
+        _check_keys(m, set(rig_tables.PAYLOAD_KEYS), w)
+        values = {k: _read_value(rig_tables.PAYLOAD_KEYS[k], v, k, w) for k, v in m.items()}
+        params["payload"] = rig_tables.payload_values(values, w)
     for sec, keys in EXTRA_SECTIONS.items():
         if sec in data:
             m = data[sec]
@@ -341,6 +386,7 @@ def platform_arguments(data: Mapping[str, Any], source: str = "<dict>") -> dict[
         "name": name,
         "description": desc,
         "params": params,
+        "com": com,
     }
 
 

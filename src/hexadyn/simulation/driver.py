@@ -214,6 +214,8 @@ def simulate(
     t0, t1 = check.time_span(t_span)
     x0 = check.initial_state(x0)
     schedule = check.schedule_for(inputs, mode, t0, t1, x0)
+    if mode == "voltage" and hasattr(model.params, "require_motor"):
+        model.params.require_motor("simulate(mode='voltage')")
     check.solver_settings(
         method, rtol, atol, max_step, first_step, fixed_step, fixed_method, t0, t1, METHODS
     )
