@@ -239,7 +239,7 @@ def platform_arguments(data: Mapping[str, Any], source: str = "<dict>") -> dict[
     if isinstance(version, bool) or version not in SCHEMA_VERSIONS:
         raise _err(source, f"key 'version' = {version!r}; this hexadyn reads versions 1 and 2")
     for table, keys in V2_KEYS.items():
-        for k in keys:
+        for k in sorted(keys):
             if version < 2 and isinstance(data.get(table), dict) and k in data[table]:
                 raise _err(f"{source} [{table}]", f"key {k!r} needs version = 2")
     for table in V2_TABLES:
