@@ -27,7 +27,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("presets", help="list the shipped presets")
     p.set_defaults(func=_presets)
 
-    p = sub.add_parser("info", help="geometry summary of a preset or TOML file")
+    p = sub.add_parser(
+        "info",
+        help="summary of a preset or TOML file: geometry, holding forces, currents, voltages, "
+        "linearised modes at home",
+    )
     p.add_argument("platform", help="preset name or TOML file")
     p.set_defaults(func=_info)
 
@@ -80,7 +84,20 @@ def _presets(args) -> int:
 
 
 def _info(args) -> int:
-    print(load_platform_arg(args.platform).summary())
+    from hexadyn.analysis.rig_summary import rig_summary
+    from hexadyn.dynamics.model import BondGraphModel
+    from hexadyn.errors import HexadynError
+    from hexadyn.legs import UPSLegs
+
+    plat = load_platform_arg(args.platform)
+    print(plat.summary())
+    if isinstance(plat.legs, UPSLegs) and "model" in plat.params:
+        try:
+            model = BondGraphModel(plat)
+        except HexadynError as exc:  # the geometry is fine; say what the dynamics lack
+            print(f"dynamics: not available: {exc}")
+        else:
+            print(rig_summary(model))
     return 0
 
 
