@@ -171,19 +171,25 @@ def random_states(
 ) -> list[tuple[Pose, NDArray, NDArray]]:
     """``n`` random (pose, twist (6,), leg forces (6,) N) in the workspace about home.
 
-    Poses: home + up to ±15 mm and ±5° (kept if inside the workspace); twists: normal with
-    ω ~ 0.5·scale rad/s, ṫ ~ 0.05·scale m/s per axis; forces: normal, 5 N.
+    Poses: home + up to ±15 mm and ±5° (kept if inside the workspace; on a rig whose
+    smallest stroke is under 60 mm, ±¼ of that stroke and the rotation that moves the
+    farthest platform joint as much); twists: normal with ω ~ 0.5·scale rad/s, ṫ ~
+    0.05·scale m/s per axis; forces: normal, 5 N.
     """
     rng = np.random.default_rng(seed)
     home = _home(platform)
+    d, a = 0.015, np.radians(5)
+    if platform.stroke is not None:
+        d = min(d, 0.25 * float(np.min(platform.stroke[:, 1] - platform.stroke[:, 0])))
+        a = min(a, d / float(np.linalg.norm(platform.platform_points, axis=1).max()))
     out = []
     tries = 0
     while len(out) < n:
         tries += 1
         if tries > 100 * n:
             raise ParameterError("could not sample workspace poses about home")
-        dp = rng.uniform(-0.015, 0.015, 3)
-        da = rng.uniform(-np.radians(5), np.radians(5), 3)
+        dp = rng.uniform(-d, d, 3)
+        da = rng.uniform(-a, a, 3)
         R = Pose.from_angles(np.zeros(3), da).rotation @ home.rotation
         pose = Pose.from_matrix(home.position + dp, R)
         if not bool(platform.in_workspace(pose)):
@@ -490,7 +496,7 @@ def verify(
         )
     )
     # 2. papers' leg vs two-body with zero masses
-    c_g = model.params.c_g
+    c_g = 0.5 if model.params.c_g is None else model.params.c_g  # m_g = 0: c_g does not enter
     paper0 = model.with_legs(PaperLegs(0.0, 0.0, 0.0, c_g))
     tb = model.legs if file_two_body else generic_two_body_legs(platform)
     two0 = model.with_legs(tb.with_masses_scaled(0.0))
