@@ -73,6 +73,7 @@ def test_presets_load_and_round_trip(name):
     [
         (("version = 1", ""), "missing key 'version'"),
         (("version = 1", "version = 3"), "key .version. = 3; this hexadyn reads versions 1 and 2"),
+        (("version = 1", "version = 1.0"), "key .version. = 1.0; this hexadyn reads versions"),
         (("version = 1", 'version = "1"'), "key 'version' = '1'"),
         (("version = 1", "version = 1\ncolour = 'red'"), "unknown key 'colour'"),
         (("base_radius = 0.5", "base_radius = 0.5\nradius = 1"), r"\[geometry\]: unknown key 'radius'"),

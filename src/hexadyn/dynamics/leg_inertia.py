@@ -20,6 +20,7 @@ from numpy.typing import NDArray
 
 from hexadyn.dynamics.leg_motion import LegKinematics
 from hexadyn.errors import ParameterError
+from hexadyn.parameters import LEG_PARAMS, missing_text
 
 Array = NDArray
 
@@ -78,7 +79,14 @@ class PaperLegs:
 
     @classmethod
     def from_params(cls, params) -> PaperLegs:
-        """From a :class:`~hexadyn.dynamics.params.ModelParams` (m_u, I_b, m_g, c_g)."""
+        """From a :class:`~hexadyn.dynamics.params.ModelParams` (m_u, I_b, m_g, c_g);
+        :class:`ParameterError` naming the missing ones (unit, typical range)."""
+        missing = [k for k in LEG_PARAMS if getattr(params, k) is None]
+        if missing:
+            raise ParameterError(
+                f"model parameter(s) {missing_text(missing)} missing: the papers' legs need "
+                "them (or give two-body legs, a [two_body_legs] table)"
+            )
         return cls(params.m_u, params.I_b, params.m_g, params.c_g)
 
     def gyristor(self, kin: LegKinematics) -> Array:

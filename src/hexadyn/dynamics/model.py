@@ -61,7 +61,6 @@ from hexadyn.dynamics.two_body import TwoBodyLegs
 from hexadyn.errors import GeometryError, ParameterError, SingularityError, StateError
 from hexadyn.geometry.platform import Platform
 from hexadyn.legs import UPSLegs
-from hexadyn.parameters import LEG_PARAMS, missing_text
 from hexadyn.pose import Pose
 
 __all__ = [
@@ -174,15 +173,10 @@ class BondGraphModel:
         self._custom_legs = legs
         if isinstance(legs, TwoBodyLegs):
             legs = legs.bind(platform)
-        if legs is None:
-            missing = [k for k in LEG_PARAMS if getattr(params, k) is None]
-            if missing:
-                raise ParameterError(
-                    f"platform {platform.name!r}: model parameter(s) {missing_text(missing)} "
-                    "missing: the papers' legs need them (or give two-body legs, a "
-                    "[two_body_legs] table)"
-                )
-        self._legs = legs if legs is not None else PaperLegs.from_params(params)
+        try:
+            self._legs = legs if legs is not None else PaperLegs.from_params(params)
+        except ParameterError as exc:  # name the platform
+            raise ParameterError(f"platform {platform.name!r}: {exc}") from exc
         self._b = np.array(platform.base_points, dtype=float)
         self._p = np.array(platform.platform_points, dtype=float)
         body = {"com": platform.com, "payload": payload}

@@ -10,9 +10,11 @@ packed by :func:`pack` and laid out once here::
     data = [ b (6 × 3) | p (6 × 3) | prm (N_PRM) | leg table (6 × N_LEG), two-body legs only ]
              DATA_BASE   DATA_PLATFORM  DATA_PRM      DATA_LEGS
 
-``prm`` slots are the module constants :data:`M_P` … :data:`I_P` (the kernels read them by
-name); the leg table holds the per-leg constants of the one leg formula both leg models
-share (:mod:`hexadyn.dynamics.leg_kernels`). The papers' legs have no table: their leg
+``prm`` slots are the module constants :data:`M_P` … :data:`COM` (the kernels read them by
+name; M_P, I_P and COM hold the rigid body of the platform and its payload,
+:func:`hexadyn.dynamics.payload.rigid_body`, GRAVITY the gravity vector); the leg table
+holds the per-leg constants of the one leg formula both leg models share
+(:mod:`hexadyn.dynamics.leg_kernels`). The papers' legs have no table: their leg
 constants are the scalars m_u, I_b, m_g, c_g of ``prm``.
 """
 

@@ -1,10 +1,13 @@
-"""TOML geometry files (schema version 1): read, validate every key, return the keyword
-arguments of :meth:`hexadyn.Platform.from_points` (which :meth:`hexadyn.Platform.from_toml`
-builds the platform from).
+"""TOML geometry files (schema version 2; version 1 still read): read, validate every key,
+return the keyword arguments of :meth:`hexadyn.Platform.from_points` (which
+:meth:`hexadyn.Platform.from_toml` builds the platform from). docs/rig.md lists every key
+with its unit, default and the equations it enters; the version-2 keys and tables are
+read by :mod:`hexadyn.geometry.rig_tables`.
 
-Schema (units in the key names or stated; angles in degrees where a person types them)::
+Schema (units in the key names or stated; angles in degrees where a person types them;
+"v2": needs version = 2)::
 
-    version = 1                       # required, integer schema version
+    version = 2                       # required, integer schema version (1 or 2)
     name = "my-rig"                   # optional
     description = "..."               # optional
 
@@ -23,6 +26,9 @@ Schema (units in the key names or stated; angles in degrees where a person types
     #   (or platform_pair_centres_deg + platform_pair_chord)
     base_z = 0.032                    # m, height of the base joints in {B}
     platform_z = 0.0                  # m, height of the platform joints in {P}
+    com = [0.0, 0.0, 0.02]            # v2: m, platform COM in the platform frame
+    shared_platform_joints = [[1, 6], [2, 3], [4, 5]]   # v2: legs meeting in one joint
+    shared_base_joints = [...]        # v2: likewise (coincident joints must be declared)
     # PSS legs only:
     axes = [[1, 0, 0], ...]           # drive axes e_i, base frame
     rod_length = 0.30                 # m, scalar or six values
@@ -35,6 +41,7 @@ Schema (units in the key names or stated; angles in degrees where a person types
     position = [0.0, 0.0, 0.400]      # m
     angles_deg = [0.0, 0.0, 0.0]      # optional, default zero
     convention = "xyz"                # "xyz" (default), "paper" or "zyx"
+    # v2, instead of angles_deg: quaternion = [x, y, z, w] or matrix = [[...], [...], [...]]
 
     [limits]                          # optional joint-angle limits, degrees from the joint axis
     base_joint_deg = 45.0
@@ -42,6 +49,14 @@ Schema (units in the key names or stated; angles in degrees where a person types
 
     [model]                           # optional dynamic parameters (SI), see BondGraphModel
     m_p = 1.387                       # keys: see MODEL_KEYS (docs/model.md)
+    gravity = [0.0, 0.0, -9.81]       # v2: m/s^2, base frame (or the scalar g)
+
+    [actuator]                        # v2: force_max N, speed_max m/s, current_max A,
+    force_max = 100.0                 #     voltage_max V; scalar or six values, > 0
+
+    [payload]                         # v2: mass kg, com m (platform frame), inertia kg m^2
+    mass = 0.5
+    com = [0.0, 0.0, 0.05]
 
 Unknown, missing or mistyped keys raise :class:`~hexadyn.errors.ConfigError` naming the file,
 the table and the key; [model] values are range-checked (:func:`hexadyn.parameters.check_values`).
@@ -236,7 +251,7 @@ def platform_arguments(data: Mapping[str, Any], source: str = "<dict>") -> dict[
     if "version" not in data:
         raise _err(source, f"missing key 'version' (schema version, {SCHEMA_VERSION} or 1)")
     version = data["version"]
-    if isinstance(version, bool) or version not in SCHEMA_VERSIONS:
+    if type(version) is not int or version not in SCHEMA_VERSIONS:  # 1.0, true refused
         raise _err(source, f"key 'version' = {version!r}; this hexadyn reads versions 1 and 2")
     for table, keys in V2_KEYS.items():
         for k in sorted(keys):

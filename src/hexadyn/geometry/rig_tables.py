@@ -31,6 +31,7 @@ ACTUATOR_KEYS: dict[str, str] = {
     "speed_max": "m/s",
     "current_max": "A",
     "voltage_max": "V",
+    "power_max": "W",
 }
 
 #: [payload] keys and their TOML kinds
