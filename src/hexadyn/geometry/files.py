@@ -93,6 +93,7 @@ MODEL_KEYS: dict[str, str] = {
 V2_KEYS: dict[str, set[str]] = {
     "geometry": {"com", "shared_base_joints", "shared_platform_joints"},
     "model": {"gravity"},
+    "rigid_body": {"gravity"},
 }
 #: tables that need ``version = 2``
 V2_TABLES = {"actuator", "payload"}
@@ -102,8 +103,9 @@ V2_TABLES = {"actuator", "payload"}
 EXTRA_SECTIONS: dict[str, dict[str, str]] = {
     # rigid-platform model of the 3-2-1 PSS platform (hexadyn.dynamics.orthogonal.model,
     # docs/orthogonal.md):
-    # mass M (kg), principal central inertia (kg m², 3 values or 3×3), gravity g (m/s²)
-    "rigid_body": {"mass": "scalar", "inertia": "I", "g": "scalar"},
+    # mass M (kg), principal central inertia (kg m², 3 values or 3×3), gravity g (m/s²) or
+    # the gravity vector (m/s², base frame, version 2)
+    "rigid_body": {"mass": "scalar", "inertia": "I", "g": "scalar", "gravity": "3"},
     # two-body UPS legs (hexadyn.TwoBodyLegs, docs/two-body-leg.md): SI, scalar or six values;
     # BondGraphModel(platform) then uses these legs instead of the papers' ones
     # (key list: hexadyn.parameters, shared with TwoBodyLegs.from_table)

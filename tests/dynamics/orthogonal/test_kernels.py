@@ -146,7 +146,9 @@ def test_data_vector_layout(model):
     np.testing.assert_array_equal(p, model.platform.platform_points)
     np.testing.assert_array_equal(e, model.platform.legs.axes)
     np.testing.assert_array_equal(c, np.broadcast_to(model.platform.legs.rod_lengths, (6,)))
-    assert (M, g) == (model.mass, model.g)
+    assert M == model.mass
+    np.testing.assert_array_equal(g, model.gravity)
+    np.testing.assert_array_equal(g, [0.0, 0.0, -model.g])
     np.testing.assert_array_equal(inertia, model.inertia)
     np.testing.assert_array_equal(inertia_inv, np.linalg.inv(model.inertia))
     heavy = model.with_params(mass=8.0)

@@ -285,3 +285,41 @@ def test_inverse_dynamics_at_a_direct_singularity():
     model = hd.OrthogonalModel(sing)
     with pytest.raises(hd.SingularityError, match="det K"):
         model.inverse_dynamics(hd.Pose.identity(), np.zeros(6), np.zeros(6))
+
+
+def test_tilted_gravity_equals_rotated_rig():
+    """The 3-2-1 platform in a base frame rotated by Q with γ = Qᵀ(0, 0, −g): accelerations
+    map by Qᵀ, the drive forces and the energies are the same."""
+    from hexadyn.legs import PSSLegs
+    from hexadyn.rotations import exp_so3
+
+    plat = hd.preset("liu2012")
+    m0 = hd.OrthogonalModel(plat)
+    Q = exp_so3(np.array([0.2, -0.1, 0.3]))
+    h = plat.home
+    rotated = plat.replace(
+        base_points=plat.base_points @ Q,
+        legs=PSSLegs(plat.legs.axes @ Q, plat.legs.rod_lengths),
+        home=hd.Pose.from_matrix(Q.T @ h.position, Q.T @ h.rotation),
+    )
+    m1 = hd.OrthogonalModel(rotated, gravity=Q.T @ [0.0, 0.0, -9.81])
+    assert abs(m1.g - 9.81) < 1e-12
+    rng = np.random.default_rng(2)
+    v = rng.normal(0, 0.3, 6)
+    F = m0.equilibrium_forces(h) + rng.normal(0, 1, 6)
+    a0 = m0.forward_dynamics(h, v, F)
+    a1 = m1.forward_dynamics(rotated.home, np.r_[Q.T @ v[:3], Q.T @ v[3:]], F)
+    np.testing.assert_allclose(np.r_[Q.T @ a0[:3], Q.T @ a0[3:]], a1, atol=1e-12)
+    np.testing.assert_allclose(m0.equilibrium_forces(h), m1.equilibrium_forces(rotated.home),
+                               atol=1e-12)  # fmt: skip
+    e0 = m0.energies(m0.state(h, v))
+    e1 = m1.energies(m1.state(rotated.home, np.r_[Q.T @ v[:3], Q.T @ v[3:]]))
+    for k in e0:
+        assert abs(e0[k] - e1[k]) < 1e-12
+    # g keeps γ's direction; the planar model and a COM offset are refused
+    np.testing.assert_allclose(m1.with_params(g=1.62).gravity, 1.62 / 9.81 * m1.gravity)
+    with pytest.raises(hd.ParameterError, match="planar model takes gravity along -z"):
+        hd.PlanarModel(plat.replace(params={**plat.params, "rigid_body": {
+            **plat.params["rigid_body"], "gravity": [0.0, 1.0, -9.7]}}))  # fmt: skip
+    with pytest.raises(hd.ParameterError, match="takes the platform frame at the COM"):
+        hd.OrthogonalModel(plat.replace(com=[0.0, 0.0, 0.01]))

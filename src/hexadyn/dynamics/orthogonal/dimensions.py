@@ -11,6 +11,7 @@ from numpy.typing import ArrayLike, NDArray
 from hexadyn.errors import GeometryError, ParameterError
 from hexadyn.geometry.platform import Platform
 from hexadyn.legs import PSSLegs
+from hexadyn.parameters import check_realisable, validated
 from hexadyn.pose import Pose
 
 #: drive axes e_i (6, 3) of the 3-2-1 layout: drive 1 along X, 2–3 along Y, 4–6 along Z
@@ -146,10 +147,46 @@ def rigid_body_params(
         raise ParameterError(
             f"inertia must be positive definite: smallest eigenvalue {ev[0]:.3e} kg m² <= 0"
         )
+    check_realisable("rigid_body inertia", Ib)
     gv = float(rb.get("g", 9.81))
     if not (np.isfinite(gv) and gv >= 0):
         raise ParameterError(f"gravity g = {gv} m/s² must be finite and >= 0")
     return M, Ib, gv
 
 
-__all__ = ["DRIVE_AXES", "LAYOUT_TOLERANCE", "Liu321Dimensions", "rigid_body_params"]
+def gravity_vector(
+    platform: Platform, g_default: float, g: float | None, gravity: ArrayLike | None
+) -> NDArray[np.float64]:
+    """The gravity vector γ (3,), m/s², base frame: the ``gravity`` keyword, else the
+    ``g`` keyword along −z, else the ``[rigid_body] gravity`` of the file, else
+    (0, 0, −g_default). Refuses a platform COM off its frame origin (the 3-2-1 model's
+    state is the COM itself: give the platform points relative to the COM).
+
+    Raises
+    ------
+    ParameterError
+        A gravity that is not three finite numbers or larger than 100 m/s², or a COM offset.
+    """
+    if np.any(platform.com != 0.0):
+        raise ParameterError(
+            f"the 3-2-1 model takes the platform frame at the COM; platform {platform.name!r} "
+            f"has com = {platform.com.tolist()} m: give the platform points relative to the COM"
+        )
+    rb = platform.params.get("rigid_body", {})
+    if gravity is None and g is None:
+        gravity = rb.get("gravity")
+    if gravity is None:
+        return np.array([0.0, 0.0, -g_default])
+    try:
+        return np.array(validated("gravity", gravity), dtype=float)
+    except ParameterError as exc:
+        raise ParameterError(f"platform {platform.name!r}: {exc}") from exc
+
+
+__all__ = [
+    "DRIVE_AXES",
+    "LAYOUT_TOLERANCE",
+    "Liu321Dimensions",
+    "gravity_vector",
+    "rigid_body_params",
+]

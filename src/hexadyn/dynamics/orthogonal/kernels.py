@@ -7,7 +7,8 @@ Massless rods and drives, a rigid platform of mass M and central inertia I (body
 * actuator Jacobian K (6, 6), Δl̇ = K [ω; ṫ], rows [(q_i × a_i)ᵀ, a_iᵀ] with q_i = R p_i,
   a_i = u_i c_i / √D_i (u_i the rod's unit vector; a_i = u_i / (u_i · e_i));
 * wrench about the centre of mass [moment; force] = Kᵀ F;
-* M ẗ = W_f − M g e_z,  R I Rᵀ ω̇ + ω × R I Rᵀ ω = W_m (ω in the base frame);
+* M ẗ = W_f + M γ (γ the gravity vector; the paper's −g e_z),
+  R I Rᵀ ω̇ + ω × R I Rᵀ ω = W_m (ω in the base frame);
 * coordinates q = (X, Y, Z, γ, β, α), A = Rx(γ) Ry(β) Rz(α), ω = E(θ) θ̇ ([L12] (24)).
 
 Every kernel reads the model's numbers from one data vector whose layout is
@@ -35,10 +36,10 @@ OFFSET_PLATFORM_POINTS = 18  # p_i (6, 3), m, body frame
 OFFSET_AXES = 36  # e_i (6, 3), unit
 OFFSET_ROD_LENGTHS = 54  # c_i (6,), m
 OFFSET_MASS = 60  # M, kg
-OFFSET_GRAVITY = 61  # g, m/s²
-OFFSET_INERTIA = 62  # I (3, 3), kg m², body frame
-OFFSET_INERTIA_INV = 71  # I⁻¹ (3, 3)
-N_DATA = 80
+OFFSET_GRAVITY = 61  # γ (3,), m/s², base frame
+OFFSET_INERTIA = 64  # I (3, 3), kg m², body frame
+OFFSET_INERTIA_INV = 73  # I⁻¹ (3, 3)
+N_DATA = 82
 
 BAD_SHAPE, NOT_FINITE, ZERO_QUATERNION, SINGULAR, GIMBAL_LOCK = -1, -2, -3, -4, -5
 #: |det K| at or below which inverse dynamics reports a direct (type-II) singularity
@@ -56,7 +57,7 @@ class OrthogonalData:
     axes : (6, 3) unit drive axes e_i
     rod_lengths : (6,) rod lengths c_i, m
     mass : platform mass M, kg
-    g : gravity along −z of the base frame, m/s²
+    gravity : (3,) gravity vector γ in the base frame, m/s² (the paper's (0, 0, −g))
     inertia : (3, 3) central inertia I in the body frame, kg m²
     """
 
@@ -65,7 +66,7 @@ class OrthogonalData:
     axes: NDArray[np.float64]
     rod_lengths: NDArray[np.float64]
     mass: float
-    g: float
+    gravity: NDArray[np.float64]
     inertia: NDArray[np.float64]
 
     def pack(self) -> NDArray[np.float64]:
@@ -78,7 +79,7 @@ class OrthogonalData:
             np.asarray(self.rod_lengths, dtype=float), (6,)
         )
         data[OFFSET_MASS] = self.mass
-        data[OFFSET_GRAVITY] = self.g
+        data[OFFSET_GRAVITY : OFFSET_GRAVITY + 3] = np.asarray(self.gravity, dtype=float)
         inertia = np.asarray(self.inertia, dtype=float)
         data[OFFSET_INERTIA : OFFSET_INERTIA + 9] = inertia.reshape(9)
         data[OFFSET_INERTIA_INV : OFFSET_INERTIA_INV + 9] = np.linalg.inv(inertia).reshape(9)
@@ -87,14 +88,15 @@ class OrthogonalData:
 
 @ijit
 def _fields(data):
-    """(b, p, e, c, M, g, I, I⁻¹) views of the data vector."""
+    """(b, p, e, c, M, γ (3,), I, I⁻¹) views of the data vector."""
     b = data[OFFSET_BASE_POINTS : OFFSET_BASE_POINTS + 18].reshape((6, 3))
     p = data[OFFSET_PLATFORM_POINTS : OFFSET_PLATFORM_POINTS + 18].reshape((6, 3))
     e = data[OFFSET_AXES : OFFSET_AXES + 18].reshape((6, 3))
     c = data[OFFSET_ROD_LENGTHS : OFFSET_ROD_LENGTHS + 6]
     inertia = data[OFFSET_INERTIA : OFFSET_INERTIA + 9].reshape((3, 3))
     inertia_inv = data[OFFSET_INERTIA_INV : OFFSET_INERTIA_INV + 9].reshape((3, 3))
-    return b, p, e, c, data[OFFSET_MASS], data[OFFSET_GRAVITY], inertia, inertia_inv
+    gravity = data[OFFSET_GRAVITY : OFFSET_GRAVITY + 3]
+    return b, p, e, c, data[OFFSET_MASS], gravity, inertia, inertia_inv
 
 
 # ---------------------------------------------------------------------- rotations, angles
@@ -246,16 +248,15 @@ def _accel(t, R, v, F, data, acc):
     m[1] = W[1] - (v[2] * h[0] - v[0] * h[2])
     m[2] = W[2] - (v[0] * h[1] - v[1] * h[0])
     _world_inertia_times(R, inertia_inv, m, acc)
-    acc[3] = W[3] * (1.0 / M)
-    acc[4] = W[4] * (1.0 / M)
-    acc[5] = W[5] * (1.0 / M) - g
+    for k in range(3):
+        acc[3 + k] = W[3 + k] * (1.0 / M) + g[k]
     return 0
 
 
 @ijit
 def _inverse(t, R, w, a, data, F, det):
     """Drive forces F (6,) giving [ω̇, ẗ] = a at angular velocity w: F = K⁻ᵀ W,
-    W = [R I Rᵀ ω̇ + ω × R I Rᵀ ω; M (ẗ + g e_z)]; |det K| into det[0]; status."""
+    W = [R I Rᵀ ω̇ + ω × R I Rᵀ ω; M (ẗ − γ)]; |det K| into det[0]; status."""
     b, p, e, c, M, g, inertia, _ = _fields(data)
     K = np.empty((6, 6))
     st = _jacobian(t, R, b, p, e, c, K)
@@ -268,9 +269,8 @@ def _inverse(t, R, w, a, data, F, det):
     W[0] += w[1] * h[2] - w[2] * h[1]
     W[1] += w[2] * h[0] - w[0] * h[2]
     W[2] += w[0] * h[1] - w[1] * h[0]
-    W[3] = M * a[3]
-    W[4] = M * a[4]
-    W[5] = M * (a[5] + g)
+    for k in range(3):
+        W[3 + k] = M * (a[3 + k] - g[k])
     KT = np.empty((6, 6))
     for i in range(6):
         for j in range(6):
@@ -361,8 +361,8 @@ def rhs_batch(X, F, data, DX, status):
 
 @jit
 def energies(x, data, out):
-    """[T, P] into out (2,), J: T = ½ M |ṫ|² + ½ ωᵀ R I Rᵀ ω, P = M g Z_C; status."""
-    M, g, inertia = data[OFFSET_MASS], data[OFFSET_GRAVITY], _fields(data)[6]
+    """[T, P] into out (2,), J: T = ½ M |ṫ|² + ½ ωᵀ R I Rᵀ ω, P = −M γ·t_C; status."""
+    _, _, _, _, M, g, inertia, _ = _fields(data)
     R = np.empty((3, 3))
     if not _rotation_of_quaternion(x[3:7], R):
         return ZERO_QUATERNION
@@ -370,7 +370,7 @@ def energies(x, data, out):
     _world_inertia_times(R, inertia, x[7:10], h)
     T_rot = x[7] * h[0] + x[8] * h[1] + x[9] * h[2]
     out[0] = 0.5 * M * (x[10] * x[10] + x[11] * x[11] + x[12] * x[12]) + 0.5 * T_rot
-    out[1] = M * g * x[2]
+    out[1] = -M * (g[0] * x[0] + g[1] * x[1] + g[2] * x[2])
     return 0
 
 

@@ -26,7 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 import hexadyn.dynamics.orthogonal.kernels as k
-from hexadyn.dynamics.orthogonal.dimensions import rigid_body_params
+from hexadyn.dynamics.orthogonal.dimensions import gravity_vector, rigid_body_params
 from hexadyn.dynamics.orthogonal.kernels import DET_SINGULAR, OrthogonalData
 from hexadyn.errors import (
     GeometryError,
@@ -110,6 +110,9 @@ class OrthogonalModel:
         Central inertia in the body frame, kg m² (principal values or matrix).
     g : float, optional
         Gravity, m/s², acting along −z of the base frame (default 9.81).
+    gravity : array_like (3,), optional
+        The gravity vector γ in the base frame, m/s² (instead of g; a tilted base), or the
+        ``[rigid_body] gravity`` of the file. ``g`` is then |γ|.
 
     Notes
     -----
@@ -134,6 +137,7 @@ class OrthogonalModel:
         mass: float | None = None,
         inertia: ArrayLike | None = None,
         g: float | None = None,
+        gravity: ArrayLike | None = None,
     ) -> None:
         if not isinstance(platform, Platform):
             raise GeometryError(f"expected a hexadyn.Platform, got {type(platform).__name__}")
@@ -144,23 +148,32 @@ class OrthogonalModel:
             )
         self.platform = platform
         self.mass, self.inertia, self.g = rigid_body_params(platform, mass, inertia, g)
+        self.gravity = gravity_vector(platform, self.g, g, gravity)
+        self.g = float(np.linalg.norm(self.gravity))
         self.data = OrthogonalData(
             base_points=platform.base_points,
             platform_points=platform.platform_points,
             axes=platform.legs.axes,
             rod_lengths=np.broadcast_to(np.asarray(platform.legs.rod_lengths, float), (6,)),
             mass=self.mass,
-            g=self.g,
+            gravity=self.gravity,
             inertia=self.inertia,
         )
         self._packed = self.data.pack()
 
     def with_params(self, **changes: Any) -> OrthogonalModel:
-        """A copy with changed ``mass``, ``inertia`` or ``g``."""
-        bad = set(changes) - {"mass", "inertia", "g"}
+        """A copy with changed ``mass``, ``inertia``, ``g`` (γ's direction kept) or
+        ``gravity``."""
+        bad = set(changes) - {"mass", "inertia", "g", "gravity"}
         if bad:
-            raise ParameterError(f"unknown parameter(s) {sorted(bad)}; expected mass, inertia, g")
-        kw = {"mass": self.mass, "inertia": self.inertia, "g": self.g} | changes
+            raise ParameterError(
+                f"unknown parameter(s) {sorted(bad)}; expected mass, inertia, g, gravity"
+            )
+        gravity = self.gravity
+        if "g" in changes and "gravity" not in changes:
+            unit = gravity / self.g if self.g > 0 else np.array([0.0, 0.0, -1.0])
+            gravity = float(changes.pop("g")) * unit
+        kw = {"mass": self.mass, "inertia": self.inertia, "gravity": gravity} | changes
         return OrthogonalModel(self.platform, **kw)
 
     def __repr__(self) -> str:

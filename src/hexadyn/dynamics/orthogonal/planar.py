@@ -17,9 +17,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexadyn.dynamics.orthogonal.dimensions import Liu321Dimensions, rigid_body_params
+from hexadyn.dynamics.orthogonal.dimensions import (
+    Liu321Dimensions,
+    gravity_vector,
+    rigid_body_params,
+)
 from hexadyn.dynamics.orthogonal.model import OrthogonalModel, check_vector
-from hexadyn.errors import SingularityError, StateError, WorkspaceError
+from hexadyn.errors import ParameterError, SingularityError, StateError, WorkspaceError
 from hexadyn.geometry.platform import Platform
 
 #: S (6, 3): drive forces F = S u from the pair sums u = (F_23, F_45, F_6) (docs/orthogonal.md §5)
@@ -55,6 +59,13 @@ class PlanarModel:
         self.platform = platform
         self.dims = Liu321Dimensions.from_platform(platform)
         self.mass, I3, self.g = rigid_body_params(platform, mass, inertia, g)
+        gv = gravity_vector(platform, self.g, g, None)
+        if np.abs(gv[:2]).max() > 1e-12 * max(1.0, abs(gv[2])) or gv[2] > 0.0:
+            raise ParameterError(
+                f"the planar model takes gravity along -z; platform {platform.name!r} has "
+                f"gravity = {gv.tolist()} m/s^2 (use hd.OrthogonalModel)"
+            )
+        self.g = float(-gv[2])
         self.inertia = I3
         self.J_x = float(I3[0, 0])
         self._Mdiag = np.array([self.mass, self.mass, self.J_x])
