@@ -1,6 +1,7 @@
 """The model kernels run as plain Python (NUMBA_DISABLE_JIT=1, in a subprocess) and give the
-compiled results: rhs, rhs_force, forward_dynamics and energy of both leg models at random
-states, ≤ 1e-12 relative."""
+compiled results: rhs, rhs_force, forward_dynamics and energy of both leg models (and of a
+two-body model with a COM offset, a payload and a tilted gravity vector) at random states,
+≤ 1e-12 relative."""
 
 from __future__ import annotations
 
@@ -14,7 +15,20 @@ import pytest
 
 import hexadyn as hd
 
-PRESETS = ("yildiz2012_damped", "yildiz2012_twobody")
+PRESETS = ("yildiz2012_damped", "yildiz2012_twobody", "offset")
+
+#: the model of a name: a preset, or "offset" (two-body legs, COM offset, payload, tilt)
+_BUILD = textwrap.dedent(
+    """
+    def model_of(name):
+        if name != "offset":
+            return hd.BondGraphModel(hd.preset(name))
+        plat = hd.preset("yildiz2012_twobody").replace(com=[0.01, -0.02, 0.03])
+        m = hd.BondGraphModel(plat, gravity=[1.0, -0.5, -9.7])
+        return m.with_payload(hd.Payload(0.3, [0.02, 0.0, 0.05], [2e-4, 3e-4, 4e-4]))
+    """
+)
+exec(_BUILD)
 
 #: evaluates the four methods at the states of ``states.npy``, saves ``out.npz``
 _SCRIPT = textwrap.dedent(
@@ -25,10 +39,11 @@ _SCRIPT = textwrap.dedent(
     from hexadyn._jit import jit
 
     assert not hasattr(jit(lambda: 0), "overloads"), "numba compiled despite NUMBA_DISABLE_JIT"
+    exec(sys.argv[-1])
     X, U = np.load(sys.argv[1] + "/X.npy"), np.load(sys.argv[1] + "/U.npy")
     out = {}
-    for name in sys.argv[2:]:
-        m = hd.BondGraphModel(hd.preset(name))
+    for name in sys.argv[2:-1]:
+        m = model_of(name)
         out[name + "/rhs"] = [m.rhs(0.0, x, u) for x, u in zip(X, U)]
         out[name + "/rhs_force"] = [m.rhs_force(0.0, x, 4.0 * u) for x, u in zip(X, U)]
         out[name + "/fd"] = [m.forward_dynamics(m.pose_of(x), x[7:13], 4.0 * u) for x, u in zip(X, U)]
@@ -57,7 +72,7 @@ def test_plain_python_kernels_equal_the_compiled(tmp_path):
     np.save(tmp_path / "U.npy", U)
     env = dict(os.environ, NUMBA_DISABLE_JIT="1")
     run = subprocess.run(
-        [sys.executable, "-c", _SCRIPT, str(tmp_path), *PRESETS],
+        [sys.executable, "-c", _SCRIPT, str(tmp_path), *PRESETS, _BUILD],
         env=env,
         capture_output=True,
         text=True,
@@ -66,7 +81,7 @@ def test_plain_python_kernels_equal_the_compiled(tmp_path):
     assert run.returncode == 0, run.stderr[-3000:]
     got = np.load(tmp_path / "out.npz")
     for name in PRESETS:
-        m = hd.BondGraphModel(hd.preset(name))
+        m = model_of(name)  # noqa: F821 (defined by exec(_BUILD))
         want = {
             "rhs": [m.rhs(0.0, x, u) for x, u in zip(X, U, strict=True)],
             "rhs_force": [m.rhs_force(0.0, x, 4.0 * u) for x, u in zip(X, U, strict=True)],
