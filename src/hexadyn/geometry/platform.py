@@ -612,6 +612,10 @@ class Platform:
                 f"  {i + 1:>3}  ({b[0]:+.5f}, {b[1]:+.5f}, {b[2]:+.5f})  "
                 f"({p[0]:+.5f}, {p[1]:+.5f}, {p[2]:+.5f})"
             )
+        if np.any(self.com != 0.0):
+            lines.append(
+                f"  platform COM (m, platform frame): {np.array2string(self.com, precision=5)}"
+            )
         if self.stroke is not None:
             if np.allclose(self.stroke, self.stroke[0]):
                 lines.append(f"  stroke: [{self.stroke[0, 0]:.4f}, {self.stroke[0, 1]:.4f}] m")
