@@ -1,6 +1,7 @@
 """Three outside rigs written as rig files (tests/data/rigs): a 1500 kg flight simulator
 (6-6), a 2.5 kg wall-mounted precision stage (6-3) and an irregular 6-6, each with a COM
-offset and a tilted gravity vector; info, simulate, eig and verify run on each."""
+offset and a tilted gravity vector; info, simulate, eig (at home, its default on a rig that
+is not the papers') and verify run on each."""
 
 from __future__ import annotations
 
@@ -39,8 +40,10 @@ def test_info_simulate_eig_verify(path, tmp_path, capsys):
     assert "reached the end of the run" in text
     data = np.loadtxt(out / "simulation.csv", delimiter=",", skiprows=1)
     np.testing.assert_allclose(data[-1, 1:4], plat.home.position, atol=1e-6)  # held
-    pose = ",".join(f"{v:.9g}" for v in plat.home.position)
-    assert main(["eig", str(path), "--pose", pose]) == 0
-    assert "Φ (12×12" in capsys.readouterr().out
+    assert main(["eig", str(path)]) == 0  # not the papers' rig: its home pose by default
+    text = capsys.readouterr().out
+    assert "not the papers' rig, so its home pose" in text and "Φ (12×12" in text
+    t = plat.home.position
+    assert f"pose t = ({t[0]:.4f}, {t[1]:.4f}, {t[2]:.4f}) m" in text
     assert main(["verify", str(path), "--states", "8"]) == 0
     assert "all residuals within bounds" in capsys.readouterr().out

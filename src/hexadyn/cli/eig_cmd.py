@@ -5,8 +5,9 @@
     hexadyn eig PRESET|FILE [--points table1 | --grid SPEC | --pose X,Y,Z[,A,B,C]]
                             [--phi-only] [--out DIR] [--no-progress]
 
-``--points table1`` (the default) prints the papers' Table 1 side by side with the model's
-roots and the log-ratio per root, and the full linearisation's four largest eigenvalues.
+``--points table1`` (the default for the papers' rig) prints the papers' Table 1 side by side
+with the model's roots and the log-ratio per root, and the full linearisation's four largest
+eigenvalues; on any other rig the default is its home pose (as ``--pose``).
 ``--grid`` takes comma-separated axes ``name=start:stop:count`` or ``name=value`` with names
 x, y, z (m) and gamma, theta, upsilon (**degrees**, convention ``--convention``); axes not
 named take the home value; only poses in the reachable workspace are analysed.
@@ -44,7 +45,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--points",
         choices=["table1"],
         default=None,
-        help="named point set (default: table1, the papers' 14 workspace points)",
+        help="named point set (default: table1, the papers' 14 workspace points, on the "
+        "papers' rig; the home pose on other rigs)",
     )
     g.add_argument(
         "--grid",
@@ -102,6 +104,17 @@ def parse_grid(spec: str) -> dict[str, np.ndarray]:
     return out
 
 
+def _papers_geometry(plat) -> bool:
+    """True for the joints of the papers' rig (the Table 1 poses belong to it)."""
+    from hexadyn.geometry.presets import preset
+
+    ref = preset("yildiz2012")
+    return bool(
+        np.allclose(plat.base_points, ref.base_points, rtol=0, atol=1e-9)
+        and np.allclose(plat.platform_points, ref.platform_points, rtol=0, atol=1e-9)
+    )
+
+
 def _planned_outputs(args) -> list[str]:
     """The file names ``--out DIR`` will receive, known before any work."""
     if args.pose is not None:
@@ -142,6 +155,12 @@ def _run(args) -> int:
     plat = load_platform_arg(args.platform)
     require_ups_legs(plat, "eig")
     model = BondGraphModel(plat)
+    if args.points is None and args.grid is None and args.pose is None:
+        if not _papers_geometry(plat) and plat.home is not None:  # another rig: its home
+            h = plat.home
+            ang = np.degrees(h.angles(args.convention))
+            args.pose = ",".join(f"{v:.12g}" for v in (*h.position, *ang))
+            print(f"{plat.name}: not the papers' rig, so its home pose instead of Table 1")
     out = Path(args.out) if args.out else None
     if out is not None:
         if out.exists() and not out.is_dir():
