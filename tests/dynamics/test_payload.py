@@ -8,6 +8,8 @@ balance and finite differences of the rhs.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -208,3 +210,33 @@ def test_payload_validation():
     assert np.all(point.inertia == 0.0)
     with pytest.raises(ParameterError, match="hexadyn.Payload"):
         hd.BondGraphModel(hd.preset("yildiz2012")).with_payload(2.0)
+
+
+def test_bond_graph_values_refuse_a_general_rig():
+    """The papers' bond graph is drawn with the COM at the frame origin and gravity along
+    −z; its values are refused (one line) for a rig that has neither."""
+    from hexadyn.bondgraph.bond_values import context
+
+    m = _general_model()
+    x = m.state(m.platform.home)
+    with pytest.raises(ParameterError, match="the bond graph is drawn for the papers' rig"):
+        context(m, x, m.holding_voltages(m.platform.home))
+    plain = hd.BondGraphModel(hd.preset("yildiz2012"))
+    assert context(plain, plain.state(plain.platform.home)).model is plain
+
+
+def test_force_mode_without_motor_constants_on_the_command_line(tmp_path, capsys):
+    """A rig file without La, Ra, Kt (two-body legs: no m_u, I_b, m_g, c_g either) simulates
+    in force mode: without an input option its holding forces hold home."""
+    from hexadyn.cli import main
+
+    text = (Path(__file__).parents[1] / "data" / "rigs" / "irregular_6-6.toml").read_text()
+    for key in ("La", "Ra", "Kt"):
+        text = "\n".join(ln for ln in text.splitlines() if not ln.startswith(f"{key} ="))
+    rig = tmp_path / "no_motor.toml"
+    rig.write_text(text, encoding="utf-8")
+    out = tmp_path / "sim"
+    assert main(["simulate", str(rig), "--duration", "0.3", "--out", str(out)]) == 0
+    assert "holding forces on irregular_6-6" in capsys.readouterr().out
+    assert main(["eig", str(rig)]) == 2
+    assert "La (H; typical" in capsys.readouterr().err
