@@ -41,6 +41,22 @@ def axes_or_new(ax):
     return Figure(figsize=(6, 4), layout="constrained").add_subplot()
 
 
+def floor_span(ax, values, absolute: float, relative: float = 0.0) -> None:
+    """Keep the y axis from zooming into round-off: where the data span less than
+    max(``absolute``, ``relative`` × max |values|) (the panel's units), show that span about
+    their centre, without an offset in the tick labels."""
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    if v.size == 0:
+        return
+    lo, hi = float(v.min()), float(v.max())
+    span = max(absolute, relative * float(np.abs(v).max()))
+    if hi - lo < span:
+        mid = 0.5 * (lo + hi)
+        ax.set_ylim(mid - 0.5 * span, mid + 0.5 * span)
+    ax.ticklabel_format(axis="y", useOffset=False)
+
+
 def mark_stop(ax, result) -> None:
     """A dotted vertical line at the result's terminal event, if any."""
     ev = result.stop_event
@@ -78,6 +94,7 @@ def plot_position(result, *, ax=None, relative: bool = True) -> list:
     lines = [
         ax.plot(result.t, p[:, k], color=f"C{k}", label=f"{pre}{n}")[0] for k, n in enumerate("XYZ")
     ]
+    floor_span(ax, p, 1e-3)  # 1 µm
     mark_stop(ax, result)
     ax.set_xlabel("t (s)")
     ax.set_ylabel("displacement (mm)" if relative else "position (mm)")
@@ -94,6 +111,7 @@ def plot_angles(result, *, ax=None, convention: str = "xyz") -> list:
         ax.plot(result.t, a[:, k], color=f"C{k}", label=n)[0]
         for k, n in enumerate(["A_x", "A_y", "A_z"])
     ]
+    floor_span(ax, a, 1e-6)  # 1 µrad
     mark_stop(ax, result)
     ax.set_xlabel("t (s)")
     ax.set_ylabel(f"angle (rad, {convention} convention)")
@@ -109,6 +127,7 @@ def plot_currents(result, *, ax=None) -> list:
         ax.plot(result.t, result.currents[:, i], color=_LEG_COLORS[i], label=f"i{i + 1}")[0]
         for i in range(6)
     ]
+    floor_span(ax, result.currents, 1e-6, 1e-3)
     mark_stop(ax, result)
     ax.set_xlabel("t (s)")
     ax.set_ylabel("current (A)")
@@ -131,6 +150,7 @@ def plot_inputs(result, *, ax=None) -> list:
         )[0]
         for i in range(6)
     ]
+    floor_span(ax, result.inputs, 1e-6, 1e-3)
     mark_stop(ax, result)
     ax.set_xlabel("t (s)")
     ax.set_ylabel(f"{'voltage' if sym == 'V' else 'leg force'} ({unit})")
