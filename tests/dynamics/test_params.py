@@ -135,6 +135,8 @@ def test_missing_parameters_name_the_platform():
         lambda: m.rhs(0.0, m.state(plat.home), np.zeros(6)),
         lambda: m.state_matrix(plat.home),
         lambda: hd.simulate(m, m.state(plat.home), np.zeros(6), 0.1),
+        lambda: m.rhs_batch(np.array([m.state(plat.home)]), np.zeros(6)),
+        lambda: m.energy_power_batch(np.array([m.state(plat.home)]), np.zeros(6)),
     ):
         with pytest.raises(ParameterError, match=r"La \(H; typical .*Kt \(N/A; typical"):
             call()

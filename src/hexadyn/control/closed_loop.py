@@ -386,6 +386,9 @@ def track(
         ``info["loop"]`` says which loop ran: "compiled", "python" (sampled) or "continuous".
     """
     plant = model if plant is None else plant
+    for m in (model, plant):  # the loop drives the motors: La, Ra, Kt must be there
+        if hasattr(m.params, "require_motor"):
+            m.params.require_motor("track (voltage-driven closed loop)")
     plat = model.platform
     if duration is None:
         duration = trajectory.duration or 2.0

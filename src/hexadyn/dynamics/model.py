@@ -441,6 +441,8 @@ class BondGraphModel:
 
         Raises the error of the first bad row (its index in the message).
         """
+        if mode == "voltage":
+            self._params.require_motor("rhs_batch (voltage mode)")
         return batch.rhs(self, X, U, mode)
 
     def forward_dynamics(
@@ -635,6 +637,8 @@ class BondGraphModel:
         :func:`hexadyn.simulate` records at every output sample): E = kinetic, potential,
         magnetic (J, :meth:`energy` row by row), P = input, resistive, friction (W,
         :meth:`power` or :meth:`power_force`)."""
+        if mode == "voltage":
+            self._params.require_motor("energy_power_batch (voltage mode)")
         return batch.energy_power(self, X, U, mode)
 
     # ------------------------------------------------------------------ linearisation
