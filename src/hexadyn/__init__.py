@@ -7,7 +7,7 @@ Import as ``import hexadyn as hd``. The public API:
 * the orthogonal 3-2-1 PSS platform (``preset("liu2012")``): :class:`OrthogonalModel`
   (6-DOF), :class:`PlanarModel`; its tracking control in :mod:`hexadyn.control.liu321`
 * dynamics: :class:`BondGraphModel`, :class:`ModelParams`, :class:`PaperLegs`
-* two-body legs and MuJoCo export: :class:`TwoBodyLegs`, :func:`to_mjcf`
+* two-body legs and MuJoCo export: :class:`TwoBodyLegs`, :func:`to_mjcf`, :func:`mujoco_state`
   (checks: ``hexadyn verify``)
 * stability: :func:`eigen_analysis`, :func:`stability_scan`, :func:`stability_grid`,
   :func:`to_statespace`, :func:`table1_points`; the nonlinear model for python-control:
@@ -33,7 +33,7 @@ from hexadyn.dynamics import (
     PaperLegs,
     Power,
 )
-from hexadyn.dynamics.mjcf import to_mjcf
+from hexadyn.dynamics.mjcf import mujoco_state, to_mjcf
 from hexadyn.dynamics.orthogonal.model import OrthogonalModel
 from hexadyn.dynamics.orthogonal.planar import PlanarModel
 from hexadyn.dynamics.two_body import TwoBodyLegs
@@ -63,6 +63,7 @@ __version__ = "0.1.0"
 __all__ = [
     "TwoBodyLegs",
     "to_mjcf",
+    "mujoco_state",
     "BondGraphModel",
     "Energy",
     "InverseDynamics",

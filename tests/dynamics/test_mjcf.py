@@ -9,12 +9,19 @@ import numpy as np
 import pytest
 
 import hexadyn as hd
+import hexadyn.dynamics.mjcf as mjcf
 from hexadyn.analysis.verify import MujocoMechanism, compare_with_mujoco, random_states
 
 
 @pytest.fixture(scope="module")
 def model():
     return hd.BondGraphModel(hd.preset("yildiz2012_twobody"))
+
+
+@pytest.fixture(scope="module")
+def papers():
+    """The papers' lumped legs (yildiz2012), hinge friction off (exported exactly)."""
+    return hd.BondGraphModel(hd.preset("yildiz2012")).with_params(R_theta=0.0)
 
 
 def per_leg_legs(seed=0):
@@ -59,8 +66,11 @@ def test_structure(model):
 
 
 def test_bad_input(model):
-    with pytest.raises(hd.ParameterError, match="papers' sliding-mass leg"):
-        hd.to_mjcf(hd.BondGraphModel(hd.preset("yildiz2012")))
+    papers = hd.BondGraphModel(hd.preset("yildiz2012"))
+    with pytest.raises(hd.ParameterError, match="m_u = 0 kg"):
+        hd.to_mjcf(papers.with_legs(hd.PaperLegs(0.0, 0.005, 0.2, 0.5)))
+    with pytest.raises(hd.ParameterError, match="I_b = 0 kg m"):
+        hd.to_mjcf(papers.with_legs(hd.PaperLegs(0.1, 0.0, 0.2, 0.5)))
     legs = per_leg_legs()
     p = legs.parameters()
     p["pis_mass"] = np.r_[p["pis_mass"][:5], 0.0]
@@ -153,3 +163,116 @@ def test_no_spin_model_disagrees_with_mujoco(model):
         a = nospin.forward_dynamics(pose, tw, F)
         worst = max(worst, np.abs(a - ref).max() / np.abs(ref).max())
     assert worst > 1e-6
+
+
+# ---------------------------------------------------------------------- the papers' legs
+def test_lumped_structure(papers):
+    root = ET.fromstring(hd.to_mjcf(papers))
+    legs = papers.legs
+    slides = root.findall(".//joint[@type='slide']")
+    assert [float(j.get("armature")) for j in slides] == [legs.m_u] * 6
+    cyl = root.find("worldbody/body[@name='cyl1']")
+    assert [float(v) for v in cyl.find("inertial").get("pos").split()] == [0.0, 0.0, 0.0]
+    # the stand-in masses are negligible next to the platform
+    for body in root.iter("body"):
+        if body.get("name", "").startswith(("cyl", "pis")):
+            assert float(body.find("inertial").get("mass")) <= 1e-11 * papers.params.m_p
+    loads = root.findall("actuator/general")
+    assert [g.get("site") for g in loads] == [f"a{k}" for k in range(1, 7)]
+    w = float(loads[0].get("biasprm").split()[0])
+    assert np.isclose(w, -legs.c_g * legs.m_g * papers.params.g, rtol=1e-9)
+
+
+@pytest.mark.parametrize("preset", ["yildiz2012", "generic66"])
+def test_lumped_rigid_solve_agrees(preset):
+    """≥ 50 random workspace states: forward dynamics of the papers' legs = MuJoCo's rigid
+    solve of the lumped export; the residual is the stand-in masses' (∝ NEGLIGIBLE)."""
+    pytest.importorskip("mujoco")
+    m = hd.BondGraphModel(hd.preset(preset)).with_params(R_theta=0.0)
+    states = random_states(m.platform, 50, seed=1, twist_scale=2.0)
+    res = compare_with_mujoco(m, states)
+    assert res["rigid"] <= 100 * mjcf.NEGLIGIBLE
+    assert res["closure_pos"] <= 1e-14 and res["closure_vel"] <= 1e-14
+    assert 1e-7 < res["soft"] < 1e-2
+
+
+def test_lumped_residual_scales_with_the_stand_in(papers, monkeypatch):
+    """The only modelling error of the lumped export is ε: 100 × ε gives ~100 × residual."""
+    pytest.importorskip("mujoco")
+    states = random_states(papers.platform, 10, seed=2, twist_scale=2.0)
+    r12 = compare_with_mujoco(papers, states)["rigid"]
+    monkeypatch.setattr(mjcf, "NEGLIGIBLE", 1e-10)
+    r10 = compare_with_mujoco(papers, states)["rigid"]
+    assert 50 < r10 / r12 < 200
+
+
+def test_lumped_comparison_can_fail(papers):
+    """MuJoCo's mechanism of yildiz2012 is not that of other leg parameters."""
+    pytest.importorskip("mujoco")
+    mech = MujocoMechanism(papers)
+    legs = papers.legs
+    for other in (
+        hd.PaperLegs(2 * legs.m_u, legs.I_b, legs.m_g, legs.c_g),
+        hd.PaperLegs(legs.m_u, 2 * legs.I_b, legs.m_g, legs.c_g),
+        hd.PaperLegs(legs.m_u, legs.I_b, legs.m_g, 0.5 * legs.c_g),
+    ):
+        worst = 0.0
+        for pose, tw, F in random_states(papers.platform, 3, seed=4, twist_scale=3.0):
+            mech.set_state(pose, tw, F)
+            ref, _ = mech.accelerations()
+            a = papers.with_legs(other).forward_dynamics(pose, tw, F)
+            worst = max(worst, np.abs(a - ref).max() / np.abs(ref).max())
+        assert worst > 1e-4
+
+
+# ---------------------------------------------------------------------- mujoco_state
+@pytest.mark.parametrize("which", ["papers", "two_body"])
+def test_mujoco_state_round_trips(which, papers, model):
+    """qpos, qvel of mujoco_state put the platform at the state's pose and twist (read back
+    from MuJoCo's kinematics), close the six loops and move the legs with the platform."""
+    mujoco = pytest.importorskip("mujoco")
+    m = papers if which == "papers" else model
+    mech = MujocoMechanism(m)
+    mm, d = mech.m, mech.d
+    res = np.zeros(6)
+    for pose, tw, F in random_states(m.platform, 10, seed=7, twist_scale=3.0):
+        x = m.state(pose, tw, np.zeros(6))
+        qpos, qvel = hd.mujoco_state(m, x)
+        d.qpos[:], d.qvel[:] = qpos, qvel
+        mujoco.mj_forward(mm, d)
+        b = mech._plat_body
+        assert np.abs(d.xpos[b] - pose.position).max() <= 1e-15
+        R = np.array(d.xmat[b]).reshape(3, 3)
+        assert np.abs(R - pose.rotation).max() <= 1e-15
+        mujoco.mj_objectVelocity(mm, d, mujoco.mjtObj.mjOBJ_BODY, b, res, 0)
+        assert np.abs(res - tw).max() <= 1e-14 * np.abs(tw).max()
+        pos_err, vel_err = mech.closure()
+        assert pos_err <= 1e-14 and vel_err <= 1e-13
+        # the legs' rates are those MuJoCo's constraint Jacobian gives (verify.py's way)
+        mech.set_state(pose, tw, F)
+        assert np.abs(d.qvel - qvel).max() <= 1e-12 * np.abs(qvel).max()
+        assert np.abs(d.qpos - qpos).max() == 0.0
+
+
+def test_mujoco_state_of_a_run(papers):
+    """Rows of a result's states map row by row; shapes; bad shapes refused."""
+    home = papers.platform.home
+    x0 = papers.state(home)
+    res = hd.simulate(papers, x0, hd.Constant(papers.holding_voltages(home) + 0.5), 0.05)
+    qpos, qvel = hd.mujoco_state(papers, res.x)
+    assert qpos.shape == (len(res.t), 25) and qvel.shape == (len(res.t), 24)
+    q1, v1 = hd.mujoco_state(papers, res.x[-1])
+    assert np.array_equal(q1, qpos[-1]) and np.array_equal(v1, qvel[-1])
+    Lh = np.linalg.norm(
+        home.position
+        + papers.platform.platform_points @ home.rotation.T
+        - papers.platform.base_points,
+        axis=1,
+    )
+    assert np.abs(qpos[:, 9::3] - (res.leg_lengths - Lh)).max() <= 1e-15
+    assert np.abs(qvel[:, 8::3] - res.leg_rates).max() <= 1e-14
+    assert np.abs(res.leg_lengths - Lh).max() > 1e-4  # the run moved
+    with pytest.raises(hd.StateError, match="shape"):
+        hd.mujoco_state(papers, np.zeros(18))
+    with pytest.raises(hd.StateError, match="non-finite"):
+        hd.mujoco_state(papers, np.full(19, np.nan))

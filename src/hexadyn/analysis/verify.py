@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
 
 from hexadyn.dynamics.leg_inertia import PaperLegs
-from hexadyn.dynamics.mjcf import leg_joint_names, to_mjcf
+from hexadyn.dynamics.mjcf import leg_joint_names, mujoco_state, to_mjcf
 from hexadyn.dynamics.model import N_STATE, BondGraphModel
 from hexadyn.dynamics.two_body import TwoBodyLegs
 from hexadyn.errors import ParameterError, SimulationError
@@ -196,12 +196,12 @@ def random_states(
 
 # ---------------------------------------------------------------------- MuJoCo
 class MujocoMechanism:
-    """The exported MJCF of a two-body model loaded in MuJoCo, with state mapping and the
-    rigid (KKT) solve.
+    """The exported MJCF of a model loaded in MuJoCo, with state mapping and the rigid (KKT)
+    solve.
 
     Parameters
     ----------
-    model : hexadyn.BondGraphModel with TwoBodyLegs
+    model : hexadyn.BondGraphModel with TwoBodyLegs or the papers' PaperLegs
     """
 
     def __init__(self, model) -> None:
@@ -227,56 +227,24 @@ class MujocoMechanism:
                 self._leg_v[k, j] = m.jnt_dofadr[i]
         self._site_a = [mj.mj_name2id(m, mj.mjtObj.mjOBJ_SITE, f"a{k + 1}") for k in range(6)]
         self._site_p = [mj.mj_name2id(m, mj.mjtObj.mjOBJ_SITE, f"p{k + 1}") for k in range(6)]
-        plat = model.platform
-        home = plat.home
-        a = home.position + plat.platform_points @ home.rotation.T
-        lvec = a - plat.base_points
-        self._Lh = np.linalg.norm(lvec, axis=1)
-        self._uh = lvec / self._Lh[:, None]
-        self._e1 = np.array(model.legs.ujoint_axis)
-        e2 = np.cross(self._uh, self._e1)
-        self._e2 = e2 / np.linalg.norm(e2, axis=1)[:, None]
-        self._e3 = np.cross(self._e1, self._e2)
-
-    def _hinge_angles(self, u: NDArray) -> tuple[NDArray, NDArray]:
-        """Universal-joint angles (θ₁, θ₂) (6,) that turn u_home into u (6, 3).
-
-        R(e₁, θ₁) R(e₂, θ₂) u_h = u with u_h = cos ψ e₁ + sin ψ e₃ gives
-        u = cos(ψ − θ₂) e₁ + sin(ψ − θ₂)(cos θ₁ e₃ − sin θ₁ e₂).
-        """
-        u1 = np.sum(u * self._e1, axis=1)
-        u2 = np.sum(u * self._e2, axis=1)
-        u3 = np.sum(u * self._e3, axis=1)
-        psi = np.arctan2(np.sum(self._uh * self._e3, 1), np.sum(self._uh * self._e1, 1))
-        th1 = np.arctan2(-u2, u3)
-        th2 = psi - np.arctan2(np.hypot(u2, u3), u1)
-        return th1, th2
+        self._legv = self._leg_v.ravel()
 
     def set_state(self, pose: Pose, twist: NDArray, forces: NDArray) -> None:
-        """Set qpos, qvel (legs completed through efc_J) and ctrl; runs mj_forward."""
+        """Set qpos (:func:`~hexadyn.dynamics.mjcf.mujoco_state`), the platform's qvel, the
+        legs' qvel completed through MuJoCo's own constraint Jacobian efc_J, and the motors'
+        ctrl; runs mj_forward."""
         mj, m, d = self.mujoco, self.m, self.d
-        plat = self.model.platform
-        a = pose.position + plat.platform_points @ pose.rotation.T
-        lvec = a - plat.base_points
-        L = np.linalg.norm(lvec, axis=1)
-        u = lvec / L[:, None]
-        th1, th2 = self._hinge_angles(u)
-        d.qpos[:] = 0.0
-        d.qpos[self._free_q : self._free_q + 3] = pose.position
-        d.qpos[self._free_q + 3 : self._free_q + 7] = pose.quaternion(scalar_first=True)
-        d.qpos[self._leg_q[:, 0]] = th1
-        d.qpos[self._leg_q[:, 1]] = th2
-        d.qpos[self._leg_q[:, 2]] = L - self._Lh
+        x = self.model.state(pose, twist, np.zeros(6))
+        qpos, qvel = mujoco_state(self.model, x)
+        d.qpos[:] = qpos
         d.qvel[:] = 0.0
-        d.ctrl[:] = forces
+        d.ctrl[:] = 0.0
+        d.ctrl[:6] = forces
         mj.mj_forward(m, d)
         J = self._eq_jacobian()
         fv = np.arange(self._free_v, self._free_v + 6)
-        qv_free = np.r_[twist[3:], pose.rotation.T @ twist[:3]]
-        legv = self._leg_v.ravel()
-        rhs = -J[:, fv] @ qv_free
-        d.qvel[fv] = qv_free
-        d.qvel[legv] = np.linalg.solve(J[:, legv], rhs)
+        d.qvel[fv] = qvel[fv]
+        d.qvel[self._legv] = np.linalg.solve(J[:, self._legv], -J[:, fv] @ qvel[fv])
         mj.mj_forward(m, d)
 
     def _eq_rows(self) -> NDArray:

@@ -1,4 +1,5 @@
-"""MJCF export of a model with two-body legs: :func:`to_mjcf` (docs/two-body-leg.md).
+"""MJCF export of a Stewart platform model, :func:`to_mjcf`, and the MuJoCo state of a hexadyn
+state, :func:`mujoco_state` (docs/two-body-leg.md §5).
 
 The mechanism written for MuJoCo (https://mujoco.readthedocs.io, "XML reference")::
 
@@ -12,13 +13,28 @@ The mechanism written for MuJoCo (https://mujoco.readthedocs.io, "XML reference"
     ├── … legs 2..6
     equality: connect a_i ↔ p_i (the spherical joints closing the six loops)
 
-Masses, COM offsets and slender-body inertias are those of :class:`~hexadyn.TwoBodyLegs`;
-gravity is the model's g along −z; the bodies are written in their home configuration
-(qpos0 = home; a keyframe ``hold`` adds the two-body model's holding forces as ctrl).
-Friction: R_L becomes the slides' damping (the same force −R_L L̇, exact); R_θ becomes the
-hinges' damping, an approximation (MuJoCo damps the two joint rates, |ω_L|² = |ω_⊥|² + σ²,
-where the model damps ω_⊥ only): compare with R_θ = 0. The DC motors' electrics are not
-exported: the motors take forces. Geoms are visual only (no contacts).
+Two-body legs (:class:`~hexadyn.TwoBodyLegs`): the cylinder and piston bodies carry the legs'
+masses, COM offsets and slender-body inertias. The papers' lumped leg
+(:class:`~hexadyn.PaperLegs`, T = ½ m_u L̇² + ½ I_b |ω_⊥|², V = c_g m_g g (L u_z)) is written
+as an equivalent mechanism with the same energies:
+
+* the cylinder has its COM on the universal-joint centre (no translation, no weight) and the
+  inertia I_b (E − u uᵀ) + ε uu ᵀ: kinetic energy ½ I_b |ω_⊥|² (+ ½ ε σ² of the spin);
+* the slide carries m_u as joint *armature*: ½ m_u L̇² and nothing else; the piston body has
+  a negligible mass ε (MuJoCo needs a positive mass on every moving body);
+* the legs' weight c_g m_g g acts at the upper joint ([Y12] eq. 17; docs/model.md §5): a
+  constant world-vertical force at site a_i, written as actuator ``G_i`` with a fixed bias
+  (no control input), less the piston's own weight ε g.
+
+ε = :data:`NEGLIGIBLE` × the platform's mass or inertia: its effect on the accelerations is of
+that relative order (tests/dynamics/test_mjcf.py measures it).
+
+Gravity is the model's g along −z; the bodies are written in their home configuration
+(qpos0 = home; a keyframe ``hold`` adds the model's holding forces as ctrl). Friction: R_L
+becomes the slides' damping (the same force −R_L L̇, exact); R_θ becomes the hinges' damping,
+an approximation (MuJoCo damps the two joint rates, |ω_L|² = |ω_⊥|² + σ², where the model
+damps ω_⊥ only): compare with R_θ = 0. The DC motors' electrics are not exported: the motors
+take forces. Geoms are visual only (no contacts).
 
 ``mujoco`` is optional: exporting needs only this module; loading the text needs mujoco.
 """
@@ -28,13 +44,20 @@ from __future__ import annotations
 from xml.sax.saxutils import escape
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
+from hexadyn.dynamics.leg_inertia import PaperLegs
 from hexadyn.dynamics.model import BondGraphModel
+from hexadyn.dynamics.state import N_STATE, POS, QUAT, TWIST
 from hexadyn.dynamics.two_body import TwoBodyLegs
-from hexadyn.errors import HexadynError, ParameterError
+from hexadyn.errors import HexadynError, ParameterError, StateError
 
-__all__ = ["to_mjcf", "leg_joint_names"]
+__all__ = ["NEGLIGIBLE", "to_mjcf", "leg_joint_names", "leg_hinge_axes", "mujoco_state"]
+
+#: relative size of the stand-in masses and inertias of the lumped-leg export (see above)
+NEGLIGIBLE = 1e-12
+#: MuJoCo qpos / qvel sizes of an exported model (free joint + 6 × (2 hinges + slide))
+NQ, NV = 25, 24
 
 
 def _f(x: float) -> str:
@@ -63,13 +86,138 @@ def _check_inertia(name: str, k: int, perp: float, ax: float) -> None:
         )
 
 
+def _home_legs(model) -> tuple[NDArray, NDArray]:
+    """Home leg lengths L_h (6,), m, and directions u_h (6, 3)."""
+    plat = model.platform
+    home = plat.home
+    if home is None:
+        raise ParameterError(
+            "the MJCF export writes the home configuration; the platform has no home"
+        )
+    a = home.position + np.asarray(plat.platform_points, dtype=float) @ home.rotation.T
+    lvec = a - np.asarray(plat.base_points, dtype=float)
+    Lh = np.linalg.norm(lvec, axis=1)
+    return Lh, lvec / Lh[:, None]
+
+
+def leg_hinge_axes(model) -> tuple[NDArray, NDArray]:
+    """The universal-joint axes (e₁, e₂) (6, 3) of the exported legs (base frame, home).
+
+    e₁ is fixed in the base: the two-body legs' ``ujoint_axis``; for the papers' leg (whose
+    energy has no spin, so the choice does not enter the dynamics) the horizontal
+    normalize(u_h × z), which keeps the joint farthest from its singularity u ∥ e₁.
+    e₂ = normalize(u_h × e₁) turns with the first hinge.
+    """
+    _, uh = _home_legs(model)
+    if isinstance(model.legs, TwoBodyLegs):
+        e1 = np.array(model.legs.ujoint_axis, dtype=float)
+    else:
+        e1 = np.cross(uh, [0.0, 0.0, 1.0])
+        vertical = np.linalg.norm(e1, axis=1) < 1e-9
+        e1[vertical] = np.cross(uh[vertical], [1.0, 0.0, 0.0])
+        e1 /= np.linalg.norm(e1, axis=1)[:, None]
+    e2 = np.cross(uh, e1)
+    return e1, e2 / np.linalg.norm(e2, axis=1)[:, None]
+
+
+def _checked(model, timestep: float):
+    if not isinstance(model, BondGraphModel):
+        raise ParameterError(f"to_mjcf needs a hexadyn.BondGraphModel, got {type(model).__name__}")
+    if not (np.isfinite(timestep) and timestep > 0):
+        raise ParameterError(f"timestep = {timestep} s must be > 0")
+    legs, p = model.legs, model.params
+    if isinstance(legs, TwoBodyLegs):
+        lp = legs.parameters()
+        for k in range(6):
+            for body in ("cyl", "pis"):
+                if not lp[f"{body}_mass"][k] > 0.0:
+                    raise ParameterError(
+                        f"{body}_mass of leg {k + 1} is {lp[f'{body}_mass'][k]:g} kg: MuJoCo "
+                        "needs a positive mass for every moving body"
+                    )
+                perp, ax = lp[f"{body}_inertia_perp"][k], lp[f"{body}_inertia_axial"][k]
+                _check_inertia(body, k, perp, ax)
+        if not legs.spin:
+            raise ParameterError(
+                "to_mjcf writes universal joints, which impose the leg spin: use spin=True"
+            )
+    elif isinstance(legs, PaperLegs):
+        for nm, unit in (("m_u", "kg"), ("I_b", "kg m^2")):
+            if not getattr(legs, nm) > 0.0:
+                raise ParameterError(
+                    f"{nm} = {getattr(legs, nm):g} {unit}: MuJoCo cannot move a joint "
+                    "without inertia (the slide needs m_u > 0, the hinges I_b > 0)"
+                )
+    else:
+        raise ParameterError(f"to_mjcf cannot export legs of type {type(legs).__name__}")
+    lam = np.linalg.eigvalsh(np.asarray(p.I_P, dtype=float))
+    if lam[2] > (lam[0] + lam[1]) * (1 + 1e-12):
+        raise ParameterError(
+            f"platform inertia I_P (principal {lam.tolist()} kg m^2) breaks the triangle "
+            "inequality; MuJoCo rejects it"
+        )
+    _home_legs(model)
+
+
+def _two_body_leg(w, k, lp, u, e1, e2, Lh, R_th, R_L) -> None:
+    P = np.eye(3) - np.outer(u, u)
+    j1, j2, js = leg_joint_names(k)
+    Ic = lp["cyl_inertia_perp"][k] * P + lp["cyl_inertia_axial"][k] * np.outer(u, u)
+    Ip = lp["pis_inertia_perp"][k] * P + lp["pis_inertia_axial"][k] * np.outer(u, u)
+    cl = lp["cyl_length"][k] if lp["cyl_length"] is not None else 0.6 * Lh
+    pl = lp["pis_length"][k] if lp["pis_length"] is not None else 0.6 * Lh
+    w(f'      <joint name="{j1}" type="hinge" axis="{_vec(e1)}" damping="{_f(R_th)}"/>')
+    w(f'      <joint name="{j2}" type="hinge" axis="{_vec(e2)}" damping="{_f(R_th)}"/>')
+    w(
+        f'      <inertial pos="{_vec(lp["cyl_com"][k] * u)}" mass="{_f(lp["cyl_mass"][k])}" '
+        f'fullinertia="{_fullinertia(Ic)}"/>'
+    )
+    w(f'      <geom type="capsule" fromto="0 0 0 {_vec(cl * u)}" size="0.02" rgba=".6 .6 .6 1"/>')
+    w(f'      <body name="pis{k + 1}" pos="{_vec(Lh * u)}">')
+    w(f'        <joint name="{js}" type="slide" axis="{_vec(u)}" damping="{_f(R_L)}"/>')
+    w(
+        f'        <inertial pos="{_vec(-lp["pis_com"][k] * u)}" '
+        f'mass="{_f(lp["pis_mass"][k])}" fullinertia="{_fullinertia(Ip)}"/>'
+    )
+    w(
+        f'        <geom type="capsule" fromto="0 0 0 {_vec(-pl * u)}" size="0.008" '
+        'rgba=".9 .6 .2 1"/>'
+    )
+
+
+def _paper_leg(w, k, legs, eps_m, eps_I, u, e1, e2, Lh, R_th, R_L) -> None:
+    j1, j2, js = leg_joint_names(k)
+    Ic = legs.I_b * (np.eye(3) - np.outer(u, u)) + max(NEGLIGIBLE * legs.I_b, eps_I) * np.outer(
+        u, u
+    )
+    w(f'      <joint name="{j1}" type="hinge" axis="{_vec(e1)}" damping="{_f(R_th)}"/>')
+    w(f'      <joint name="{j2}" type="hinge" axis="{_vec(e2)}" damping="{_f(R_th)}"/>')
+    # COM on the joint centre: neither kinetic energy of translation nor weight
+    w(f'      <inertial pos="0 0 0" mass="{_f(eps_m)}" fullinertia="{_fullinertia(Ic)}"/>')
+    w(
+        f'      <geom type="capsule" fromto="0 0 0 {_vec(0.6 * Lh * u)}" size="0.02" '
+        'rgba=".6 .6 .6 1"/>'
+    )
+    w(f'      <body name="pis{k + 1}" pos="{_vec(Lh * u)}">')
+    w(
+        f'        <joint name="{js}" type="slide" axis="{_vec(u)}" damping="{_f(R_L)}" '
+        f'armature="{_f(legs.m_u)}"/>'
+    )
+    w(f'        <inertial pos="0 0 0" mass="{_f(eps_m)}" diaginertia="{_vec([eps_I] * 3)}"/>')
+    w(
+        f'        <geom type="capsule" fromto="0 0 0 {_vec(-0.5 * Lh * u)}" size="0.008" '
+        'rgba=".9 .6 .2 1"/>'
+    )
+
+
 def to_mjcf(model, *, name: str | None = None, timestep: float = 1e-4) -> str:
     """The mechanism of ``model`` as MJCF text (module docstring for the layout).
 
     Parameters
     ----------
     model : hexadyn.BondGraphModel
-        A model with :class:`~hexadyn.TwoBodyLegs` and a platform with a home pose.
+        A model with :class:`~hexadyn.TwoBodyLegs` or the papers' :class:`~hexadyn.PaperLegs`
+        and a platform with a home pose.
     name : str, optional
         The MJCF model name (default: the platform's name).
     timestep : float
@@ -78,13 +226,15 @@ def to_mjcf(model, *, name: str | None = None, timestep: float = 1e-4) -> str:
     Returns
     -------
     str
-        MJCF XML (load with ``mujoco.MjModel.from_xml_string``).
+        MJCF XML (load with ``mujoco.MjModel.from_xml_string``). Actuators: the motors
+        F1..F6 (ctrl = leg force, N) first; with the papers' legs then the six constant
+        leg-weight loads G1..G6 (no control input: their ctrl is ignored).
 
     Raises
     ------
     ParameterError
-        Legs that are not two-body legs, a leg body with zero mass (MuJoCo cannot move a
-        massless body), an unphysical inertia, no home pose, a bad timestep.
+        A leg body with zero mass or a joint without inertia (m_u = 0 or I_b = 0), an
+        unphysical inertia, no home pose, a bad timestep.
 
     Examples
     --------
@@ -92,55 +242,26 @@ def to_mjcf(model, *, name: str | None = None, timestep: float = 1e-4) -> str:
     >>> xml = hd.to_mjcf(hd.BondGraphModel(hd.preset("yildiz2012_twobody")))
     >>> xml.count("<connect")
     6
+    >>> hd.to_mjcf(hd.BondGraphModel(hd.preset("yildiz2012"))).count('armature="0.135"')
+    6
     """
-    if not isinstance(model, BondGraphModel):
-        raise ParameterError(f"to_mjcf needs a hexadyn.BondGraphModel, got {type(model).__name__}")
-    legs = model.legs
-    if not isinstance(legs, TwoBodyLegs):
-        raise ParameterError(
-            f"to_mjcf exports rigid-body legs; this model has {type(legs).__name__} (the papers' "
-            "sliding-mass leg has no rigid-body equivalent): use hd.TwoBodyLegs, e.g. the "
-            "preset 'yildiz2012_twobody'"
-        )
-    if not (np.isfinite(timestep) and timestep > 0):
-        raise ParameterError(f"timestep = {timestep} s must be > 0")
-    plat = model.platform
+    _checked(model, timestep)
+    legs, p, plat = model.legs, model.params, model.platform
+    paper = isinstance(legs, PaperLegs)
     home = plat.home
-    if home is None:
-        raise ParameterError("to_mjcf writes the home configuration; the platform has no home")
-    p = model.params
-    lp = legs.parameters()
-    e1 = legs.ujoint_axis
     b = np.asarray(plat.base_points, dtype=float)
     pp = np.asarray(plat.platform_points, dtype=float)
-    a = home.position + pp @ home.rotation.T
-    lvec = a - b
-    Lh = np.linalg.norm(lvec, axis=1)
-    uh = lvec / Lh[:, None]
-    for k in range(6):
-        for body in ("cyl", "pis"):
-            if not lp[f"{body}_mass"][k] > 0.0:
-                raise ParameterError(
-                    f"{body}_mass of leg {k + 1} is {lp[f'{body}_mass'][k]:g} kg: MuJoCo needs "
-                    "a positive mass for every moving body"
-                )
-            _check_inertia(body, k, lp[f"{body}_inertia_perp"][k], lp[f"{body}_inertia_axial"][k])
-    if not legs.spin:
-        raise ParameterError(
-            "to_mjcf writes universal joints, which impose the leg spin: use spin=True"
-        )
-    lam = np.linalg.eigvalsh(np.asarray(p.I_P, dtype=float))
-    if lam[2] > (lam[0] + lam[1]) * (1 + 1e-12):
-        raise ParameterError(
-            f"platform inertia I_P (principal {lam.tolist()} kg m^2) breaks the triangle "
-            "inequality; MuJoCo rejects it"
-        )
+    Lh, uh = _home_legs(model)
+    e1, e2 = leg_hinge_axes(model)
+    eps_m = NEGLIGIBLE * p.m_p
+    eps_I = NEGLIGIBLE * float(np.trace(p.I_P)) / 3.0
     nm = escape(name if name is not None else plat.name, {'"': "&quot;"})
     R_th, R_L = p.R_theta, p.R_L
     out: list[str] = []
     w = out.append
     w(f'<mujoco model="{nm}">')
-    w("  <!-- written by hexadyn.to_mjcf: platform on a free joint, two-body UPS legs")
+    kind = "the papers' lumped legs" if paper else "two-body UPS legs"
+    w(f"  <!-- written by hexadyn.to_mjcf: platform on a free joint, {kind}")
     w("       (cylinder: universal joint = two hinges; piston: slide), spherical joints as")
     w("       equality connects, force motors on the slides. SI units. -->")
     w('  <compiler angle="radian" autolimits="true"/>')
@@ -154,8 +275,7 @@ def to_mjcf(model, *, name: str | None = None, timestep: float = 1e-4) -> str:
     w("  <worldbody>")
     w('    <light pos="0 0 2" dir="0 0 -1"/>')
     w('    <geom name="floor" type="plane" size="0.5 0.5 0.01" rgba=".8 .8 .8 1"/>')
-    # platform
-    R0 = home.rotation
+    w('    <site name="world" pos="0 0 0" size="0.005"/>')
     quat = home.quaternion(scalar_first=True)
     w(f'    <body name="platform" pos="{_vec(home.position)}" quat="{_vec(quat)}">')
     w("      <freejoint/>")
@@ -165,38 +285,13 @@ def to_mjcf(model, *, name: str | None = None, timestep: float = 1e-4) -> str:
     for k in range(6):
         w(f'      <site name="p{k + 1}" pos="{_vec(pp[k])}" size="0.008"/>')
     w("    </body>")
-    del R0
+    lp = None if paper else legs.parameters()
     for k in range(6):
-        u = uh[k]
-        e2 = np.cross(u, e1[k])
-        e2 = e2 / np.linalg.norm(e2)
-        P = np.eye(3) - np.outer(u, u)
-        j1, j2, js = leg_joint_names(k)
-        Ic = lp["cyl_inertia_perp"][k] * P + lp["cyl_inertia_axial"][k] * np.outer(u, u)
-        Ip = lp["pis_inertia_perp"][k] * P + lp["pis_inertia_axial"][k] * np.outer(u, u)
-        cl = lp["cyl_length"][k] if lp["cyl_length"] is not None else 0.6 * Lh[k]
-        pl = lp["pis_length"][k] if lp["pis_length"] is not None else 0.6 * Lh[k]
         w(f'    <body name="cyl{k + 1}" pos="{_vec(b[k])}">')
-        w(f'      <joint name="{j1}" type="hinge" axis="{_vec(e1[k])}" damping="{_f(R_th)}"/>')
-        w(f'      <joint name="{j2}" type="hinge" axis="{_vec(e2)}" damping="{_f(R_th)}"/>')
-        w(
-            f'      <inertial pos="{_vec(lp["cyl_com"][k] * u)}" mass="{_f(lp["cyl_mass"][k])}" '
-            f'fullinertia="{_fullinertia(Ic)}"/>'
-        )
-        w(
-            f'      <geom type="capsule" fromto="0 0 0 {_vec(cl * u)}" size="0.02" '
-            'rgba=".6 .6 .6 1"/>'
-        )
-        w(f'      <body name="pis{k + 1}" pos="{_vec(Lh[k] * u)}">')
-        w(f'        <joint name="{js}" type="slide" axis="{_vec(u)}" damping="{_f(R_L)}"/>')
-        w(
-            f'        <inertial pos="{_vec(-lp["pis_com"][k] * u)}" '
-            f'mass="{_f(lp["pis_mass"][k])}" fullinertia="{_fullinertia(Ip)}"/>'
-        )
-        w(
-            f'        <geom type="capsule" fromto="0 0 0 {_vec(-pl * u)}" size="0.008" '
-            'rgba=".9 .6 .2 1"/>'
-        )
+        if paper:
+            _paper_leg(w, k, legs, eps_m, eps_I, uh[k], e1[k], e2[k], Lh[k], R_th, R_L)
+        else:
+            _two_body_leg(w, k, lp, uh[k], e1[k], e2[k], Lh[k], R_th, R_L)
         w(f'        <site name="a{k + 1}" pos="0 0 0" size="0.008"/>')
         w("      </body>")
         w("    </body>")
@@ -208,14 +303,98 @@ def to_mjcf(model, *, name: str | None = None, timestep: float = 1e-4) -> str:
     w("  <actuator>")
     for k in range(6):
         w(f'    <motor name="F{k + 1}" joint="s{k + 1}" gear="1"/>')
+    if paper:  # the legs' weight at the upper joints, less the stand-in piston's own
+        load = -(legs.c_g * legs.m_g - eps_m) * p.g
+        for k in range(6):
+            w(
+                f'    <general name="G{k + 1}" site="a{k + 1}" refsite="world" '
+                f'gear="0 0 1 0 0 0" gainprm="0" biastype="affine" biasprm="{_f(load)} 0 0"/>'
+            )
     w("  </actuator>")
     try:
         F_hold = model.holding_forces(home)
-        qpos = np.concatenate([home.position, home.quaternion(scalar_first=True), np.zeros(18)])
+        qpos = np.concatenate([home.position, quat, np.zeros(18)])
+        ctrl = np.r_[F_hold, np.zeros(6)] if paper else F_hold
         w("  <keyframe>")
-        w(f'    <key name="hold" qpos="{_vec(qpos)}" ctrl="{_vec(F_hold)}"/>')
+        w(f'    <key name="hold" qpos="{_vec(qpos)}" ctrl="{_vec(ctrl)}"/>')
         w("  </keyframe>")
     except HexadynError:  # a singular home only loses the keyframe
         pass
     w("</mujoco>")
     return "\n".join(out) + "\n"
+
+
+# ---------------------------------------------------------------------- states
+def _hinge_angles(u: NDArray, uh: NDArray, e1: NDArray, e2: NDArray) -> tuple[NDArray, NDArray]:
+    """Universal-joint angles (θ₁, θ₂) (6,) that turn u_h into u (6, 3).
+
+    R(e₁, θ₁) R(e₂, θ₂) u_h = u with u_h = cos ψ e₁ + sin ψ e₃ (e₃ = e₁ × e₂) gives
+    u = cos(ψ − θ₂) e₁ + sin(ψ − θ₂)(cos θ₁ e₃ − sin θ₁ e₂).
+    """
+    e3 = np.cross(e1, e2)
+    u1, u2, u3 = (np.sum(u * e, axis=1) for e in (e1, e2, e3))
+    psi = np.arctan2(np.sum(uh * e3, 1), np.sum(uh * e1, 1))
+    th1 = np.arctan2(-u2, u3)
+    th2 = psi - np.arctan2(np.hypot(u2, u3), u1)
+    return th1, th2
+
+
+def mujoco_state(model, x: ArrayLike) -> tuple[NDArray, NDArray]:
+    """MuJoCo ``qpos, qvel`` of the :func:`to_mjcf` export of ``model`` at hexadyn state(s).
+
+    The platform's free joint gets [t, quaternion (w, x, y, z)] and [ṫ, Rᵀω] (MuJoCo's
+    free-joint velocity is the world-frame ṫ and the body-frame ω); each leg its hinge
+    angles (θ₁, θ₂), slide L − L_h, and the joint rates that move the leg with the
+    platform: L̇ and the hinge rates solving (θ̇₁ e₁ + θ̇₂ e₂′) × u = u̇ (e₂′ the turned second
+    axis). The currents have no MuJoCo state (the motors take forces Kt·i as ctrl).
+
+    Parameters
+    ----------
+    model : hexadyn.BondGraphModel
+        The model that was exported (its legs and home pose fix the joint axes).
+    x : (19,) or (n, 19)
+        hexadyn state(s) [t, q, ω, ṫ, i] (docs/model.md §2), e.g. ``result.states``.
+
+    Returns
+    -------
+    qpos : (25,) or (n, 25)
+    qvel : (24,) or (n, 24)
+
+    Examples
+    --------
+    >>> import hexadyn as hd
+    >>> model = hd.BondGraphModel(hd.preset("yildiz2012"))
+    >>> qpos, qvel = hd.mujoco_state(model, model.state(model.platform.home))
+    >>> qpos.shape, qvel.shape, float(abs(qpos[7:]).max()), float(abs(qvel).max())
+    ((25,), (24,), 0.0, 0.0)
+    """
+    _checked(model, 1.0)
+    X = np.asarray(x, dtype=float)
+    if X.shape[-1:] != (N_STATE,) or X.ndim > 2:
+        raise StateError(f"state x has shape {X.shape}; expected ({N_STATE},) or (n, {N_STATE})")
+    if not np.all(np.isfinite(X)):
+        raise StateError("state x has non-finite entries")
+    rows = X.reshape(-1, N_STATE)
+    Lh, uh = _home_legs(model)
+    e1, e2 = leg_hinge_axes(model)
+    qpos = np.empty((len(rows), NQ))
+    qvel = np.empty((len(rows), NV))
+    for n, xn in enumerate(rows):
+        q = xn[QUAT] / np.linalg.norm(xn[QUAT])
+        pose = model.pose_of(xn)
+        kin = model.leg_kinematics(pose, xn[TWIST])
+        u, udot = kin.s, kin.sdot()
+        th1, th2 = _hinge_angles(u, uh, e1, e2)
+        c, s = np.cos(th1)[:, None], np.sin(th1)[:, None]
+        e3 = np.cross(e1, e2)
+        e2t = c * e2 + s * e3  # R(e₁, θ₁) e₂
+        A = np.stack([np.cross(e1, u), np.cross(e2t, u)], axis=-1)  # (6, 3, 2)
+        rhs = np.einsum("kij,ki->kj", A, udot)[..., None]
+        rates = np.linalg.solve(np.swapaxes(A, 1, 2) @ A, rhs)[..., 0]
+        legq = np.stack([th1, th2, kin.L - Lh], axis=1)
+        legv = np.column_stack([rates, kin.Ldot])
+        qpos[n] = np.r_[xn[POS], q, legq.ravel()]
+        qvel[n] = np.r_[xn[TWIST][3:], pose.rotation.T @ xn[TWIST][:3], legv.ravel()]
+    if X.ndim == 1:
+        return qpos[0], qvel[0]
+    return qpos, qvel
