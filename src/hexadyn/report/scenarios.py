@@ -122,11 +122,6 @@ def _solver_text(kw: dict) -> str:
     return f"{what}, rtol {kw['rtol']:g}, atol {kw['atol']:g}"
 
 
-#: fixed margins of the report's figures (constrained layout costs ~0.15 s a figure)
-_RESULT_MARGINS = {"left": 0.06, "right": 0.985, "bottom": 0.06, "top": 0.9}
-_RESULT_SPACING = {"hspace": 0.3, "wspace": 0.18}
-
-
 # ====================================================================== scenarios
 @dataclass
 class ScenarioComparison:
@@ -247,12 +242,11 @@ def scenarios_section(out_dir: Path) -> str:
     for (name, n), res in runs.items():
         fig = plot_result(
             res,
-            fig=Figure(figsize=(11, 8)),
+            fig=Figure(figsize=(11, 8), layout="constrained"),
             convention="paper",
             title=f"{scenario(n).describe()} — {name}\n{res.message}; angles in the paper "
             "convention",
         )
-        fig.subplots_adjust(**_RESULT_MARGINS, **_RESULT_SPACING)
         fn = f"scenario{n}_{name}.png"
         fig.savefig(out_dir / fn, dpi=FIGURE_DPI)
         figs.append((name, n, fn))
@@ -260,14 +254,13 @@ def scenarios_section(out_dir: Path) -> str:
         fig = plot_compare(
             [runs[(p, n)] for p in labels],
             labels,
-            fig=Figure(figsize=(12, 3.5)),
+            fig=Figure(figsize=(12, 3.6), layout="constrained"),
             convention="paper",
             reference=PAPER[n],
         )
         fig.suptitle(
             f"{scenario(n).describe()}: dz and tilts (paper convention)", fontsize="medium"
         )
-        fig.subplots_adjust(left=0.06, right=0.985, bottom=0.15, top=0.86, wspace=0.25)
         fig.savefig(out_dir / f"scenario{n}_compare.png", dpi=FIGURE_DPI)
 
     rows = []

@@ -10,17 +10,30 @@
 
 :func:`plot_result` draws it (``SimulationResult.plot``); the panel functions take ``ax=``
 and return their lines. Positions are drawn as displacements from the first sample in mm;
-angles in radians in a labelled convention (default ``"xyz"``; ``"paper"`` compares with
-the papers' figures). Nothing here calls ``plt.show()`` or picks a backend: new figures are
-:class:`matplotlib.figure.Figure` objects not registered with pyplot (headless-safe).
+angles A_x, A_y, A_z in radians in a labelled convention (default ``"xyz"``; ``"paper"``
+compares with the papers' figures). Units are written in parentheses, "t (s)".
+
+Figures a reader can trust: a panel whose values are round-off keeps a fixed minimum span
+(:func:`keep_min_span`: :data:`ANGLE_MIN_SPAN` rad, :data:`LENGTH_MIN_SPAN_MM` mm) and says
+"= 0 (≤ 1e-12)" instead of magnifying 1e-15 to full height; the leg panel shades the region
+outside the stroke, where the rig cannot go. Nothing here calls ``plt.show()`` or picks a
+backend: new figures are :class:`matplotlib.figure.Figure` objects not registered with
+pyplot (headless-safe).
 :mod:`hexadyn.plotting.simulation` re-exports these functions beside its other figures.
 """
 
 from __future__ import annotations
 
+import textwrap
+
 import numpy as np
 
 __all__ = [
+    "ANGLE_MIN_SPAN",
+    "LENGTH_MIN_SPAN_MM",
+    "ROUND_OFF",
+    "keep_min_span",
+    "outside_stroke",
     "plot_angles",
     "plot_currents",
     "plot_inputs",
@@ -30,6 +43,44 @@ __all__ = [
 ]
 
 _LEG_COLORS = ["C0", "C1", "C2", "C3", "C4", "C5"]
+
+#: the smallest vertical span of an angle panel, rad (round-off is drawn flat at 0)
+ANGLE_MIN_SPAN = 2e-3
+#: the smallest vertical span of a displacement panel, mm
+LENGTH_MIN_SPAN_MM = 2.0
+#: values at or below this magnitude (in the panel's SI unit) are printed as zero
+ROUND_OFF = 1e-12
+#: the legend text of the region outside the stroke
+STROKE_LABEL = "outside the stroke: the rig cannot go there"
+
+
+def keep_min_span(ax, values, min_span: float, *, zero_below: float | None = None) -> bool:
+    """Give ``ax`` a y-range of at least ``min_span`` about the data (never autoscale to
+    round-off); returns whether every finite value is ≤ ``zero_below`` in magnitude (the
+    caller then says "0"). ``values``: array of what the panel draws, in its unit."""
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    if v.size == 0:
+        return False
+    lo, hi = float(v.min()), float(v.max())
+    if hi - lo < min_span:
+        mid = 0.5 * (lo + hi)
+        if abs(mid) < min_span:  # keep 0 in view: the reference of a round-off panel
+            mid = 0.0 if max(abs(lo), abs(hi)) < 0.5 * min_span else mid
+        ax.set_ylim(mid - 0.5 * min_span, mid + 0.5 * min_span)
+    return zero_below is not None and float(np.abs(v).max()) <= zero_below
+
+
+def outside_stroke(result) -> int | None:
+    """Index of the first sample with a leg outside the platform's stroke, or None."""
+    plat = getattr(result.model, "platform", None)
+    if plat is None or plat.stroke is None:
+        return None
+    st = np.asarray(plat.stroke, dtype=float)
+    lo, hi = (st[..., 0], st[..., 1]) if st.ndim == 2 else (st[0], st[1])
+    L = result.leg_lengths
+    bad = np.any((L < lo - 1e-9) | (L > hi + 1e-9), axis=1)
+    return int(np.argmax(bad)) if bad.any() else None
 
 
 def axes_or_new(ax):
@@ -49,22 +100,31 @@ def mark_stop(ax, result) -> None:
 
 
 def plot_leg_lengths(result, *, ax=None, stroke: bool = True) -> list:
-    """Leg lengths L1–L6 (mm) against time (s); the stroke limits dashed. Returns the lines."""
+    """Leg lengths L1–L6 (mm) against time (s); the stroke limits dashed and the region
+    outside the stroke shaded (named in the legend when the run goes there). Returns the
+    lines."""
     ax = axes_or_new(ax)
+    Lmm = 1e3 * result.leg_lengths
     lines = [
-        ax.plot(result.t, 1e3 * result.leg_lengths[:, i], color=_LEG_COLORS[i], label=f"L{i + 1}")[
-            0
-        ]
-        for i in range(6)
+        ax.plot(result.t, Lmm[:, i], color=_LEG_COLORS[i], label=f"L{i + 1}")[0] for i in range(6)
     ]
     plat = getattr(result.model, "platform", None)
     if stroke and plat is not None and plat.stroke is not None:
-        for lim in np.unique(plat.stroke):
-            ax.axhline(1e3 * lim, color="k", lw=0.8, ls="--")
+        st = 1e3 * np.asarray(plat.stroke, dtype=float).reshape(-1, 2)
+        lo, hi = float(st[:, 0].min()), float(st[:, 1].max())
+        for lim in np.unique(st):
+            ax.axhline(lim, color="k", lw=0.8, ls="--")
+        y0, y1 = min(lo, float(Lmm.min())), max(hi, float(Lmm.max()))
+        pad = 0.06 * (y1 - y0)
+        ax.set_ylim(y0 - pad, y1 + pad)
+        gone = outside_stroke(result) is not None
+        for a, b in ((y0 - 2 * pad, lo), (hi, y1 + 2 * pad)):
+            ax.axhspan(a, b, color="0.75", alpha=0.35, lw=0, zorder=0,
+                       label=STROKE_LABEL if gone and a < lo else None)  # fmt: skip
     mark_stop(ax, result)
     ax.set_xlabel("t (s)")
     ax.set_ylabel("leg length (mm)")
-    ax.legend(ncols=3, fontsize="small")
+    ax.legend(ncols=3, fontsize="small", loc="best")
     ax.grid(True, alpha=0.3)
     return lines
 
@@ -79,9 +139,10 @@ def plot_position(result, *, ax=None, relative: bool = True) -> list:
         ax.plot(result.t, p[:, k], color=f"C{k}", label=f"{pre}{n}")[0] for k, n in enumerate("XYZ")
     ]
     mark_stop(ax, result)
+    zero = keep_min_span(ax, p, LENGTH_MIN_SPAN_MM, zero_below=1e3 * ROUND_OFF)
     ax.set_xlabel("t (s)")
     ax.set_ylabel("displacement (mm)" if relative else "position (mm)")
-    ax.legend(fontsize="small")
+    ax.legend(fontsize="small", title="all = 0 (≤ 1e-12 m)" if zero else None)
     ax.grid(True, alpha=0.3)
     return lines
 
@@ -90,11 +151,13 @@ def plot_angles(result, *, ax=None, convention: str = "xyz") -> list:
     """Angles A_x, A_y, A_z (rad) in the named convention against time. Returns the lines."""
     ax = axes_or_new(ax)
     a = result.angles(convention)
-    lines = [
-        ax.plot(result.t, a[:, k], color=f"C{k}", label=n)[0]
-        for k, n in enumerate(["A_x", "A_y", "A_z"])
-    ]
+    lines = []
+    for k, n in enumerate(["A_x", "A_y", "A_z"]):
+        small = float(np.nanmax(np.abs(a[:, k]))) <= ROUND_OFF
+        lab = f"{n} = 0 (≤ 1e-12)" if small else n
+        lines.append(ax.plot(result.t, a[:, k], color=f"C{k}", label=lab)[0])
     mark_stop(ax, result)
+    keep_min_span(ax, a, ANGLE_MIN_SPAN)
     ax.set_xlabel("t (s)")
     ax.set_ylabel(f"angle (rad, {convention} convention)")
     ax.legend(fontsize="small")
@@ -168,6 +231,8 @@ def plot_result(result, *, fig=None, convention: str = "xyz", title: str | None 
         fig = Figure(figsize=(11, 8), layout="constrained")
     else:
         fig.clear()
+        if fig.get_layout_engine() is None:
+            fig.set_layout_engine("constrained")
     gs = fig.add_gridspec(3, 2)
     ax_legs = fig.add_subplot(gs[0:2, 0])
     ax_pos = fig.add_subplot(gs[0, 1], sharex=ax_legs)
@@ -181,5 +246,7 @@ def plot_result(result, *, fig=None, convention: str = "xyz", title: str | None 
     plot_inputs(result, ax=ax_in)
     if title is None:
         title = f"{result.description or 'simulation'}\n{result.message}"
+    width = int(12 * fig.get_figwidth())  # characters of a medium-size title line
+    title = "\n".join(textwrap.fill(line, width) for line in title.split("\n"))
     fig.suptitle(title, fontsize="medium")
     return fig
