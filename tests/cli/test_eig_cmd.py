@@ -35,7 +35,7 @@ def test_cli_eig_table1(capsys, tmp_path):
     out = capsys.readouterr().out
     assert "P5" in out and "paper" in out and "log" in out and "saddle" in out
     assert "rms log(model/paper) = 0.03" in out
-    for f in ("table1.csv", "table1_eigenvalues.csv", "roots.png"):
+    for f in ("table1.csv", "table1_eigenvalues.csv", "roots.png", "table1_ranks.png"):
         assert (tmp_path / f).stat().st_size > 0
     rows = list(csv.DictReader((tmp_path / "table1.csv").open()))
     assert len(rows) == 168
@@ -47,7 +47,7 @@ def test_cli_eig_grid_and_pose(capsys, tmp_path):
     assert code == 0
     out = capsys.readouterr().out
     assert "grid poses lie in the workspace" in out and "saddle" in out
-    for f in ("scan.csv", "roots.png", "map.png"):
+    for f in ("scan.csv", "scan_roots.png", "scan_map.png"):
         assert (tmp_path / f).stat().st_size > 0
     assert main(["eig", "yildiz2012", "--pose", "0.01,0,0.42,2,0,5"]) == 0
     out = capsys.readouterr().out
@@ -110,3 +110,15 @@ def test_eig_refuses_a_rig_file_with_an_unphysical_parameter(capsys, tmp_path):
         "rig.toml [model]: model parameter Kt = 1e+300 N/A is outside its physical range" in err[0]
     )
     assert not (tmp_path / "out").exists()
+
+
+def test_modes_write_different_files():
+    """Table 1, --grid and --pose outputs never overwrite each other in one folder."""
+    from argparse import Namespace
+
+    from hexadyn.cli.eig_cmd import _planned_outputs
+
+    table1 = set(_planned_outputs(Namespace(pose=None, grid=None)))
+    grid = set(_planned_outputs(Namespace(pose=None, grid="x=-0.1:0.1:3,y=-0.1:0.1:3")))
+    pose = set(_planned_outputs(Namespace(pose="0,0,0.4", grid=None)))
+    assert not (table1 & grid) and not (table1 & pose) and not (grid & pose)

@@ -10,7 +10,10 @@ roots and the log-ratio per root, and the full linearisation's four largest eige
 ``--grid`` takes comma-separated axes ``name=start:stop:count`` or ``name=value`` with names
 x, y, z (m) and gamma, theta, upsilon (**degrees**, convention ``--convention``); axes not
 named take the home value; only poses in the reachable workspace are analysed.
-``--out DIR`` writes CSV files and the plots (roots, workspace maps).
+``--out DIR`` writes CSV files and the plots, named by mode so they never overwrite each
+other: Table 1 ``table1.csv``, ``table1_eigenvalues.csv``, ``roots.png``,
+``table1_ranks.png``; ``--grid`` ``scan.csv``, ``scan_roots.png``, ``scan_map.png``;
+``--pose`` ``pose_roots.png``.
 """
 
 from __future__ import annotations
@@ -105,12 +108,12 @@ def parse_grid(spec: str) -> dict[str, np.ndarray]:
 def _planned_outputs(args) -> list[str]:
     """The file names ``--out DIR`` will receive, known before any work."""
     if args.pose is not None:
-        return ["roots.png"]
+        return ["pose_roots.png"]
     if args.grid is not None:
         axes = parse_grid(args.grid)
         two_axes = sum(len(v) > 1 for v in axes.values()) >= 2
-        return ["scan.csv", "roots.png"] + (["map.png"] if two_axes else [])
-    return ["table1.csv", "table1_eigenvalues.csv", "roots.png"]
+        return ["scan.csv", "scan_roots.png"] + (["scan_map.png"] if two_axes else [])
+    return ["table1.csv", "table1_eigenvalues.csv", "roots.png", "table1_ranks.png"]
 
 
 def _save_figure(fig, path: Path) -> Path:
@@ -136,7 +139,12 @@ def _run(args) -> int:
     from hexadyn.analysis.scan import stability_grid
     from hexadyn.analysis.table1 import table1_comparison
     from hexadyn.dynamics import BondGraphModel
-    from hexadyn.plotting.stability import plot_roots, plot_stability_map, plot_workspace_maps
+    from hexadyn.plotting.stability import (
+        plot_roots,
+        plot_stability_map,
+        plot_table1_ranks,
+        plot_workspace_maps,
+    )
     from hexadyn.pose import Pose
 
     plat = load_platform_arg(args.platform)
@@ -173,7 +181,7 @@ def _run(args) -> int:
 
             matplotlib.use("Agg")
             fig, _ = plot_roots(res, full=True)
-            written.append(_save_figure(fig, out / "roots.png"))
+            written.append(_save_figure(fig, out / "pose_roots.png"))
     elif args.grid is not None:
         axes = parse_grid(args.grid)
         kw = dict(axes)
@@ -202,13 +210,19 @@ def _run(args) -> int:
             matplotlib.use("Agg")
             written.append(_save_table(scan.to_csv, out / "scan.csv"))
             sub = np.linspace(0, len(scan) - 1, min(len(scan), 200)).astype(int)
+            shown = scan.select(sub)
+            colour = shown.full_max_real_part if full else shown.slowest_mechanical
             fig, _ = plot_roots(
-                scan.select(sub),
+                shown,
                 full=full,
                 title=f"Roots of Φ (pose frozen) at {len(sub)} of the grid poses"
                 + (" and the full linearisation's pose modes (x)" if full else ""),
+                color_by=colour,
+                color_label="largest Re λ of the full linearisation (1/s)"
+                if full
+                else "slowest mechanical pole of Φ, max Re λ (1/s)",
             )
-            written.append(_save_figure(fig, out / "roots.png"))
+            written.append(_save_figure(fig, out / "scan_roots.png"))
             varying = [k for k, v in scan.grid.items() if len(v) > 1]
             if len(varying) >= 2:
                 ax2 = tuple(varying[:2])
@@ -217,9 +231,9 @@ def _run(args) -> int:
                 else:
                     m = plot_stability_map(scan, "slowest_mechanical", axes=ax2)
                     fig = m.figure
-                written.append(_save_figure(fig, out / "map.png"))
+                written.append(_save_figure(fig, out / "scan_map.png"))
             else:
-                print("(map.png needs two grid axes with more than one value)")
+                print("(scan_map.png needs two grid axes with more than one value)")
     else:
         comp = table1_comparison(model)
         if not plat.name.startswith("yildiz2012"):
@@ -241,6 +255,8 @@ def _run(args) -> int:
             written.append(_save_table(comp.scan.to_csv, out / "table1_eigenvalues.csv"))
             fig, _ = plot_roots(comp, labels=[r.name for r in comp.rows], paper=True, full=True)
             written.append(_save_figure(fig, out / "roots.png"))
+            fig, _ = plot_table1_ranks(comp)
+            written.append(_save_figure(fig, out / "table1_ranks.png"))
     for w in written:
         print(f"wrote {w}")
     return 0

@@ -4,7 +4,9 @@ workspace maps. Plot functions take ``ax=`` and return figures/artists; none cal
 
 The two root clusters sit three orders of magnitude apart (mechanical −2 … −31 s⁻¹,
 electrical near −Ra/La ≈ −6 640 s⁻¹), so :func:`plot_roots` draws them in two panels with
-their own real axes (a broken axis), like the papers' figure but readable.
+their own real axes (a broken axis), like the papers' figure but readable; real roots are
+drawn one row per pose. :func:`plot_table1_ranks` sets the model against Table 1 rank by
+rank. Grid axes gamma, theta, upsilon are labelled A_x, A_y, A_z (their convention's angles).
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from hexadyn.analysis.eigen import electrical_mask
 from hexadyn.analysis.scan import StabilityScan
 from hexadyn.errors import ParameterError, StateError
 
-__all__ = ["plot_roots", "plot_stability_map", "plot_workspace_maps"]
+__all__ = ["plot_roots", "plot_stability_map", "plot_table1_ranks", "plot_workspace_maps"]
 
 
 def _is_comparison(obj: Any) -> bool:
@@ -61,6 +63,12 @@ def _roots_of(results: Any) -> tuple[NDArray, NDArray | None, NDArray]:
     return ev, None, electrical_mask(ev)
 
 
+def _real_only(phi: NDArray, fev: NDArray | None) -> bool:
+    scale = max(float(np.abs(phi).max()), 1.0) if phi.size else 1.0
+    ok = float(np.abs(phi.imag).max(initial=0.0)) <= 1e-9 * scale
+    return ok and (fev is None or float(np.abs(fev.imag).max(initial=0.0)) <= 1e-9 * scale)
+
+
 def plot_roots(
     results: Any,
     *,
@@ -69,8 +77,14 @@ def plot_roots(
     paper: Any = None,
     full: bool = False,
     title: str | None = None,
+    color_by: Any = None,
+    color_label: str | None = None,
 ):
-    """Roots of Φ in the complex plane, mechanical and electrical clusters side by side.
+    """Roots of Φ, mechanical and electrical clusters side by side (a broken real axis).
+
+    When every root is real (the papers' Table 1 points) the vertical axis is the pose — one
+    row per pose, P1 at the top — instead of an empty imaginary axis; otherwise it is Im λ
+    (the complex plane, [Y12] Fig. 11).
 
     Parameters
     ----------
@@ -79,87 +93,113 @@ def plot_roots(
     ax : pair of matplotlib Axes, optional
         (mechanical panel, electrical panel); default: a new figure with two panels.
     labels : sequence of str, optional
-        One legend label per pose (e.g. "P1" … "P14"); default none (one colour per pose).
+        One name per pose (e.g. "P1" … "P14"), the row labels of the real-roots layout.
     paper : Table1Comparison or True, optional
         Overlay the papers' Table 1 roots (open black markers). ``True`` works when
         ``results`` is a :class:`~hexadyn.analysis.table1.Table1Comparison`.
     full : bool
         Also draw the pose modes of the full linearisation (the six roots of the full 18×18
-        system nearest zero, crosses), including the unstable ones on the right half-plane.
+        system nearest zero, red crosses), including the unstable ones on the right.
+    color_by : (N,) array, optional
+        Colour each pose's roots by this value, with a colourbar titled ``color_label``
+        (default in the complex plane with several poses: the pose's index).
 
     Returns
     -------
     fig : matplotlib Figure
     artists : dict
-        "mechanical", "electrical" (lists of PathCollections), "paper", "full".
+        "mechanical", "electrical" (lists of PathCollections), "paper", "full",
+        "colorbar" (or None).
     """
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
 
     if paper is True:
         paper = results if _is_comparison(results) else None
         if paper is None:
             raise ParameterError("paper=True needs a Table1Comparison as results")
     phi, fev, elec = _roots_of(results)
+    n = phi.shape[0]
+    real = _real_only(phi, fev if full else None)
+    if color_by is None and not real and n > 1:
+        color_by, color_label = np.arange(n, dtype=float), color_label or "pose index"
+    if color_by is not None:
+        color_by = np.asarray(color_by, dtype=float).ravel()
+        if color_by.shape != (n,):
+            raise ParameterError(f"color_by has {color_by.size} values for {n} poses")
     if ax is None:
-        fig, axes = plt.subplots(
-            1, 2, figsize=(10, 4.2), gridspec_kw={"width_ratios": [1.6, 1]}, layout="constrained"
-        )
+        height = float(np.clip(1.6 + 0.22 * n, 3.6, 7.5)) if real else 4.2
+        fig = Figure(figsize=(10, height), layout="constrained")
+        axes = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.6, 1]})
     else:
         axes = list(ax)
         if len(axes) != 2:
             raise ParameterError("ax must be a pair of Axes (mechanical, electrical)")
         fig = axes[0].figure
     am, ae = axes
-    n = phi.shape[0]
-    cmap = plt.get_cmap("viridis" if n > 10 else "tab10")
-    colours = [cmap(k / max(n - 1, 1)) if n > 10 else cmap(k % 10) for k in range(n)]
-    art: dict[str, list] = {"mechanical": [], "electrical": [], "paper": [], "full": []}
+    art: dict[str, Any] = {"mechanical": [], "electrical": [], "paper": [], "full": []}
+    norm = None
+    if color_by is not None:
+        from matplotlib.colors import Normalize
+
+        lo, hi = float(np.nanmin(color_by)), float(np.nanmax(color_by))
+        norm = Normalize(lo, hi if hi > lo else lo + 1.0)
+
+    def y_of(k: int, values: NDArray) -> NDArray:
+        return np.full(values.shape, float(k)) if real else values.imag
+
+    def style(k: int, size: int) -> dict:
+        if color_by is None:
+            return {"s": 22, "color": "C0"}
+        return {"s": 22, "c": np.full(size, color_by[k]), "cmap": "viridis", "norm": norm}
+
     for k in range(n):
-        lab = labels[k] if labels is not None and k < len(labels) else None
         m = ~elec[k]
+        mech, el = phi[k, m], phi[k, ~m]
         art["mechanical"].append(
-            am.scatter(phi[k, m].real, phi[k, m].imag, s=22, color=colours[k], label=lab, zorder=3)
-        )
-        art["electrical"].append(
-            ae.scatter(phi[k, ~m].real, phi[k, ~m].imag, s=22, color=colours[k], zorder=3)
-        )
+            am.scatter(mech.real, y_of(k, mech), zorder=3, label="model" if k == 0 else None,
+                       **style(k, mech.size))
+        )  # fmt: skip
+        art["electrical"].append(ae.scatter(el.real, y_of(k, el), zorder=3, **style(k, el.size)))
         if full and fev is not None:
             pose_modes = fev[k][np.argsort(np.abs(fev[k].real))[:6]]
             art["full"].append(
-                am.scatter(
-                    pose_modes.real,
-                    pose_modes.imag,
-                    marker="x",
-                    s=28,
-                    color=colours[k],
-                    label="full linearisation (pose modes)" if k == 0 else None,
-                    zorder=3,
-                )
-            )
+                am.scatter(pose_modes.real, y_of(k, pose_modes), marker="x", s=30, color="C3",
+                           label="full linearisation (pose modes)" if k == 0 else None,
+                           zorder=4)
+            )  # fmt: skip
     if paper is not None:
-        pm = np.asarray(paper.paper_mechanical).ravel()
+        pm = np.asarray(paper.paper_mechanical)
+        rows = np.repeat(np.arange(pm.shape[0], dtype=float), pm.shape[1])
         art["paper"].append(
-            am.scatter(pm, np.zeros_like(pm), s=60, facecolors="none", edgecolors="k",
-                       linewidths=0.8, label="paper (Table 1)", zorder=2)
+            am.scatter(pm.ravel(), rows if real else np.zeros(pm.size), s=60, facecolors="none",
+                       edgecolors="k", linewidths=0.8, label="paper (Table 1)", zorder=2)
         )  # fmt: skip
-        pe = [v for v in paper.paper_electrical if v is not None]
+        pe = [(k, v) for k, v in enumerate(paper.paper_electrical) if v is not None]
         if pe:
-            pe = np.concatenate(pe)
+            vals = np.concatenate([v for _, v in pe])
+            ys = np.concatenate([np.full(len(v), float(k)) for k, v in pe])
             art["paper"].append(
-                ae.scatter(pe, np.zeros_like(pe), s=60, facecolors="none", edgecolors="k",
-                           linewidths=0.8, zorder=2)
+                ae.scatter(vals, ys if real else np.zeros_like(vals), s=60, facecolors="none",
+                           edgecolors="k", linewidths=0.8, zorder=2)
             )  # fmt: skip
     for a, name in ((am, "mechanical cluster"), (ae, "electrical cluster (≈ −Ra/La)")):
-        a.axhline(0.0, color="0.6", lw=0.6, zorder=1)
         a.set_xlabel("Re λ (1/s)")
         a.set_title(name, fontsize=10)
         a.grid(alpha=0.3)
+        if real:
+            a.set_ylim(n - 0.5, -0.5)  # first pose on top
+            if labels is not None and n <= 40:
+                a.set_yticks(range(n), [str(s) for s in labels[:n]])
+            elif n <= 40:
+                a.set_yticks(range(n))
+        else:
+            a.axhline(0.0, color="0.6", lw=0.6, zorder=1)
     am.axvline(0.0, color="k", lw=0.8, zorder=1)
-    am.set_ylabel("Im λ (1/s)")
-    imax = float(np.abs(phi.imag).max()) if phi.size else 0.0
-    for a in (am, ae):
-        if imax == 0.0:
-            a.set_ylim(-1.0, 1.0)
+    if real:
+        am.set_ylabel("pose (every root is real)" if labels is not None else "pose (index)")
+        ae.tick_params(labelleft=labels is None)
+    else:
+        am.set_ylabel("Im λ (1/s)")
     # broken-axis marks between the panels
     d = 0.015
     kw = dict(transform=am.transAxes, color="k", clip_on=False, lw=0.8)
@@ -168,16 +208,74 @@ def plot_roots(
     kw["transform"] = ae.transAxes
     ae.plot((-d, +d), (-d, +d), **kw)
     ae.plot((-d, +d), (1 - d, 1 + d), **kw)
-    if labels is not None or paper is not None or full:
-        am.legend(fontsize=7, ncol=2, loc="best")
+    if paper is not None or full:  # below the panels, clear of the roots
+        fig.legend(*am.get_legend_handles_labels(), fontsize=8, ncols=3, loc="outside lower center")
+    art["colorbar"] = None
+    if color_by is not None:
+        from matplotlib.cm import ScalarMappable
+
+        sm = ScalarMappable(norm=norm, cmap="viridis")
+        art["colorbar"] = fig.colorbar(sm, ax=list(axes), label=color_label or "value")
     if title is None:
-        title = "Roots of Φ (pose frozen) in the complex plane, cf. [Y12] Fig. 11"
+        where = "per pose" if real else "in the complex plane"
+        title = f"Roots of Φ (pose frozen) {where}, cf. [Y12] Fig. 11"
     fig.suptitle(title, fontsize=11)
     return fig, art
 
 
+def plot_table1_ranks(comparison: Any, *, ax=None, band: float = 0.05):
+    """The model's mechanical roots against the papers' Table 1, rank by rank.
+
+    Log axes of |λ| (s⁻¹): one point per pose and rank (roots sorted by magnitude), the 1:1
+    line and a ±``band`` (default 5 %) band about it; ranks told apart by marker and colour.
+    Returns (figure, axes).
+    """
+    from matplotlib.figure import Figure
+
+    if not _is_comparison(comparison):
+        raise ParameterError("plot_table1_ranks needs a Table1Comparison (hd.table1_points)")
+    if ax is None:
+        ax = Figure(figsize=(5.8, 5.2), layout="constrained").add_subplot()
+    fig = ax.figure
+    model = np.abs(np.asarray(comparison.mechanical, dtype=float))
+    paper = np.abs(np.asarray(comparison.paper_mechanical, dtype=float))
+    lo, hi = 0.8 * min(model.min(), paper.min()), 1.25 * max(model.max(), paper.max())
+    x = np.geomspace(lo, hi, 50)
+    ax.fill_between(x, (1 - band) * x, (1 + band) * x, color="0.85", lw=0,
+                    label=f"±{100 * band:g} %")  # fmt: skip
+    ax.plot(x, x, color="k", lw=0.8, label="1:1")
+    markers = "osD^vP"
+    for r in range(model.shape[1]):
+        ax.scatter(paper[:, r], model[:, r], s=26, marker=markers[r % 6], color=f"C{r}",
+                   edgecolors="k", linewidths=0.3, zorder=3, label=f"rank {r + 1}")  # fmt: skip
+    from matplotlib.ticker import FixedLocator, NullFormatter, ScalarFormatter
+
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlim(lo, hi)
+    ax.set_ylim(lo, hi)
+    ticks = [t for t in (1, 2, 3, 5, 10, 20, 30, 50, 100, 200, 500) if lo <= t <= hi]
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_locator(FixedLocator(ticks))
+        axis.set_major_formatter(ScalarFormatter())
+        axis.set_minor_formatter(NullFormatter())
+    ax.set_aspect("equal")
+    ax.set_xlabel("|λ| paper, Table 1 (1/s)")
+    ax.set_ylabel("|λ| model (1/s)")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8, loc="upper left", ncols=2)
+    ax.set_title(
+        f"mechanical roots, rank by rank ({model.shape[0]} poses): "
+        f"rms log ratio {comparison.rms_log_ratio:.3f}",
+        fontsize=9,
+    )
+    return fig, ax
+
+
 _AX_INDEX = {"x": 0, "y": 1, "z": 2, "gamma": 3, "theta": 4, "upsilon": 5}
 _AX_UNIT = {"x": "m", "y": "m", "z": "m", "gamma": "rad", "theta": "rad", "upsilon": "rad"}
+#: plot names of the grid axes (the keyword names gamma, theta, upsilon are A_x, A_y, A_z)
+_AX_NAME = {"x": "x", "y": "y", "z": "z", "gamma": "A_x", "theta": "A_y", "upsilon": "A_z"}
 _QTY_LABEL = {
     "slowest_mechanical": "slowest mechanical pole of Φ, max Re λ (1/s)",
     "full_max_real_part": "largest Re λ of the full linearisation (1/s)",
@@ -264,11 +362,11 @@ def plot_stability_map(
         elif auto and lo > 0.0:  # all unstable: a warm map
             cmap = "Reds"
     mesh = ax.pcolormesh(X, Y, data, shading="nearest", cmap=cmap, norm=norm)
-    ax.set_xlabel(f"{axes[0]} ({_AX_UNIT[axes[0]]})")
-    ax.set_ylabel(f"{axes[1]} ({_AX_UNIT[axes[1]]})")
+    ax.set_xlabel(f"{_AX_NAME[axes[0]]} ({_AX_UNIT[axes[0]]})")
+    ax.set_ylabel(f"{_AX_NAME[axes[1]]} ({_AX_UNIT[axes[1]]})")
     ax.set_aspect("auto")
     fixed = ", ".join(
-        f"{k} = {scan.grid[k][i] + 0.0:.4g}"
+        f"{_AX_NAME[k]} = {scan.grid[k][i] + 0.0:.4g} {_AX_UNIT[k]}"
         for k, i in zip(names, index, strict=True)
         if k not in axes
     )

@@ -14,7 +14,7 @@ from hexadyn.analysis.scan import stability_grid
 from hexadyn.analysis.table1 import TABLE1_NAMES, table1_comparison
 from hexadyn.dynamics.model import BondGraphModel
 from hexadyn.geometry.presets import preset
-from hexadyn.plotting.stability import plot_roots, plot_workspace_maps
+from hexadyn.plotting.stability import plot_roots, plot_table1_ranks, plot_workspace_maps
 
 __all__ = ["report_section"]
 
@@ -34,6 +34,8 @@ def report_section(out_dir: str | Path, *, preset_name: str = "yildiz2012") -> s
     fig, _ = plot_roots(comp, labels=list(TABLE1_NAMES), paper=True, full=True)
     fig.savefig(out / "stability_roots.png", dpi=90)
     plt.close(fig)
+    fig, _ = plot_table1_ranks(comp)
+    fig.savefig(out / "stability_table1_ranks.png", dpi=90)
     axis = np.linspace(-0.1, 0.1, 41)
     grid_xy = stability_grid(model, x=axis, y=axis, full=True)
     fig, _ = plot_workspace_maps(grid_xy)
@@ -97,6 +99,8 @@ def report_section(out_dir: str | Path, *, preset_name: str = "yildiz2012") -> s
         "",
         "![roots of Φ at the 14 points, with the papers' values and the full linearisation's "
         "pose modes](stability_roots.png)",
+        "",
+        "![model against Table 1, rank by rank, with the ±5 % band](stability_table1_ranks.png)",
         "",
         "**The honest stability statement.** The papers call the mechanism stable because Φ's "
         "eigenvalues are all negative. " + home.statement(),
