@@ -167,3 +167,59 @@ def test_scan_figures():
     assert_clean(fig)
     assert m1.axes.get_ylabel() == "A_x (rad)"
     assert "gamma" not in m1.axes.get_title() and "upsilon" not in m1.axes.get_title()
+
+
+# ---------------------------------------------------------------------- bond graphs
+@pytest.fixture(scope="module")
+def bond_values():
+    from hexadyn.bondgraph.bond_values import evaluate
+    from hexadyn.bondgraph.causality import assign_causality
+    from hexadyn.bondgraph.stewart import stewart_graph
+
+    model = hd.BondGraphModel(hd.preset("yildiz2012"))
+    home = model.platform.home
+    x = model.state(home, twist=[0.05, -0.03, 0.02, 0.01, -0.02, 0.015])
+    u = model.holding_voltages(home) + 0.1 * np.arange(6)
+
+    def graph(view):
+        g = stewart_graph(model, view)
+        assign_causality(g)
+        return g, evaluate(g, model, x, u)
+
+    return graph
+
+
+@pytest.mark.parametrize(
+    "view", ["leg-motor", "full", pytest.param("reduced", marks=pytest.mark.slow), "mgy"]
+)
+def test_bond_graph_drawings(bond_values, view):
+    """The report's views laid out by dot: no overlapping or clipped labels; text at 9 pt
+    on a drawing of its own size (points), so readable without zooming."""
+    from hexadyn.bondgraph.drawing import render
+    from hexadyn.bondgraph.layout import have_dot
+
+    if not have_dot():
+        pytest.skip("Graphviz 'dot' is not installed (apt-get install graphviz)")
+    g, values = bond_values(view)
+    fig = render(g, values=values)
+    assert_clean(fig)
+    texts = [t for t in fig.findobj(lambda a: hasattr(a, "get_fontsize")) if t.get_text()]
+    assert min(t.get_fontsize() for t in texts) >= 7.0
+    labels = {t.get_gid(): t.get_text() for t in texts if t.get_gid()}
+    if "element:G" in labels:
+        assert r"$\dot{T}$" in labels["element:G"]  # Ṫ_I keeps its dot
+
+
+def test_bond_graph_without_dot_falls_back(bond_values, monkeypatch):
+    import hexadyn.bondgraph.drawing as drawing
+    from hexadyn.bondgraph.graph import BondGraphError
+    from hexadyn.bondgraph.layout import dot_layout
+
+    g, values = bond_values("mgy")
+    monkeypatch.setattr(drawing, "have_dot", lambda: False)
+    with pytest.warns(UserWarning, match="apt-get install graphviz"):
+        fig = drawing.render(g, values=values)
+    assert fig.get_axes()
+    monkeypatch.setenv("PATH", "/nonexistent")
+    with pytest.raises(BondGraphError, match="needs Graphviz's 'dot'"):
+        dot_layout(g, lambda s, f: (10.0, 10.0), node_text={}, bond_text={}, xlabel_text={})

@@ -1,9 +1,13 @@
-"""Drawings of bond graphs with matplotlib only (no Graphviz binary): SVG, PNG, PDF.
+"""Drawings of bond graphs with matplotlib: SVG, PNG, PDF.
 
-The layout is the builders' (:mod:`hexadyn.bondgraph.stewart` places every element from
-the mechanism's structure: the platform ports on top, one column per leg, the θ̇ side
-left and the L̇ side right as in [Y08] Fig. 9); graphs without positions get a
-deterministic spring layout (:func:`spring_layout`).
+Layout (``render(..., layout=)``): ``"dot"`` — Graphviz's ``dot`` places the elements, routes
+the bonds and places every label in boxes measured from the drawn text
+(:mod:`hexadyn.bondgraph.layout`; power flows left to right, one frame per leg), so labels
+do not overlap and stay readable at the drawing's own size (text 9 pt); ``"builder"`` — the
+builders' hand placement (:mod:`hexadyn.bondgraph.stewart`: the platform ports on top, one
+column per leg, as in [Y08] Fig. 9; graphs without positions get :func:`spring_layout`);
+``"auto"`` (default) — ``dot`` where it is installed, else the builder's placement with a
+warning that says how to install Graphviz.
 
 Conventions drawn::
 
@@ -18,6 +22,8 @@ unique); text stays text (``svg.fonttype = none``), so a parser can find both.
 
 from __future__ import annotations
 
+import textwrap
+import warnings
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
@@ -25,6 +31,7 @@ from typing import Any
 import numpy as np
 
 from hexadyn.bondgraph.graph import BondGraph, BondGraphError
+from hexadyn.bondgraph.layout import dot_layout, have_dot
 
 _FACE = {
     "Se": "#dff0d8",
@@ -39,6 +46,26 @@ _FACE = {
 }
 _CHAR = 0.058  # data units per character at the default font size
 _LINE = 0.17  # data units per text line (half height of one line ≈ 0.5 _LINE... see _box)
+
+
+#: characters with a dot above that the drawing font lacks or misplaces, as mathtext
+_DOTTED = {"Ṫ": r"$\dot{T}$", "ṫ": r"$\dot{t}$", "ẋ": r"$\dot{x}$"}
+
+
+def _math(text: str) -> str:
+    """``text`` with dotted letters written as mathtext (Ṫ_I keeps its dot; θ̇ = θ + U+0307)."""
+    for ch, tex in _DOTTED.items():
+        text = text.replace(ch, tex)
+    out, k = [], 0
+    while k < len(text):
+        if k + 1 < len(text) and text[k + 1] == "\u0307":
+            c = {"θ": r"\theta", "ω": r"\omega", "φ": r"\phi"}.get(text[k], text[k])
+            out.append(rf"$\dot{{{c}}}$")
+            k += 2
+        else:
+            out.append(text[k])
+            k += 1
+    return "".join(out).replace("$$", "")
 
 
 def _label_lines(text: str) -> list[str]:
@@ -118,22 +145,217 @@ def render(
     causality: bool = True,
     compact: bool = True,
     title: str | None = None,
-    fontsize: float = 7.0,
+    fontsize: float | None = None,
+    layout: str = "auto",
 ):
     """Draw ``graph`` on ``ax`` (a new Figure when None); returns the Figure.
 
     Parameters
     ----------
     graph : BondGraph
-        With positions (builders set them; others get :func:`spring_layout`).
-    ax : matplotlib Axes, optional
+    ax : matplotlib Axes, optional (builder layout only; the dot layout sizes its own figure)
     values : BondValues, optional
         Annotate every bond with its effort e and flow f (the norm for vector bonds).
     causality : bool
         Draw the causal strokes (bonds without one are drawn without).
     compact : bool
         Frame each leg's 0–1 junction pair as the papers' "1.0" port ([Y08] Figs. 3–5).
+    fontsize : float, optional
+        Element labels, pt (default 9 with dot, 7 with the builder layout).
+    layout : {"auto", "dot", "builder"}
+        See the module docstring.
     """
+    if layout not in ("auto", "dot", "builder"):
+        raise BondGraphError(f"layout {layout!r}: use 'auto', 'dot' or 'builder'")
+    if layout == "auto":
+        layout = "dot" if have_dot() and ax is None else "builder"
+        if layout == "builder" and ax is None:
+            warnings.warn(
+                "Graphviz 'dot' not found: the bond graph is drawn with the builder's "
+                "placement (labels may crowd); apt-get install graphviz for the dot layout",
+                stacklevel=2,
+            )
+    if layout == "dot":
+        if ax is not None:
+            raise BondGraphError("the dot layout sizes its own figure: pass ax=None")
+        return _render_dot(graph, values=values, causality=causality, compact=compact,
+                           title=title, fontsize=9.0 if fontsize is None else fontsize)  # fmt: skip
+    return _render_builder(graph, ax=ax, values=values, causality=causality, compact=compact,
+                           title=title, fontsize=7.0 if fontsize is None else fontsize)  # fmt: skip
+
+
+#: the key under every drawing
+_KEY = (
+    "half arrow: power direction · red stroke: causality (the element at the stroke "
+    "receives the effort) · double line: vector bond, dimension in [ ]"
+)
+_KEY_VALUES = " · blue: effort e and flow f (SI; ‖·‖ for vectors)"
+
+
+def _ports(graph: BondGraph, compact: bool) -> dict[str, tuple[str, str]]:
+    if not (compact and graph.meta.get("kind") == "mechanism"):
+        return {}
+    out = {}
+    for n, el in graph.elements.items():
+        if el.kind == "0" and n.startswith(("0_L_", "0_th_")) and "1_" + n[2:] in graph.elements:
+            out["port_" + n[2:]] = (n, "1_" + n[2:])
+    return out
+
+
+def _bond_text(b, values) -> str:
+    dim = f"[{b.dim}] " if b.dim > 1 else ""
+    if values is not None and b.name in values.effort:
+        e, f = _fmt_value(values.effort[b.name]), _fmt_value(values.flow[b.name])
+        return f"{dim}e {e}\nf {f}"
+    return dim.strip()
+
+
+def _end(P: np.ndarray, first: bool):
+    """(end point, unit tangent out of the curve, unit normal) at an end of a Bézier path."""
+    p, q = (P[0], P[1]) if first else (P[-1], P[-2])
+    d = p - q
+    if not np.hypot(*d):
+        d = p - (P[3] if first else P[-4])
+    t = d / (np.hypot(*d) or 1.0)
+    return p, t, np.array([-t[1], t[0]])
+
+
+def _render_dot(graph, *, values, causality, compact, title, fontsize):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.patches import FancyBboxPatch, PathPatch
+    from matplotlib.path import Path as MPath
+
+    scratch = Figure(dpi=72)
+    renderer = FigureCanvasAgg(scratch).get_renderer()
+
+    def measure(text: str, size: float) -> tuple[float, float]:
+        t = scratch.text(0, 0, text, fontsize=size, linespacing=1.3)
+        bb = t.get_window_extent(renderer)
+        t.remove()
+        return bb.width, bb.height
+
+    fs, fs_bond, fs_sub = fontsize, 0.8 * fontsize, 0.85 * fontsize
+    node_text, xlabel_text = {}, {}
+    for n, el in graph.elements.items():
+        if el.is_junction:
+            node_text[n] = (el.kind, 1.2 * fs)
+            sub = el.label[1:].strip()
+            if sub:
+                xlabel_text[n] = (_math(sub), fs_sub)
+        else:
+            node_text[n] = ("\n".join(_math(s) for s in _label_lines(el.label)), fs)
+    bond_text = {}
+    for b in graph.bonds.values():
+        txt = _bond_text(b, values)
+        if txt:
+            bond_text[b.name] = (txt, fs_bond)
+    ports = _ports(graph, compact)
+    lay = dot_layout(graph, measure, node_text=node_text, bond_text=bond_text,
+                     xlabel_text=xlabel_text, ports=ports)  # fmt: skip
+
+    head = title if title is not None else graph.name
+    if graph.figure:
+        head += f"  ({graph.figure})"
+    key = _KEY + (_KEY_VALUES if values is not None else "")
+    pad = 12.0
+    W = max(lay.size[0] + 2 * pad, 360.0)
+    per_char = measure("x" * 40, 0.85 * fs)[0] / 40
+    key = textwrap.fill(key, max(int((W - 2 * pad) / per_char), 20))
+    key_h = measure(key, 0.85 * fs)[1] + 8.0
+    top = measure(head, 1.4 * fs)[1] + 14.0
+    H = lay.size[1] + top + key_h + 2 * pad
+    fig = Figure(figsize=(W / 72, H / 72), dpi=72)
+    ax = fig.add_axes((0, 0, 1, 1))
+    ax.set_xlim(0, W)
+    ax.set_ylim(0, H)
+    ax.axis("off")
+    ox, oy = pad + 0.5 * (W - 2 * pad - lay.size[0]), pad + key_h
+
+    def at(p):
+        return (p[0] + ox, p[1] + oy)
+
+    for ck, (x0, y0, x1, y1, label, lp) in lay.clusters.items():
+        port = ck.startswith("port_")
+        patch = FancyBboxPatch(at((x0, y0)), x1 - x0, y1 - y0,
+                               boxstyle="round,pad=0,rounding_size=4", fill=not port,
+                               fc="#f6f6f6", ec="#999" if port else "#ccc",
+                               ls=(0, (3, 2)) if port else "-", lw=0.6, zorder=0)  # fmt: skip
+        ax.add_patch(patch)
+        patch.set_gid(f"cluster:{ck}")
+        ax.text(*at(lp), label, fontsize=0.8 * fs if port else 0.95 * fs, color="#777",
+                ha="center", va="center", zorder=1)  # fmt: skip
+    for b in graph.bonds.values():
+        P = lay.bonds[b.name] + [ox, oy]
+        codes = [MPath.MOVETO] + [MPath.CURVE4] * (len(P) - 1)
+        path = MPath(P, codes)
+        gid = f"bond:{b.name}"
+        arts = []
+        if b.dim > 1:  # a double line: a wide black stroke with a white core
+            arts.append(ax.add_patch(PathPatch(path, fill=False, lw=2.6, ec="k", zorder=2)))
+            arts.append(ax.add_patch(PathPatch(path, fill=False, lw=0.9, ec="w", zorder=2.1)))
+        else:
+            arts.append(ax.add_patch(PathPatch(path, fill=False, lw=0.9, ec="k", zorder=2)))
+
+        z, t, nrm = _end(P, False)
+        barb = z - 8.0 * t + 5.0 * nrm
+        arts.append(ax.plot([z[0], barb[0]], [z[1], barb[1]], color="k", lw=0.9, zorder=3)[0])
+        if causality and b.stroke is not None:
+            e, _, en = _end(P, b.stroke == b.tail)
+            s0, s1 = e - 6.0 * en, e + 6.0 * en
+            arts.append(ax.plot([s0[0], s1[0]], [s0[1], s1[1]], color="#b00000", lw=1.5,
+                                zorder=3)[0])  # fmt: skip
+        if b.name in lay.labels:
+            arts.append(ax.text(*at(lay.labels[b.name]), bond_text[b.name][0], fontsize=fs_bond,
+                                color="#1f4e9e" if values is not None else "#555",
+                                ha="center", va="center", linespacing=1.3, zorder=4))  # fmt: skip
+        for k, art in enumerate(arts):
+            art.set_gid(gid if k == 0 else f"{gid}:{k}")
+    for n, el in graph.elements.items():
+        x, y = at(lay.nodes[n])
+        gid = f"element:{n}"
+        txt, size = node_text[n]
+        w, h = measure(txt, size)
+        if el.is_junction:
+            d = max(w, h) + 6.0
+            circ = FancyBboxPatch((x - d / 2, y - d / 2), d, d, boxstyle="circle,pad=0",
+                                  fc="white", ec="k", lw=0.7, zorder=5)  # fmt: skip
+            ax.add_patch(circ)
+            t = ax.text(x, y, txt, fontsize=size, fontweight="bold", ha="center", va="center",
+                        zorder=6)  # fmt: skip
+            circ.set_gid(gid + ":node")
+            if n in lay.xlabels:
+                t2 = ax.text(*at(lay.xlabels[n]), xlabel_text[n][0], fontsize=fs_sub,
+                             ha="center", va="center", color="#333", zorder=6)  # fmt: skip
+                t2.set_gid(gid + ":label")
+        else:
+            bw, bh = w + 12.0, h + 8.0
+            box = FancyBboxPatch((x - bw / 2, y - bh / 2), bw, bh,
+                                 boxstyle="round,pad=0,rounding_size=3",
+                                 fc=_FACE.get(el.kind, "white"), ec="#444", lw=0.6,
+                                 zorder=5)  # fmt: skip
+            ax.add_patch(box)
+            box.set_gid(gid + ":box")
+            t = ax.text(x, y, txt, fontsize=size, ha="center", va="center", linespacing=1.3,
+                        zorder=6)  # fmt: skip
+        t.set_gid(gid)
+    ax.text(pad, H - pad, head, fontsize=1.4 * fs, ha="left", va="top")
+    ax.text(pad, pad, key, fontsize=0.85 * fs, color="#555", ha="left", va="bottom",
+            linespacing=1.3)  # fmt: skip
+    return fig
+
+
+def _render_builder(
+    graph: BondGraph,
+    *,
+    ax: Any = None,
+    values: Any = None,
+    causality: bool = True,
+    compact: bool = True,
+    title: str | None = None,
+    fontsize: float = 7.0,
+):
+    """The builders' hand placement (the drawing before the dot layout)."""
     from matplotlib.figure import Figure
     from matplotlib.patches import FancyBboxPatch
 
@@ -291,13 +513,11 @@ def render(
     if graph.figure:
         head += f"  ({graph.figure})"
     ax.set_title(head, fontsize=fontsize * 1.5, loc="left")
-    key = (
-        "half arrow: power direction · red stroke: causality (the element at the stroke "
-        "receives the effort) · double line: vector bond, dimension beside it"
-    )
-    if values is not None:
-        key += " · blue: effort e and flow f (SI; ‖·‖ for vectors)"
-    ax.text(lo[0] + 0.1, lo[1] + 0.05, key, fontsize=fontsize * 0.8, color="#555")
+    key = _KEY.replace("dimension in [ ]", "dimension beside it")
+    key += _KEY_VALUES if values is not None else ""
+    width = max(int((hi[0] - lo[0]) / (_CHAR * 0.8)), 20)
+    ax.text(lo[0] + 0.1, lo[1] + 0.05, textwrap.fill(key, width), fontsize=fontsize * 0.8,
+            color="#555")  # fmt: skip
     return fig
 
 
