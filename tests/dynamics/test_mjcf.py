@@ -179,8 +179,9 @@ def test_lumped_structure(papers):
             assert float(body.find("inertial").get("mass")) <= 1e-11 * papers.params.m_p
     loads = root.findall("actuator/general")
     assert [g.get("site") for g in loads] == [f"a{k}" for k in range(1, 7)]
-    w = float(loads[0].get("biasprm").split()[0])
-    assert np.isclose(w, -legs.c_g * legs.m_g * papers.params.g, rtol=1e-9)
+    w = float(loads[0].get("biasprm").split()[0])  # along the gear, the gravity direction
+    assert np.isclose(w, legs.c_g * legs.m_g * papers.params.g, rtol=1e-9)
+    assert [float(v) for v in loads[0].get("gear").split()] == [0, 0, -1, 0, 0, 0]
 
 
 @pytest.mark.parametrize("preset", ["yildiz2012", "generic66"])
@@ -194,6 +195,17 @@ def test_lumped_rigid_solve_agrees(preset):
     assert res["rigid"] <= 100 * mjcf.NEGLIGIBLE
     assert res["closure_pos"] <= 1e-14 and res["closure_vel"] <= 1e-14
     assert 1e-7 < res["soft"] < 1e-2
+
+
+def test_lumped_tilted_gravity_and_payload_agree(papers):
+    """A gravity vector off −z and a payload off the platform's COM export too: the leg
+    weight loads follow γ, the platform body is the combined rigid body."""
+    pytest.importorskip("mujoco")
+    m = papers.with_params(gravity=[1.2, -0.7, -9.6]).with_payload(
+        hd.Payload(mass=0.8, com=[0.03, -0.02, 0.05], inertia=[2e-3, 3e-3, 4e-3])
+    )
+    res = compare_with_mujoco(m, random_states(m.platform, 20, seed=5, twist_scale=2.0))
+    assert res["rigid"] <= 100 * mjcf.NEGLIGIBLE
 
 
 def test_lumped_residual_scales_with_the_stand_in(papers, monkeypatch):

@@ -4,8 +4,9 @@ state, :func:`mujoco_state` (docs/two-body-leg.md §5).
 The mechanism written for MuJoCo (https://mujoco.readthedocs.io, "XML reference")::
 
     worldbody
-    ├── platform        <freejoint>; COM at the body origin, mass m_p, inertia I_P (body
-    │                   frame), sites p1..p6 at the platform joints; placed at the home pose
+    ├── platform        <freejoint>; the rigid body of the platform and its payload: mass,
+    │                   COM (inertial pos) and inertia in the platform frame; sites p1..p6
+    │                   at the platform joints; placed at the home pose
     ├── cyl1 (at b_1)   hinge u1_1 (axis e₁, fixed in the base), hinge u1_2 (axis e₂ =
     │   │               normalize(u_home × e₁), turns with the first): the universal joint
     │   └── pis1        slide s1 along the leg (qpos = L − L_home), site a1 at the platform
@@ -15,21 +16,21 @@ The mechanism written for MuJoCo (https://mujoco.readthedocs.io, "XML reference"
 
 Two-body legs (:class:`~hexadyn.TwoBodyLegs`): the cylinder and piston bodies carry the legs'
 masses, COM offsets and slender-body inertias. The papers' lumped leg
-(:class:`~hexadyn.PaperLegs`, T = ½ m_u L̇² + ½ I_b |ω_⊥|², V = c_g m_g g (L u_z)) is written
+(:class:`~hexadyn.PaperLegs`, T = ½ m_u L̇² + ½ I_b |ω_⊥|², V = −c_g m_g γ·(L u)) is written
 as an equivalent mechanism with the same energies:
 
 * the cylinder has its COM on the universal-joint centre (no translation, no weight) and the
   inertia I_b (E − u uᵀ) + ε uu ᵀ: kinetic energy ½ I_b |ω_⊥|² (+ ½ ε σ² of the spin);
 * the slide carries m_u as joint *armature*: ½ m_u L̇² and nothing else; the piston body has
   a negligible mass ε (MuJoCo needs a positive mass on every moving body);
-* the legs' weight c_g m_g g acts at the upper joint ([Y12] eq. 17; docs/model.md §5): a
-  constant world-vertical force at site a_i, written as actuator ``G_i`` with a fixed bias
-  (no control input), less the piston's own weight ε g.
+* the legs' weight c_g m_g γ (γ the model's gravity vector) acts at the upper joint ([Y12]
+  eq. 17; docs/model.md §5): a constant world-frame force at site a_i, written as actuator
+  ``G_i`` with a fixed bias (no control input), less the piston's own weight ε γ.
 
-ε = :data:`NEGLIGIBLE` × the platform's mass or inertia: its effect on the accelerations is of
-that relative order (tests/dynamics/test_mjcf.py measures it).
+ε = :data:`NEGLIGIBLE` × the platform's (with payload) mass or mean principal inertia: its
+effect on the accelerations is of that relative order (tests/dynamics/test_mjcf.py measures it).
 
-Gravity is the model's g along −z; the bodies are written in their home configuration
+Gravity is the model's gravity vector γ; the bodies are written in their home configuration
 (qpos0 = home; a keyframe ``hold`` adds the model's holding forces as ctrl). Friction: R_L
 becomes the slides' damping (the same force −R_L L̇, exact); R_θ becomes the hinges' damping,
 an approximation (MuJoCo damps the two joint rates, |ω_L|² = |ω_⊥|² + σ², where the model
@@ -125,7 +126,7 @@ def _checked(model, timestep: float):
         raise ParameterError(f"to_mjcf needs a hexadyn.BondGraphModel, got {type(model).__name__}")
     if not (np.isfinite(timestep) and timestep > 0):
         raise ParameterError(f"timestep = {timestep} s must be > 0")
-    legs, p = model.legs, model.params
+    legs = model.legs
     if isinstance(legs, TwoBodyLegs):
         lp = legs.parameters()
         for k in range(6):
@@ -150,7 +151,7 @@ def _checked(model, timestep: float):
                 )
     else:
         raise ParameterError(f"to_mjcf cannot export legs of type {type(legs).__name__}")
-    lam = np.linalg.eigvalsh(np.asarray(p.I_P, dtype=float))
+    lam = np.linalg.eigvalsh(model.rigid_body[2])  # platform + payload
     if lam[2] > (lam[0] + lam[1]) * (1 + 1e-12):
         raise ParameterError(
             f"platform inertia I_P (principal {lam.tolist()} kg m^2) breaks the triangle "
@@ -253,8 +254,9 @@ def to_mjcf(model, *, name: str | None = None, timestep: float = 1e-4) -> str:
     pp = np.asarray(plat.platform_points, dtype=float)
     Lh, uh = _home_legs(model)
     e1, e2 = leg_hinge_axes(model)
-    eps_m = NEGLIGIBLE * p.m_p
-    eps_I = NEGLIGIBLE * float(np.trace(p.I_P)) / 3.0
+    m_body, c_body, I_body = model.rigid_body  # platform + payload, platform frame
+    eps_m = NEGLIGIBLE * m_body
+    eps_I = NEGLIGIBLE * float(np.trace(I_body)) / 3.0
     nm = escape(name if name is not None else plat.name, {'"': "&quot;"})
     R_th, R_L = p.R_theta, p.R_L
     out: list[str] = []
@@ -265,7 +267,7 @@ def to_mjcf(model, *, name: str | None = None, timestep: float = 1e-4) -> str:
     w("       (cylinder: universal joint = two hinges; piston: slide), spherical joints as")
     w("       equality connects, force motors on the slides. SI units. -->")
     w('  <compiler angle="radian" autolimits="true"/>')
-    w(f'  <option timestep="{_f(timestep)}" gravity="0 0 {_f(-p.g)}" integrator="implicitfast">')
+    w(f'  <option timestep="{_f(timestep)}" gravity="{_vec(p.gravity)}" integrator="implicitfast">')
     w('    <flag contact="disable"/>')
     w("  </option>")
     w("  <default>")
@@ -279,7 +281,10 @@ def to_mjcf(model, *, name: str | None = None, timestep: float = 1e-4) -> str:
     quat = home.quaternion(scalar_first=True)
     w(f'    <body name="platform" pos="{_vec(home.position)}" quat="{_vec(quat)}">')
     w("      <freejoint/>")
-    w(f'      <inertial pos="0 0 0" mass="{_f(p.m_p)}" fullinertia="{_fullinertia(p.I_P)}"/>')
+    w(
+        f'      <inertial pos="{_vec(c_body)}" mass="{_f(m_body)}" '
+        f'fullinertia="{_fullinertia(I_body)}"/>'
+    )
     rad = 1.05 * float(np.max(np.linalg.norm(pp[:, :2], axis=1)))
     w(f'      <geom type="cylinder" size="{_f(rad)} 0.005" rgba=".3 .5 .8 .6"/>')
     for k in range(6):
@@ -303,12 +308,14 @@ def to_mjcf(model, *, name: str | None = None, timestep: float = 1e-4) -> str:
     w("  <actuator>")
     for k in range(6):
         w(f'    <motor name="F{k + 1}" joint="s{k + 1}" gear="1"/>')
-    if paper:  # the legs' weight at the upper joints, less the stand-in piston's own
-        load = -(legs.c_g * legs.m_g - eps_m) * p.g
+    if paper:  # the legs' weight c_g m_g γ at the upper joints, less the stand-in piston's
+        g_abs = float(np.linalg.norm(p.gravity))
+        gear = np.r_[np.asarray(p.gravity, dtype=float) / (g_abs or 1.0), np.zeros(3)]
+        load = (legs.c_g * legs.m_g - eps_m) * g_abs
         for k in range(6):
             w(
                 f'    <general name="G{k + 1}" site="a{k + 1}" refsite="world" '
-                f'gear="0 0 1 0 0 0" gainprm="0" biastype="affine" biasprm="{_f(load)} 0 0"/>'
+                f'gear="{_vec(gear)}" gainprm="0" biastype="affine" biasprm="{_f(load)} 0 0"/>'
             )
     w("  </actuator>")
     try:
