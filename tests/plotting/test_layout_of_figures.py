@@ -13,7 +13,7 @@ from matplotlib.patches import Polygon, Rectangle
 import hexadyn as hd
 from hexadyn.analysis.table1 import table1_comparison
 from hexadyn.control.closed_loop import default_circle, track
-from hexadyn.control.plots import plot_errors, plot_tracking, plot_voltages
+from hexadyn.control.plots import plot_errors, plot_inputs, plot_tracking, plot_voltages
 from hexadyn.plotting.simulation import plot_compare, plot_energy, plot_result
 from hexadyn.plotting.stability import plot_roots, plot_table1_ranks, plot_workspace_maps
 from hexadyn.report.scenarios import PAPER
@@ -124,6 +124,9 @@ def test_tracking_figures(tracking):
     fig = plot_voltages(tracking)
     assert_clean(fig)  # "t (s)" inside the figure
     assert fig.get_axes()[0].get_xlabel() == "t (s)"
+    fig = plot_inputs(tracking, title="inputs")
+    assert_clean(fig)
+    assert fig.get_axes()[0].get_ylabel() == "input (V)"
 
 
 # ---------------------------------------------------------------------- stability
