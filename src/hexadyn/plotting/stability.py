@@ -127,7 +127,7 @@ def plot_roots(
         if color_by.shape != (n,):
             raise ParameterError(f"color_by has {color_by.size} values for {n} poses")
     if ax is None:
-        height = float(np.clip(1.6 + 0.22 * n, 3.6, 7.5)) if real else 4.2
+        height = (2.9 if n == 1 else float(np.clip(1.6 + 0.22 * n, 3.6, 7.5))) if real else 4.2
         fig = Figure(figsize=(10, height), layout="constrained")
         axes = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.6, 1]})
     else:
@@ -190,13 +190,16 @@ def plot_roots(
             a.set_ylim(n - 0.5, -0.5)  # first pose on top
             if labels is not None and n <= 40:
                 a.set_yticks(range(n), [str(s) for s in labels[:n]])
+            elif n == 1:
+                a.set_yticks([])
             elif n <= 40:
                 a.set_yticks(range(n))
         else:
             a.axhline(0.0, color="0.6", lw=0.6, zorder=1)
     am.axvline(0.0, color="k", lw=0.8, zorder=1)
     if real:
-        am.set_ylabel("pose (every root is real)" if labels is not None else "pose (index)")
+        if n > 1 or labels is not None:
+            am.set_ylabel("pose (every root is real)" if labels is not None else "pose (index)")
         ae.tick_params(labelleft=labels is None)
     else:
         am.set_ylabel("Im λ (1/s)")
