@@ -36,8 +36,17 @@ def test_verify_twobody_preset_passes():
 def test_verify_without_mujoco_rows_skip():
     rep = V.verify(hd.preset("yildiz2012"), n_states=3, duration=0.02, use_mujoco=False)
     skipped = [r for r in rep.rows if r.value is None]
-    assert len(skipped) == 4 and all(r.passed for r in skipped)
+    assert len(skipped) == 5 and all(r.passed for r in skipped)
+    assert rep.rows[-1].name == "papers' legs vs MuJoCo (rigid)"
     assert "skipped" in rep.table() and "--no-mujoco" in rep.table()
+
+
+def test_verify_papers_legs_row():
+    pytest.importorskip("mujoco")
+    rep = V.verify(hd.preset("yildiz2012"), n_states=6, duration=0.02)
+    row = rep.rows[-1]
+    assert row.name == "papers' legs vs MuJoCo (rigid)"
+    assert row.value is not None and row.value <= 1e-9 and rep.passed
 
 
 def test_residual_bound_logic():
@@ -102,7 +111,7 @@ def test_cli_verify_file_and_unexportable_legs(tmp_path, capsys):
 def test_cli_verify_no_mujoco(capsys):
     assert main(["verify", "yildiz2012", "--states", "2", "--duration", "0.02", "--no-mujoco"]) == 0
     out = capsys.readouterr().out
-    assert out.count("skipped") == 4 and "power balance (run)" in out
+    assert out.count("skipped") == 5 and "power balance (run)" in out
 
 
 def test_state_count_is_bounded_with_an_estimate():

@@ -424,7 +424,8 @@ def verify(
 
     The model is ``BondGraphModel(platform)`` (the file's legs). The MuJoCo rows use the
     file's two-body legs, or :func:`generic_two_body_legs` where the file has the papers'
-    legs, with R_θ = 0 (MuJoCo's hinge damping is not the model's R_θ; R_L maps exactly).
+    legs (those files get one more row: the papers' legs against their lumped MJCF export),
+    with R_θ = 0 (MuJoCo's hinge damping is not the model's R_θ; R_L maps exactly).
     ``n_states`` above ``max_states`` (default :data:`MAX_STATES`; None: no bound) is refused
     before any work, naming the estimate (:func:`check_states`).
     """
@@ -514,7 +515,26 @@ def verify(
                     note = "generic two-body test legs (the file has the papers' legs)"
     else:
         note = "--no-mujoco"
+    skip_note = note if res is None else ""
     for nm, what, key, bound in names:
         rows.append(Residual(nm, what, None if res is None else res[key], bound, note))
         note = "" if res is not None else note
+    if not file_two_body:  # the papers' legs themselves, through their lumped export
+        value, note = None, skip_note
+        if use_mujoco and not skip_note.startswith("mujoco not"):
+            try:
+                value = compare_with_mujoco(model.with_params(R_theta=0.0), states)["rigid"]
+            except ParameterError as exc:
+                note = f"not exportable to MuJoCo: {exc}"
+        rows.append(
+            Residual(
+                "papers' legs vs MuJoCo (rigid)",
+                "forward dynamics of the file's papers' legs vs the KKT solve of their lumped "
+                "MJCF export (slide armature m_u, cylinder inertia I_b, leg weight as a load; "
+                "max rel.)",
+                value,
+                1e-9,
+                note,
+            )
+        )
     return report
