@@ -129,14 +129,14 @@ def plot_errors(result: TrackingResult, *, axes=None, title: str | None = None, 
 def plot_inputs(result: TrackingResult, *, ax=None, title: str | None = None):
     """The inputs (drive forces, pair sums, ...) against time on one axes; returns the figure."""
     if ax is None:
-        ax = _new_figure((7, 3.2)).add_subplot()
+        ax = _new_figure((7.6, 3.2)).add_subplot()
     fig = ax.figure
     for j, name in enumerate(result.input_labels):
         ax.plot(result.t, result.u[:, j], lw=1.0, label=name)
     ax.set_xlabel("t (s)")
     ax.set_ylabel(f"input ({result.input_unit})")
     ax.grid(alpha=0.3)
-    ax.legend(loc="upper right", fontsize=8, ncol=min(len(result.input_labels), 6))
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)  # beside the data
     if title:
         ax.set_title(title)
     return fig
@@ -162,7 +162,7 @@ def _axes(result: TrackingResult, axes):
 def plot_voltages(result: StewartTracking, *, ax=None):
     """Applied voltages V1…V6 over time with the limit drawn; returns the figure."""
     if ax is None:
-        ax = _new_figure((7, 3.2)).add_subplot()
+        ax = _new_figure((7.6, 3.2)).add_subplot()
     fig = ax.figure
     for j in range(result.u.shape[1]):
         ax.plot(result.t, result.u[:, j], lw=1.0, label=f"V{j + 1}")
@@ -175,10 +175,10 @@ def plot_voltages(result: StewartTracking, *, ax=None):
                 lw=0.8,
                 label=f"limit ±{result.v_limit:g} V" if sgn > 0 else None,
             )
-        ax.set_ylim(-1.25 * result.v_limit, 1.45 * result.v_limit)  # room for the legend
+        ax.set_ylim(-1.2 * result.v_limit, 1.2 * result.v_limit)
     ax.set_xlabel("t (s)")
     ax.set_ylabel("armature voltage (V)")
-    ax.legend(ncol=7, fontsize=7, loc="upper right")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))  # beside the data
     ax.grid(alpha=0.3)
     return fig
 
