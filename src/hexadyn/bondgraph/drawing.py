@@ -229,11 +229,15 @@ def _render_dot(graph, *, values, causality, compact, title, fontsize):
     scratch = Figure(dpi=72)
     renderer = FigureCanvasAgg(scratch).get_renderer()
 
+    sizes: dict[tuple[str, float], tuple[float, float]] = {}
+
     def measure(text: str, size: float) -> tuple[float, float]:
-        t = scratch.text(0, 0, text, fontsize=size, linespacing=1.3)
-        bb = t.get_window_extent(renderer)
-        t.remove()
-        return bb.width, bb.height
+        if (text, size) not in sizes:
+            t = scratch.text(0, 0, text, fontsize=size, linespacing=1.3)
+            bb = t.get_window_extent(renderer)
+            t.remove()
+            sizes[text, size] = (bb.width, bb.height)
+        return sizes[text, size]
 
     fs, fs_bond, fs_sub = fontsize, 0.8 * fontsize, 0.85 * fontsize
     node_text, xlabel_text = {}, {}
@@ -281,7 +285,7 @@ def _render_dot(graph, *, values, causality, compact, title, fontsize):
                                boxstyle="round,pad=0,rounding_size=4", fill=not port,
                                fc="#f6f6f6", ec="#999" if port else "#ccc",
                                ls=(0, (3, 2)) if port else "-", lw=0.6, zorder=0)  # fmt: skip
-        ax.add_patch(patch)
+        ax.add_artist(patch)
         patch.set_gid(f"cluster:{ck}")
         ax.text(*at(lp), label, fontsize=0.8 * fs if port else 0.95 * fs, color="#777",
                 ha="center", va="center", zorder=1)  # fmt: skip
@@ -292,10 +296,10 @@ def _render_dot(graph, *, values, causality, compact, title, fontsize):
         gid = f"bond:{b.name}"
         arts = []
         if b.dim > 1:  # a double line: a wide black stroke with a white core
-            arts.append(ax.add_patch(PathPatch(path, fill=False, lw=2.6, ec="k", zorder=2)))
-            arts.append(ax.add_patch(PathPatch(path, fill=False, lw=0.9, ec="w", zorder=2.1)))
+            arts.append(ax.add_artist(PathPatch(path, fill=False, lw=2.6, ec="k", zorder=2)))
+            arts.append(ax.add_artist(PathPatch(path, fill=False, lw=0.9, ec="w", zorder=2.1)))
         else:
-            arts.append(ax.add_patch(PathPatch(path, fill=False, lw=0.9, ec="k", zorder=2)))
+            arts.append(ax.add_artist(PathPatch(path, fill=False, lw=0.9, ec="k", zorder=2)))
 
         z, t, nrm = _end(P, False)
         barb = z - 8.0 * t + 5.0 * nrm
@@ -320,7 +324,7 @@ def _render_dot(graph, *, values, causality, compact, title, fontsize):
             d = max(w, h) + 6.0
             circ = FancyBboxPatch((x - d / 2, y - d / 2), d, d, boxstyle="circle,pad=0",
                                   fc="white", ec="k", lw=0.7, zorder=5)  # fmt: skip
-            ax.add_patch(circ)
+            ax.add_artist(circ)
             t = ax.text(x, y, txt, fontsize=size, fontweight="bold", ha="center", va="center",
                         zorder=6)  # fmt: skip
             circ.set_gid(gid + ":node")
@@ -334,7 +338,7 @@ def _render_dot(graph, *, values, causality, compact, title, fontsize):
                                  boxstyle="round,pad=0,rounding_size=3",
                                  fc=_FACE.get(el.kind, "white"), ec="#444", lw=0.6,
                                  zorder=5)  # fmt: skip
-            ax.add_patch(box)
+            ax.add_artist(box)
             box.set_gid(gid + ":box")
             t = ax.text(x, y, txt, fontsize=size, ha="center", va="center", linespacing=1.3,
                         zorder=6)  # fmt: skip
