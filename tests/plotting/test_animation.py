@@ -106,3 +106,23 @@ def test_mp4_through_ffmpeg(tmp_path, rising):
             check=True,
         ).stdout.strip()
         assert int(n) == 6
+
+
+def test_time_plot_panels_pass_the_layout_check(rising):
+    """The GIF/MP4 time plots: no text outside the figure, no overlapping text, no axis
+    autoscaled to round-off (tests/reference/figure_layout.py), for a simulation-like run
+    and a tracking run with a constant input."""
+    from hexadyn.control.metrics import TrackingResult
+    from hexadyn.plotting.animation import _panel_figure
+    from hexadyn.plotting.motion import motion_from
+    from reference.figure_layout import layout_problems
+
+    fig, _ = _panel_figure(rising(), [0], 5.4)
+    assert layout_problems(fig) == []
+    t = np.linspace(0.0, 1.0, 11)
+    q = np.c_[[0.01 * np.sin(t + k) for k in range(6)]].T
+    res = TrackingResult(t=t, q=q, q_des=q + 1e-3, u=np.ones((11, 6)),
+                         labels=("x", "y", "z", "gamma", "beta", "alpha"), units=("m",) * 6,
+                         input_labels=tuple(f"V{i}" for i in range(1, 7)), input_unit="V")  # fmt: skip
+    fig, _ = _panel_figure(motion_from(res, hd.preset("yildiz2012")), [0, 1, 2], 5.4)
+    assert layout_problems(fig) == []

@@ -147,15 +147,14 @@ def _panel_figure(motion, chosen, height_in):
         ax.set_title(f"{pnl.title} [{pnl.unit}]", fontsize=9, loc="left")
         ax.tick_params(labelsize=7)
         ax.set_xlim(t[0], t[-1])
-        ax.legend(
-            fontsize=6,
-            ncol=min(6, len(pnl.curves)),
-            loc="upper right",
-            frameon=False,
-            bbox_to_anchor=(1.0, 1.32),
-            handlelength=1.2,
-            columnspacing=0.8,
-        )
+        ax.legend(fontsize=6, ncol=min(6, len(pnl.curves)), loc="upper right", framealpha=0.75,
+                  handlelength=1.2, columnspacing=0.8, borderpad=0.3)  # fmt: skip
+        values = np.concatenate([np.asarray(y, dtype=float) for y in pnl.curves.values()])
+        lo, hi = float(np.nanmin(values)), float(np.nanmax(values))
+        if hi - lo <= 1e-9 * max(1.0, abs(hi), abs(lo)):  # constant: no span of round-off
+            ax.set_ylim(lo - max(1.0, 0.1 * abs(lo)), hi + max(1.0, 0.1 * abs(hi)))
+        else:  # room above the curves for the legend
+            ax.set_ylim(lo - 0.05 * (hi - lo), hi + 0.45 * (hi - lo))
         if r == n - 1:
             ax.set_xlabel("t [s]", fontsize=8)
         axes.append(ax)
