@@ -241,3 +241,44 @@ def test_two_body_ranges_are_checked_on_load_naming_the_file(tmp_path, key, valu
     path.write_text(text, encoding="utf-8")
     with pytest.raises(hd.ConfigError, match=rf"rig.toml \[two_body_legs\]: leg parameter {key}"):
         hd.Platform.from_toml(str(path))
+
+
+@pytest.mark.parametrize(
+    "edit, match",
+    [
+        (("version = 1", "version = 1.0"), r"key 'version' = 1.0; this hexadyn reads version 1 \(an integer\)"),
+        (("version = 1", "version = 0.4_0"), "key 'version' = 0.4;"),
+        (("version = 1", 'version = "0.4_0"'), "key 'version' = '0.4_0';"),
+        (("base_radius = 0.5", "base_radius = 99999999999999999999"), r"\[geometry\]: key 'base_radius' = 99999999999999999999 is an integer beyond ±2\*\*53"),
+        (("base_radius = 0.5", "base_radius = -99999999999999999999"), "key 'base_radius' = -99999999999999999999 is an integer"),
+        (("position = [0.0, 0.0, 0.6]", "position = [0, 0, 18446744073709551615]"), r"\[home\]: key 'position\[2\]' = 18446744073709551615 is an integer"),
+        (("[home]", "[model]\nm_p = 99999999999999999999\n[home]"), r"\[model\]: key 'm_p' = 99999999999999999999 is an integer"),
+    ],
+)  # fmt: skip
+def test_versions_and_integers_beyond_a_float_are_one_line_errors(tmp_path, edit, match):
+    old, new = edit
+    with pytest.raises(hd.ConfigError, match=match) as info:
+        hd.Platform.from_toml(_write(tmp_path, GOOD.replace(old, new, 1)))
+    assert "\n" not in str(info.value)
+
+
+def test_deep_nesting_is_a_clear_error_not_a_recursion_error(tmp_path):
+    deep = GOOD + "[limits]\nbase_joint_deg = " + "[" * 5000 + "]" * 5000 + "\n"
+    with pytest.raises(hd.ConfigError, match="nested too deeply") as info:
+        hd.Platform.from_toml(_write(tmp_path, deep))
+    assert "\n" not in str(info.value)
+    # nested, but within the reader's reach: the key's type error, in one short line
+    mid = GOOD.replace("max = 0.85", "max = " + "[" * 200 + "]" * 200)
+    with pytest.raises(hd.ConfigError, match=r"\[stroke\]: key 'max\[0\]' must be a number, got list") as info:
+        hd.Platform.from_toml(_write(tmp_path, mid))
+    assert len(str(info.value)) < 200
+
+
+def test_utf8_errors_name_the_file_and_a_bom_is_accepted(tmp_path):
+    bom = tmp_path / "bom.toml"
+    bom.write_bytes(b"\xef\xbb\xbf" + GOOD.encode())
+    assert hd.Platform.from_toml(bom).name == "t66"
+    latin = tmp_path / "latin.toml"
+    latin.write_bytes(GOOD.replace('"t66"', '"caf\xe9"').encode("latin-1"))
+    with pytest.raises(hd.ConfigError, match=rf"{latin}: not UTF-8 text \(byte 0xe9 at offset"):
+        hd.Platform.from_toml(latin)

@@ -114,9 +114,25 @@ def _check_keys(table: Mapping, allowed: set[str], where: str) -> None:
             raise _err(where, f"unknown key {k!r} (allowed: {', '.join(sorted(allowed))})")
 
 
+#: the largest integer a TOML number may be: beyond 2**53 an integer has no exact float
+MAX_EXACT_INT = 2**53
+
+
+def _short(v: Any, n: int = 60) -> str:
+    """``repr(v)``, cut to ``n`` characters (a deeply nested value stays one short line)."""
+    text = repr(v)
+    return text if len(text) <= n else text[: n - 1] + "…"
+
+
 def _number(v: Any, key: str, where: str) -> float:
     if isinstance(v, bool) or not isinstance(v, _NUM):
-        raise _err(where, f"key {key!r} must be a number, got {type(v).__name__} {v!r}")
+        raise _err(where, f"key {key!r} must be a number, got {type(v).__name__} {_short(v)}")
+    if isinstance(v, int) and abs(v) > MAX_EXACT_INT:
+        raise _err(
+            where,
+            f"key {key!r} = {_short(v)} is an integer beyond ±2**53 = ±{MAX_EXACT_INT}, which "
+            "a float cannot hold exactly; write it as a float (e.g. 1e20) if it is meant",
+        )
     if not np.isfinite(v):
         raise _err(where, f"key {key!r} must be finite, got {v!r}")
     return float(v)
@@ -210,8 +226,11 @@ def platform_arguments(data: Mapping[str, Any], source: str = "<dict>") -> dict[
     _check_keys(data, allowed_top, source)
     if "version" not in data:
         raise _err(source, "missing key 'version' (schema version, expected 1)")
-    if data["version"] != SCHEMA_VERSION or isinstance(data["version"], bool):
-        raise _err(source, f"key 'version' = {data['version']!r}; this hexadyn reads version 1")
+    if type(data["version"]) is not int or data["version"] != SCHEMA_VERSION:  # not 1.0
+        raise _err(
+            source,
+            f"key 'version' = {_short(data['version'])}; this hexadyn reads version 1 (an integer)",
+        )
     name = data.get("name", Path(source).stem)
     desc = data.get("description", "")
     for k, v in (("name", name), ("description", desc)):
@@ -349,13 +368,22 @@ def read_toml(path: str | Path) -> dict[str, Any]:
     be read or is not TOML."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")  # a leading byte-order mark is accepted
     except OSError as exc:
         raise ConfigError(f"cannot read geometry file {str(path)!r}: {exc.strerror}") from exc
+    except UnicodeDecodeError as exc:
+        raise ConfigError(
+            f"{path}: not UTF-8 text (byte {exc.object[exc.start]:#04x} at offset {exc.start})"
+        ) from exc
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: not valid TOML: {exc}") from exc
+    except RecursionError as exc:  # tomllib recurses once per nested array or inline table
+        raise ConfigError(
+            f"{path}: arrays or inline tables nested too deeply to read (a geometry file "
+            "needs at most two levels, e.g. base_points = [[x, y, z], ...])"
+        ) from exc
     return data
 
 
