@@ -10,7 +10,6 @@ piece, which the compiled integrator evaluates inside its right-hand side.
 
 from __future__ import annotations
 
-import csv
 import math
 from collections.abc import Callable
 from pathlib import Path
@@ -20,6 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexadyn.errors import StateError
+from hexadyn.tables import read_csv_table
 
 __all__ = [
     "Constant",
@@ -214,38 +214,34 @@ class TimeSeries(InputSchedule):
     def from_csv(cls, path: str | Path, *, kind: str | None = None, hold: bool = False):
         """Read a CSV with a header: ``t`` and ``V1..V6`` (voltages, V) or ``F1..F6`` (forces,
         N). ``kind`` picks one set when both are present (default: voltages)."""
-        p = Path(path)
-        try:
-            with p.open(newline="", encoding="utf-8") as fh:
-                reader = csv.reader(fh)
-                rows = [r for r in reader if r and not r[0].lstrip().startswith("#")]
-        except OSError as exc:
-            raise StateError(f"cannot read input file {str(path)!r}: {exc.strerror}") from exc
-        if not rows:
-            raise StateError(f"{path}: empty input file (expected a header t,V1..V6 or t,F1..F6)")
-        header = [h.strip() for h in rows[0]]
         volts = [f"V{i}" for i in range(1, 7)]
         forces = [f"F{i}" for i in range(1, 7)]
-        has_v, has_f = all(c in header for c in volts), all(c in header for c in forces)
-        if kind is None:
-            kind = "voltage" if has_v or not has_f else "force"
-        cols = volts if _kind(kind) == "voltage" else forces
-        missing = [c for c in ["t", *cols] if c not in header]
-        if missing:
+        chosen = {}
+
+        def choose(header: list[str]) -> list[str]:
+            has_v, has_f = all(c in header for c in volts), all(c in header for c in forces)
+            k = kind if kind is not None else ("voltage" if has_v or not has_f else "force")
+            cols = ["t", *(volts if _kind(k) == "voltage" else forces)]
+            missing = [c for c in cols if c not in header]
+            if missing:
+                raise StateError(
+                    f"{path}: missing column(s) {', '.join(missing)} for {k} inputs "
+                    f"(header: {', '.join(header)}; expected t,V1..V6 or t,F1..F6)"
+                )
+            chosen["kind"] = k
+            return cols
+
+        a, lines = read_csv_table(
+            path, choose, error=StateError, what="input file ", expected="t,V1..V6 or t,F1..F6"
+        )
+        kind = chosen["kind"]
+        d = np.diff(a[:, 0])
+        if np.any(~(d > 0)):  # named by the file's line, comments and blank lines counted
+            k = int(np.flatnonzero(~(d > 0))[0])
             raise StateError(
-                f"{path}: missing column(s) {', '.join(missing)} for {kind} inputs "
-                f"(header: {', '.join(header)}; expected t,V1..V6 or t,F1..F6)"
+                f"{path}, line {lines[k + 1]}: time is not strictly increasing "
+                f"(t = {a[k + 1, 0]:.6g} s after {a[k, 0]:.6g} s on line {lines[k]})"
             )
-        idx = [header.index(c) for c in ["t", *cols]]
-        data = []
-        for k, r in enumerate(rows[1:], start=2):
-            try:
-                data.append([float(r[j]) for j in idx])
-            except (IndexError, ValueError) as exc:
-                raise StateError(f"{path}, line {k}: not a number or too few columns") from exc
-        if not data:
-            raise StateError(f"{path}: no data rows")
-        a = np.array(data)
         return cls(a[:, 0], a[:, 1:], kind=kind, hold=hold, source=str(path))
 
     @property
