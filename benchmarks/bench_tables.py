@@ -49,7 +49,7 @@ def run() -> list[tuple]:
         write_csv(poses, ["x", "y", "z", "a", "b", "c"], pose)
         return [
             _row("TimeSeries.from_csv, 10⁶ rows × 7", n, lambda: TimeSeries.from_csv(series)),
-            _row("read_csv_columns, 10⁵ rows × 6", m, lambda: read_csv_columns(poses, list("xyzabc"))),
+            _row("read_csv_columns, 10⁵ × 6", m, lambda: read_csv_columns(poses, list("xyzabc"))),
         ]
 
 

@@ -269,7 +269,9 @@ def test_deep_nesting_is_a_clear_error_not_a_recursion_error(tmp_path):
     assert "\n" not in str(info.value)
     # nested, but within the reader's reach: the key's type error, in one short line
     mid = GOOD.replace("max = 0.85", "max = " + "[" * 200 + "]" * 200)
-    with pytest.raises(hd.ConfigError, match=r"\[stroke\]: key 'max\[0\]' must be a number, got list") as info:
+    with pytest.raises(
+        hd.ConfigError, match=r"\[stroke\]: key 'max\[0\]' must be a number, got list"
+    ) as info:
         hd.Platform.from_toml(_write(tmp_path, mid))
     assert len(str(info.value)) < 200
 
