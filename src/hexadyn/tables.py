@@ -192,7 +192,9 @@ def read_csv_table(
     return values, numbers
 
 
-def read_csv_columns(path: str | Path, columns: list[str]) -> NDArray[np.float64]:
+def read_csv_columns(
+    path: str | Path, columns: list[str], *, line_numbers: bool = False
+) -> NDArray[np.float64] | tuple[NDArray[np.float64], NDArray[np.int64]]:
     """Read named numeric columns of a CSV file (:func:`read_csv_table`).
 
     Parameters
@@ -202,11 +204,14 @@ def read_csv_columns(path: str | Path, columns: list[str]) -> NDArray[np.float64
         lines are skipped.
     columns : list of str
         The column names to read, in the order wanted.
+    line_numbers : bool
+        Return the file line of each row too.
 
     Returns
     -------
     ndarray, shape (N, len(columns))
-        The values (units as the columns name them), all finite.
+        The values (units as the columns name them), all finite; with ``line_numbers``
+        ``(values, lines)``, lines (N,) int from 1.
 
     Raises
     ------
@@ -224,7 +229,8 @@ def read_csv_columns(path: str | Path, columns: list[str]) -> NDArray[np.float64
             )
         return list(columns)
 
-    return read_csv_table(path, choose, expected=",".join(columns))[0]
+    values, lines = read_csv_table(path, choose, expected=",".join(columns))
+    return (values, lines) if line_numbers else values
 
 
 def format_value(v: float) -> str:

@@ -116,9 +116,25 @@ def test_ik_then_fk_batch_csv(capsys, tmp_path):
     code, out, _ = run(capsys, "fk", "yildiz2012", "--csv", str(legs), "--deg", "--out", str(back))
     assert code == 0
     header2, data2 = _read_csv(back)
-    assert header2 == ["L1", "L2", "L3", "L4", "L5", "L6", "x", "y", "z", "a", "b", "c"]
+    assert header2 == [
+        "L1",
+        "L2",
+        "L3",
+        "L4",
+        "L5",
+        "L6",
+        "x",
+        "y",
+        "z",
+        "a",
+        "b",
+        "c",
+        "condition",
+    ]
+    _, info = plat.forward_kinematics(data[:, 6:12], return_info=True)
+    np.testing.assert_allclose(data2[:, 12], info.condition, rtol=1e-9)  # cond(K^L) per row
     np.testing.assert_allclose(data2[:, 6:9], rows[:, :3], atol=1e-10)
-    np.testing.assert_allclose(data2[:, 9:], rows[:, 3:], atol=1e-8)
+    np.testing.assert_allclose(data2[:, 9:12], rows[:, 3:], atol=1e-8)
 
 
 def test_fk_single(capsys):
@@ -127,7 +143,9 @@ def test_fk_single(capsys):
     L = plat.inverse_kinematics(pose).lengths
     code, out, _ = run(capsys, "fk", "yildiz2012", "--lengths", *[f"{v:.15g}" for v in L])
     assert code == 0
-    pos_line, ang_line = out.splitlines()
+    pos_line, ang_line, cond_line = out.splitlines()
+    _, info = plat.forward_kinematics(L, return_info=True)
+    assert cond_line.startswith(f"cond(K^L) = {info.condition:.4g} (refused above 1e+06)")
     xyz = [float(s.split("=")[1]) for s in pos_line.split(":")[1].split(",")]
     np.testing.assert_allclose(xyz, pose.position, atol=1e-9)
     np.testing.assert_allclose(
@@ -250,7 +268,7 @@ def test_csv_round_trip_is_lossless(capsys, tmp_path):
     plat = hd.preset("yildiz2012")
     exact = plat.inverse_kinematics(hd.Pose.from_angles(a[:, :3], a[:, 3:])).lengths
     assert np.array_equal(L, exact)  # bit-exact: no 12-significant-digit rounding
-    b = np.loadtxt(back, delimiter=",", skiprows=1)[:, 6:]
+    b = np.loadtxt(back, delimiter=",", skiprows=1)[:, 6:12]
     assert np.max(np.abs(a - b)) < 1e-12  # FK's own tolerance (1e-12 m in leg lengths)
 
 
@@ -321,3 +339,33 @@ def test_batch_ik_rejects_absurd_poses_with_the_line(capsys, tmp_path, value):
 def test_single_pose_rejects_an_absurd_angle(capsys):
     code, _, err = run(capsys, "ik", "yildiz2012", "--pose", "0", "0", "0.42", "1e300", "0", "0")
     assert code == 2 and "--pose: pose 0, 0, 0.42, 1e+300" in err
+
+
+def test_fk_csv_errors_name_the_line_comments_counted(capsys, tmp_path):
+    legs = tmp_path / "legs.csv"
+    ok = ",".join(["0.39658"] * 6)
+    legs.write_text(f"# lengths, m\nL1,L2,L3,L4,L5,L6\n{ok}\n# a comment\n\n{ok[:-7]}0.46\n")
+    code, _, err = run_exit(capsys, ["fk", "yildiz2012", "--csv", str(legs)])
+    assert code == 2 and err.count("\n") == 1
+    assert f"{legs}, line 6: leg 6 coordinate 0.46 m is outside its stroke [0.35, 0.45] m" in err
+
+
+def test_fk_refuses_near_singular_solutions_naming_the_line(capsys, tmp_path):
+    plat = hd.preset("yildiz2012")
+    L = plat.inverse_kinematics(plat.home).lengths
+    legs = tmp_path / "legs.csv"
+    legs.write_text("L1,L2,L3,L4,L5,L6\n" + ",".join(repr(float(v)) for v in L) + "\n")
+    _, info = plat.forward_kinematics(L, return_info=True)
+    argv = ["fk", "yildiz2012", "--csv", str(legs), "--max-condition", f"{info.condition / 2}"]
+    code, _, err = run_exit(capsys, argv)
+    assert code == 2 and err.count("\n") == 1
+    assert f"{legs}, line 2: the forward-kinematics solution is near-singular" in err
+    assert f"cond(K^L) = {info.condition:.3e}" in err
+
+
+def test_negative_numbers_with_exponents_are_values_not_options(capsys):
+    plat = hd.preset("yildiz2012")
+    code, out, _ = run(capsys, "ik", "yildiz2012", "--pose", "0", "0", "0.4", "-1e-3", "-2E-3", "0")
+    ref = plat.inverse_kinematics(hd.Pose.from_angles([0, 0, 0.4], [-1e-3, -2e-3, 0])).lengths
+    got = [float(line.split()[1]) for line in out.splitlines()[1:7]]
+    np.testing.assert_allclose(got, ref, atol=1e-9)

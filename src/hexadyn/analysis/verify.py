@@ -34,7 +34,7 @@ from hexadyn.dynamics.leg_inertia import PaperLegs
 from hexadyn.dynamics.mjcf import leg_joint_names, to_mjcf
 from hexadyn.dynamics.model import N_STATE, BondGraphModel
 from hexadyn.dynamics.two_body import TwoBodyLegs
-from hexadyn.errors import ParameterError, SimulationError
+from hexadyn.errors import HexadynError, ParameterError, SimulationError
 from hexadyn.pose import Pose
 
 __all__ = [
@@ -42,6 +42,7 @@ __all__ = [
     "Residual",
     "VerifyReport",
     "MujocoMechanism",
+    "check_duration",
     "check_states",
     "generic_two_body_legs",
     "random_states",
@@ -67,6 +68,23 @@ def check_states(n_states: int, max_states: int | None = MAX_STATES) -> None:
             f"{n_states * SECONDS_PER_STATE:.3g} s and {n_states * BYTES_PER_STATE / 2**30:.3g} "
             f"GiB, more than the limit of {max_states:.3g} states; ask for fewer or raise the "
             "limit (max_states= or --max-states)"
+        )
+
+
+#: the longest power-balance run, s: the open-loop run (holding voltages ± 0.2 V) drifts, and
+#: within seconds may leave the workspace; 0.3 s (the default) shows the balance to round-off
+MAX_DURATION = 10.0
+
+
+def check_duration(duration: float) -> None:
+    """ParameterError unless 0 < ``duration`` ≤ :data:`MAX_DURATION` s (finite)."""
+    if isinstance(duration, bool) or not isinstance(duration, int | float | np.floating):
+        raise ParameterError(f"duration must be a number of seconds, got {duration!r}")
+    if not (np.isfinite(duration) and 0.0 < duration <= MAX_DURATION):
+        raise ParameterError(
+            f"duration = {duration:g} s of the power-balance run must be in "
+            f"(0, {MAX_DURATION:g}] s "
+            "(an open-loop run that drifts; the default 0.3 s shows the balance to round-off)"
         )
 
 
@@ -407,8 +425,24 @@ def power_balance_run(model, *, duration: float = 0.3, amplitude: float = 0.2) -
         pw = model.power(x, u)
         return np.r_[model.rhs(t, x, u), pw.input, pw.dissipation]
 
+    check_duration(duration)
+    reached = [0.0]
+
+    def f_named(t, y):
+        try:
+            out = f(t, y)
+        except HexadynError as exc:  # e.g. K^L singular: the drifting run left the workspace
+            raise SimulationError(
+                f"power-balance run: the open-loop run left the workspace after t = "
+                f"{reached[0]:.3g} s of {duration:g} s ({exc}); ask for a shorter duration"
+            ) from exc
+        reached[0] = max(reached[0], t)
+        return out
+
     # LSODA: the electrical poles near −Ra/La make the run stiff (DOP853 is ~15× slower)
-    sol = solve_ivp(f, (0.0, duration), np.r_[x0, 0.0, 0.0], method="LSODA", rtol=1e-10, atol=1e-12)
+    sol = solve_ivp(
+        f_named, (0.0, duration), np.r_[x0, 0.0, 0.0], method="LSODA", rtol=1e-10, atol=1e-12
+    )
     if not sol.success:
         raise SimulationError(f"power-balance run failed: {sol.message}")
     xe = sol.y[:N_STATE, -1]
@@ -461,6 +495,7 @@ def verify(
     before any work, naming the estimate (:func:`check_states`).
     """
     check_states(n_states, max_states)
+    check_duration(duration)
     model = BondGraphModel(platform)
     states = random_states(platform, n_states, seed=seed)
     file_two_body = isinstance(model.legs, TwoBodyLegs)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 from collections.abc import Sequence
 
@@ -26,7 +27,19 @@ COMMAND_MODULES = [
 ]
 
 
+#: an argument that is a negative number, exponents included (argparse's own pattern,
+#: ``-\\d+|-\\d*\\.\\d+``, takes ``--atol -1e-10`` for an option), and -inf / -nan
+NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$|^-(inf|infinity|nan)$", re.I)
+
+
 class _Parser(argparse.ArgumentParser):
+    """argparse with one-line usage errors (exit 2) and negative numbers, exponents
+    included, read as values (``--atol -1e-10``, ``--pose 0 0 0.4 -1e-3 0 0``)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_NUMBER
+
     def error(self, message: str):  # argparse's own usage errors: one line, exit 2
         self.exit(2, f"hexadyn: error: {message}\n")
 

@@ -9,8 +9,9 @@ import sys
 import numpy as np
 
 from hexadyn.cli.common import add_force_argument, check_outputs, load_platform_arg
-from hexadyn.errors import ConfigError, KinematicsError
+from hexadyn.errors import ConfigError, KinematicsError, SingularityError, WorkspaceError
 from hexadyn.geometry.presets import presets
+from hexadyn.kinematics.workspace import SINGULAR_CONDITION, outside_stroke
 from hexadyn.output_files import atomic_open
 from hexadyn.pose import Pose
 from hexadyn.tables import format_value, read_csv_columns, write_csv
@@ -66,6 +67,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--convention", default="xyz", choices=["xyz", "paper", "zyx"], help=CONVENTION_HELP
     )
     p.add_argument("--continuation", action="store_true", help="branch-safe continuation")
+    p.add_argument(
+        "--max-condition",
+        type=float,
+        default=SINGULAR_CONDITION,
+        help="refuse a solution whose cond(K^L) exceeds this (default "
+        f"{SINGULAR_CONDITION:.0e}; the pose error may reach cond(K^L)·1e-16)",
+    )
     p.add_argument("--out", help="output CSV (with --csv)")
     add_force_argument(p)
     p.set_defaults(func=_fk)
@@ -174,17 +182,43 @@ def _f9(v: float) -> str:
     return s[1:] if s.startswith("-") and float(s) == 0.0 else s
 
 
+def _fk_where(args, lines, k: int) -> str:
+    """Where row ``k`` came from: the file and line, or the --lengths option."""
+    return f"{args.csv}, line {lines[k]}" if lines is not None else "--lengths"
+
+
 def _fk(args) -> int:
     _check_out(args)
     plat = load_platform_arg(args.platform)
-    rows = (
-        np.array([args.lengths])
-        if args.lengths is not None
-        else read_csv_columns(args.csv, LEG_COLUMNS)
-    )
+    if args.lengths is not None:
+        rows, lines = np.array([args.lengths]), None
+    else:
+        rows, lines = read_csv_columns(args.csv, LEG_COLUMNS, line_numbers=True)
     if plat.home is None:
         raise KinematicsError("this platform has no home pose to start forward kinematics from")
-    poses = plat.forward_kinematics(rows, continuation=args.continuation)
+    if not args.max_condition >= 1.0:
+        raise KinematicsError(f"--max-condition {args.max_condition:g} must be >= 1")
+    if plat.stroke is not None:  # the first row off its stroke, named by its line
+        bad = np.logical_or(*outside_stroke(rows, plat.stroke))
+        if bad.any():
+            k, i = (int(v) for v in np.argwhere(bad)[0])
+            lo, hi = plat.stroke[i]
+            raise WorkspaceError(
+                f"{_fk_where(args, lines, k)}: leg {i + 1} coordinate {rows[k, i]:.6g} m is "
+                f"outside its stroke [{lo:.6g}, {hi:.6g}] m"
+            )
+    poses, info = plat.forward_kinematics(
+        rows, continuation=args.continuation, max_condition=args.max_condition, return_info=True
+    )
+    cond = np.atleast_1d(info.condition)
+    near = np.atleast_1d(info.near_singular)
+    if near.any():
+        k = int(np.flatnonzero(near)[0])
+        raise SingularityError(
+            f"{_fk_where(args, lines, k)}: the forward-kinematics solution is near-singular, "
+            f"cond(K^L) = {cond[k]:.3e} > --max-condition {args.max_condition:.1e}; its pose "
+            "error may reach cond(K^L)·1e-16 (m, rad); pass a larger --max-condition to accept it"
+        )
     ang = poses.angles(args.convention, degrees=args.deg)
     out = np.c_[poses.position, ang]
     unit = "deg" if args.deg else "rad"
@@ -192,16 +226,18 @@ def _fk(args) -> int:
         x = [_f9(v) for v in out[0]]
         print(f"position (m): x = {x[0]}, y = {x[1]}, z = {x[2]}")
         print(f"angles ({args.convention}, {unit}): {x[3]} {x[4]} {x[5]}")
+        print(f"cond(K^L) = {cond[0]:.4g} (refused above {args.max_condition:.0e})")
         # the lengths were checked against the strokes; the joint-angle limits were not
         for item in plat.violations(poses[0]):
             if item.kind.endswith("joint"):
                 print(f"warning: {item}")
         return 0
+    header = LEG_COLUMNS + POSE_COLUMNS + ["condition"]  # condition: cond(K^L), FKInfo
     if args.out:
-        write_csv(args.out, LEG_COLUMNS + POSE_COLUMNS, np.c_[rows, out])
+        write_csv(args.out, header, np.c_[rows, out, cond])
         print(f"wrote {len(rows)} rows to {args.out}")
     else:
-        print(",".join(LEG_COLUMNS + POSE_COLUMNS))
-        for r in np.c_[rows, out]:
+        print(",".join(header))
+        for r in np.c_[rows, out, cond]:
             print(",".join(format_value(v) for v in r))
     return 0

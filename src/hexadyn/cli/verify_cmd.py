@@ -33,22 +33,24 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument(
-        "--duration", type=float, default=0.3, help="power-balance run length, s (default 0.3)"
+        "--duration",
+        type=float,
+        default=0.3,
+        help="power-balance run length, s (default 0.3, at most 10)",
     )
     p.add_argument("--no-mujoco", action="store_true", help="skip the MuJoCo comparisons")
     p.set_defaults(func=_verify)
 
 
 def _verify(args) -> int:
-    from hexadyn.analysis.verify import check_states, verify
+    from hexadyn.analysis.verify import check_duration, check_states, verify
     from hexadyn.cli.common import load_platform_arg, require_ups_legs
     from hexadyn.errors import ParameterError
 
     if args.states < 1:
         raise ParameterError(f"--states {args.states} must be >= 1")
     check_states(args.states, args.max_states)
-    if not args.duration > 0:
-        raise ParameterError(f"--duration {args.duration} s must be > 0")
+    check_duration(args.duration)
     plat = load_platform_arg(args.platform)
     require_ups_legs(plat, "verify")
     report = verify(
