@@ -157,3 +157,20 @@ def test_huge_grid_is_refused_before_allocating(model):
     big = np.linspace(-0.1, 0.1, 100_000)
     with pytest.raises(ParameterError, match=r"100000×100000×1×1×1×1 grid has 1e\+10 poses"):
         hd.stability_grid(model, x=big, y=big)
+
+
+def test_a_list_of_pose_objects_is_a_batch(model):
+    poses = _random_poses(5, seed=4)
+    as_list = [poses[k] for k in range(5)]
+    np.testing.assert_array_equal(
+        hd.stability_scan(model, as_list).phi_eigenvalues,
+        hd.stability_scan(model, poses).phi_eigenvalues,
+    )
+    mixed = hd.stability_scan(model, [poses[0], poses[1:3]])  # single and batched poses
+    np.testing.assert_array_equal(
+        mixed.phi_eigenvalues, hd.stability_scan(model, poses[:3]).phi_eigenvalues
+    )
+    with pytest.raises(hd.KinematicsError, match="entry 1 of the pose list is a str, not a Pose"):
+        hd.stability_scan(model, [poses[0], "home"])
+    with pytest.raises(hd.KinematicsError, match="a list of Pose objects, or positions"):
+        hd.stability_scan(model, {"x": 1})

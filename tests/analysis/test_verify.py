@@ -126,3 +126,30 @@ def test_cli_refuses_too_many_states_at_once(capsys):
     assert "1e+08 random states" in err and "--max-states" in err
     assert main(["verify", "yildiz2012", "--states", "5", "--max-states", "4"]) == 2
     assert "limit of 4 states" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("duration", ["inf", "nan", "0", "-1", "11"])
+def test_verify_duration_outside_its_range_is_one_line(capsys, duration):
+    rc = main(["verify", "yildiz2012", "--duration", duration])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1
+    assert "of the power-balance run must be in (0, 10] s" in err and "K^L" not in err
+
+
+def test_a_power_balance_run_that_leaves_the_workspace_says_so():
+    model = hd.BondGraphModel(hd.preset("yildiz2012"))
+
+    class Leaving:  # the model, whose right-hand side fails after 5 ms as a singular K^L does
+        def __getattr__(self, name):
+            return getattr(model, name)
+
+        def rhs(self, t, x, u):
+            if t > 5e-3:
+                raise hd.SingularityError("K^L is singular")
+            return model.rhs(t, x, u)
+
+    with pytest.raises(
+        hd.SimulationError,
+        match=r"left the workspace after t = 0.00\d+ s of 0.3 s \(K\^L is singular\); ask for a shorter duration",
+    ):
+        V.power_balance_run(Leaving(), duration=0.3)

@@ -72,17 +72,41 @@ def params_of(model: Any):
     return p
 
 
-def as_pose(pose: Pose | ArrayLike) -> Pose:
-    """A :class:`~hexadyn.Pose` from a pose or from positions (3,) / (N, 3), m (R = E)."""
+_POSES_EXPECTED = (
+    "a hexadyn.Pose (single or batched), a list of Pose objects, or positions (3,) / (N, 3) "
+    "in metres"
+)
+
+
+def _is_pose(p: Any) -> bool:
+    return isinstance(p, Pose) or (hasattr(p, "position") and hasattr(p, "rotation"))
+
+
+def as_pose(pose: Pose | ArrayLike | list[Pose]) -> Pose:
+    """A :class:`~hexadyn.Pose` from a pose, a list (or tuple) of poses (batched in order),
+    or positions (3,) / (N, 3), m (R = E)."""
     if isinstance(pose, Pose):
         return pose
-    if hasattr(pose, "position") and hasattr(pose, "rotation"):  # a Pose of a module copy
+    if _is_pose(pose):  # a Pose of a module copy
         return Pose(pose.position, pose.rotation)
-    a = np.asarray(pose, dtype=float)
-    if a.shape[-1:] != (3,):
-        raise KinematicsError(
-            f"expected a hexadyn.Pose or positions (3,) / (N, 3) in metres, got shape {a.shape}"
+    if isinstance(pose, list | tuple) and pose and any(_is_pose(p) for p in pose):
+        if not all(_is_pose(p) for p in pose):
+            k = next(k for k, p in enumerate(pose) if not _is_pose(p))
+            raise KinematicsError(
+                f"entry {k} of the pose list is a {type(pose[k]).__name__}, not a Pose; "
+                f"expected {_POSES_EXPECTED}"
+            )
+        batches = [as_batch(as_pose(p)) for p in pose]
+        return Pose(
+            np.concatenate([b.position for b in batches]),
+            np.concatenate([b.rotation for b in batches]),
         )
+    try:
+        a = np.asarray(pose, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise KinematicsError(f"expected {_POSES_EXPECTED}, got {type(pose).__name__}") from exc
+    if a.shape[-1:] != (3,):
+        raise KinematicsError(f"expected {_POSES_EXPECTED}, got shape {a.shape}")
     return Pose.identity(a)
 
 
