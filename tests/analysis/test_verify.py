@@ -64,8 +64,8 @@ def test_cli_verify_exit_codes(capsys, monkeypatch):
     # a residual over its bound: exit 1
     real = V.compare_with_mujoco
 
-    def broken(model, states):
-        res = real(model, states)
+    def broken(model, states, bar=None):
+        res = real(model, states, bar)
         res["rigid"] = 1.0
         return res
 
@@ -153,3 +153,8 @@ def test_a_power_balance_run_that_leaves_the_workspace_says_so():
         match=r"left the workspace after t = 0.00\d+ s of 0.3 s \(K\^L is singular\); ask for a shorter duration",
     ):
         V.power_balance_run(Leaving(), duration=0.3)
+
+
+def test_verify_progress_bar_over_the_states(capsys):
+    V.verify(hd.preset("yildiz2012"), n_states=3, duration=0.02, use_mujoco=False, progress=True)
+    assert "verify (random states)" in capsys.readouterr().err

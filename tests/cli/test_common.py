@@ -3,6 +3,8 @@ output is refused unless --force, an input is never an output, files are written
 
 from __future__ import annotations
 
+import sys
+
 import pytest
 
 from hexadyn.cli import main
@@ -110,3 +112,38 @@ def test_bondgraph_refuses_an_existing_drawing_unless_force(capsys, tmp_path):
     code, out, _ = _run(capsys, [*argv, "--force"])
     assert code == 0 and svg.read_text().startswith("<?xml")
     assert [p.name for p in tmp_path.iterdir()] == ["g.svg"]
+
+
+class _Terminal:
+    """A stand-in stderr that says it is a terminal."""
+
+    def __init__(self, tty: bool):
+        self.tty = tty
+
+    def isatty(self) -> bool:
+        return self.tty
+
+    def write(self, text: str) -> int:
+        return len(text)
+
+    def flush(self) -> None:
+        pass
+
+
+@pytest.mark.parametrize(
+    "argv, tty, shown",
+    [
+        (["verify", "yildiz2012"], True, True),
+        (["verify", "yildiz2012"], False, False),  # a pipe or a log: no bar
+        (["verify", "yildiz2012", "--quiet"], True, False),
+        (["simulate", "yildiz2012", "--scenario", "1", "--no-progress"], True, False),
+        (["eig", "yildiz2012", "--quiet"], True, False),
+        (["eig", "yildiz2012"], True, True),
+    ],
+)
+def test_progress_bars_only_on_a_terminal_and_without_quiet(monkeypatch, argv, tty, shown):
+    from hexadyn.cli import build_parser
+    from hexadyn.cli.common import show_progress
+
+    monkeypatch.setattr(sys, "stderr", _Terminal(tty))
+    assert show_progress(build_parser().parse_args(argv)) is shown

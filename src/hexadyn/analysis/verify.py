@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
+from tqdm.auto import tqdm
 
 from hexadyn.dynamics.leg_inertia import PaperLegs
 from hexadyn.dynamics.mjcf import leg_joint_names, to_mjcf
@@ -387,8 +388,9 @@ def _rel(a: NDArray, b: NDArray) -> float:
     return float(np.max(np.abs(a - b)) / max(np.max(np.abs(b)), 1e-300))
 
 
-def compare_with_mujoco(model, states) -> dict[str, float]:
-    """Max relative residuals of ``model.forward_dynamics`` against MuJoCo on ``states``.
+def compare_with_mujoco(model, states, bar=None) -> dict[str, float]:
+    """Max relative residuals of ``model.forward_dynamics`` against MuJoCo on ``states``
+    (``bar``: a tqdm progress bar advanced once per state, or None).
 
     Returns keys ``rigid``, ``soft`` (relative, max over states of max|Δ|/max|ref|),
     ``closure_pos`` (m), ``closure_vel`` (m/s).
@@ -396,6 +398,8 @@ def compare_with_mujoco(model, states) -> dict[str, float]:
     mech = MujocoMechanism(model)
     rig = soft = cp = cv = 0.0
     for pose, tw, F in states:
+        if bar is not None:
+            bar.update()
         mech.set_state(pose, tw, F)
         a_r, a_s = mech.accelerations()
         a = model.forward_dynamics(pose, tw, F)
@@ -485,6 +489,7 @@ def verify(
     duration: float = 0.3,
     use_mujoco: bool = True,
     max_states: int | None = MAX_STATES,
+    progress: bool = False,
 ) -> VerifyReport:
     """Run the cross-checks for ``platform`` (a :class:`~hexadyn.Platform`) and return the rows.
 
@@ -492,7 +497,8 @@ def verify(
     file's two-body legs, or :func:`generic_two_body_legs` where the file has the papers'
     legs, with R_θ = 0 (MuJoCo's hinge damping is not the model's R_θ; R_L maps exactly).
     ``n_states`` above ``max_states`` (default :data:`MAX_STATES`; None: no bound) is refused
-    before any work, naming the estimate (:func:`check_states`).
+    before any work, naming the estimate (:func:`check_states`). ``progress``: a tqdm bar
+    over the states (stderr).
     """
     check_states(n_states, max_states)
     check_duration(duration)
@@ -530,7 +536,15 @@ def verify(
     tb = model.legs if file_two_body else generic_two_body_legs(platform)
     two0 = model.with_legs(tb.with_masses_scaled(0.0))
     r0 = 0.0
+    bar = tqdm(
+        total=n_states * (2 if use_mujoco else 1),
+        desc="verify (random states)",
+        unit="state",
+        disable=not progress,
+        leave=False,
+    )
     for pose, tw, F in states:
+        bar.update()
         r0 = max(r0, _rel(two0.forward_dynamics(pose, tw, F), paper0.forward_dynamics(pose, tw, F)))
     rows.append(
         Residual(
@@ -573,7 +587,7 @@ def verify(
         else:
             mj_model = model.with_legs(tb).with_params(R_theta=0.0)
             try:
-                res = compare_with_mujoco(mj_model, states)
+                res = compare_with_mujoco(mj_model, states, bar)
             except ParameterError as exc:  # legs MuJoCo cannot take (e.g. a massless body)
                 note = f"not exportable to MuJoCo: {exc}"
             else:
@@ -584,4 +598,5 @@ def verify(
     for nm, what, key, bound in names:
         rows.append(Residual(nm, what, None if res is None else res[key], bound, note))
         note = "" if res is not None else note
+    bar.close()
     return report

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -22,6 +23,28 @@ def load_platform_arg(spec: str) -> Platform:
     raise ConfigError(
         f"unknown preset or file {spec!r}; presets: {', '.join(presets())}; or give a .toml path"
     )
+
+
+def add_progress_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--quiet`` / ``--no-progress`` (the same flag) of every command with a progress bar."""
+    parser.add_argument(
+        "--quiet",
+        "--no-progress",
+        dest="no_progress",
+        action="store_true",
+        help="no progress bar (there is none either when stderr is not a terminal)",
+    )
+
+
+def show_progress(args: argparse.Namespace) -> bool:
+    """Whether to draw progress bars: stderr is a terminal and neither ``--quiet`` nor
+    ``--no-progress`` was given (pipes, logs and tests get no bar)."""
+    if getattr(args, "no_progress", False):
+        return False
+    try:
+        return sys.stderr.isatty()
+    except (AttributeError, ValueError):  # a closed or replaced stderr
+        return False
 
 
 def add_force_argument(parser: argparse.ArgumentParser) -> None:

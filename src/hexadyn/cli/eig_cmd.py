@@ -3,7 +3,7 @@
 ::
 
     hexadyn eig PRESET|FILE [--points table1 | --grid SPEC | --pose X,Y,Z[,A,B,C]]
-                            [--phi-only] [--out DIR] [--no-progress]
+                            [--phi-only] [--out DIR] [--quiet]
 
 ``--points table1`` (the default) prints the papers' Table 1 side by side with the model's
 roots and the log-ratio per root, and the full linearisation's four largest eigenvalues.
@@ -23,9 +23,11 @@ import numpy as np
 
 from hexadyn.cli.common import (
     add_force_argument,
+    add_progress_arguments,
     check_outputs,
     load_platform_arg,
     require_ups_legs,
+    show_progress,
 )
 from hexadyn.errors import ConfigError
 
@@ -63,7 +65,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="grids: skip the full 18-state linearisation (faster)",
     )
     p.add_argument("--out", metavar="DIR", help="write CSV files and plots into DIR")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_progress_arguments(p)
     add_force_argument(p)
     p.set_defaults(func=_run)
 
@@ -151,7 +153,7 @@ def _run(args) -> int:
             out.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise ConfigError(f"cannot create the folder {str(out)!r}: {exc.strerror}") from exc
-    progress = not args.no_progress
+    progress = show_progress(args)
     written: list[Path] = []
 
     if args.pose is not None:

@@ -5,7 +5,7 @@
     hexadyn simulate PRESET|FILE (--scenario N | --voltages V1..V6 | --forces F1..F6 |
                      --inputs file.csv) [--duration T] [--out DIR] [--method compiled]
                      [--rtol R] [--atol A] [--fixed-step H] [--start home|minimum]
-                     [--no-stop] [--no-progress]
+                     [--no-stop] [--quiet]
 
 The run starts at the platform's home pose (``--start minimum``: every leg at its stroke
 minimum), at rest, with the holding currents, on :func:`hexadyn.simulate`'s default path
@@ -21,9 +21,11 @@ from pathlib import Path
 
 from hexadyn.cli.common import (
     add_force_argument,
+    add_progress_arguments,
     check_outputs,
     load_platform_arg,
     require_ups_legs,
+    show_progress,
 )
 from hexadyn.errors import SimulationError
 
@@ -65,7 +67,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="start pose: home (default) or every leg at its stroke minimum",
     )
     p.add_argument("--no-stop", action="store_true", help="do not stop at the stroke ends")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_progress_arguments(p)
     add_force_argument(p)
     p.add_argument(
         "--convention",
@@ -172,7 +174,7 @@ def _simulate(args) -> int:
         fixed_method=args.fixed_method,
         n_points=n_points,
         stop_at_stroke=not args.no_stop,
-        progress=duration > 1.0 and not args.no_progress,
+        progress=duration > 1.0 and show_progress(args),
         description=desc,
         max_memory=args.max_memory,
         max_steps=args.max_steps,

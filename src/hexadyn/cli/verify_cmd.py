@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import argparse
 
+from hexadyn.cli.common import add_progress_arguments, show_progress
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
@@ -39,6 +41,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="power-balance run length, s (default 0.3, at most 10)",
     )
     p.add_argument("--no-mujoco", action="store_true", help="skip the MuJoCo comparisons")
+    add_progress_arguments(p)
     p.set_defaults(func=_verify)
 
 
@@ -60,6 +63,7 @@ def _verify(args) -> int:
         duration=args.duration,
         use_mujoco=not args.no_mujoco,
         max_states=args.max_states,
+        progress=show_progress(args),
     )
     print(report.table())
     return 0 if report.passed else 1
