@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test test-all lint bench clean
+.PHONY: demo test test-all fuzz lint bench clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -21,8 +21,15 @@ test: $(STAMP)
 	$(PY) -m pytest -q src tests
 	NUMBA_DISABLE_JIT=1 $(PY) -m pytest -q -p no:cacheprovider -m pure_python tests
 
-# the tests, then every benchmark beside its target (pass/fail; timings depend on the load)
-test-all: test bench
+# the tests, the large fuzz run, then every benchmark beside its target (pass/fail;
+# timings depend on the load)
+test-all: test fuzz bench
+
+# the command-line fuzzing suite (tests/fuzz, docs/guarantees.md) with a large budget:
+# 200 cases per fuzz test, 1 000 and more in all (make test runs 4 per test)
+FUZZ_EXAMPLES ?= 200
+fuzz: $(STAMP)
+	HEXADYN_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(PY) -m pytest -q -p no:cacheprovider tests/fuzz
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check src tests benchmarks tools
