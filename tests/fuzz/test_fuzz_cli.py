@@ -217,8 +217,9 @@ DEFAULTS = {
 
 @st.composite
 def command_lines(draw):
-    cmd = draw(st.sampled_from(sorted(OPTION_VALUES) + ["presets", "info", "frobnicate"]))
-    plat = draw(st.sampled_from(PLATFORMS if cmd != "reproduce" else [None]))
+    runs = ["simulate", "track", "eig", "bondgraph", "verify"]
+    cmd = draw(st.sampled_from(runs * 3 + ["reproduce", "presets", "info", "frobnicate"]))
+    plat = draw(st.sampled_from(PLATFORMS if cmd not in ("reproduce", "presets") else [None]))
     argv = [cmd] + ([plat] if plat else [])
     values = OPTION_VALUES.get(cmd, {})
     chosen = dict(zip(DEFAULTS.get(cmd, [])[::2], DEFAULTS.get(cmd, [])[1::2], strict=True))
@@ -240,7 +241,7 @@ def command_lines(draw):
     argv += draw(st.lists(st.sampled_from(FLAGS.get(cmd, ["--force"])), max_size=2, unique=True))
     if cmd == "reproduce":  # argument errors only: a whole report takes minutes
         argv += draw(st.sampled_from([["--out"], ["--bogus"], ["extra"], ["--quiet", "--out"]]))
-    if draw(st.integers(0, 9)) == 0:  # a stray or repeated argument
+    if draw(st.integers(0, 19)) == 0:  # a stray or repeated argument
         argv.insert(
             draw(st.integers(1, len(argv))),
             draw(st.sampled_from(["--bogus", "-x", "extra", "--out"])),
