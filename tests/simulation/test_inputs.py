@@ -125,7 +125,10 @@ def test_bad_schedules_raise_clear_errors(tmp_path):
         TimeSeries.from_csv(miss)
     nonmono = tmp_path / "nonmono.csv"
     nonmono.write_text("t,V1,V2,V3,V4,V5,V6\n0,1,1,1,1,1,1\n0.5,1,1,1,1,1,1\n0.2,1,1,1,1,1,1\n")
-    with pytest.raises(StateError, match=r"line 4: time is not strictly increasing \(t = 0.2 s after 0.5 s on line 3\)"):
+    with pytest.raises(
+        StateError,
+        match=r"line 4: time is not strictly increasing \(t = 0.2 s after 0.5 s on line 3\)",
+    ):
         TimeSeries.from_csv(nonmono)
     with pytest.raises(StateError, match="cannot read input file"):
         TimeSeries.from_csv(tmp_path / "nope.csv")

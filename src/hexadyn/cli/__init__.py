@@ -27,9 +27,11 @@ COMMAND_MODULES = [
 ]
 
 
-#: an argument that is a negative number, exponents included (argparse's own pattern,
-#: ``-\\d+|-\\d*\\.\\d+``, takes ``--atol -1e-10`` for an option), and -inf / -nan
-NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$|^-(inf|infinity|nan)$", re.I)
+#: an argument that starts as a negative number does (``-1e-10``, ``-.5``, ``-0.01,0,0.4``,
+#: ``-inf``): a value, never an option (no hexadyn option starts so). argparse's own pattern,
+#: ``-\d+|-\d*\.\d+``, takes ``--atol -1e-10`` for an option; a value that is no
+#: number after all is then named by the option's own check ("invalid float value: '-1x'")
+NEGATIVE_NUMBER = re.compile(r"^-(\d|\.\d|inf|nan)", re.IGNORECASE)
 
 
 class _Parser(argparse.ArgumentParser):
