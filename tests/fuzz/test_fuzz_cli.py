@@ -206,12 +206,11 @@ FLAGS = {
 #: options each command is refused without (or given a cheap value): the fuzzer mutates
 #: the others; the run commands are kept short unless a mutation says otherwise
 DEFAULTS = {
-    "simulate": ["--scenario", "1", "--duration", "0.01"],
-    "track": ["--duration", "0.02"],
-    "eig": ["--pose", "0,0,0.4"],
-    "bondgraph": ["--view", "leg"],
-    "verify": ["--states", "2", "--duration", "0.01", "--no-mujoco"],
-    "reproduce": [],
+    "simulate": {"--scenario": "1", "--duration": "0.01"},
+    "track": {"--duration": "0.02"},
+    "eig": {"--pose": "0,0,0.4"},
+    "bondgraph": {"--view": "leg"},
+    "verify": {"--states": "2", "--duration": "0.01"},
 }
 
 
@@ -222,7 +221,7 @@ def command_lines(draw):
     plat = draw(st.sampled_from(PLATFORMS if cmd not in ("reproduce", "presets") else [None]))
     argv = [cmd] + ([plat] if plat else [])
     values = OPTION_VALUES.get(cmd, {})
-    chosen = dict(zip(DEFAULTS.get(cmd, [])[::2], DEFAULTS.get(cmd, [])[1::2], strict=True))
+    chosen = dict(DEFAULTS.get(cmd, {}))
     if cmd == "simulate" and values:  # one input source, perhaps replaced
         source = draw(st.sampled_from(["--scenario", "--voltages", "--forces"]))
         if source != "--scenario":
@@ -239,6 +238,8 @@ def command_lines(draw):
             names += val if isinstance(val, list) else [val]
         argv += [opt, *(val if isinstance(val, list) else [val])]
     argv += draw(st.lists(st.sampled_from(FLAGS.get(cmd, ["--force"])), max_size=2, unique=True))
+    if cmd == "verify" and "--no-mujoco" not in argv and draw(st.integers(0, 3)):
+        argv.append("--no-mujoco")  # mostly: the MuJoCo comparisons take seconds
     if cmd == "reproduce":  # argument errors only: a whole report takes minutes
         argv += draw(st.sampled_from([["--out"], ["--bogus"], ["extra"], ["--quiet", "--out"]]))
     if draw(st.integers(0, 19)) == 0:  # a stray or repeated argument

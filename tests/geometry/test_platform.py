@@ -182,3 +182,17 @@ def test_violation_message_tells_value_from_limit():
     assert "joint angle 0.69591 rad > limit 0.174533 rad" in str(
         Violation(3, "base_joint", 0.69591, 0.17453292519943295)
     )
+
+
+def test_batch_forward_kinematics_errors_name_the_row():
+    plat = hd.preset("yildiz2012")
+    L = np.tile(plat.inverse_kinematics(plat.home).lengths, (3, 1))
+    L[2, 4] = 0.46
+    with pytest.raises(
+        hd.WorkspaceError, match=r"^row 2 of 3: leg 5 coordinate 0.46 m is outside its stroke"
+    ):
+        plat.forward_kinematics(L)
+    with pytest.raises(
+        hd.SingularityError, match=r"^row 0 of 3: forward kinematics: the solution is near-singular"
+    ):
+        plat.forward_kinematics(L[:2].tolist() + [L[0].tolist()], max_condition=1.5)

@@ -437,13 +437,18 @@ class Platform:
         if guess.is_batch:
             raise KinematicsError("the forward-kinematics guess must be a single pose")
         poses, infos = [], []
-        for row in np.atleast_2d(rho):
-            guess, info = self._fk_one(row, guess, continuation, tol, max_iter, check_stroke)
-            info = dataclasses.replace(
-                info, near_singular=not info.condition <= max_condition, bound=max_condition
-            )
-            if info.near_singular and not return_info:
-                raise fkin.singular_solution_error(info)
+        for k, row in enumerate(np.atleast_2d(rho)):
+            try:
+                guess, info = self._fk_one(row, guess, continuation, tol, max_iter, check_stroke)
+                info = dataclasses.replace(
+                    info, near_singular=not info.condition <= max_condition, bound=max_condition
+                )
+                if info.near_singular and not return_info:
+                    raise fkin.singular_solution_error(info)
+            except HexadynError as exc:  # a batch names its row (from 0)
+                if rho.ndim == 1:
+                    raise
+                raise type(exc)(f"row {k} of {len(rho)}: {exc}") from exc
             poses.append(guess)
             infos.append(info)
         if rho.ndim == 1:
