@@ -232,17 +232,20 @@ def command_lines(draw):
         draw(st.lists(st.sampled_from(sorted(values)), max_size=3, unique=True)) if values else []
     ):
         chosen[opt] = None
+    if cmd == "eig" and "--grid" in chosen:
+        del chosen["--pose"]  # one pose set (the grid) instead of the default one pose
     for opt, val in chosen.items():
         if val is None or opt in names:
             val = draw(values[opt])
             names += val if isinstance(val, list) else [val]
         argv += [opt, *(val if isinstance(val, list) else [val])]
-    argv += draw(st.lists(st.sampled_from(FLAGS.get(cmd, ["--force"])), max_size=2, unique=True))
+    if cmd in FLAGS:
+        argv += draw(st.lists(st.sampled_from(FLAGS[cmd]), max_size=2, unique=True))
     if cmd == "verify" and "--no-mujoco" not in argv and draw(st.integers(0, 3)):
         argv.append("--no-mujoco")  # mostly: the MuJoCo comparisons take seconds
     if cmd == "reproduce":  # argument errors only: a whole report takes minutes
         argv += draw(st.sampled_from([["--out"], ["--bogus"], ["extra"], ["--quiet", "--out"]]))
-    if draw(st.integers(0, 19)) == 0:  # a stray or repeated argument
+    if draw(st.sampled_from([False] * 19 + [True])):  # a stray or repeated argument
         argv.insert(
             draw(st.integers(1, len(argv))),
             draw(st.sampled_from(["--bogus", "-x", "extra", "--out"])),
