@@ -116,11 +116,17 @@ def _planned_outputs(args) -> list[str]:
 
 
 def _save_figure(fig, path: Path) -> Path:
-    """``fig`` as a PNG at ``path``, written atomically."""
+    """``fig`` as a PNG at ``path``, written atomically; the figure is then closed (pyplot
+    keeps every open figure: a process that calls the command often would pile them up)."""
+    import matplotlib.pyplot as plt
+
     from hexadyn.output_files import atomic_path
 
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=120, format="png")
+    try:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=120, format="png")
+    finally:
+        plt.close(fig)
     return path
 
 
