@@ -49,6 +49,9 @@ def test_cli_eig_grid_and_pose(capsys, tmp_path):
     assert "grid poses lie in the workspace" in out and "saddle" in out
     for f in ("scan.csv", "roots.png", "map.png"):
         assert (tmp_path / f).stat().st_size > 0
+    import matplotlib.pyplot as plt
+
+    assert plt.get_fignums() == []  # every figure closed once saved
     assert main(["eig", "yildiz2012", "--pose", "0.01,0,0.42,2,0,5"]) == 0
     out = capsys.readouterr().out
     assert "NOT stable" in out and "pose is frozen" in out
