@@ -17,6 +17,8 @@ Import as ``import hexadyn as hd``. The public API:
   the papers' scenarios :func:`scenario`, :func:`run_scenario`
 * control: :mod:`hexadyn.control` (controllers, the compiled sampled loop, user
   :class:`~hexadyn.control.CompiledController`)
+* studies on Dask (sweeps, Monte Carlo, Sobol indices, design optimisation):
+  :class:`Study`, :func:`run_study`, :func:`load_study`; more in :mod:`hexadyn.studies`
 * errors: :class:`HexadynError` and its subclasses
 """
 
@@ -57,6 +59,7 @@ from hexadyn.simulation.driver import simulate
 from hexadyn.simulation.inputs import Constant, Piecewise, Ramp, Step, TimeSeries
 from hexadyn.simulation.result import SimulationResult, StopEvent
 from hexadyn.simulation.scenarios import Scenario, run_scenario, scenario
+from hexadyn.studies import Study, load_study, run_study
 
 __version__ = "0.1.0"
 
@@ -107,4 +110,7 @@ __all__ = [
     "run_scenario",
     "scenario",
     "simulate",
+    "Study",
+    "load_study",
+    "run_study",
 ]

@@ -12,3 +12,23 @@
 
 docs/studies.md describes the file format, the metrics and the checks.
 """
+
+from hexadyn.studies.analysis import failure_probability, sobol_indices, summary_table
+from hexadyn.studies.description import Study, Vary, load_study_file
+from hexadyn.studies.optimize import StudyObjective, optimize_design, optimize_study
+from hexadyn.studies.runner import run_study
+from hexadyn.studies.store import load_study
+
+__all__ = [
+    "Study",
+    "StudyObjective",
+    "Vary",
+    "failure_probability",
+    "load_study",
+    "load_study_file",
+    "optimize_design",
+    "optimize_study",
+    "run_study",
+    "sobol_indices",
+    "summary_table",
+]

@@ -277,8 +277,10 @@ class Study:
             raise _err(f"samples = {self.samples!r} must be an integer >= 1")
         if self.method != "grid" and self.samples is None:
             raise _err(f"method {self.method!r} needs 'samples'")
-        if self.method == "grid" and self.samples is not None and self.samples != self.size:
-            raise _err(f"samples = {self.samples} but the grid has {self.size} points")
+        if self.method == "grid":
+            size = self.size  # checks that every quantity can be gridded
+            if self.samples is not None and self.samples != size:
+                raise _err(f"samples = {self.samples} but the grid has {size} points")
         if self.method == "saltelli" and not self.vary:
             raise _err("method 'saltelli' needs at least one varied quantity")
         if self.batch_size is not None and (

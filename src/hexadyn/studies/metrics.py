@@ -125,9 +125,11 @@ def passes(limits: Mapping[str, Any], values: Mapping[str, NDArray]) -> NDArray[
     ok: NDArray[np.bool_] | None = None
     for name, lim in limits.items():
         v = np.asarray(values[name], dtype=float)
-        lo, hi = (lim.get("min", -np.inf), lim.get("max", np.inf)) if isinstance(
-            lim, Mapping
-        ) else (-np.inf, lim)
+        lo, hi = (
+            (lim.get("min", -np.inf), lim.get("max", np.inf))
+            if isinstance(lim, Mapping)
+            else (-np.inf, lim)
+        )
         good = (v >= lo) & (v <= hi)
         ok = good if ok is None else ok & good
     return ok

@@ -42,7 +42,8 @@ from hexadyn.studies.description import Study, load_study_file
 from hexadyn.studies.store import BATCH_DIR, MANIFEST, batch_path, load_study, write_batch
 from hexadyn.studies.tasks import run_batch, spec_of, task_for
 
-__all__ = ["run_study"]
+__all__ = ["cluster", "run_study"]
+
 
 def _as_study(study: Study | str | Path | Mapping[str, Any]) -> Study:
     if isinstance(study, Study):
@@ -63,7 +64,7 @@ def _timed_pilot(spec: str, samples: np.ndarray, columns: dict) -> float:
 
 
 @contextmanager
-def _cluster(client: Any, workers: int | None, log: Callable[[str], None]) -> Iterator[Any]:
+def cluster(client: Any, workers: int | None, log: Callable[[str], None]) -> Iterator[Any]:
     """The Dask client to use (None: run in this process)."""
     address = client if isinstance(client, str) else os.environ.get("DASK_SCHEDULER_ADDRESS")
     if client is not None and not isinstance(client, str):
@@ -83,8 +84,9 @@ def _cluster(client: Any, workers: int | None, log: Callable[[str], None]) -> It
         return
     n = workers or os.cpu_count() or 1
     with (
-        LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0")
-        as cluster,
+        LocalCluster(
+            n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0"
+        ) as cluster,
         Client(cluster) as c,
     ):
         log(f"dask LocalCluster: {n} worker processes; dashboard {c.dashboard_link}")
@@ -186,7 +188,7 @@ def run_study(
     design = study.design()
     samples = np.arange(n, dtype=np.int64)
     frames: list[pd.DataFrame] = []
-    with _cluster(client, workers, say) as c:
+    with cluster(client, workers, say) as c:
         size = study.batch_size or (record or {}).get("batch_size")
         if size is None:
             k = min(n, task_for(spec).pilot_size)
