@@ -60,8 +60,19 @@ def cluster():
     address = f"tcp://127.0.0.1:{port}"
     sched = _start("scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard")
     workers = [
-        _start("worker", address, "--nthreads", "1", "--nworkers", "1", "--no-dashboard",
-               "--name", f"w{k}", "--host", "127.0.0.1")  # fmt: skip
+        _start(
+            "worker",
+            address,
+            "--nthreads",
+            "1",
+            "--nworkers",
+            "1",
+            "--no-dashboard",
+            "--name",
+            f"w{k}",
+            "--host",
+            "127.0.0.1",
+        )  # fmt: skip
         for k in range(2)
     ]
     try:

@@ -25,7 +25,7 @@ def _label(name: str) -> str:
 def _good(df: Any) -> np.ndarray:
     ok = (df["status"] == "ok").to_numpy() if "status" in df else np.ones(len(df), bool)
     if "passed" in df:
-        ok &= df["passed"].to_numpy(dtype=bool)
+        ok = ok & df["passed"].to_numpy(dtype=bool)
     return ok
 
 
@@ -121,5 +121,6 @@ def plot_pairs(df: Any, columns: Sequence[str], max_points: int = 5000):
             if j == 0 and i > 0:
                 ax.set_ylabel(_label(yi), fontsize=8)
             ax.tick_params(labelsize=7)
+    fig.suptitle("diagonal: histograms (sample counts); below: pairs, failed samples red")
     fig.tight_layout()
     return fig

@@ -72,8 +72,16 @@ def cluster(client: Any, workers: int | None, log: Callable[[str], None]) -> Ite
         return
     if workers is not None and (isinstance(workers, bool) or workers < 1):
         raise ConfigError(f"workers = {workers!r} must be an integer >= 1")
-    from distributed import Client, LocalCluster
-
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError:  # pragma: no cover - the optional dependency
+        if address or workers != 1:
+            raise ConfigError(
+                "running a study on Dask needs dask[distributed]: pip install 'hexadyn[studies]' "
+                "(or run it in this process: --workers 1)"
+            ) from None
+        yield None
+        return
     if address:
         with Client(address) as c:
             log(f"dask scheduler {address}; dashboard {c.dashboard_link}")

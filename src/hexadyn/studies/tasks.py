@@ -169,10 +169,18 @@ class Task:
         return Platform.from_dict(data, source=str(data.get("name", "rig")))
 
     @functools.lru_cache(maxsize=64)  # noqa: B019
+    def base_model(self, geometry: tuple) -> BondGraphModel:
+        """The model of the rig with these non-[model] changes, nominal parameters."""
+        return BondGraphModel(self.platform(geometry))
+
     def model(self, changes: tuple, payload: float = 0.0) -> BondGraphModel:
-        plat = self.platform(changes)
-        model = BondGraphModel(plat)
-        return model.with_params(m_p=model.params.m_p + payload) if payload else model
+        """The model with every change: the geometry's cached model, then
+        :meth:`BondGraphModel.with_params` for the [model] values and the payload."""
+        base = self.base_model(tuple(c for c in changes if c[0] != "model"))
+        params = {key: v for table, key, v in changes if table == "model"}
+        if payload:
+            params["m_p"] = params.get("m_p", base.params.m_p) + payload
+        return base.with_params(**params) if params else base
 
     # -------------------------------------------------------------- samples
     def run_one(self, values: Mapping[str, float], sample: int) -> tuple[dict, str, str]:
@@ -234,6 +242,7 @@ class TrackTask(Task):
 
     def __init__(self, spec: Mapping[str, Any]) -> None:
         super().__init__(spec)
+        self._trajectories: dict[tuple, Any] = {}
         o = self.options
         for key, allowed in (
             ("trajectory", ("circle", "sine", "step")),
@@ -245,7 +254,15 @@ class TrackTask(Task):
                     f"study: [task] {key} = {o[key]!r}; expected one of {', '.join(allowed)}"
                 )
 
-    def trajectory(self, model: BondGraphModel, o: Mapping[str, Any]):
+    def trajectory(self, geometry: tuple, model: BondGraphModel, o: Mapping[str, Any]):
+        """The reference of the options ``o`` around the home pose of ``model``, whose rig
+        changes are ``geometry`` (cached per geometry and options)."""
+        key = (geometry, o["trajectory"], o["radius"], o["frequency"], o["amplitude"])
+        if key not in self._trajectories:
+            self._trajectories[key] = self._make_trajectory(model, o)
+        return self._trajectories[key]
+
+    def _make_trajectory(self, model: BondGraphModel, o: Mapping[str, Any]):
         home = model.platform.home
         q0 = np.r_[home.position, home.angles()]
         if o["trajectory"] == "circle":
@@ -258,17 +275,18 @@ class TrackTask(Task):
     def run_one(self, values, sample):
         changes, o, payload = self.split(values)
         plant = self.model(changes, payload)
+        geometry = tuple(c for c in changes if c[0] != "model")
         if o["controller_model"] == "plant":
             model = plant
         else:  # the geometry is known to the controller, the dynamic parameters are not
-            model = self.model(tuple(c for c in changes if c[0] != "model"))
+            model = self.base_model(geometry)
         kw: dict[str, Any] = {}
         if o["controller"] == "ctc":
             kw["gains"] = design_gains(o["omega_n"], o["zeta"])
         elif o["controller"] == "pd":
             kw.update(omega_n=o["omega_n"], zeta=o["zeta"])
         res = track(
-            model, self.trajectory(model, o), o["controller"], plant=plant,
+            model, self.trajectory(geometry, model, o), o["controller"], plant=plant,
             duration=o["duration"], rate=o["rate"], noise=o["noise"],
             seed=int(o["noise_seed"]) + sample, v_limit=o["v_limit"], **kw,
         )  # fmt: skip
