@@ -25,12 +25,13 @@ def test_track_metrics_are_the_direct_runs(model):
     out = _batch(study, {"m_p": [1.387, 1.5], "payload": [0.0, 0.3]})
     assert list(out["status"]) == ["ok", "ok"]
     for i, (m_p, extra) in enumerate([(1.387, 0.0), (1.5, 0.3)]):
-        plant = model.with_params(m_p=m_p + extra)  # the controller keeps the nominal model
+        # a point mass at the platform's COM adds to m_p; the controller keeps the nominal model
+        plant = model.with_params(m_p=m_p + extra)
         res = track(model, default_circle(model), "ctc", plant=plant, duration=0.4, rate=1000.0)
         sel = res.t >= 0.2 - 1e-12  # the run's second half
         e = np.abs(res.q_des - res.q)[sel, :3]
-        assert out["max_error"][i] == pytest.approx(e.max(), rel=1e-12)
-        assert out["peak_voltage"][i] == pytest.approx(np.abs(res.u).max(), rel=1e-12)
+        assert out["max_error"][i] == pytest.approx(e.max(), rel=1e-9)
+        assert out["peak_voltage"][i] == pytest.approx(np.abs(res.u).max(), rel=1e-9)
         assert out["saturation_fraction"][i] == res.saturation_fraction
         assert out["final_z"][i] == pytest.approx(res.q[-1, 2], rel=1e-12)
         assert out["passed"][i] == (e.max() <= 1e-3)

@@ -50,7 +50,7 @@ def summary_table(df: Any) -> str:
     status counts and, with limits, the pass rate."""
     ok = df[df["status"] == "ok"] if "status" in df else df
     cols = varied_columns(df) + metric_columns(df)
-    head = f"{'column':>20} {'unit':>5} {'n':>6} {'mean':>11} {'std':>10} {'min':>11} "
+    head = f"{'column':>24} {'unit':>5} {'n':>6} {'mean':>11} {'std':>10} {'min':>11} "
     head += f"{'5%':>11} {'median':>11} {'95%':>11} {'max':>11}"
     lines = [head]
     for c in cols:
@@ -58,12 +58,12 @@ def summary_table(df: Any) -> str:
         v = v[np.isfinite(v)]
         unit = METRICS.get(c, ("",))[0]
         if v.size == 0:
-            lines.append(f"{c:>20} {unit:>5} {0:>6d}  (no finite values)")
+            lines.append(f"{c:>24} {unit:>5} {0:>6d}  (no finite values)")
             continue
         q = np.quantile(v, [0.0, 0.05, 0.5, 0.95, 1.0])
         std = float(np.std(v, ddof=1)) if v.size > 1 else 0.0
         lines.append(
-            f"{c:>20} {unit:>5} {v.size:>6d} {v.mean():>11.4g} {std:>10.3g} "
+            f"{c:>24} {unit:>5} {v.size:>6d} {v.mean():>11.4g} {std:>10.3g} "
             + " ".join(f"{x:>11.4g}" for x in q)
         )
     if "status" in df:

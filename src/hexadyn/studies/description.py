@@ -93,10 +93,10 @@ class Vary:
     Parameters
     ----------
     name : str
-        A scalar model parameter (``m_p``, ``Kt``, …; SI), ``payload`` (kg added to the
-        plant's m_p), a pose coordinate (``x``, ``y``, ``z`` m; ``gamma``, ``beta``, ``alpha``
-        rad), ``task.KEY`` (a number of the task table) or ``TABLE.KEY`` of the rig file
-        (``geometry.platform_radius`` m, ``geometry.base_pair_chord`` m, …).
+        A scalar model parameter (``m_p``, ``Kt``, …; SI), ``payload`` (kg, a point mass on
+        the plant's platform), a pose coordinate (``x``, ``y``, ``z`` m; ``gamma``,
+        ``beta``, ``alpha`` rad), ``task.KEY`` (a number of the task table) or ``TABLE.KEY``
+        of the rig file (``geometry.platform_radius`` m, ``geometry.base_pair_chord`` m, …).
     distribution : "uniform" | "normal" | "values"
         uniform on [low, high]; normal (mean, std); a list of values (grid: each of them;
         random draws: one of them with equal probability).

@@ -24,6 +24,7 @@ and no larger than a quarter of each worker's share (so the batches spread over 
 from __future__ import annotations
 
 import json
+import logging
 import math
 import os
 import shutil
@@ -93,8 +94,12 @@ def cluster(client: Any, workers: int | None, log: Callable[[str], None]) -> Ite
     n = workers or os.cpu_count() or 1
     with (
         LocalCluster(
-            n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0"
-        ) as cluster,
+            n_workers=n,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=":0",
+            silence_logs=logging.CRITICAL,  # no heartbeat and nanny chatter at shutdown
+        ) as cluster,  # fmt: skip
         Client(cluster) as c,
     ):
         log(f"dask LocalCluster: {n} worker processes; dashboard {c.dashboard_link}")

@@ -9,11 +9,12 @@ batches: :func:`run_batch` gives one row per sample with the varied values, the 
 "error") and ``message``. A failing sample is recorded as a row, never raised.
 
 Varied names (:func:`check_name`): a scalar ``[model]`` parameter (m_p, Kt, …), ``payload``
-(kg added to the plant's m_p), ``TABLE.KEY`` of the rig file (``geometry.platform_radius``),
-``task.KEY`` (a number of the task table) and, for stability, the pose coordinates x, y, z
-(m), gamma, beta, alpha (rad, xyz angles). In a tracking study the model parameters and the
-payload change the *plant* only: the controller keeps the nominal model (the uncertainty it
-does not know); ``controller_model = "plant"`` gives it the plant's parameters instead.
+(kg, a point mass at the platform frame's origin on the plant: :class:`hexadyn.Payload`),
+``TABLE.KEY`` of the rig file (``geometry.platform_radius``), ``task.KEY`` (a number of the
+task table) and, for stability, the pose coordinates x, y, z (m), gamma, beta, alpha (rad,
+xyz angles). In a tracking study the model parameters and the payload change the *plant*
+only: the controller keeps the nominal model (the uncertainty it does not know);
+``controller_model = "plant"`` gives it the plant's parameters instead.
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ from hexadyn.control.closed_loop import default_circle, track
 from hexadyn.control.tracking import design_gains
 from hexadyn.control.trajectories import Sinusoid, StepReference
 from hexadyn.dynamics.model import BondGraphModel
+from hexadyn.dynamics.payload import Payload
 from hexadyn.errors import ConfigError
 from hexadyn.geometry.platform import Platform
 from hexadyn.parameters import PARAM_NAMES
@@ -62,8 +64,9 @@ __all__ = [
 
 #: the pose coordinates a stability sample may set (m; rad, xyz angles)
 POSE_NAMES = ("x", "y", "z", "gamma", "beta", "alpha")
-#: scalar ``[model]`` parameters a study may vary by bare name (I_P is a 3 × 3 matrix)
-MODEL_NAMES = tuple(n for n in PARAM_NAMES if n != "I_P")
+#: scalar ``[model]`` parameters a study may vary by bare name (I_P is a 3 × 3 matrix,
+#: gravity a vector; g is its magnitude)
+MODEL_NAMES = tuple(n for n in PARAM_NAMES if n not in ("I_P", "gravity"))
 #: rig tables a dotted name ``TABLE.KEY`` may set
 RIG_TABLES = ("geometry", "stroke", "home", "model", "limits", "two_body_legs")
 #: a message longer than this is cut (one line per sample in the results)
@@ -175,12 +178,13 @@ class Task:
 
     def model(self, changes: tuple, payload: float = 0.0) -> BondGraphModel:
         """The model with every change: the geometry's cached model, then
-        :meth:`BondGraphModel.with_params` for the [model] values and the payload."""
+        :meth:`BondGraphModel.with_params` for the [model] values and
+        :meth:`BondGraphModel.with_payload` for a point-mass payload (kg) at the platform
+        frame's origin."""
         base = self.base_model(tuple(c for c in changes if c[0] != "model"))
         params = {key: v for table, key, v in changes if table == "model"}
-        if payload:
-            params["m_p"] = params.get("m_p", base.params.m_p) + payload
-        return base.with_params(**params) if params else base
+        model = base.with_params(**params) if params else base
+        return model.with_payload(Payload(payload, np.zeros(3))) if payload else model
 
     # -------------------------------------------------------------- samples
     def run_one(self, values: Mapping[str, float], sample: int) -> tuple[dict, str, str]:
