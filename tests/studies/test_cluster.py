@@ -124,3 +124,13 @@ def test_interrupted_study_resumes(tmp_path, write_study):
     assert main(["study", str(f), "--out", str(out), "--workers", "1", "--no-progress"]) == 0
     ref = hd.run_study(f, workers=1, progress=False, log=print)
     pd.testing.assert_frame_equal(ref, load_study(out))
+
+
+@pytest.mark.slow
+def test_contract_monte_carlo_on_a_local_cluster(tmp_path, write_study):
+    """The contract's 2 000-sample Monte Carlo of 1 s tracking on a LocalCluster of 2 worker
+    processes: every sample once, every run "ok"."""
+    f = write_study(tmp_path, samples=2000, duration=1.0)
+    df = hd.run_study(f, out=tmp_path / "out", workers=2, progress=False, log=print)
+    assert list(df.index) == list(range(2000))
+    assert (df["status"] == "ok").all() and df["max_error"].notna().all()
