@@ -79,3 +79,25 @@ def test_stability_batch_is_the_scan(model):
         np.testing.assert_array_equal(out["max_real_part"][sel], scan.max_real_part)
         np.testing.assert_array_equal(out["in_workspace"][sel], scan.in_workspace)
     assert not np.array_equal(out["max_real_part"][:150], out["max_real_part"][150:])
+
+
+def test_design_metrics_are_the_design_analyses():
+    from hexadyn.control.closed_loop import default_circle
+    from hexadyn.design.requirements import actuator_requirements
+    from hexadyn.design.stiffness import stiffness
+    from hexadyn.design.workspace import workspace
+    from hexadyn.geometry.files import read_toml
+    from hexadyn.geometry.presets import preset_path
+
+    study = Study(rig="yildiz2012", task={"kind": "design", "resolution": 15}, samples=1,
+                  vary=[Vary("geometry.platform_radius", low=0.1, high=0.2)])  # fmt: skip
+    out = _batch(study, {"geometry.platform_radius": [0.17]})
+    assert out["status"][0] == "ok", out["message"][0]
+    data = read_toml(preset_path("yildiz2012"))
+    data["geometry"]["platform_radius"] = 0.17
+    m = hd.BondGraphModel(hd.Platform.from_dict(data))
+    assert out["workspace_volume"][0] == workspace(m.platform, resolution=15).volume
+    K = stiffness(m, leg_stiffness=1e7).matrix
+    assert out["min_stiffness"][0] == pytest.approx(np.linalg.eigvalsh(K[3:, 3:])[0], rel=1e-12)
+    req = actuator_requirements(m, default_circle(m), times=np.arange(0.0, 2.0, 0.01))
+    assert out["peak_voltage"][0] == pytest.approx(np.abs(req.signals["voltage"]).max())

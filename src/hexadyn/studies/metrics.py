@@ -52,6 +52,11 @@ METRICS: dict[str, tuple[str, str]] = {
     "in_workspace": ("", "1 where the pose is inside the strokes and joint limits"),
     "full_max_real_part": ("1/s", "largest real part of the full linearisation"),
     "open_loop_stable": ("", "1 where the full linearisation is stable"),
+    "workspace_volume": ("m^3", "translational workspace volume at the home orientation"),
+    "min_stiffness": ("N/m", "smallest eigenvalue of the translational stiffness block"),
+    "lowest_frequency": ("Hz", "lowest natural frequency on spring legs (0: unstable)"),
+    "peak_current": ("A", "max |i| the motors must supply along the reference"),
+    "peak_force": ("N", "max |F| of a leg along the reference"),
 }
 
 

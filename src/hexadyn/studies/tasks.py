@@ -32,6 +32,9 @@ from hexadyn.analysis.scan import stability_scan
 from hexadyn.control.closed_loop import default_circle, track
 from hexadyn.control.tracking import design_gains
 from hexadyn.control.trajectories import Sinusoid, StepReference
+from hexadyn.design.requirements import actuator_requirements
+from hexadyn.design.stiffness import stiffness
+from hexadyn.design.workspace import workspace
 from hexadyn.dynamics.model import BondGraphModel
 from hexadyn.dynamics.payload import Payload
 from hexadyn.errors import ConfigError
@@ -402,9 +405,58 @@ class StabilityTask(Task):
         return {**out, "status": status, "message": message}
 
 
+class DesignTask(Task):
+    """The design analyses of one geometry (:mod:`hexadyn.design`): the translational
+    workspace volume at the home orientation (:func:`hexadyn.workspace`), the stiffness on
+    spring legs at home (:func:`hexadyn.stiffness`) and the actuator requirements along a
+    reference circle about home (:func:`hexadyn.design.requirements.actuator_requirements`,
+    inverse dynamics: what the motors must supply)."""
+
+    kind = "design"
+    keys = {
+        "resolution": 21,  # workspace grid cells per axis
+        "max_condition": 1e3,  # bound on cond(K^L) inside the workspace
+        "leg_stiffness": 1e7,  # N/m, axial stiffness of each leg
+        "radius": 0.02,  # m, the reference circle
+        "frequency": 0.5,  # Hz
+        "duration": 2.0,  # s of the circle, sampled every 0.01 s
+    }
+    metrics = (
+        "workspace_volume",
+        "min_stiffness",
+        "lowest_frequency",
+        "peak_voltage",
+        "peak_current",
+        "peak_force",
+    )
+    default_metrics = metrics
+
+    def run_one(self, values, sample):
+        changes, o, payload = self.split(values)
+        model = self.model(changes, payload)
+        vol = workspace(model.platform, resolution=int(o["resolution"]),
+                        max_condition=float(o["max_condition"])).volume  # fmt: skip
+        st = stiffness(model, leg_stiffness=float(o["leg_stiffness"]))
+        lam = st.eigenvalues[0]
+        ref = default_circle(model, radius=float(o["radius"]), frequency=float(o["frequency"]))
+        req = actuator_requirements(model, ref, times=np.arange(0.0, float(o["duration"]), 0.01))
+        return (
+            {
+                "workspace_volume": vol,
+                "min_stiffness": float(np.linalg.eigvalsh(st.matrix[3:, 3:])[0]),
+                "lowest_frequency": float(np.sqrt(lam) / (2 * np.pi)) if lam > 0 else 0.0,
+                "peak_voltage": float(req.peak("voltage").max()),
+                "peak_current": float(req.peak("current").max()),
+                "peak_force": float(req.peak("force").max()),
+            },
+            "ok",
+            "",
+        )
+
+
 #: task kind -> class
 TASKS: dict[str, type[Task]] = {"track": TrackTask, "simulate": SimulateTask,
-                                "stability": StabilityTask}  # fmt: skip
+                                "stability": StabilityTask, "design": DesignTask}  # fmt: skip
 
 
 @functools.lru_cache(maxsize=8)
