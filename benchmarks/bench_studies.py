@@ -72,10 +72,13 @@ def run():
     study = _study(n)
     with tempfile.TemporaryDirectory() as tmp:
         run_study(_study(2, seed=5), workers=1, progress=False, log=lambda t: None)  # warm
-        bare = _bare(study)
-        t0 = time.perf_counter()
-        run_study(study, workers=1, out=Path(tmp) / "sync", progress=False, log=lambda t: None)
-        machinery = time.perf_counter() - t0
+        bare, machinery = float("inf"), float("inf")
+        for k in range(2):  # interleaved, best of two each: the machine's load varies
+            bare = min(bare, _bare(study))
+            t0 = time.perf_counter()
+            run_study(study, workers=1, out=Path(tmp) / f"sync{k}", progress=False,
+                      log=lambda t: None)  # fmt: skip
+            machinery = min(machinery, time.perf_counter() - t0)
         overhead = (machinery - bare) / bare
         big = _study(400, seed=2)
         t1 = _on_cluster(1, big, Path(tmp) / "one")

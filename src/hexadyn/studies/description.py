@@ -9,7 +9,7 @@ as a :class:`Study` in Python; both give the same object::
     seed = 1
     method = "random"              # grid | random | lhs | sobol | saltelli
     [task]
-    kind = "track"                 # simulate | track | stability
+    kind = "track"                 # simulate | track | stability | design
     trajectory = "circle"
     [vary.m_p]                     # a model parameter, payload, geometry.KEY, task.KEY, pose
     distribution = "normal"
@@ -222,7 +222,7 @@ class Study:
     rig : str or mapping
         Preset name, geometry TOML path or the parsed mapping; kept as the mapping.
     task : mapping
-        ``kind`` ("simulate", "track", "stability") and its keys (docs/studies.md).
+        ``kind`` ("simulate", "track", "stability", "design") and its keys (docs/studies.md).
     vary : sequence of Vary
     samples : int
         Number of samples (grid: omitted or the grid's size; saltelli: the base N).
