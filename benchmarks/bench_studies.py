@@ -26,6 +26,7 @@ from hexadyn.dynamics.model import BondGraphModel
 from hexadyn.geometry.presets import preset
 from hexadyn.studies.description import Study, Vary
 from hexadyn.studies.runner import run_study
+from hexadyn.studies.tasks import Task
 
 OVERHEAD_TARGET = 0.05
 SPEEDUP_TARGET = 1.7
@@ -67,19 +68,38 @@ def _on_cluster(n_workers: int, study: Study, out: Path) -> float:
         return time.perf_counter() - t0
 
 
+def _timed_study(study: Study, out: Path) -> tuple[float, float]:
+    """(wall time of run_study in this process, time spent inside the task's own batch
+    loop outside the pilot), s: both from the same run, so the machine's varying load
+    cancels out of their difference. The track task uses the base class's batch loop."""
+    calls: list[float] = []
+    original = Task.run_batch
+
+    def timed(self, columns, samples):
+        t0 = time.perf_counter()
+        try:
+            return original(self, columns, samples)
+        finally:
+            calls.append(time.perf_counter() - t0)
+
+    Task.run_batch = timed
+    try:
+        t0 = time.perf_counter()
+        run_study(study, workers=1, out=out, progress=False, log=lambda t: None)
+        wall = time.perf_counter() - t0
+    finally:
+        Task.run_batch = original
+    return wall, sum(calls[2:])  # calls 0 and 1: the pilot (one sample, then a few)
+
+
 def run():
     n = 200
     study = _study(n)
     with tempfile.TemporaryDirectory() as tmp:
         run_study(_study(2, seed=5), workers=1, progress=False, log=lambda t: None)  # warm
-        bare, machinery = float("inf"), float("inf")
-        for k in range(2):  # interleaved, best of two each: the machine's load varies
-            bare = min(bare, _bare(study))
-            t0 = time.perf_counter()
-            run_study(study, workers=1, out=Path(tmp) / f"sync{k}", progress=False,
-                      log=lambda t: None)  # fmt: skip
-            machinery = min(machinery, time.perf_counter() - t0)
-        overhead = (machinery - bare) / bare
+        bare = _bare(study)
+        wall, inside = _timed_study(study, Path(tmp) / "sync")
+        overhead = (wall - inside) / inside
         big = _study(400, seed=2)
         t1 = _on_cluster(1, big, Path(tmp) / "one")
         t2 = _on_cluster(2, big, Path(tmp) / "two")
@@ -88,7 +108,7 @@ def run():
         (f"track task, {DURATION:g} s at 1 kHz, plain loop", f"{1e3 * bare / n:.1f} ms/sample",
          "-", None),
         ("study machinery overhead per sample (workers=1)",
-         f"{100 * overhead:.1f} % ({1e3 * (machinery - bare) / n:.2f} ms)",
+         f"{100 * overhead:.1f} % ({1e3 * (wall - inside) / n:.2f} ms)",
          f"< {100 * OVERHEAD_TARGET:g} %", overhead < OVERHEAD_TARGET),
         ("throughput, LocalCluster 1 worker", f"{400 / t1:.1f} samples/s", "-", None),
         (f"throughput 2 workers / 1 (load avg {load:.1f} on {os.cpu_count()} cores)",

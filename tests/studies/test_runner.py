@@ -69,3 +69,12 @@ def test_pilot_chooses_the_batch_size(tmp_path, write_study):
                       batch_seconds=0.05)  # fmt: skip
     size = df.attrs["study"]["batch_size"]
     assert 1 <= size <= 10 and f"in {int(np.ceil(40 / size))} batches of {size}" in notes[-1]
+
+
+def test_resume_keeps_the_recorded_batch_size(tmp_path, write_study):
+    out = tmp_path / "out"
+    hd.run_study(write_study(tmp_path, samples=4, top="batch_size = 2"), out=out, workers=1,
+                 progress=False, log=_quiet)  # fmt: skip
+    with pytest.raises(ConfigError, match="written in batches of 2"):
+        hd.run_study(write_study(tmp_path, samples=4, top="batch_size = 3"), out=out,
+                     workers=1, progress=False, log=_quiet)  # fmt: skip

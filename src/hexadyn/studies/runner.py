@@ -203,6 +203,11 @@ def run_study(
     frames: list[pd.DataFrame] = []
     with cluster(client, workers, say) as c:
         size = study.batch_size or (record or {}).get("batch_size")
+        if record is not None and size != record.get("batch_size"):
+            raise ConfigError(
+                f"batch_size = {size} but {outp} was written in batches of "
+                f"{record.get('batch_size')}; keep it, or use another --out (or --force)"
+            )
         if size is None:
             k = min(n, task_for(spec).pilot_size)
             cols = {name: v[:k] for name, v in design.items()}
