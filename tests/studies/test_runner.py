@@ -52,12 +52,18 @@ def test_another_study_in_the_same_folder_refused(tmp_path, write_study):
     assert len(df) == 3
 
 
-def test_local_cluster_of_two_processes(tmp_path, write_study, local_client):
-    """The same results through a real LocalCluster (2 worker processes) as in-process."""
+def test_local_cluster_of_two_processes(tmp_path, write_study, local_client, monkeypatch):
+    """The same results through a real LocalCluster (2 worker processes) as in-process, by
+    client and by DASK_SCHEDULER_ADDRESS."""
     f = write_study(tmp_path, samples=8, top="batch_size = 2")
     ref = hd.run_study(f, out=tmp_path / "ref", workers=1, progress=False, log=_quiet)
     df = hd.run_study(f, local_client, out=tmp_path / "dask", progress=False, log=_quiet)
     pd.testing.assert_frame_equal(ref, df)
+    monkeypatch.setenv("DASK_SCHEDULER_ADDRESS", local_client.scheduler.address)
+    notes = []
+    by_env = hd.run_study(f, out=tmp_path / "env", progress=False, log=notes.append)
+    assert notes[0].startswith(f"dask scheduler {local_client.scheduler.address}")
+    pd.testing.assert_frame_equal(ref, by_env)
     workers = local_client.run(lambda: __import__("os").getpid())
     assert len(set(workers.values())) == 2
 
