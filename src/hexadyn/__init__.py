@@ -7,7 +7,7 @@ Import as ``import hexadyn as hd``. The public API:
 * the orthogonal 3-2-1 PSS platform (``preset("liu2012")``): :class:`OrthogonalModel`
   (6-DOF), :class:`PlanarModel`; its tracking control in :mod:`hexadyn.control.liu321`
 * dynamics: :class:`BondGraphModel`, :class:`ModelParams`, :class:`PaperLegs`
-* two-body legs and MuJoCo export: :class:`TwoBodyLegs`, :func:`to_mjcf`
+* two-body legs and MuJoCo export: :class:`TwoBodyLegs`, :func:`to_mjcf`, :func:`mujoco_state`
   (checks: ``hexadyn verify``)
 * stability: :func:`eigen_analysis`, :func:`stability_scan`, :func:`stability_grid`,
   :func:`to_statespace`, :func:`table1_points`; the nonlinear model for python-control:
@@ -43,7 +43,7 @@ from hexadyn.dynamics import (
     PaperLegs,
     Power,
 )
-from hexadyn.dynamics.mjcf import to_mjcf
+from hexadyn.dynamics.mjcf import mujoco_state, to_mjcf
 from hexadyn.dynamics.orthogonal.model import OrthogonalModel
 from hexadyn.dynamics.orthogonal.planar import PlanarModel
 from hexadyn.dynamics.payload import Payload
@@ -76,6 +76,7 @@ __all__ = [
     "TwoBodyLegs",
     "Payload",
     "to_mjcf",
+    "mujoco_state",
     "BondGraphModel",
     "Energy",
     "InverseDynamics",

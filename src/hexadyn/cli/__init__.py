@@ -24,6 +24,7 @@ COMMAND_MODULES = [
     "hexadyn.cli.bondgraph_cmd",
     "hexadyn.cli.verify_cmd",
     "hexadyn.cli.study_cmd",
+    "hexadyn.cli.new_rig_cmd",
     "hexadyn.cli.design_cmd",
 ]
 

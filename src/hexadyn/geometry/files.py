@@ -1,10 +1,13 @@
-"""TOML geometry files (schema version 1): read, validate every key, return the keyword
-arguments of :meth:`hexadyn.Platform.from_points` (which :meth:`hexadyn.Platform.from_toml`
-builds the platform from).
+"""TOML geometry files (schema version 2; version 1 still read): read, validate every key,
+return the keyword arguments of :meth:`hexadyn.Platform.from_points` (which
+:meth:`hexadyn.Platform.from_toml` builds the platform from). docs/rig.md lists every key
+with its unit, default and the equations it enters; the version-2 keys and tables are
+read by :mod:`hexadyn.geometry.rig_tables`.
 
-Schema (units in the key names or stated; angles in degrees where a person types them)::
+Schema (units in the key names or stated; angles in degrees where a person types them;
+"v2": needs version = 2)::
 
-    version = 1                       # required, integer schema version
+    version = 2                       # required, integer schema version (1 or 2)
     name = "my-rig"                   # optional
     description = "..."               # optional
 
@@ -23,6 +26,9 @@ Schema (units in the key names or stated; angles in degrees where a person types
     #   (or platform_pair_centres_deg + platform_pair_chord)
     base_z = 0.032                    # m, height of the base joints in {B}
     platform_z = 0.0                  # m, height of the platform joints in {P}
+    com = [0.0, 0.0, 0.02]            # v2: m, platform COM in the platform frame
+    shared_platform_joints = [[1, 6], [2, 3], [4, 5]]   # v2: legs meeting in one joint
+    shared_base_joints = [...]        # v2: likewise (coincident joints must be declared)
     # PSS legs only:
     axes = [[1, 0, 0], ...]           # drive axes e_i, base frame
     rod_length = 0.30                 # m, scalar or six values
@@ -35,6 +41,7 @@ Schema (units in the key names or stated; angles in degrees where a person types
     position = [0.0, 0.0, 0.400]      # m
     angles_deg = [0.0, 0.0, 0.0]      # optional, default zero
     convention = "xyz"                # "xyz" (default), "paper" or "zyx"
+    # v2, instead of angles_deg: quaternion = [x, y, z, w] or matrix = [[...], [...], [...]]
 
     [limits]                          # optional joint-angle limits, degrees from the joint axis
     base_joint_deg = 45.0
@@ -42,6 +49,14 @@ Schema (units in the key names or stated; angles in degrees where a person types
 
     [model]                           # optional dynamic parameters (SI), see BondGraphModel
     m_p = 1.387                       # keys: see MODEL_KEYS (docs/model.md)
+    gravity = [0.0, 0.0, -9.81]       # v2: m/s^2, base frame (or the scalar g)
+
+    [actuator]                        # v2: force_max N, speed_max m/s, current_max A,
+    force_max = 100.0                 #     voltage_max V; scalar or six values, > 0
+
+    [payload]                         # v2: mass kg, com m (platform frame), inertia kg m^2
+    mass = 0.5
+    com = [0.0, 0.0, 0.05]
 
 Unknown, missing or mistyped keys raise :class:`~hexadyn.errors.ConfigError` naming the file,
 the table and the key; [model] values are range-checked (:func:`hexadyn.parameters.check_values`).
@@ -57,34 +72,58 @@ from typing import Any
 import numpy as np
 
 from hexadyn.errors import ConfigError, HexadynError
+from hexadyn.geometry import rig_tables
 from hexadyn.legs import PSSLegs, UPSLegs
 from hexadyn.parameters import PARAM_NAMES, TWO_BODY_RANGES, check_two_body_range, check_values
 from hexadyn.parameters import TOML_KINDS as _TWO_BODY_TOML_KINDS
-from hexadyn.pose import Pose
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
+#: the schema versions this reader accepts (version 1 files are still read)
+SCHEMA_VERSIONS = (1, 2)
 
 _NUM = (int, float)
 
 #: keys of the optional [model] section (:data:`hexadyn.parameters.PARAM_NAMES`) and their
 #: shape: "scalar" or "I" (3 principal values or a 3×3 matrix); ranges are checked on load
 #: (:func:`hexadyn.parameters.check_values`).
-MODEL_KEYS: dict[str, str] = {k: "I" if k == "I_P" else "scalar" for k in PARAM_NAMES}
+MODEL_KEYS: dict[str, str] = {
+    k: "I" if k == "I_P" else "3" if k == "gravity" else "scalar" for k in PARAM_NAMES
+}
+#: keys that need ``version = 2``, by table
+V2_KEYS: dict[str, set[str]] = {
+    "geometry": {"com", "shared_base_joints", "shared_platform_joints"},
+    "model": {"gravity"},
+    "rigid_body": {"gravity"},
+}
+#: tables that need ``version = 2``
+V2_TABLES = {"actuator", "payload"}
 
 #: further optional sections other layers may register: name -> {key: kind}; a kind is
 #: "scalar", "scalar6" (scalar or six values), "str", "bool", "I" or "points6"
 EXTRA_SECTIONS: dict[str, dict[str, str]] = {
     # rigid-platform model of the 3-2-1 PSS platform (hexadyn.dynamics.orthogonal.model,
     # docs/orthogonal.md):
-    # mass M (kg), principal central inertia (kg m², 3 values or 3×3), gravity g (m/s²)
-    "rigid_body": {"mass": "scalar", "inertia": "I", "g": "scalar"},
+    # mass M (kg), principal central inertia (kg m², 3 values or 3×3), gravity g (m/s²) or
+    # the gravity vector (m/s², base frame, version 2)
+    "rigid_body": {"mass": "scalar", "inertia": "I", "g": "scalar", "gravity": "3"},
     # two-body UPS legs (hexadyn.TwoBodyLegs, docs/two-body-leg.md): SI, scalar or six values;
     # BondGraphModel(platform) then uses these legs instead of the papers' ones
     # (key list: hexadyn.parameters, shared with TwoBodyLegs.from_table)
     "two_body_legs": dict(_TWO_BODY_TOML_KINDS),
 }
 
-_TOP = {"version", "name", "description", "geometry", "stroke", "home", "limits", "model"}
+_TOP = {
+    "version",
+    "name",
+    "description",
+    "geometry",
+    "stroke",
+    "home",
+    "limits",
+    "model",
+    "actuator",
+    "payload",
+}
 _GEOM = {
     "legs",
     "base_points",
@@ -101,6 +140,9 @@ _GEOM = {
     "platform_z",
     "axes",
     "rod_length",
+    "com",
+    "shared_base_joints",
+    "shared_platform_joints",
 }
 
 
@@ -209,9 +251,17 @@ def platform_arguments(data: Mapping[str, Any], source: str = "<dict>") -> dict[
     allowed_top = _TOP | set(EXTRA_SECTIONS)
     _check_keys(data, allowed_top, source)
     if "version" not in data:
-        raise _err(source, "missing key 'version' (schema version, expected 1)")
-    if data["version"] != SCHEMA_VERSION or isinstance(data["version"], bool):
-        raise _err(source, f"key 'version' = {data['version']!r}; this hexadyn reads version 1")
+        raise _err(source, f"missing key 'version' (schema version, {SCHEMA_VERSION} or 1)")
+    version = data["version"]
+    if type(version) is not int or version not in SCHEMA_VERSIONS:  # 1.0, true refused
+        raise _err(source, f"key 'version' = {version!r}; this hexadyn reads versions 1 and 2")
+    for table, keys in V2_KEYS.items():
+        for k in sorted(keys):
+            if version < 2 and isinstance(data.get(table), dict) and k in data[table]:
+                raise _err(f"{source} [{table}]", f"key {k!r} needs version = 2")
+    for table in V2_TABLES:
+        if version < 2 and table in data:
+            raise _err(source, f"table [{table}] needs version = 2")
     name = data.get("name", Path(source).stem)
     desc = data.get("description", "")
     for k, v in (("name", name), ("description", desc)):
@@ -226,11 +276,13 @@ def platform_arguments(data: Mapping[str, Any], source: str = "<dict>") -> dict[
     if kind not in ("ups", "pss"):
         raise _err(where, f"key 'legs' = {kind!r}; expected 'ups' or 'pss'")
     explicit = "base_points" in g or "platform_points" in g
+    own = {"legs", "base_points", "platform_points", "axes", "rod_length", "com"}
+    own |= {"shared_base_joints", "shared_platform_joints"}
     if explicit:
         for k in ("base_points", "platform_points"):
             if k not in g:
                 raise _err(where, f"missing key {k!r}")
-        radial = _GEOM - {"legs", "base_points", "platform_points", "axes", "rod_length"}
+        radial = _GEOM - own
         for k in radial:
             if k in g:
                 raise _err(where, f"key {k!r} cannot be combined with explicit joint points")
@@ -251,6 +303,10 @@ def platform_arguments(data: Mapping[str, Any], source: str = "<dict>") -> dict[
         pz = _number(g.get("platform_z", 0.0), "platform_z", where)
         b = np.c_[rb * np.cos(A), rb * np.sin(A), np.full(6, bz)]
         p = np.c_[rp * np.cos(a), rp * np.sin(a), np.full(6, pz)]
+    if version >= 2:  # coincident joints only where declared shared
+        for side, pts in (("base", b), ("platform", p)):
+            rig_tables.check_shared_joints(pts, g.get(f"shared_{side}_joints"), side, where)
+    com = _vector(g["com"], "com", where, 3) if "com" in g else None
     if kind == "pss":
         for k in ("axes", "rod_length"):
             if k not in g:
@@ -284,15 +340,8 @@ def platform_arguments(data: Mapping[str, Any], source: str = "<dict>") -> dict[
         w = f"{source} [home]"
         if not isinstance(h, dict):
             raise _err(source, "[home] must be a table")
-        _check_keys(h, {"position", "angles_deg", "convention"}, w)
-        if "position" not in h:
-            raise _err(w, "missing key 'position'")
-        pos = _vector(h["position"], "position", w, 3)
-        ang = _vector(h.get("angles_deg", [0.0, 0.0, 0.0]), "angles_deg", w, 3)
-        conv = h.get("convention", "xyz")
-        if conv not in ("xyz", "paper", "zyx"):
-            raise _err(w, f"key 'convention' = {conv!r}; expected 'xyz', 'paper' or 'zyx'")
-        home = Pose.from_angles(pos, ang, conv, degrees=True)
+        _check_keys(h, {"position", "angles_deg", "convention", "quaternion", "matrix"}, w)
+        home = rig_tables.home_pose(h, w, version, _vector)
 
     limits = None
     if "limits" in data:
@@ -320,6 +369,19 @@ def platform_arguments(data: Mapping[str, Any], source: str = "<dict>") -> dict[
             check_values(params["model"])
         except HexadynError as exc:
             raise ConfigError(f"{w}: {exc}") from exc
+    if "actuator" in data:
+        if not isinstance(data["actuator"], dict):
+            raise _err(source, "[actuator] must be a table")
+        w = f"{source} [actuator]"
+        params["actuator"] = rig_tables.actuator_limits(data["actuator"], w, _scalar_or_six)
+    if "payload" in data:
+        m = data["payload"]
+        w = f"{source} [payload]"
+        if not isinstance(m, dict):
+            raise _err(source, "[payload] must be a table")
+        _check_keys(m, set(rig_tables.PAYLOAD_KEYS), w)
+        values = {k: _read_value(rig_tables.PAYLOAD_KEYS[k], v, k, w) for k, v in m.items()}
+        params["payload"] = rig_tables.payload_values(values, w)
     for sec, keys in EXTRA_SECTIONS.items():
         if sec in data:
             m = data[sec]
@@ -341,6 +403,7 @@ def platform_arguments(data: Mapping[str, Any], source: str = "<dict>") -> dict[
         "name": name,
         "description": desc,
         "params": params,
+        "com": com,
     }
 
 
