@@ -5,6 +5,8 @@ loop (the README's study, 0.5 s of the 20 mm circle at 1 kHz per sample, m_p and
   spec, the timed pilot that picks the batch size, the per-batch Parquet files, the reload
   into one DataFrame) against the same samples as plain ``track()`` calls in a loop; target
   < 5 % of the task time;
+* the scheduler's cost per task: the round trip of a no-op task on the LocalCluster,
+  against the runner's default batch of 2 s of work; target < 5 %;
 * throughput with 2 LocalCluster worker processes against 1 (both clusters started and
   warmed before the timed study, so the ratio is the machinery's, not the start-up's);
   target ≥ 1.7× on a 2-core machine. On a machine shared with other work the ratio falls
@@ -31,6 +33,7 @@ from hexadyn.studies.tasks import Task
 OVERHEAD_TARGET = 0.05
 SPEEDUP_TARGET = 1.7
 DURATION = 0.5  # s of tracking per sample
+BATCH_SECONDS = 2.0  # the runner's default batch length
 
 
 def _study(samples: int, seed: int = 1) -> Study:
@@ -55,7 +58,13 @@ def _bare(study: Study) -> float:
     return time.perf_counter() - t0
 
 
-def _on_cluster(n_workers: int, study: Study, out: Path) -> float:
+def _noop(k: int) -> int:
+    return k
+
+
+def _on_cluster(n_workers: int, study: Study, out: Path) -> tuple[float, float]:
+    """(wall time of the study on a warm LocalCluster, s; the round trip of one no-op task
+    submitted and gathered one after another, s: the scheduler's cost per task)."""
     from distributed import Client, LocalCluster
 
     with (
@@ -65,7 +74,11 @@ def _on_cluster(n_workers: int, study: Study, out: Path) -> float:
         run_study(_study(4 * n_workers, seed=9), c, progress=False, log=lambda t: None)  # warm
         t0 = time.perf_counter()
         run_study(study, c, out=out, progress=False, log=lambda t: None)
-        return time.perf_counter() - t0
+        wall = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        for k in range(50):
+            c.submit(_noop, k, pure=False).result()
+        return wall, (time.perf_counter() - t0) / 50
 
 
 def _timed_study(study: Study, out: Path) -> tuple[float, float]:
@@ -101,8 +114,8 @@ def run():
         wall, inside = _timed_study(study, Path(tmp) / "sync")
         overhead = (wall - inside) / inside
         big = _study(400, seed=2)
-        t1 = _on_cluster(1, big, Path(tmp) / "one")
-        t2 = _on_cluster(2, big, Path(tmp) / "two")
+        t1, _ = _on_cluster(1, big, Path(tmp) / "one")
+        t2, per_task = _on_cluster(2, big, Path(tmp) / "two")
     load = os.getloadavg()[0]
     return [
         (f"track task, {DURATION:g} s at 1 kHz, plain loop", f"{1e3 * bare / n:.1f} ms/sample",
@@ -110,6 +123,9 @@ def run():
         ("study machinery overhead per sample (workers=1)",
          f"{100 * overhead:.1f} % ({1e3 * (wall - inside) / n:.2f} ms)",
          f"< {100 * OVERHEAD_TARGET:g} %", overhead < OVERHEAD_TARGET),
+        ("Dask cost per task (no-op round trip) / 2 s batch",
+         f"{1e3 * per_task:.1f} ms = {100 * per_task / BATCH_SECONDS:.2f} %",
+         f"< {100 * OVERHEAD_TARGET:g} %", per_task / BATCH_SECONDS < OVERHEAD_TARGET),
         ("throughput, LocalCluster 1 worker", f"{400 / t1:.1f} samples/s", "-", None),
         (f"throughput 2 workers / 1 (load avg {load:.1f} on {os.cpu_count()} cores)",
          f"{t1 / t2:.2f}x", f">= {SPEEDUP_TARGET}x", t1 / t2 >= SPEEDUP_TARGET),
