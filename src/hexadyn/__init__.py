@@ -18,6 +18,8 @@ Import as ``import hexadyn as hd``. The public API:
 * control: :mod:`hexadyn.control` (controllers, the compiled sampled loop, user
   :class:`~hexadyn.control.CompiledController`)
 * views: :func:`plot_platform` (3-D view at a pose), :func:`animate` (GIF, MP4, HTML)
+* studies on Dask (sweeps, Monte Carlo, Sobol indices, design optimisation):
+  :class:`Study`, :func:`run_study`, :func:`load_study`; more in :mod:`hexadyn.studies`
 * design analyses (docs/design.md): :func:`stiffness`, :func:`workspace`,
   :func:`orientation_workspace`, :func:`load_capacity`, :func:`actuator_requirements`,
   :func:`dexterity_map`
@@ -69,6 +71,7 @@ from hexadyn.simulation.driver import simulate
 from hexadyn.simulation.inputs import Constant, Piecewise, Ramp, Step, TimeSeries
 from hexadyn.simulation.result import SimulationResult, StopEvent
 from hexadyn.simulation.scenarios import Scenario, run_scenario, scenario
+from hexadyn.studies import Study, load_study, run_study
 
 __version__ = "0.1.0"
 
@@ -123,6 +126,9 @@ __all__ = [
     "simulate",
     "animate",
     "plot_platform",
+    "Study",
+    "load_study",
+    "run_study",
     "DexterityMap",
     "LoadCapacityResult",
     "RequirementsResult",
