@@ -57,6 +57,8 @@ __all__ = ["NEGLIGIBLE", "to_mjcf", "leg_joint_names", "leg_hinge_axes", "mujoco
 
 #: relative size of the stand-in masses and inertias of the lumped-leg export (see above)
 NEGLIGIBLE = 1e-12
+#: the smallest stand-in inertia written (kg m²), 1000 × MuJoCo's mjMINVAL
+MIN_INERTIA = 1e-12
 #: MuJoCo qpos / qvel sizes of an exported model (free joint + 6 × (2 hinges + slide))
 NQ, NV = 25, 24
 
@@ -188,9 +190,10 @@ def _two_body_leg(w, k, lp, u, e1, e2, Lh, R_th, R_L) -> None:
 
 def _paper_leg(w, k, legs, eps_m, eps_I, u, e1, e2, Lh, R_th, R_L) -> None:
     j1, j2, js = leg_joint_names(k)
-    Ic = legs.I_b * (np.eye(3) - np.outer(u, u)) + max(NEGLIGIBLE * legs.I_b, eps_I) * np.outer(
-        u, u
-    )
+    # the stand-in axial inertia stays well above MuJoCo's smallest accepted eigenvalue
+    # (mjMINVAL = 1e-15 kg m²), which a 2.5 kg stage's ε alone would not
+    axial = max(NEGLIGIBLE * legs.I_b, eps_I, MIN_INERTIA)
+    Ic = legs.I_b * (np.eye(3) - np.outer(u, u)) + axial * np.outer(u, u)
     w(f'      <joint name="{j1}" type="hinge" axis="{_vec(e1)}" damping="{_f(R_th)}"/>')
     w(f'      <joint name="{j2}" type="hinge" axis="{_vec(e2)}" damping="{_f(R_th)}"/>')
     # COM on the joint centre: neither kinetic energy of translation nor weight
