@@ -33,6 +33,7 @@ from typing import Any
 import numpy as np
 
 from hexadyn.bondgraph.graph import BondGraph, BondGraphError, Modulation
+from hexadyn.bondgraph.laws import add_two_body_legs, annotate, is_two_body
 from hexadyn.legs import UPSLegs
 
 
@@ -425,6 +426,9 @@ def mechanism_graph(
                 pos=at(1.3, -4.7),
             )
             g.connect(f"F_{i}", f"1_L_{i}", effort=f"F_{i}", flow=f"L̇_{i}")
+    if is_two_body(source) and (gravity or (inertia and not reduced)):
+        add_two_body_legs(g, tuple(legs), gravity, inertia and not reduced)
+    annotate(g, source)
     g.validate()
     return g
 

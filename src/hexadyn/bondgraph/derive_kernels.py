@@ -1,0 +1,496 @@
+"""The compiled interpreter of derived bond-graph equations (docs/bondgraph.md, "Equations
+from the graph").
+
+:func:`hexadyn.bondgraph.derive` turns a causal bond graph into a **program**: an integer
+table ``prog`` (one row per operation, columns :data:`OP` … :data:`SIGN_B`), constants
+``fpar`` and a header ``hdr``. This module runs it, one state at a time, generic over
+float64 / complex128 (so the complex step gives the exact Jacobian).
+
+Each bond b carries its flow as a linear map of the independent flows f (the flows of the
+storage elements in integral causality) plus its velocity-product rate::
+
+    flow_b = T_b f,      d(flow_b)/dt = T_b ḟ + c_b,      c_b = Ṫ_b f.
+
+The **flow operations** build (T_b, c_b, flow_b) in causal order: a state selector at an
+integral storage, copies across 1-junctions, signed sums at 0-junctions, M·(…) at (modulated)
+transformers with c_out = M c_in + Ṁ flow_in. The **effort operations** then add every
+element's effort to the balance of the independent flows by the transpose of its map
+(the junction structure is power conserving):
+
+    M ḟ = Q,   M = Σ_storage T_sᵀ I_s T_s,
+               Q = −Σ_storage T_sᵀ (I_s c_s + β_s) − Σ_other s_p T_pᵀ e_p,
+
+with s_p = +1 where the bond points into the element. For the papers' graph this is the
+reduction Ĩ = T_Iᵀ I T_I, G v = T_Iᵀ I Ṫ_I v + EJS ([Y08] eqs. 19–20). C elements add
+their displacement states (q̇ = s f_b). The platform's configuration (t, quaternion)
+integrates the flows of its two velocity junctions.
+
+Element laws are kernels: the leg Jacobian blocks K^L_i, K^θ_i and their rates (this
+module, docs/model.md §3), the leg inertia field, gravity and Christoffel terms of
+:func:`hexadyn.dynamics.leg_kernels.leg_terms`, the rotated platform inertia R I_P Rᵀ.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hexadyn._jit import ijit as _ijit
+from hexadyn._jit import jit as _jit
+from hexadyn.dynamics.leg_kernels import leg_terms
+from hexadyn.dynamics.params import (
+    BAD_INPUT,
+    BAD_STATE,
+    DATA_PLATFORM,
+    DATA_PRM,
+    I_P,
+    NOT_PD,
+    OK,
+    SPIN,
+    ZERO_LEG,
+    ZERO_QUAT,
+    G,
+)
+from hexadyn.rotations import matrix_from_quat_wxyz_kernel as _rot_from_quat
+from hexadyn.rotations import quat_multiply_wxyz_kernel as _quat_mul
+
+#: columns of a program row
+OP, A_OFF, A_DIM, B_OFF, B_DIM, LAW, LEG, K, SIGN_A, SIGN_B = range(10)
+N_COL = 10
+#: header entries
+H_NF, H_NC, H_NROWS, H_COLW, H_COLT, H_NU, H_NX = range(7)
+N_HDR = 7
+
+# flow operations
+F_STATE, F_COPY, F_ZERO, F_ADD, F_MTF, F_TF = range(6)
+# effort operations
+E_I, E_SE, E_R, E_GY, E_EJS, E_C, E_TFC = range(10, 17)
+
+# laws of modulated elements
+L_CONST, L_PLATFORM, L_LEGFIELD = 0, 1, 2  # I
+L_INPUT, L_VECTOR, L_GRAV_L, L_GRAV_TH, L_GRAV_A = 10, 11, 12, 13, 14  # Se
+L_KLW, L_KLT, L_KTW, L_KTT, L_AW, L_AT = 20, 21, 22, 23, 24, 25  # MTF
+
+#: complex-step size of the Jacobian
+H_CS = 1e-30
+
+
+@_ijit
+def _legs(x, f, colw, colt, R, b, p, kq, ku, kl, kad, kld, kud, kqd):
+    """Leg kinematics at the state: q_i = R p_i, u_i, L_i, the platform-joint velocity
+    ȧ_i = ω × q_i + ṫ, L̇_i = u_i·ȧ_i, u̇_i = (ȧ_i − L̇_i u_i)/L_i, q̇_i = ω × q_i (ω = f[colw:],
+    ṫ = f[colt:]). Returns False at a zero-length leg."""
+    wx, wy, wz = f[colw], f[colw + 1], f[colw + 2]
+    for i in range(6):
+        for k in range(3):
+            kq[i, k] = R[k, 0] * p[i, 0] + R[k, 1] * p[i, 1] + R[k, 2] * p[i, 2]
+        Sx = kq[i, 0] + x[0] - b[i, 0]
+        Sy = kq[i, 1] + x[1] - b[i, 1]
+        Sz = kq[i, 2] + x[2] - b[i, 2]
+        L2 = Sx * Sx + Sy * Sy + Sz * Sz
+        if L2.real == 0.0:
+            return False
+        L = np.sqrt(L2)
+        kl[i] = L
+        ku[i, 0], ku[i, 1], ku[i, 2] = Sx / L, Sy / L, Sz / L
+        qx, qy, qz = kq[i, 0], kq[i, 1], kq[i, 2]
+        kqd[i, 0] = wy * qz - wz * qy
+        kqd[i, 1] = wz * qx - wx * qz
+        kqd[i, 2] = wx * qy - wy * qx
+        for k in range(3):
+            kad[i, k] = kqd[i, k] + f[colt + k]
+        ld = ku[i, 0] * kad[i, 0] + ku[i, 1] * kad[i, 1] + ku[i, 2] * kad[i, 2]
+        kld[i] = ld
+        for k in range(3):
+            kud[i, k] = (kad[i, k] - ld * ku[i, k]) / L
+    return True
+
+
+@_ijit
+def _mtf(law, i, v, out, kq, ku, kl):
+    """out = M v for the modulus M of a leg transformer (law, leg i); v (3,) the flow in."""
+    qx, qy, qz = kq[i, 0], kq[i, 1], kq[i, 2]
+    ux, uy, uz = ku[i, 0], ku[i, 1], ku[i, 2]
+    iL = 1.0 / kl[i]
+    if law == L_KLW:  # (q × u)ᵀ v
+        out[0] = (
+            (qy * uz - qz * uy) * v[0] + (qz * ux - qx * uz) * v[1] + (qx * uy - qy * ux) * v[2]
+        )
+    elif law == L_KLT:  # uᵀ v
+        out[0] = ux * v[0] + uy * v[1] + uz * v[2]
+    elif law == L_KTW:  # ((u·q) v − q (u·v))/L
+        uq = ux * qx + uy * qy + uz * qz
+        uv = ux * v[0] + uy * v[1] + uz * v[2]
+        out[0] = (uq * v[0] - qx * uv) * iL
+        out[1] = (uq * v[1] - qy * uv) * iL
+        out[2] = (uq * v[2] - qz * uv) * iL
+    elif law == L_KTT:  # (u × v)/L
+        out[0] = (uy * v[2] - uz * v[1]) * iL
+        out[1] = (uz * v[0] - ux * v[2]) * iL
+        out[2] = (ux * v[1] - uy * v[0]) * iL
+    elif law == L_AW:  # −q × v = v × q
+        out[0] = v[1] * qz - v[2] * qy
+        out[1] = v[2] * qx - v[0] * qz
+        out[2] = v[0] * qy - v[1] * qx
+    else:  # L_AT: identity
+        out[0], out[1], out[2] = v[0], v[1], v[2]
+
+
+@_ijit
+def _mtf_rate(law, i, v, out, kq, ku, kl, kld, kud, kqd):
+    """out = Ṁ v, the rate of the modulus along the motion applied to the flow in v (3,)."""
+    qx, qy, qz = kq[i, 0], kq[i, 1], kq[i, 2]
+    ux, uy, uz = ku[i, 0], ku[i, 1], ku[i, 2]
+    dx, dy, dz = kud[i, 0], kud[i, 1], kud[i, 2]
+    px, py, pz = kqd[i, 0], kqd[i, 1], kqd[i, 2]
+    iL = 1.0 / kl[i]
+    rl = kld[i] * iL  # L̇/L
+    if law == L_KLW:  # (q̇ × u + q × u̇)ᵀ v
+        cx = py * uz - pz * uy + qy * dz - qz * dy
+        cy = pz * ux - px * uz + qz * dx - qx * dz
+        cz = px * uy - py * ux + qx * dy - qy * dx
+        out[0] = cx * v[0] + cy * v[1] + cz * v[2]
+    elif law == L_KLT:  # u̇ᵀ v
+        out[0] = dx * v[0] + dy * v[1] + dz * v[2]
+    elif law == L_KTW:  # d/dt [((u·q) v − q (u·v))/L] at fixed v
+        uq = ux * qx + uy * qy + uz * qz
+        uv = ux * v[0] + uy * v[1] + uz * v[2]
+        duq = dx * qx + dy * qy + dz * qz + ux * px + uy * py + uz * pz
+        duv = dx * v[0] + dy * v[1] + dz * v[2]
+        out[0] = ((duq * v[0] - px * uv - qx * duv) - rl * (uq * v[0] - qx * uv)) * iL
+        out[1] = ((duq * v[1] - py * uv - qy * duv) - rl * (uq * v[1] - qy * uv)) * iL
+        out[2] = ((duq * v[2] - pz * uv - qz * duv) - rl * (uq * v[2] - qz * uv)) * iL
+    elif law == L_KTT:  # d/dt [(u × v)/L] at fixed v
+        out[0] = ((dy * v[2] - dz * v[1]) - rl * (uy * v[2] - uz * v[1])) * iL
+        out[1] = ((dz * v[0] - dx * v[2]) - rl * (uz * v[0] - ux * v[2])) * iL
+        out[2] = ((dx * v[1] - dy * v[0]) - rl * (ux * v[1] - uy * v[0])) * iL
+    elif law == L_AW:  # v × q̇
+        out[0] = v[1] * pz - v[2] * py
+        out[1] = v[2] * px - v[0] * pz
+        out[2] = v[0] * py - v[1] * px
+    else:
+        out[0], out[1], out[2] = 0.0 * v[0], 0.0 * v[0], 0.0 * v[0]
+
+
+@_ijit
+def _leg_field(prm, i, g, ku, kl, vel, Ma, fa, M6, Q6):
+    """The leg kernel at the platform joint of leg i with the joint at the origin (q = 0) and
+    ω = 0, i.e. without the transformer's velocity-product term: its inertia field M_a
+    (3, 3) into Ma and its joint force f_a (3,) into fa for the joint velocity ``vel`` and
+    gravity g (:func:`hexadyn.dynamics.leg_kernels.leg_terms`). Returns ok (spin)."""
+    for r in range(6):
+        Q6[r] = 0.0
+        for c in range(6):
+            M6[r, c] = 0.0
+    z = 0.0 * kl[i]
+    L = kl[i]
+    _, ok = leg_terms(
+        prm, i, g, 0.0, 0.0, z, z, z, ku[i, 0], ku[i, 1], ku[i, 2], L, 1.0 / L,
+        vel[0], vel[1], vel[2], z, z, z, M6, Q6,
+    )  # fmt: skip
+    for r in range(3):
+        fa[r] = -Q6[3 + r]
+        for c in range(3):
+            Ma[r, c] = M6[3 + min(r, c), 3 + max(r, c)]
+    return ok
+
+
+@_ijit
+def _chol_solve(M, rhs, out, n):
+    """Solve M out = rhs, M (n, n) symmetric positive definite (lower triangle read and
+    overwritten by the factor); no conjugation (complex-analytic). False if not PD."""
+    for j in range(n):
+        d = M[j, j]
+        for k in range(j):
+            d -= M[j, k] * M[j, k]
+        if not d.real > 0.0:
+            return False
+        d = np.sqrt(d)
+        M[j, j] = d
+        for i in range(j + 1, n):
+            a = M[i, j]
+            for k in range(j):
+                a -= M[i, k] * M[j, k]
+            M[i, j] = a / d
+    for i in range(n):
+        a = rhs[i]
+        for k in range(i):
+            a -= M[i, k] * out[k]
+        out[i] = a / M[i, i]
+    for i in range(n - 1, -1, -1):
+        a = out[i]
+        for k in range(i + 1, n):
+            a -= M[k, i] * out[k]
+        out[i] = a / M[i, i]
+    return True
+
+
+@_ijit
+def _add_effort(Tb, off, dim, nf, sign, e, Q):
+    """Q −= sign · T_bᵀ e for the rows off … off+dim of T_b."""
+    for j in range(nf):
+        a = 0.0 * e[0]
+        for r in range(dim):
+            a += Tb[off + r, j] * e[r]
+        Q[j] -= sign * a
+
+
+@_ijit
+def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
+    """dx/dt (n_x,) of the derived equations at (x, u) into dx (generic dtype). ``Tb``
+    (n_rows, n_f), ``cb``, ``fb`` (n_rows,), ``Mm`` (n_f, n_f), ``Q``, ``acc`` (n_f,) and
+    ``scr`` (≥ 120,) are scratch of x's dtype. Returns a status (hexadyn.dynamics.params)."""
+    nf, nc, colw, colt = hdr[H_NF], hdr[H_NC], hdr[H_COLW], hdr[H_COLT]
+    b = data[0:DATA_PLATFORM].reshape((6, 3))
+    p = data[DATA_PLATFORM:DATA_PRM].reshape((6, 3))
+    prm = data[DATA_PRM:]
+    R = scr[0:9].reshape((3, 3))
+    kq = scr[9:27].reshape((6, 3))
+    ku = scr[27:45].reshape((6, 3))
+    kad = scr[45:63].reshape((6, 3))
+    kud = scr[63:81].reshape((6, 3))
+    kqd = scr[81:99].reshape((6, 3))
+    kl = scr[99:105]
+    kld = scr[105:111]
+    v3 = scr[111:114]
+    o3 = scr[114:117]
+    e3 = scr[117:120]
+    Ma = scr[120:129].reshape((3, 3))
+    M6 = scr[129:165].reshape((6, 6))
+    Q6 = scr[165:171]
+    f = x[7 : 7 + nf]
+    _rot_from_quat(x[3:7], R)
+    if not _legs(x, f, colw, colt, R, b, p, kq, ku, kl, kad, kld, kud, kqd):
+        return ZERO_LEG
+    for j in range(nf):
+        Q[j] = 0.0
+        for k in range(nf):
+            Mm[j, k] = 0.0
+    g = prm[G]
+    for n in range(prog.shape[0]):
+        op, ao, ad, bo, bd = (
+            prog[n, OP],
+            prog[n, A_OFF],
+            prog[n, A_DIM],
+            prog[n, B_OFF],
+            prog[n, B_DIM],
+        )
+        law, leg, k, sa, sb = (
+            prog[n, LAW],
+            prog[n, LEG],
+            prog[n, K],
+            prog[n, SIGN_A],
+            prog[n, SIGN_B],
+        )
+        if op == F_STATE:
+            for r in range(ad):
+                for j in range(nf):
+                    Tb[ao + r, j] = 0.0
+                Tb[ao + r, k + r] = 1.0
+                cb[ao + r] = 0.0
+                fb[ao + r] = f[k + r]
+        elif op == F_COPY:
+            for r in range(ad):
+                for j in range(nf):
+                    Tb[ao + r, j] = Tb[bo + r, j]
+                cb[ao + r] = cb[bo + r]
+                fb[ao + r] = fb[bo + r]
+        elif op == F_ZERO:
+            for r in range(ad):
+                for j in range(nf):
+                    Tb[ao + r, j] = 0.0
+                cb[ao + r] = 0.0
+                fb[ao + r] = 0.0
+        elif op == F_ADD:
+            s = fpar[k]
+            for r in range(ad):
+                for j in range(nf):
+                    Tb[ao + r, j] += s * Tb[bo + r, j]
+                cb[ao + r] += s * cb[bo + r]
+                fb[ao + r] += s * fb[bo + r]
+        elif op == F_MTF:
+            for r in range(3):
+                v3[r] = fb[bo + r] if r < bd else 0.0
+            _mtf(law, leg, v3, o3, kq, ku, kl)
+            for r in range(ad):
+                fb[ao + r] = o3[r]
+            _mtf_rate(law, leg, v3, e3, kq, ku, kl, kld, kud, kqd)
+            for r in range(3):
+                v3[r] = cb[bo + r] if r < bd else 0.0
+            _mtf(law, leg, v3, o3, kq, ku, kl)
+            for r in range(ad):
+                cb[ao + r] = o3[r] + e3[r]
+            for j in range(nf):
+                for r in range(3):
+                    v3[r] = Tb[bo + r, j] if r < bd else 0.0
+                _mtf(law, leg, v3, o3, kq, ku, kl)
+                for r in range(ad):
+                    Tb[ao + r, j] = o3[r]
+        elif op == F_TF:
+            s = fpar[k]
+            for r in range(ad):
+                for j in range(nf):
+                    Tb[ao + r, j] = s * Tb[bo + r, j]
+                cb[ao + r] = s * cb[bo + r]
+                fb[ao + r] = s * fb[bo + r]
+        elif op == E_I:
+            # inertia I (ad × ad) and bias β on bond a: M += Tᵀ I T, Q −= Tᵀ (I c + β)
+            for r in range(3):
+                e3[r] = 0.0
+                for c in range(3):
+                    Ma[r, c] = 0.0
+            if law == L_CONST:
+                for r in range(ad):
+                    Ma[r, r] = fpar[k]
+            elif law == L_PLATFORM:  # R I_P Rᵀ
+                for r in range(3):
+                    for c in range(3):
+                        a = 0.0 * R[0, 0]
+                        for m in range(3):
+                            for q in range(3):
+                                a += R[r, m] * prm[I_P + 3 * m + q] * R[c, q]
+                        Ma[r, c] = a
+            else:  # L_LEGFIELD: M_a and the Christoffel force C_a ȧ (gravity off)
+                for r in range(3):
+                    v3[r] = fb[ao + r]
+                if not _leg_field(prm, leg, 0.0, ku, kl, v3, Ma, e3, M6, Q6):
+                    return SPIN
+            for r in range(ad):
+                a = e3[r]
+                for c in range(ad):
+                    a += Ma[r, c] * cb[ao + c]
+                o3[r] = a
+            _add_effort(Tb, ao, ad, nf, 1.0, o3, Q)
+            for j in range(nf):
+                for r in range(ad):
+                    a = 0.0 * R[0, 0]
+                    for c in range(ad):
+                        a += Ma[r, c] * Tb[ao + c, j]
+                    if a != 0.0:
+                        for i in range(nf):
+                            Mm[i, j] += Tb[ao + r, i] * a
+        elif op == E_SE:
+            if law == L_INPUT:
+                e3[0] = u[k]
+            elif law == L_VECTOR:
+                for r in range(ad):
+                    e3[r] = fpar[k + r]
+            else:  # gravity of leg `leg` from the leg kernel: g_a = −∇_a V_a at rest
+                for r in range(3):
+                    v3[r] = 0.0
+                if not _leg_field(prm, leg, g, ku, kl, v3, Ma, o3, M6, Q6):
+                    return SPIN
+                ux, uy, uz = ku[leg, 0], ku[leg, 1], ku[leg, 2]
+                gx, gy, gz = -o3[0], -o3[1], -o3[2]
+                if law == L_GRAV_L:  # on L̇: u·g_a
+                    e3[0] = ux * gx + uy * gy + uz * gz
+                elif law == L_GRAV_TH:  # on θ̇: L u × g_a
+                    L = kl[leg]
+                    e3[0] = L * (uy * gz - uz * gy)
+                    e3[1] = L * (uz * gx - ux * gz)
+                    e3[2] = L * (ux * gy - uy * gx)
+                else:  # L_GRAV_A: on ȧ
+                    e3[0], e3[1], e3[2] = gx, gy, gz
+            _add_effort(Tb, ao, ad, nf, sa, e3, Q)
+        elif op == E_R:
+            for r in range(ad):
+                e3[r] = fpar[k] * fb[ao + r]
+            _add_effort(Tb, ao, ad, nf, sa, e3, Q)
+        elif op == E_GY:  # e_a = r f_b, e_b = r f_a
+            e3[0] = fpar[k] * fb[bo]
+            _add_effort(Tb, ao, 1, nf, sa, e3, Q)
+            e3[0] = fpar[k] * fb[ao]
+            _add_effort(Tb, bo, 1, nf, sb, e3, Q)
+        elif op == E_EJS:  # ω × (R I_P Rᵀ ω)
+            wx, wy, wz = fb[ao], fb[ao + 1], fb[ao + 2]
+            for r in range(3):
+                a = 0.0 * R[0, 0]
+                for m in range(3):
+                    for q in range(3):
+                        a += (
+                            R[r, m]
+                            * prm[I_P + 3 * m + q]
+                            * (R[0, q] * wx + R[1, q] * wy + R[2, q] * wz)
+                        )
+                o3[r] = a
+            e3[0] = wy * o3[2] - wz * o3[1]
+            e3[1] = wz * o3[0] - wx * o3[2]
+            e3[2] = wx * o3[1] - wy * o3[0]
+            _add_effort(Tb, ao, 3, nf, sa, e3, Q)
+        elif op == E_C:  # effort q/C (fpar[k] = 1/C), state x[7 + nf + leg]
+            e3[0] = fpar[k] * x[7 + nf + leg]
+            _add_effort(Tb, ao, 1, nf, sa, e3, Q)
+            dx[7 + nf + leg] = sa * fb[ao]
+    if not _chol_solve(Mm, Q, acc, nf):
+        return NOT_PD
+    # configuration: ṫ and q̇ = ½ [0; ω] ⊗ q
+    for r in range(3):
+        dx[r] = f[colt + r]
+    v4 = scr[171:175]
+    o4 = scr[175:179]
+    v4[0] = 0.0
+    for r in range(3):
+        v4[1 + r] = 0.5 * f[colw + r]
+    _quat_mul(v4, x[3:7], o4)
+    for r in range(4):
+        dx[3 + r] = o4[r]
+    for j in range(nf):
+        dx[7 + j] = acc[j]
+    if nc == 0:
+        return OK
+    return OK
+
+
+#: length of the scratch vector ``scr`` of :func:`run`
+N_SCR = 179
+
+
+@_ijit
+def _checked(x, u):
+    for k in range(x.shape[0]):
+        if not np.isfinite(x[k]):
+            return BAD_STATE
+    for k in range(u.shape[0]):
+        if not np.isfinite(u[k]):
+            return BAD_INPUT
+    if x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6] < 1e-24:
+        return ZERO_QUAT
+    return OK
+
+
+@_jit
+def rhs(x, u, prog, fpar, hdr, data, dx):
+    """Checked real dx/dt of the derived equations; returns a status."""
+    st = _checked(x, u)
+    if st != OK:
+        return st
+    nf, nr = hdr[H_NF], hdr[H_NROWS]
+    return run(
+        x, u, prog, fpar, hdr, data, dx, np.empty((nr, nf)), np.empty(nr), np.empty(nr),
+        np.empty((nf, nf)), np.empty(nf), np.empty(nf), np.empty(N_SCR),
+    )  # fmt: skip
+
+
+@_jit
+def jacobian(x, u, prog, fpar, hdr, data, J):
+    """Exact ∂(dx/dt)/∂x (n_x, n_x) into J by the complex step through :func:`run`, column
+    by column; returns the status of the real evaluation."""
+    n = x.shape[0]
+    dx = np.empty(n)
+    st = rhs(x, u, prog, fpar, hdr, data, dx)
+    if st != OK:
+        return st
+    nf, nr = hdr[H_NF], hdr[H_NROWS]
+    c = np.complex128
+    X = x.astype(c)
+    U = u.astype(c)
+    D = np.empty(n, dtype=c)
+    Tb, cb, fb = np.empty((nr, nf), dtype=c), np.empty(nr, dtype=c), np.empty(nr, dtype=c)
+    Mm, Q, acc = np.empty((nf, nf), dtype=c), np.empty(nf, dtype=c), np.empty(nf, dtype=c)
+    scr = np.empty(N_SCR, dtype=c)
+    for j in range(n):
+        X[j] = x[j] + 1j * H_CS
+        run(X, U, prog, fpar, hdr, data, D, Tb, cb, fb, Mm, Q, acc, scr)
+        X[j] = x[j]
+        for i in range(n):
+            J[i, j] = D[i].imag / H_CS
+    return OK

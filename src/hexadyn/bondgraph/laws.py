@@ -1,0 +1,152 @@
+"""Element laws on the Stewart graph: what :func:`hexadyn.bondgraph.derive` evaluates.
+
+A graph built from a model (not from a bare Platform) carries, on every element, the law
+of its constitutive relation in ``element.meta``:
+
+* ``law`` — ``"const"`` (a constant modulus ``value``), ``"platform"`` (I: R I_P Rᵀ),
+  ``"leg field"`` (I: a leg's inertia field M_a at its platform joint, with its Christoffel
+  force), ``"ejs"`` (MGY: ω × R I_P Rᵀ ω), ``"input"`` (Se: input number ``input``),
+  ``"vector"`` (Se: constant effort ``value``), ``"grav L"``, ``"grav th"``, ``"grav a"``
+  (Se: a leg's weight on L̇_i, θ̇_i or ȧ_i), the leg transformers ``"KLw"``, ``"KLt"``,
+  ``"Kthw"``, ``"Ktht"`` (blocks of K^L_i, K^θ_i, docs/model.md §3), ``"Aw"``, ``"At"``
+  (ȧ_i = −[q_i]× ω + ṫ);
+* ``leg`` — the leg (0-based) of a leg law; ``states`` — names of the state variables of a
+  storage element in integral causality; ``integrates`` — on the platform's velocity
+  junctions, the configuration their flow integrates (``"attitude"``, ``"position"``).
+
+The graph's ``meta["data"]`` is the model's packed kernel data
+(:func:`hexadyn.dynamics.params.pack`). Two-body legs (docs/two-body-leg.md) are drawn with
+one more junction per leg, 1(ȧ_i) at the platform joint, holding the leg's inertia field and
+weight (:func:`add_two_body_legs`); the L̇_i and θ̇_i ports keep the friction and the motor.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Any
+
+import numpy as np
+
+from hexadyn.bondgraph.graph import BondGraph, Modulation
+from hexadyn.dynamics.two_body import TwoBodyLegs
+
+_MTF = re.compile(r"^K(L|th)(w|t)_(\d)$")
+_LEG = re.compile(r"^(mu|Ib|RL|Rth|SeL|Seth|La|Ra|GY|V|F)_(\d)$")
+
+
+def is_two_body(source: Any) -> bool:
+    """True for a model with two-body legs."""
+    return isinstance(getattr(source, "legs", None), TwoBodyLegs)
+
+
+def add_two_body_legs(g: BondGraph, legs: tuple[int, ...], gravity: bool, inertia: bool) -> None:
+    """Replace the papers' leg storages (I: m_u, I: I_b) and weights by the two-body legs'
+    platform-joint port: 1(ȧ_i) fed by MTF −[q_i]× from 1(ω) and E₃ from 1(ṫ) through a
+    0-junction, with I: M_a,i (the leg's inertia field) and Se: −∇V_a,i."""
+    drop = [n for n in g.elements if re.match(r"^(mu|Ib|SeL|Seth)_\d$", n)]
+    for n in drop:
+        for b in g.bonds_of(n):
+            del g.bonds[b.name]
+        del g.elements[n]
+    for i in legs:
+        grp = f"leg {i}"
+        x0 = g.elements[f"0_L_{i}"].pos or (0.0, 0.0)
+        at = (x0[0] - 1.3, x0[1])
+        g.add("0", f"0_a_{i}", dim=3, label="0", group=grp, pos=(at[0], -1.9))
+        g.add("1", f"1_a_{i}", dim=3, label=f"1 (ȧ_{i})", group=grp, pos=(at[0], -2.8))
+        g.connect(f"1_a_{i}", f"0_a_{i}", effort=f"f_a{i}", flow=f"ȧ_{i}")
+        for part, junction, mod in (("w", "1_w", "−[q_i]×"), ("t", "1_t", "E₃")):
+            nm = f"A{part}_{i}"
+            g.add(
+                "MTF",
+                nm,
+                label=f"MTF: {mod.replace('i', str(i))}",
+                group=grp,
+                fixed_causality=True,
+                flow_in=f"{nm}->{junction}",
+                flow_out=f"0_a_{i}->{nm}",
+                modulation=Modulation(f"platform-joint velocity block {mod}", ("pose",)),
+                pos=(at[0] + (-0.5 if part == "w" else 0.5), -1.0),
+            )
+            g.connect(f"0_a_{i}", nm, dim=3, effort=f"f_a{i}", flow=f"ȧ_{i}|{part}")
+            g.connect(nm, junction, dim=3, effort=f"Aᵀ f_a{i}", flow="ω" if part == "w" else "ṫ")
+        if inertia:
+            g.add(
+                "I",
+                f"Ma_{i}",
+                dim=3,
+                label="I: M_a (two-body leg)",
+                parameter="two_body_legs",
+                group=grp,
+                role="leg field",
+                modulation=Modulation(
+                    "M_a(u_i, L_i), Christoffel force C_a ȧ (docs/two-body-leg.md)", ("pose",)
+                ),
+                pos=(at[0] - 0.9, -3.3),
+            )
+            g.connect(f"1_a_{i}", f"Ma_{i}", effort=f"M_a ä_{i} + C_a ȧ_{i}", flow=f"ȧ_{i}")
+        if gravity:
+            g.add(
+                "Se",
+                f"Sea_{i}",
+                dim=3,
+                label="Se: −∇V_a",
+                role="gravity",
+                group=grp,
+                modulation=Modulation(f"−∇_a V_a,{i}(pose)", ("pose",)),
+                pos=(at[0] + 0.2, -3.6),
+            )
+            g.connect(f"Sea_{i}", f"1_a_{i}", effort="−∇V_a", flow=f"ȧ_{i}")
+
+
+def annotate(g: BondGraph, source: Any) -> None:
+    """Write every element's law and constants into its ``meta`` (module docstring); a no-op
+    for a graph built from a bare Platform (no numbers)."""
+    data = getattr(source, "kernel_data", None)
+    params = getattr(source, "params", None)
+    if data is None or params is None:
+        return
+    g.meta["data"] = np.array(data, dtype=float)
+    g.meta["leg_model"] = "two-body" if is_two_body(source) else "papers"
+    legs = getattr(source, "legs", None)
+    leg_values = {
+        "mu": getattr(legs, "m_u", params.m_u),
+        "Ib": getattr(legs, "I_b", params.I_b),
+        "RL": params.R_L,
+        "Rth": params.R_theta,
+        "La": params.La,
+        "Ra": params.Ra,
+        "GY": params.Kt,
+    }
+    for el in g.elements.values():
+        n = el.name
+        m = el.meta
+        if n == "1_w":
+            m["integrates"] = "attitude"
+        elif n == "1_t":
+            m["integrates"] = "position"
+        elif n == "I_P":
+            m.update(law="platform", states=("omega_x", "omega_y", "omega_z"))
+        elif n == "m_p":
+            m.update(law="const", value=params.m_p, states=("v_x", "v_y", "v_z"))
+        elif n == "EJS":
+            m["law"] = "ejs"
+        elif n == "Se_gp":
+            m.update(law="vector", value=(0.0, 0.0, -params.m_p * params.g))
+        elif (mt := _MTF.match(n)) is not None:
+            m.update(law=f"K{mt[1]}{mt[2]}", leg=int(mt[3]) - 1)
+        elif (mt := re.match(r"^A(w|t)_(\d)$", n)) is not None:
+            m.update(law=f"A{mt[1]}", leg=int(mt[2]) - 1)
+        elif (mt := re.match(r"^(Ma|Sea)_(\d)$", n)) is not None:
+            m.update(law="leg field" if mt[1] == "Ma" else "grav a", leg=int(mt[2]) - 1)
+        elif (mt := _LEG.match(n)) is not None:
+            kind, k = mt[1], int(mt[2]) - 1
+            m["leg"] = k
+            if kind in ("SeL", "Seth"):
+                m["law"] = "grav L" if kind == "SeL" else "grav th"
+            elif kind in ("V", "F"):
+                m.update(law="input", input=k, input_name=f"{kind}_{k + 1}")
+            else:
+                m.update(law="const", value=leg_values[kind])
+                if kind == "La":
+                    m["states"] = (f"i_{k + 1}",)

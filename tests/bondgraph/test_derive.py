@@ -1,0 +1,105 @@
+"""Equations derived from the graph (hexadyn.bondgraph.derive) against the hand-written model:
+1 000 random states per leg model, rhs and Jacobian to 1e-12 (docs/bondgraph.md)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import hexadyn as hd
+from hexadyn.bondgraph import BondGraphError, derive, stewart_graph
+from hexadyn.dynamics.state import STATE_NAMES
+
+TOL = 1e-12
+#: position, quaternion, ω, ṫ, currents: compared block by block, relative to the block
+BLOCKS = (slice(0, 3), slice(3, 7), slice(7, 10), slice(10, 13), slice(13, 19))
+
+
+def _models():
+    base = hd.BondGraphModel(hd.preset("yildiz2012_damped"))
+    I_P = np.array([[0.020, 0.002, -0.001], [0.002, 0.015, 0.0015], [-0.001, 0.0015, 0.009]])
+    return {
+        "papers": base.with_params(I_P=I_P, R_L=0.7, m_g=0.3, c_g=0.5),
+        "two-body": hd.BondGraphModel(hd.preset("yildiz2012_twobody")),
+    }
+
+
+MODELS = _models()
+
+
+def _states(model, n, seed, currents=True):
+    rng = np.random.default_rng(seed)
+    home = model.platform.home
+    for _ in range(n):
+        pose = hd.Pose.from_angles(
+            home.position + rng.uniform(-0.03, 0.03, 3), rng.uniform(-0.15, 0.15, 3)
+        )
+        x = model.state(pose, rng.normal(0, 0.3, 6), rng.normal(0, 1.0, 6))
+        yield x, rng.normal(0, 5.0, 6)
+
+
+def _rel(a, b, blocks=BLOCKS):
+    return max(float(np.max(np.abs(a[s] - b[s])) / np.max(np.abs(a[s]))) for s in blocks)
+
+
+@pytest.fixture(scope="module", params=list(MODELS))
+def pair(request):
+    model = MODELS[request.param]
+    return model, derive(stewart_graph(model, view="full"))
+
+
+def test_state_layout_follows_from_the_graph(pair):
+    model, d = pair
+    assert d.state_names == STATE_NAMES
+    assert d.input_names == tuple(f"V_{k}" for k in range(1, 7))
+    assert set(d.independent) == {"I_P", "m_p", *(f"La_{i}" for i in range(1, 7))}
+    dep = {"mu", "Ib"} if model.legs.__class__.__name__ == "PaperLegs" else {"Ma"}
+    assert {n.split("_")[0] for n in d.dependent} == dep
+
+
+def test_derived_rhs_equals_the_hand_written_model(pair):
+    model, d = pair
+    worst = max(_rel(model.rhs(0.0, x, u), d.rhs(0.0, x, u)) for x, u in _states(model, 1000, 7))
+    assert worst <= TOL
+
+
+def test_derived_jacobian_equals_the_hand_written_model(pair):
+    model, d = pair
+    for x, u in _states(model, 20, 8):
+        Jm, Jd = model.jacobian(0.0, x, u), d.jacobian(0.0, x, u)
+        rows = [slice(s.start, s.stop) for s in BLOCKS]
+        for s in rows:
+            assert np.max(np.abs(Jm[s] - Jd[s])) <= TOL * np.max(np.abs(Jm[s]))
+
+
+def test_force_drive_has_no_current_states(pair):
+    model, _ = pair
+    d = derive(stewart_graph(model, view="full", drive="force"))
+    assert d.state_names == STATE_NAMES[:13]
+    assert d.input_names == tuple(f"F_{k}" for k in range(1, 7))
+    for x, F in _states(model, 50, 9):
+        ref = model.rhs_force(0.0, x, F)[:13]
+        assert _rel(ref, d.rhs(0.0, x[:13], F), BLOCKS[:4]) <= TOL
+
+
+def test_a_wrong_graph_gives_other_equations():
+    """The comparison can fail: without leg 1's friction element the equations change."""
+    model = MODELS["papers"]
+    g = stewart_graph(model, view="full")
+    for b in g.bonds_of("RL_1"):
+        del g.bonds[b.name]
+    del g.elements["RL_1"]
+    d = derive(g)
+    x, u = next(_states(model, 1, 3))
+    assert _rel(model.rhs(0.0, x, u), d.rhs(0.0, x, u)) > 1e-6
+
+
+def test_refuses_graphs_it_cannot_derive():
+    model = MODELS["papers"]
+    with pytest.raises(BondGraphError, match="built from a model"):
+        derive(stewart_graph(model.platform, view="full"))
+    with pytest.raises(BondGraphError, match="unreduced"):
+        derive(stewart_graph(model, view="reduced"))
+    d = derive(stewart_graph(model, view="full"))
+    with pytest.raises(hd.StateError, match="shape"):
+        d.rhs(0.0, np.zeros(18), np.zeros(6))
