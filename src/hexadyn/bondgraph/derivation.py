@@ -146,6 +146,17 @@ class DerivedModel:
             self._raise(st)
         return dx
 
+    def energy_rate(self, x: ArrayLike, u: ArrayLike) -> NDArray[np.float64]:
+        """[E (J), P_sources (W), P_dissipated (W), dE/dt (W)] at (x, u): E the stored
+        energy (every I and C, gravity potential), dE/dt exact along dx/dt, so that the
+        power balance reads dE/dt = P_sources − P_dissipated."""
+        x, u = self._args(x, u)
+        out = np.zeros(4)
+        st = DK.energy_rate(x, u, self._prog, self._fpar, self._hdr, self._data, out)
+        if st != OK:
+            self._raise(st)
+        return out
+
     def jacobian(self, t: float, x: ArrayLike, u: ArrayLike) -> NDArray[np.float64]:
         """∂(dx/dt)/∂x (n_state, n_state), exact (complex step through the compiled
         equations)."""
@@ -219,8 +230,29 @@ def derive(graph: BondGraph) -> DerivedModel:
         states = el.meta.get("states") or tuple(f"{el.name}[{r}]" for r in range(b.dim))
         names.extend(states)
         nf += b.dim
+    cstate: dict[str, int] = {}
+    cnames: list[str] = []
+    for el in g.storage():
+        if el.kind == "C" and res.storage[el.name] == "integral":
+            cstate[el.name] = len(cnames)
+            cnames.extend(el.meta.get("states") or (el.name,))
+    inputs: dict[int, str] = {}
+    for el in g.of_kind("Sf"):
+        (b,) = g.bonds_of(el.name)
+        m = el.meta
+        if m.get("law") != "valve" or m.get("chamber") not in cstate:
+            raise BondGraphError(f"flow source {el.name!r}: derive knows valve sources only")
+        inputs[int(m["input"])] = m["input_name"]
+        prog.op(
+            DK.F_VALVE, b, law=int(m["input"]), leg=cstate[m["chamber"]], k=prog.const(*m["value"])
+        )
+        known.add(b.name)
     _propagate(g, prog, known, sel)
-    inputs = _efforts(g, prog, known)
+    _efforts(g, prog, known, inputs, cstate)
+    if sorted(inputs) != list(range(len(inputs))):
+        raise BondGraphError(f"input numbers {sorted(inputs)} are not 0…n−1")
+    inputs = [inputs[k] for k in range(len(inputs))]
+    names.extend(cnames)
     cols = {}
     for el in g.elements.values():
         what = el.meta.get("integrates")
@@ -229,11 +261,17 @@ def derive(graph: BondGraph) -> DerivedModel:
             if not c:
                 raise BondGraphError(f"junction {el.name!r} ({what}) has no state flow")
             cols[what] = c[0]
-    if set(cols) != {"attitude", "position"}:
-        raise BondGraphError("the graph names no platform velocity junctions (1(ω), 1(ṫ))")
     hdr = np.zeros(DK.N_HDR, dtype=np.int64)
-    hdr[DK.H_NF], hdr[DK.H_NC], hdr[DK.H_NROWS] = nf, 0, off
-    hdr[DK.H_COLW], hdr[DK.H_COLT] = cols["attitude"], cols["position"]
+    if cols:
+        if set(cols) != {"attitude", "position"}:
+            raise BondGraphError("the graph names one platform velocity junction, not both")
+        hdr[DK.H_NCFG] = len(CONFIG_NAMES)
+        hdr[DK.H_COLW], hdr[DK.H_COLT] = cols["attitude"], cols["position"]
+    else:  # no configuration: no modulated element may need one
+        names = names[len(CONFIG_NAMES) :]
+        if any("leg" in el.meta and el.kind != "1" for el in g.elements.values()):
+            raise BondGraphError("leg elements need the platform's velocity junctions")
+    hdr[DK.H_NF], hdr[DK.H_NC], hdr[DK.H_NROWS] = nf, len(cnames), off
     hdr[DK.H_NU], hdr[DK.H_NX] = len(inputs), len(names)
     return DerivedModel(graph, prog, hdr, names, inputs, res)
 
@@ -278,9 +316,10 @@ def _propagate(g: BondGraph, prog: _Program, known: set[str], sel: dict[str, int
             changed = True
 
 
-def _efforts(g: BondGraph, prog: _Program, known: set[str]) -> list[str]:
-    """Effort operations of every element; returns the input names in input order."""
-    inputs: dict[int, str] = {}
+def _efforts(
+    g: BondGraph, prog: _Program, known: set[str], inputs: dict[int, str], cstate: dict[str, int]
+) -> None:
+    """Effort operations of every element; the input names into ``inputs``."""
     for el in g.elements.values():
         if el.is_junction or el.kind in ("TF", "MTF"):
             continue
@@ -321,8 +360,12 @@ def _efforts(g: BondGraph, prog: _Program, known: set[str]) -> list[str]:
         elif el.kind == "MGY" and m.get("law") == "ejs":
             (b,) = bs
             prog.op(DK.E_EJS, b, sign_a=b.sign_at(el.name))
+        elif el.kind == "C" and el.name in cstate:
+            (b,) = bs
+            prog.op(
+                DK.E_C, b, k=prog.const(m["value"]), leg=cstate[el.name], sign_a=b.sign_at(el.name)
+            )
+        elif el.kind == "Sf":
+            continue
         else:
             raise BondGraphError(f"element {el.name!r} ({el.kind}) has no law derive knows")
-    if sorted(inputs) != list(range(len(inputs))):
-        raise BondGraphError(f"input numbers {sorted(inputs)} are not 0…n−1")
-    return [inputs[k] for k in range(len(inputs))]

@@ -36,7 +36,7 @@ import numpy as np
 
 from hexadyn._jit import ijit as _ijit
 from hexadyn._jit import jit as _jit
-from hexadyn.dynamics.leg_kernels import leg_terms
+from hexadyn.dynamics.leg_kernels import leg_energy, leg_terms
 from hexadyn.dynamics.params import (
     BAD_INPUT,
     BAD_STATE,
@@ -57,11 +57,11 @@ from hexadyn.rotations import quat_multiply_wxyz_kernel as _quat_mul
 OP, A_OFF, A_DIM, B_OFF, B_DIM, LAW, LEG, K, SIGN_A, SIGN_B = range(10)
 N_COL = 10
 #: header entries
-H_NF, H_NC, H_NROWS, H_COLW, H_COLT, H_NU, H_NX = range(7)
-N_HDR = 7
+H_NF, H_NC, H_NROWS, H_COLW, H_COLT, H_NU, H_NX, H_NCFG = range(8)
+N_HDR = 8
 
 # flow operations
-F_STATE, F_COPY, F_ZERO, F_ADD, F_MTF, F_TF = range(6)
+F_STATE, F_COPY, F_ZERO, F_ADD, F_MTF, F_TF, F_VALVE = range(7)
 # effort operations
 E_I, E_SE, E_R, E_GY, E_EJS, E_C, E_TFC = range(10, 17)
 
@@ -195,6 +195,24 @@ def _leg_field(prm, i, g, ku, kl, vel, Ma, fa, M6, Q6):
 
 
 @_ijit
+def _sqrt_signed(d):
+    """sign(Δp) √|Δp| (real-part comparison; complex-analytic away from 0)."""
+    if d.real >= 0.0:
+        return np.sqrt(d)
+    return -np.sqrt(-d)
+
+
+@_ijit
+def _valve(xv, p, k, ps, pr, side):
+    """Orifice flow (m³/s) into a chamber at pressure p (Pa) for the valve command xv:
+    side +1 (chamber a) Q = k xv √(p_s − p) for xv ≥ 0, k xv √(p − p_r) else; side −1
+    (chamber b) Q = −k xv √(p − p_r) for xv ≥ 0, −k xv √(p_s − p) else."""
+    if (side > 0) == (xv.real >= 0.0):
+        return side * k * xv * _sqrt_signed(ps - p)
+    return side * k * xv * _sqrt_signed(p - pr)
+
+
+@_ijit
 def _chol_solve(M, rhs, out, n):
     """Solve M out = rhs, M (n, n) symmetric positive definite (lower triangle read and
     overwritten by the factor); no conjugation (complex-analytic). False if not PD."""
@@ -239,7 +257,7 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
     """dx/dt (n_x,) of the derived equations at (x, u) into dx (generic dtype). ``Tb``
     (n_rows, n_f), ``cb``, ``fb`` (n_rows,), ``Mm`` (n_f, n_f), ``Q``, ``acc`` (n_f,) and
     ``scr`` (≥ 120,) are scratch of x's dtype. Returns a status (hexadyn.dynamics.params)."""
-    nf, nc, colw, colt = hdr[H_NF], hdr[H_NC], hdr[H_COLW], hdr[H_COLT]
+    nf, colw, colt = hdr[H_NF], hdr[H_COLW], hdr[H_COLT]
     b = data[0:DATA_PLATFORM].reshape((6, 3))
     p = data[DATA_PLATFORM:DATA_PRM].reshape((6, 3))
     prm = data[DATA_PRM:]
@@ -257,10 +275,12 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
     Ma = scr[120:129].reshape((3, 3))
     M6 = scr[129:165].reshape((6, 6))
     Q6 = scr[165:171]
-    f = x[7 : 7 + nf]
-    _rot_from_quat(x[3:7], R)
-    if not _legs(x, f, colw, colt, R, b, p, kq, ku, kl, kad, kld, kud, kqd):
-        return ZERO_LEG
+    o = hdr[H_NCFG]
+    f = x[o : o + nf]
+    if o > 0:
+        _rot_from_quat(x[3:7], R)
+        if not _legs(x, f, colw, colt, R, b, p, kq, ku, kl, kad, kld, kud, kqd):
+            return ZERO_LEG
     for j in range(nf):
         Q[j] = 0.0
         for k in range(nf):
@@ -416,12 +436,21 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
             e3[1] = wz * o3[0] - wx * o3[2]
             e3[2] = wx * o3[1] - wy * o3[0]
             _add_effort(Tb, ao, 3, nf, sa, e3, Q)
-        elif op == E_C:  # effort q/C (fpar[k] = 1/C), state x[7 + nf + leg]
-            e3[0] = fpar[k] * x[7 + nf + leg]
+        elif op == E_C:  # effort state e = x[o + nf + leg]; ė = (1/C) s f, fpar[k] = 1/C
+            e3[0] = x[o + nf + leg]
             _add_effort(Tb, ao, 1, nf, sa, e3, Q)
-            dx[7 + nf + leg] = sa * fb[ao]
+            dx[o + nf + leg] = fpar[k] * sa * fb[ao]
+        elif op == F_VALVE:  # orifice flow into a chamber, command u[law], pressure x[.]
+            for j in range(nf):
+                Tb[ao, j] = 0.0
+            cb[ao] = 0.0
+            fb[ao] = _valve(u[law], x[o + nf + leg], fpar[k], fpar[k + 1], fpar[k + 2], fpar[k + 3])
     if not _chol_solve(Mm, Q, acc, nf):
         return NOT_PD
+    for j in range(nf):
+        dx[o + j] = acc[j]
+    if o == 0:
+        return OK
     # configuration: ṫ and q̇ = ½ [0; ω] ⊗ q
     for r in range(3):
         dx[r] = f[colt + r]
@@ -433,10 +462,6 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
     _quat_mul(v4, x[3:7], o4)
     for r in range(4):
         dx[3 + r] = o4[r]
-    for j in range(nf):
-        dx[7 + j] = acc[j]
-    if nc == 0:
-        return OK
     return OK
 
 
@@ -452,7 +477,7 @@ def _checked(x, u):
     for k in range(u.shape[0]):
         if not np.isfinite(u[k]):
             return BAD_INPUT
-    if x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6] < 1e-24:
+    if x.shape[0] > 6 and x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6] < 1e-24:
         return ZERO_QUAT
     return OK
 
@@ -493,4 +518,106 @@ def jacobian(x, u, prog, fpar, hdr, data, J):
         X[j] = x[j]
         for i in range(n):
             J[i, j] = D[i].imag / H_CS
+    return OK
+
+
+@_ijit
+def stored_and_powers(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr, out):
+    """out[0] = stored energy (J: kinetic of every I, ½ C e² of every C, gravity
+    potential), out[1] = power of the sources (W: inputs and valves), out[2] = dissipated
+    power (W: every R) at (x, u) (generic dtype). Returns the status of :func:`run`."""
+    st = run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr)
+    if st != OK:
+        return st
+    nf, o = hdr[H_NF], hdr[H_NCFG]
+    b = data[0:DATA_PLATFORM].reshape((6, 3))
+    prm = data[DATA_PRM:]
+    R = scr[0:9].reshape((3, 3))
+    ku = scr[27:45].reshape((6, 3))
+    kad = scr[45:63].reshape((6, 3))
+    kl = scr[99:105]
+    kld = scr[105:111]
+    v3 = scr[111:114]
+    e3 = scr[117:120]
+    Ma = scr[120:129].reshape((3, 3))
+    M6 = scr[129:165].reshape((6, 6))
+    Q6 = scr[165:171]
+    E = 0.0 * x[0]
+    Pin = 0.0 * x[0]
+    Pd = 0.0 * x[0]
+    g = prm[G]
+    for n in range(prog.shape[0]):
+        op, ao, ad = prog[n, OP], prog[n, A_OFF], prog[n, A_DIM]
+        law, leg, k, sa = prog[n, LAW], prog[n, LEG], prog[n, K], prog[n, SIGN_A]
+        if op == E_I:
+            if law == L_CONST:
+                for r in range(ad):
+                    E += 0.5 * fpar[k] * fb[ao + r] * fb[ao + r]
+            else:
+                if law == L_PLATFORM:
+                    for r in range(3):
+                        for c in range(3):
+                            a = 0.0 * R[0, 0]
+                            for m in range(3):
+                                for q in range(3):
+                                    a += R[r, m] * prm[I_P + 3 * m + q] * R[c, q]
+                            Ma[r, c] = a
+                else:
+                    for r in range(3):
+                        v3[r] = fb[ao + r]
+                    _leg_field(prm, leg, 0.0, ku, kl, v3, Ma, e3, M6, Q6)
+                for r in range(3):
+                    for c in range(3):
+                        E += 0.5 * fb[ao + r] * Ma[r, c] * fb[ao + c]
+        elif op == E_C:
+            e = x[o + nf + leg]
+            E += 0.5 * e * e / fpar[k]
+        elif op == E_R:
+            for r in range(ad):
+                Pd += fpar[k] * fb[ao + r] * fb[ao + r]
+        elif op == F_VALVE:
+            Pin += x[o + nf + leg] * fb[ao]
+        elif op == E_SE:
+            if law == L_INPUT:
+                Pin -= sa * u[k] * fb[ao]
+            elif law == L_VECTOR:  # a constant effort on the position junction: U = −e·t
+                for r in range(ad):
+                    E -= fpar[k + r] * x[r]
+            elif law != L_GRAV_TH:  # one potential per leg (on its L̇ or ȧ source)
+                Sz = kl[leg] * ku[leg, 2]
+                _, U, _ = leg_energy(
+                    prm, leg, g, b[leg, 2], Sz, kl[leg], kad[leg, 0], kad[leg, 1], kad[leg, 2],
+                    kld[leg], ku[leg, 0], ku[leg, 1], ku[leg, 2],
+                )  # fmt: skip
+                E += U
+    out[0] = E
+    out[1] = Pin
+    out[2] = Pd
+    return OK
+
+
+@_jit
+def energy_rate(x, u, prog, fpar, hdr, data, out):
+    """out (4,) = [stored energy E (J), source power, dissipated power, dE/dt along the
+    motion (W, the complex step of E in the direction dx/dt)]; returns a status."""
+    n = x.shape[0]
+    dx = np.empty(n)
+    st = rhs(x, u, prog, fpar, hdr, data, dx)
+    if st != OK:
+        return st
+    nf, nr = hdr[H_NF], hdr[H_NROWS]
+    c = np.complex128
+    X = np.empty(n, dtype=c)
+    for j in range(n):
+        X[j] = x[j] + 1j * H_CS * dx[j]
+    U = u.astype(c)
+    oc = np.empty(3, dtype=c)
+    stored_and_powers(
+        X, U, prog, fpar, hdr, data, np.empty(n, dtype=c), np.empty((nr, nf), dtype=c),
+        np.empty(nr, dtype=c), np.empty(nr, dtype=c), np.empty((nf, nf), dtype=c),
+        np.empty(nf, dtype=c), np.empty(nf, dtype=c), np.empty(N_SCR, dtype=c), oc,
+    )  # fmt: skip
+    for r in range(3):
+        out[r] = oc[r].real
+    out[3] = oc[0].imag / H_CS
     return OK

@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from hexadyn.bondgraph.graph import BondGraph, Modulation
+from hexadyn.bondgraph.graph import BondGraph, BondGraphError, Modulation
 from hexadyn.dynamics.two_body import TwoBodyLegs
 
 _MTF = re.compile(r"^K(L|th)(w|t)_(\d)$")
@@ -121,6 +121,8 @@ def annotate(g: BondGraph, source: Any) -> None:
     for el in g.elements.values():
         n = el.name
         m = el.meta
+        if "law" in m:  # an actuator part: its own law and value
+            continue
         if n == "1_w":
             m["integrates"] = "attitude"
         elif n == "1_t":
@@ -150,3 +152,46 @@ def annotate(g: BondGraph, source: Any) -> None:
                 m.update(law="const", value=leg_values[kind])
                 if kind == "La":
                     m["states"] = (f"i_{k + 1}",)
+
+
+def attach_actuator(g: BondGraph, actuator: Any, i: int, x0: float) -> None:
+    """Add leg i's actuator sub-graph (:meth:`hexadyn.actuators.Actuator.parts`) at its
+    1-junction 1(L̇_i); behind a massless :class:`~hexadyn.actuators.SeriesCompliance` the
+    leg's axial mass I: m_u moves to the actuator's junction 1(ẋ_a,i)."""
+    port = f"1_L_{i}"
+    parts, bonds = actuator.parts(i, port)
+    grp = f"actuator {i}"
+    for k, pt in enumerate(parts):
+        meta: dict[str, Any] = dict(pt.extra)
+        if pt.law:
+            meta["law"] = pt.law
+        if pt.value is not None:
+            meta["value"] = pt.value
+        if pt.states:
+            meta["states"] = pt.states
+        if pt.input is not None:
+            meta.update(input=pt.input, input_name=pt.input_name)
+        g.add(
+            pt.kind,
+            pt.name,
+            label=pt.label,
+            dim=pt.dim,
+            group=grp,
+            flow_in=pt.flow_in,
+            flow_out=pt.flow_out,
+            pos=(x0 + 1.3 + 1.1 * (k % 3) - 1.1, -4.7 - 0.8 * (k // 3)),
+            meta=meta,
+        )
+    for tail, head, effort, flow in bonds:
+        g.connect(tail, head, effort=effort, flow=flow)
+    if getattr(actuator, "kind", "") == "compliance" and actuator.massless:
+        mu = f"mu_{i}"
+        if mu not in g.elements:
+            raise BondGraphError(
+                f"leg {i}: a compliance behind a massless actuator takes the leg's axial mass "
+                "I: m_u onto the actuator side; this leg model has none (two-body legs)"
+            )
+        b = g.bonds[f"1_L_{i}->{mu}"]
+        del g.bonds[b.name]
+        g.connect(f"1_x_{i}", mu, effort=b.effort, flow=f"ẋ_a{i}")
+        g.elements[mu].meta["states"] = (f"xdot_a_{i}",)

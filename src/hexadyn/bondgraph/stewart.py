@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from hexadyn.bondgraph.graph import BondGraph, BondGraphError, Modulation
-from hexadyn.bondgraph.laws import add_two_body_legs, annotate, is_two_body
+from hexadyn.bondgraph.laws import add_two_body_legs, annotate, attach_actuator, is_two_body
 from hexadyn.legs import UPSLegs
 
 
@@ -165,6 +165,10 @@ def mechanism_graph(
     """
     plat, P = _params_of(source)
     _check_platform(plat)
+    actuator = getattr(source, "actuator", None)
+    act_kind = getattr(actuator, "kind", "linear-dc")
+    if act_kind == "force" and drive == "voltage":
+        drive = "force"
     if drive not in ("voltage", "force", "none"):
         raise BondGraphError(f"drive must be 'voltage', 'force' or 'none', got {drive!r}")
     legs = list(legs)
@@ -372,7 +376,9 @@ def mechanism_graph(
                 g.connect(nm, f"1_{side}_{i}", effort=desc.split("(")[0], flow=fl)
 
         # ------------------------------------------------------------ actuation
-        if drive == "voltage":
+        if drive == "voltage" and act_kind not in ("linear-dc", "force"):
+            attach_actuator(g, actuator, i, x0)
+        elif drive == "voltage":
             mg = f"motor {i}"
             g.add(
                 "GY",

@@ -27,6 +27,7 @@ import hexadyn.dynamics.leg_motion as bg
 import hexadyn.dynamics.linearize as _lin
 import hexadyn.dynamics.model_batch as batch
 import hexadyn.dynamics.model_kernels as K
+from hexadyn.actuators import Actuator, LinearDCMotor
 from hexadyn.dynamics.leg_inertia import PaperLegs
 from hexadyn.dynamics.model_entries import EP, raise_status
 from hexadyn.dynamics.motors import steady_voltage
@@ -94,6 +95,10 @@ _ZERO6 = np.zeros(6)
 _F64 = np.dtype(np.float64)
 
 
+def _motor_params(motor: LinearDCMotor) -> dict[str, float]:
+    return {"La": motor.La, "Ra": motor.Ra, "Kt": motor.Kt}
+
+
 class BondGraphModel:
     """The papers' bond-graph dynamic model with DC motors, friction and gravity.
 
@@ -109,6 +114,12 @@ class BondGraphModel:
     **param_overrides
         Any :class:`ModelParams` field (m_p, I_P, m_u, I_b, m_g, c_g, R_L, R_theta, La, Ra,
         Kt, g), overriding the platform's values.
+    actuator : hexadyn.actuators.Actuator, optional
+        The legs' actuator (docs/actuators.md). Default (and a ``LinearDCMotor``, whose La,
+        Ra, Kt replace the parameters'): the papers' linear motor, evaluated by the compiled
+        kernels of this class. Other actuators change the state layout
+        (:attr:`state_names`); their equations come from the bond graph,
+        ``hexadyn.bondgraph.derive(hexadyn.bondgraph.stewart_graph(model, "full"))``.
 
     Raises
     ------
@@ -132,8 +143,11 @@ class BondGraphModel:
         platform: Platform,
         *,
         legs: PaperLegs | TwoBodyLegs | None = None,
+        actuator: Actuator | None = None,
         **param_overrides: Any,
     ) -> None:
+        if isinstance(actuator, LinearDCMotor):  # the compiled model's own motor
+            param_overrides = {**_motor_params(actuator), **param_overrides}
         if not isinstance(platform, Platform):
             raise GeometryError(
                 f"BondGraphModel needs a hexadyn.Platform, got {type(platform).__name__}"
@@ -150,9 +164,15 @@ class BondGraphModel:
             raise ParameterError(f"platform {platform.name!r}: {exc}") from exc
         if legs is None and "two_body_legs" in platform.params:  # the file picks the legs
             legs = TwoBodyLegs.from_table(platform.params["two_body_legs"])
-        self._init(platform, params, legs)
+        self._init(platform, params, legs, actuator)
 
-    def _init(self, platform: Platform, params: ModelParams, legs) -> None:
+    def _init(self, platform: Platform, params: ModelParams, legs, actuator=None) -> None:
+        if actuator is not None and not isinstance(actuator, Actuator):
+            raise ParameterError(
+                f"actuator must be one of hexadyn.actuators (LinearDCMotor, BallScrew, "
+                f"Hydraulic, SeriesCompliance, IdealForce), got {type(actuator).__name__}"
+            )
+        self._actuator = actuator
         if legs is not None and not isinstance(legs, SUPPORTED_LEGS):
             raise ParameterError(
                 "BondGraphModel evaluates the papers' legs (hd.PaperLegs) and two-body legs "
@@ -174,7 +194,12 @@ class BondGraphModel:
 
     @classmethod
     def from_params(
-        cls, platform: Platform, params: ModelParams, *, legs: PaperLegs | TwoBodyLegs | None = None
+        cls,
+        platform: Platform,
+        params: ModelParams,
+        *,
+        legs: PaperLegs | TwoBodyLegs | None = None,
+        actuator: Actuator | None = None,
     ) -> BondGraphModel:
         """A model from a platform and a ready :class:`ModelParams` (ignores the file's).
 
@@ -189,7 +214,9 @@ class BondGraphModel:
         obj = cls.__new__(cls)
         if not isinstance(platform.legs, UPSLegs):
             raise GeometryError("BondGraphModel models extensible (UPS) legs")
-        obj._init(platform, params, legs)
+        if isinstance(actuator, LinearDCMotor):
+            params = params.replace(**_motor_params(actuator))
+        obj._init(platform, params, legs, actuator)
         return obj
 
     # ------------------------------------------------------------------ properties
@@ -224,12 +251,43 @@ class BondGraphModel:
     def with_params(self, **changes: Any) -> BondGraphModel:
         """A copy with changed parameters (re-validated), e.g. ``with_params(m_u=0, I_b=0)``."""
         return BondGraphModel.from_params(
-            self._platform, self._params.replace(**changes), legs=self._custom_legs
+            self._platform,
+            self._params.replace(**changes),
+            legs=self._custom_legs,
+            actuator=self._actuator,
         )
 
     def with_legs(self, legs: PaperLegs | TwoBodyLegs | None) -> BondGraphModel:
         """A copy with another leg model (None: the papers' legs from the parameters)."""
-        return BondGraphModel.from_params(self._platform, self._params, legs=legs)
+        return BondGraphModel.from_params(
+            self._platform, self._params, legs=legs, actuator=self._actuator
+        )
+
+    def with_actuator(self, actuator: Actuator | None) -> BondGraphModel:
+        """A copy with another actuator (None: the linear DC motor of the parameters)."""
+        return BondGraphModel.from_params(
+            self._platform, self._params, legs=self._custom_legs, actuator=actuator
+        )
+
+    @property
+    def actuator(self) -> Actuator:
+        """The legs' actuator (docs/actuators.md); default the parameters' linear DC motor."""
+        if self._actuator is None:
+            p = self._params
+            return LinearDCMotor(p.La, p.Ra, p.Kt)
+        return self._actuator
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """Names of the state entries: pose, twist, then every leg's actuator flow states
+        and effort states (the default linear motor: STATE_NAMES, 19 entries)."""
+        act = self.actuator
+        legs = range(1, 7)
+        return (
+            STATE_NAMES[:13]
+            + tuple(n for i in legs for n in act.flow_states(i))
+            + tuple(n for i in legs for n in act.effort_states(i))
+        )
 
     def __repr__(self) -> str:
         return (
