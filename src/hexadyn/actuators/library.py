@@ -66,6 +66,12 @@ class Actuator:
     def inputs(self, i: int) -> tuple[str, ...]:
         return ()
 
+    def state_names(self, legs=range(1, 7)) -> tuple[str, ...]:
+        """The actuators' part of the model state: every leg's flow states, then every
+        leg's effort states (the order :func:`hexadyn.bondgraph.derive` gives them)."""
+        flows = tuple(n for i in legs for n in self.flow_states(i))
+        return flows + tuple(n for i in legs for n in self.effort_states(i))
+
 
 @dataclass(frozen=True)
 class IdealForce(Actuator):
@@ -115,6 +121,10 @@ class LinearDCMotor(Actuator):
 
     def inputs(self, i):
         return (f"V_{i}",)
+
+    def as_params(self) -> dict[str, float]:
+        """La, Ra, Kt as :class:`hexadyn.dynamics.params.ModelParams` fields."""
+        return {"La": self.La, "Ra": self.Ra, "Kt": self.Kt}
 
 
 def _armature(i: int, La: float, Ra: float) -> list[Part]:

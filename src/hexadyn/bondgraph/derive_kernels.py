@@ -42,13 +42,13 @@ from hexadyn.dynamics.params import (
     BAD_STATE,
     DATA_PLATFORM,
     DATA_PRM,
+    GRAVITY,
     I_P,
     NOT_PD,
     OK,
     SPIN,
     ZERO_LEG,
     ZERO_QUAT,
-    G,
 )
 from hexadyn.rotations import matrix_from_quat_wxyz_kernel as _rot_from_quat
 from hexadyn.rotations import quat_multiply_wxyz_kernel as _quat_mul
@@ -172,11 +172,12 @@ def _mtf_rate(law, i, v, out, kq, ku, kl, kld, kud, kqd):
 
 
 @_ijit
-def _leg_field(prm, i, g, ku, kl, vel, Ma, fa, M6, Q6):
+def _leg_field(prm, i, gs, ku, kl, vel, Ma, fa, M6, Q6):
     """The leg kernel at the platform joint of leg i with the joint at the origin (q = 0) and
     ω = 0, i.e. without the transformer's velocity-product term: its inertia field M_a
-    (3, 3) into Ma and its joint force f_a (3,) into fa for the joint velocity ``vel`` and
-    gravity g (:func:`hexadyn.dynamics.leg_kernels.leg_terms`). Returns ok (spin)."""
+    (3, 3) into Ma and its joint force f_a (3,) into fa for the joint velocity ``vel``,
+    with the gravity vector times gs (0 or 1) (:func:`hexadyn.dynamics.leg_kernels.leg_terms`).
+    Returns ok (spin)."""
     for r in range(6):
         Q6[r] = 0.0
         for c in range(6):
@@ -184,7 +185,8 @@ def _leg_field(prm, i, g, ku, kl, vel, Ma, fa, M6, Q6):
     z = 0.0 * kl[i]
     L = kl[i]
     _, ok = leg_terms(
-        prm, i, g, 0.0, 0.0, z, z, z, ku[i, 0], ku[i, 1], ku[i, 2], L, 1.0 / L,
+        prm, i, gs * prm[GRAVITY], gs * prm[GRAVITY + 1], gs * prm[GRAVITY + 2], 0.0, 0.0,
+        z, z, z, ku[i, 0], ku[i, 1], ku[i, 2], L, 1.0 / L,
         vel[0], vel[1], vel[2], z, z, z, M6, Q6,
     )  # fmt: skip
     for r in range(3):
@@ -277,6 +279,7 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
     Q6 = scr[165:171]
     o = hdr[H_NCFG]
     f = x[o : o + nf]
+    zero = 0.0 * x[0]  # a zero of x's dtype (x is finite)
     if o > 0:
         _rot_from_quat(x[3:7], R)
         if not _legs(x, f, colw, colt, R, b, p, kq, ku, kl, kad, kld, kud, kqd):
@@ -285,7 +288,6 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
         Q[j] = 0.0
         for k in range(nf):
             Mm[j, k] = 0.0
-    g = prm[G]
     for n in range(prog.shape[0]):
         op, ao, ad, bo, bd = (
             prog[n, OP],
@@ -364,7 +366,7 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
             elif law == L_PLATFORM:  # R I_P Rᵀ
                 for r in range(3):
                     for c in range(3):
-                        a = 0.0 * R[0, 0]
+                        a = zero
                         for m in range(3):
                             for q in range(3):
                                 a += R[r, m] * prm[I_P + 3 * m + q] * R[c, q]
@@ -382,7 +384,7 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
             _add_effort(Tb, ao, ad, nf, 1.0, o3, Q)
             for j in range(nf):
                 for r in range(ad):
-                    a = 0.0 * R[0, 0]
+                    a = zero
                     for c in range(ad):
                         a += Ma[r, c] * Tb[ao + c, j]
                     if a != 0.0:
@@ -397,7 +399,7 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
             else:  # gravity of leg `leg` from the leg kernel: g_a = −∇_a V_a at rest
                 for r in range(3):
                     v3[r] = 0.0
-                if not _leg_field(prm, leg, g, ku, kl, v3, Ma, o3, M6, Q6):
+                if not _leg_field(prm, leg, 1.0, ku, kl, v3, Ma, o3, M6, Q6):
                     return SPIN
                 ux, uy, uz = ku[leg, 0], ku[leg, 1], ku[leg, 2]
                 gx, gy, gz = -o3[0], -o3[1], -o3[2]
@@ -423,7 +425,7 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
         elif op == E_EJS:  # ω × (R I_P Rᵀ ω)
             wx, wy, wz = fb[ao], fb[ao + 1], fb[ao + 2]
             for r in range(3):
-                a = 0.0 * R[0, 0]
+                a = zero
                 for m in range(3):
                     for q in range(3):
                         a += (
@@ -542,10 +544,10 @@ def stored_and_powers(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, s
     Ma = scr[120:129].reshape((3, 3))
     M6 = scr[129:165].reshape((6, 6))
     Q6 = scr[165:171]
-    E = 0.0 * x[0]
-    Pin = 0.0 * x[0]
+    zero = 0.0 * x[0]
+    E = zero
+    Pin = zero
     Pd = 0.0 * x[0]
-    g = prm[G]
     for n in range(prog.shape[0]):
         op, ao, ad = prog[n, OP], prog[n, A_OFF], prog[n, A_DIM]
         law, leg, k, sa = prog[n, LAW], prog[n, LEG], prog[n, K], prog[n, SIGN_A]
@@ -557,7 +559,7 @@ def stored_and_powers(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, s
                 if law == L_PLATFORM:
                     for r in range(3):
                         for c in range(3):
-                            a = 0.0 * R[0, 0]
+                            a = zero
                             for m in range(3):
                                 for q in range(3):
                                     a += R[r, m] * prm[I_P + 3 * m + q] * R[c, q]
@@ -584,10 +586,12 @@ def stored_and_powers(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, s
                 for r in range(ad):
                     E -= fpar[k + r] * x[r]
             elif law != L_GRAV_TH:  # one potential per leg (on its L̇ or ȧ source)
-                Sz = kl[leg] * ku[leg, 2]
+                L = kl[leg]
                 _, U, _ = leg_energy(
-                    prm, leg, g, b[leg, 2], Sz, kl[leg], kad[leg, 0], kad[leg, 1], kad[leg, 2],
-                    kld[leg], ku[leg, 0], ku[leg, 1], ku[leg, 2],
+                    prm, leg, prm[GRAVITY], prm[GRAVITY + 1], prm[GRAVITY + 2], b[leg, 0],
+                    b[leg, 1], b[leg, 2], L * ku[leg, 0], L * ku[leg, 1], L * ku[leg, 2], L,
+                    kad[leg, 0], kad[leg, 1], kad[leg, 2], kld[leg], ku[leg, 0], ku[leg, 1],
+                    ku[leg, 2],
                 )  # fmt: skip
                 E += U
     out[0] = E

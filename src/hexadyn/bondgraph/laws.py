@@ -104,7 +104,15 @@ def annotate(g: BondGraph, source: Any) -> None:
     for a graph built from a bare Platform (no numbers)."""
     data = getattr(source, "kernel_data", None)
     params = getattr(source, "params", None)
-    if data is None or params is None:
+    body = getattr(source, "rigid_body", None)
+    if data is None or params is None or body is None:
+        return
+    m_p, com, _ = body
+    if np.any(np.asarray(com) != 0.0):
+        g.meta["numbers_refused"] = (
+            f"the graph puts the platform's mass on 1(ṫ) at the frame origin; this rig's centre "
+            f"of mass is offset by {np.asarray(com).tolist()} m"
+        )
         return
     g.meta["data"] = np.array(data, dtype=float)
     g.meta["leg_model"] = "two-body" if is_two_body(source) else "papers"
@@ -130,11 +138,11 @@ def annotate(g: BondGraph, source: Any) -> None:
         elif n == "I_P":
             m.update(law="platform", states=("omega_x", "omega_y", "omega_z"))
         elif n == "m_p":
-            m.update(law="const", value=params.m_p, states=("v_x", "v_y", "v_z"))
+            m.update(law="const", value=m_p, states=("v_x", "v_y", "v_z"))
         elif n == "EJS":
             m["law"] = "ejs"
         elif n == "Se_gp":
-            m.update(law="vector", value=(0.0, 0.0, -params.m_p * params.g))
+            m.update(law="vector", value=tuple(m_p * np.asarray(params.gravity, dtype=float)))
         elif (mt := _MTF.match(n)) is not None:
             m.update(law=f"K{mt[1]}{mt[2]}", leg=int(mt[3]) - 1)
         elif (mt := re.match(r"^A(w|t)_(\d)$", n)) is not None:
