@@ -125,7 +125,7 @@ def test_power_balance_of_every_actuator(name):
     a 2 s voltage/valve/force history."""
     model, d = _derived(ACTUATORS[name])
     rng = np.random.default_rng(11)
-    x0 = model.state(model.platform.home)
+    x0 = BASE.state(BASE.platform.home)
     nflow = d.n_state - 7
     for t in np.linspace(0.0, 2.0, 41):
         x = np.zeros(d.n_state)
@@ -151,3 +151,27 @@ def test_bad_parameters_are_refused():
         hd.BondGraphModel(hd.preset("yildiz2012"), actuator="ballscrew")
     m = hd.BondGraphModel(hd.preset("yildiz2012"), actuator=LinearDCMotor(0.002, 5.0, 9.0))
     assert (m.params.La, m.params.Ra, m.params.Kt) == (0.002, 5.0, 9.0)
+
+
+def test_actuator_tables_and_presets():
+    from hexadyn.actuators import from_table
+
+    bs = hd.BondGraphModel(hd.preset("yildiz2012_ballscrew"))
+    assert isinstance(bs.actuator, BallScrew)
+    assert bs.actuator.Km * bs.actuator.ratio == pytest.approx(11.0, rel=1e-5)
+    hy = hd.BondGraphModel(hd.preset("hydraulic66"))
+    assert isinstance(hy.actuator, Hydraulic) and len(hy.state_names) == 25
+    for model in (bs, hy):
+        d = derive(stewart_graph(model, "full"))
+        assert d.state_names == model.state_names
+    with pytest.raises(ParameterError, match="derive"):
+        hy.rhs(0.0, np.zeros(19), np.zeros(6))
+    act = from_table({"type": "linear-dc", "La": 1e-3, "Ra": 2.0, "Kt": 5.0,
+                      "compliance": {"k": 1e5, "c": 3.0}})  # fmt: skip
+    assert isinstance(act, SeriesCompliance) and act.actuator == LinearDCMotor(1e-3, 2.0, 5.0)
+    with pytest.raises(ParameterError, match="type"):
+        from_table({"type": "pneumatic"})
+    with pytest.raises(ParameterError, match="missing"):
+        from_table({"type": "ballscrew", "lead": 0.005})
+    with pytest.raises(ParameterError, match="takes no"):
+        from_table({"type": "force", "Kt": 1.0})

@@ -25,6 +25,7 @@ from hexadyn.actuators.library import (
     SeriesCompliance,
     Valve,
 )
+from hexadyn.actuators.tables import from_table
 
 __all__ = [
     "Actuator",
@@ -35,4 +36,5 @@ __all__ = [
     "Part",
     "SeriesCompliance",
     "Valve",
+    "from_table",
 ]

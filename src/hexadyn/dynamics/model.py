@@ -27,8 +27,9 @@ import hexadyn.dynamics.leg_motion as bg
 import hexadyn.dynamics.linearize as _lin
 import hexadyn.dynamics.model_batch as batch
 import hexadyn.dynamics.model_kernels as K
-from hexadyn.actuators import Actuator, LinearDCMotor
+from hexadyn.actuators import Actuator, LinearDCMotor, from_table
 from hexadyn.dynamics.leg_inertia import PaperLegs
+from hexadyn.dynamics.model_actuator import ActuatorMixin
 from hexadyn.dynamics.model_entries import EP, raise_status
 from hexadyn.dynamics.motors import steady_voltage
 from hexadyn.dynamics.params import (
@@ -96,7 +97,7 @@ _ZERO6 = np.zeros(6)
 _F64 = np.dtype(np.float64)
 
 
-class BondGraphModel:
+class BondGraphModel(ActuatorMixin):
     """The papers' bond-graph dynamic model with DC motors, friction and gravity.
 
     Parameters
@@ -113,10 +114,8 @@ class BondGraphModel:
         Kt, g), overriding the platform's values.
     actuator : hexadyn.actuators.Actuator, optional
         The legs' actuator (docs/actuators.md). Default (and a ``LinearDCMotor``, whose La,
-        Ra, Kt replace the parameters'): the papers' linear motor, evaluated by the compiled
-        kernels of this class. Other actuators change the state layout
-        (:attr:`state_names`); their equations come from the bond graph,
-        ``hexadyn.bondgraph.derive(hexadyn.bondgraph.stewart_graph(model, "full"))``.
+        Ra, Kt replace the parameters'), the compiled kernels' linear motor. Other actuators
+        set :attr:`state_names`; their equations come from ``hexadyn.bondgraph.derive``.
 
     Raises
     ------
@@ -143,6 +142,8 @@ class BondGraphModel:
         actuator: Actuator | None = None,
         **param_overrides: Any,
     ) -> None:
+        if actuator is None and "actuator" in platform.params:  # the file picks it
+            actuator = from_table(platform.params["actuator"])
         if isinstance(actuator, LinearDCMotor):  # the compiled model's own motor
             param_overrides = {**actuator.as_params(), **param_overrides}
         if not isinstance(platform, Platform):
@@ -172,6 +173,7 @@ class BondGraphModel:
                 f"Hydraulic, SeriesCompliance, IdealForce), got {type(actuator).__name__}"
             )
         self._actuator = actuator
+        self._native = getattr(actuator, "kind", "linear-dc") in ("linear-dc", "force")
         if legs is not None and not isinstance(legs, SUPPORTED_LEGS):
             raise ParameterError(
                 "BondGraphModel evaluates the papers' legs (hd.PaperLegs) and two-body legs "
@@ -286,30 +288,6 @@ class BondGraphModel:
             actuator=self._actuator,
         )
 
-    def with_actuator(self, actuator: Actuator | None) -> BondGraphModel:
-        """A copy with another actuator (None: the linear DC motor of the parameters)."""
-        return BondGraphModel.from_params(
-            self._platform,
-            self._params,
-            legs=self._custom_legs,
-            payload=self._payload,
-            actuator=actuator,
-        )
-
-    @property
-    def actuator(self) -> Actuator:
-        """The legs' actuator (docs/actuators.md); default the parameters' linear DC motor."""
-        if self._actuator is None:
-            p = self._params
-            return LinearDCMotor(p.La, p.Ra, p.Kt)
-        return self._actuator
-
-    @property
-    def state_names(self) -> tuple[str, ...]:
-        """Names of the state entries: pose, twist, then every leg's actuator flow states
-        and effort states (the default linear motor: STATE_NAMES, 19 entries)."""
-        return STATE_NAMES[:13] + self.actuator.state_names()
-
     def with_payload(self, payload: Payload | None) -> BondGraphModel:
         """A copy carrying ``payload`` (a :class:`hexadyn.Payload`; None removes it). The
         platform and its parameters are unchanged; the kernels integrate the combined rigid
@@ -401,6 +379,8 @@ class BondGraphModel:
     def _state_call(self, name: str, x, u, mode: int, out, names: tuple[str, str]):
         """``out`` (an array, or a tuple of arrays) from the entry point ``name`` at (x, u):
         the compiled entry for float64 arrays, the kernel itself after conversion else."""
+        if not self._native and mode == 0:
+            raise ParameterError(self._foreign_msg(name))
         outs = out if isinstance(out, tuple) else (out,)
         st = BAD_LAYOUT
         try:
@@ -447,7 +427,11 @@ class BondGraphModel:
         """
         dx = np.empty(N_STATE)
         try:
-            if x.dtype is _F64 is u.dtype and not EP.rhs(x, u, self._data, 0, dx, self._ws):
+            if (
+                x.dtype is _F64 is u.dtype
+                and self._native
+                and not EP.rhs(x, u, self._data, 0, dx, self._ws)
+            ):
                 return dx
         except (AttributeError, TypeError):  # not an ndarray: converted below
             pass
@@ -576,6 +560,8 @@ class BondGraphModel:
 
     def holding_currents(self, pose: Pose) -> NDArray[np.float64]:
         """Currents (6,), A, that hold ``pose`` at rest: F/Kt."""
+        if not self._native:
+            raise ParameterError(self._foreign_msg("holding_currents"))
         return self.holding_forces(pose) / self._params.Kt
 
     def holding_voltages(self, pose: Pose) -> NDArray[np.float64]:

@@ -56,6 +56,7 @@ from typing import Any
 
 import numpy as np
 
+from hexadyn.actuators.tables import TOML_KINDS as ACTUATOR_TOML_KINDS
 from hexadyn.errors import ConfigError, HexadynError
 from hexadyn.legs import PSSLegs, UPSLegs
 from hexadyn.parameters import PARAM_NAMES, TWO_BODY_RANGES, check_two_body_range, check_values
@@ -82,6 +83,8 @@ EXTRA_SECTIONS: dict[str, dict[str, str]] = {
     # BondGraphModel(platform) then uses these legs instead of the papers' ones
     # (key list: hexadyn.parameters, shared with TwoBodyLegs.from_table)
     "two_body_legs": dict(_TWO_BODY_TOML_KINDS),
+    # the legs' actuator (hexadyn.actuators, docs/actuators.md)
+    "actuator": dict(ACTUATOR_TOML_KINDS),
 }
 
 _TOP = {"version", "name", "description", "geometry", "stroke", "home", "limits", "model"}
@@ -160,8 +163,12 @@ def _read_value(kind: str, v: Any, key: str, where: str) -> Any:
         return _points6(v, key, where)
     if kind == "I":
         return _matrix_or_diag(v, key, where)
-    if kind == "3":
-        return _vector(v, key, where, 3)
+    if kind in ("2", "3"):
+        return _vector(v, key, where, int(kind))
+    if kind == "table":  # a table of numbers
+        if not isinstance(v, dict):
+            raise _err(where, f"key {key!r} must be a table of numbers")
+        return {k: _number(x, k, f"{where}.{key}") for k, x in v.items()}
     if kind == "str":
         if not isinstance(v, str):
             raise _err(where, f"key {key!r} must be a string, got {type(v).__name__}")
