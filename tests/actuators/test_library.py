@@ -175,3 +175,56 @@ def test_actuator_tables_and_presets():
         from_table({"type": "ballscrew", "lead": 0.005})
     with pytest.raises(ParameterError, match="takes no"):
         from_table({"type": "force", "Kt": 1.0})
+
+
+def _trajectory_case(name):
+    """(derived model, x0, u(t)) near home for a 2 s run of actuator ``name``."""
+    home = BASE.platform.home
+    x0, Fh = BASE.state(home), BASE.holding_forces(home)
+    wave = np.array([1.0, -1.0, 0.5, 0.0, 1.0, -0.5])
+    act = ACTUATORS[name]
+    _, d = _derived(act)
+    if name == "force":
+        return d, x0[:13], lambda t: Fh + 0.05 * np.sin(2 * np.pi * t) * wave
+    if name == "hydraulic":
+        pb = np.full(6, 5e6)
+        pa = (Fh + HYD.piston_area_b * pb) / HYD.piston_area_a
+        x = np.r_[x0[:13], np.ravel(np.c_[pa, pb])]
+        return d, x, lambda t: 0.02 * np.sin(2 * np.pi * t) * wave
+    screw = act.actuator if name.startswith("compliant") else act
+    kt = screw.Km * screw.ratio if isinstance(screw, BallScrew) else P.Kt
+    i_h = Fh / kt
+    if name.startswith("compliant"):
+        rest = np.zeros(6)  # the actuator side at rest: ω_m or ẋ_a
+        pair = np.c_[i_h, rest] if name.endswith("ballscrew") else np.c_[rest, i_h]
+        x = np.r_[x0[:13], np.ravel(pair), Fh]
+    else:
+        x = np.r_[x0[:13], i_h]
+    return d, x, lambda t: P.Ra * i_h + 0.3 * np.sin(2 * np.pi * t) * wave
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", list(ACTUATORS))
+def test_power_balance_over_two_seconds(name):
+    """E(2 s) − E(0) = ∫ (P_sources − P_dissipated) dt along a 2 s run (scipy Radau with the
+    exact Jacobian), relative to the energy throughput ∫ (|P_sources| + P_dissipated) dt."""
+    from scipy.integrate import solve_ivp
+
+    d, x, uf = _trajectory_case(name)
+    n = d.n_state
+
+    def f(t, y):
+        u = uf(t)
+        E, Pin, Pd, _ = d.energy_rate(y[:n], u)
+        return np.r_[d.rhs(t, y[:n], u), Pin - Pd, abs(Pin) + Pd]
+
+    def jac(t, y):
+        J = np.zeros((n + 2, n + 2))
+        J[:n, :n] = d.jacobian(t, y[:n], uf(t))
+        return J
+
+    sol = solve_ivp(f, (0.0, 2.0), np.r_[x, 0.0, 0.0], method="Radau", jac=jac, rtol=1e-10,
+                    atol=1e-12)  # fmt: skip
+    assert sol.status == 0
+    dE = d.energy_rate(sol.y[:n, -1], uf(2.0))[0] - d.energy_rate(x, uf(0.0))[0]
+    assert abs(dE - sol.y[n, -1]) <= 1e-10 * sol.y[n + 1, -1]
