@@ -61,6 +61,8 @@ CONFIG_NAMES = ("t_x", "t_y", "t_z", "q_w", "q_x", "q_y", "q_z")
 @dataclass
 class _Program:
     rows: dict[str, int] = field(default_factory=dict)
+    #: the columns [lo, hi) of a bond's T that can be non-zero
+    cols: dict[str, tuple[int, int]] = field(default_factory=dict)
     ops: list[list[int]] = field(default_factory=list)
     fpar: list[float] = field(default_factory=list)
 
@@ -73,8 +75,10 @@ class _Program:
         row = [0] * DK.N_COL
         row[DK.OP] = code
         row[DK.A_OFF], row[DK.A_DIM] = self.rows[a.name], a.dim
+        row[DK.A_LO], row[DK.A_HI] = self.cols.get(a.name, (0, 0))
         if b is not None:
             row[DK.B_OFF], row[DK.B_DIM] = self.rows[b.name], b.dim
+            row[DK.B_LO], row[DK.B_HI] = self.cols.get(b.name, (0, 0))
         for key, val in kw.items():
             row[getattr(DK, key.upper())] = int(val)
         self.ops.append(row)
@@ -226,6 +230,7 @@ def derive(graph: BondGraph) -> DerivedModel:
         (b,) = g.bonds_of(el.name)
         if b.head != el.name:
             raise BondGraphError(f"storage bond {b.name!r} must point into {el.name!r}")
+        prog.cols[b.name] = (nf, nf + b.dim)
         prog.op(DK.F_STATE, b, k=nf)
         known.add(b.name)
         sel[b.name] = nf
@@ -245,6 +250,7 @@ def derive(graph: BondGraph) -> DerivedModel:
         if m.get("law") != "valve" or m.get("chamber") not in cstate:
             raise BondGraphError(f"flow source {el.name!r}: derive knows valve sources only")
         inputs[int(m["input"])] = m["input_name"]
+        prog.cols[b.name] = (0, 0)
         prog.op(
             DK.F_VALVE, b, law=int(m["input"]), leg=cstate[m["chamber"]], k=prog.const(*m["value"])
         )
@@ -292,17 +298,22 @@ def _propagate(g: BondGraph, prog: _Program, known: set[str], sel: dict[str, int
             if el.kind == "1" and have:
                 src = have[0]
                 for b in new:
+                    prog.cols[b.name] = prog.cols[src.name]
                     prog.op(DK.F_COPY, b, src)
                     if src.name in sel:
                         sel[b.name] = sel[src.name]
             elif el.kind == "0" and len(new) == 1:
                 (b,) = new
                 su = b.sign_at(el.name)
+                spans = [prog.cols[o.name] for o in have if prog.cols[o.name][1] > 0]
+                lo = min((c[0] for c in spans), default=0)
+                prog.cols[b.name] = (lo, max((c[1] for c in spans), default=lo))
                 prog.op(DK.F_ZERO, b)
                 for o in have:
                     prog.op(DK.F_ADD, b, o, k=prog.const(-o.sign_at(el.name) / su))
             elif el.kind == "MTF" and el.flow_in in known:
                 law = _law(el, _MTF_LAWS)
+                prog.cols[el.flow_out] = prog.cols[el.flow_in]
                 prog.op(
                     DK.F_MTF, g.bonds[el.flow_out], g.bonds[el.flow_in], law=law,
                     leg=el.meta.get("leg", 0),
@@ -311,6 +322,7 @@ def _propagate(g: BondGraph, prog: _Program, known: set[str], sel: dict[str, int
                 r = float(el.meta["value"])
                 src = have[0]
                 scale = r if src.name == el.flow_in else 1.0 / r
+                prog.cols[new[0].name] = prog.cols[src.name]
                 prog.op(DK.F_TF, new[0], src, k=prog.const(scale))
             else:
                 continue

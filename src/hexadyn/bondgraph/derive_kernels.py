@@ -54,8 +54,9 @@ from hexadyn.rotations import matrix_from_quat_wxyz_kernel as _rot_from_quat
 from hexadyn.rotations import quat_multiply_wxyz_kernel as _quat_mul
 
 #: columns of a program row
-OP, A_OFF, A_DIM, B_OFF, B_DIM, LAW, LEG, K, SIGN_A, SIGN_B = range(10)
-N_COL = 10
+#: (A_LO, A_HI), (B_LO, B_HI): the columns of T_a, T_b that can be non-zero
+OP, A_OFF, A_DIM, B_OFF, B_DIM, LAW, LEG, K, SIGN_A, SIGN_B, A_LO, A_HI, B_LO, B_HI = range(14)
+N_COL = 14
 #: header entries
 H_NF, H_NC, H_NROWS, H_COLW, H_COLT, H_NU, H_NX, H_NCFG = range(8)
 N_HDR = 8
@@ -245,9 +246,9 @@ def _chol_solve(M, rhs, out, n):
 
 
 @_ijit
-def _add_effort(Tb, off, dim, nf, sign, e, Q):
-    """Q −= sign · T_bᵀ e for the rows off … off+dim of T_b."""
-    for j in range(nf):
+def _add_effort(Tb, off, dim, lo, hi, sign, e, Q):
+    """Q −= sign · T_bᵀ e for the rows off … off+dim and columns lo … hi−1 of T_b."""
+    for j in range(lo, hi):
         a = 0.0 * e[0]
         for r in range(dim):
             a += Tb[off + r, j] * e[r]
@@ -303,29 +304,30 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
             prog[n, SIGN_A],
             prog[n, SIGN_B],
         )
+        alo, ahi, blo, bhi = prog[n, A_LO], prog[n, A_HI], prog[n, B_LO], prog[n, B_HI]
         if op == F_STATE:
             for r in range(ad):
-                for j in range(nf):
+                for j in range(alo, ahi):
                     Tb[ao + r, j] = 0.0
                 Tb[ao + r, k + r] = 1.0
                 cb[ao + r] = 0.0
                 fb[ao + r] = f[k + r]
         elif op == F_COPY:
             for r in range(ad):
-                for j in range(nf):
+                for j in range(blo, bhi):
                     Tb[ao + r, j] = Tb[bo + r, j]
                 cb[ao + r] = cb[bo + r]
                 fb[ao + r] = fb[bo + r]
         elif op == F_ZERO:
             for r in range(ad):
-                for j in range(nf):
+                for j in range(alo, ahi):
                     Tb[ao + r, j] = 0.0
                 cb[ao + r] = 0.0
                 fb[ao + r] = 0.0
         elif op == F_ADD:
             s = fpar[k]
             for r in range(ad):
-                for j in range(nf):
+                for j in range(blo, bhi):
                     Tb[ao + r, j] += s * Tb[bo + r, j]
                 cb[ao + r] += s * cb[bo + r]
                 fb[ao + r] += s * fb[bo + r]
@@ -341,7 +343,7 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
             _mtf(law, leg, v3, o3, kq, ku, kl)
             for r in range(ad):
                 cb[ao + r] = o3[r] + e3[r]
-            for j in range(nf):
+            for j in range(blo, bhi):
                 for r in range(3):
                     v3[r] = Tb[bo + r, j] if r < bd else 0.0
                 _mtf(law, leg, v3, o3, kq, ku, kl)
@@ -350,7 +352,7 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
         elif op == F_TF:
             s = fpar[k]
             for r in range(ad):
-                for j in range(nf):
+                for j in range(blo, bhi):
                     Tb[ao + r, j] = s * Tb[bo + r, j]
                 cb[ao + r] = s * cb[bo + r]
                 fb[ao + r] = s * fb[bo + r]
@@ -381,14 +383,14 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
                 for c in range(ad):
                     a += Ma[r, c] * cb[ao + c]
                 o3[r] = a
-            _add_effort(Tb, ao, ad, nf, 1.0, o3, Q)
-            for j in range(nf):
+            _add_effort(Tb, ao, ad, alo, ahi, 1.0, o3, Q)
+            for j in range(alo, ahi):
                 for r in range(ad):
                     a = zero
                     for c in range(ad):
                         a += Ma[r, c] * Tb[ao + c, j]
                     if a != 0.0:
-                        for i in range(nf):
+                        for i in range(alo, ahi):
                             Mm[i, j] += Tb[ao + r, i] * a
         elif op == E_SE:
             if law == L_INPUT:
@@ -412,16 +414,16 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
                     e3[2] = L * (ux * gy - uy * gx)
                 else:  # L_GRAV_A: on ȧ
                     e3[0], e3[1], e3[2] = gx, gy, gz
-            _add_effort(Tb, ao, ad, nf, sa, e3, Q)
+            _add_effort(Tb, ao, ad, alo, ahi, sa, e3, Q)
         elif op == E_R:
             for r in range(ad):
                 e3[r] = fpar[k] * fb[ao + r]
-            _add_effort(Tb, ao, ad, nf, sa, e3, Q)
+            _add_effort(Tb, ao, ad, alo, ahi, sa, e3, Q)
         elif op == E_GY:  # e_a = r f_b, e_b = r f_a
             e3[0] = fpar[k] * fb[bo]
-            _add_effort(Tb, ao, 1, nf, sa, e3, Q)
+            _add_effort(Tb, ao, 1, alo, ahi, sa, e3, Q)
             e3[0] = fpar[k] * fb[ao]
-            _add_effort(Tb, bo, 1, nf, sb, e3, Q)
+            _add_effort(Tb, bo, 1, blo, bhi, sb, e3, Q)
         elif op == E_EJS:  # ω × (R I_P Rᵀ ω)
             wx, wy, wz = fb[ao], fb[ao + 1], fb[ao + 2]
             for r in range(3):
@@ -437,15 +439,13 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
             e3[0] = wy * o3[2] - wz * o3[1]
             e3[1] = wz * o3[0] - wx * o3[2]
             e3[2] = wx * o3[1] - wy * o3[0]
-            _add_effort(Tb, ao, 3, nf, sa, e3, Q)
+            _add_effort(Tb, ao, 3, alo, ahi, sa, e3, Q)
         elif op == E_C:  # effort state e = x[o + nf + leg]; ė = (1/C) s f, fpar[k] = 1/C
             e3[0] = x[o + nf + leg]
-            _add_effort(Tb, ao, 1, nf, sa, e3, Q)
+            _add_effort(Tb, ao, 1, alo, ahi, sa, e3, Q)
             dx[o + nf + leg] = fpar[k] * sa * fb[ao]
         elif op == F_VALVE:  # orifice flow into a chamber, command u[law], pressure x[.]
-            for j in range(nf):
-                Tb[ao, j] = 0.0
-            cb[ao] = 0.0
+            cb[ao] = 0.0  # (T = 0: no columns)
             fb[ao] = _valve(u[law], x[o + nf + leg], fpar[k], fpar[k + 1], fpar[k + 2], fpar[k + 3])
     if not _chol_solve(Mm, Q, acc, nf):
         return NOT_PD
