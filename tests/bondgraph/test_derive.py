@@ -103,3 +103,15 @@ def test_refuses_graphs_it_cannot_derive():
     d = derive(stewart_graph(model, view="full"))
     with pytest.raises(hd.StateError, match="shape"):
         d.rhs(0.0, np.zeros(18), np.zeros(6))
+
+
+def test_input_matrix_of_the_derived_model():
+    """B = ∂f/∂u: the voltages enter only di/dt, as 1/La (docs/model.md §7)."""
+    model = MODELS["papers"]
+    d = derive(stewart_graph(model, view="full"))
+    x, u = next(_states(model, 1, 5))
+    A, B = d.linearize(x, u)
+    np.testing.assert_array_equal(A, d.jacobian(0.0, x, u))
+    expect = np.zeros((19, 6))
+    expect[13:, :] = np.eye(6) / model.params.La
+    np.testing.assert_allclose(B, expect, rtol=1e-14, atol=0.0)

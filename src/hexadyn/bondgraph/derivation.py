@@ -150,6 +150,18 @@ class DerivedModel:
             self._raise(st)
         return dx
 
+    def linearize(self, x: ArrayLike, u: ArrayLike) -> tuple[NDArray, NDArray]:
+        """(A, B) = (∂f/∂x (n_state, n_state), ∂f/∂u (n_state, n_input)) at (x, u), exact
+        (complex step), over the raw state (the quaternion's four entries included, so A
+        has the quaternion-norm direction as an extra zero eigenvalue)."""
+        A = self.jacobian(0.0, x, u)
+        x, u = self._args(x, u)
+        B = np.zeros((self.n_state, self.n_input))
+        st = DK.input_jacobian(x, u, self._prog, self._fpar, self._hdr, self._data, B)
+        if st != OK:
+            self._raise(st)
+        return A, B
+
     def energy_rate(self, x: ArrayLike, u: ArrayLike) -> NDArray[np.float64]:
         """[E (J), P_sources (W), P_dissipated (W), dE/dt (W)] at (x, u): E the stored
         energy (every I and C, gravity potential), dE/dt exact along dx/dt, so that the

@@ -625,3 +625,29 @@ def energy_rate(x, u, prog, fpar, hdr, data, out):
         out[r] = oc[r].real
     out[3] = oc[0].imag / H_CS
     return OK
+
+
+@_jit
+def input_jacobian(x, u, prog, fpar, hdr, data, B):
+    """Exact ∂(dx/dt)/∂u (n_x, n_u) into B by the complex step over the inputs; returns the
+    status of the real evaluation."""
+    n, m = x.shape[0], u.shape[0]
+    dx = np.empty(n)
+    st = rhs(x, u, prog, fpar, hdr, data, dx)
+    if st != OK:
+        return st
+    nf, nr = hdr[H_NF], hdr[H_NROWS]
+    c = np.complex128
+    X = x.astype(c)
+    U = u.astype(c)
+    D = np.empty(n, dtype=c)
+    Tb, cb, fb = np.empty((nr, nf), dtype=c), np.empty(nr, dtype=c), np.empty(nr, dtype=c)
+    Mm, Q, acc = np.empty((nf, nf), dtype=c), np.empty(nf, dtype=c), np.empty(nf, dtype=c)
+    scr = np.empty(N_SCR, dtype=c)
+    for j in range(m):
+        U[j] = u[j] + 1j * H_CS
+        run(X, U, prog, fpar, hdr, data, D, Tb, cb, fb, Mm, Q, acc, scr)
+        U[j] = u[j]
+        for i in range(n):
+            B[i, j] = D[i].imag / H_CS
+    return OK
