@@ -7,7 +7,7 @@ Import as ``import hexadyn as hd``. The public API:
 * the orthogonal 3-2-1 PSS platform (``preset("liu2012")``): :class:`OrthogonalModel`
   (6-DOF), :class:`PlanarModel`; its tracking control in :mod:`hexadyn.control.liu321`
 * dynamics: :class:`BondGraphModel`, :class:`ModelParams`, :class:`PaperLegs`
-* two-body legs and MuJoCo export: :class:`TwoBodyLegs`, :func:`to_mjcf`
+* two-body legs and MuJoCo export: :class:`TwoBodyLegs`, :func:`to_mjcf`, :func:`mujoco_state`
   (checks: ``hexadyn verify``)
 * stability: :func:`eigen_analysis`, :func:`stability_scan`, :func:`stability_grid`,
   :func:`to_statespace`, :func:`table1_points`; the nonlinear model for python-control:
@@ -17,6 +17,9 @@ Import as ``import hexadyn as hd``. The public API:
   the papers' scenarios :func:`scenario`, :func:`run_scenario`
 * control: :mod:`hexadyn.control` (controllers, the compiled sampled loop, user
   :class:`~hexadyn.control.CompiledController`)
+* design analyses (docs/design.md): :func:`stiffness`, :func:`workspace`,
+  :func:`orientation_workspace`, :func:`load_capacity`, :func:`actuator_requirements`,
+  :func:`dexterity_map`
 * errors: :class:`HexadynError` and its subclasses
 """
 
@@ -25,6 +28,11 @@ from hexadyn.analysis.iosystem import to_iosystem
 from hexadyn.analysis.scan import StabilityScan, stability_grid, stability_scan
 from hexadyn.analysis.statespace import to_statespace
 from hexadyn.analysis.table1 import table1_points
+from hexadyn.design.dexterity import DexterityMap, dexterity_map
+from hexadyn.design.load import LoadCapacityResult, load_capacity
+from hexadyn.design.requirements import RequirementsResult, actuator_requirements
+from hexadyn.design.stiffness import StiffnessResult, stiffness
+from hexadyn.design.workspace import orientation_workspace, workspace
 from hexadyn.dynamics import (
     BondGraphModel,
     Energy,
@@ -33,7 +41,7 @@ from hexadyn.dynamics import (
     PaperLegs,
     Power,
 )
-from hexadyn.dynamics.mjcf import to_mjcf
+from hexadyn.dynamics.mjcf import mujoco_state, to_mjcf
 from hexadyn.dynamics.orthogonal.model import OrthogonalModel
 from hexadyn.dynamics.orthogonal.planar import PlanarModel
 from hexadyn.dynamics.payload import Payload
@@ -65,6 +73,7 @@ __all__ = [
     "TwoBodyLegs",
     "Payload",
     "to_mjcf",
+    "mujoco_state",
     "BondGraphModel",
     "Energy",
     "InverseDynamics",
@@ -109,4 +118,14 @@ __all__ = [
     "run_scenario",
     "scenario",
     "simulate",
+    "DexterityMap",
+    "LoadCapacityResult",
+    "RequirementsResult",
+    "StiffnessResult",
+    "actuator_requirements",
+    "dexterity_map",
+    "load_capacity",
+    "orientation_workspace",
+    "stiffness",
+    "workspace",
 ]

@@ -164,8 +164,11 @@ def test_actuator_tables_and_presets():
     for model in (bs, hy):
         d = derive(stewart_graph(model, "full"))
         assert d.state_names == model.state_names
+    x = bs.with_actuator(None).state(bs.platform.home)
     with pytest.raises(ParameterError, match="derive"):
-        hy.rhs(0.0, np.zeros(19), np.zeros(6))
+        bs.rhs(0.0, x, np.zeros(6))
+    with pytest.raises(ParameterError, match="missing"):  # no motor constants at all
+        hy.rhs(0.0, x, np.zeros(6))
     act = from_table({"type": "linear-dc", "La": 1e-3, "Ra": 2.0, "Kt": 5.0,
                       "compliance": {"k": 1e5, "c": 3.0}})  # fmt: skip
     assert isinstance(act, SeriesCompliance) and act.actuator == LinearDCMotor(1e-3, 2.0, 5.0)

@@ -51,6 +51,8 @@ TYPE_KEYS: dict[str, tuple[str, ...]] = {
     "force": (),
 }
 _OPTIONAL = {"gear_ratio", "efficiency", "viscous"}
+#: the design analyses' limits that share the table (hexadyn.geometry.rig_tables)
+LIMIT_KEYS = ("force_max", "speed_max", "current_max", "voltage_max", "power_max")
 #: the kinds the geometry reader checks (hexadyn.geometry.files.EXTRA_SECTIONS)
 TOML_KINDS: dict[str, str] = {
     "type": "str",
@@ -71,7 +73,8 @@ def from_table(table: Mapping[str, Any]) -> Actuator:
     if kind not in TYPE_KEYS:
         raise ParameterError(f"[actuator] type = {kind!r}; known: {', '.join(TYPE_KEYS)}")
     keys = TYPE_KEYS[kind]
-    given = {k: v for k, v in table.items() if k not in ("type", "compliance")}
+    skip = ("type", "compliance", *LIMIT_KEYS)
+    given = {k: v for k, v in table.items() if k not in skip}
     extra = sorted(set(given) - set(keys))
     if extra:
         raise ParameterError(f"[actuator] type {kind!r} takes no key(s) {extra}")

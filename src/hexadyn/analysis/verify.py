@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
 
 from hexadyn.dynamics.leg_inertia import PaperLegs
-from hexadyn.dynamics.mjcf import leg_joint_names, to_mjcf
+from hexadyn.dynamics.mjcf import leg_joint_names, mujoco_state, to_mjcf
 from hexadyn.dynamics.model import N_STATE, BondGraphModel
 from hexadyn.dynamics.two_body import TwoBodyLegs
 from hexadyn.errors import ParameterError, SimulationError
@@ -171,19 +171,25 @@ def random_states(
 ) -> list[tuple[Pose, NDArray, NDArray]]:
     """``n`` random (pose, twist (6,), leg forces (6,) N) in the workspace about home.
 
-    Poses: home + up to ±15 mm and ±5° (kept if inside the workspace); twists: normal with
-    ω ~ 0.5·scale rad/s, ṫ ~ 0.05·scale m/s per axis; forces: normal, 5 N.
+    Poses: home + up to ±15 mm and ±5° (kept if inside the workspace; on a rig whose
+    smallest stroke is under 60 mm, ±¼ of that stroke and the rotation that moves the
+    farthest platform joint as much); twists: normal with ω ~ 0.5·scale rad/s, ṫ ~
+    0.05·scale m/s per axis; forces: normal, 5 N.
     """
     rng = np.random.default_rng(seed)
     home = _home(platform)
+    d, a = 0.015, np.radians(5)
+    if platform.stroke is not None:
+        d = min(d, 0.25 * float(np.min(platform.stroke[:, 1] - platform.stroke[:, 0])))
+        a = min(a, d / float(np.linalg.norm(platform.platform_points, axis=1).max()))
     out = []
     tries = 0
     while len(out) < n:
         tries += 1
         if tries > 100 * n:
             raise ParameterError("could not sample workspace poses about home")
-        dp = rng.uniform(-0.015, 0.015, 3)
-        da = rng.uniform(-np.radians(5), np.radians(5), 3)
+        dp = rng.uniform(-d, d, 3)
+        da = rng.uniform(-a, a, 3)
         R = Pose.from_angles(np.zeros(3), da).rotation @ home.rotation
         pose = Pose.from_matrix(home.position + dp, R)
         if not bool(platform.in_workspace(pose)):
@@ -196,12 +202,12 @@ def random_states(
 
 # ---------------------------------------------------------------------- MuJoCo
 class MujocoMechanism:
-    """The exported MJCF of a two-body model loaded in MuJoCo, with state mapping and the
-    rigid (KKT) solve.
+    """The exported MJCF of a model loaded in MuJoCo, with state mapping and the rigid (KKT)
+    solve.
 
     Parameters
     ----------
-    model : hexadyn.BondGraphModel with TwoBodyLegs
+    model : hexadyn.BondGraphModel with TwoBodyLegs or the papers' PaperLegs
     """
 
     def __init__(self, model) -> None:
@@ -227,56 +233,24 @@ class MujocoMechanism:
                 self._leg_v[k, j] = m.jnt_dofadr[i]
         self._site_a = [mj.mj_name2id(m, mj.mjtObj.mjOBJ_SITE, f"a{k + 1}") for k in range(6)]
         self._site_p = [mj.mj_name2id(m, mj.mjtObj.mjOBJ_SITE, f"p{k + 1}") for k in range(6)]
-        plat = model.platform
-        home = plat.home
-        a = home.position + plat.platform_points @ home.rotation.T
-        lvec = a - plat.base_points
-        self._Lh = np.linalg.norm(lvec, axis=1)
-        self._uh = lvec / self._Lh[:, None]
-        self._e1 = np.array(model.legs.ujoint_axis)
-        e2 = np.cross(self._uh, self._e1)
-        self._e2 = e2 / np.linalg.norm(e2, axis=1)[:, None]
-        self._e3 = np.cross(self._e1, self._e2)
-
-    def _hinge_angles(self, u: NDArray) -> tuple[NDArray, NDArray]:
-        """Universal-joint angles (θ₁, θ₂) (6,) that turn u_home into u (6, 3).
-
-        R(e₁, θ₁) R(e₂, θ₂) u_h = u with u_h = cos ψ e₁ + sin ψ e₃ gives
-        u = cos(ψ − θ₂) e₁ + sin(ψ − θ₂)(cos θ₁ e₃ − sin θ₁ e₂).
-        """
-        u1 = np.sum(u * self._e1, axis=1)
-        u2 = np.sum(u * self._e2, axis=1)
-        u3 = np.sum(u * self._e3, axis=1)
-        psi = np.arctan2(np.sum(self._uh * self._e3, 1), np.sum(self._uh * self._e1, 1))
-        th1 = np.arctan2(-u2, u3)
-        th2 = psi - np.arctan2(np.hypot(u2, u3), u1)
-        return th1, th2
+        self._legv = self._leg_v.ravel()
 
     def set_state(self, pose: Pose, twist: NDArray, forces: NDArray) -> None:
-        """Set qpos, qvel (legs completed through efc_J) and ctrl; runs mj_forward."""
+        """Set qpos (:func:`~hexadyn.dynamics.mjcf.mujoco_state`), the platform's qvel, the
+        legs' qvel completed through MuJoCo's own constraint Jacobian efc_J, and the motors'
+        ctrl; runs mj_forward."""
         mj, m, d = self.mujoco, self.m, self.d
-        plat = self.model.platform
-        a = pose.position + plat.platform_points @ pose.rotation.T
-        lvec = a - plat.base_points
-        L = np.linalg.norm(lvec, axis=1)
-        u = lvec / L[:, None]
-        th1, th2 = self._hinge_angles(u)
-        d.qpos[:] = 0.0
-        d.qpos[self._free_q : self._free_q + 3] = pose.position
-        d.qpos[self._free_q + 3 : self._free_q + 7] = pose.quaternion(scalar_first=True)
-        d.qpos[self._leg_q[:, 0]] = th1
-        d.qpos[self._leg_q[:, 1]] = th2
-        d.qpos[self._leg_q[:, 2]] = L - self._Lh
+        x = self.model.state(pose, twist, np.zeros(6))
+        qpos, qvel = mujoco_state(self.model, x)
+        d.qpos[:] = qpos
         d.qvel[:] = 0.0
-        d.ctrl[:] = forces
+        d.ctrl[:] = 0.0
+        d.ctrl[:6] = forces
         mj.mj_forward(m, d)
         J = self._eq_jacobian()
         fv = np.arange(self._free_v, self._free_v + 6)
-        qv_free = np.r_[twist[3:], pose.rotation.T @ twist[:3]]
-        legv = self._leg_v.ravel()
-        rhs = -J[:, fv] @ qv_free
-        d.qvel[fv] = qv_free
-        d.qvel[legv] = np.linalg.solve(J[:, legv], rhs)
+        d.qvel[fv] = qvel[fv]
+        d.qvel[self._legv] = np.linalg.solve(J[:, self._legv], -J[:, fv] @ qvel[fv])
         mj.mj_forward(m, d)
 
     def _eq_rows(self) -> NDArray:
@@ -456,7 +430,8 @@ def verify(
 
     The model is ``BondGraphModel(platform)`` (the file's legs). The MuJoCo rows use the
     file's two-body legs, or :func:`generic_two_body_legs` where the file has the papers'
-    legs, with R_θ = 0 (MuJoCo's hinge damping is not the model's R_θ; R_L maps exactly).
+    legs (those files get one more row: the papers' legs against their lumped MJCF export),
+    with R_θ = 0 (MuJoCo's hinge damping is not the model's R_θ; R_L maps exactly).
     ``n_states`` above ``max_states`` (default :data:`MAX_STATES`; None: no bound) is refused
     before any work, naming the estimate (:func:`check_states`).
     """
@@ -490,7 +465,7 @@ def verify(
         )
     )
     # 2. papers' leg vs two-body with zero masses
-    c_g = model.params.c_g
+    c_g = 0.5 if model.params.c_g is None else model.params.c_g  # m_g = 0: c_g does not enter
     paper0 = model.with_legs(PaperLegs(0.0, 0.0, 0.0, c_g))
     tb = model.legs if file_two_body else generic_two_body_legs(platform)
     two0 = model.with_legs(tb.with_masses_scaled(0.0))
@@ -546,7 +521,26 @@ def verify(
                     note = "generic two-body test legs (the file has the papers' legs)"
     else:
         note = "--no-mujoco"
+    skip_note = note if res is None else ""
     for nm, what, key, bound in names:
         rows.append(Residual(nm, what, None if res is None else res[key], bound, note))
         note = "" if res is not None else note
+    if not file_two_body:  # the papers' legs themselves, through their lumped export
+        value, note = None, skip_note
+        if use_mujoco and not skip_note.startswith("mujoco not"):
+            try:
+                value = compare_with_mujoco(model.with_params(R_theta=0.0), states)["rigid"]
+            except ParameterError as exc:
+                note = f"not exportable to MuJoCo: {exc}"
+        rows.append(
+            Residual(
+                "papers' legs vs MuJoCo (rigid)",
+                "forward dynamics of the file's papers' legs vs the KKT solve of their lumped "
+                "MJCF export (slide armature m_u, cylinder inertia I_b, leg weight as a load; "
+                "max rel.)",
+                value,
+                1e-9,
+                note,
+            )
+        )
     return report

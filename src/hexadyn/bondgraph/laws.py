@@ -156,7 +156,7 @@ def annotate(g: BondGraph, source: Any) -> None:
                 m["law"] = "grav L" if kind == "SeL" else "grav th"
             elif kind in ("V", "F"):
                 m.update(law="input", input=k, input_name=f"{kind}_{k + 1}")
-            else:
+            elif leg_values[kind] is not None:  # (a rig without motor constants: no law)
                 m.update(law="const", value=leg_values[kind])
                 if kind == "La":
                     m["states"] = (f"i_{k + 1}",)
