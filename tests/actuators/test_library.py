@@ -231,3 +231,13 @@ def test_power_balance_over_two_seconds(name):
     assert sol.status == 0
     dE = d.energy_rate(sol.y[:n, -1], uf(2.0))[0] - d.energy_rate(x, uf(0.0))[0]
     assert abs(dE - sol.y[n, -1]) <= 1e-10 * sol.y[n + 1, -1]
+
+
+def test_the_graph_holds_the_actuator_sub_graph():
+    model, _ = _derived(SeriesCompliance(1e6, 10.0, BallScrew(LEAD, J, KM, P.Ra, P.La)))
+    g = stewart_graph(model, "full")
+    for i in range(1, 7):
+        parts = {f"GYm_{i}", f"Jm_{i}", f"TFs_{i}", f"k_{i}", f"c_{i}", f"1_x_{i}"}
+        assert parts <= set(g.elements)
+        assert {g.elements[n].group for n in parts} == {f"motor {i}"}
+    assert "GY_1" not in g.elements  # no linear motor beside the screw

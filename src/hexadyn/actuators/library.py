@@ -203,7 +203,7 @@ class BallScrew(Actuator):
                 self.rotor_inertia,
                 states=(f"omega_m_{i}",),
             ),  # fmt: skip
-            Part("R", f"Rm_{i}", f"R: b = {self.viscous:.4g} N m s", "const", self.viscous),
+            Part("R", f"Rm_{i}", f"R: b = {self.viscous:.4g} N m s/rad", "const", self.viscous),
             Part(
                 "TF",
                 tf,

@@ -168,7 +168,7 @@ def attach_actuator(g: BondGraph, actuator: Any, i: int, x0: float) -> None:
     leg's axial mass I: m_u moves to the actuator's junction 1(ẋ_a,i)."""
     port = f"1_L_{i}"
     parts, bonds = actuator.parts(i, port)
-    grp = f"actuator {i}"
+    grp = f"motor {i}"  # the group of the papers' motor: the drawings frame it with its leg
     for k, pt in enumerate(parts):
         meta: dict[str, Any] = dict(pt.extra)
         if pt.law:
