@@ -20,9 +20,19 @@ Import as ``import hexadyn as hd``. The public API:
 * design analyses (docs/design.md): :func:`stiffness`, :func:`workspace`,
   :func:`orientation_workspace`, :func:`load_capacity`, :func:`actuator_requirements`,
   :func:`dexterity_map`
+* actuators (docs/actuators.md): :class:`LinearDCMotor`, :class:`BallScrew`,
+  :class:`Hydraulic` (:class:`Valve`), :class:`SeriesCompliance`, :class:`IdealForce`
 * errors: :class:`HexadynError` and its subclasses
 """
 
+from hexadyn.actuators import (
+    BallScrew,
+    Hydraulic,
+    IdealForce,
+    LinearDCMotor,
+    SeriesCompliance,
+    Valve,
+)
 from hexadyn.analysis.eigen import EigenAnalysis, eigen_analysis
 from hexadyn.analysis.iosystem import to_iosystem
 from hexadyn.analysis.scan import StabilityScan, stability_grid, stability_scan
@@ -70,6 +80,12 @@ from hexadyn.simulation.scenarios import Scenario, run_scenario, scenario
 __version__ = "0.1.0"
 
 __all__ = [
+    "BallScrew",
+    "Hydraulic",
+    "IdealForce",
+    "LinearDCMotor",
+    "SeriesCompliance",
+    "Valve",
     "TwoBodyLegs",
     "Payload",
     "to_mjcf",
