@@ -63,7 +63,7 @@ def test_explicit_points_file(tmp_path):
 def test_presets_load_and_round_trip(name):
     plat = hd.preset(name)
     data = tomllib.loads(preset_path(name).read_text())
-    assert data["version"] == 1
+    assert data["version"] in (1, 2)  # version 2 where a preset needs its tables
     L = plat.inverse_kinematics(plat.home, strict=True).coordinates
     np.testing.assert_allclose(plat.forward_kinematics(L).position, plat.home.position, atol=1e-12)
 

@@ -71,6 +71,7 @@ from typing import Any
 
 import numpy as np
 
+from hexadyn.actuators.tables import TOML_KINDS as ACTUATOR_TOML_KINDS
 from hexadyn.errors import ConfigError, HexadynError
 from hexadyn.geometry import rig_tables
 from hexadyn.legs import PSSLegs, UPSLegs
@@ -99,7 +100,8 @@ V2_KEYS: dict[str, set[str]] = {
 V2_TABLES = {"actuator", "payload"}
 
 #: further optional sections other layers may register: name -> {key: kind}; a kind is
-#: "scalar", "scalar6" (scalar or six values), "str", "bool", "I" or "points6"
+#: "scalar", "scalar6" (scalar or six values), "2", "3" (vectors), "table" (a table of
+#: numbers), "str", "bool", "I" or "points6"
 EXTRA_SECTIONS: dict[str, dict[str, str]] = {
     # rigid-platform model of the 3-2-1 PSS platform (hexadyn.dynamics.orthogonal.model,
     # docs/orthogonal.md):
@@ -218,8 +220,12 @@ def _read_value(kind: str, v: Any, key: str, where: str) -> Any:
         return _points6(v, key, where)
     if kind == "I":
         return _matrix_or_diag(v, key, where)
-    if kind == "3":
-        return _vector(v, key, where, 3)
+    if kind in ("2", "3"):
+        return _vector(v, key, where, int(kind))
+    if kind == "table":  # a table of numbers
+        if not isinstance(v, dict):
+            raise _err(where, f"key {key!r} must be a table of numbers")
+        return {k: _number(x, k, f"{where}.{key}") for k, x in v.items()}
     if kind == "str":
         if not isinstance(v, str):
             raise _err(where, f"key {key!r} must be a string, got {type(v).__name__}")
@@ -392,7 +398,13 @@ def platform_arguments(data: Mapping[str, Any], source: str = "<dict>") -> dict[
         if not isinstance(data["actuator"], dict):
             raise _err(source, "[actuator] must be a table")
         w = f"{source} [actuator]"
-        params["actuator"] = rig_tables.actuator_limits(data["actuator"], w, _scalar_or_six)
+        table = data["actuator"]  # the design limits and the sub-model (hexadyn.actuators)
+        _check_keys(table, set(rig_tables.ACTUATOR_KEYS) | set(ACTUATOR_TOML_KINDS), w)
+        bounds = {k: v for k, v in table.items() if k in rig_tables.ACTUATOR_KEYS}
+        params["actuator"] = rig_tables.actuator_limits(bounds, w, _scalar_or_six)
+        for k, v in table.items():
+            if k not in rig_tables.ACTUATOR_KEYS:
+                params["actuator"][k] = _read_value(ACTUATOR_TOML_KINDS[k], v, k, w)
     if "payload" in data:
         m = data["payload"]
         w = f"{source} [payload]"
