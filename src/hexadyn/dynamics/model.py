@@ -27,7 +27,9 @@ import hexadyn.dynamics.leg_motion as bg
 import hexadyn.dynamics.linearize as _lin
 import hexadyn.dynamics.model_batch as batch
 import hexadyn.dynamics.model_kernels as K
+from hexadyn.actuators import Actuator, LinearDCMotor
 from hexadyn.dynamics.leg_inertia import PaperLegs
+from hexadyn.dynamics.model_actuator import ActuatorMixin, actuator_of
 from hexadyn.dynamics.model_entries import EP, raise_status
 from hexadyn.dynamics.motors import steady_voltage
 from hexadyn.dynamics.params import (
@@ -95,7 +97,7 @@ _ZERO6 = np.zeros(6)
 _F64 = np.dtype(np.float64)
 
 
-class BondGraphModel:
+class BondGraphModel(ActuatorMixin):
     """The papers' bond-graph dynamic model with DC motors, friction and gravity.
 
     Parameters
@@ -110,6 +112,9 @@ class BondGraphModel:
     **param_overrides
         Any :class:`ModelParams` field (m_p, I_P, m_u, I_b, m_g, c_g, R_L, R_theta, La, Ra,
         Kt, g, gravity), overriding the platform's values.
+    actuator : hexadyn.actuators.Actuator, optional
+        The legs' actuator (docs/actuators.md); default the file's ``[actuator]`` or the
+        linear motor of La, Ra, Kt. Other actuators' equations: ``hexadyn.bondgraph.derive``.
 
     The platform's COM offset (:attr:`Platform.com`) and a ``[payload]`` table of its file
     enter the rigid body the kernels integrate (:meth:`with_payload` changes the payload).
@@ -136,8 +141,10 @@ class BondGraphModel:
         platform: Platform,
         *,
         legs: PaperLegs | TwoBodyLegs | None = None,
+        actuator: Actuator | None = None,
         **param_overrides: Any,
     ) -> None:
+        actuator, param_overrides = actuator_of(platform, actuator, param_overrides)
         if not isinstance(platform, Platform):
             raise GeometryError(
                 f"BondGraphModel needs a hexadyn.Platform, got {type(platform).__name__}"
@@ -157,9 +164,12 @@ class BondGraphModel:
         payload = None
         if "payload" in platform.params:  # the file's [payload] table
             payload = Payload(**platform.params["payload"])
-        self._init(platform, params, legs, payload)
+        self._init(platform, params, legs, payload, actuator)
 
-    def _init(self, platform: Platform, params: ModelParams, legs, payload=None) -> None:
+    def _init(
+        self, platform: Platform, params: ModelParams, legs, payload=None, actuator=None
+    ) -> None:
+        self._set_actuator(actuator)
         if legs is not None and not isinstance(legs, SUPPORTED_LEGS):
             raise ParameterError(
                 "BondGraphModel evaluates the papers' legs (hd.PaperLegs) and two-body legs "
@@ -196,6 +206,7 @@ class BondGraphModel:
         params: ModelParams,
         *,
         legs: PaperLegs | TwoBodyLegs | None = None,
+        actuator: Actuator | None = None,
         payload: Payload | None = None,
     ) -> BondGraphModel:
         """A model from a platform and a ready :class:`ModelParams` (ignores the file's).
@@ -211,7 +222,9 @@ class BondGraphModel:
         obj = cls.__new__(cls)
         if not isinstance(platform.legs, UPSLegs):
             raise GeometryError("BondGraphModel models extensible (UPS) legs")
-        obj._init(platform, params, legs, payload)
+        if isinstance(actuator, LinearDCMotor):
+            params = params.replace(**actuator.as_params())
+        obj._init(platform, params, legs, payload, actuator)
         return obj
 
     # ------------------------------------------------------------------ properties
@@ -261,13 +274,18 @@ class BondGraphModel:
             self._platform,
             self._params.replace(**changes),
             legs=self._custom_legs,
+            actuator=self._actuator,
             payload=self._payload,
         )
 
     def with_legs(self, legs: PaperLegs | TwoBodyLegs | None) -> BondGraphModel:
         """A copy with another leg model (None: the papers' legs from the parameters)."""
         return BondGraphModel.from_params(
-            self._platform, self._params, legs=legs, payload=self._payload
+            self._platform,
+            self._params,
+            legs=legs,
+            payload=self._payload,
+            actuator=self._actuator,
         )
 
     def with_payload(self, payload: Payload | None) -> BondGraphModel:
@@ -275,7 +293,11 @@ class BondGraphModel:
         platform and its parameters are unchanged; the kernels integrate the combined rigid
         body (:func:`hexadyn.dynamics.payload.rigid_body`)."""
         return BondGraphModel.from_params(
-            self._platform, self._params, legs=self._custom_legs, payload=payload
+            self._platform,
+            self._params,
+            legs=self._custom_legs,
+            payload=payload,
+            actuator=self._actuator,
         )
 
     def __repr__(self) -> str:
@@ -359,6 +381,7 @@ class BondGraphModel:
     def _state_call(self, name: str, x, u, mode: int, out, names: tuple[str, str]):
         """``out`` (an array, or a tuple of arrays) from the entry point ``name`` at (x, u):
         the compiled entry for float64 arrays, the kernel itself after conversion else."""
+        self._check_native(name, mode)
         outs = out if isinstance(out, tuple) else (out,)
         st = BAD_LAYOUT
         try:
@@ -407,7 +430,11 @@ class BondGraphModel:
             self._params.require_motor("rhs (voltage mode)")
         dx = np.empty(N_STATE)
         try:
-            if x.dtype is _F64 is u.dtype and not EP.rhs(x, u, self._data, 0, dx, self._ws):
+            if (
+                x.dtype is _F64 is u.dtype
+                and self._native
+                and not EP.rhs(x, u, self._data, 0, dx, self._ws)
+            ):
                 return dx
         except (AttributeError, TypeError):  # not an ndarray: converted below
             pass
@@ -541,6 +568,7 @@ class BondGraphModel:
 
     def holding_currents(self, pose: Pose) -> NDArray[np.float64]:
         """Currents (6,), A, that hold ``pose`` at rest: F/Kt."""
+        self._check_native("holding_currents")
         self._params.require_motor("holding_currents")
         return self.holding_forces(pose) / self._params.Kt
 
