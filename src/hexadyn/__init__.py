@@ -16,7 +16,7 @@ Import as ``import hexadyn as hd``. The public API:
   :class:`Constant`, :class:`Step`, :class:`Ramp`, :class:`Piecewise`, :class:`TimeSeries`;
   the papers' scenarios :func:`scenario`, :func:`run_scenario`
 * control: :mod:`hexadyn.control` (controllers, the compiled sampled loop, user
-  :class:`~hexadyn.control.CompiledController`)
+  :class:`~hexadyn.control.CompiledController`); :func:`point_to_point` minimum-time moves
 * design analyses (docs/design.md): :func:`stiffness`, :func:`workspace`,
   :func:`orientation_workspace`, :func:`load_capacity`, :func:`actuator_requirements`,
   :func:`dexterity_map`
@@ -28,6 +28,7 @@ from hexadyn.analysis.iosystem import to_iosystem
 from hexadyn.analysis.scan import StabilityScan, stability_grid, stability_scan
 from hexadyn.analysis.statespace import to_statespace
 from hexadyn.analysis.table1 import table1_points
+from hexadyn.control.moves import PointToPoint, point_to_point
 from hexadyn.design.dexterity import DexterityMap, dexterity_map
 from hexadyn.design.load import LoadCapacityResult, load_capacity
 from hexadyn.design.requirements import RequirementsResult, actuator_requirements
@@ -70,6 +71,8 @@ from hexadyn.simulation.scenarios import Scenario, run_scenario, scenario
 __version__ = "0.1.0"
 
 __all__ = [
+    "PointToPoint",
+    "point_to_point",
     "TwoBodyLegs",
     "Payload",
     "to_mjcf",

@@ -1,0 +1,297 @@
+"""Minimum-time point-to-point moves in task space under actuator limits (docs/guide.md §6.1).
+
+The path from pose (p₀, R₀) to pose (p₁, R₁) is fixed: the straight line in position and the
+geodesic in rotation,
+
+    p(s) = p₀ + s Δp,    R(s) = R₀ exp(s [φ]×),    Δp = p₁ − p₀,  φ = log(R₀ᵀ R₁),
+
+for a path parameter s ∈ [0, 1]. Its twist is a constant direction times ṡ:
+
+    [ω; ṫ] = c ṡ,   [ω̇; ẗ] = c s̈,   c = [R₀ φ; Δp]     (ω in the base frame).
+
+Only the timing s(t) = σ(t/T) is chosen: a polynomial time scaling σ(τ), τ ∈ [0, 1], with
+zero rate and acceleration at both ends (``"quintic"``: 10τ³ − 15τ⁴ + 6τ⁵) and also zero jerk
+(``"septic"``, the default: 35τ⁴ − 84τ⁵ + 70τ⁶ − 20τ⁷, so that the current rates, and with
+them the La di/dt part of the voltages, start and end at zero). On the path samples
+(fixed τ_k, so fixed poses) the leg rates scale exactly as 1/T,
+
+    L̇_k(T) = K(τ_k) c σ'(τ_k) / T,
+
+so the shortest duration for a leg-speed limit is T_speed = T₁ max|L̇_k(T₁)| / L̇_max for any
+T₁. The voltages V = Ra i + Kt L̇ + La di/dt (i = F/Kt, F the model's inverse dynamics at the
+sampled pose, twist and acceleration, di/dt by differences of the samples) contain gravity
+(independent of T) plus terms in 1/T and 1/T²: the shortest T with max|V| ≤ V_max is found by
+bisection on T (the peak is assumed to fall as T grows, which the search checks at its upper
+bracket). The duration is the larger of the two; :attr:`PointToPoint.binding` names the
+limit that sets it.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.spatial.transform import Rotation
+
+from hexadyn._jit import jit
+from hexadyn.control.trajectories import Trajectory, angular_rates, check_workspace
+from hexadyn.dynamics.model import BondGraphModel
+from hexadyn.dynamics.motors import steady_voltage
+from hexadyn.errors import ParameterError, StateError
+from hexadyn.pose import Pose
+from hexadyn.rotations import angle_rate_matrix, angles_from_matrix, exp_so3
+
+#: time-scaling profiles: name -> kernel code
+PROFILES = {"quintic": 0, "septic": 1}
+
+
+@jit
+def time_scaling_kernel(tau, profile, out):  # pragma: no cover - compiled
+    """σ(τ), σ'(τ), σ''(τ) into out (N, 3) for τ (N,) clipped to [0, 1]; profile 0 quintic
+    10τ³ − 15τ⁴ + 6τ⁵, 1 septic 35τ⁴ − 84τ⁵ + 70τ⁶ − 20τ⁷."""
+    for k in range(tau.shape[0]):
+        u = min(max(tau[k], 0.0), 1.0)
+        v = 1.0 - u
+        if profile == 0:
+            out[k, 0] = u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
+            out[k, 1] = 30.0 * u * u * v * v
+            out[k, 2] = 60.0 * u * v * (1.0 - 2.0 * u)
+        else:
+            out[k, 0] = u**4 * (35.0 - 84.0 * u + 70.0 * u * u - 20.0 * u**3)
+            out[k, 1] = 140.0 * u**3 * v**3
+            out[k, 2] = 420.0 * u * u * v * v * (1.0 - 2.0 * u)
+    return out
+
+
+def time_scaling(tau: ArrayLike, profile: str = "septic") -> NDArray[np.float64]:
+    """(σ, dσ/dτ, d²σ/dτ²) (N, 3) of the named profile at τ (N,), clipped to [0, 1]."""
+    if profile not in PROFILES:
+        raise ParameterError(
+            f"time-scaling profile must be one of {list(PROFILES)}, got {profile!r}"
+        )
+    t = np.ascontiguousarray(np.atleast_1d(np.asarray(tau, dtype=float)))
+    return time_scaling_kernel(t, PROFILES[profile], np.empty((t.size, 3)))
+
+
+class PointToPoint(Trajectory):
+    """A rest-to-rest move along the straight line / rotation geodesic from ``start`` to
+    ``end`` in ``duration`` s with a polynomial time scaling (module docstring).
+
+    Before t = 0 it holds ``start``, after ``duration`` it holds ``end``.
+
+    Attributes
+    ----------
+    start, end : Pose
+    duration : float, s
+    profile : "septic" | "quintic"
+    direction : (6,) c = [R₀ φ; Δp] (rad, m): twist = c ṡ
+    binding : str
+        The limit that sets the duration: ``"leg speed"``, ``"voltage"`` or ``"given"``
+        (a duration chosen by the caller).
+    peak_speed, peak_voltage : float or None
+        max |L̇| (m/s) and max |V| (V) over the sampled move, None where not computed.
+    """
+
+    def __init__(self, start: Pose, end: Pose, duration: float, profile: str = "septic") -> None:
+        for name, p in (("start", start), ("end", end)):
+            if not isinstance(p, Pose) or p.is_batch:
+                raise StateError(f"{name} pose must be a single hexadyn.Pose, got {p!r}")
+        if not (np.isfinite(duration) and duration > 0):
+            raise ParameterError(f"move duration must be finite and > 0 s, got {duration}")
+        if profile not in PROFILES:
+            raise ParameterError(
+                f"time-scaling profile must be one of {list(PROFILES)}, got {profile!r}"
+            )
+        self.start, self.end, self.duration, self.profile = start, end, float(duration), profile
+        self._p0, self._R0 = start.position, start.rotation
+        self._dp = end.position - start.position
+        self._phi = Rotation.from_matrix(self._R0.T @ end.rotation).as_rotvec()
+        self.direction = np.concatenate([self._R0 @ self._phi, self._dp])
+        self.binding = "given"
+        self.peak_speed: float | None = None
+        self.peak_voltage: float | None = None
+
+    def with_duration(self, duration: float) -> PointToPoint:
+        """The same path and profile over another duration (s)."""
+        return PointToPoint(self.start, self.end, duration, self.profile)
+
+    def path(self, s: ArrayLike) -> Pose:
+        """The poses at path parameters s (N,) in [0, 1] (batched Pose)."""
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        R = self._R0 @ exp_so3(s[:, None] * self._phi)
+        return Pose(self._p0 + s[:, None] * self._dp, R)
+
+    def scaling(self, t: ArrayLike) -> NDArray[np.float64]:
+        """(s, ṡ, s̈) (N, 3) at times t (N,) s: σ(t/T), σ'/T, σ''/T²."""
+        T = self.duration
+        out = time_scaling(np.atleast_1d(np.asarray(t, dtype=float)) / T, self.profile)
+        return out / np.array([1.0, T, T * T])
+
+    def evaluate(self, t):
+        t = np.asarray(t, dtype=float)
+        sc = self.scaling(t.ravel())
+        s, sd, sdd = sc[:, 0], sc[:, 1:2], sc[:, 2:3]
+        poses = self.path(s)
+        theta = angles_from_matrix(poses.rotation)
+        w = sd * self.direction[:3]  # ω = R₀φ ṡ (base frame)
+        wd = sdd * self.direction[:3]
+        E = angle_rate_matrix(theta)
+        thd = np.linalg.solve(E, w[..., None])[..., 0]
+        _, edot = angular_rates(theta, thd, np.zeros_like(thd))  # Ė θ̇
+        thdd = np.linalg.solve(E, (wd - edot)[..., None])[..., 0]
+        q = np.concatenate([poses.position, theta], axis=1)
+        qd = np.concatenate([sd * self._dp, thd], axis=1)
+        qdd = np.concatenate([sdd * self._dp, thdd], axis=1)
+        shape = t.shape + (6,)
+        return q.reshape(shape), qd.reshape(shape), qdd.reshape(shape)
+
+    def leg_rates(self, t: ArrayLike, model: Any) -> NDArray[np.float64]:
+        """L̇ (N, 6), m/s, at times t (N,): K(pose) c ṡ."""
+        sc = self.scaling(t)
+        K = model.platform.jacobian(self.path(sc[:, 0]))
+        return sc[:, 1:2] * (K @ self.direction)
+
+    def voltages(self, t: ArrayLike, model: BondGraphModel) -> NDArray[np.float64]:
+        """The inverse-dynamics voltages V = Ra i + Kt L̇ + La di/dt (N, 6), V, at sorted
+        times t (N ≥ 2,) s: F from ``model.inverse_dynamics`` at each sample, i = F/Kt,
+        di/dt by second-order differences of the samples."""
+        model.params.require_motor("PointToPoint.voltages")
+        t = np.asarray(t, dtype=float)
+        sc = self.scaling(t)
+        poses = self.path(sc[:, 0])
+        c = self.direction
+        F = np.stack(
+            [model.inverse_dynamics(poses[k], c * sc[k, 1], c * sc[k, 2]) for k in range(t.size)]
+        )
+        Ld = sc[:, 1:2] * (model.platform.jacobian(poses) @ c)
+        p = model.params
+        i = F / p.Kt
+        return steady_voltage(i, Ld, p.Ra, p.Kt, p.La, np.gradient(i, t, axis=0, edge_order=2))
+
+    def __repr__(self) -> str:
+        return (
+            f"PointToPoint(duration={self.duration:.6g} s, profile={self.profile!r}, "
+            f"binding={self.binding!r})"
+        )
+
+
+def _limit(name: str, given: float | None, table: dict, key: str, unit: str) -> float | None:
+    v = given if given is not None else table.get(key)
+    if v is None:
+        return None
+    a = np.asarray(v, dtype=float)
+    if not (np.all(np.isfinite(a)) and np.all(a > 0)):
+        raise ParameterError(f"{name} must be finite and > 0 {unit}, got {a.tolist()}")
+    return float(np.min(a))
+
+
+def point_to_point(
+    model: BondGraphModel,
+    start: Pose,
+    end: Pose,
+    *,
+    speed_limit: float | None = None,
+    voltage_limit: float | None = None,
+    profile: str = "septic",
+    samples: int = 201,
+    rtol: float = 1e-6,
+) -> PointToPoint:
+    """The shortest rest-to-rest move from ``start`` to ``end`` within the leg-speed and
+    voltage limits (module docstring for the path, the scaling and the search).
+
+    Parameters
+    ----------
+    model : BondGraphModel
+    start, end : Pose (single)
+    speed_limit : float, m/s, optional
+        max |L̇|; default the platform's ``[actuator] speed_max`` (the smallest of the six).
+    voltage_limit : float, V, optional
+        max |V|; default ``[actuator] voltage_max``. Needs the motor constants La, Ra, Kt.
+    profile : "septic" | "quintic"
+        The time scaling (septic: zero jerk at the ends).
+    samples : int
+        Path samples (uniform in τ) on which the limits are imposed (≥ 11).
+    rtol : float
+        Relative tolerance of the voltage-limited duration.
+
+    Returns
+    -------
+    PointToPoint
+        With ``duration`` (s), ``binding`` ("leg speed" or "voltage"), ``peak_speed`` (m/s)
+        and ``peak_voltage`` (V, None without a voltage limit) on the samples.
+
+    Raises
+    ------
+    WorkspaceError
+        The straight path leaves a stroke or joint limit (time scaling cannot help).
+    ParameterError
+        No limit given or known, a limit ≤ 0, a move of zero length, or holding voltages
+        along the path already above the voltage limit.
+    """
+    if not isinstance(model, BondGraphModel):
+        raise ParameterError(f"point_to_point needs a BondGraphModel, got {type(model).__name__}")
+    if int(samples) < 11:
+        raise ParameterError(f"samples must be >= 11, got {samples}")
+    table = dict(model.platform.params.get("actuator", {}) or {})
+    vmax_speed = _limit("speed_limit", speed_limit, table, "speed_max", "m/s")
+    vmax_volt = _limit("voltage_limit", voltage_limit, table, "voltage_max", "V")
+    if vmax_speed is None and vmax_volt is None:
+        raise ParameterError(
+            "point_to_point needs a leg-speed or voltage limit: give speed_limit (m/s) or "
+            "voltage_limit (V), or an [actuator] speed_max / voltage_max in the rig file"
+        )
+    move = PointToPoint(start, end, 1.0, profile)
+    if not np.any(move.direction):
+        raise ParameterError("start and end poses are equal: a move of zero length has no duration")
+    tau = np.linspace(0.0, 1.0, int(samples))
+    check_workspace(
+        model.platform, move, 1.0, dt=1.0 / (int(samples) - 1), what="the straight path"
+    )
+    # speeds scale exactly as 1/T: on the unit-duration move max|L̇| = T_speed · L̇_max
+    peak1 = float(np.max(np.abs(move.leg_rates(tau, model))))
+    T = 0.0 if vmax_speed is None else peak1 / vmax_speed
+    binding = "leg speed"
+    peak_v = None
+    if vmax_volt is not None:
+
+        def vpeak(T: float) -> float:
+            return float(np.max(np.abs(move.with_duration(T).voltages(tau * T, model))))
+
+        path = move.path(tau)  # T → ∞: the holding voltages are the floor of the peak
+        hold = np.array([np.max(np.abs(model.holding_voltages(path[k]))) for k in range(tau.size)])
+        k = int(np.argmax(hold))
+        if hold[k] >= vmax_volt:
+            raise ParameterError(
+                f"holding voltage {hold[k]:.6g} V at path parameter s = {tau[k]:.3g} already "
+                f"reaches the voltage limit {vmax_volt:.6g} V: no duration meets it"
+            )
+        hi = max(T, 1e-3)
+        for _ in range(60):
+            if vpeak(hi) <= vmax_volt:
+                break
+            hi *= 2.0
+        else:
+            raise ParameterError(
+                f"no duration up to {hi:.3g} s keeps the voltages within {vmax_volt:.6g} V"
+            )
+        if T > 0 and vpeak(T) <= vmax_volt:
+            hi = T  # the speed limit binds
+        else:
+            lo = T if T > 0 else hi / 2.0
+            while T == 0 and vpeak(lo) <= vmax_volt:
+                hi, lo = lo, lo / 2.0
+            while hi - lo > rtol * hi:
+                mid = 0.5 * (lo + hi)
+                lo, hi = (lo, mid) if vpeak(mid) <= vmax_volt else (mid, hi)
+            binding = "voltage"
+        T = hi
+        peak_v = vpeak(T)
+    out = move.with_duration(T)
+    out.binding = binding
+    out.peak_speed = peak1 / T
+    out.peak_voltage = peak_v
+    return out
+
+
+__all__ = ["PROFILES", "PointToPoint", "point_to_point", "time_scaling", "time_scaling_kernel"]
