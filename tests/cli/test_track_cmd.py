@@ -147,3 +147,20 @@ def test_oversized_3_2_1_runs_are_refused_at_once(capsys):
     assert "1e+09 samples would need about" in err and "limit of 2 GiB" in err
     err = _err(["track", "liu2012", "--duration", "1", "--rate", "1e9"], capsys)
     assert "1e+09 samples" in err
+
+
+def test_track_stewart_minimum_time_move(capsys):
+    argv = ["track", "yildiz2012", "--move", "0.02", "-0.01", "0.015", "2", "-1", "3", "--deg"]
+    assert main(argv + ["--voltage-limit", "8", "--rate", "1000"]) == 0
+    out = capsys.readouterr().out
+    assert "minimum-time move of 0.27" in out and "voltage limit binds" in out
+    peak = float(out.split("peak |input| = ")[1].split()[0])
+    assert 8.0 < peak < 8.0 * 1.02  # the tracked voltages, at the planned limit
+    assert "stroke maximum" in _err(
+        ["track", "yildiz2012", "--move", "0", "0", "0.1", "0", "0", "0", "--speed-limit", "1"],
+        capsys,
+    )
+    assert "go with --move" in _err(["track", "yildiz2012", "--speed-limit", "1"], capsys)
+    assert "replaces --trajectory" in _err(argv + ["--trajectory", "step"], capsys)
+    assert "Stewart-platform" in _err(["track", "liu2012", "--move", *"000000"], capsys)
+    assert "needs a leg-speed or voltage limit" in _err(argv, capsys)

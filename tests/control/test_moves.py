@@ -127,8 +127,12 @@ def test_tracked_move_stays_within_limits(model, voltage_move):
 
 def test_path_outside_stroke_refused(model):
     h = model.platform.home
-    with pytest.raises(WorkspaceError, match="straight path is outside the workspace"):
+    with pytest.raises(WorkspaceError, match="straight path leaves the workspace") as e:
         point_to_point(model, h, hd.Pose.identity(h.position + [0, 0, 0.1]), speed_limit=0.1)
+    # the first fraction where a leg reaches the stroke maximum 0.45 m
+    s = float(str(e.value).split("s = ")[1].split(":")[0])
+    L = model.platform.actuator_coordinates(hd.Pose.identity(h.position + [0, 0, 0.1 * s]))
+    assert L.max() == pytest.approx(0.45, abs=1e-6)  # s is printed to 6 digits
 
 
 def test_bad_inputs(model, poses):

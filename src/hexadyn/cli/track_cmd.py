@@ -5,6 +5,8 @@
     hexadyn track PRESET [--trajectory circle|sine|step|ellipse|FILE]
                          [--controller pd|ctc|lqr] [--model full|planar|planar-on-full]
                          [--scale s] [--rate Hz] [--duration T] [--out DIR]
+    hexadyn track PRESET --move DX DY DZ DGAMMA DBETA DALPHA
+                         [--speed-limit m/s] [--voltage-limit V] [--deg]
 
 Defaults depend on the preset: ``liu2012`` ellipse, ctc, full; ``yildiz2012`` circle, ctc.
 The run is dispatched on the platform's leg kind (:data:`TRACKERS`): PSS legs → the 3-2-1
@@ -28,6 +30,7 @@ from hexadyn.control.liu321 import (
     run_tracking,
     scaled_ellipse,
 )
+from hexadyn.control.moves import point_to_point
 from hexadyn.control.plots import plot_errors, plot_inputs, plot_tracking, plot_voltages
 from hexadyn.control.tracking import design_gains
 from hexadyn.control.trajectories import Ellipse, Sampled, Sinusoid, StepReference, circle
@@ -35,6 +38,7 @@ from hexadyn.dynamics.model import BondGraphModel
 from hexadyn.errors import HexadynError, ParameterError
 from hexadyn.geometry.platform import Platform
 from hexadyn.output_files import atomic_path
+from hexadyn.pose import Pose
 from hexadyn.simulation.arguments import MAX_MEMORY_GIB, MAX_STEPS, check_resources
 
 TRAJECTORIES = ("circle", "sine", "step", "ellipse")
@@ -120,6 +124,28 @@ def register(sub: argparse._SubParsersAction) -> None:
         default=None,
         help="planar-on-full: initial out-of-plane offset in X, beta, alpha (m, rad); default 1e-3",
     )
+    p.add_argument(
+        "--move",
+        nargs=6,
+        type=float,
+        default=None,
+        metavar=("DX", "DY", "DZ", "DGAMMA", "DBETA", "DALPHA"),
+        help="Stewart platform: track the minimum-time move from home to home + this offset "
+        "(m, rad; --deg for degrees) within --speed-limit / --voltage-limit",
+    )
+    p.add_argument("--deg", action="store_true", help="--move angles in degrees")
+    p.add_argument(
+        "--speed-limit",
+        type=float,
+        default=None,
+        help="--move: leg speed limit, m/s (default the rig's [actuator] speed_max)",
+    )
+    p.add_argument(
+        "--voltage-limit",
+        type=float,
+        default=None,
+        help="--move: voltage limit, V (default the rig's [actuator] voltage_max)",
+    )
     p.set_defaults(func=_track)
 
 
@@ -131,6 +157,17 @@ def defaults_for(plat: Platform) -> dict[str, object]:
 def _track(args) -> int:
     plat = load_platform_arg(args.platform)
     runner = TRACKERS.get(plat.legs.kind)
+    if args.move is None and (
+        args.deg or args.speed_limit is not None or args.voltage_limit is not None
+    ):
+        raise ParameterError("--deg, --speed-limit and --voltage-limit go with --move")
+    if args.move is not None and (
+        plat.legs.kind != "ups" or args.trajectory is not None or args.scale is not None
+    ):
+        raise ParameterError(
+            "--move is a Stewart-platform (UPS legs) reference; it replaces --trajectory "
+            "and --scale"
+        )
     if runner is None:
         raise HexadynError(f"tracking is not available for {plat.legs.kind!r} legs")
     return runner(plat, args, defaults_for(plat))
@@ -313,6 +350,24 @@ def _ups_trajectory(name: str, plat: Platform, scale: float, model):
     return Sampled.from_csv(path)
 
 
+def _ups_move(args, plat: Platform, model):
+    """The minimum-time move of ``--move`` (:func:`hexadyn.point_to_point`) and its name."""
+    d = np.asarray(args.move, dtype=float)
+    if not np.all(np.isfinite(d)):
+        raise ParameterError(f"--move offsets must be finite, got {d.tolist()}")
+    if args.deg:
+        d[3:] = np.radians(d[3:])
+    home = plat.home
+    end = Pose.from_angles(home.position + d[:3], home.angles() + d[3:])
+    move = point_to_point(
+        model, home, end, speed_limit=args.speed_limit, voltage_limit=args.voltage_limit
+    )
+    peaks = f"peak leg speed {move.peak_speed:.4g} m/s" + (
+        "" if move.peak_voltage is None else f", peak voltage {move.peak_voltage:.4g} V"
+    )
+    return move, f"minimum-time move of {move.duration:.6g} s ({move.binding} limit binds; {peaks})"
+
+
 def _ups_gains(args, controller: str) -> tuple[dict, str]:
     """The controller keywords of ``--omega-n`` / ``--zeta`` (default: the API's ω_n =
     20 rad/s, ζ = 1) and the gains in words for the header."""
@@ -358,8 +413,12 @@ def _track_ups(plat: Platform, args, defaults: dict) -> int:
     _check_pid(args, controller)
     model = BondGraphModel(plat)
     scale = 1.0 if args.scale is None else float(args.scale)
-    traj = _ups_trajectory(traj_name, plat, scale, model)
-    default = 4.0 if traj_name == "circle" else float(traj.duration or 2.0)
+    if args.move is None:
+        traj = _ups_trajectory(traj_name, plat, scale, model)
+        default = 4.0 if traj_name == "circle" else float(traj.duration or 2.0)
+    else:
+        traj, traj_name = _ups_move(args, plat, model)
+        default = traj.duration + 0.2
     duration = _duration(args, default)
     kw, gains = _ups_gains(args, controller)
     res = track(
@@ -367,7 +426,9 @@ def _track_ups(plat: Platform, args, defaults: dict) -> int:
         max_memory=args.max_memory, max_steps=args.max_steps, **kw,
     )  # fmt: skip
     print(
-        f"hexadyn track {plat.name}: trajectory {traj_name} (scale {scale:g}), controller "
+        f"hexadyn track {plat.name}: trajectory {traj_name}"
+        + ("" if args.move is not None else f" (scale {scale:g})")
+        + ", controller "
         f"{controller}, duration {duration:g} s, "
         + (f"zero-order hold at {args.rate:g} Hz" if args.rate else "continuous")
         + (f", leg-length noise {args.noise:g} m" if args.noise else "")

@@ -35,10 +35,10 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation
 
 from hexadyn._jit import jit
-from hexadyn.control.trajectories import Trajectory, angular_rates, check_workspace
+from hexadyn.control.trajectories import Trajectory, angular_rates, describe_violation
 from hexadyn.dynamics.model import BondGraphModel
 from hexadyn.dynamics.motors import steady_voltage
-from hexadyn.errors import ParameterError, StateError
+from hexadyn.errors import ParameterError, StateError, WorkspaceError
 from hexadyn.pose import Pose
 from hexadyn.rotations import angle_rate_matrix, angles_from_matrix, exp_so3
 
@@ -176,6 +176,24 @@ class PointToPoint(Trajectory):
         )
 
 
+def _check_path(platform: Any, move: PointToPoint, s: NDArray) -> None:
+    """WorkspaceError at the first path parameter s (refined by bisection between samples)
+    where the straight path breaks a stroke, reach or joint limit."""
+    ok = platform.in_workspace(move.path(s))
+    if np.all(ok):
+        return
+    k = int(np.flatnonzero(~ok)[0])
+    lo, hi = (float(s[k - 1]), float(s[k])) if k else (float(s[0]), float(s[0]))
+    for _ in range(40 if k else 0):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if platform.in_workspace(move.path(mid))[0] else (lo, mid)
+    raise WorkspaceError(
+        f"the straight path leaves the workspace at path fraction s = {hi:.6g}: "
+        + describe_violation(platform, move.path(hi)[0])
+        + "; no timing can avoid it"
+    )
+
+
 def _limit(name: str, given: float | None, table: dict, key: str, unit: str) -> float | None:
     v = given if given is not None else table.get(key)
     if v is None:
@@ -245,9 +263,7 @@ def point_to_point(
     if not np.any(move.direction):
         raise ParameterError("start and end poses are equal: a move of zero length has no duration")
     tau = np.linspace(0.0, 1.0, int(samples))
-    check_workspace(
-        model.platform, move, 1.0, dt=1.0 / (int(samples) - 1), what="the straight path"
-    )
+    _check_path(model.platform, move, tau)
     # speeds scale exactly as 1/T: on the unit-duration move max|L̇| = T_speed · L̇_max
     peak1 = float(np.max(np.abs(move.leg_rates(tau, model))))
     T = 0.0 if vmax_speed is None else peak1 / vmax_speed
