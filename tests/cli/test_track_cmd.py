@@ -163,4 +163,4 @@ def test_track_stewart_minimum_time_move(capsys):
     assert "go with --move" in _err(["track", "yildiz2012", "--speed-limit", "1"], capsys)
     assert "replaces --trajectory" in _err(argv + ["--trajectory", "step"], capsys)
     assert "Stewart-platform" in _err(["track", "liu2012", "--move", *"000000"], capsys)
-    assert "needs a leg-speed or voltage limit" in _err(argv, capsys)
+    assert "needs a leg-speed, voltage, current or force limit" in _err(argv, capsys)

@@ -125,6 +125,22 @@ def test_tracked_move_stays_within_limits(model, voltage_move):
     assert np.max(np.abs(res.u)) > 8.0 * (1 + MARGIN)
 
 
+def test_current_and_force_limits(model, poses):
+    """A current limit binds like the voltage limit, and the force limit Kt·i_max gives the
+    same duration (F = Kt i); the tracked currents stay within the margin."""
+    i_max = 0.6  # A; the holding current at home is 0.336 A
+    mv = point_to_point(model, *poses, current_limit=i_max, **FAST)
+    assert mv.binding == "current" and mv.peaks["current"] == pytest.approx(i_max, rel=2e-4)
+    mf = point_to_point(model, *poses, force_limit=model.params.Kt * i_max, **FAST)
+    assert mf.binding == "force" and mf.duration == pytest.approx(mv.duration, rel=2e-4)
+    res = track(model, mv, "ctc", duration=mv.duration + 0.1, rate=1000.0, v_limit=None)
+    req = hd.actuator_requirements(model, res)
+    assert req.peak("current").max() <= i_max * (1 + MARGIN)
+    short = mv.with_duration(0.9 * mv.duration)
+    res = track(model, short, "ctc", duration=short.duration + 0.1, rate=1000.0, v_limit=None)
+    assert hd.actuator_requirements(model, res).peak("current").max() > i_max * (1 + MARGIN)
+
+
 def test_path_outside_stroke_refused(model):
     h = model.platform.home
     with pytest.raises(WorkspaceError, match="straight path leaves the workspace") as e:
@@ -137,7 +153,7 @@ def test_path_outside_stroke_refused(model):
 
 def test_bad_inputs(model, poses):
     h, end = poses
-    with pytest.raises(ParameterError, match="needs a leg-speed or voltage limit"):
+    with pytest.raises(ParameterError, match="needs a leg-speed, voltage, current or force limit"):
         point_to_point(model, h, end)
     with pytest.raises(ParameterError, match="speed_limit must be finite and > 0"):
         point_to_point(model, h, end, speed_limit=-1.0)
@@ -147,6 +163,8 @@ def test_bad_inputs(model, poses):
     with pytest.raises(ParameterError, match="reaches the voltage limit 3 V") as e:
         point_to_point(model, h, end, voltage_limit=3.0)
     assert float(str(e.value).split()[2]) >= v_end - 1e-5
+    with pytest.raises(ParameterError, match="holding force .* reaches the force limit 1 N"):
+        point_to_point(model, h, end, force_limit=1.0)
     with pytest.raises(ParameterError, match="profile"):
         point_to_point(model, h, end, speed_limit=0.1, profile="cubic")
     with pytest.raises(StateError, match="single hexadyn.Pose"):

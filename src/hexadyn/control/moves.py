@@ -87,10 +87,13 @@ class PointToPoint(Trajectory):
     profile : "septic" | "quintic"
     direction : (6,) c = [R₀ φ; Δp] (rad, m): twist = c ṡ
     binding : str
-        The limit that sets the duration: ``"leg speed"``, ``"voltage"`` or ``"given"``
-        (a duration chosen by the caller).
+        The limit that sets the duration: ``"leg speed"``, ``"voltage"``, ``"current"``,
+        ``"force"`` or ``"given"`` (a duration chosen by the caller).
     peak_speed, peak_voltage : float or None
         max |L̇| (m/s) and max |V| (V) over the sampled move, None where not computed.
+    peaks : dict
+        signal name ("speed", "force", "current", "voltage") -> max |value| on the samples,
+        for the limits :func:`point_to_point` imposed.
     """
 
     def __init__(self, start: Pose, end: Pose, duration: float, profile: str = "septic") -> None:
@@ -111,6 +114,7 @@ class PointToPoint(Trajectory):
         self.binding = "given"
         self.peak_speed: float | None = None
         self.peak_voltage: float | None = None
+        self.peaks: dict[str, float] = {}
 
     def with_duration(self, duration: float) -> PointToPoint:
         """The same path and profile over another duration (s)."""
@@ -152,11 +156,11 @@ class PointToPoint(Trajectory):
         K = model.platform.jacobian(self.path(sc[:, 0]))
         return sc[:, 1:2] * (K @ self.direction)
 
-    def voltages(self, t: ArrayLike, model: BondGraphModel) -> NDArray[np.float64]:
-        """The inverse-dynamics voltages V = Ra i + Kt L̇ + La di/dt (N, 6), V, at sorted
-        times t (N ≥ 2,) s: F from ``model.inverse_dynamics`` at each sample, i = F/Kt,
-        di/dt by second-order differences of the samples."""
-        model.params.require_motor("PointToPoint.voltages")
+    def actuator_signals(self, t: ArrayLike, model: BondGraphModel) -> dict[str, NDArray]:
+        """Leg forces (N), and with the motor constants currents (A) and voltages (V), each
+        (N, 6), at sorted times t (N ≥ 2,) s: F from ``model.inverse_dynamics`` at each
+        sample, i = F/Kt, V = Ra i + Kt L̇ + La di/dt with di/dt by second-order differences
+        of the samples (:func:`hexadyn.dynamics.motors.steady_voltage`)."""
         t = np.asarray(t, dtype=float)
         sc = self.scaling(t)
         poses = self.path(sc[:, 0])
@@ -164,10 +168,20 @@ class PointToPoint(Trajectory):
         F = np.stack(
             [model.inverse_dynamics(poses[k], c * sc[k, 1], c * sc[k, 2]) for k in range(t.size)]
         )
-        Ld = sc[:, 1:2] * (model.platform.jacobian(poses) @ c)
+        out = {"force": F}
         p = model.params
-        i = F / p.Kt
-        return steady_voltage(i, Ld, p.Ra, p.Kt, p.La, np.gradient(i, t, axis=0, edge_order=2))
+        if p.has_motor:
+            Ld = sc[:, 1:2] * (model.platform.jacobian(poses) @ c)
+            i = F / p.Kt
+            di = np.gradient(i, t, axis=0, edge_order=2)
+            out["current"] = i
+            out["voltage"] = steady_voltage(i, Ld, p.Ra, p.Kt, p.La, di)
+        return out
+
+    def voltages(self, t: ArrayLike, model: BondGraphModel) -> NDArray[np.float64]:
+        """The voltages (N, 6), V, of :meth:`actuator_signals`."""
+        model.params.require_motor("PointToPoint.voltages")
+        return self.actuator_signals(t, model)["voltage"]
 
     def __repr__(self) -> str:
         return (
@@ -204,6 +218,14 @@ def _limit(name: str, given: float | None, table: dict, key: str, unit: str) -> 
     return float(np.min(a))
 
 
+#: the limits point_to_point imposes besides the leg speed: keyword -> (signal, rig key, unit)
+DYNAMIC_LIMITS = {
+    "force_limit": ("force", "force_max", "N"),
+    "current_limit": ("current", "current_max", "A"),
+    "voltage_limit": ("voltage", "voltage_max", "V"),
+}
+
+
 def point_to_point(
     model: BondGraphModel,
     start: Pose,
@@ -211,12 +233,15 @@ def point_to_point(
     *,
     speed_limit: float | None = None,
     voltage_limit: float | None = None,
+    current_limit: float | None = None,
+    force_limit: float | None = None,
     profile: str = "septic",
     samples: int = 201,
     rtol: float = 1e-6,
 ) -> PointToPoint:
-    """The shortest rest-to-rest move from ``start`` to ``end`` within the leg-speed and
-    voltage limits (module docstring for the path, the scaling and the search).
+    """The shortest rest-to-rest move from ``start`` to ``end`` within the leg-speed,
+    voltage, current and force limits (module docstring for the path, the scaling and the
+    search).
 
     Parameters
     ----------
@@ -224,28 +249,30 @@ def point_to_point(
     start, end : Pose (single)
     speed_limit : float, m/s, optional
         max |L̇|; default the platform's ``[actuator] speed_max`` (the smallest of the six).
-    voltage_limit : float, V, optional
-        max |V|; default ``[actuator] voltage_max``. Needs the motor constants La, Ra, Kt.
+    voltage_limit, current_limit, force_limit : float, optional
+        max |V| (V), |i| (A), |F| (N); default ``[actuator] voltage_max``, ``current_max``,
+        ``force_max``. Voltages and currents need the motor constants La, Ra, Kt.
     profile : "septic" | "quintic"
         The time scaling (septic: zero jerk at the ends).
     samples : int
         Path samples (uniform in τ) on which the limits are imposed (≥ 11).
     rtol : float
-        Relative tolerance of the voltage-limited duration.
+        Relative tolerance of a dynamically limited duration.
 
     Returns
     -------
     PointToPoint
-        With ``duration`` (s), ``binding`` ("leg speed" or "voltage"), ``peak_speed`` (m/s)
-        and ``peak_voltage`` (V, None without a voltage limit) on the samples.
+        With ``duration`` (s), ``binding`` ("leg speed", "voltage", "current" or "force"),
+        ``peak_speed`` (m/s), ``peak_voltage`` (V, None without a voltage limit) and
+        ``peaks`` (signal name -> max |value| on the samples for every limit imposed).
 
     Raises
     ------
     WorkspaceError
         The straight path leaves a stroke or joint limit (time scaling cannot help).
     ParameterError
-        No limit given or known, a limit ≤ 0, a move of zero length, or holding voltages
-        along the path already above the voltage limit.
+        No limit given or known, a limit ≤ 0, a move of zero length, or holding forces,
+        currents or voltages along the path already at a limit.
     """
     if not isinstance(model, BondGraphModel):
         raise ParameterError(f"point_to_point needs a BondGraphModel, got {type(model).__name__}")
@@ -253,11 +280,20 @@ def point_to_point(
         raise ParameterError(f"samples must be >= 11, got {samples}")
     table = dict(model.platform.params.get("actuator", {}) or {})
     vmax_speed = _limit("speed_limit", speed_limit, table, "speed_max", "m/s")
-    vmax_volt = _limit("voltage_limit", voltage_limit, table, "voltage_max", "V")
-    if vmax_speed is None and vmax_volt is None:
+    given = {"force_limit": force_limit, "current_limit": current_limit}
+    given["voltage_limit"] = voltage_limit
+    limits: dict[str, float] = {}
+    for kw, (name, key, unit) in DYNAMIC_LIMITS.items():
+        v = _limit(kw, given[kw], table, key, unit)
+        if v is not None:
+            limits[name] = v
+    if limits.keys() - {"force"}:
+        model.params.require_motor(f"point_to_point with a {' and '.join(limits)} limit")
+    if vmax_speed is None and not limits:
         raise ParameterError(
-            "point_to_point needs a leg-speed or voltage limit: give speed_limit (m/s) or "
-            "voltage_limit (V), or an [actuator] speed_max / voltage_max in the rig file"
+            "point_to_point needs a leg-speed, voltage, current or force limit: give "
+            "speed_limit (m/s), voltage_limit (V), current_limit (A) or force_limit (N), or "
+            "the [actuator] speed_max / voltage_max / current_max / force_max of the rig file"
         )
     move = PointToPoint(start, end, 1.0, profile)
     if not np.any(move.direction):
@@ -268,46 +304,72 @@ def point_to_point(
     peak1 = float(np.max(np.abs(move.leg_rates(tau, model))))
     T = 0.0 if vmax_speed is None else peak1 / vmax_speed
     binding = "leg speed"
-    peak_v = None
-    if vmax_volt is not None:
+    peaks: dict[str, float] = {} if vmax_speed is None else {"speed": peak1 / T}
+    if limits:
 
-        def vpeak(T: float) -> float:
-            return float(np.max(np.abs(move.with_duration(T).voltages(tau * T, model))))
+        def peaks_at(T: float) -> dict[str, float]:
+            sig = move.with_duration(T).actuator_signals(tau * T, model)
+            return {n: float(np.max(np.abs(sig[n]))) for n in limits}
 
-        path = move.path(tau)  # T → ∞: the holding voltages are the floor of the peak
-        hold = np.array([np.max(np.abs(model.holding_voltages(path[k]))) for k in range(tau.size)])
-        k = int(np.argmax(hold))
-        if hold[k] >= vmax_volt:
-            raise ParameterError(
-                f"holding voltage {hold[k]:.6g} V at path parameter s = {tau[k]:.3g} already "
-                f"reaches the voltage limit {vmax_volt:.6g} V: no duration meets it"
-            )
+        def ok(T: float) -> bool:
+            return all(v <= limits[n] for n, v in peaks_at(T).items())
+
+        _check_holding(model, move.path(tau), tau, limits)
         hi = max(T, 1e-3)
         for _ in range(60):
-            if vpeak(hi) <= vmax_volt:
+            if ok(hi):
                 break
             hi *= 2.0
         else:
-            raise ParameterError(
-                f"no duration up to {hi:.3g} s keeps the voltages within {vmax_volt:.6g} V"
-            )
-        if T > 0 and vpeak(T) <= vmax_volt:
+            raise ParameterError(f"no duration up to {hi:.3g} s keeps within the limits {limits}")
+        if T > 0 and ok(T):
             hi = T  # the speed limit binds
         else:
             lo = T if T > 0 else hi / 2.0
-            while T == 0 and vpeak(lo) <= vmax_volt:
+            while T == 0 and ok(lo):
                 hi, lo = lo, lo / 2.0
             while hi - lo > rtol * hi:
                 mid = 0.5 * (lo + hi)
-                lo, hi = (lo, mid) if vpeak(mid) <= vmax_volt else (mid, hi)
-            binding = "voltage"
+                lo, hi = (lo, mid) if ok(mid) else (mid, hi)
+            at = peaks_at(hi)
+            binding = max(at, key=lambda n: at[n] / limits[n])
         T = hi
-        peak_v = vpeak(T)
+        peaks.update(peaks_at(T))
+        if vmax_speed is not None:
+            peaks["speed"] = peak1 / T
     out = move.with_duration(T)
     out.binding = binding
     out.peak_speed = peak1 / T
-    out.peak_voltage = peak_v
+    out.peak_voltage = peaks.get("voltage")
+    out.peaks = peaks
     return out
 
 
-__all__ = ["PROFILES", "PointToPoint", "point_to_point", "time_scaling", "time_scaling_kernel"]
+def _check_holding(model: BondGraphModel, path: Pose, s: NDArray, limits: dict) -> None:
+    """ParameterError where the holding force, current or voltage somewhere on the path
+    already reaches its limit (the peaks tend to these as T → ∞)."""
+    F = np.stack([model.holding_forces(path[k]) for k in range(s.size)])
+    p = model.params
+    hold = {"force": F}
+    if p.has_motor:
+        hold["current"] = F / p.Kt
+        hold["voltage"] = steady_voltage(F / p.Kt, 0.0, p.Ra, p.Kt)
+    units = {v[0]: v[2] for v in DYNAMIC_LIMITS.values()}
+    for name, lim in limits.items():
+        a = np.max(np.abs(hold[name]), axis=1)
+        k = int(np.argmax(a))
+        if a[k] >= lim:
+            raise ParameterError(
+                f"holding {name} {a[k]:.6g} {units[name]} at path fraction s = {s[k]:.3g} "
+                f"already reaches the {name} limit {lim:.6g} {units[name]}: no duration meets it"
+            )
+
+
+__all__ = [
+    "DYNAMIC_LIMITS",
+    "PROFILES",
+    "PointToPoint",
+    "point_to_point",
+    "time_scaling",
+    "time_scaling_kernel",
+]
