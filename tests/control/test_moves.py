@@ -141,6 +141,18 @@ def test_current_and_force_limits(model, poses):
     assert hd.actuator_requirements(model, res).peak("current").max() > i_max * (1 + MARGIN)
 
 
+def test_power_limit_binds(model, poses):
+    mv = point_to_point(model, *poses, power_limit=4.0, **FAST)
+    assert mv.binding == "power"
+    T = mv.duration
+    req = hd.actuator_requirements(model, mv, times=np.linspace(0, T, 1001))
+    assert req.peak("power").max() == pytest.approx(4.0, rel=MARGIN)
+    req = hd.actuator_requirements(
+        model, mv.with_duration(0.9 * T), times=np.linspace(0, 0.9 * T, 1001)
+    )
+    assert req.peak("power").max() > 4.0 * (1 + MARGIN)
+
+
 def test_path_outside_stroke_refused(model):
     h = model.platform.home
     with pytest.raises(WorkspaceError, match="straight path leaves the workspace") as e:

@@ -88,12 +88,12 @@ class PointToPoint(Trajectory):
     direction : (6,) c = [R₀ φ; Δp] (rad, m): twist = c ṡ
     binding : str
         The limit that sets the duration: ``"leg speed"``, ``"voltage"``, ``"current"``,
-        ``"force"`` or ``"given"`` (a duration chosen by the caller).
+        ``"force"``, ``"power"`` or ``"given"`` (a duration chosen by the caller).
     peak_speed, peak_voltage : float or None
         max |L̇| (m/s) and max |V| (V) over the sampled move, None where not computed.
     peaks : dict
-        signal name ("speed", "force", "current", "voltage") -> max |value| on the samples,
-        for the limits :func:`point_to_point` imposed.
+        signal name ("speed", "force", "current", "voltage", "power") -> max |value| on the
+        samples, for the limits :func:`point_to_point` imposed.
     """
 
     def __init__(self, start: Pose, end: Pose, duration: float, profile: str = "septic") -> None:
@@ -157,10 +157,11 @@ class PointToPoint(Trajectory):
         return sc[:, 1:2] * (K @ self.direction)
 
     def actuator_signals(self, t: ArrayLike, model: BondGraphModel) -> dict[str, NDArray]:
-        """Leg forces (N), and with the motor constants currents (A) and voltages (V), each
-        (N, 6), at sorted times t (N ≥ 2,) s: F from ``model.inverse_dynamics`` at each
-        sample, i = F/Kt, V = Ra i + Kt L̇ + La di/dt with di/dt by second-order differences
-        of the samples (:func:`hexadyn.dynamics.motors.steady_voltage`)."""
+        """Leg forces (N), and with the motor constants currents (A), voltages (V) and the
+        electrical power V·i (W), each (N, 6), at sorted times t (N ≥ 2,) s: F from
+        ``model.inverse_dynamics`` at each sample, i = F/Kt, V = Ra i + Kt L̇ + La di/dt
+        with di/dt by second-order differences of the samples
+        (:func:`hexadyn.dynamics.motors.steady_voltage`)."""
         t = np.asarray(t, dtype=float)
         sc = self.scaling(t)
         poses = self.path(sc[:, 0])
@@ -176,6 +177,7 @@ class PointToPoint(Trajectory):
             di = np.gradient(i, t, axis=0, edge_order=2)
             out["current"] = i
             out["voltage"] = steady_voltage(i, Ld, p.Ra, p.Kt, p.La, di)
+            out["power"] = out["voltage"] * i  # electrical, V·i
         return out
 
     def voltages(self, t: ArrayLike, model: BondGraphModel) -> NDArray[np.float64]:
@@ -223,6 +225,7 @@ DYNAMIC_LIMITS = {
     "force_limit": ("force", "force_max", "N"),
     "current_limit": ("current", "current_max", "A"),
     "voltage_limit": ("voltage", "voltage_max", "V"),
+    "power_limit": ("power", "power_max", "W"),
 }
 
 
@@ -235,6 +238,7 @@ def point_to_point(
     voltage_limit: float | None = None,
     current_limit: float | None = None,
     force_limit: float | None = None,
+    power_limit: float | None = None,
     profile: str = "septic",
     samples: int = 201,
     rtol: float = 1e-6,
@@ -249,9 +253,10 @@ def point_to_point(
     start, end : Pose (single)
     speed_limit : float, m/s, optional
         max |L̇|; default the platform's ``[actuator] speed_max`` (the smallest of the six).
-    voltage_limit, current_limit, force_limit : float, optional
-        max |V| (V), |i| (A), |F| (N); default ``[actuator] voltage_max``, ``current_max``,
-        ``force_max``. Voltages and currents need the motor constants La, Ra, Kt.
+    voltage_limit, current_limit, force_limit, power_limit : float, optional
+        max |V| (V), |i| (A), |F| (N), |V i| (W, electrical); default ``[actuator]
+        voltage_max``, ``current_max``, ``force_max``, ``power_max``. All but the force
+        need the motor constants La, Ra, Kt.
     profile : "septic" | "quintic"
         The time scaling (septic: zero jerk at the ends).
     samples : int
@@ -262,7 +267,8 @@ def point_to_point(
     Returns
     -------
     PointToPoint
-        With ``duration`` (s), ``binding`` ("leg speed", "voltage", "current" or "force"),
+        With ``duration`` (s), ``binding`` ("leg speed", "voltage", "current", "force" or
+        "power"),
         ``peak_speed`` (m/s), ``peak_voltage`` (V, None without a voltage limit) and
         ``peaks`` (signal name -> max |value| on the samples for every limit imposed).
 
@@ -281,7 +287,7 @@ def point_to_point(
     table = dict(model.platform.params.get("actuator", {}) or {})
     vmax_speed = _limit("speed_limit", speed_limit, table, "speed_max", "m/s")
     given = {"force_limit": force_limit, "current_limit": current_limit}
-    given["voltage_limit"] = voltage_limit
+    given.update(voltage_limit=voltage_limit, power_limit=power_limit)
     limits: dict[str, float] = {}
     for kw, (name, key, unit) in DYNAMIC_LIMITS.items():
         v = _limit(kw, given[kw], table, key, unit)
@@ -354,6 +360,7 @@ def _check_holding(model: BondGraphModel, path: Pose, s: NDArray, limits: dict) 
     if p.has_motor:
         hold["current"] = F / p.Kt
         hold["voltage"] = steady_voltage(F / p.Kt, 0.0, p.Ra, p.Kt)
+        hold["power"] = hold["voltage"] * hold["current"]
     units = {v[0]: v[2] for v in DYNAMIC_LIMITS.values()}
     for name, lim in limits.items():
         a = np.max(np.abs(hold[name]), axis=1)
