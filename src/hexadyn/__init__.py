@@ -17,6 +17,10 @@ Import as ``import hexadyn as hd``. The public API:
   the papers' scenarios :func:`scenario`, :func:`run_scenario`
 * control: :mod:`hexadyn.control` (controllers, the compiled sampled loop, user
   :class:`~hexadyn.control.CompiledController`); :func:`point_to_point` minimum-time moves
+  :class:`~hexadyn.control.CompiledController`)
+* views: :func:`plot_platform` (3-D view at a pose), :func:`animate` (GIF, MP4, HTML)
+* studies on Dask (sweeps, Monte Carlo, Sobol indices, design optimisation):
+  :class:`Study`, :func:`run_study`, :func:`load_study`; more in :mod:`hexadyn.studies`
 * design analyses (docs/design.md): :func:`stiffness`, :func:`workspace`,
   :func:`orientation_workspace`, :func:`load_capacity`, :func:`actuator_requirements`,
   :func:`dexterity_map`
@@ -62,11 +66,14 @@ from hexadyn.geometry.platform import Platform, Violation
 from hexadyn.geometry.presets import preset, presets
 from hexadyn.kinematics.ik import LegState
 from hexadyn.legs import PSSLegs, UPSLegs
+from hexadyn.plotting.animation import animate
+from hexadyn.plotting.platform_view import plot_platform
 from hexadyn.pose import Pose
 from hexadyn.simulation.driver import simulate
 from hexadyn.simulation.inputs import Constant, Piecewise, Ramp, Step, TimeSeries
 from hexadyn.simulation.result import SimulationResult, StopEvent
 from hexadyn.simulation.scenarios import Scenario, run_scenario, scenario
+from hexadyn.studies import Study, load_study, run_study
 
 __version__ = "0.1.0"
 
@@ -121,6 +128,11 @@ __all__ = [
     "run_scenario",
     "scenario",
     "simulate",
+    "animate",
+    "plot_platform",
+    "Study",
+    "load_study",
+    "run_study",
     "DexterityMap",
     "LoadCapacityResult",
     "RequirementsResult",

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 from collections.abc import Sequence
 
@@ -23,12 +24,29 @@ COMMAND_MODULES = [
     "hexadyn.cli.eig_cmd",
     "hexadyn.cli.bondgraph_cmd",
     "hexadyn.cli.verify_cmd",
+    "hexadyn.cli.show_cmd",
+    "hexadyn.cli.animate_cmd",
+    "hexadyn.cli.study_cmd",
     "hexadyn.cli.new_rig_cmd",
     "hexadyn.cli.design_cmd",
 ]
 
 
+#: an argument that starts as a negative number does (``-1e-10``, ``-.5``, ``-0.01,0,0.4``,
+#: ``-inf``): a value, never an option (no hexadyn option starts so). argparse's own pattern,
+#: ``-\d+|-\d*\.\d+``, takes ``--atol -1e-10`` for an option; a value that is no
+#: number after all is then named by the option's own check ("invalid float value: '-1x'")
+NEGATIVE_NUMBER = re.compile(r"^-(\d|\.\d|inf|nan)", re.IGNORECASE)
+
+
 class _Parser(argparse.ArgumentParser):
+    """argparse with one-line usage errors (exit 2) and negative numbers, exponents
+    included, read as values (``--atol -1e-10``, ``--pose 0 0 0.4 -1e-3 0 0``)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_NUMBER
+
     def error(self, message: str):  # argparse's own usage errors: one line, exit 2
         self.exit(2, f"hexadyn: error: {message}\n")
 

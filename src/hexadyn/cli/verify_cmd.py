@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import argparse
 
+from hexadyn.cli.common import add_progress_arguments, show_progress
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
@@ -33,22 +35,25 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument(
-        "--duration", type=float, default=0.3, help="power-balance run length, s (default 0.3)"
+        "--duration",
+        type=float,
+        default=0.3,
+        help="power-balance run length, s (default 0.3, at most 10)",
     )
     p.add_argument("--no-mujoco", action="store_true", help="skip the MuJoCo comparisons")
+    add_progress_arguments(p)
     p.set_defaults(func=_verify)
 
 
 def _verify(args) -> int:
-    from hexadyn.analysis.verify import check_states, verify
+    from hexadyn.analysis.verify import check_duration, check_states, verify
     from hexadyn.cli.common import load_platform_arg, require_ups_legs
     from hexadyn.errors import ParameterError
 
     if args.states < 1:
         raise ParameterError(f"--states {args.states} must be >= 1")
     check_states(args.states, args.max_states)
-    if not args.duration > 0:
-        raise ParameterError(f"--duration {args.duration} s must be > 0")
+    check_duration(args.duration)
     plat = load_platform_arg(args.platform)
     require_ups_legs(plat, "verify")
     report = verify(
@@ -58,6 +63,7 @@ def _verify(args) -> int:
         duration=args.duration,
         use_mujoco=not args.no_mujoco,
         max_states=args.max_states,
+        progress=show_progress(args),
     )
     print(report.table())
     return 0 if report.passed else 1

@@ -156,9 +156,25 @@ def _check_keys(table: Mapping, allowed: set[str], where: str) -> None:
             raise _err(where, f"unknown key {k!r} (allowed: {', '.join(sorted(allowed))})")
 
 
+#: the largest integer a TOML number may be: beyond 2**53 an integer has no exact float
+MAX_EXACT_INT = 2**53
+
+
+def _short(v: Any, n: int = 60) -> str:
+    """``repr(v)``, cut to ``n`` characters (a deeply nested value stays one short line)."""
+    text = repr(v)
+    return text if len(text) <= n else text[: n - 1] + "…"
+
+
 def _number(v: Any, key: str, where: str) -> float:
     if isinstance(v, bool) or not isinstance(v, _NUM):
-        raise _err(where, f"key {key!r} must be a number, got {type(v).__name__} {v!r}")
+        raise _err(where, f"key {key!r} must be a number, got {type(v).__name__} {_short(v)}")
+    if isinstance(v, int) and abs(v) > MAX_EXACT_INT:
+        raise _err(
+            where,
+            f"key {key!r} = {_short(v)} is an integer beyond ±2**53 = ±{MAX_EXACT_INT}, which "
+            "a float cannot hold exactly; write it as a float (e.g. 1e20) if it is meant",
+        )
     if not np.isfinite(v):
         raise _err(where, f"key {key!r} must be finite, got {v!r}")
     return float(v)
@@ -254,7 +270,10 @@ def platform_arguments(data: Mapping[str, Any], source: str = "<dict>") -> dict[
         raise _err(source, f"missing key 'version' (schema version, {SCHEMA_VERSION} or 1)")
     version = data["version"]
     if type(version) is not int or version not in SCHEMA_VERSIONS:  # 1.0, true refused
-        raise _err(source, f"key 'version' = {version!r}; this hexadyn reads versions 1 and 2")
+        raise _err(
+            source,
+            f"key 'version' = {_short(version)}; this hexadyn reads versions 1 and 2 (an integer)",
+        )
     for table, keys in V2_KEYS.items():
         for k in sorted(keys):
             if version < 2 and isinstance(data.get(table), dict) and k in data[table]:
@@ -412,13 +431,22 @@ def read_toml(path: str | Path) -> dict[str, Any]:
     be read or is not TOML."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")  # a leading byte-order mark is accepted
     except OSError as exc:
         raise ConfigError(f"cannot read geometry file {str(path)!r}: {exc.strerror}") from exc
+    except UnicodeDecodeError as exc:
+        raise ConfigError(
+            f"{path}: not UTF-8 text (byte {exc.object[exc.start]:#04x} at offset {exc.start})"
+        ) from exc
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: not valid TOML: {exc}") from exc
+    except RecursionError as exc:  # tomllib recurses once per nested array or inline table
+        raise ConfigError(
+            f"{path}: arrays or inline tables nested too deeply to read (a geometry file "
+            "needs at most two levels, e.g. base_points = [[x, y, z], ...])"
+        ) from exc
     return data
 
 
