@@ -171,10 +171,12 @@ def test_bad_inputs(model, poses):
         point_to_point(model, h, end, speed_limit=-1.0)
     with pytest.raises(ParameterError, match="zero length"):
         point_to_point(model, h, h, speed_limit=0.1)
-    v_end = np.max(np.abs(model.holding_voltages(end)))
     with pytest.raises(ParameterError, match="reaches the voltage limit 3 V") as e:
         point_to_point(model, h, end, voltage_limit=3.0)
-    assert float(str(e.value).split()[2]) >= v_end - 1e-5
+    # the first sample that breaks it: leg 1 at home (s = 0), 3.35704 V
+    assert "of leg 1 at path fraction s = 0 " in str(e.value)
+    v = float(str(e.value).split()[2])
+    assert v == pytest.approx(model.holding_voltages(h)[0], rel=1e-5)
     with pytest.raises(ParameterError, match="holding force .* reaches the force limit 1 N"):
         point_to_point(model, h, end, force_limit=1.0)
     with pytest.raises(ParameterError, match="profile"):
@@ -192,3 +194,25 @@ def test_rig_limits_are_the_default(model, poses):
     rig = hd.BondGraphModel(plat.replace(params=params))
     mv = point_to_point(rig, *poses, **FAST)
     assert mv.binding == "leg speed" and mv.peak_speed == pytest.approx(0.05)
+
+
+def test_rig_file_limits_per_leg():
+    """The flight-simulator rig's [actuator] limits (docs/rig.md), checked independently by
+    hd.actuator_requirements (which reads the same table): the move passes, 10 % shorter
+    fails."""
+    from pathlib import Path
+
+    rig = Path(__file__).resolve().parents[1] / "data" / "rigs" / "flight_simulator_6-6.toml"
+    model = hd.BondGraphModel(hd.Platform.from_toml(rig))
+    h = model.platform.home
+    end = hd.Pose.from_angles(h.position + [0.15, 0.0, 0.1], h.angles() + [0.0, 0.05, 0.0])
+    mv = point_to_point(model, h, end, **FAST)
+    T = mv.duration
+    req = hd.actuator_requirements(model, mv, times=np.linspace(0, T, 1001))
+    ratio = {
+        n: np.max(req.peak(n) / req.limits[n]) for n in req.signals if req.limits.get(n) is not None
+    }
+    assert max(ratio.values()) == pytest.approx(1.0, abs=MARGIN)
+    short = mv.with_duration(0.9 * T)
+    req = hd.actuator_requirements(model, short, times=np.linspace(0, 0.9 * T, 1001))
+    assert not np.all(req.passed)

@@ -210,14 +210,18 @@ def _check_path(platform: Any, move: PointToPoint, s: NDArray) -> None:
     )
 
 
-def _limit(name: str, given: float | None, table: dict, key: str, unit: str) -> float | None:
+def _limit(name: str, given: Any, table: dict, key: str, unit: str) -> NDArray | None:
+    """The limit (6,) per leg: ``given`` (scalar or six values), else the rig's ``key``."""
     v = given if given is not None else table.get(key)
     if v is None:
         return None
-    a = np.asarray(v, dtype=float)
+    try:
+        a = np.broadcast_to(np.asarray(v, dtype=float), (6,)).copy()
+    except ValueError:
+        raise ParameterError(f"{name} must be a scalar or six values ({unit}), got {v!r}") from None
     if not (np.all(np.isfinite(a)) and np.all(a > 0)):
         raise ParameterError(f"{name} must be finite and > 0 {unit}, got {a.tolist()}")
-    return float(np.min(a))
+    return a
 
 
 #: the limits point_to_point imposes besides the leg speed: keyword -> (signal, rig key, unit)
@@ -234,11 +238,11 @@ def point_to_point(
     start: Pose,
     end: Pose,
     *,
-    speed_limit: float | None = None,
-    voltage_limit: float | None = None,
-    current_limit: float | None = None,
-    force_limit: float | None = None,
-    power_limit: float | None = None,
+    speed_limit: ArrayLike | None = None,
+    voltage_limit: ArrayLike | None = None,
+    current_limit: ArrayLike | None = None,
+    force_limit: ArrayLike | None = None,
+    power_limit: ArrayLike | None = None,
     profile: str = "septic",
     samples: int = 201,
     rtol: float = 1e-6,
@@ -251,9 +255,9 @@ def point_to_point(
     ----------
     model : BondGraphModel
     start, end : Pose (single)
-    speed_limit : float, m/s, optional
-        max |L̇|; default the platform's ``[actuator] speed_max`` (the smallest of the six).
-    voltage_limit, current_limit, force_limit, power_limit : float, optional
+    speed_limit : float or (6,), m/s, optional
+        max |L̇| per leg; default the platform's ``[actuator] speed_max``.
+    voltage_limit, current_limit, force_limit, power_limit : float or (6,), optional
         max |V| (V), |i| (A), |F| (N), |V i| (W, electrical); default ``[actuator]
         voltage_max``, ``current_max``, ``force_max``, ``power_max``. All but the force
         need the motor constants La, Ra, Kt.
@@ -288,7 +292,7 @@ def point_to_point(
     vmax_speed = _limit("speed_limit", speed_limit, table, "speed_max", "m/s")
     given = {"force_limit": force_limit, "current_limit": current_limit}
     given.update(voltage_limit=voltage_limit, power_limit=power_limit)
-    limits: dict[str, float] = {}
+    limits: dict[str, NDArray] = {}
     for kw, (name, key, unit) in DYNAMIC_LIMITS.items():
         v = _limit(kw, given[kw], table, key, unit)
         if v is not None:
@@ -307,18 +311,18 @@ def point_to_point(
     tau = np.linspace(0.0, 1.0, int(samples))
     _check_path(model.platform, move, tau)
     # speeds scale exactly as 1/T: on the unit-duration move max|L̇| = T_speed · L̇_max
-    peak1 = float(np.max(np.abs(move.leg_rates(tau, model))))
-    T = 0.0 if vmax_speed is None else peak1 / vmax_speed
+    peak1 = np.max(np.abs(move.leg_rates(tau, model)), axis=0)  # (6,) at T = 1 s
+    T = 0.0 if vmax_speed is None else float(np.max(peak1 / vmax_speed))
     binding = "leg speed"
-    peaks: dict[str, float] = {} if vmax_speed is None else {"speed": peak1 / T}
+    peaks: dict[str, float] = {}
     if limits:
 
-        def peaks_at(T: float) -> dict[str, float]:
+        def peaks_at(T: float) -> dict[str, NDArray]:
             sig = move.with_duration(T).actuator_signals(tau * T, model)
-            return {n: float(np.max(np.abs(sig[n]))) for n in limits}
+            return {n: np.max(np.abs(sig[n]), axis=0) for n in limits}
 
         def ok(T: float) -> bool:
-            return all(v <= limits[n] for n, v in peaks_at(T).items())
+            return all(np.all(v <= limits[n]) for n, v in peaks_at(T).items())
 
         _check_holding(model, move.path(tau), tau, limits)
         hi = max(T, 1e-3)
@@ -327,7 +331,9 @@ def point_to_point(
                 break
             hi *= 2.0
         else:
-            raise ParameterError(f"no duration up to {hi:.3g} s keeps within the limits {limits}")
+            raise ParameterError(
+                f"no duration up to {hi:.3g} s keeps the {', '.join(limits)} within the limits"
+            )
         if T > 0 and ok(T):
             hi = T  # the speed limit binds
         else:
@@ -338,14 +344,14 @@ def point_to_point(
                 mid = 0.5 * (lo + hi)
                 lo, hi = (lo, mid) if ok(mid) else (mid, hi)
             at = peaks_at(hi)
-            binding = max(at, key=lambda n: at[n] / limits[n])
+            binding = max(at, key=lambda n: float(np.max(at[n] / limits[n])))
         T = hi
-        peaks.update(peaks_at(T))
-        if vmax_speed is not None:
-            peaks["speed"] = peak1 / T
+        peaks.update({n: float(np.max(v)) for n, v in peaks_at(T).items()})
+    if vmax_speed is not None:
+        peaks["speed"] = float(np.max(peak1)) / T
     out = move.with_duration(T)
     out.binding = binding
-    out.peak_speed = peak1 / T
+    out.peak_speed = float(np.max(peak1)) / T
     out.peak_voltage = peaks.get("voltage")
     out.peaks = peaks
     return out
@@ -363,12 +369,14 @@ def _check_holding(model: BondGraphModel, path: Pose, s: NDArray, limits: dict) 
         hold["power"] = hold["voltage"] * hold["current"]
     units = {v[0]: v[2] for v in DYNAMIC_LIMITS.values()}
     for name, lim in limits.items():
-        a = np.max(np.abs(hold[name]), axis=1)
-        k = int(np.argmax(a))
-        if a[k] >= lim:
+        a = np.abs(hold[name])  # (N, 6)
+        bad = np.argwhere(a >= lim)
+        if bad.size:
+            k, leg = bad[0]
             raise ParameterError(
-                f"holding {name} {a[k]:.6g} {units[name]} at path fraction s = {s[k]:.3g} "
-                f"already reaches the {name} limit {lim:.6g} {units[name]}: no duration meets it"
+                f"holding {name} {a[k, leg]:.6g} {units[name]} of leg {leg + 1} at path "
+                f"fraction s = {s[k]:.3g} already reaches the {name} limit "
+                f"{lim[leg]:.6g} {units[name]}: no duration meets it"
             )
 
 
