@@ -18,12 +18,14 @@ them the La di/dt part of the voltages, start and end at zero). On the path samp
     L̇_k(T) = K(τ_k) c σ'(τ_k) / T,
 
 so the shortest duration for a leg-speed limit is T_speed = T₁ max|L̇_k(T₁)| / L̇_max for any
-T₁. The voltages V = Ra i + Kt L̇ + La di/dt (i = F/Kt, F the model's inverse dynamics at the
-sampled pose, twist and acceleration, di/dt by differences of the samples) contain gravity
-(independent of T) plus terms in 1/T and 1/T²: the shortest T with max|V| ≤ V_max is found by
-bisection on T (the peak is assumed to fall as T grows, which the search checks at its upper
-bracket). The duration is the larger of the two; :attr:`PointToPoint.binding` names the
-limit that sets it.
+T₁. The forces F (the model's inverse dynamics at the sampled pose, twist and acceleration),
+currents i = F/Kt, voltages V = Ra i + Kt L̇ + La di/dt (di/dt by differences of the samples)
+and electrical power V·i are gravity (independent of T) plus terms in powers of 1/T (F: 1/T
+for viscous friction, 1/T² for inertia and the velocity products; La di/dt adds 1/T and
+1/T³): the shortest T with every peak within its limit is found by bisection on T, taking
+the peaks to fall as T grows (true for the moves tested, not proved in general). The
+duration is the largest of these; :attr:`PointToPoint.binding` names the limit that sets it.
+Limits are per leg (a scalar or six values, as in the rig's ``[actuator]`` table).
 """
 
 from __future__ import annotations
