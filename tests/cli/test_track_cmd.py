@@ -154,8 +154,9 @@ def test_track_stewart_minimum_time_move(capsys):
     assert main(argv + ["--voltage-limit", "8", "--rate", "1000"]) == 0
     out = capsys.readouterr().out
     assert "minimum-time move of 0.27" in out and "voltage limit binds" in out
-    peak = float(out.split("peak |input| = ")[1].split()[0])
-    assert 8.0 < peak < 8.0 * 1.02  # the tracked voltages, at the planned limit
+    assert "voltage limit: ±8 V" in out  # the run saturates at the planned limit ...
+    saturated = float(out.split("saturated ")[1].split()[0])
+    assert saturated < 5.0  # ... and touches it only near the planned peaks (% of the time)
     assert "stroke maximum" in _err(
         ["track", "yildiz2012", "--move", "0", "0", "0.1", "0", "0", "0", "--speed-limit", "1"],
         capsys,
@@ -164,3 +165,15 @@ def test_track_stewart_minimum_time_move(capsys):
     assert "replaces --trajectory" in _err(argv + ["--trajectory", "step"], capsys)
     assert "Stewart-platform" in _err(["track", "liu2012", "--move", *"000000"], capsys)
     assert "needs a leg-speed, voltage, current or force limit" in _err(argv, capsys)
+
+
+def test_track_move_uses_the_rig_limits(capsys):
+    """A rig with an [actuator] table: the move is planned to its limits and tracked with
+    its voltage limit as the saturation (not the ±10 V default)."""
+    from pathlib import Path
+
+    rig = Path(__file__).resolve().parents[1] / "data" / "rigs" / "flight_simulator_6-6.toml"
+    argv = ["track", str(rig), "--move", "0.15", "0", "0.1", "0", "0.05", "0", "--rate", "1000"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "leg speed limit binds" in out and "voltage limit: ±600 V; saturated 0.0 %" in out

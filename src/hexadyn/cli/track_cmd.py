@@ -421,6 +421,11 @@ def _track_ups(plat: Platform, args, defaults: dict) -> int:
         default = traj.duration + 0.2
     duration = _duration(args, default)
     kw, gains = _ups_gains(args, controller)
+    if args.move is not None:  # saturate at the voltage the move was planned for
+        v_max = plat.params.get("actuator", {}).get("voltage_max")
+        v_max = args.voltage_limit if args.voltage_limit is not None else v_max
+        if v_max is not None:
+            kw["v_limit"] = float(np.max(v_max))
     res = track(
         model, traj, controller, duration=duration, rate=args.rate, noise=args.noise,
         max_memory=args.max_memory, max_steps=args.max_steps, **kw,
