@@ -16,6 +16,7 @@ Import as ``import hexadyn as hd``. The public API:
   :class:`Constant`, :class:`Step`, :class:`Ramp`, :class:`Piecewise`, :class:`TimeSeries`;
   the papers' scenarios :func:`scenario`, :func:`run_scenario`
 * control: :mod:`hexadyn.control` (controllers, the compiled sampled loop, user
+  :class:`~hexadyn.control.CompiledController`); :func:`point_to_point` minimum-time moves
   :class:`~hexadyn.control.CompiledController`)
 * views: :func:`plot_platform` (3-D view at a pose), :func:`animate` (GIF, MP4, HTML)
 * studies on Dask (sweeps, Monte Carlo, Sobol indices, design optimisation):
@@ -41,6 +42,7 @@ from hexadyn.analysis.iosystem import to_iosystem
 from hexadyn.analysis.scan import StabilityScan, stability_grid, stability_scan
 from hexadyn.analysis.statespace import to_statespace
 from hexadyn.analysis.table1 import table1_points
+from hexadyn.control.moves import PointToPoint, point_to_point
 from hexadyn.design.dexterity import DexterityMap, dexterity_map
 from hexadyn.design.load import LoadCapacityResult, load_capacity
 from hexadyn.design.requirements import RequirementsResult, actuator_requirements
@@ -92,6 +94,8 @@ __all__ = [
     "LinearDCMotor",
     "SeriesCompliance",
     "Valve",
+    "PointToPoint",
+    "point_to_point",
     "TwoBodyLegs",
     "Payload",
     "to_mjcf",
