@@ -36,44 +36,19 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation
 
-from hexadyn._jit import jit
-from hexadyn.control.trajectories import Trajectory, angular_rates, describe_violation
+from hexadyn.control.trajectories import (
+    PROFILES,
+    Trajectory,
+    angular_rates,
+    describe_violation,
+    time_scaling,
+    time_scaling_kernel,
+)
 from hexadyn.dynamics.model import BondGraphModel
 from hexadyn.dynamics.motors import steady_voltage
 from hexadyn.errors import ParameterError, StateError, WorkspaceError
 from hexadyn.pose import Pose
 from hexadyn.rotations import angle_rate_matrix, angles_from_matrix, exp_so3
-
-#: time-scaling profiles: name -> kernel code
-PROFILES = {"quintic": 0, "septic": 1}
-
-
-@jit
-def time_scaling_kernel(tau, profile, out):  # pragma: no cover - compiled
-    """σ(τ), σ'(τ), σ''(τ) into out (N, 3) for τ (N,) clipped to [0, 1]; profile 0 quintic
-    10τ³ − 15τ⁴ + 6τ⁵, 1 septic 35τ⁴ − 84τ⁵ + 70τ⁶ − 20τ⁷."""
-    for k in range(tau.shape[0]):
-        u = min(max(tau[k], 0.0), 1.0)
-        v = 1.0 - u
-        if profile == 0:
-            out[k, 0] = u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
-            out[k, 1] = 30.0 * u * u * v * v
-            out[k, 2] = 60.0 * u * v * (1.0 - 2.0 * u)
-        else:
-            out[k, 0] = u**4 * (35.0 - 84.0 * u + 70.0 * u * u - 20.0 * u**3)
-            out[k, 1] = 140.0 * u**3 * v**3
-            out[k, 2] = 420.0 * u * u * v * v * (1.0 - 2.0 * u)
-    return out
-
-
-def time_scaling(tau: ArrayLike, profile: str = "septic") -> NDArray[np.float64]:
-    """(σ, dσ/dτ, d²σ/dτ²) (N, 3) of the named profile at τ (N,), clipped to [0, 1]."""
-    if profile not in PROFILES:
-        raise ParameterError(
-            f"time-scaling profile must be one of {list(PROFILES)}, got {profile!r}"
-        )
-    t = np.ascontiguousarray(np.atleast_1d(np.asarray(tau, dtype=float)))
-    return time_scaling_kernel(t, PROFILES[profile], np.empty((t.size, 3)))
 
 
 class PointToPoint(Trajectory):

@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hexadyn._jit import jit
 from hexadyn.errors import ParameterError, WorkspaceError
 from hexadyn.kinematics.ik import leg_state
 from hexadyn.pose import Pose
@@ -201,6 +202,38 @@ def circle(
     return Ellipse(centre, u, v, 2 * np.pi * frequency, phase)
 
 
+#: time-scaling profiles: name -> kernel code (:func:`time_scaling`)
+PROFILES = {"quintic": 0, "septic": 1}
+
+
+@jit
+def time_scaling_kernel(tau, profile, out):  # pragma: no cover - compiled
+    """σ(τ), σ'(τ), σ''(τ) into out (N, 3) for τ (N,) clipped to [0, 1]; profile 0 quintic
+    10τ³ − 15τ⁴ + 6τ⁵, 1 septic 35τ⁴ − 84τ⁵ + 70τ⁶ − 20τ⁷."""
+    for k in range(tau.shape[0]):
+        u = min(max(tau[k], 0.0), 1.0)
+        v = 1.0 - u
+        if profile == 0:
+            out[k, 0] = u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
+            out[k, 1] = 30.0 * u * u * v * v
+            out[k, 2] = 60.0 * u * v * (1.0 - 2.0 * u)
+        else:
+            out[k, 0] = u**4 * (35.0 - 84.0 * u + 70.0 * u * u - 20.0 * u**3)
+            out[k, 1] = 140.0 * u**3 * v**3
+            out[k, 2] = 420.0 * u * u * v * v * (1.0 - 2.0 * u)
+    return out
+
+
+def time_scaling(tau: ArrayLike, profile: str = "septic") -> NDArray[np.float64]:
+    """(σ, dσ/dτ, d²σ/dτ²) (N, 3) of the named profile at τ (N,), clipped to [0, 1]."""
+    if profile not in PROFILES:
+        raise ParameterError(
+            f"time-scaling profile must be one of {list(PROFILES)}, got {profile!r}"
+        )
+    t = np.ascontiguousarray(np.atleast_1d(np.asarray(tau, dtype=float)))
+    return time_scaling_kernel(t, PROFILES[profile], np.empty((t.size, 3)))
+
+
 class StepReference(Trajectory):
     """A smooth step from q0 to q1 starting at t0 and lasting ``rise`` s.
 
@@ -217,10 +250,8 @@ class StepReference(Trajectory):
 
     def evaluate(self, t):
         t = np.asarray(t, dtype=float)
-        tau = np.clip((t - self.t0) / self.rise, 0.0, 1.0)[..., None]
-        s = tau**3 * (10 - 15 * tau + 6 * tau**2)
-        sd = 30 * tau**2 * (1 - tau) ** 2 / self.rise
-        sdd = 60 * tau * (1 - tau) * (1 - 2 * tau) / self.rise**2
+        sig = time_scaling(np.ravel((t - self.t0) / self.rise), "quintic")
+        s, sd, sdd = (sig[:, k].reshape(t.shape + (1,)) / self.rise**k for k in range(3))
         dq = self.q1 - self.q0
         return self.q0 + s * dq, sd * dq, sdd * dq
 
@@ -340,6 +371,7 @@ def describe_violation(platform, pose: Pose) -> str:
 
 
 __all__ = [
+    "PROFILES",
     "Ellipse",
     "Hold",
     "LABELS",
@@ -352,5 +384,7 @@ __all__ = [
     "angular_rates",
     "check_workspace",
     "circle",
+    "time_scaling",
+    "time_scaling_kernel",
     "describe_violation",
 ]
