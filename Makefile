@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test test-all fuzz lint bench clean
+.PHONY: demo test test-all test-slow fuzz lint bench clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -18,12 +18,16 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(VENV)/bin/ruff check src tests benchmarks tools
 	$(PY) tools/check_layout.py
-	$(PY) -m pytest -q src tests
+	$(PY) -m pytest -q -m "not slow" src tests
 	NUMBA_DISABLE_JIT=1 $(PY) -m pytest -q -p no:cacheprovider -m pure_python tests
 
-# the tests, the large fuzz run, then every benchmark beside its target (pass/fail;
+# the tests, the checks marked slow (minutes each: real Dask clusters, 2 s power balances of
+# every actuator, ...), the large fuzz run, then every benchmark beside its target (pass/fail;
 # timings depend on the load)
-test-all: test fuzz bench
+test-all: test test-slow fuzz bench
+
+test-slow: $(STAMP)
+	$(PY) -m pytest -q -p no:cacheprovider -m slow src tests
 
 # the command-line fuzzing suite (tests/fuzz, docs/guarantees.md) with a large budget:
 # 200 cases per fuzz test, 1 000 and more in all (make test runs 4 per test)
