@@ -27,6 +27,7 @@ import hexadyn.dynamics.leg_motion as bg
 import hexadyn.dynamics.linearize as _lin
 import hexadyn.dynamics.model_batch as batch
 import hexadyn.dynamics.model_kernels as K
+import hexadyn.dynamics.regressor as _regressor
 from hexadyn.dynamics.leg_inertia import PaperLegs
 from hexadyn.dynamics.model_entries import EP, raise_status
 from hexadyn.dynamics.motors import steady_voltage
@@ -479,6 +480,11 @@ class BondGraphModel:
         return InverseDynamics(F, i, V)
 
     # ------------------------------------------------------------------ statics
+    def regressor(self, pose: Pose, twist: ArrayLike, accel: ArrayLike) -> NDArray[np.float64]:
+        """Y (6, n_θ) or (N, 6, n_θ) with inverse_dynamics = Y θ, θ the inertial, gravity and
+        friction constants (:mod:`hexadyn.dynamics.regressor`, docs/identification.md)."""
+        return _regressor.regressor(self, pose, twist, accel)
+
     def holding_forces(self, pose: Pose) -> NDArray[np.float64]:
         """Leg forces (6,), N, that hold ``pose`` at rest: K^Lᵀ F = −Q_grav."""
         return self.inverse_dynamics(pose, _ZERO6, _ZERO6)
