@@ -250,14 +250,18 @@ def regressor(model, pose, twist: ArrayLike, accel: ArrayLike) -> NDArray[np.flo
     t = np.ascontiguousarray(np.reshape(pose.position, (-1, 3)), dtype=float)
     Rm = np.ascontiguousarray(np.reshape(pose.rotation, (-1, 3, 3)), dtype=float)
     n = t.shape[0]
-    v = np.ascontiguousarray(np.reshape(np.asarray(twist, dtype=float), (-1, 6)))
-    a = np.ascontiguousarray(np.reshape(np.asarray(accel, dtype=float), (-1, 6)))
-    for name, arr in (("twist", v), ("accel", a)):
-        if arr.shape != (n, 6):
-            raise StateError(f"{name} must have shape ({n}, 6) to match the poses, got {arr.shape}")
+    want = (n, 6) if batch else (6,)
+    arrays = []
+    for name, value in (("twist", twist), ("accel", accel)):
+        arr = np.asarray(value, dtype=float)
+        if arr.shape != want:
+            raise StateError(f"{name} must have shape {want} to match the poses, got {arr.shape}")
+        arr = np.ascontiguousarray(arr.reshape(n, 6))
         if not np.all(np.isfinite(arr)):
             k = int(np.flatnonzero(~np.isfinite(arr).all(axis=1))[0])
             raise StateError(f"{name} sample {k} is not finite: {arr[k].tolist()}")
+        arrays.append(arr)
+    v, a = arrays
     evals, comb = _evaluations(model)
     Y = np.empty((n, 6, comb.shape[0]))
     status = np.zeros(n, dtype=np.int64)
