@@ -1,0 +1,191 @@
+"""Step 1: weighted least squares on the inverse dynamics (docs/identification.md).
+
+With the filtered motion (:mod:`hexadyn.identification.filtering`) every sample k and leg j
+gives the mechanical equation (leg-force space, [Y12] eq. (35) in the regressor form of
+:mod:`hexadyn.dynamics.regressor`) and, in voltage mode, the motor equation
+([Y12] eq. (36), docs/model.md §7)::
+
+    mechanical:   (Y_k θ(φ))_j − F_kj = 0,    F = Kt i (measured currents) or the measured F
+    electrical:   Ra i_kj + La i̇_kj + Kt L̇_kj − V_kj = 0
+
+and, in voltage mode without currents, the motor equation with i = Y θ / Kt. The unknowns φ
+are the chosen parameters (θ(φ) and the motor constants through
+:class:`~hexadyn.identification.parameters.ParameterSpace`); the others keep the model's
+values. The problem is linear in θ, Ra, La, Kt (products only where a parameter multiplies
+another, Kt·i, m_g·c_g), solved by :func:`scipy.optimize.least_squares` with the exact
+Jacobian, each equation group and leg weighted by 1/σ, σ its residual RMS (two passes).
+Identifiability comes from the singular values of the column-normalised weighted Jacobian:
+a direction with σ_min/σ_max below :data:`RANK_TOL` is not determined by the data.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.optimize import least_squares
+
+from hexadyn.errors import StateError
+
+__all__ = ["RANK_TOL", "LinearEstimate", "inverse_dynamics_ls", "null_directions"]
+
+#: relative singular value below which a parameter direction counts as unidentifiable
+RANK_TOL = 1e-7
+
+
+@dataclass(frozen=True, eq=False)
+class LinearEstimate:
+    """Step 1's estimate (φ in the order of the parameter space's names)."""
+
+    values: NDArray[np.float64]
+    covariance: NDArray[np.float64]
+    identifiable: NDArray[np.bool_]
+    estimable: NDArray[np.bool_]
+    null: list[NDArray[np.float64]]
+    residual_rms: dict[str, NDArray[np.float64]]
+    n_samples: int
+
+
+def _equations(model, run, filt, mask):
+    """(Y (n, 6, n_θ), arrays of the equations) of one filtered run on its masked samples."""
+    Y = model.regressor(filt.pose[mask], filt.twist[mask], filt.accel[mask])
+    eq = {"Y": Y, "Ld": filt.Ld[mask], "u": filt.inputs[mask], "mode": run.mode}
+    if filt.currents is not None:
+        eq["i"] = filt.currents[mask]
+        eq["di"] = filt.current_rates[mask]
+    elif run.mode == "voltage":
+        dt = run.sample_period
+        Yfull = model.regressor(filt.pose, filt.twist, filt.accel)
+        eq["dY"] = np.gradient(Yfull, dt, axis=0)[mask]
+    return eq
+
+
+def null_directions(J: NDArray, tol: float = RANK_TOL) -> tuple[list[NDArray], NDArray]:
+    """(unit null directions in φ of the weighted Jacobian J (rows, p) after column
+    normalisation, the column norms)."""
+    norms = np.linalg.norm(J, axis=0)
+    norms = np.where(norms > 0, norms, 1.0)
+    _, s, Vt = np.linalg.svd(J / norms, full_matrices=False)
+    top = s[0] if s.size and s[0] > 0 else 1.0
+    null = [Vt[k] / norms / np.linalg.norm(Vt[k] / norms) for k in range(s.size) if s[k] < tol * top]
+    absent = np.flatnonzero(np.linalg.norm(J, axis=0) == 0.0)
+    for k in absent:  # a parameter that does not enter at all
+        e = np.zeros(J.shape[1])
+        e[k] = 1.0
+        if not any(abs(v[k]) > 0.99 for v in null):
+            null.append(e)
+    return null, norms
+
+
+def identifiable_sets(null: list[NDArray], p: int) -> tuple[NDArray, NDArray]:
+    """(identifiable, estimable) masks: a parameter with a weight ≥ 0.05 in a null direction
+    is not identifiable; one member of each direction (its largest weight) stays estimable,
+    so that the fit keeps the combination the data determine, the others keep their values."""
+    ident = np.ones(p, dtype=bool)
+    est = np.ones(p, dtype=bool)
+    for v in null:
+        members = np.abs(v) >= 0.05
+        ident &= ~members
+        est &= ~members
+    for v in null:
+        k = int(np.argmax(np.abs(v)))
+        others = [w for w in null if w is not v]
+        if not any(abs(w[k]) >= 0.05 for w in others) and np.count_nonzero(np.abs(v) >= 0.05) > 1:
+            est[k] = True
+    return ident, est
+
+
+def covariance(J: NDArray, r: NDArray, est: NDArray) -> NDArray:
+    """σ̂² (J_eᵀ J_e)⁻¹ on the estimable columns (NaN elsewhere), σ̂² = |r|²/(rows − p_e)."""
+    p = J.shape[1]
+    cov = np.full((p, p), np.nan)
+    if est.any():
+        Je = J[:, est]
+        dof = max(r.size - int(est.sum()), 1)
+        cov[np.ix_(est, est)] = np.linalg.pinv(Je.T @ Je) * (float(r @ r) / dof)
+    return cov
+
+
+def inverse_dynamics_ls(space, model, runs, filtered, masks) -> LinearEstimate:
+    """Step 1 (module docstring) on the masked samples of the runs.
+
+    Raises
+    ------
+    StateError
+        No usable sample.
+    """
+    eqs = [_equations(model, r, f, m) for r, f, m in zip(runs, filtered, masks, strict=True) if m.any()]
+    n = sum(e["Ld"].shape[0] for e in eqs)
+    if n == 0:
+        raise StateError("no usable sample: every run is too short or outside the strokes")
+    phi0 = space.start()
+    scale = space.scales(phi0)
+
+    def blocks(phi):
+        """The residual blocks r (list of (n, 6)) and their Jacobians (n, 6, p)."""
+        th = space.theta(phi)
+        La, Ra, Kt = space.motor(phi)
+        dth, dm = space.derivatives(phi)
+        out = []
+        for e in eqs:
+            Y = e["Y"]
+            f = Y @ th
+            df = Y @ dth  # (n, 6, p)
+            if e["mode"] == "force":
+                out.append(("mech", f - e["u"], df))
+                continue
+            if "i" in e:
+                i, di = e["i"], e["di"]
+                out.append(("mech", f - Kt * i, df - i[..., None] * dm[2]))
+                r = Ra * i + La * di + Kt * e["Ld"] - e["u"]
+                J = i[..., None] * dm[1] + di[..., None] * dm[0] + e["Ld"][..., None] * dm[2]
+                out.append(("elec", r, J))
+            else:  # i = Y θ / Kt
+                fd = e["dY"] @ th
+                dfd = e["dY"] @ dth
+                r = (Ra * f + La * fd) / Kt + Kt * e["Ld"] - e["u"]
+                J = (
+                    (Ra * df + La * dfd) / Kt
+                    + (f[..., None] * dm[1] + fd[..., None] * dm[0]) / Kt
+                    - ((Ra * f + La * fd) / Kt**2)[..., None] * dm[2]
+                    + e["Ld"][..., None] * dm[2]
+                )
+                out.append(("elec", r, J))
+        return out
+
+    def sigmas(bl):
+        s = {}
+        for kind, r, _ in bl:
+            s.setdefault(kind, []).append(r)
+        return {k: np.maximum(np.sqrt(np.mean(np.vstack(v) ** 2, axis=0)), 1e-14) for k, v in s.items()}
+
+    def solve(phi_start, sig):
+        def fun(x):
+            bl = blocks(x * scale)
+            return np.concatenate([(r / sig[k]).ravel() for k, r, _ in bl])
+
+        def jac(x):
+            bl = blocks(x * scale)
+            return np.vstack(
+                [(J / sig[k][None, :, None]).reshape(-1, J.shape[-1]) * scale for k, _, J in bl]
+            )
+
+        sol = least_squares(fun, phi_start / scale, jac=jac, method="lm", xtol=1e-14, ftol=1e-14)
+        return sol.x * scale
+
+    sig = sigmas(blocks(phi0))
+    phi = solve(phi0, sig)
+    sig = sigmas(blocks(phi))
+    phi = solve(phi, sig)
+    bl = blocks(phi)
+    J = np.vstack([(Jb / sig[k][None, :, None]).reshape(-1, Jb.shape[-1]) for k, _, Jb in bl])
+    r = np.concatenate([(rb / sig[k]).ravel() for k, rb, _ in bl])
+    null, _ = null_directions(J)
+    ident, est = identifiable_sets(null, phi.size)
+    cov = covariance(J, r, est)
+    rms = {}
+    for kind, rb, _ in bl:
+        rms.setdefault(kind, []).append(rb)
+    rms = {k: np.sqrt(np.mean(np.vstack(v) ** 2, axis=0)) for k, v in rms.items()}
+    return LinearEstimate(phi, cov, ident, est, null, rms, n)
