@@ -15,6 +15,8 @@ Import as ``import hexadyn as hd``. The public API:
 * simulation: :func:`simulate`, :class:`SimulationResult`, input schedules
   :class:`Constant`, :class:`Step`, :class:`Ramp`, :class:`Piecewise`, :class:`TimeSeries`;
   the papers' scenarios :func:`scenario`, :func:`run_scenario`
+* identification: :class:`Measurement`, :func:`identify`, :func:`excitation_trajectory`
+  (the regressor form: ``BondGraphModel.regressor``)
 * control: :mod:`hexadyn.control` (controllers, the compiled sampled loop, user
   :class:`~hexadyn.control.CompiledController`)
 * errors: :class:`HexadynError` and its subclasses
@@ -49,6 +51,13 @@ from hexadyn.errors import (
     WorkspaceError,
 )
 from hexadyn.geometry.platform import Platform, Violation
+from hexadyn.identification.api import (
+    ExcitationTrajectory,
+    IdentificationResult,
+    Measurement,
+    excitation_trajectory,
+    identify,
+)
 from hexadyn.geometry.presets import preset, presets
 from hexadyn.kinematics.ik import LegState
 from hexadyn.legs import PSSLegs, UPSLegs
@@ -107,4 +116,9 @@ __all__ = [
     "run_scenario",
     "scenario",
     "simulate",
+    "ExcitationTrajectory",
+    "IdentificationResult",
+    "Measurement",
+    "excitation_trajectory",
+    "identify",
 ]

@@ -23,6 +23,7 @@ COMMAND_MODULES = [
     "hexadyn.cli.eig_cmd",
     "hexadyn.cli.bondgraph_cmd",
     "hexadyn.cli.verify_cmd",
+    "hexadyn.cli.identify_cmd",
 ]
 
 

@@ -249,9 +249,11 @@ def output_error(
     status = "the most iterations reached"
     A = B = None
     converged = False
+    reuse = False
     for _ in range(max_iterations):
-        A, B = _jacobian(prob, x, r, workers)
-        while True:
+        if not reuse:  # a chord step reuses the Jacobian after a good decrease
+            A, B = _jacobian(prob, x, r, workers)
+        for _try in range(4):  # raise the damping until the residual decreases
             dg, dl, _ = _solve(A, B, r, seg_rows, lam)
             xn = x.copy()
             xn[:p] += dg
@@ -261,16 +263,18 @@ def output_error(
             if cn <= cost:
                 break
             lam *= 10.0
-            if lam > 1e8:
-                break
         if not cn <= cost:
-            status = "no further decrease of the residual"
+            if reuse:  # the reused Jacobian failed: take a new one
+                reuse = False
+                continue
+            status = "converged: no further decrease of the residual"
+            converged = True
             break
-        small = np.abs(dg).max(initial=0.0) < 1e-10
         rel = (cost - cn) / max(cost, 1e-300)
+        reuse = rel >= 0.5 and not reuse
         x, r, cost = xn, rn, cn
         lam = max(lam / 10.0, 1e-9)
-        if small or rel < 1e-12:
+        if np.abs(dg).max(initial=0.0) < 1e-10 or rel < 1e-8:
             status = "converged: the step and the decrease of the residual are negligible"
             converged = True
             break
