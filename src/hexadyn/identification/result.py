@@ -169,7 +169,9 @@ class IdentificationResult:
             ax2.bar(legs, self.residuals.get("force", np.zeros(6)), 0.5, label="force (N)")
             ax2.set_title("inverse-dynamics residual RMS per leg")
         ax2.set_xlabel("leg")
-        ax2.legend(fontsize=8)
+        top = max((b.get_height() for b in ax2.patches), default=1.0)
+        ax2.set_ylim(0.0, 1.35 * top if top > 0 else 1.0)
+        ax2.legend(fontsize=8, loc="upper right", ncol=2)
         fig.tight_layout()
         return fig
 

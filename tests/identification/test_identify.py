@@ -1,0 +1,133 @@
+"""hd.identify on synthetic runs of a rig whose parameters differ from every preset."""
+
+from __future__ import annotations
+
+import os
+import warnings
+
+import numpy as np
+import pytest
+from reference.synthetic_runs import start_model, synthetic_run, true_value
+
+import hexadyn as hd
+
+#: long checks (about a minute each on two loaded cores): with HEXADYN_SLOW=1 only
+slow = [
+    pytest.mark.slow,
+    pytest.mark.skipif(not os.environ.get("HEXADYN_SLOW"), reason="slow: set HEXADYN_SLOW=1"),
+]
+PARAMS = ["m_p", "I_xx", "I_yy", "I_zz", "I_b", "R_L", "La", "Ra", "Kt"]
+
+
+@pytest.fixture(scope="module")
+def short_run():
+    return synthetic_run(1.0)
+
+
+def test_step1_recovers_the_parameters_closely(short_run):
+    run, truth = short_run
+    res = hd.identify(start_model(), run, PARAMS, method="inverse-dynamics")
+    for n in PARAMS:
+        tv = true_value(truth, n)
+        # the filter's derivatives limit step 1 (La weakest: τ = La/Ra is below 1 ms)
+        assert res.estimates[n] == pytest.approx(tv, rel=0.2 if n == "La" else 0.02)
+    assert res.unidentifiable == [] and all(res.identifiable.values())
+    df = res.to_pandas()
+    assert list(df.index) == PARAMS and set(df.columns) >= {"estimate", "low_95", "high_95"}
+
+
+def _run_differing_in(duration=1.0, **values):
+    """A run of the start model with only ``values`` changed (the others then fit exactly)."""
+    return synthetic_run(duration, model=start_model().with_params(**values))
+
+
+def test_only_the_product_m_g_c_g_is_named_unidentifiable():
+    run, truth = _run_differing_in(m_p=1.52, m_g=0.19)
+    res = hd.identify(start_model(), run, ["m_p", "m_g", "c_g"], method="inverse-dynamics")
+    assert res.identifiable == {"m_p": True, "m_g": False, "c_g": False}
+    assert len(res.unidentifiable) == 1 and "m_g, c_g" in res.unidentifiable[0]
+    assert res.intervals["m_g"] == (-np.inf, np.inf) and res.intervals["c_g"] == (-np.inf, np.inf)
+    m = res.model  # the estimates stay on the manifold the data fix: m_g·c_g is right
+    assert m.params.m_g * m.params.c_g == pytest.approx(
+        truth.params.m_g * truth.params.c_g, rel=1e-2
+    )
+
+
+def test_force_mode_leaves_the_motor_unidentifiable(short_run):
+    run, truth = short_run
+    forces = truth.params.Kt * run.currents
+    frun = hd.Measurement(run.t, run.leg_lengths, forces=forces)
+    res = hd.identify(start_model(), frun, ["m_p", "I_zz", "Ra"], method="inverse-dynamics")
+    assert res.unidentifiable == ["Ra"] and res.intervals["Ra"] == (-np.inf, np.inf)
+    assert res.estimates["m_p"] == pytest.approx(truth.params.m_p, rel=1e-3)
+
+
+def test_output_error_refines_two_parameters():
+    run, truth = _run_differing_in(0.6, m_p=1.52, R_L=0.09)
+    res = hd.identify(start_model(), run, ["m_p", "R_L"])
+    assert res.step2 is not None and res.step2.status.startswith("converged")
+    for n in ("m_p", "R_L"):
+        assert res.estimates[n] == pytest.approx(true_value(truth, n), rel=1e-6)
+    assert res.residuals["L"].max() < 1e-8
+    assert isinstance(res.model, hd.BondGraphModel)
+
+
+def test_bad_requests_are_refused(short_run):
+    run, _ = short_run
+    with pytest.raises(hd.ParameterError, match="g is not identified"):
+        hd.identify(start_model(), run, ["g"])
+    with pytest.raises(hd.ParameterError, match="two-body"):
+        hd.identify(start_model(), run, ["cyl_mass"])
+    with pytest.raises(hd.ParameterError, match="method"):
+        hd.identify(start_model(), run, ["m_p"], method="magic")
+    with pytest.raises(hd.StateError, match="Measurement or a CSV"):
+        hd.identify(start_model(), [42], ["m_p"])
+
+
+def test_a_run_leaving_the_stroke_is_flagged(short_run):
+    run, _ = short_run
+    L = run.leg_lengths.copy()
+    L[500:520, 0] = 0.451
+    bad = hd.Measurement(run.t, L, voltages=run.voltages, currents=run.currents, name="bad")
+    with pytest.warns(UserWarning, match="leg 1 leaves its stroke"):
+        res = hd.identify(start_model(), bad, ["m_p"], method="inverse-dynamics")
+    assert any("leaves its stroke" in f for f in res.flags)
+
+
+@slow[0]
+@slow[1]
+def test_noise_free_recovery_to_1e_6():
+    run, truth = synthetic_run(2.0)
+    res = hd.identify(start_model(), run, PARAMS)
+    for n in PARAMS:
+        assert res.estimates[n] == pytest.approx(true_value(truth, n), rel=1e-6)
+
+
+@slow[0]
+@slow[1]
+def test_noisy_runs_inside_the_intervals_which_shrink_with_length():
+    widths = {}
+    for duration in (1.5, 3.0):
+        run, truth = synthetic_run(duration, noise=True, seed=1)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            res = hd.identify(start_model(), run, PARAMS)
+        for n in PARAMS:
+            lo, hi = res.intervals[n]
+            assert lo <= true_value(truth, n) <= hi, (duration, n, lo, hi)
+        widths[duration] = {n: res.intervals[n][1] - res.intervals[n][0] for n in PARAMS}
+        assert res.unidentifiable == []
+    assert all(widths[3.0][n] < widths[1.5][n] for n in PARAMS)
+
+
+@slow[0]
+@slow[1]
+def test_validation_on_a_held_out_run():
+    truth = start_model().with_params(m_p=1.52, R_L=0.09, Kt=10.6)
+    run, _ = synthetic_run(1.0, noise=True, seed=2, model=truth)
+    held, _ = synthetic_run(1.0, noise=True, seed=3, model=truth)
+    res = hd.identify(start_model(), run, ["m_p", "R_L", "Kt"], validation=held)
+    e, s = res.validation["estimated"], res.validation["start"]
+    assert np.sqrt(np.mean(e["L"] ** 2)) < np.sqrt(np.mean(s["L"] ** 2))
+    assert np.all(e["L"] < 3e-5)
+    assert truth.params.Kt == pytest.approx(res.estimates["Kt"], rel=1e-2)
