@@ -51,6 +51,7 @@ from hexadyn.errors import (
     WorkspaceError,
 )
 from hexadyn.geometry.platform import Platform, Violation
+from hexadyn.geometry.presets import preset, presets
 from hexadyn.identification.api import (
     ExcitationTrajectory,
     IdentificationResult,
@@ -58,7 +59,6 @@ from hexadyn.identification.api import (
     excitation_trajectory,
     identify,
 )
-from hexadyn.geometry.presets import preset, presets
 from hexadyn.kinematics.ik import LegState
 from hexadyn.legs import PSSLegs, UPSLegs
 from hexadyn.pose import Pose

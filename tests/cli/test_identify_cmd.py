@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from reference.synthetic_runs import multisine
 
 import hexadyn as hd
 from hexadyn.cli import main
 from hexadyn.geometry.files import read_toml
 from hexadyn.geometry.presets import preset_path
 from hexadyn.identification.result import toml_text
+from reference.synthetic_runs import multisine
 
 
 @pytest.fixture(scope="module")

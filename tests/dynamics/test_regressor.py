@@ -5,12 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from reference.newton_euler_regressor import NAMES, newton_euler_regressor
-from reference.numpy_model import NumpyModel
 
 import hexadyn as hd
 from hexadyn.dynamics import regressor as rg
 from hexadyn.pose import Pose
+from reference.newton_euler_regressor import NAMES, newton_euler_regressor
+from reference.numpy_model import NumpyModel
 
 
 def _one(P, k):
@@ -55,7 +55,9 @@ def _random_two_body_model(rng):
     )  # fmt: skip
     A = rng.normal(size=(3, 3)) * 0.01
     return base.with_params(
-        m_p=rng.uniform(0.5, 3), I_P=A @ A.T + 0.01 * np.eye(3), R_L=rng.uniform(0, 2),
+        m_p=rng.uniform(0.5, 3),
+        I_P=A @ A.T + 0.01 * np.eye(3),
+        R_L=rng.uniform(0, 2),
         R_theta=rng.uniform(0, 2),
     ).with_legs(legs)
 
@@ -98,7 +100,9 @@ def test_base_parameters_name_the_dependent_columns_of_paired_joints():
     dep = Yf[:, [names.index(n) for n in bp.dependent]]
     assert np.abs(ind @ bp.K - dep).max() <= 1e-9 * np.abs(Yf).max()
     theta = rg.linear_parameters(model)
-    assert np.allclose(ind @ bp.to_base(theta), Yf @ theta, rtol=0, atol=1e-10 * np.abs(Yf @ theta).max())
+    assert np.allclose(
+        ind @ bp.to_base(theta), Yf @ theta, rtol=0, atol=1e-10 * np.abs(Yf @ theta).max()
+    )
     assert len(bp.combinations()) == len(bp.independent)
 
 

@@ -50,7 +50,10 @@ def test_filtered_motion_matches_the_exact_motion():
     assert np.abs(f.accel[k, 3:] - cdd[k, 3:]).max() < 1e-3 * np.abs(cdd[:, 3:]).max()
     # ω̇ against a central difference of the exact ω
     h = 1e-6
-    Ep, Em = angle_rate_matrix(_motion(t + h)[0][:, :3]), angle_rate_matrix(_motion(t - h)[0][:, :3])
+    Ep, Em = (
+        angle_rate_matrix(_motion(t + h)[0][:, :3]),
+        angle_rate_matrix(_motion(t - h)[0][:, :3]),
+    )
     wp = np.einsum("nij,nj->ni", Ep, _motion(t + h)[1][:, :3])
     wm = np.einsum("nij,nj->ni", Em, _motion(t - h)[1][:, :3])
     alpha = (wp - wm) / (2 * h)
@@ -62,7 +65,9 @@ def test_noise_level_is_estimated():
     plat = hd.preset("yildiz2012")
     t = np.arange(3001) * 1e-3
     c = _motion(t)[0]
-    L = plat.inverse_kinematics(hd.Pose.from_angles(plat.home.position + c[:, 3:], c[:, :3])).lengths
+    L = plat.inverse_kinematics(
+        hd.Pose.from_angles(plat.home.position + c[:, 3:], c[:, :3])
+    ).lengths
     rng = np.random.default_rng(0)
     i = 0.3 + rng.normal(0, 1e-3, L.shape)
     run = hd.Measurement(t, L + rng.normal(0, 1e-5, L.shape), voltages=np.zeros_like(L), currents=i)

@@ -7,9 +7,9 @@ import warnings
 
 import numpy as np
 import pytest
-from reference.synthetic_runs import start_model, synthetic_run, true_value
 
 import hexadyn as hd
+from reference.synthetic_runs import start_model, synthetic_run, true_value
 
 #: long checks (about a minute each on two loaded cores): with HEXADYN_SLOW=1 only
 slow = [

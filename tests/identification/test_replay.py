@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
-from reference.synthetic_runs import multisine, true_model
 
 import hexadyn as hd
 from hexadyn.identification.replay import replay_segments
+from reference.synthetic_runs import multisine, true_model
 
 
 def test_replay_equals_simulate_adaptive_and_fixed():

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from reference.synthetic_runs import start_model, synthetic_run
 
 import hexadyn as hd
 from hexadyn.geometry.files import read_toml
 from hexadyn.geometry.presets import preset_path
 from hexadyn.identification.result import toml_text
+from reference.synthetic_runs import start_model, synthetic_run
 
 
 @pytest.fixture(scope="module")

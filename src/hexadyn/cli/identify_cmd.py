@@ -34,9 +34,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("runs", nargs="+", help="CSV logs: t, V1..V6 | F1..F6, L1..L6[, i1..i6]")
     p.add_argument("--params", nargs="+", required=True, help="parameters to estimate (SI names)")
     p.add_argument("--out", default="identification", help="output folder")
-    p.add_argument(
-        "--method", default="output-error", choices=["output-error", "inverse-dynamics"]
-    )
+    p.add_argument("--method", default="output-error", choices=["output-error", "inverse-dynamics"])
     p.add_argument("--validate", nargs="+", metavar="CSV", help="held-out runs for validation")
     p.add_argument("--cutoff", type=float, default=20.0, help="filter cutoff, Hz (default 20)")
     p.add_argument("--segment", type=float, default=0.5, help="replay segment length, s")

@@ -36,7 +36,9 @@ def _masks(model, runs, filtered):
     for r, f in zip(runs, filtered, strict=True):
         m = f.valid.copy()
         if stroke is not None:
-            inside = np.all((r.leg_lengths >= stroke[:, 0]) & (r.leg_lengths <= stroke[:, 1]), axis=1)
+            inside = np.all(
+                (r.leg_lengths >= stroke[:, 0]) & (r.leg_lengths <= stroke[:, 1]), axis=1
+            )
             m &= inside
         masks.append(m)
         flags += r.flags(stroke)
@@ -88,9 +90,7 @@ def identify(
         Runs without usable samples, bad files.
     """
     if method not in ("output-error", "inverse-dynamics"):
-        raise ParameterError(
-            f"method must be 'output-error' or 'inverse-dynamics', got {method!r}"
-        )
+        raise ParameterError(f"method must be 'output-error' or 'inverse-dynamics', got {method!r}")
     runs = [as_measurement(r) for r in ([runs] if isinstance(runs, (str, Measurement)) else runs)]
     if not runs:
         raise StateError("give at least one measured run")
@@ -149,7 +149,13 @@ def identify(
                 space, model, vruns, vfilt, vmasks, values, segment=segment, fixed=fixed_step
             ),
             "start": replay_residuals(
-                space, model, vruns, vfilt, vmasks, space.start(), segment=segment,
+                space,
+                model,
+                vruns,
+                vfilt,
+                vmasks,
+                space.start(),
+                segment=segment,
                 fixed=fixed_step,
             ),  # fmt: skip
         }

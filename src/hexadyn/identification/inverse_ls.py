@@ -68,7 +68,9 @@ def null_directions(J: NDArray, tol: float = RANK_TOL) -> tuple[list[NDArray], N
     norms = np.where(norms > 0, norms, 1.0)
     _, s, Vt = np.linalg.svd(J / norms, full_matrices=False)
     top = s[0] if s.size and s[0] > 0 else 1.0
-    null = [Vt[k] / norms / np.linalg.norm(Vt[k] / norms) for k in range(s.size) if s[k] < tol * top]
+    null = [
+        Vt[k] / norms / np.linalg.norm(Vt[k] / norms) for k in range(s.size) if s[k] < tol * top
+    ]
     absent = np.flatnonzero(np.linalg.norm(J, axis=0) == 0.0)
     for k in absent:  # a parameter that does not enter at all
         e = np.zeros(J.shape[1])
@@ -115,7 +117,9 @@ def inverse_dynamics_ls(space, model, runs, filtered, masks) -> LinearEstimate:
     StateError
         No usable sample.
     """
-    eqs = [_equations(model, r, f, m) for r, f, m in zip(runs, filtered, masks, strict=True) if m.any()]
+    eqs = [
+        _equations(model, r, f, m) for r, f, m in zip(runs, filtered, masks, strict=True) if m.any()
+    ]
     n = sum(e["Ld"].shape[0] for e in eqs)
     if n == 0:
         raise StateError("no usable sample: every run is too short or outside the strokes")
@@ -158,7 +162,9 @@ def inverse_dynamics_ls(space, model, runs, filtered, masks) -> LinearEstimate:
         s = {}
         for kind, r, _ in bl:
             s.setdefault(kind, []).append(r)
-        return {k: np.maximum(np.sqrt(np.mean(np.vstack(v) ** 2, axis=0)), 1e-14) for k, v in s.items()}
+        return {
+            k: np.maximum(np.sqrt(np.mean(np.vstack(v) ** 2, axis=0)), 1e-14) for k, v in s.items()
+        }
 
     def solve(phi_start, sig):
         def fun(x):

@@ -95,7 +95,7 @@ class Measurement:
     # ------------------------------------------------------------------ properties
     @property
     def mode(self) -> str:
-        """"voltage" or "force"."""
+        """The input kind: "voltage" or "force"."""
         return "voltage" if self.voltages is not None else "force"
 
     @property
@@ -146,9 +146,10 @@ class Measurement:
             outside = (self.leg_lengths < lo) | (self.leg_lengths > hi)
             if outside.any():
                 k, leg = (int(v) for v in np.argwhere(outside)[0])
+                n_out = int(outside.any(axis=1).sum())
                 out.append(
-                    f"{self.name}: leg {leg + 1} leaves its stroke [{lo[leg]:.6g}, {hi[leg]:.6g}] m "
-                    f"at t = {self.t[k]:.6g} s ({int(outside.any(axis=1).sum())} samples outside, "
+                    f"{self.name}: leg {leg + 1} leaves its stroke "
+                    f"[{lo[leg]:.6g}, {hi[leg]:.6g}] m at t = {self.t[k]:.6g} s ({n_out} samples outside, "
                     "not used)"
                 )
         u = np.abs(self.inputs)

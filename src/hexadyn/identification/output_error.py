@@ -142,7 +142,9 @@ class _Problem:
                 rtol=self.rtol, atol=self.rtol * 1e-2, fixed=self.fixed, kernel_data=data,
             )  # fmt: skip
             self.n_replays += 1
-            rows = np.concatenate([np.arange(s + 1, e + 1) for s, e in zip(seg.first, seg.last)])
+            rows = np.concatenate(
+                [np.arange(s + 1, e + 1) for s, e in zip(seg.first, seg.last, strict=True)]
+            )
             xr = xs[rows]
             ok = np.all(np.isfinite(xr), axis=1)
             L = np.full((rows.size, 6), 1.0)
@@ -188,7 +190,11 @@ def _jacobian(prob, x, r0, workers):
         tasks.append(xc)
     with ThreadPoolExecutor(max_workers=workers) as ex:
         cols = list(ex.map(prob.fun, tasks))
-    A = np.column_stack([(cols[j] - r0) / FD_STEP for j in range(p)]) if p else np.zeros((r0.size, 0))
+    A = (
+        np.column_stack([(cols[j] - r0) / FD_STEP for j in range(p)])
+        if p
+        else np.zeros((r0.size, 0))
+    )
     B = np.column_stack([(cols[p + c] - r0) / 1e-2 for c in range(N_LOCAL)])
     return A, B
 
@@ -289,7 +295,7 @@ def output_error(
     res = prob.residuals(x)
     rms = {"L": np.zeros(6), "i": np.zeros(6)}
     nL = ni = 0
-    for run, rr, (sl, si) in zip(runs, res, prob.sigma, strict=True):
+    for rr, (sl, si) in zip(res, prob.sigma, strict=True):
         rms["L"] += np.sum((rr[:, :6] * sl) ** 2, axis=0)
         nL += rr.shape[0]
         if si is not None:

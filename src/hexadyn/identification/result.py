@@ -31,7 +31,10 @@ def describe_null(v: NDArray, names: list[str], values: NDArray) -> str:
         f"{r / top:+.3g}·δ{names[k]}{'/' + names[k] if values[k] != 0 else ''}"
         for k, r in zip(members, rel, strict=True)
     )
-    return f"{', '.join(names[k] for k in members)} (only a combination: {terms} = 0 is free)"
+    return (
+        f"{', '.join(names[k] for k in members)} (only a combination is determined: the data "
+        f"do not change along {terms})"
+    )
 
 
 @dataclass(frozen=True, eq=False)

@@ -1,0 +1,77 @@
+"""Benchmark of the identification: eight parameters from 20 s of logs at 1 kHz (noise 1e-5 m
+on the lengths, 1 mA on the currents), both steps, wall time of ``hd.identify``; and the
+regressor of those 20 000 samples.
+
+Run alone: ``.venv/bin/python benchmarks/bench_identification.py``; benchmarks/run.py collects
+``run()``. Target: identify < 60 s. The log is made by ``hd.simulate`` (fixed step 1 ms) of
+``yildiz2012_damped`` with changed parameters under small multisine voltages about the
+holding voltages.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+import hexadyn as hd
+from hexadyn.identification.parameters import ParameterSpace
+
+PARAMS = ["m_p", "I_xx", "I_yy", "I_zz", "R_L", "La", "Ra", "Kt"]
+
+
+def _log(duration: float = 20.0, dt: float = 1e-3):
+    start = hd.BondGraphModel(hd.preset("yildiz2012_damped"))
+    true = start.with_params(
+        m_p=1.52, I_P=np.diag([0.0205, 0.0198, 0.0101]), R_L=0.09, La=0.0018, Ra=9.4, Kt=10.6
+    )
+    t = np.arange(int(round(duration / dt)) + 1) * dt
+    f = np.array([[0.7, 1.9, 3.1], [0.9, 2.3, 3.7], [1.1, 2.9, 4.3], [1.3, 1.7, 4.9],
+                  [0.8, 2.1, 3.3], [1.2, 2.7, 4.1]])  # fmt: skip
+    ph = np.random.default_rng(0).uniform(0, 2 * np.pi, f.shape)
+    # small amplitude: the open-loop platform drifts (a saddle), 20 s must stay in the stroke
+    s = np.sin(2 * np.pi * f[None] * t[:, None, None] + ph[None]).sum(axis=2)
+    home = true.platform.home
+    V = true.holding_voltages(home) + 0.03 * s
+    res = hd.simulate(true, true.state(home), hd.TimeSeries(t, V), t[-1], t_eval=t, fixed_step=dt)
+    rng = np.random.default_rng(1)
+    run = hd.Measurement(
+        res.t, res.leg_lengths + rng.normal(0, 1e-5, res.leg_lengths.shape),
+        voltages=res.voltages, currents=res.currents + rng.normal(0, 1e-3, res.currents.shape),
+    )  # fmt: skip
+    return start, true, run, res.message
+
+
+def run() -> list[tuple]:
+    start, true, log, message = _log()
+    if len(log) < 20001:
+        return [("identify, 8 parameters, 20 s at 1 kHz", f"log stopped: {message}", "< 60 s",
+                 False)]  # fmt: skip
+    t0 = time.perf_counter()
+    res = hd.identify(start, log, PARAMS)
+    wall = time.perf_counter() - t0
+    inside = sum(
+        res.intervals[n][0] <= float(ParameterSpace(true, [n]).start()[0]) <= res.intervals[n][1]
+        for n in PARAMS
+    )
+    f = res.filtered[0]
+    t1 = time.perf_counter()
+    start.regressor(f.pose, f.twist, f.accel)
+    t_reg = time.perf_counter() - t1
+    return [
+        (
+            "identify, 8 parameters, 20 s at 1 kHz (steps 1 + 2)",
+            f"{wall:.1f} s ({res.step2.n_replays} replays; {inside}/8 inside their 95 % intervals)",
+            "< 60 s",
+            wall < 60.0,
+        ),
+        ("model.regressor, 20 001 states (12 columns)", f"{t_reg:.2f} s", "-", None),
+    ]
+
+
+if __name__ == "__main__":
+    sys.path.insert(0, str(Path(__file__).parent))
+    for row in run():
+        print(row)
