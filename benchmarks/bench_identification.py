@@ -1,11 +1,11 @@
 """Benchmark of the identification: eight parameters from 20 s of logs at 1 kHz (noise 1e-5 m
-on the lengths, 1 mA on the currents), both steps, wall time of ``hd.identify``; and the
-regressor of those 20 000 samples.
+on the lengths, 1 mA on the currents; a closed-loop log, inputs held between samples), both
+steps, wall time of ``hd.identify``; and the regressor of those 20 000 samples.
 
 Run alone: ``.venv/bin/python benchmarks/bench_identification.py``; benchmarks/run.py collects
-``run()``. Target: identify < 60 s. The log is made by ``hd.simulate`` (fixed step 1 ms) of
-``yildiz2012_damped`` with changed parameters under small multisine voltages about the
-holding voltages.
+``run()``. Target: identify < 60 s. The log: ``yildiz2012_damped`` with changed parameters
+in a sampled P loop on the leg lengths around multisine voltages (the compiled plant of
+``hexadyn.simulation.compiled_run.closed_loop``).
 """
 
 from __future__ import annotations
@@ -18,30 +18,43 @@ import numpy as np
 
 import hexadyn as hd
 from hexadyn.identification.parameters import ParameterSpace
+from hexadyn.simulation.compiled_run import closed_loop
 
 PARAMS = ["m_p", "I_xx", "I_yy", "I_zz", "R_L", "La", "Ra", "Kt"]
 
 
 def _log(duration: float = 20.0, dt: float = 1e-3):
+    """A 20 s log of a rig under a sampled joint-space P loop (zero-order hold at 1 kHz,
+    ``compiled_run.closed_loop``) around multisine voltages: the open-loop platform is a
+    saddle and would leave its stroke."""
     start = hd.BondGraphModel(hd.preset("yildiz2012_damped"))
     true = start.with_params(
         m_p=1.52, I_P=np.diag([0.0205, 0.0198, 0.0101]), R_L=0.09, La=0.0018, Ra=9.4, Kt=10.6
     )
-    t = np.arange(int(round(duration / dt)) + 1) * dt
     f = np.array([[0.7, 1.9, 3.1], [0.9, 2.3, 3.7], [1.1, 2.9, 4.3], [1.3, 1.7, 4.9],
                   [0.8, 2.1, 3.3], [1.2, 2.7, 4.1]])  # fmt: skip
     ph = np.random.default_rng(0).uniform(0, 2 * np.pi, f.shape)
-    # small amplitude: the open-loop platform drifts (a saddle), 20 s must stay in the stroke
-    s = np.sin(2 * np.pi * f[None] * t[:, None, None] + ph[None]).sum(axis=2)
-    home = true.platform.home
-    V = true.holding_voltages(home) + 0.03 * s
-    res = hd.simulate(true, true.state(home), hd.TimeSeries(t, V), t[-1], t_eval=t, fixed_step=dt)
+    plat = true.platform
+    home = plat.home
+    Vh = true.holding_voltages(home)
+    L0 = plat.inverse_kinematics(home).lengths
+
+    def controller(t, x):
+        pose = hd.Pose.from_quaternion(x[:3], x[3:7], scalar_first=True)
+        L = plat.inverse_kinematics(pose).lengths
+        s = np.sin(2 * np.pi * f * t + ph).sum(axis=1)
+        return Vh + 0.15 * s - 300.0 * (L - L0)
+
+    run = closed_loop(true, true.state(home), controller, 1.0 / dt, duration)
+    x = run.x
+    L = plat.inverse_kinematics(hd.Pose.from_quaternion(x[:, :3], x[:, 3:7], scalar_first=True))
+    U = np.vstack([run.u, run.u[-1:]])
     rng = np.random.default_rng(1)
-    run = hd.Measurement(
-        res.t, res.leg_lengths + rng.normal(0, 1e-5, res.leg_lengths.shape),
-        voltages=res.voltages, currents=res.currents + rng.normal(0, 1e-3, res.currents.shape),
+    log = hd.Measurement(
+        run.t, L.lengths + rng.normal(0, 1e-5, L.lengths.shape), voltages=U,
+        currents=x[:, 13:] + rng.normal(0, 1e-3, (len(run.t), 6)), hold="zoh",
     )  # fmt: skip
-    return start, true, run, res.message
+    return start, true, log, run.message
 
 
 def run() -> list[tuple]:

@@ -45,3 +45,22 @@ def test_segments_restart_from_their_own_states():
     direct, _ = replay_segments(model.with_params(m_p=2.0), t, V, np.array([0]), np.array([200]),
                                 x0[None], fixed=True)  # fmt: skip
     assert np.array_equal(other, direct)
+
+
+def test_held_inputs_equal_a_closed_loop_run():
+    from hexadyn.simulation.compiled_run import closed_loop
+
+    model = true_model()
+    x0 = model.state(model.platform.home)
+    Vh = model.holding_voltages(model.platform.home)
+
+    def controller(t, x):
+        return Vh + 0.2 * np.sin(2 * np.pi * 3.0 * t + np.arange(6)) - 50.0 * x[10:13].sum()
+
+    run = closed_loop(model, x0, controller, 1000.0, 0.2, rtol=1e-11, atol=1e-13)
+    U = np.vstack([run.u, run.u[-1:]])
+    n = len(run.t) - 1
+    x, st = replay_segments(model, run.t, U, np.array([0]), np.array([n]), x0[None],
+                            rtol=1e-10, atol=1e-12, hold="zoh")  # fmt: skip
+    assert st.tolist() == [0]
+    assert np.abs(x[:, :13] - run.x[:, :13]).max() < 1e-10

@@ -53,6 +53,8 @@ class Measurement:
     voltages : (N, 6) V, optional; or forces : (N, 6) N (exactly one of the two)
     currents : (N, 6) A, optional (voltage mode)
     name : a label for messages and tables
+    hold : how the inputs act between two samples: "linear" (interpolated, default) or
+        "zoh" (each sample held until the next, as a digital drive's command)
 
     Raises
     ------
@@ -70,8 +72,12 @@ class Measurement:
         currents: ArrayLike | None = None,
         *,
         name: str = "run",
+        hold: str = "linear",
     ) -> None:
         self.name = str(name)
+        if hold not in ("linear", "zoh"):
+            raise StateError(f"hold must be 'linear' or 'zoh', got {hold!r}")
+        self.hold = hold
         self.t = _array("t", t, None)
         n = self.t.size
         if n < 20:
@@ -133,6 +139,7 @@ class Measurement:
             None if self.forces is None else self.forces[sl],
             None if self.currents is None else self.currents[sl],
             name=name or f"{self.name}[{start}:{stop}]",
+            hold=self.hold,
         )
 
     # ------------------------------------------------------------------ checks
@@ -149,8 +156,8 @@ class Measurement:
                 n_out = int(outside.any(axis=1).sum())
                 out.append(
                     f"{self.name}: leg {leg + 1} leaves its stroke "
-                    f"[{lo[leg]:.6g}, {hi[leg]:.6g}] m at t = {self.t[k]:.6g} s ({n_out} samples outside, "
-                    "not used)"
+                    f"[{lo[leg]:.6g}, {hi[leg]:.6g}] m at t = {self.t[k]:.6g} s "
+                    f"({n_out} samples outside, not used)"
                 )
         u = np.abs(self.inputs)
         unit = "V" if self.mode == "voltage" else "N"
@@ -169,7 +176,7 @@ class Measurement:
 
     # ------------------------------------------------------------------ files
     @classmethod
-    def from_csv(cls, path: str | Path) -> Measurement:
+    def from_csv(cls, path: str | Path, *, hold: str = "linear") -> Measurement:
         """Read ``t, V1..V6 | F1..F6, L1..L6[, i1..i6]`` (a header row; extra columns are
         ignored). Raises StateError naming the file and the missing columns."""
         p = Path(path)
@@ -205,7 +212,7 @@ class Measurement:
         kw: dict[str, Any] = {"voltages" if has["V"] else "forces": a[:, 7:13]}
         if has["V"] and has["i"]:
             kw["currents"] = a[:, 13:19]
-        return cls(a[:, 0], a[:, 1:7], name=p.stem, **kw)
+        return cls(a[:, 0], a[:, 1:7], name=p.stem, hold=hold, **kw)
 
     def to_csv(self, path: str | Path) -> Path:
         """Write the run as ``t, L1..L6, V1..V6 | F1..F6[, i1..i6]`` (atomic)."""

@@ -139,7 +139,8 @@ class _Problem:
                 )
             xs, _ = replay_segments(
                 self.model, run.t, run.inputs, seg.first, seg.last, x0, mode=run.mode,
-                rtol=self.rtol, atol=self.rtol * 1e-2, fixed=self.fixed, kernel_data=data,
+                rtol=self.rtol, atol=self.rtol * 1e-2, fixed=self.fixed, hold=run.hold,
+                kernel_data=data,
             )  # fmt: skip
             self.n_replays += 1
             rows = np.concatenate(

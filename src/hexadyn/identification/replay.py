@@ -36,7 +36,8 @@ if HAVE_NUMBA:
     _REPLAY_SIG = _t.int64(
         _t.FunctionType(RHS_SIG), _t.FunctionType(JAC_SIG), _t.FunctionType(EVENT_SIG),
         _t.float64[::1], _t.float64[:, ::1], _t.int64[::1], _t.int64[::1], _t.float64[:, ::1],
-        _t.float64[::1], _t.float64, _t.float64, _t.boolean, _t.float64[:, ::1], _t.int64[::1],
+        _t.float64[::1], _t.float64, _t.float64, _t.boolean, _t.boolean, _t.float64[:, ::1],
+        _t.int64[::1],
     )  # fmt: skip
 else:  # plain Python
     _REPLAY_SIG = None
@@ -44,13 +45,14 @@ else:  # plain Python
 
 @jit_sig(_REPLAY_SIG)
 def replay_kernel(
-    fun, jac, events, times, U, first, last, y0s, data, rtol, atol, fixed, out, status
+    fun, jac, events, times, U, first, last, y0s, data, rtol, atol, fixed, linear, out, status
 ):  # fmt: skip
     """Integrate segment s from y0s[s] (21,) at times[first[s]] to times[last[s]] under the
     inputs U (n, 6), linear between samples; the states at every sample into out (n, 21);
     status[s] the integrator's status (DONE) or the first failure, out NaN from there on;
     ``fixed``: one Radau IIA step per sample interval (rtol, atol then the Newton
-    tolerances). Returns the number of failed segments."""
+    tolerances); ``linear``: inputs interpolated between samples, else held (zero-order
+    hold). Returns the number of failed segments."""
     n_fail = 0
     ev_dir = np.zeros(0, dtype=np.int64)
     ev_term = np.zeros(0, dtype=np.int64)
@@ -66,10 +68,10 @@ def replay_kernel(
             ta, tb = times[k], times[k + 1]
             data[1] = ta
             data[2] = tb
-            data[3] = 1.0
+            data[3] = 1.0 if linear else 0.0
             for j in range(6):
                 data[4 + j] = U[k, j]
-                data[10 + j] = U[k + 1, j]
+                data[10 + j] = U[k + 1, j] if linear else U[k, j]
             h = tb - ta if fixed else min(h, tb - ta)
             st, T, Y, C, A, TE, YE, IE, counts, h_next, Jn = radau5(
                 fun, jac, events, ta, tb, y, data, rtol, atol, h, tb - ta,
@@ -103,6 +105,7 @@ def replay_segments(
     atol: float = 1e-11,
     fixed: bool = False,
     newton_tol: float = FIXED_NEWTON_TOL,
+    hold: str = "linear",
     kernel_data: NDArray[np.float64] | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     """The model's states (n, 19) at the samples of segments [first[s], last[s]].
@@ -117,6 +120,7 @@ def replay_segments(
     fixed : one Radau IIA step (order 5, L-stable) per sample interval instead of adaptive
         steps (as ``hd.simulate(fixed_step=...)``), the collocation equations solved to
         ``newton_tol`` (radau5.f's tolerance; default that of ``hd.simulate``, 1e-13)
+    hold : "linear" (inputs interpolated between samples) or "zoh" (held)
     kernel_data : the model's data vector to use instead of ``model.kernel_data`` (the same
         layout: changed parameters without building a model)
 
@@ -143,6 +147,6 @@ def replay_segments(
     replay_kernel(
         as_function(model_rhs, RHS_SIG), as_function(model_jacobian, JAC_SIG),
         as_function(NO_EVENTS, EVENT_SIG), t, U, first, last, y0, data, rt, at, bool(fixed),
-        out, status,
+        hold != "zoh", out, status,
     )  # fmt: skip
     return out[:, :19], status
