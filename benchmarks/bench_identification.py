@@ -62,9 +62,9 @@ def run() -> list[tuple]:
     if len(log) < 20001:
         return [("identify, 8 parameters, 20 s at 1 kHz", f"log stopped: {message}", "< 60 s",
                  False)]  # fmt: skip
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     res = hd.identify(start, log, PARAMS)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     inside = sum(
         res.intervals[n][0] <= float(ParameterSpace(true, [n]).start()[0]) <= res.intervals[n][1]
         for n in PARAMS
@@ -76,7 +76,8 @@ def run() -> list[tuple]:
     return [
         (
             "identify, 8 parameters, 20 s at 1 kHz (steps 1 + 2)",
-            f"{wall:.1f} s ({res.step2.n_replays} replays; {inside}/8 inside their 95 % intervals)",
+            f"{wall:.1f} s wall, {cpu:.1f} s CPU ({res.step2.n_replays} replays; {inside}/8 "
+            "inside their 95 % intervals)",
             "< 60 s",
             wall < 60.0,
         ),

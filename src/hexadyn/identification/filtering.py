@@ -26,6 +26,7 @@ from scipy.signal import savgol_coeffs, savgol_filter
 
 from hexadyn.errors import StateError
 from hexadyn.pose import Pose
+from hexadyn.rotations import quat_multiply_wxyz
 
 __all__ = ["FilteredRun", "POLYORDER", "filter_run", "savgol_half_width"]
 
@@ -52,21 +53,6 @@ def savgol_half_width(sample_rate: float, cutoff: float, polyorder: int = POLYOR
 def smooth(x: NDArray, m: int, dt: float, deriv: int = 0) -> NDArray[np.float64]:
     """The filter (module docstring) along axis 0 of x: its ``deriv``-th derivative (per s)."""
     return savgol_filter(x, 2 * m + 1, POLYORDER, deriv=deriv, delta=dt, axis=0, mode="interp")
-
-
-def _qmul(a, b):
-    """Hamilton products of (..., 4) quaternions, scalar first."""
-    aw, ax, ay, az = np.moveaxis(a, -1, 0)
-    bw, bx, by, bz = np.moveaxis(b, -1, 0)
-    return np.stack(
-        [
-            aw * bw - ax * bx - ay * by - az * bz,
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw,
-        ],
-        axis=-1,
-    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -141,8 +127,8 @@ def filter_run(platform, run, cutoff: float = DEFAULT_CUTOFF) -> FilteredRun:
     qs = [smooth(q, m, dt, d) for d in range(3)]
     qn = qs[0] / np.linalg.norm(qs[0], axis=1)[:, None]
     conj = qn * np.array([1.0, -1.0, -1.0, -1.0])
-    omega = 2.0 * _qmul(qs[1], conj)[:, 1:]
-    alpha = 2.0 * _qmul(qs[2], conj)[:, 1:]
+    omega = 2.0 * quat_multiply_wxyz(qs[1], conj)[:, 1:]
+    alpha = 2.0 * quat_multiply_wxyz(qs[2], conj)[:, 1:]
     pose = Pose.from_quaternion(pos[0], qn, scalar_first=True)
     valid = np.zeros(len(run), dtype=bool)
     valid[m:-m] = True

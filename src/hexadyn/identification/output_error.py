@@ -28,6 +28,7 @@ from numpy.typing import NDArray
 
 from hexadyn.identification.replay import replay_segments
 from hexadyn.pose import Pose
+from hexadyn.rotations import exp_so3, matrix_from_quat_wxyz, quat_wxyz_from_matrix
 
 __all__ = ["OutputErrorEstimate", "Segments", "output_error", "replay_residuals"]
 
@@ -85,14 +86,7 @@ class OutputErrorEstimate:
 
 def _rotate(q: NDArray, phi: NDArray) -> NDArray:
     """exp(φ) applied in the base frame to unit quaternions q (n, 4), scalar first."""
-    ang = np.linalg.norm(phi, axis=1)
-    half = 0.5 * ang
-    k = np.where(ang > 0, np.sin(half) / np.where(ang > 0, ang, 1.0), 0.5)
-    d = np.column_stack([np.cos(half), phi * k[:, None]])
-    w1, v1 = d[:, :1], d[:, 1:]
-    w2, v2 = q[:, :1], q[:, 1:]
-    return np.hstack([w1 * w2 - np.sum(v1 * v2, axis=1, keepdims=True),
-                      w1 * v2 + w2 * v1 + np.cross(v1, v2)])  # fmt: skip
+    return quat_wxyz_from_matrix(exp_so3(phi) @ matrix_from_quat_wxyz(q))
 
 
 class _Problem:
