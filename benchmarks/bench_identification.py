@@ -23,7 +23,7 @@ from hexadyn.simulation.compiled_run import closed_loop
 PARAMS = ["m_p", "I_xx", "I_yy", "I_zz", "R_L", "La", "Ra", "Kt"]
 
 
-def _log(duration: float = 20.0, dt: float = 1e-3):
+def _log(duration: float = 20.0, dt: float = 1e-3, seed: int = 1):
     """A 20 s log of a rig under a sampled joint-space P loop (zero-order hold at 1 kHz,
     ``compiled_run.closed_loop``) around multisine voltages: the open-loop platform is a
     saddle and would leave its stroke."""
@@ -49,7 +49,7 @@ def _log(duration: float = 20.0, dt: float = 1e-3):
     x = run.x
     L = plat.inverse_kinematics(hd.Pose.from_quaternion(x[:, :3], x[:, 3:7], scalar_first=True))
     U = np.vstack([run.u, run.u[-1:]])
-    rng = np.random.default_rng(1)
+    rng = np.random.default_rng(seed)
     log = hd.Measurement(
         run.t, L.lengths + rng.normal(0, 1e-5, L.lengths.shape), voltages=U,
         currents=x[:, 13:] + rng.normal(0, 1e-3, (len(run.t), 6)), hold="zoh",

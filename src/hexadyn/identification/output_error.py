@@ -254,7 +254,7 @@ def output_error(
     for _ in range(max_iterations):
         if not reuse:  # a chord step reuses the Jacobian after a good decrease
             A, B = _jacobian(prob, x, r, workers)
-        for _try in range(4):  # raise the damping until the residual decreases
+        for _try in range(8):  # raise the damping until the residual decreases
             dg, dl, _ = _solve(A, B, r, seg_rows, lam)
             xn = x.copy()
             xn[:p] += dg
