@@ -4,7 +4,7 @@
 
     hexadyn identify RIG run1.csv [run2.csv ...] --params m_p I_P R_L Ra Kt [--out DIR]
                      [--method output-error|inverse-dynamics] [--validate run3.csv ...]
-                     [--cutoff HZ] [--segment S] [--adaptive] [--force]
+                     [--cutoff HZ] [--segment S] [--hold linear|zoh] [--adaptive] [--force]
 
 Each CSV has the columns ``t, V1..V6 | F1..F6, L1..L6[, i1..i6]`` (the layout ``hexadyn
 simulate`` writes). Prints the estimates with their 95 % intervals, the unidentifiable
@@ -39,6 +39,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--cutoff", type=float, default=20.0, help="filter cutoff, Hz (default 20)")
     p.add_argument("--segment", type=float, default=0.5, help="replay segment length, s")
     p.add_argument(
+        "--hold", default="linear", choices=["linear", "zoh"],
+        help="inputs between samples: linear (default) or zoh (held, digital drives)",
+    )  # fmt: skip
+    p.add_argument(
         "--adaptive", action="store_true", help="adaptive replays (rtol 1e-10) instead of one "
         "Radau IIA step per sample"
     )  # fmt: skip
@@ -50,6 +54,7 @@ def _identify(args) -> int:
     from hexadyn.dynamics.model import BondGraphModel
     from hexadyn.geometry.presets import preset_path, presets
     from hexadyn.identification.identify import identify
+    from hexadyn.identification.measurement import Measurement
     from hexadyn.output_files import atomic_path
 
     out = Path(args.out)
@@ -65,8 +70,10 @@ def _identify(args) -> int:
     model = BondGraphModel(plat)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
+        runs = [Measurement.from_csv(r, hold=args.hold) for r in args.runs]
+        held = [Measurement.from_csv(r, hold=args.hold) for r in args.validate or []]
         res = identify(
-            model, args.runs, args.params, method=args.method, validation=args.validate,
+            model, runs, args.params, method=args.method, validation=held or None,
             cutoff=args.cutoff, segment=args.segment, fixed_step=not args.adaptive,
             rtol=1e-10,
         )  # fmt: skip
