@@ -7,7 +7,7 @@ Import as ``import hexadyn as hd``. The public API:
 * the orthogonal 3-2-1 PSS platform (``preset("liu2012")``): :class:`OrthogonalModel`
   (6-DOF), :class:`PlanarModel`; its tracking control in :mod:`hexadyn.control.liu321`
 * dynamics: :class:`BondGraphModel`, :class:`ModelParams`, :class:`PaperLegs`
-* two-body legs and MuJoCo export: :class:`TwoBodyLegs`, :func:`to_mjcf`
+* two-body legs and MuJoCo export: :class:`TwoBodyLegs`, :func:`to_mjcf`, :func:`mujoco_state`
   (checks: ``hexadyn verify``)
 * stability: :func:`eigen_analysis`, :func:`stability_scan`, :func:`stability_grid`,
   :func:`to_statespace`, :func:`table1_points`; the nonlinear model for python-control:
@@ -19,6 +19,9 @@ Import as ``import hexadyn as hd``. The public API:
   (the regressor form: ``BondGraphModel.regressor``)
 * control: :mod:`hexadyn.control` (controllers, the compiled sampled loop, user
   :class:`~hexadyn.control.CompiledController`)
+* design analyses (docs/design.md): :func:`stiffness`, :func:`workspace`,
+  :func:`orientation_workspace`, :func:`load_capacity`, :func:`actuator_requirements`,
+  :func:`dexterity_map`
 * errors: :class:`HexadynError` and its subclasses
 """
 
@@ -27,6 +30,11 @@ from hexadyn.analysis.iosystem import to_iosystem
 from hexadyn.analysis.scan import StabilityScan, stability_grid, stability_scan
 from hexadyn.analysis.statespace import to_statespace
 from hexadyn.analysis.table1 import table1_points
+from hexadyn.design.dexterity import DexterityMap, dexterity_map
+from hexadyn.design.load import LoadCapacityResult, load_capacity
+from hexadyn.design.requirements import RequirementsResult, actuator_requirements
+from hexadyn.design.stiffness import StiffnessResult, stiffness
+from hexadyn.design.workspace import orientation_workspace, workspace
 from hexadyn.dynamics import (
     BondGraphModel,
     Energy,
@@ -35,9 +43,10 @@ from hexadyn.dynamics import (
     PaperLegs,
     Power,
 )
-from hexadyn.dynamics.mjcf import to_mjcf
+from hexadyn.dynamics.mjcf import mujoco_state, to_mjcf
 from hexadyn.dynamics.orthogonal.model import OrthogonalModel
 from hexadyn.dynamics.orthogonal.planar import PlanarModel
+from hexadyn.dynamics.payload import Payload
 from hexadyn.dynamics.two_body import TwoBodyLegs
 from hexadyn.errors import (
     ConfigError,
@@ -71,7 +80,9 @@ __version__ = "0.1.0"
 
 __all__ = [
     "TwoBodyLegs",
+    "Payload",
     "to_mjcf",
+    "mujoco_state",
     "BondGraphModel",
     "Energy",
     "InverseDynamics",
@@ -121,4 +132,14 @@ __all__ = [
     "Measurement",
     "excitation_trajectory",
     "identify",
+    "DexterityMap",
+    "LoadCapacityResult",
+    "RequirementsResult",
+    "StiffnessResult",
+    "actuator_requirements",
+    "dexterity_map",
+    "load_capacity",
+    "orientation_workspace",
+    "stiffness",
+    "workspace",
 ]

@@ -19,7 +19,7 @@ from hexadyn.errors import ParameterError
 def test_names_units_and_ranges_cover_every_parameter():
     assert set(parameters.PARAM_UNITS) == set(parameters.PARAM_NAMES)
     ranged = set(parameters.POSITIVE) | set(parameters.NONNEGATIVE) | set(parameters.UNIT_INTERVAL)
-    assert ranged | {"I_P"} == set(parameters.PARAM_NAMES)
+    assert ranged | {"I_P", "gravity"} == set(parameters.PARAM_NAMES)
     assert set(parameters.PARAM_RANGES) == set(parameters.PARAM_NAMES)
     assert set(parameters.TWO_BODY_RANGES) == set(parameters.TWO_BODY_UNITS)
     for lo, hi in (*parameters.PARAM_RANGES.values(), *parameters.TWO_BODY_RANGES.values()):
@@ -76,9 +76,12 @@ def test_pack_lays_out_points_parameters_and_leg_table():
     for name, slot in kp.PRM_SLOTS.items():
         if name == "I_P":
             np.testing.assert_array_equal(prm[slot : slot + 9], p.I_P.ravel())
+        elif name == "gravity":
+            np.testing.assert_array_equal(prm[slot : slot + 3], [0.0, 0.0, -p.g])
         else:
             assert prm[slot] == getattr(p, name), name
-    assert set(kp.PRM_SLOTS) == set(parameters.PARAM_NAMES)
+    assert set(kp.PRM_SLOTS) == set(parameters.PARAM_NAMES) - {"g"}  # g = |gravity|
+    np.testing.assert_array_equal(prm[kp.COM : kp.COM + 3], plat.com)
     np.testing.assert_array_equal(model.kernel_data, data)
     # two-body legs: the leg table follows prm
     two = hd.BondGraphModel(hd.preset("yildiz2012_twobody"))
@@ -112,8 +115,31 @@ def test_from_params_accepts_model_params():
 def test_missing_parameters_name_the_platform():
     plat = hd.preset("yildiz2012")
     bare = hd.Platform.from_points(plat.base_points, plat.platform_points, home=plat.home)
-    with pytest.raises(ParameterError, match=r"platform '.*': model parameter\(s\) \['m_p'"):
+    with pytest.raises(ParameterError, match=r"platform '.*': model parameter\(s\) m_p \(kg;"):
         hd.BondGraphModel(bare)
+    # the papers' legs need m_u, I_b, m_g, c_g; two-body legs do not; force mode needs no
+    # motor constants, voltage mode names them with unit and typical range
+    table = dict(plat.params["model"])
+    for k in ("m_u", "I_b", "m_g", "c_g", "La", "Ra", "Kt"):
+        del table[k]
+    two = hd.preset("yildiz2012_twobody")
+    bare = plat.replace(params={"model": table})
+    with pytest.raises(ParameterError, match=r"model parameter\(s\) m_u \(kg; typical"):
+        hd.BondGraphModel(bare)
+    m = hd.BondGraphModel(bare.replace(params={**two.params, "model": table}))
+    F = m.holding_forces(plat.home)
+    assert np.all(F > 0) and np.all(m.state(plat.home)[13:] == 0.0)
+    assert np.all(np.isfinite(m.rhs_force(0.0, m.state(plat.home), F)))
+    for call in (
+        lambda: m.holding_voltages(plat.home),
+        lambda: m.rhs(0.0, m.state(plat.home), np.zeros(6)),
+        lambda: m.state_matrix(plat.home),
+        lambda: hd.simulate(m, m.state(plat.home), np.zeros(6), 0.1),
+        lambda: m.rhs_batch(np.array([m.state(plat.home)]), np.zeros(6)),
+        lambda: m.energy_power_batch(np.array([m.state(plat.home)]), np.zeros(6)),
+    ):
+        with pytest.raises(ParameterError, match=r"La \(H; typical .*Kt \(N/A; typical"):
+            call()
     with pytest.raises(ParameterError, match="platform 'yildiz2012': model parameter m_p = -1"):
         hd.BondGraphModel(plat, m_p=-1.0)
 
@@ -179,6 +205,7 @@ OUT_OF_RANGE = [
     ("Ra", 1e-5, 2e4, "Ra = 1e-05 ohm is outside its physical range [0.0001, 10000] ohm"),
     ("Kt", 1e-5, 1e300, "Kt = 1e-05 N/A is outside its physical range [0.0001, 100000] N/A"),
     ("g", -1e-9, 1e300, "g = -1e-09 m/s^2 must be >= 0 (physical range [0, 100] m/s^2)"),
+    ("gravity", [0.0, 0.0], [0.0, 0.0, -101.0], "gravity must be three finite numbers"),
 ]
 
 #: the upper-bound messages of the same values
@@ -195,6 +222,7 @@ TOO_LARGE_TEXT = {
     "Ra": "Ra = 20000 ohm is outside its physical range [0.0001, 10000] ohm",
     "Kt": "Kt = 1e+300 N/A is outside its physical range [0.0001, 100000] N/A",
     "g": "g = 1e+300 m/s^2 is outside its physical range [0, 100] m/s^2",
+    "gravity": "|gravity| = 101 m/s^2 is outside its physical range [0, 100] m/s^2",
 }
 
 
@@ -237,6 +265,8 @@ def test_range_bounds_themselves_are_accepted():
         for v in (lo, hi):
             if name == "I_P":
                 assert base.replace(I_P=[v, v, v]).I_P[0, 0] == v
+            elif name == "gravity":
+                assert base.replace(gravity=[0.0, v, 0.0]).g == v
             elif v > 0.0 or name not in parameters.POSITIVE:
                 assert getattr(base.replace(**{name: v}), name) == v
 

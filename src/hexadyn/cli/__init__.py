@@ -24,6 +24,8 @@ COMMAND_MODULES = [
     "hexadyn.cli.bondgraph_cmd",
     "hexadyn.cli.verify_cmd",
     "hexadyn.cli.identify_cmd",
+    "hexadyn.cli.new_rig_cmd",
+    "hexadyn.cli.design_cmd",
 ]
 
 

@@ -40,6 +40,7 @@ from hexadyn.dynamics.params import (
     ModelParams,
     pack,
 )
+from hexadyn.dynamics.payload import Payload, rigid_body
 from hexadyn.dynamics.state import (
     CURRENT,
     INPUT_NAMES,
@@ -109,7 +110,10 @@ class BondGraphModel:
         here is kept as is; m_u, I_b, m_g, c_g then do not enter (R_L and R_theta still do).
     **param_overrides
         Any :class:`ModelParams` field (m_p, I_P, m_u, I_b, m_g, c_g, R_L, R_theta, La, Ra,
-        Kt, g), overriding the platform's values.
+        Kt, g, gravity), overriding the platform's values.
+
+    The platform's COM offset (:attr:`Platform.com`) and a ``[payload]`` table of its file
+    enter the rigid body the kernels integrate (:meth:`with_payload` changes the payload).
 
     Raises
     ------
@@ -151,31 +155,49 @@ class BondGraphModel:
             raise ParameterError(f"platform {platform.name!r}: {exc}") from exc
         if legs is None and "two_body_legs" in platform.params:  # the file picks the legs
             legs = TwoBodyLegs.from_table(platform.params["two_body_legs"])
-        self._init(platform, params, legs)
+        payload = None
+        if "payload" in platform.params:  # the file's [payload] table
+            payload = Payload(**platform.params["payload"])
+        self._init(platform, params, legs, payload)
 
-    def _init(self, platform: Platform, params: ModelParams, legs) -> None:
+    def _init(self, platform: Platform, params: ModelParams, legs, payload=None) -> None:
         if legs is not None and not isinstance(legs, SUPPORTED_LEGS):
             raise ParameterError(
                 "BondGraphModel evaluates the papers' legs (hd.PaperLegs) and two-body legs "
                 f"(hd.TwoBodyLegs) in its compiled kernels; got legs={type(legs).__name__}"
             )
+        if payload is not None and not isinstance(payload, Payload):
+            raise ParameterError(f"payload must be a hexadyn.Payload, got {type(payload).__name__}")
         self._platform = platform
         self._params = params
+        self._payload = payload
         self._custom_legs = legs
         if isinstance(legs, TwoBodyLegs):
             legs = legs.bind(platform)
-        self._legs = legs if legs is not None else PaperLegs.from_params(params)
+        try:
+            self._legs = legs if legs is not None else PaperLegs.from_params(params)
+        except ParameterError as exc:  # name the platform
+            raise ParameterError(f"platform {platform.name!r}: {exc}") from exc
         self._b = np.array(platform.base_points, dtype=float)
         self._p = np.array(platform.platform_points, dtype=float)
+        body = {"com": platform.com, "payload": payload}
         if isinstance(self._legs, TwoBodyLegs):
-            self._data = pack(self._b, self._p, params, leg_table=self._legs.leg_table())
+            self._data = pack(self._b, self._p, params, leg_table=self._legs.leg_table(), **body)
         else:
-            self._data = pack(self._b, self._p, params, papers_legs=self._legs)
+            self._data = pack(self._b, self._p, params, papers_legs=self._legs, **body)
+        # the rigid body the kernels see: mass (kg), COM (m) and inertia (kg m²), platform frame
+        self._body = rigid_body(params.m_p, platform.com, params.I_P, payload)
         self._ws = np.zeros(K.N_WS)
+        self._motor = params.has_motor
 
     @classmethod
     def from_params(
-        cls, platform: Platform, params: ModelParams, *, legs: PaperLegs | TwoBodyLegs | None = None
+        cls,
+        platform: Platform,
+        params: ModelParams,
+        *,
+        legs: PaperLegs | TwoBodyLegs | None = None,
+        payload: Payload | None = None,
     ) -> BondGraphModel:
         """A model from a platform and a ready :class:`ModelParams` (ignores the file's).
 
@@ -190,7 +212,7 @@ class BondGraphModel:
         obj = cls.__new__(cls)
         if not isinstance(platform.legs, UPSLegs):
             raise GeometryError("BondGraphModel models extensible (UPS) legs")
-        obj._init(platform, params, legs)
+        obj._init(platform, params, legs, payload)
         return obj
 
     # ------------------------------------------------------------------ properties
@@ -203,6 +225,18 @@ class BondGraphModel:
     def params(self) -> ModelParams:
         """The frozen parameters."""
         return self._params
+
+    @property
+    def payload(self) -> Payload | None:
+        """The payload fixed to the platform, or None."""
+        return self._payload
+
+    @property
+    def rigid_body(self) -> tuple[float, NDArray[np.float64], NDArray[np.float64]]:
+        """(mass kg, COM (3,) m, inertia about the COM (3, 3) kg m²) of the platform with its
+        payload, in the platform frame: what the kernels integrate."""
+        m, c, inertia = self._body
+        return m, c.copy(), inertia.copy()
 
     @property
     def legs(self) -> PaperLegs | TwoBodyLegs:
@@ -225,12 +259,25 @@ class BondGraphModel:
     def with_params(self, **changes: Any) -> BondGraphModel:
         """A copy with changed parameters (re-validated), e.g. ``with_params(m_u=0, I_b=0)``."""
         return BondGraphModel.from_params(
-            self._platform, self._params.replace(**changes), legs=self._custom_legs
+            self._platform,
+            self._params.replace(**changes),
+            legs=self._custom_legs,
+            payload=self._payload,
         )
 
     def with_legs(self, legs: PaperLegs | TwoBodyLegs | None) -> BondGraphModel:
         """A copy with another leg model (None: the papers' legs from the parameters)."""
-        return BondGraphModel.from_params(self._platform, self._params, legs=legs)
+        return BondGraphModel.from_params(
+            self._platform, self._params, legs=legs, payload=self._payload
+        )
+
+    def with_payload(self, payload: Payload | None) -> BondGraphModel:
+        """A copy carrying ``payload`` (a :class:`hexadyn.Payload`; None removes it). The
+        platform and its parameters are unchanged; the kernels integrate the combined rigid
+        body (:func:`hexadyn.dynamics.payload.rigid_body`)."""
+        return BondGraphModel.from_params(
+            self._platform, self._params, legs=self._custom_legs, payload=payload
+        )
 
     def __repr__(self) -> str:
         return (
@@ -251,16 +298,18 @@ class BondGraphModel:
         ----------
         pose : Pose (single)
         twist : (6,) [ω, ṫ], rad/s and m/s, default zero
-        currents : (6,) A, default the holding currents of ``pose``
+        currents : (6,) A, default the holding currents of ``pose`` (0 for a model without
+            motor constants, which runs in force mode only)
         """
         pos, _ = self._pose(pose)
         x = np.empty(N_STATE)
         x[POS] = pos
         x[QUAT] = pose.quaternion(scalar_first=True)
         x[TWIST] = 0.0 if twist is None else _vector("twist", twist, 6)
-        x[CURRENT] = (
-            self.holding_currents(pose) if currents is None else _vector("currents", currents, 6)
-        )
+        if currents is not None:
+            x[CURRENT] = _vector("currents", currents, 6)
+        else:  # without motor constants (force mode only) the currents do not enter: 0
+            x[CURRENT] = self.holding_currents(pose) if self._motor else 0.0
         return x
 
     def pose_of(self, x: ArrayLike) -> Pose:
@@ -355,6 +404,8 @@ class BondGraphModel:
             K^L singular at the state's pose (or Ĩ not positive definite, a leg of zero
             length, a two-body leg along its first universal-joint axis).
         """
+        if not self._motor:
+            self._params.require_motor("rhs (voltage mode)")
         dx = np.empty(N_STATE)
         try:
             if x.dtype is _F64 is u.dtype and not EP.rhs(x, u, self._data, 0, dx, self._ws):
@@ -381,6 +432,8 @@ class BondGraphModel:
         :func:`hexadyn.simulate` integrates; mode 0 voltages (P_in = Σ V i, P_diss =
         Ra Σ i² + friction), 1 leg forces (P_in = Σ F L̇, P_diss = friction)."""
         names = _FORCE_NAMES if mode else _VOLTAGE_NAMES
+        if not mode:
+            self._params.require_motor("rhs_aug (voltage mode)")
         return self._state_call("rhs_aug", x, u, int(mode), np.empty(N_STATE + 2), names)
 
     def rhs_batch(self, X: ArrayLike, U: ArrayLike, *, mode: str = "voltage") -> NDArray:
@@ -389,6 +442,8 @@ class BondGraphModel:
 
         Raises the error of the first bad row (its index in the message).
         """
+        if mode == "voltage":
+            self._params.require_motor("rhs_batch (voltage mode)")
         return batch.rhs(self, X, U, mode)
 
     def forward_dynamics(
@@ -472,6 +527,7 @@ class BondGraphModel:
 
         ``current_rate`` di/dt (6,), A/s, default 0 (steady currents).
         """
+        self._params.require_motor("inverse_dynamics_full")
         F, Ld = self._inverse(pose, twist, accel)
         p = self._params
         i = F / p.Kt
@@ -491,10 +547,12 @@ class BondGraphModel:
 
     def holding_currents(self, pose: Pose) -> NDArray[np.float64]:
         """Currents (6,), A, that hold ``pose`` at rest: F/Kt."""
+        self._params.require_motor("holding_currents")
         return self.holding_forces(pose) / self._params.Kt
 
     def holding_voltages(self, pose: Pose) -> NDArray[np.float64]:
         """Static-equilibrium armature voltages (6,), V: Ra·i_hold (docs/model.md §10)."""
+        self._params.require_motor("holding_voltages")
         return self._params.Ra * self.holding_currents(pose)
 
     def _terms(self, pose: Pose, twist: NDArray | None = None):
@@ -520,18 +578,19 @@ class BondGraphModel:
         So that Ĩ v̇ = Q − G_full v and dĨ/dt = G_full + G_fullᵀ (docs/model.md §4).
         """
         kin = self.leg_kinematics(pose, twist)
-        p = self._params
-        return bg.platform_gyristor(kin.R, p.I_P, kin.omega) + self._legs.gyristor(kin)
+        m, c, inertia = self._body
+        return bg.platform_gyristor(kin.R, inertia, kin.omega, m, c) + self._legs.gyristor(kin)
 
     def inertial_velocity_matrix(self, pose: Pose) -> NDArray[np.float64]:
         """T_I (30, 6) at a pose ([Y12] eqs. 13–16)."""
         kin = self.leg_kinematics(pose)
-        return bg.inertial_velocity_matrix(kin.KL, kin.Ktheta)
+        return bg.inertial_velocity_matrix(kin.KL, kin.Ktheta, kin.R @ self._body[1])
 
     def inertial_velocity_matrix_rate(self, pose: Pose, twist: ArrayLike) -> NDArray[np.float64]:
         """Ṫ_I (30, 6) along the twist, analytic."""
         kin = self.leg_kinematics(pose, twist)
-        return bg.inertial_velocity_matrix_rate(kin.KL_dot(), kin.Ktheta_dot())
+        r_dot = np.cross(kin.omega, kin.R @ self._body[1])
+        return bg.inertial_velocity_matrix_rate(kin.KL_dot(), kin.Ktheta_dot(), r_dot)
 
     def inertia_matrix(self, pose: Pose) -> NDArray[np.float64]:
         """The papers' 30 × 30 diagonal inertia I at a pose (PaperLegs parameters).
@@ -541,7 +600,8 @@ class BondGraphModel:
         """
         _, R = self._pose(pose)
         p = self._params
-        return bg.inertia_matrix(R, p.I_P, p.m_p, p.m_u, p.I_b)
+        m, _, inertia = self._body
+        return bg.inertia_matrix(R, inertia, m, p.m_u, p.I_b)
 
     # ------------------------------------------------------------------ energy and power
     def _energy_power(self, x, u, mode: int) -> tuple[NDArray, NDArray]:
@@ -564,6 +624,7 @@ class BondGraphModel:
         dE/dt = input − resistive − friction exactly (docs/model.md §9); returns
         :class:`Power` (floats, W).
         """
+        self._params.require_motor("power (voltage mode)")
         _, P = self._energy_power(x, u, 0)
         return Power(float(P[0]), float(P[1]), float(P[2]))
 
@@ -582,12 +643,15 @@ class BondGraphModel:
         :func:`hexadyn.simulate` records at every output sample): E = kinetic, potential,
         magnetic (J, :meth:`energy` row by row), P = input, resistive, friction (W,
         :meth:`power` or :meth:`power_force`)."""
+        if mode == "voltage":
+            self._params.require_motor("energy_power_batch (voltage mode)")
         return batch.energy_power(self, X, U, mode)
 
     # ------------------------------------------------------------------ linearisation
     def jacobian(self, t: float, x: ArrayLike, u: ArrayLike) -> NDArray[np.float64]:
         """∂rhs/∂x (19, 19) at (x, u), exact (complex step through the kernel, the current
         columns analytic); for stiff integrators."""
+        self._params.require_motor("jacobian (voltage mode)")
         J = np.empty((N_STATE, N_STATE))
         return self._state_call("jacobian", x, u, 0, J, _VOLTAGE_NAMES)
 
@@ -599,13 +663,16 @@ class BondGraphModel:
     def state_matrix(self, pose: Pose) -> NDArray[np.float64]:
         """The papers' Φ (12, 12) over [ω, ṫ, i] at rest at ``pose`` ([Y12] eq. 52,
         docs/model.md §11)."""
+        self._params.require_motor("state_matrix")
         return _lin.state_matrix(self, pose)
 
     def input_matrix(self, pose: Pose | None = None) -> NDArray[np.float64]:
         """The voltage input matrix (12, 6) = [0; E₆/La] of Φ (docs/model.md §11)."""
+        self._params.require_motor("input_matrix")
         return _lin.input_matrix(self, pose)
 
     def linearize(self, x: ArrayLike, u: ArrayLike) -> tuple[NDArray, NDArray]:
         """Full linearisation (A (18, 18), B (18, 6)) over [δt, δφ, ω, ṫ, i]
         (docs/model.md §11)."""
+        self._params.require_motor("linearize (voltage mode)")
         return _lin.linearize(self, x, u)
