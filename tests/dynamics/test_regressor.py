@@ -17,9 +17,24 @@ def _one(P, k):
     return Pose(P.position[k], P.rotation[k])
 
 
-@pytest.fixture(scope="module")
-def states():
-    model = hd.BondGraphModel(hd.preset("yildiz2012_damped"))
+def _offset_model():
+    """yildiz2012_damped with a COM offset, a payload and a tilted gravity vector."""
+    base = hd.BondGraphModel(hd.preset("yildiz2012_damped"))
+    plat = base.platform.replace(com=[0.004, -0.003, 0.012])
+    g = 9.81 * np.array([0.1, -0.05, -1.0]) / np.linalg.norm([0.1, -0.05, -1.0])
+    m = hd.BondGraphModel.from_params(plat, base.params.replace(gravity=g))
+    return m.with_payload(
+        hd.Payload(mass=0.3, com=[0.02, 0.01, 0.03], inertia=np.diag([1e-4, 2e-4, 3e-4]))
+    )
+
+
+@pytest.fixture(scope="module", params=["papers", "offset"])
+def states(request):
+    model = (
+        hd.BondGraphModel(hd.preset("yildiz2012_damped"))
+        if request.param == "papers"
+        else _offset_model()
+    )
     return model, rg.random_states(model, 40, np.random.default_rng(3))
 
 
@@ -29,7 +44,9 @@ def test_columns_equal_newton_euler(states):
     Y = model.regressor(P, v, a)
     b, p = model.platform.base_points, model.platform.platform_points
     for k in range(len(v)):
-        ref = newton_euler_regressor(b, p, model.params.g, P.position[k], P.rotation[k], v[k], a[k])
+        ref = newton_euler_regressor(
+            b, p, model.params.gravity, P.position[k], P.rotation[k], v[k], a[k]
+        )
         scale = np.abs(ref).max(axis=0)
         assert np.all(np.abs(Y[k] - ref) <= 1e-10 * scale)
         assert np.allclose(model.regressor(_one(P, k), v[k], a[k]), Y[k], rtol=0, atol=0)
@@ -62,7 +79,18 @@ def _random_two_body_model(rng):
     ).with_legs(legs)
 
 
-@pytest.mark.parametrize("make", [_random_papers_model, _random_two_body_model])
+def _random_offset_model(rng):
+    m = _random_papers_model(rng)
+    plat = m.platform.replace(com=rng.normal(size=3) * 0.01)
+    g = rng.normal(size=3)
+    return hd.BondGraphModel.from_params(
+        plat, m.params.replace(gravity=9.81 * g / np.linalg.norm(g))
+    )
+
+
+@pytest.mark.parametrize(
+    "make", [_random_papers_model, _random_two_body_model, _random_offset_model]
+)
 def test_y_theta_equals_inverse_dynamics_at_random_theta(make):
     rng = np.random.default_rng(11)
     for _ in range(3):
@@ -73,10 +101,11 @@ def test_y_theta_equals_inverse_dynamics_at_random_theta(make):
         theta = rg.linear_parameters(model)
         for k in range(len(v)):
             F = model.inverse_dynamics(_one(P, k), v[k], a[k])
-            F_np = ref.inverse_dynamics(_one(P, k), v[k], a[k])
             scale = np.abs(F).max()
             assert np.abs(Y[k] @ theta - F).max() <= 1e-10 * scale
-            assert np.abs(Y[k] @ theta - F_np).max() <= 1e-10 * scale
+            if not np.any(model.platform.com):  # the numpy model has no COM offset
+                F_np = ref.inverse_dynamics(_one(P, k), v[k], a[k])
+                assert np.abs(Y[k] @ theta - F_np).max() <= 1e-10 * scale
 
 
 def test_base_parameters_papers_legs_full_rank():

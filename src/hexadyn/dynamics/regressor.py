@@ -7,9 +7,12 @@ The inverse dynamics K^Lᵀ F = Ĩ(θ) v̇ − Q_free(θ) ([Y12] eqs. (17)–(18
 
 with θ for the papers' legs (docs/identification.md)::
 
-    θ = (m_p, I_xx, I_xy, I_xz, I_yy, I_yz, I_zz, m_u, I_b, m_g·c_g, R_L, R_theta)
+    θ = (m, m c_x, m c_y, m c_z, I_xx, I_xy, I_xz, I_yy, I_yz, I_zz, m_u, I_b, m_g·c_g, R_L,
+         R_theta)
 
-(I_P in the platform frame about the COM) and, for two-body legs, the platform part, R_L,
+for the rigid body the kernels integrate (platform and payload: mass m, COM c in the
+platform frame, inertia I_O = I_c + m (|c|² E − c cᵀ) about the platform frame's origin, in
+the platform frame; I_O = I_P where c = 0) and, for two-body legs, the platform part, R_L,
 R_theta and per leg i the seven coefficients of the one leg formula of
 :mod:`hexadyn.dynamics.leg_kernels` in which it is linear: m_a, J₀ + m_J d_J², m_J d_J, m_J,
 I_ax, m_S, w. The gravitating leg mass m_g of the papers' legs enters only through m_g·c_g
@@ -17,9 +20,12 @@ I_ax, m_S, w. The gravitating leg mass m_g of the papers' legs enters only throu
 
 There is no second copy of the dynamics here: each column of Y is the model's own compiled
 inverse-dynamics kernel (:func:`hexadyn.dynamics.model_pose_kernels.inverse_dynamics_core`)
-evaluated with a unit parameter vector (all inertial and friction slots zero but one, g
-kept), which is exact because the kernel is linear in those slots; the m_J d_J column of the
-two-body legs is the difference of three such evaluations (J(L) = J₀ + m_J (L − d_J)²).
+evaluated with a unit parameter vector (all inertial and friction slots zero but one, the
+gravity vector kept), which is exact because the kernel is linear in those slots; the rigid
+body's kernel slots are (m, c, I_c), in which it is linear through (m, m c, I_O): the column
+of m c_x is the evaluation at m = 1, c = e_x, I_c = −(|e_x|² E − e_x e_xᵀ) (so that I_O = 0)
+minus the m column; the m_J d_J column of the two-body legs is the difference of three
+evaluations (J(L) = J₀ + m_J (L − d_J)²).
 :func:`base_parameters` reduces θ to the identifiable (base) combinations by QR with column
 pivoting of stacked regressors at random states.
 """
@@ -37,6 +43,7 @@ from hexadyn.dynamics.model_kernels import _unpack, kl_status
 from hexadyn.dynamics.model_pose_kernels import inverse_dynamics_core
 from hexadyn.dynamics.params import (
     C_G,
+    COM,
     DATA_PRM,
     I_B,
     I_P,
@@ -90,7 +97,9 @@ _TWO_BODY_LEG = (
     "joint_mass",
     "moment",
 )
-_ZEROED_PRM = (M_P, M_U, I_B, M_G, C_G, R_L, R_THETA)
+_ZEROED_PRM = (M_P, M_U, I_B, M_G, C_G, R_L, R_THETA, COM, COM + 1, COM + 2)
+#: the first moments of the rigid body, m c (kg m)
+FIRST_MOMENTS = ("mc_x", "mc_y", "mc_z")
 _ZEROED_LEG = (
     LEG_AXIAL_MASS,
     LEG_J0,
@@ -109,7 +118,7 @@ def _two_body(model) -> bool:
 
 def linear_parameter_names(model) -> list[str]:
     """Names of the regressor's columns (module docstring), n_θ of them."""
-    names = ["m_p", *INERTIA_ENTRIES]
+    names = ["m_p", *FIRST_MOMENTS, *INERTIA_ENTRIES]
     if _two_body(model):
         names += ["R_L", "R_theta"]
         names += [f"leg{i + 1}.{n}" for i in range(6) for n in _TWO_BODY_LEG]
@@ -121,8 +130,9 @@ def linear_parameter_names(model) -> list[str]:
 def linear_parameters(model) -> NDArray[np.float64]:
     """θ (n_θ,) of ``model`` in the order of :func:`linear_parameter_names` (SI units)."""
     prm = model.kernel_data[DATA_PRM:]
-    ip = prm[I_P : I_P + 9]
-    theta = [prm[M_P]] + [ip[s[0]] for s in INERTIA_ENTRIES.values()]
+    m, c = prm[M_P], prm[COM : COM + 3]
+    io = prm[I_P : I_P + 9].reshape(3, 3) + m * (float(c @ c) * np.eye(3) - np.outer(c, c))
+    theta = [m, *(m * c)] + [io.reshape(9)[s[0]] for s in INERTIA_ENTRIES.values()]
     if _two_body(model):
         theta += [prm[R_L], prm[R_THETA]]
         for i in range(6):
@@ -164,7 +174,11 @@ def _evaluations(model) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         evals.append(d)
         return len(evals) - 1
 
-    comb_rows.append({unit((M_P, 1.0)): 1.0})
+    e_m = unit((M_P, 1.0))
+    comb_rows.append({e_m: 1.0})
+    for k in range(3):  # m = 1, c = e_k, I_c = −(E − e_k e_kᵀ): I_O = 0, m c = e_k
+        anti = [(I_P + 4 * j, -1.0) for j in range(3) if j != k]
+        comb_rows.append({unit((M_P, 1.0), (COM + k, 1.0), *anti): 1.0, e_m: -1.0})
     for slots in INERTIA_ENTRIES.values():
         comb_rows.append({unit(*((I_P + s, 1.0) for s in slots)): 1.0})
     if two:

@@ -1,6 +1,7 @@
 """The parameters an identification estimates, by name, and where they live in the model.
 
-Names (SI): the ``[model]`` parameters m_p, the six entries I_xx, I_xy, I_xz, I_yy, I_yz,
+Names (SI): the platform's COM c_x, c_y, c_z (platform frame, m; ``Platform.com``), the
+``[model]`` parameters m_p, the six entries I_xx, I_xy, I_xz, I_yy, I_yz,
 I_zz of I_P (platform frame, about the COM; "I_P" stands for all six), m_u, I_b, m_g, c_g
 (the papers' legs), R_L, R_theta, La, Ra, Kt; with two-body legs the
 :class:`hexadyn.TwoBodyLegs` parameters (cyl_mass, cyl_com, ..., one value for all six legs)
@@ -19,6 +20,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexadyn.dynamics import params as P
+from hexadyn.dynamics.model import BondGraphModel
+from hexadyn.dynamics.payload import rigid_body
 from hexadyn.dynamics.regressor import INERTIA_ENTRIES, linear_parameters
 from hexadyn.dynamics.two_body import PARAMETER_NAMES as TWO_BODY_NAMES
 from hexadyn.dynamics.two_body import TwoBodyLegs
@@ -28,6 +31,8 @@ from hexadyn.parameters import PARAM_UNITS
 __all__ = ["MOTOR", "ParameterSpace", "unit_of"]
 
 MOTOR = ("La", "Ra", "Kt")
+#: the platform's COM in the platform frame, m (Platform.com)
+COM_NAMES = ("c_x", "c_y", "c_z")
 _PAPER_LEG = ("m_u", "I_b", "m_g", "c_g")
 _SCALAR_SLOTS = {
     "m_p": P.M_P,
@@ -47,6 +52,8 @@ def unit_of(name: str) -> str:
     """The SI unit of a parameter name."""
     if name in INERTIA_ENTRIES:
         return "kg m^2"
+    if name in COM_NAMES:
+        return "m"
     if name in PARAM_UNITS:
         return PARAM_UNITS[name]
     if name.endswith("_com") or name.endswith("_length"):
@@ -83,7 +90,7 @@ class ParameterSpace:
         self.names = out
 
     def _check(self, name: str) -> None:
-        allowed = ["m_p", *INERTIA_ENTRIES, "R_L", "R_theta", *MOTOR]
+        allowed = ["m_p", *COM_NAMES, *INERTIA_ENTRIES, "R_L", "R_theta", *MOTOR]
         allowed += list(TWO_BODY_NAMES) if self.two_body else list(_PAPER_LEG)
         if name == "g":
             raise ParameterError("g is not identified: it is known where the rig stands")
@@ -99,6 +106,8 @@ class ParameterSpace:
 
     # ------------------------------------------------------------------ values
     def value_of(self, model, name: str) -> float:
+        if name in COM_NAMES:
+            return float(model.platform.com[COM_NAMES.index(name)])
         if name in INERTIA_ENTRIES:
             return float(model.params.I_P.reshape(9)[INERTIA_ENTRIES[name][0]])
         if name in TWO_BODY_NAMES:
@@ -116,18 +125,31 @@ class ParameterSpace:
         return np.array([self.value_of(self.model, n) for n in self.names])
 
     def kernel_data(self, values: NDArray[np.float64]) -> NDArray[np.float64]:
-        """The model's data vector with ``values`` in place (no range checks)."""
+        """The model's data vector with ``values`` in place (no range checks); the rigid
+        body's slots (mass, COM, inertia about the COM) combine platform and payload
+        (:func:`hexadyn.dynamics.payload.rigid_body`)."""
         d = np.array(self.model.kernel_data, dtype=float)
         prm = d[P.DATA_PRM :]
         legs_changed = {}
+        m_p = float(self.model.params.m_p)
+        com = np.array(self.model.platform.com, dtype=float)
+        Ip = np.array(self.model.params.I_P, dtype=float).reshape(9)
         for n, v in zip(self.names, values, strict=True):
             if n in INERTIA_ENTRIES:
                 for s in INERTIA_ENTRIES[n]:
-                    prm[P.I_P + s] = v
+                    Ip[s] = v
+            elif n in COM_NAMES:
+                com[COM_NAMES.index(n)] = v
+            elif n == "m_p":
+                m_p = float(v)
             elif n in TWO_BODY_NAMES:
                 legs_changed[n] = v
             else:
                 prm[_SCALAR_SLOTS[n]] = v
+        m, c, inertia = rigid_body(m_p, com, Ip.reshape(3, 3), self.model.payload)
+        prm[P.M_P] = m
+        prm[P.COM : P.COM + 3] = c
+        prm[P.I_P : P.I_P + 9] = np.asarray(inertia).reshape(9)
         if legs_changed:
             par = self.model.legs.parameters()
             par.update({k: np.full(6, float(v)) for k, v in legs_changed.items()})
@@ -171,9 +193,13 @@ class ParameterSpace:
         physical range)."""
         changes, legs_changed = {}, {}
         Ip = np.array(self.model.params.I_P, dtype=float).reshape(9)
-        has_I = False
+        com = np.array(self.model.platform.com, dtype=float)
+        has_I = has_com = False
         for n, v in zip(self.names, values, strict=True):
-            if n in INERTIA_ENTRIES:
+            if n in COM_NAMES:
+                com[COM_NAMES.index(n)] = v
+                has_com = True
+            elif n in INERTIA_ENTRIES:
                 for s in INERTIA_ENTRIES[n]:
                     Ip[s] = v
                 has_I = True
@@ -183,7 +209,13 @@ class ParameterSpace:
                 changes[n] = float(v)
         if has_I:
             changes["I_P"] = Ip.reshape(3, 3)
-        model = self.model.with_params(**changes) if changes else self.model
+        model = self.model
+        if has_com:
+            model = BondGraphModel.from_params(
+                model.platform.replace(com=com), model.params, legs=model._custom_legs,
+                payload=model.payload,
+            )  # fmt: skip
+        model = model.with_params(**changes) if changes else model
         if legs_changed:
             par = self.model.legs.parameters()
             par.update(legs_changed)
