@@ -36,8 +36,8 @@ if HAVE_NUMBA:
     _REPLAY_SIG = _t.int64(
         _t.FunctionType(RHS_SIG), _t.FunctionType(JAC_SIG), _t.FunctionType(EVENT_SIG),
         _t.float64[::1], _t.float64[:, ::1], _t.int64[::1], _t.int64[::1], _t.float64[:, ::1],
-        _t.float64[::1], _t.float64, _t.float64, _t.boolean, _t.boolean, _t.float64[:, ::1],
-        _t.int64[::1],
+        _t.float64[::1], _t.float64, _t.float64, _t.boolean, _t.int64, _t.boolean,
+        _t.float64[:, ::1], _t.int64[::1],
     )  # fmt: skip
 else:  # plain Python
     _REPLAY_SIG = None
@@ -45,13 +45,14 @@ else:  # plain Python
 
 @jit_sig(_REPLAY_SIG)
 def replay_kernel(
-    fun, jac, events, times, U, first, last, y0s, data, rtol, atol, fixed, linear, out, status
+    fun, jac, events, times, U, first, last, y0s, data, rtol, atol, fixed, substeps, linear,
+    out, status,
 ):  # fmt: skip
     """Integrate segment s from y0s[s] (21,) at times[first[s]] to times[last[s]] under the
     inputs U (n, 6), linear between samples; the states at every sample into out (n, 21);
     status[s] the integrator's status (DONE) or the first failure, out NaN from there on;
-    ``fixed``: one Radau IIA step per sample interval (rtol, atol then the Newton
-    tolerances); ``linear``: inputs interpolated between samples, else held (zero-order
+    ``fixed``: ``substeps`` equal Radau IIA steps per sample interval (rtol, atol then
+    the Newton tolerances); ``linear``: inputs interpolated between samples, else held (zero-order
     hold). Returns the number of failed segments."""
     n_fail = 0
     ev_dir = np.zeros(0, dtype=np.int64)
@@ -72,7 +73,7 @@ def replay_kernel(
             for j in range(6):
                 data[4 + j] = U[k, j]
                 data[10 + j] = U[k + 1, j] if linear else U[k, j]
-            h = tb - ta if fixed else min(h, tb - ta)
+            h = (tb - ta) / substeps if fixed else min(h, tb - ta)
             st, T, Y, C, A, TE, YE, IE, counts, h_next, Jn = radau5(
                 fun, jac, events, ta, tb, y, data, rtol, atol, h, tb - ta,
                 MAX_STEPS_PER_SAMPLE, ev_dir, ev_term, J, have, JAC_REUSE, True, False, fixed,
@@ -106,6 +107,7 @@ def replay_segments(
     fixed: bool = False,
     newton_tol: float = FIXED_NEWTON_TOL,
     hold: str = "linear",
+    substeps: int | None = None,
     kernel_data: NDArray[np.float64] | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     """The model's states (n, 19) at the samples of segments [first[s], last[s]].
@@ -121,6 +123,10 @@ def replay_segments(
         steps (as ``hd.simulate(fixed_step=...)``), the collocation equations solved to
         ``newton_tol`` (radau5.f's tolerance; default that of ``hd.simulate``, 1e-13)
     hold : "linear" (inputs interpolated between samples) or "zoh" (held)
+    substeps : equal steps per sample interval of a fixed-step replay; default 1, or 4 with
+        held inputs (each jump of a held voltage starts an electrical transient of La/Ra =
+        0.15 ms that one 1 ms step of Radau IIA damps with R(−6.7) = 0.034 instead of
+        e^−6.7 = 0.0012: a current error of ~7e-6 A on the benchmark log; four steps: ~1e-7)
     kernel_data : the model's data vector to use instead of ``model.kernel_data`` (the same
         layout: changed parameters without building a model)
 
@@ -144,9 +150,12 @@ def replay_segments(
     out = np.full((t.size, pd.N_AUG), np.nan)
     status = np.zeros(first.size, dtype=np.int64)
     rt, at = (newton_tol, newton_tol) if fixed else radau5f_tolerances(rtol, atol)
+    n_sub = int(substeps) if substeps is not None else (4 if hold == "zoh" else 1)
+    if n_sub < 1:
+        raise SimulationError(f"substeps = {substeps!r} must be a positive integer")
     replay_kernel(
         as_function(model_rhs, RHS_SIG), as_function(model_jacobian, JAC_SIG),
         as_function(NO_EVENTS, EVENT_SIG), t, U, first, last, y0, data, rt, at, bool(fixed),
-        hold != "zoh", out, status,
+        n_sub, hold != "zoh", out, status,
     )  # fmt: skip
     return out[:, :19], status
