@@ -131,3 +131,32 @@ def test_validation_on_a_held_out_run():
     assert np.sqrt(np.mean(e["L"] ** 2)) < np.sqrt(np.mean(s["L"] ** 2))
     assert np.all(e["L"] < 3e-5)
     assert truth.params.Kt == pytest.approx(res.estimates["Kt"], rel=1e-2)
+
+
+@slow[0]
+@slow[1]
+def test_noise_free_closed_loop_log_with_held_inputs():
+    from hexadyn.simulation.compiled_run import closed_loop
+
+    truth = start_model().with_params(m_p=1.52, R_L=0.09, La=0.0018, Kt=10.6)
+    plat = truth.platform
+    L0 = plat.inverse_kinematics(plat.home).lengths
+    Vh = truth.holding_voltages(plat.home)
+
+    def controller(t, x):
+        pose = hd.Pose.from_quaternion(x[:3], x[3:7], scalar_first=True)
+        L = plat.inverse_kinematics(pose).lengths
+        return (
+            Vh
+            + 0.15 * np.sin(2 * np.pi * np.array([0.7, 1.9, 3.1, 0.9, 2.3, 3.7]) * t)
+            - 300.0 * (L - L0)
+        )
+
+    run = closed_loop(truth, truth.state(plat.home), controller, 1000.0, 1.5)
+    x = run.x
+    L = plat.inverse_kinematics(hd.Pose.from_quaternion(x[:, :3], x[:, 3:7], scalar_first=True))
+    log = hd.Measurement(run.t, L.lengths, voltages=np.vstack([run.u, run.u[-1:]]),
+                         currents=x[:, 13:], hold="zoh")  # fmt: skip
+    res = hd.identify(start_model(), log, ["m_p", "R_L", "La", "Kt"])
+    for n in ("m_p", "R_L", "La", "Kt"):
+        assert res.estimates[n] == pytest.approx(true_value(truth, n), rel=1e-6)

@@ -64,3 +64,25 @@ def test_held_inputs_equal_a_closed_loop_run():
                             rtol=1e-10, atol=1e-12, hold="zoh")  # fmt: skip
     assert st.tolist() == [0]
     assert np.abs(x[:, :13] - run.x[:, :13]).max() < 1e-10
+
+
+def test_fixed_step_replay_of_held_inputs_resolves_the_current_transients():
+    from hexadyn.simulation.compiled_run import closed_loop
+
+    model = true_model()
+    x0 = model.state(model.platform.home)
+    Vh = model.holding_voltages(model.platform.home)
+
+    def controller(t, x):
+        return Vh + 0.2 * np.sin(2 * np.pi * 3.0 * t + np.arange(6))
+
+    run = closed_loop(model, x0, controller, 1000.0, 0.2, rtol=1e-11, atol=1e-13)
+    U = np.vstack([run.u, run.u[-1:]])
+    n = len(run.t) - 1
+    err = {}
+    for sub in (1, 4):
+        x, _ = replay_segments(model, run.t, U, np.array([0]), np.array([n]), x0[None],
+                               fixed=True, hold="zoh", substeps=sub)  # fmt: skip
+        err[sub] = np.abs(x[:, 13:] - run.x[:, 13:]).max()
+    # one step per sample damps each 0.15 ms transient with R(-6.7) = 0.034 (exact 0.0012)
+    assert err[4] < 0.05 * err[1] and err[4] < 1e-6
