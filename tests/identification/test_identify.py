@@ -152,11 +152,15 @@ def test_noise_free_closed_loop_log_with_held_inputs():
             - 300.0 * (L - L0)
         )
 
-    run = closed_loop(truth, truth.state(plat.home), controller, 1000.0, 1.5)
+    run = closed_loop(
+        truth, truth.state(plat.home), controller, 1000.0, 2.0, rtol=1e-10, atol=1e-12
+    )
     x = run.x
     L = plat.inverse_kinematics(hd.Pose.from_quaternion(x[:, :3], x[:, 3:7], scalar_first=True))
     log = hd.Measurement(run.t, L.lengths, voltages=np.vstack([run.u, run.u[-1:]]),
                          currents=x[:, 13:], hold="zoh")  # fmt: skip
     res = hd.identify(start_model(), log, ["m_p", "R_L", "La", "Kt"])
-    for n in ("m_p", "R_L", "La", "Kt"):
-        assert res.estimates[n] == pytest.approx(true_value(truth, n), rel=1e-6)
+    # the four fixed steps per sample leave ~1e-6 (one step: R_L and La off by ~1e-3); La,
+    # the weakest (τ = La/Ra below the sample period, and damped by the loop), measured 6e-5
+    for n, rel in (("m_p", 1e-5), ("R_L", 1e-5), ("La", 3e-4), ("Kt", 1e-5)):
+        assert res.estimates[n] == pytest.approx(true_value(truth, n), rel=rel)
