@@ -15,6 +15,8 @@ Import as ``import hexadyn as hd``. The public API:
 * simulation: :func:`simulate`, :class:`SimulationResult`, input schedules
   :class:`Constant`, :class:`Step`, :class:`Ramp`, :class:`Piecewise`, :class:`TimeSeries`;
   the papers' scenarios :func:`scenario`, :func:`run_scenario`
+* identification: :class:`Measurement`, :func:`identify`, :func:`excitation_trajectory`
+  (the regressor form: ``BondGraphModel.regressor``)
 * control: :mod:`hexadyn.control` (controllers, the compiled sampled loop, user
   :class:`~hexadyn.control.CompiledController`); :func:`point_to_point` minimum-time moves
   :class:`~hexadyn.control.CompiledController`)
@@ -74,6 +76,13 @@ from hexadyn.errors import (
 )
 from hexadyn.geometry.platform import Platform, Violation
 from hexadyn.geometry.presets import preset, presets
+from hexadyn.identification.api import (
+    ExcitationTrajectory,
+    IdentificationResult,
+    Measurement,
+    excitation_trajectory,
+    identify,
+)
 from hexadyn.kinematics.ik import LegState
 from hexadyn.legs import PSSLegs, UPSLegs
 from hexadyn.plotting.animation import animate
@@ -149,6 +158,11 @@ __all__ = [
     "Study",
     "load_study",
     "run_study",
+    "ExcitationTrajectory",
+    "IdentificationResult",
+    "Measurement",
+    "excitation_trajectory",
+    "identify",
     "DexterityMap",
     "LoadCapacityResult",
     "RequirementsResult",

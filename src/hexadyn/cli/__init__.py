@@ -27,6 +27,7 @@ COMMAND_MODULES = [
     "hexadyn.cli.show_cmd",
     "hexadyn.cli.animate_cmd",
     "hexadyn.cli.study_cmd",
+    "hexadyn.cli.identify_cmd",
     "hexadyn.cli.new_rig_cmd",
     "hexadyn.cli.design_cmd",
 ]

@@ -27,10 +27,12 @@ import hexadyn.dynamics.leg_motion as bg
 import hexadyn.dynamics.linearize as _lin
 import hexadyn.dynamics.model_batch as batch
 import hexadyn.dynamics.model_kernels as K
+import hexadyn.dynamics.regressor as _regressor
 from hexadyn.actuators import Actuator, LinearDCMotor
 from hexadyn.dynamics.leg_inertia import PaperLegs
 from hexadyn.dynamics.model_actuator import ActuatorMixin, actuator_of
 from hexadyn.dynamics.model_entries import EP, raise_status
+from hexadyn.dynamics.model_matrices import BondGraphMatricesMixin
 from hexadyn.dynamics.motors import steady_voltage
 from hexadyn.dynamics.params import (
     BAD_LAYOUT,
@@ -97,7 +99,7 @@ _ZERO6 = np.zeros(6)
 _F64 = np.dtype(np.float64)
 
 
-class BondGraphModel(ActuatorMixin):
+class BondGraphModel(ActuatorMixin, BondGraphMatricesMixin):
     """The papers' bond-graph dynamic model with DC motors, friction and gravity.
 
     Parameters
@@ -562,6 +564,11 @@ class BondGraphModel(ActuatorMixin):
         return InverseDynamics(F, i, V)
 
     # ------------------------------------------------------------------ statics
+    def regressor(self, pose: Pose, twist: ArrayLike, accel: ArrayLike) -> NDArray[np.float64]:
+        """Y (6, n_θ) or (N, 6, n_θ) with inverse_dynamics = Y θ, θ the inertial, gravity and
+        friction constants (:mod:`hexadyn.dynamics.regressor`, docs/identification.md)."""
+        return _regressor.regressor(self, pose, twist, accel)
+
     def holding_forces(self, pose: Pose) -> NDArray[np.float64]:
         """Leg forces (6,), N, that hold ``pose`` at rest: K^Lᵀ F = −Q_grav."""
         return self.inverse_dynamics(pose, _ZERO6, _ZERO6)
@@ -593,37 +600,6 @@ class BondGraphModel(ActuatorMixin):
         Over v = [ω, ṫ]: kg·m² (ω–ω), kg·m (cross), kg (ṫ–ṫ).
         """
         return self._terms(pose)[0]
-
-    def gyristor(self, pose: Pose, twist: ArrayLike) -> NDArray[np.float64]:
-        """G_full = T_Iᵀ I Ṫ_I + blockdiag([ω]× I_P,world, 0) (6, 6), [Y12] eqs. (18)–(21).
-
-        So that Ĩ v̇ = Q − G_full v and dĨ/dt = G_full + G_fullᵀ (docs/model.md §4).
-        """
-        kin = self.leg_kinematics(pose, twist)
-        m, c, inertia = self._body
-        return bg.platform_gyristor(kin.R, inertia, kin.omega, m, c) + self._legs.gyristor(kin)
-
-    def inertial_velocity_matrix(self, pose: Pose) -> NDArray[np.float64]:
-        """T_I (30, 6) at a pose ([Y12] eqs. 13–16)."""
-        kin = self.leg_kinematics(pose)
-        return bg.inertial_velocity_matrix(kin.KL, kin.Ktheta, kin.R @ self._body[1])
-
-    def inertial_velocity_matrix_rate(self, pose: Pose, twist: ArrayLike) -> NDArray[np.float64]:
-        """Ṫ_I (30, 6) along the twist, analytic."""
-        kin = self.leg_kinematics(pose, twist)
-        r_dot = np.cross(kin.omega, kin.R @ self._body[1])
-        return bg.inertial_velocity_matrix_rate(kin.KL_dot(), kin.Ktheta_dot(), r_dot)
-
-    def inertia_matrix(self, pose: Pose) -> NDArray[np.float64]:
-        """The papers' 30 × 30 diagonal inertia I at a pose (PaperLegs parameters).
-
-        I = diag(m_u, I_b E₃ (per leg), R I_P Rᵀ, m_p E₃), kg and kg m² ([Y08] (15)–(20),
-        [Y12] (13)–(18)); returns ndarray, shape (30, 30).
-        """
-        _, R = self._pose(pose)
-        p = self._params
-        m, _, inertia = self._body
-        return bg.inertia_matrix(R, inertia, m, p.m_u, p.I_b)
 
     # ------------------------------------------------------------------ energy and power
     def _energy_power(self, x, u, mode: int) -> tuple[NDArray, NDArray]:
