@@ -36,6 +36,7 @@ from hexadyn.control.controllers import (
     make_controller,
 )
 from hexadyn.control.metrics import StewartTracking
+from hexadyn.control.sensors import Sensors
 from hexadyn.control.tracking import ControlLoopRun, ZeroOrderHold, simulate_closed_loop
 from hexadyn.control.trajectories import (
     LABELS,
@@ -122,6 +123,7 @@ def sampled_run(
     noise: NDArray | None = None,
     model: Any | None = None,
     trajectory: Trajectory | None = None,
+    sensors: Sensors | None = None,
 ) -> ControlLoopRun:
     """Run ``controller`` sampled at ``rate`` Hz with a zero-order hold on ``plant`` for
     ``duration`` s (samples t_j = j/rate, j = 0 … ⌊duration·rate⌋), in one compiled call.
@@ -132,8 +134,12 @@ def sampled_run(
     RK4 steps per period; voltages clipped at ±``v_limit`` V (None: no limit); the run stops
     at the first sample where a leg length of the model's platform is outside ``stroke``
     (6, 2) m (None: no check). ``noise`` (n, 6) m, one row per sample, is added to the leg
-    lengths the controller measures (the measured pose is their forward kinematics). Returns
-    the samples with the applied and the raw voltages and the controller state z.
+    lengths the controller measures (the measured pose is their forward kinematics); with
+    ``sensors`` (:class:`~hexadyn.control.sensors.Sensors`) ``noise`` is (n, 18) (lengths,
+    forces, IMU: :meth:`~hexadyn.control.sensors.Sensors.draw`), the encoders quantise, the
+    measurement is held ``delay_samples`` samples and the step receives the measured state
+    and the raw readings (37,). Returns the samples with the applied and the raw voltages
+    and the controller state z.
 
     Raises
     ------
@@ -170,9 +176,15 @@ def sampled_run(
     has_stroke = stroke is not None
     st_arr = np.array(stroke if has_stroke else np.zeros((6, 2)), dtype=float, order="C")
     has_noise = noise is not None
-    nz = np.array(noise if has_noise else np.zeros((1, 6)), dtype=float, order="C")
-    if has_noise and nz.shape != (n, 6):
-        raise ParameterError(f"noise must have shape ({n}, 6), one row per sample; got {nz.shape}")
+    ncol = 6 if sensors is None else 18
+    nz = np.array(noise if has_noise else np.zeros((1, ncol)), dtype=float, order="C")
+    if has_noise and nz.shape != (n, ncol):
+        raise ParameterError(
+            f"noise must have shape ({n}, {ncol}), one row per sample; got {nz.shape}"
+        )
+    if ncol == 6:  # leg-length noise only: the kernel reads (n, 18)
+        nz = np.ascontiguousarray(np.c_[nz, np.zeros((nz.shape[0], 12))])
+    sens = np.zeros(kc.N_SENS) if sensors is None else sensors.config()
     x0 = np.ascontiguousarray(x0, dtype=float)
     if x0.shape != (19,):
         raise StateError(f"x0 must have shape (19,), got {x0.shape}")
@@ -183,7 +195,7 @@ def sampled_run(
     status = kc.sampled_loop(
         controller.function, x0, REF, z, controller.params, model.kernel_data,
         plant.kernel_data, Ts, nsteps, int(substeps), -1.0 if v_limit is None else float(v_limit),
-        st_arr, has_stroke, nz, has_noise, X, U, UR, Z, info,
+        st_arr, has_stroke, nz, has_noise, sens, X, U, UR, Z, info,
     )  # fmt: skip
     rows, j = int(info[0]), int(info[3])
     if status == kc.CTL_FAILED:
@@ -325,6 +337,7 @@ def track(
     v_limit: float | None = V_LIMIT,
     rate: float | None = None,
     noise: float = 0.0,
+    sensors: Sensors | None = None,
     seed: int | None = 0,
     dt_out: float = 0.005,
     rtol: float = 1e-8,
@@ -365,6 +378,11 @@ def track(
         σ (m) of Gaussian noise on the measured leg lengths, applied through the pose (the
         measured pose is FK of the noisy lengths); needs ``rate``. The noise is drawn before
         the run from ``numpy.random.default_rng(seed)``, one row of six per sample.
+    sensors : Sensors, optional
+        Encoders (quantisation, noise), leg force sensors, IMU and the sample-and-hold delay
+        (:class:`~hexadyn.control.sensors.Sensors`); a compiled sampled run only, instead of
+        ``noise``. The controller step then receives the measured state and the raw
+        readings (37,: :data:`hexadyn.control.sensors.MEASURED`).
     method, rtol, atol, dt_out
         Continuous runs: ``solve_ivp`` method (default LSODA, which switches to its stiff
         BDF mode for the −Ra/La electrical poles: about 4× faster than Radau here), tolerances
@@ -400,6 +418,13 @@ def track(
         raise ParameterError(f"measurement noise σ = {noise} m must be finite and >= 0")
     if noise and not rate:
         raise ParameterError("measurement noise needs a sampled controller: give rate (Hz)")
+    if sensors is not None:
+        if not isinstance(sensors, Sensors):
+            raise ParameterError(f"sensors must be a Sensors, got {sensors!r}")
+        if not rate or noise:
+            raise ParameterError(
+                "sensors need a sampled run (rate) and replace noise= (give encoder_noise)"
+            )
     check_run_size(plant, duration, rate, dt_out, max_memory=max_memory, max_steps=max_steps)
     if check:
         check_workspace(plat, trajectory, duration, what="reference trajectory")
@@ -432,12 +457,19 @@ def track(
         substeps = rk4_substeps(plant, rate)
         n = int(np.floor(duration * rate + 1e-9)) + 1
         draws = np.random.default_rng(seed).normal(0.0, noise, (n, 6)) if noise else None
+        if sensors is not None:
+            draws = sensors.draw(n, np.random.default_rng(seed))
+            if not runs_compiled(ctl, plant):
+                raise ParameterError(
+                    "sensors are modelled by the compiled loop: give a CompiledController or "
+                    f"a built-in controller on a BondGraphModel, got {type(ctl).__name__}"
+                )
         if runs_compiled(ctl, plant):
             loop = "compiled"
             run = sampled_run(
                 ctl, plant, x0, duration, rate, v_limit=v_limit, substeps=substeps,
                 stroke=plat.stroke, noise=draws, model=model if compiled_step else None,
-                trajectory=trajectory if compiled_step else None,
+                trajectory=trajectory if compiled_step else None, sensors=sensors,
             )  # fmt: skip
         else:
             loop = "python"
@@ -476,7 +508,15 @@ def track(
         input_unit="V",
         status=run.status,
         message=(run.message + ": a leg reached its stroke limit") if run.message else "",
-        info={"controller": name, "rate": rate, "noise": noise, "bands": bands, "loop": loop},
+        info={
+            "controller": name,
+            "rate": rate,
+            "noise": noise,
+            "bands": bands,
+            "loop": loop,
+            "sensors": sensors,
+            "controller_state": run.z,
+        },  # fmt: skip
         x=X,
         u_raw=U_raw,
         v_limit=v_limit,

@@ -40,6 +40,8 @@ Controller kinds: :data:`CTC` 0, :data:`PD` 1, :data:`LQR` 2. Run status (return
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from hexadyn._jit import ijit as _ijit
@@ -54,7 +56,7 @@ from hexadyn.dynamics.model_kernels import (
     kl_status,
 )
 from hexadyn.dynamics.model_pose_kernels import inverse_dynamics_core
-from hexadyn.dynamics.params import KT, OK, RA, SINGULAR_KL
+from hexadyn.dynamics.params import GRAVITY, KT, OK, RA, SINGULAR_KL
 from hexadyn.kinematics.fk_kernels import FK_OK, ups_newton_fk
 from hexadyn.kinematics.ik_kernels import UPS, jacobian_kernel, legs_kernel
 from hexadyn.rotations import (
@@ -64,6 +66,13 @@ from hexadyn.rotations import (
 )
 
 CTC, PD, LQR = 0, 1, 2
+#: the sensor configuration vector of :func:`sampled_loop`: encoder resolution (m, 0: none),
+#: delay (samples), force sensors (0/1), IMU (0/1), extended measurement (0/1)
+S_RES, S_DELAY, S_FORCE, S_IMU, S_EXT, N_SENS = 0, 1, 2, 3, 4, 5
+#: the measured vector a controller step receives with sensors: the measured state (19),
+#: then the encoder leg lengths (6, m), the leg forces (6, N), the IMU's angular rate (3,
+#: rad/s) and specific force (3, m/s², both in the platform frame)
+M_LENGTHS, M_FORCES, M_GYRO, M_ACCEL, N_MEAS = 19, 25, 31, 34, 37
 DONE, STOPPED, CTL_FAILED, PLANT_FAILED, MEASURE_FAILED = 0, 1, 2, 3, 4
 #: forward kinematics of the noisy leg lengths: tolerance (m) and iteration limit
 FK_TOL, FK_MAX_ITER = 1e-12, 50
@@ -339,14 +348,72 @@ _M = nb.types.float64[:, ::1]
 LOOP_ARGS = (
     nb.types.FunctionType(CONTROLLER_SIG), _V, _M, _V, _V, _V, _V, nb.types.float64,
     nb.types.int64, nb.types.int64, nb.types.float64, _M, nb.types.boolean, _M,
-    nb.types.boolean, _M, _M, _M, _M, _V,
+    nb.types.boolean, _V, _M, _M, _M, _M, _V,
 )  # fmt: skip
+
+
+@_ijit
+def _measure(j, x, u, noise, has_noise, sens, cb, cp, pb, pp, pprm, xm, ws):
+    """The measurement xm (19, or :data:`N_MEAS` with ``sens[S_EXT]``) of the true state x at
+    sample j (held voltages u): encoder leg lengths L + noise[j, 0:6], rounded to the
+    resolution sens[S_RES] (> 0), their forward kinematics from the true pose as the measured
+    pose; twist and currents as they are. Extended: the encoder lengths, the leg forces
+    Kt·i + noise[j, 6:12] (sens[S_FORCE]), the IMU's Rᵀω + noise[j, 12:15] and Rᵀ(ẗ − g) +
+    noise[j, 15:18] (sens[S_IMU]; ẗ from the plant's rhs). Returns an FK status (FK_OK)."""
+    R = np.empty((3, 3))
+    _rot_from_quat(x[3:7], R)
+    for k in range(19):
+        xm[k] = x[k]
+    res = sens[S_RES]
+    L = np.empty(6)
+    Ld = np.empty(6)
+    _legs(x[0:3], R, x[7:13], cb, cp, L, Ld)
+    for k in range(6):
+        if has_noise:
+            L[k] += noise[j, k]
+        if res > 0.0:
+            L[k] = res * math.floor(L[k] / res + 0.5)
+    if has_noise or res > 0.0:  # measured pose: FK of the encoder lengths, from the true pose
+        fk, _, _, tm, Rm = ups_newton_fk(cb, cp, L, x[0:3], R, FK_TOL, FK_MAX_ITER, True)
+        if fk != FK_OK:
+            return fk
+        qm = np.empty(4)
+        quat_wxyz_from_matrix_kernel(Rm, qm)
+        for k in range(3):
+            xm[k] = tm[k]
+        for k in range(4):
+            xm[3 + k] = qm[k]
+    if sens[S_EXT] == 0.0:
+        return FK_OK
+    for k in range(N_MEAS - 19):
+        xm[19 + k] = 0.0
+    for k in range(6):
+        xm[M_LENGTHS + k] = L[k]
+    if sens[S_FORCE] != 0.0:
+        for k in range(6):
+            xm[M_FORCES + k] = pprm[KT] * x[13 + k] + (noise[j, 6 + k] if has_noise else 0.0)
+    if sens[S_IMU] != 0.0:
+        dx = np.empty(19)
+        e6, e66 = np.empty(6), np.empty((6, 6))
+        st = _plant(False, x, u, pb, pp, pprm, dx, ws, np.empty((3, 3)), e6, np.empty(6),
+                    e66, np.empty((6, 6)), np.empty(6), np.empty(6))  # fmt: skip
+        if st != OK:
+            return FK_OK  # the plant's failure is reported by the integration that follows
+        for m in range(3):
+            w = 0.0
+            f = 0.0
+            for k in range(3):
+                w += R[k, m] * x[7 + k]
+                f += R[k, m] * (dx[10 + k] - pprm[GRAVITY + k])
+            xm[M_GYRO + m] = w + (noise[j, 12 + m] if has_noise else 0.0)
+            xm[M_ACCEL + m] = f + (noise[j, 15 + m] if has_noise else 0.0)
+    return FK_OK
 
 
 @_jit_sig(nb.types.int64(*LOOP_ARGS))
 def sampled_loop(
     step, x0, REF, z, p, cdata, pdata, Ts, nsteps, substeps, vlim, stroke, has_stroke,
-    noise, has_noise, X, U, UR, Z, info,
+    noise, has_noise, sens, X, U, UR, Z, info,
 ):  # fmt: skip
     """The whole zero-order-hold loop (module doc) in one call.
 
@@ -356,15 +423,21 @@ def sampled_loop(
     kernel data of the controller's model (measurement and stroke) and of the plant
     (``BondGraphModel.kernel_data``); Ts s; ``substeps`` RK4 steps per period; vlim V (≤ 0: no
     limit); stroke (6, 2) m checked at each sample if has_stroke; noise (n, 6) m added to the
-    measured leg lengths if has_noise. Writes X (n, 19), applied U (n, 6), raw UR (n, 6) and
-    the controller state Z (n, n_state) per sample (before the step) and info (4,); returns
-    the run status.
+    measured leg lengths if has_noise ((n, 18) with the force and IMU noise of an extended
+    measurement); ``sens`` (:data:`N_SENS`,) the sensors (:func:`_measure`): the step sees
+    the measurement of sample j − sens[S_DELAY] (of sample 0 before). Writes X (n, 19),
+    applied U (n, 6), raw UR (n, 6) and the controller state Z (n, n_state) per sample
+    (before the step) and info (4,); returns the run status.
     """
     cb, cp, _ = _unpack(cdata)
     pb, pp, pprm = _unpack(pdata)
     x = x0.copy()
-    xm = np.empty(19)
-    u = np.empty(6)
+    delay = int(sens[S_DELAY])
+    nbuf = delay + 1
+    nm = N_MEAS if sens[S_EXT] != 0.0 else 19
+    B = np.empty((nbuf, nm))  # the last delay + 1 measurements (sample-and-hold)
+    xm = np.empty(nm)
+    u = np.zeros(6)
     ur = np.empty(6)
     k1 = np.empty(19)
     k2 = np.empty(19)
@@ -376,8 +449,6 @@ def sampled_loop(
     ts = np.empty(3)
     L = np.empty(6)
     Ld = np.empty(6)
-    Lm = np.empty(6)
-    qm = np.empty(4)
     h = Ts / substeps
     zero6 = np.zeros(6)
     nz = z.shape[0]
@@ -398,23 +469,16 @@ def sampled_loop(
         _rot_from_quat(x[3:7], Rs)
         for k in range(3):
             ts[k] = x[k]
-        for k in range(19):
-            xm[k] = x[k]
-        if has_noise:  # measured pose: FK of the noisy leg lengths, from the true pose
-            _legs(ts, Rs, x[7:13], cb, cp, Lm, Ld)
-            for k in range(6):
-                Lm[k] += noise[j, k]
-            fk, _, _, tm, Rm = ups_newton_fk(cb, cp, Lm, ts, Rs, FK_TOL, FK_MAX_ITER, True)
-            if fk != FK_OK:
-                info[0] = j
-                info[1] = fk
-                info[3] = j
-                return MEASURE_FAILED
-            quat_wxyz_from_matrix_kernel(Rm, qm)
-            for k in range(3):
-                xm[k] = tm[k]
-            for k in range(4):
-                xm[3 + k] = qm[k]
+        slot = j % nbuf
+        fk = _measure(j, x, u, noise, has_noise, sens, cb, cp, pb, pp, pprm, B[slot], ws)
+        if fk != FK_OK:
+            info[0] = j
+            info[1] = fk
+            info[3] = j
+            return MEASURE_FAILED
+        src = (j - delay) % nbuf if j >= delay else 0
+        for k in range(nm):
+            xm[k] = B[src, k]
         for k in range(nz):
             Z[j, k] = z[k]
         st = step(j * Ts, xm, REF[j], z, p, ur)
@@ -477,9 +541,20 @@ __all__ = [
     "DONE",
     "LQR",
     "MEASURE_FAILED",
+    "M_ACCEL",
+    "M_FORCES",
+    "M_GYRO",
+    "M_LENGTHS",
+    "N_MEAS",
+    "N_SENS",
     "PD",
     "PLANT_FAILED",
     "STOPPED",
+    "S_DELAY",
+    "S_EXT",
+    "S_FORCE",
+    "S_IMU",
+    "S_RES",
     "builtin_step",
     "ctc_acceleration",
     "leg_lengths",

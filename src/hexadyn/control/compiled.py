@@ -47,6 +47,13 @@ _JIT_ON = numba.config.DISABLE_JIT == 0
 
 def _returns_status(step: Any) -> Any:
     """``step`` as a function of :data:`CONTROLLER_SIG` (a first-class function of the loop)."""
+    typed = typed_step(step)
+    return as_function(typed, CONTROLLER_SIG) if _JIT_ON else typed
+
+
+def typed_step(step: Any) -> Any:
+    """``step`` as a dispatcher compiled for :data:`CONTROLLER_SIG` (returning its status;
+    a step returning nothing is wrapped to return 0); plain Python without the JIT."""
     if not _JIT_ON:  # plain Python: any return other than an int counts as success
 
         def plain(t, x, ref, z, p, u):
@@ -68,7 +75,7 @@ def _returns_status(step: Any) -> Any:
             f"step(t, x, ref, z, p, u) of float64 arrays: {exc}"
         ) from exc
     if cres.signature == CONTROLLER_SIG:
-        return as_function(step, CONTROLLER_SIG)
+        return step
     inner = step
 
     @numba.njit(CONTROLLER_SIG, nogil=True)
@@ -76,7 +83,7 @@ def _returns_status(step: Any) -> Any:
         inner(t, x, ref, z, p, u)
         return 0
 
-    return as_function(wrapped, CONTROLLER_SIG)
+    return wrapped
 
 
 @dataclass
@@ -198,4 +205,5 @@ __all__ = [
     "leg_lengths",
     "reference_leg_lengths",
     "reference_vector",
+    "typed_step",
 ]
