@@ -11,6 +11,10 @@
   once in :mod:`hexadyn.control.closed_loop_kernels`.
 * :mod:`hexadyn.control.compiled` — :class:`~hexadyn.control.compiled.CompiledController`:
   a user's numba controller step, run by the compiled sampled loop like the built-in ones.
+* :mod:`hexadyn.control.sensors` — :class:`~hexadyn.control.sensors.Sensors`: encoders
+  (quantisation, noise), leg force sensors, IMU and the sample-and-hold delay of the loop.
+* :mod:`hexadyn.control.estimation` — the extended Kalman filter on the model in front of a
+  controller (:func:`~hexadyn.control.estimation.kalman_controller`) and LQG.
 * :mod:`hexadyn.control.closed_loop` — :func:`~hexadyn.control.closed_loop.track`: Stewart
   runs, sampled ones in one compiled call.
 * :mod:`hexadyn.control.liu321` — the orthogonal 3-2-1 platform's scenario and computed-torque
@@ -25,7 +29,9 @@ from hexadyn.control.compiled import (
     reference_leg_lengths,
 )
 from hexadyn.control.controllers import LQR, ComputedTorque, JointPD, Saturation
+from hexadyn.control.estimation import filter_estimates, kalman_controller, lqg
 from hexadyn.control.metrics import StewartTracking, TrackingResult, tracking_metrics
+from hexadyn.control.sensors import Sensors
 from hexadyn.control.tracking import (
     Gains,
     ZeroOrderHold,
@@ -54,6 +60,7 @@ __all__ = [
     "JointPD",
     "Sampled",
     "Saturation",
+    "Sensors",
     "Sinusoid",
     "StepReference",
     "StewartTracking",
@@ -63,7 +70,10 @@ __all__ = [
     "check_workspace",
     "default_circle",
     "design_gains",
+    "filter_estimates",
+    "kalman_controller",
     "leg_lengths",
+    "lqg",
     "pd_error_response",
     "reference_leg_lengths",
     "simulate_closed_loop",

@@ -36,9 +36,17 @@ PROCESS_NOISE = (1e-6, 1e-6, 1e-6)
 INITIAL_SIGMA = (1e-3, 1e-2)
 
 
+#: the filter steps compiled so far, per inner step: id → (inner, step)
+_STEPS: dict[int, tuple[Any, Any]] = {}
+
+
 def _filter_step(inner: Any) -> Any:
-    """The step ``filter, then inner(t, x̂, …), then hold u`` (a compiled closure over the
-    inner step, one per filter)."""
+    """The step ``filter, then inner(t, x̂, …), then hold u``: a compiled closure over the
+    inner step, compiled once per inner step and process (the built-in controllers share
+    one)."""
+    hit = _STEPS.get(id(inner))
+    if hit is not None and hit[0] is inner:
+        return hit[1]
     nz, hdr, nd_slot = ke.N_Z, ke.E_HDR, ke.E_NDATA
     estimate, after = ke.ekf_estimate, ke.ekf_after
 
@@ -54,6 +62,7 @@ def _filter_step(inner: Any) -> Any:
             return st
         return after(z, p, u)
 
+    _STEPS[id(inner)] = (inner, kalman_step)
     return kalman_step
 
 
