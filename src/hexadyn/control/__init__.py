@@ -15,6 +15,8 @@
   (quantisation, noise), leg force sensors, IMU and the sample-and-hold delay of the loop.
 * :mod:`hexadyn.control.estimation` — the extended Kalman filter on the model in front of a
   controller (:func:`~hexadyn.control.estimation.kalman_controller`) and LQG.
+* :mod:`hexadyn.control.joint_control` — the joint PID with gravity feed-forward and
+  integral force feedback, compiled steps of :mod:`hexadyn.control.joint_kernels`.
 * :mod:`hexadyn.control.closed_loop` — :func:`~hexadyn.control.closed_loop.track`: Stewart
   runs, sampled ones in one compiled call.
 * :mod:`hexadyn.control.liu321` — the orthogonal 3-2-1 platform's scenario and computed-torque
@@ -30,6 +32,7 @@ from hexadyn.control.compiled import (
 )
 from hexadyn.control.controllers import LQR, ComputedTorque, JointPD, Saturation
 from hexadyn.control.estimation import filter_estimates, kalman_controller, lqg
+from hexadyn.control.joint_control import integral_force_feedback, joint_pid
 from hexadyn.control.metrics import StewartTracking, TrackingResult, tracking_metrics
 from hexadyn.control.sensors import Sensors
 from hexadyn.control.tracking import (
@@ -71,6 +74,8 @@ __all__ = [
     "default_circle",
     "design_gains",
     "filter_estimates",
+    "integral_force_feedback",
+    "joint_pid",
     "kalman_controller",
     "leg_lengths",
     "lqg",
