@@ -38,11 +38,11 @@ def _fk_errors(model, X, noise):
     return err
 
 
-@pytest.mark.parametrize("delay", [0, 1])
-def test_filter_pose_error_is_below_the_forward_kinematics_error(model, delay):
+@pytest.mark.parametrize(("delay", "current_noise"), [(0, 0.0), (1, 0.0), (1, 1e-3)])
+def test_filter_pose_error_is_below_the_forward_kinematics_error(model, delay, current_noise):
     home = model.platform.home
     ref = Hold(np.r_[home.position, home.angles()])
-    sensors = Sensors(encoder_noise=1e-5, delay_samples=delay)
+    sensors = Sensors(encoder_noise=1e-5, delay_samples=delay, current_noise=current_noise)
     ctl = kalman_controller(model, "lqr", rate=RATE, sensors=sensors, trajectory=ref)
     res = track(model, ref, ctl, duration=0.5, rate=RATE, sensors=sensors, seed=3)
     E = filter_estimates(res)

@@ -71,6 +71,13 @@ def test_encoder_noise_has_the_given_sigma(model):
     assert abs(np.std(dL) / 1e-5 - 1) < 0.1 and abs(np.mean(dL)) < 2e-6
 
 
+def test_current_noise_has_the_given_sigma(model):
+    res, M = _run(model, Sensors(current_noise=1e-3, delay_samples=0), duration=0.2)
+    di = M[:, 13:19] - res.x[:-1, 13:19]
+    assert abs(np.std(di) / 1e-3 - 1) < 0.1
+    assert np.allclose(M[:, :13], res.x[:-1, :13], rtol=0, atol=1e-10)  # noise-free encoders
+
+
 def test_force_sensors_and_imu_read_the_true_state(model):
     res, M = _run(model, Sensors(delay_samples=0, force_sensors=True, imu=True))
     X = res.x[:-1]

@@ -135,11 +135,11 @@ def sampled_run(
     at the first sample where a leg length of the model's platform is outside ``stroke``
     (6, 2) m (None: no check). ``noise`` (n, 6) m, one row per sample, is added to the leg
     lengths the controller measures (the measured pose is their forward kinematics); with
-    ``sensors`` (:class:`~hexadyn.control.sensors.Sensors`) ``noise`` is (n, 18) (lengths,
-    forces, IMU: :meth:`~hexadyn.control.sensors.Sensors.draw`), the encoders quantise, the
-    measurement is held ``delay_samples`` samples and the step receives the measured state
-    and the raw readings (37,). Returns the samples with the applied and the raw voltages
-    and the controller state z.
+    ``sensors`` (:class:`~hexadyn.control.sensors.Sensors`) ``noise`` is (n, 24) (lengths,
+    forces, IMU, currents: :meth:`~hexadyn.control.sensors.Sensors.draw`), the encoders
+    quantise, the measurement is held ``delay_samples`` samples and the step receives the
+    measured state and the raw readings (37,). Returns the samples with the applied and the
+    raw voltages and the controller state z.
 
     Raises
     ------
@@ -176,14 +176,14 @@ def sampled_run(
     has_stroke = stroke is not None
     st_arr = np.array(stroke if has_stroke else np.zeros((6, 2)), dtype=float, order="C")
     has_noise = noise is not None
-    ncol = 6 if sensors is None else 18
+    ncol = 6 if sensors is None else 24
     nz = np.array(noise if has_noise else np.zeros((1, ncol)), dtype=float, order="C")
     if has_noise and nz.shape != (n, ncol):
         raise ParameterError(
             f"noise must have shape ({n}, {ncol}), one row per sample; got {nz.shape}"
         )
-    if ncol == 6:  # leg-length noise only: the kernel reads (n, 18)
-        nz = np.ascontiguousarray(np.c_[nz, np.zeros((nz.shape[0], 12))])
+    if ncol == 6:  # leg-length noise only: the kernel reads (n, 24)
+        nz = np.ascontiguousarray(np.c_[nz, np.zeros((nz.shape[0], 18))])
     sens = np.zeros(kc.N_SENS) if sensors is None else sensors.config()
     x0 = np.ascontiguousarray(x0, dtype=float)
     if x0.shape != (19,):

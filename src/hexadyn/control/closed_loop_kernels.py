@@ -357,7 +357,8 @@ def _measure(j, x, u, noise, has_noise, sens, cb, cp, pb, pp, pprm, xm, ws):
     """The measurement xm (19, or :data:`N_MEAS` with ``sens[S_EXT]``) of the true state x at
     sample j (held voltages u): encoder leg lengths L + noise[j, 0:6], rounded to the
     resolution sens[S_RES] (> 0), their forward kinematics from the true pose as the measured
-    pose; twist and currents as they are. Extended: the encoder lengths, the leg forces
+    pose; twist and currents as they are. Extended: the currents + noise[j, 18:24], the
+    encoder lengths, the leg forces
     Kt·i + noise[j, 6:12] (sens[S_FORCE]), the IMU's Rᵀω + noise[j, 12:15] and Rᵀ(ẗ − g) +
     noise[j, 15:18] (sens[S_IMU]; ẗ from the plant's rhs). Returns an FK status (FK_OK)."""
     R = np.empty((3, 3))
@@ -385,6 +386,9 @@ def _measure(j, x, u, noise, has_noise, sens, cb, cp, pb, pp, pprm, xm, ws):
             xm[3 + k] = qm[k]
     if sens[S_EXT] == 0.0:
         return FK_OK
+    if has_noise:  # the drives' current measurement
+        for k in range(6):
+            xm[13 + k] += noise[j, 18 + k]
     for k in range(N_MEAS - 19):
         xm[19 + k] = 0.0
     for k in range(6):
@@ -423,8 +427,8 @@ def sampled_loop(
     kernel data of the controller's model (measurement and stroke) and of the plant
     (``BondGraphModel.kernel_data``); Ts s; ``substeps`` RK4 steps per period; vlim V (≤ 0: no
     limit); stroke (6, 2) m checked at each sample if has_stroke; noise (n, 6) m added to the
-    measured leg lengths if has_noise ((n, 18) with the force and IMU noise of an extended
-    measurement); ``sens`` (:data:`N_SENS`,) the sensors (:func:`_measure`): the step sees
+    measured leg lengths if has_noise ((n, 24) with the force, IMU and current noise of an
+    extended measurement); ``sens`` (:data:`N_SENS`,) the sensors (:func:`_measure`): the step sees
     the measurement of sample j − sens[S_DELAY] (of sample 0 before). Writes X (n, 19),
     applied U (n, 6), raw UR (n, 6) and the controller state Z (n, n_state) per sample
     (before the step) and info (4,); returns the run status.

@@ -94,8 +94,8 @@ def kalman_controller(
     v_limit : float or None, V
         The loop's saturation (the filter predicts with the applied voltages).
     current_noise : float, optional, A
-        σ of the measured currents: the filter then also updates with them (the loop gives
-        the true currents, so a small σ); None: currents not measured.
+        σ the filter assumes for the measured currents, which it then also updates with;
+        default: ``sensors.current_noise`` where > 0, else the currents are not used.
     process_noise : (3,)
         Intensities of the angular and linear acceleration and of di/dt (module constants).
     initial_sigma : (2,)
@@ -125,6 +125,8 @@ def kalman_controller(
     rl = sensors.length_variance()
     if rl <= 0:
         raise ParameterError("the Kalman filter needs encoder noise or resolution > 0 (m)")
+    if current_noise is None and sensors.current_noise > 0:
+        current_noise = sensors.current_noise
     ri = -1.0 if current_noise is None else float(current_noise) ** 2
     if current_noise is not None and not (np.isfinite(current_noise) and current_noise > 0):
         raise ParameterError(f"current_noise = {current_noise} A must be finite and > 0")

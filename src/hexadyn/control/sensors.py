@@ -5,6 +5,7 @@ The compiled loop (:func:`hexadyn.control.closed_loop_kernels.sampled_loop`, its
 
 * the leg lengths by encoders: L̃ = res · round((L + n_L)/res), n_L ~ N(0, σ_L²) (no rounding
   for res = 0); the measured pose is the forward kinematics of L̃ from the true pose;
+* the currents of the drives: ĩ = i + n_i (``current_noise``);
 * optionally the leg forces F̃ = Kt i + n_F (the force the drive puts into the leg: the legs
   of the model are rigid, so an in-line load cell reads the actuator force);
 * optionally an IMU on the platform: ω̃ = Rᵀ ω + n_ω and f̃ = Rᵀ (ẗ − g) + n_f (angular rate
@@ -61,6 +62,8 @@ class Sensors:
         Leg force sensors fitted; ``force_noise`` σ in N.
     imu : bool
         Platform IMU fitted; ``gyro_noise`` σ in rad/s, ``accel_noise`` σ in m/s².
+    current_noise : float, A
+        σ of the drives' current measurement (the measured state's currents).
 
     Examples
     --------
@@ -77,10 +80,11 @@ class Sensors:
     imu: bool = False
     gyro_noise: float = 0.0
     accel_noise: float = 0.0
+    current_noise: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("encoder_resolution", "encoder_noise", "force_noise", "gyro_noise",
-                     "accel_noise"):  # fmt: skip
+                     "accel_noise", "current_noise"):  # fmt: skip
             _nonneg(name, getattr(self, name))
         d = self.delay_samples
         if isinstance(d, bool) or int(d) != d or d < 0:
@@ -98,21 +102,22 @@ class Sensors:
         return c
 
     def draw(self, n: int, rng: np.random.Generator) -> NDArray[np.float64] | None:
-        """The noise (n, 18) of n samples (leg lengths m, forces N, angular rate rad/s,
-        specific force m/s²), None without noise. The leg-length columns are drawn first,
-        as ``rng.normal(0, σ_L, (n, 6))``."""
+        """The noise (n, 24) of n samples (leg lengths m, forces N, angular rate rad/s,
+        specific force m/s², currents A), None without noise. The leg-length columns are
+        drawn first, as ``rng.normal(0, σ_L, (n, 6))``."""
         sig = np.r_[
             np.full(6, self.encoder_noise),
             np.full(6, self.force_noise if self.force_sensors else 0.0),
             np.full(3, self.gyro_noise if self.imu else 0.0),
             np.full(3, self.accel_noise if self.imu else 0.0),
+            np.full(6, self.current_noise),
         ]
         if not np.any(sig):
             return None
-        out = np.zeros((n, 18))
+        out = np.zeros((n, 24))
         out[:, :6] = rng.normal(0.0, self.encoder_noise, (n, 6))
         if np.any(sig[6:]):
-            out[:, 6:] = rng.normal(0.0, 1.0, (n, 12)) * sig[6:]
+            out[:, 6:] = rng.normal(0.0, 1.0, (n, 18)) * sig[6:]
         return out
 
     def length_variance(self) -> float:
