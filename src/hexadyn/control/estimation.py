@@ -90,7 +90,8 @@ def kalman_controller(
     rate : float, Hz
         The sample rate of the run (the filter's period 1/rate and RK4 sub-steps).
     sensors : Sensors
-        The run's sensors: encoder variance σ_L² + res²/12 and the delay (0 or 1 samples).
+        The run's sensors: encoder variance σ_L² + res²/12, the delay (0 or 1 samples); the
+        IMU's angular rate is used where it has ``gyro_noise`` > 0.
     v_limit : float or None, V
         The loop's saturation (the filter predicts with the applied voltages).
     current_noise : float, optional, A
@@ -140,6 +141,7 @@ def kalman_controller(
     hdr[ke.E_QW], hdr[ke.E_QV], hdr[ke.E_QI] = process_noise
     hdr[ke.E_P0V], hdr[ke.E_P0I] = initial_sigma
     hdr[ke.E_NDATA] = data.size
+    hdr[ke.E_RG] = sensors.gyro_noise**2 if sensors.imu and sensors.gyro_noise > 0 else -1.0
     p = np.r_[hdr, data, inner.params]
     return CompiledController(
         _filter_step(typed_step(inner.step)),

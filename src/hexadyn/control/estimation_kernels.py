@@ -10,7 +10,8 @@ sample period T_s, with the held voltages u:
   Φ = M^s, M = Σ_{k≤4} (A h)^k / k! (the RK4 transition matrix of ż = A z, h = T_s/s),
   A from the model's exact Jacobian (:func:`hexadyn.dynamics.model_kernels.jacobian`) mapped
   by :func:`~hexadyn.dynamics.linearize_kernels.minimal_state_matrix`;
-* update with the encoder lengths L̃ (6,) (and the currents, if measured): h(x) = L(t, R)
+* update with the encoder lengths L̃ (6,) (the currents, if measured; the IMU's angular rate
+  R̂ᵀω̂ with ∂/∂δφ = R̂ᵀ[ω̂]×, ∂/∂ω = R̂ᵀ, if it has gyro noise): h(x) = L(t, R)
   (:func:`hexadyn.control.closed_loop_kernels._legs`), H = [K^L_ṫ, K^L_ω, 0] (δL = K^L
   [δφ; δt]), S = H P Hᵀ + R_m, K = P Hᵀ S⁻¹, δz = K (y − h(x̂)), t̂ += δt, R̂ ← exp([δφ]×) R̂,
   the rest added; P ← (E − K H) P (E − K H)ᵀ + K R_m Kᵀ (Joseph form).
@@ -21,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from hexadyn._jit import ijit, jit
-from hexadyn.control.closed_loop_kernels import M_LENGTHS, _legs, _plant
+from hexadyn.control.closed_loop_kernels import M_GYRO, M_LENGTHS, _legs, _plant
 from hexadyn.dynamics.linearize_kernels import minimal_state_matrix
 from hexadyn.dynamics.model_kernels import _rot_from_quat, _unpack, jacobian
 from hexadyn.dynamics.params import OK
@@ -33,7 +34,9 @@ from hexadyn.rotations import exp_so3_kernel, quat_wxyz_from_matrix_kernel
 #: of di/dt (A²/s), the initial σ of the twist (m/s, rad/s) and of the currents (A), the
 #: length of the model data, then the model's kernel data, then the inner controller's p
 E_TS, E_SUB, E_VLIM, E_DELAY, E_RL, E_RI, E_QW, E_QV, E_QI, E_P0V, E_P0I, E_NDATA = range(12)
-E_HDR = 12
+#: the gyro's variance ((rad/s)², ≤ 0: the IMU's angular rate not used)
+E_RG = 12
+E_HDR = 13
 #: the filter's state: [started flag, x̂ (19), P (18×18 row-major), held u (6), the
 #: estimate the controller was given at the last sample (19)]
 Z_FLAG, Z_X, Z_P, Z_U, Z_XC, N_Z = 0, 1, 20, 344, 350, 369
@@ -95,10 +98,12 @@ def _predict(xh, P, u, Ts, sub, b, p, prm, qd):
 
 
 @ijit
-def _update(xh, P, y, cur, b, p, rl, ri):
-    """The measurement update (module doc) with the encoder lengths y (6,) m and, for
-    ri > 0, the measured currents cur (6,) A."""
-    m = 12 if ri > 0.0 else 6
+def _update(xh, P, y, cur, gyro, b, p, rl, ri, rg):
+    """The measurement update (module doc) with the encoder lengths y (6,) m, for ri > 0 the
+    measured currents cur (6,) A, for rg > 0 the IMU's angular rate gyro (3,) rad/s
+    (h = R̂ᵀω̂, ∂h/∂δφ = R̂ᵀ[ω̂]×, ∂h/∂ω = R̂ᵀ)."""
+    nc = 6 if ri > 0.0 else 0
+    m = 6 + nc + (3 if rg > 0.0 else 0)
     R = np.empty((3, 3))
     _rot_from_quat(xh[3:7], R)
     L = np.empty(6)
@@ -122,11 +127,26 @@ def _update(xh, P, y, cur, b, p, rl, ri):
             H[r, 3 + c] = KL[r, c]  # δφ
         innov[r] = y[r] - L[r]
         Rm[r, r] = rl
-    if m == 12:
+    if nc > 0:
         for r in range(6):
             H[6 + r, 12 + r] = 1.0
             innov[6 + r] = cur[r] - xh[13 + r]
             Rm[6 + r, 6 + r] = ri
+    if rg > 0.0:
+        w = xh[7:10]
+        W = np.zeros((3, 3))  # [ω̂]×
+        W[0, 1], W[0, 2], W[1, 2] = -w[2], w[1], -w[0]
+        W[1, 0], W[2, 0], W[2, 1] = w[2], -w[1], w[0]
+        RtW = R.T @ W
+        for r in range(3):
+            g = 6 + nc + r
+            hw = 0.0
+            for c in range(3):
+                hw += R[c, r] * w[c]
+                H[g, 3 + c] = RtW[r, c]
+                H[g, 6 + c] = R[c, r]
+            innov[g] = gyro[r] - hw
+            Rm[g, g] = rg
     S = H @ P @ H.T + Rm
     K = np.linalg.solve(S, H @ P).T  # P Hᵀ S⁻¹ (S, P symmetric)
     d = K @ innov
@@ -169,7 +189,8 @@ def ekf_estimate(x, z, p, xc):
             P[12 + k, 12 + k] = p[E_P0I] ** 2
     else:
         if z[Z_FLAG] == 1.0:  # (with delay 1 the second sample holds the first measurement)
-            _update(xh, P, x[M_LENGTHS : M_LENGTHS + 6], x[13:19], b, pp, p[E_RL], p[E_RI])
+            y, gy = x[M_LENGTHS : M_LENGTHS + 6], x[M_GYRO : M_GYRO + 3]
+            _update(xh, P, y, x[13:19], gy, b, pp, p[E_RL], p[E_RI], p[E_RG])
         z[Z_FLAG] = 1.0
         if p[E_DELAY] > 0.0:
             st = _predict(xh, P, z[Z_U:N_Z], p[E_TS], int(p[E_SUB]), b, pp, prm, _qd(p))
