@@ -59,9 +59,26 @@ def test_track_stewart_sampled_with_noise(capsys):
     assert "zero-order hold at 1000 Hz, leg-length noise 1e-05 m" in out
 
 
+def test_track_stewart_lqg_with_encoders(capsys):
+    argv = ["track", "yildiz2012", "--trajectory", "step", "--controller", "lqr", "--rate",
+            "1000", "--encoder-noise", "1e-5", "--encoder-resolution", "1e-6", "--ekf",
+            "--duration", "0.2"]  # fmt: skip
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "controller lqr with the extended Kalman filter" in out
+    assert "encoders 1e-06 m step, 1e-05 m noise, 1 sample(s) delay" in out
+
+
 @pytest.mark.parametrize(
     ("argv", "needle"),
     [
+        (["yildiz2012", "--ekf", "--rate", "1000"], "--ekf needs encoders"),
+        (["yildiz2012", "--encoder-noise", "1e-5"], "need a sampled run: give --rate"),
+        (
+            ["yildiz2012", "--encoder-noise", "1e-5", "--rate", "1000", "--noise", "1e-5"],
+            "exclude each other",
+        ),
+        (["liu2012", "--encoder-noise", "1e-5"], "are for the Stewart platform's compiled loop"),
         (
             ["liu2012", "--noise", "-1", "--rate", "100"],
             "measurement noise σ = -1.0 (m, rad) must be finite and >= 0",

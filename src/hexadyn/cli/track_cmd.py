@@ -22,6 +22,7 @@ import numpy as np
 
 from hexadyn.cli.common import add_force_argument, check_outputs, load_platform_arg
 from hexadyn.control.closed_loop import TRACK_BYTES_PER_SAMPLE, default_circle, track
+from hexadyn.control.estimation import kalman_controller
 from hexadyn.control.liu321 import (
     NOMINAL_SCALE,
     initial_coordinates,
@@ -29,6 +30,7 @@ from hexadyn.control.liu321 import (
     scaled_ellipse,
 )
 from hexadyn.control.plots import plot_errors, plot_inputs, plot_tracking, plot_voltages
+from hexadyn.control.sensors import Sensors
 from hexadyn.control.tracking import design_gains
 from hexadyn.control.trajectories import Ellipse, Sampled, Sinusoid, StepReference, circle
 from hexadyn.dynamics.model import BondGraphModel
@@ -95,6 +97,23 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--zeta", type=float, default=1.0, help="gain design damping ratio")
     p.add_argument("--pid", action="store_true", help="PID outer loop (triple pole at -ω_n)")
     p.add_argument("--noise", type=float, default=0.0, help="position noise σ (m, rad); --rate")
+    p.add_argument(
+        "--encoder-resolution", type=float, default=0.0, metavar="M",
+        help="Stewart, --rate: leg-length encoder quantisation step, m",
+    )  # fmt: skip
+    p.add_argument(
+        "--encoder-noise", type=float, default=0.0, metavar="M",
+        help="Stewart, --rate: encoder noise σ, m (instead of --noise)",
+    )  # fmt: skip
+    p.add_argument(
+        "--delay", type=int, default=None, metavar="SAMPLES",
+        help="Stewart, --rate: measurement delay in samples (default 1 with encoders)",
+    )  # fmt: skip
+    p.add_argument(
+        "--ekf", action="store_true",
+        help="Stewart, --rate, encoders: feed the controller the extended Kalman filter's "
+        "estimate (with lqr: LQG)",
+    )  # fmt: skip
     p.add_argument(
         "--max-memory",
         type=float,
@@ -204,6 +223,11 @@ def _check_pss_size(args, duration: float) -> None:
 
 def _track_pss(plat: Platform, args, defaults: dict) -> int:
     _check_out(args, "forces.png")
+    if args.encoder_resolution or args.encoder_noise or args.delay is not None or args.ekf:
+        raise ParameterError(
+            "--encoder-resolution, --encoder-noise, --delay and --ekf are for the Stewart "
+            "platform's compiled loop; the 3-2-1 platform has --noise"
+        )
     traj_name = args.trajectory or defaults.get("trajectory", "ellipse")
     controller = args.controller or defaults.get("controller", "ctc")
     model = args.model or defaults.get("model", "full")
@@ -337,6 +361,26 @@ def _ups_gains(args, controller: str) -> tuple[dict, str]:
     )
 
 
+def _sensors(args) -> Sensors | None:
+    """The encoders of ``--encoder-resolution`` / ``--encoder-noise`` / ``--delay`` (None
+    when none is given; ``--ekf`` needs them)."""
+    given = args.encoder_resolution or args.encoder_noise or args.delay is not None
+    if not given:
+        if args.ekf:
+            raise ParameterError(
+                "--ekf needs encoders: give --encoder-noise or --encoder-resolution"
+            )
+        return None
+    if not args.rate:
+        raise ParameterError("the encoder options need a sampled run: give --rate (Hz)")
+    if args.noise:
+        raise ParameterError(
+            "--noise and the encoder options exclude each other: use --encoder-noise"
+        )
+    delay = 1 if args.delay is None else args.delay
+    return Sensors(args.encoder_resolution, args.encoder_noise, delay_samples=delay)
+
+
 def _track_ups(plat: Platform, args, defaults: dict) -> int:
     """The Stewart platform: :func:`hexadyn.control.closed_loop.track`."""
     _check_out(args, "voltages.png")
@@ -349,7 +393,7 @@ def _track_ups(plat: Platform, args, defaults: dict) -> int:
     for flag, value, given in (
         ("--plant-error", args.plant_error, args.plant_error != 0.0),
         ("--perturb", args.perturb, args.perturb is not None),
-    ):
+    ):  # (the encoder options are checked by _sensors)
         if given:
             raise ParameterError(
                 f"{flag} {value:g} is for the 3-2-1 platform only (hexadyn track liu2012); "
@@ -362,15 +406,30 @@ def _track_ups(plat: Platform, args, defaults: dict) -> int:
     default = 4.0 if traj_name == "circle" else float(traj.duration or 2.0)
     duration = _duration(args, default)
     kw, gains = _ups_gains(args, controller)
+    sensors = _sensors(args)
+    ctl: object = controller
+    if args.ekf:
+        ctl = kalman_controller(
+            model, controller, rate=args.rate, sensors=sensors, trajectory=traj, **kw
+        )
+        kw = {}
     res = track(
-        model, traj, controller, duration=duration, rate=args.rate, noise=args.noise,
-        max_memory=args.max_memory, max_steps=args.max_steps, **kw,
+        model, traj, ctl, duration=duration, rate=args.rate, noise=args.noise,
+        sensors=sensors, max_memory=args.max_memory, max_steps=args.max_steps, **kw,
     )  # fmt: skip
     print(
         f"hexadyn track {plat.name}: trajectory {traj_name} (scale {scale:g}), controller "
-        f"{controller}, duration {duration:g} s, "
+        f"{controller}"
+        + (" with the extended Kalman filter" if args.ekf else "")
+        + f", duration {duration:g} s, "
         + (f"zero-order hold at {args.rate:g} Hz" if args.rate else "continuous")
         + (f", leg-length noise {args.noise:g} m" if args.noise else "")
+        + (
+            f", encoders {sensors.encoder_resolution:g} m step, {sensors.encoder_noise:g} m "
+            f"noise, {sensors.delay_samples} sample(s) delay"
+            if sensors is not None
+            else ""
+        )
     )
     print(f"  gains: {gains}")
     t_from = min(1.0, 0.5 * duration)
