@@ -7,6 +7,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 import hexadyn as hd
 from hexadyn.control.closed_loop import track
@@ -69,6 +70,18 @@ def test_encoder_noise_has_the_given_sigma(model):
     res, M = _run(model, Sensors(encoder_noise=1e-5, delay_samples=0), duration=0.2)
     dL = M[:, MEASURED["lengths"]] - _lengths(model, res.x[:-1])
     assert abs(np.std(dL) / 1e-5 - 1) < 0.1 and abs(np.mean(dL)) < 2e-6
+
+
+def test_differenced_twist_is_the_backward_difference_of_the_measured_poses(model):
+    res, M = _run(model, Sensors(encoder_noise=1e-6, delay_samples=0, twist="difference"))
+    assert np.array_equal(M[0, 7:13], np.zeros(6))
+    v = (M[1:, 0:3] - M[:-1, 0:3]) * RATE
+    assert np.allclose(M[1:, 10:13], v, rtol=1e-12, atol=1e-12)
+    R = matrix_from_quat_wxyz(M[:, 3:7])
+    w = Rotation.from_matrix(R[1:] @ np.transpose(R[:-1], (0, 2, 1))).as_rotvec() * RATE
+    assert np.allclose(M[1:, 7:10], w, rtol=1e-9, atol=1e-9)
+    # it follows the plant's twist to within the noise: 1e-6 m · √2 · 1 kHz ≈ 1.4 mm/s
+    assert np.max(np.abs(M[1:, 10:13] - res.x[1:-1, 10:13])) < 0.02
 
 
 def test_current_noise_has_the_given_sigma(model):

@@ -67,8 +67,9 @@ from hexadyn.rotations import (
 
 CTC, PD, LQR = 0, 1, 2
 #: the sensor configuration vector of :func:`sampled_loop`: encoder resolution (m, 0: none),
-#: delay (samples), force sensors (0/1), IMU (0/1), extended measurement (0/1)
-S_RES, S_DELAY, S_FORCE, S_IMU, S_EXT, N_SENS = 0, 1, 2, 3, 4, 5
+#: delay (samples), force sensors (0/1), IMU (0/1), extended measurement (0/1), twist by
+#: backward differences of the measured poses (0/1)
+S_RES, S_DELAY, S_FORCE, S_IMU, S_EXT, S_VEL, N_SENS = 0, 1, 2, 3, 4, 5, 6
 #: the measured vector a controller step receives with sensors: the measured state (19),
 #: then the encoder leg lengths (6, m), the leg forces (6, N), the IMU's angular rate (3,
 #: rad/s) and specific force (3, m/s², both in the platform frame)
@@ -353,14 +354,17 @@ LOOP_ARGS = (
 
 
 @_ijit
-def _measure(j, x, u, noise, has_noise, sens, cb, cp, pb, pp, pprm, xm, ws):
+def _measure(j, x, u, noise, has_noise, sens, cb, cp, pb, pp, pprm, xm, ws, prev, Ts):
     """The measurement xm (19, or :data:`N_MEAS` with ``sens[S_EXT]``) of the true state x at
     sample j (held voltages u): encoder leg lengths L + noise[j, 0:6], rounded to the
     resolution sens[S_RES] (> 0), their forward kinematics from the true pose as the measured
     pose; twist and currents as they are. Extended: the currents + noise[j, 18:24], the
     encoder lengths, the leg forces
     Kt·i + noise[j, 6:12] (sens[S_FORCE]), the IMU's Rᵀω + noise[j, 12:15] and Rᵀ(ẗ − g) +
-    noise[j, 15:18] (sens[S_IMU]; ẗ from the plant's rhs). Returns an FK status (FK_OK)."""
+    noise[j, 15:18] (sens[S_IMU]; ẗ from the plant's rhs). With sens[S_VEL] the measured
+    twist is the backward difference of the measured poses, ṫ = (t_j − t_{j−1})/T_s,
+    ω = rotvec(R_j R_{j−1}ᵀ)/T_s (``prev`` the measurement of sample j − 1; zero at j = 0).
+    Returns an FK status (FK_OK)."""
     R = np.empty((3, 3))
     _rot_from_quat(x[3:7], R)
     for k in range(19):
@@ -384,6 +388,18 @@ def _measure(j, x, u, noise, has_noise, sens, cb, cp, pb, pp, pprm, xm, ws):
             xm[k] = tm[k]
         for k in range(4):
             xm[3 + k] = qm[k]
+    if sens[S_VEL] != 0.0:
+        for k in range(6):
+            xm[7 + k] = 0.0
+        if j > 0:
+            Rj = np.empty((3, 3))
+            Rp = np.empty((3, 3))
+            _rot_from_quat(xm[3:7], Rj)
+            _rot_from_quat(prev[3:7], Rp)
+            _relative_rotvec(Rj, Rp, xm, 7)
+            for k in range(3):
+                xm[7 + k] /= Ts
+                xm[10 + k] = (xm[k] - prev[k]) / Ts
     if sens[S_EXT] == 0.0:
         return FK_OK
     if has_noise:  # the drives' current measurement
@@ -437,9 +453,9 @@ def sampled_loop(
     pb, pp, pprm = _unpack(pdata)
     x = x0.copy()
     delay = int(sens[S_DELAY])
-    nbuf = delay + 1
+    nbuf = delay + 2  # (one more: the previous measurement for the twist differences)
     nm = N_MEAS if sens[S_EXT] != 0.0 else 19
-    B = np.empty((nbuf, nm))  # the last delay + 1 measurements (sample-and-hold)
+    B = np.zeros((nbuf, nm))  # the last delay + 2 measurements (sample-and-hold)
     xm = np.empty(nm)
     u = np.zeros(6)
     ur = np.empty(6)
@@ -474,7 +490,8 @@ def sampled_loop(
         for k in range(3):
             ts[k] = x[k]
         slot = j % nbuf
-        fk = _measure(j, x, u, noise, has_noise, sens, cb, cp, pb, pp, pprm, B[slot], ws)
+        prev = B[(j - 1) % nbuf] if j > 0 else B[slot]
+        fk = _measure(j, x, u, noise, has_noise, sens, cb, cp, pb, pp, pprm, B[slot], ws, prev, Ts)
         if fk != FK_OK:
             info[0] = j
             info[1] = fk
@@ -559,6 +576,7 @@ __all__ = [
     "S_FORCE",
     "S_IMU",
     "S_RES",
+    "S_VEL",
     "builtin_step",
     "ctc_acceleration",
     "leg_lengths",

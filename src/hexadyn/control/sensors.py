@@ -64,12 +64,15 @@ class Sensors:
         Platform IMU fitted; ``gyro_noise`` σ in rad/s, ``accel_noise`` σ in m/s².
     current_noise : float, A
         σ of the drives' current measurement (the measured state's currents).
+    twist : "true" | "difference"
+        The measured state's twist: the plant's (default), or the backward difference of the
+        measured poses (ṫ = Δt/T_s, ω = rotvec(R_j R_{j−1}ᵀ)/T_s; zero at the first sample).
 
     Examples
     --------
     >>> s = Sensors(encoder_resolution=1e-6, encoder_noise=1e-5)
     >>> s.config()
-    array([1.e-06, 1.e+00, 0.e+00, 0.e+00, 1.e+00])
+    array([1.e-06, 1.e+00, 0.e+00, 0.e+00, 1.e+00, 0.e+00])
     """
 
     encoder_resolution: float = 0.0
@@ -81,11 +84,14 @@ class Sensors:
     gyro_noise: float = 0.0
     accel_noise: float = 0.0
     current_noise: float = 0.0
+    twist: str = "true"
 
     def __post_init__(self) -> None:
         for name in ("encoder_resolution", "encoder_noise", "force_noise", "gyro_noise",
                      "accel_noise", "current_noise"):  # fmt: skip
             _nonneg(name, getattr(self, name))
+        if self.twist not in ("true", "difference"):
+            raise ParameterError(f"twist = {self.twist!r} must be 'true' or 'difference'")
         d = self.delay_samples
         if isinstance(d, bool) or int(d) != d or d < 0:
             raise ParameterError(f"delay_samples = {d} must be an integer >= 0")
@@ -99,6 +105,7 @@ class Sensors:
         c[kc.S_FORCE] = float(bool(self.force_sensors))
         c[kc.S_IMU] = float(bool(self.imu))
         c[kc.S_EXT] = 1.0
+        c[kc.S_VEL] = float(self.twist == "difference")
         return c
 
     def draw(self, n: int, rng: np.random.Generator) -> NDArray[np.float64] | None:
