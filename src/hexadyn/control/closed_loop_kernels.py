@@ -455,6 +455,7 @@ def sampled_loop(
     delay = int(sens[S_DELAY])
     nbuf = delay + 2  # (one more: the previous measurement for the twist differences)
     nm = N_MEAS if sens[S_EXT] != 0.0 else 19
+    measured = has_noise or sens[S_EXT] != 0.0
     B = np.zeros((nbuf, nm))  # the last delay + 2 measurements (sample-and-hold)
     xm = np.empty(nm)
     u = np.zeros(6)
@@ -489,17 +490,23 @@ def sampled_loop(
         _rot_from_quat(x[3:7], Rs)
         for k in range(3):
             ts[k] = x[k]
-        slot = j % nbuf
-        prev = B[(j - 1) % nbuf] if j > 0 else B[slot]
-        fk = _measure(j, x, u, noise, has_noise, sens, cb, cp, pb, pp, pprm, B[slot], ws, prev, Ts)
-        if fk != FK_OK:
-            info[0] = j
-            info[1] = fk
-            info[3] = j
-            return MEASURE_FAILED
-        src = (j - delay) % nbuf if j >= delay else 0
-        for k in range(nm):
-            xm[k] = B[src, k]
+        if measured:
+            slot = j % nbuf
+            prev = B[(j - 1) % nbuf] if j > 0 else B[slot]
+            fk = _measure(
+                j, x, u, noise, has_noise, sens, cb, cp, pb, pp, pprm, B[slot], ws, prev, Ts
+            )
+            if fk != FK_OK:
+                info[0] = j
+                info[1] = fk
+                info[3] = j
+                return MEASURE_FAILED
+            src = (j - delay) % nbuf if j >= delay else 0
+            for k in range(nm):
+                xm[k] = B[src, k]
+        else:  # no sensors, no noise: the controller sees the state
+            for k in range(19):
+                xm[k] = x[k]
         for k in range(nz):
             Z[j, k] = z[k]
         st = step(j * Ts, xm, REF[j], z, p, ur)
