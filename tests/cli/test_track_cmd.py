@@ -164,3 +164,33 @@ def test_oversized_3_2_1_runs_are_refused_at_once(capsys):
     assert "1e+09 samples would need about" in err and "limit of 2 GiB" in err
     err = _err(["track", "liu2012", "--duration", "1", "--rate", "1e9"], capsys)
     assert "1e+09 samples" in err
+
+
+def test_track_stewart_minimum_time_move(capsys):
+    argv = ["track", "yildiz2012", "--move", "0.02", "-0.01", "0.015", "2", "-1", "3", "--deg"]
+    assert main(argv + ["--voltage-limit", "8", "--rate", "1000"]) == 0
+    out = capsys.readouterr().out
+    assert "minimum-time move of 0.27" in out and "voltage limit binds" in out
+    assert "voltage limit: ±8 V" in out  # the run saturates at the planned limit ...
+    saturated = float(out.split("saturated ")[1].split()[0])
+    assert saturated < 5.0  # ... and touches it only near the planned peaks (% of the time)
+    assert "stroke maximum" in _err(
+        ["track", "yildiz2012", "--move", "0", "0", "0.1", "0", "0", "0", "--speed-limit", "1"],
+        capsys,
+    )
+    assert "go with --move" in _err(["track", "yildiz2012", "--speed-limit", "1"], capsys)
+    assert "replaces --trajectory" in _err(argv + ["--trajectory", "step"], capsys)
+    assert "Stewart-platform" in _err(["track", "liu2012", "--move", *"000000"], capsys)
+    assert "needs a leg-speed, voltage, current or force limit" in _err(argv, capsys)
+
+
+def test_track_move_uses_the_rig_limits(capsys):
+    """A rig with an [actuator] table: the move is planned to its limits and tracked with
+    its voltage limit as the saturation (not the ±10 V default)."""
+    from pathlib import Path
+
+    rig = Path(__file__).resolve().parents[1] / "data" / "rigs" / "flight_simulator_6-6.toml"
+    argv = ["track", str(rig), "--move", "0.15", "0", "0.1", "0", "0.05", "0", "--rate", "1000"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "leg speed limit binds" in out and "voltage limit: ±600 V; saturated 0.0 %" in out

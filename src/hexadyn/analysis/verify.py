@@ -29,12 +29,13 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
+from tqdm.auto import tqdm
 
 from hexadyn.dynamics.leg_inertia import PaperLegs
 from hexadyn.dynamics.mjcf import leg_joint_names, mujoco_state, to_mjcf
 from hexadyn.dynamics.model import N_STATE, BondGraphModel
 from hexadyn.dynamics.two_body import TwoBodyLegs
-from hexadyn.errors import ParameterError, SimulationError
+from hexadyn.errors import HexadynError, ParameterError, SimulationError
 from hexadyn.pose import Pose
 
 __all__ = [
@@ -42,6 +43,7 @@ __all__ = [
     "Residual",
     "VerifyReport",
     "MujocoMechanism",
+    "check_duration",
     "check_states",
     "generic_two_body_legs",
     "random_states",
@@ -67,6 +69,23 @@ def check_states(n_states: int, max_states: int | None = MAX_STATES) -> None:
             f"{n_states * SECONDS_PER_STATE:.3g} s and {n_states * BYTES_PER_STATE / 2**30:.3g} "
             f"GiB, more than the limit of {max_states:.3g} states; ask for fewer or raise the "
             "limit (max_states= or --max-states)"
+        )
+
+
+#: the longest power-balance run, s: the open-loop run (holding voltages ± 0.2 V) drifts, and
+#: within seconds may leave the workspace; 0.3 s (the default) shows the balance to round-off
+MAX_DURATION = 10.0
+
+
+def check_duration(duration: float) -> None:
+    """ParameterError unless 0 < ``duration`` ≤ :data:`MAX_DURATION` s (finite)."""
+    if isinstance(duration, bool) or not isinstance(duration, int | float | np.floating):
+        raise ParameterError(f"duration must be a number of seconds, got {duration!r}")
+    if not (np.isfinite(duration) and 0.0 < duration <= MAX_DURATION):
+        raise ParameterError(
+            f"duration = {duration:g} s of the power-balance run must be in "
+            f"(0, {MAX_DURATION:g}] s "
+            "(an open-loop run that drifts; the default 0.3 s shows the balance to round-off)"
         )
 
 
@@ -343,8 +362,9 @@ def _rel(a: NDArray, b: NDArray) -> float:
     return float(np.max(np.abs(a - b)) / max(np.max(np.abs(b)), 1e-300))
 
 
-def compare_with_mujoco(model, states) -> dict[str, float]:
-    """Max relative residuals of ``model.forward_dynamics`` against MuJoCo on ``states``.
+def compare_with_mujoco(model, states, bar=None) -> dict[str, float]:
+    """Max relative residuals of ``model.forward_dynamics`` against MuJoCo on ``states``
+    (``bar``: a tqdm progress bar advanced once per state, or None).
 
     Returns keys ``rigid``, ``soft`` (relative, max over states of max|Δ|/max|ref|),
     ``closure_pos`` (m), ``closure_vel`` (m/s).
@@ -352,6 +372,8 @@ def compare_with_mujoco(model, states) -> dict[str, float]:
     mech = MujocoMechanism(model)
     rig = soft = cp = cv = 0.0
     for pose, tw, F in states:
+        if bar is not None:
+            bar.update()
         mech.set_state(pose, tw, F)
         a_r, a_s = mech.accelerations()
         a = model.forward_dynamics(pose, tw, F)
@@ -381,8 +403,24 @@ def power_balance_run(model, *, duration: float = 0.3, amplitude: float = 0.2) -
         pw = model.power(x, u)
         return np.r_[model.rhs(t, x, u), pw.input, pw.dissipation]
 
+    check_duration(duration)
+    reached = [0.0]
+
+    def f_named(t, y):
+        try:
+            out = f(t, y)
+        except HexadynError as exc:  # e.g. K^L singular: the drifting run left the workspace
+            raise SimulationError(
+                f"power-balance run: the open-loop run left the workspace after t = "
+                f"{reached[0]:.3g} s of {duration:g} s ({exc}); ask for a shorter duration"
+            ) from exc
+        reached[0] = max(reached[0], t)
+        return out
+
     # LSODA: the electrical poles near −Ra/La make the run stiff (DOP853 is ~15× slower)
-    sol = solve_ivp(f, (0.0, duration), np.r_[x0, 0.0, 0.0], method="LSODA", rtol=1e-10, atol=1e-12)
+    sol = solve_ivp(
+        f_named, (0.0, duration), np.r_[x0, 0.0, 0.0], method="LSODA", rtol=1e-10, atol=1e-12
+    )
     if not sol.success:
         raise SimulationError(f"power-balance run failed: {sol.message}")
     xe = sol.y[:N_STATE, -1]
@@ -425,6 +463,7 @@ def verify(
     duration: float = 0.3,
     use_mujoco: bool = True,
     max_states: int | None = MAX_STATES,
+    progress: bool = False,
 ) -> VerifyReport:
     """Run the cross-checks for ``platform`` (a :class:`~hexadyn.Platform`) and return the rows.
 
@@ -433,9 +472,11 @@ def verify(
     legs (those files get one more row: the papers' legs against their lumped MJCF export),
     with R_θ = 0 (MuJoCo's hinge damping is not the model's R_θ; R_L maps exactly).
     ``n_states`` above ``max_states`` (default :data:`MAX_STATES`; None: no bound) is refused
-    before any work, naming the estimate (:func:`check_states`).
+    before any work, naming the estimate (:func:`check_states`). ``progress``: a tqdm bar
+    over the states (stderr).
     """
     check_states(n_states, max_states)
+    check_duration(duration)
     model = BondGraphModel(platform)
     states = random_states(platform, n_states, seed=seed)
     file_two_body = isinstance(model.legs, TwoBodyLegs)
@@ -470,7 +511,15 @@ def verify(
     tb = model.legs if file_two_body else generic_two_body_legs(platform)
     two0 = model.with_legs(tb.with_masses_scaled(0.0))
     r0 = 0.0
+    bar = tqdm(
+        total=n_states * (2 if use_mujoco else 1),
+        desc="verify (random states)",
+        unit="state",
+        disable=not progress,
+        leave=False,
+    )
     for pose, tw, F in states:
+        bar.update()
         r0 = max(r0, _rel(two0.forward_dynamics(pose, tw, F), paper0.forward_dynamics(pose, tw, F)))
     rows.append(
         Residual(
@@ -513,7 +562,7 @@ def verify(
         else:
             mj_model = model.with_legs(tb).with_params(R_theta=0.0)
             try:
-                res = compare_with_mujoco(mj_model, states)
+                res = compare_with_mujoco(mj_model, states, bar)
             except ParameterError as exc:  # legs MuJoCo cannot take (e.g. a massless body)
                 note = f"not exportable to MuJoCo: {exc}"
             else:
@@ -543,4 +592,5 @@ def verify(
                 note,
             )
         )
+    bar.close()
     return report
