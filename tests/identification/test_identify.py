@@ -10,8 +10,7 @@ import pytest
 import hexadyn as hd
 from reference.synthetic_runs import start_model, synthetic_run, true_value
 
-#: long checks (about a minute each on two loaded cores): make test-slow / make test-all
-slow = [pytest.mark.slow]
+#: the slow checks below take about a minute each on two loaded cores (make test-slow)
 PARAMS = ["m_p", "I_xx", "I_yy", "I_zz", "I_b", "R_L", "La", "Ra", "Kt"]
 
 
@@ -90,8 +89,7 @@ def test_a_run_leaving_the_stroke_is_flagged(short_run):
     assert any("leaves its stroke" in f for f in res.flags)
 
 
-@slow[0]
-@slow[1]
+@pytest.mark.slow
 def test_noise_free_recovery_to_1e_6():
     run, truth = synthetic_run(2.0)
     res = hd.identify(start_model(), run, PARAMS)
@@ -99,8 +97,7 @@ def test_noise_free_recovery_to_1e_6():
         assert res.estimates[n] == pytest.approx(true_value(truth, n), rel=1e-6)
 
 
-@slow[0]
-@slow[1]
+@pytest.mark.slow
 def test_noisy_runs_inside_the_intervals_which_shrink_with_length():
     widths = {}
     for duration in (1.5, 3.0):
@@ -116,8 +113,7 @@ def test_noisy_runs_inside_the_intervals_which_shrink_with_length():
     assert all(widths[3.0][n] < widths[1.5][n] for n in PARAMS)
 
 
-@slow[0]
-@slow[1]
+@pytest.mark.slow
 def test_validation_on_a_held_out_run():
     truth = start_model().with_params(m_p=1.52, R_L=0.09, Kt=10.6)
     run, _ = synthetic_run(1.0, noise=True, seed=2, model=truth)
@@ -129,8 +125,7 @@ def test_validation_on_a_held_out_run():
     assert truth.params.Kt == pytest.approx(res.estimates["Kt"], rel=1e-2)
 
 
-@slow[0]
-@slow[1]
+@pytest.mark.slow
 def test_noise_free_closed_loop_log_with_held_inputs():
     from hexadyn.simulation.compiled_run import closed_loop
 
