@@ -156,7 +156,7 @@ def _panel_figure(motion, chosen, height_in):
         else:  # room above the curves for the legend
             ax.set_ylim(lo - 0.05 * (hi - lo), hi + 0.45 * (hi - lo))
         if r == n - 1:
-            ax.set_xlabel("t [s]", fontsize=8)
+            ax.set_xlabel("t (s)", fontsize=8)
         axes.append(ax)
     return fig, axes
 

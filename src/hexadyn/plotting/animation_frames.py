@@ -63,7 +63,7 @@ def leg_colour_values(
             None,
             LinearSegmentedColormap.from_list("force", STROKE_COLOURS),
             None,
-            "|leg force| [N] (red: the run's largest)",
+            "|leg force| (N; red: the run's largest)",
         )
     return mode, None, None, None, ""
 

@@ -338,9 +338,9 @@ def animation_figure(
         margin=dict(l=10, r=10, t=60, b=150),
         template="plotly_white",
         scene=dict(
-            xaxis=dict(range=_r(lim[0]), title="x [m]"),
-            yaxis=dict(range=_r(lim[1]), title="y [m]"),
-            zaxis=dict(range=_r(lim[2]), title="z [m]"),
+            xaxis=dict(range=_r(lim[0]), title="x (m)"),
+            yaxis=dict(range=_r(lim[1]), title="y (m)"),
+            zaxis=dict(range=_r(lim[2]), title="z (m)"),
             aspectmode="cube",
             camera=dict(eye=dict(x=eye[0], y=eye[1], z=eye[2])),
             uirevision="keep",
@@ -403,7 +403,7 @@ def animation_figure(
         )
     for ann in fig.layout.annotations:  # the subplot titles, left-aligned on their panels
         ann.update(x=ann.x - 0.5 * 0.44 + 0.005, xanchor="left", font=dict(size=12))
-    fig.update_xaxes(title_text="t [s]", row=n, col=2)
+    fig.update_xaxes(title_text="t (s)", row=n, col=2)
     out = fig.to_dict()
     out["frames"] = frames
     # the slider (one step per frame) as a plain dict too: validating it costs ~0.4 s
