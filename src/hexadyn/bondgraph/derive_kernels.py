@@ -498,9 +498,10 @@ def rhs(x, u, prog, fpar, hdr, data, dx):
 
 
 @_jit
-def jacobian(x, u, prog, fpar, hdr, data, J):
-    """Exact ∂(dx/dt)/∂x (n_x, n_x) into J by the complex step through :func:`run`, column
-    by column; returns the status of the real evaluation."""
+def _complex_step(x, u, prog, fpar, hdr, data, out, wrt_input):
+    """Exact ∂(dx/dt)/∂x (wrt_input False, out (n_x, n_x)) or ∂(dx/dt)/∂u (True, out
+    (n_x, n_u)) by the complex step through :func:`run`, column by column; returns the
+    status of the real evaluation."""
     n = x.shape[0]
     dx = np.empty(n)
     st = rhs(x, u, prog, fpar, hdr, data, dx)
@@ -514,13 +515,26 @@ def jacobian(x, u, prog, fpar, hdr, data, J):
     Tb, cb, fb = np.empty((nr, nf), dtype=c), np.empty(nr, dtype=c), np.empty(nr, dtype=c)
     Mm, Q, acc = np.empty((nf, nf), dtype=c), np.empty(nf, dtype=c), np.empty(nf, dtype=c)
     scr = np.empty(N_SCR, dtype=c)
-    for j in range(n):
-        X[j] = x[j] + 1j * H_CS
+    for j in range(out.shape[1]):
+        if wrt_input:
+            U[j] = u[j] + 1j * H_CS
+        else:
+            X[j] = x[j] + 1j * H_CS
         run(X, U, prog, fpar, hdr, data, D, Tb, cb, fb, Mm, Q, acc, scr)
-        X[j] = x[j]
+        if wrt_input:
+            U[j] = u[j]
+        else:
+            X[j] = x[j]
         for i in range(n):
-            J[i, j] = D[i].imag / H_CS
+            out[i, j] = D[i].imag / H_CS
     return OK
+
+
+@_jit
+def jacobian(x, u, prog, fpar, hdr, data, J):
+    """Exact ∂(dx/dt)/∂x (n_x, n_x) into J by the complex step; returns the status of the
+    real evaluation."""
+    return _complex_step(x, u, prog, fpar, hdr, data, J, False)
 
 
 @_ijit
@@ -631,23 +645,4 @@ def energy_rate(x, u, prog, fpar, hdr, data, out):
 def input_jacobian(x, u, prog, fpar, hdr, data, B):
     """Exact ∂(dx/dt)/∂u (n_x, n_u) into B by the complex step over the inputs; returns the
     status of the real evaluation."""
-    n, m = x.shape[0], u.shape[0]
-    dx = np.empty(n)
-    st = rhs(x, u, prog, fpar, hdr, data, dx)
-    if st != OK:
-        return st
-    nf, nr = hdr[H_NF], hdr[H_NROWS]
-    c = np.complex128
-    X = x.astype(c)
-    U = u.astype(c)
-    D = np.empty(n, dtype=c)
-    Tb, cb, fb = np.empty((nr, nf), dtype=c), np.empty(nr, dtype=c), np.empty(nr, dtype=c)
-    Mm, Q, acc = np.empty((nf, nf), dtype=c), np.empty(nf, dtype=c), np.empty(nf, dtype=c)
-    scr = np.empty(N_SCR, dtype=c)
-    for j in range(m):
-        U[j] = u[j] + 1j * H_CS
-        run(X, U, prog, fpar, hdr, data, D, Tb, cb, fb, Mm, Q, acc, scr)
-        U[j] = u[j]
-        for i in range(n):
-            B[i, j] = D[i].imag / H_CS
-    return OK
+    return _complex_step(x, u, prog, fpar, hdr, data, B, True)
