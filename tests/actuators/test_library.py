@@ -69,6 +69,7 @@ def _slow_eigs(J, n=12):
     return ev[np.argsort(np.abs(ev))][:n]
 
 
+@pytest.mark.slow  # 10-20 s: compiles and runs a whole loop (make test-slow)
 def test_compliance_converges_to_the_rigid_leg_like_one_over_k():
     x0 = _rest(BASE)
     V = BASE.holding_voltages(BASE.platform.home)

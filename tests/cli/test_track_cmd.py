@@ -59,6 +59,7 @@ def test_track_stewart_sampled_with_noise(capsys):
     assert "zero-order hold at 1000 Hz, leg-length noise 1e-05 m" in out
 
 
+@pytest.mark.slow  # 10-20 s: compiles and runs a whole loop (make test-slow)
 def test_track_stewart_lqg_with_encoders(capsys):
     argv = ["track", "yildiz2012", "--trajectory", "step", "--controller", "lqr", "--rate",
             "1000", "--encoder-noise", "1e-5", "--encoder-resolution", "1e-6", "--ekf",

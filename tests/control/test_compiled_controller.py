@@ -185,6 +185,7 @@ def test_leg_length_helpers_match_the_model(model, circle):
     assert np.allclose(Lr, kin.L, atol=1e-14) and np.allclose(Ldr, kin.Ldot, atol=1e-14)
 
 
+@pytest.mark.slow  # 10-20 s: compiles and runs a whole loop (make test-slow)
 @pytest.mark.skipif(os.environ.get("NUMBA_DISABLE_JIT") == "1", reason="numba cache")
 def test_second_process_loads_the_loop_from_the_cache():
     code = textwrap.dedent(
