@@ -144,7 +144,7 @@ def _panel_figure(motion, chosen, height_in):
         ax = fig.add_subplot(n, 1, r + 1)
         for name, y in pnl.curves.items():
             ax.plot(t, y, lw=1.0, ls="--" if name in pnl.dashed else "-", label=name)
-        ax.set_title(f"{pnl.title} [{pnl.unit}]", fontsize=9, loc="left")
+        ax.set_title(f"{pnl.title} ({pnl.unit})", fontsize=9, loc="left")
         ax.tick_params(labelsize=7)
         ax.set_xlim(t[0], t[-1])
         ax.legend(fontsize=6, ncol=min(6, len(pnl.curves)), loc="upper right", framealpha=0.75,

@@ -58,6 +58,36 @@ def _segments(seg) -> tuple[list, list, list]:
     return r(xs), r(ys), r(zs)
 
 
+def _line(points, line: dict, name: str, **extra) -> dict:
+    """A 3-D polyline through ``points`` (K, 3), m, as a plain plotly trace dict."""
+    p = np.asarray(points, dtype=float)
+    return dict(
+        type="scatter3d",
+        x=_r(p[:, 0]),
+        y=_r(p[:, 1]),
+        z=_r(p[:, 2]),
+        mode="lines",
+        line=line,
+        name=name,
+        **extra,
+    )
+
+
+def _frame(origin, axes) -> list[dict]:
+    """The x, y, z axis traces of a frame at ``origin`` (3,) whose axes are the columns of
+    ``axes`` (3, 3), m."""
+    o, A = np.asarray(origin, dtype=float), np.asarray(axes, dtype=float)
+    return [
+        _line(
+            np.stack([o, o + A[:, k]]),
+            dict(color=_AXES[AXIS_COLOURS[k]], width=4),
+            "xyz"[k],
+            hoverinfo="skip",
+        )
+        for k in range(3)
+    ]
+
+
 def _dynamic(scene: Scene, m: int, rgba) -> list[dict]:
     """The moving traces of frame m, in a fixed order, as plain plotly trace dicts (the
     frames are not validated one by one: :func:`write_animation_html`)."""
@@ -77,44 +107,28 @@ def _dynamic(scene: Scene, m: int, rgba) -> list[dict]:
             hoverinfo="skip",
             name="platform",
         ),
-        dict(
-            type="scatter3d",
-            x=_r(ol[:, 0]),
-            y=_r(ol[:, 1]),
-            z=_r(ol[:, 2]),
-            mode="lines",
-            line=dict(color=_PLATE, width=5),
-            name="platform",
-            hoverinfo="skip",
-        ),
+        _line(ol, dict(color=_PLATE, width=5), "platform", hoverinfo="skip"),
     ]
     pss = scene.kind == "pss"
     for i in range(6):
         c, p = scene.cylinder[m, i], scene.piston[m, i]
         cyl_col = _CYL if (pss or rgba is None) else _rgb(rgba[m, i])
         pis_col = (_rgb(rgba[m, i]) if rgba is not None else _CYL) if pss else _PIS
+        name = f"leg {i + 1}"
         out.append(
-            dict(
-                type="scatter3d",
-                x=_r(p[:, 0]),
-                y=_r(p[:, 1]),
-                z=_r(p[:, 2]),
-                mode="lines",
-                line=dict(color=pis_col, width=4 if pss else 5),
-                name=f"leg {i + 1}",
-                hovertemplate=f"leg {i + 1}<extra></extra>",
+            _line(
+                p,
+                dict(color=pis_col, width=4 if pss else 5),
+                name,
+                hovertemplate=f"{name}<extra></extra>",
             )
         )
         out.append(
-            dict(
-                type="scatter3d",
-                x=_r(c[:, 0]),
-                y=_r(c[:, 1]),
-                z=_r(c[:, 2]),
-                mode="lines",
-                line=dict(color=cyl_col, width=12),
-                name=f"leg {i + 1}",
-                hovertemplate=f"leg {i + 1}: {scene.coordinates[m, i]:.4f} m<extra></extra>",
+            _line(
+                c,
+                dict(color=cyl_col, width=12),
+                name,
+                hovertemplate=f"{name}: {scene.coordinates[m, i]:.4f} m<extra></extra>",
             )
         )
     joints = np.concatenate([scene.base_joints[m], scene.platform_joints[m]])
@@ -130,45 +144,21 @@ def _dynamic(scene: Scene, m: int, rgba) -> list[dict]:
             hoverinfo="skip",
         )
     )
-    o, A = scene.frame_origin[m], scene.frame_axes[m]
-    for k in range(3):
-        e = np.stack([o, o + A[:, k]])
-        out.append(
-            dict(
-                type="scatter3d",
-                x=_r(e[:, 0]),
-                y=_r(e[:, 1]),
-                z=_r(e[:, 2]),
-                mode="lines",
-                line=dict(color=_AXES[AXIS_COLOURS[k]], width=4),
-                hoverinfo="skip",
-                name="xyz"[k],
-            )
-        )
+    out += _frame(scene.frame_origin[m], scene.frame_axes[m])
     return out
 
 
-def _static(scene: Scene) -> list:
-    import plotly.graph_objects as go
-
+def _static(scene: Scene) -> list[dict]:
+    """The traces that do not move: base outline, drive rails, base frame."""
     out = []
     if scene.base_outline is not None:
         bo = scene.base_outline
-        out.append(
-            go.Scatter3d(
-                x=_r(bo[:, 0]),
-                y=_r(bo[:, 1]),
-                z=_r(bo[:, 2]),
-                mode="lines",
-                line=dict(color=_BASE, width=3, dash="dash"),
-                name="base",
-                hoverinfo="skip",
-            )
-        )
+        out.append(_line(bo, dict(color=_BASE, width=3, dash="dash"), "base", hoverinfo="skip"))
     if scene.rails is not None:
         x, y, z = _segments(scene.rails)
         out.append(
-            go.Scatter3d(
+            dict(
+                type="scatter3d",
                 x=x,
                 y=y,
                 z=z,
@@ -178,21 +168,7 @@ def _static(scene: Scene) -> list:
                 hoverinfo="skip",
             )
         )
-    L = scene.frame_length
-    for k in range(3):
-        e = np.zeros((2, 3))
-        e[1, k] = L
-        out.append(
-            go.Scatter3d(
-                x=_r(e[:, 0]),
-                y=_r(e[:, 1]),
-                z=_r(e[:, 2]),
-                mode="lines",
-                line=dict(color=_AXES[AXIS_COLOURS[k]], width=4),
-                hoverinfo="skip",
-                name="xyz"[k],
-            )
-        )
+    out += _frame(np.zeros(3), scene.frame_length * np.eye(3))
     return out
 
 
@@ -220,7 +196,7 @@ def animation_figure(
     specs = [[{"type": "scene", "rowspan": n}, {"type": "xy"}]] + [
         [None, {"type": "xy"}] for _ in range(n - 1)
     ]
-    titles = [f"{motion.panels[k].title} [{motion.panels[k].unit}]" for k in chosen]
+    titles = [f"{motion.panels[k].title} ({motion.panels[k].unit})" for k in chosen]
     fig = make_subplots(
         rows=n,
         cols=2,
