@@ -256,6 +256,29 @@ def _add_effort(Tb, off, dim, lo, hi, sign, e, Q):
 
 
 @_ijit
+def _scratch(scr):
+    """The views of the scratch vector ``scr`` that :func:`run` fills and
+    :func:`stored_and_powers` reads back: R (3, 3), the leg blocks kq, ku, kad, kud, kqd
+    (6, 3), kl, kld (6,), 3-vectors v3, o3, e3, Ma (3, 3), M6 (6, 6), Q6 (6,)."""
+    return (
+        scr[0:9].reshape((3, 3)),
+        scr[9:27].reshape((6, 3)),
+        scr[27:45].reshape((6, 3)),
+        scr[45:63].reshape((6, 3)),
+        scr[63:81].reshape((6, 3)),
+        scr[81:99].reshape((6, 3)),
+        scr[99:105],
+        scr[105:111],
+        scr[111:114],
+        scr[114:117],
+        scr[117:120],
+        scr[120:129].reshape((3, 3)),
+        scr[129:165].reshape((6, 6)),
+        scr[165:171],
+    )
+
+
+@_ijit
 def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
     """dx/dt (n_x,) of the derived equations at (x, u) into dx (generic dtype). ``Tb``
     (n_rows, n_f), ``cb``, ``fb`` (n_rows,), ``Mm`` (n_f, n_f), ``Q``, ``acc`` (n_f,) and
@@ -264,20 +287,7 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
     b = data[0:DATA_PLATFORM].reshape((6, 3))
     p = data[DATA_PLATFORM:DATA_PRM].reshape((6, 3))
     prm = data[DATA_PRM:]
-    R = scr[0:9].reshape((3, 3))
-    kq = scr[9:27].reshape((6, 3))
-    ku = scr[27:45].reshape((6, 3))
-    kad = scr[45:63].reshape((6, 3))
-    kud = scr[63:81].reshape((6, 3))
-    kqd = scr[81:99].reshape((6, 3))
-    kl = scr[99:105]
-    kld = scr[105:111]
-    v3 = scr[111:114]
-    o3 = scr[114:117]
-    e3 = scr[117:120]
-    Ma = scr[120:129].reshape((3, 3))
-    M6 = scr[129:165].reshape((6, 6))
-    Q6 = scr[165:171]
+    R, kq, ku, kad, kud, kqd, kl, kld, v3, o3, e3, Ma, M6, Q6 = _scratch(scr)
     o = hdr[H_NCFG]
     f = x[o : o + nf]
     zero = 0.0 * x[0]  # a zero of x's dtype (x is finite)
@@ -548,16 +558,7 @@ def stored_and_powers(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, s
     nf, o = hdr[H_NF], hdr[H_NCFG]
     b = data[0:DATA_PLATFORM].reshape((6, 3))
     prm = data[DATA_PRM:]
-    R = scr[0:9].reshape((3, 3))
-    ku = scr[27:45].reshape((6, 3))
-    kad = scr[45:63].reshape((6, 3))
-    kl = scr[99:105]
-    kld = scr[105:111]
-    v3 = scr[111:114]
-    e3 = scr[117:120]
-    Ma = scr[120:129].reshape((3, 3))
-    M6 = scr[129:165].reshape((6, 6))
-    Q6 = scr[165:171]
+    R, _, ku, kad, _, _, kl, kld, v3, _, e3, Ma, M6, Q6 = _scratch(scr)
     zero = 0.0 * x[0]
     E = zero
     Pin = zero
