@@ -117,6 +117,12 @@ class DerivedModel:
     def n_input(self) -> int:
         return len(self.input_names)
 
+    @property
+    def kernel_args(self) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+        """(prog (n_ops, N_COL) int64, fpar (k,), hdr (N_HDR,) int64, data (m,)): the
+        program the kernels of :mod:`hexadyn.bondgraph.derive_kernels` run (read-only use)."""
+        return self._prog, self._fpar, self._hdr, self._data
+
     def __repr__(self) -> str:
         return (
             f"DerivedModel({self.graph.name!r}: {self.n_state} states, {self.n_input} inputs, "
