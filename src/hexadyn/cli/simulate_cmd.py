@@ -2,13 +2,16 @@
 
 ::
 
-    hexadyn simulate PRESET|FILE (--scenario N | --voltages V1..V6 | --forces F1..F6 |
-                     --inputs file.csv) [--duration T] [--out DIR] [--method compiled]
+    hexadyn simulate PRESET|FILE (--scenario N | --voltages V1..V6 | --valve X1..X6 |
+                     --forces F1..F6 | --inputs file.csv) [--duration T] [--out DIR]
+                     [--method compiled]
                      [--rtol R] [--atol A] [--fixed-step H] [--start home|minimum]
                      [--no-stop] [--quiet]
 
 The run starts at the platform's home pose (``--start minimum``: every leg at its stroke
-minimum), at rest, with the holding currents, on :func:`hexadyn.simulate`'s default path
+minimum), at rest, with the holding currents (for other actuators the holding state of
+:func:`hexadyn.simulation.hold.hold_state`: chamber pressures, spring forces), on
+:func:`hexadyn.simulate`'s default path
 (the compiled Radau IIA) unless ``--method`` names a scipy solver. It writes
 ``DIR/simulation.csv`` (every signal, :meth:`SimulationResult.to_csv`) and
 ``DIR/simulation.png`` (the papers' Fig. 14–17 layout) and prints a one-screen summary.
@@ -43,6 +46,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     g = p.add_mutually_exclusive_group()  # none given: hold the start pose
     g.add_argument("--scenario", type=int, choices=[1, 2, 3, 4], help="the papers' scenario")
     g.add_argument("--voltages", nargs=6, type=float, metavar="V", help="six constant voltages, V")
+    g.add_argument(
+        "--valve",
+        nargs=6,
+        type=float,
+        metavar="X",
+        help="six constant valve commands x_v in [-1, 1] (a rig with [actuator] type = "
+        "'hydraulic')",
+    )
     g.add_argument("--forces", nargs=6, type=float, metavar="F", help="six leg forces, N")
     g.add_argument("--inputs", metavar="CSV", help="time series: columns t,V1..V6 or t,F1..F6")
     p.add_argument(
@@ -106,13 +117,33 @@ def summary_in_convention(res, convention: str) -> str:
     return "\n".join(angles if ln.startswith("final angles") else ln for ln in lines)
 
 
+def _check_input_kind(args, kind: str, valve: bool) -> None:
+    """SimulationError where the input option does not fit the rig's actuator: a cylinder
+    takes valve commands (--valve), a motor voltages (--scenario, --voltages)."""
+    if valve and (args.voltages is not None or args.scenario is not None):
+        opt = "--voltages" if args.voltages is not None else "--scenario"
+        raise SimulationError(
+            f"{opt} gives motor voltages, but this rig's actuator is {kind!r}: its inputs are "
+            "the valve commands x_v_1..x_v_6 in [-1, 1]; pass --valve X1..X6 or --forces"
+        )
+    if not valve and args.valve is not None:
+        raise SimulationError(
+            f"--valve gives valve commands, but this rig's actuator is {kind!r} (no valves); "
+            "pass --voltages or --forces"
+        )
+
+
 def _simulate(args) -> int:
     import numpy as np
 
     from hexadyn.dynamics import BondGraphModel
+    from hexadyn.dynamics.leg_motion import rotation_from_quaternion
     from hexadyn.output_files import atomic_path
     from hexadyn.plotting.simulation import plot_result
+    from hexadyn.pose import Pose
+    from hexadyn.simulation.derived_problem import derived_of, uses_derived
     from hexadyn.simulation.driver import MAX_OUTPUT_SAMPLES, simulate
+    from hexadyn.simulation.hold import hold_state
     from hexadyn.simulation.inputs import TimeSeries
     from hexadyn.simulation.scenarios import initial_state, scenario
 
@@ -125,17 +156,24 @@ def _simulate(args) -> int:
     require_ups_legs(plat, "simulate")
     model = BondGraphModel(plat)
     mode = "voltage"
+    kind = model.actuator.kind
+    derived = uses_derived(model, "voltage")
+    _check_input_kind(args, kind, derived and derived_of(model).input_names[0].startswith("x_v"))
     if args.scenario is not None:
         sc = scenario(args.scenario)
         inputs, desc = sc.inputs, f"{sc.describe()} on {plat.name}"
     elif args.voltages is not None:
         inputs, desc = np.array(args.voltages), f"constant voltages on {plat.name}"
+    elif args.valve is not None:
+        inputs, desc = np.array(args.valve), f"constant valve commands on {plat.name}"
     elif args.forces is not None:
         inputs, desc, mode = np.array(args.forces), f"constant leg forces on {plat.name}", "force"
     elif args.inputs is None:  # no input given: hold the start pose (holding voltages/forces)
-        x_start = initial_state(model, args.start)
-        pose = model.pose_of(x_start)
-        if model.params.has_motor:
+        x_start = initial_state(model, args.start, mode)
+        pose = Pose.from_matrix(x_start[0:3], rotation_from_quaternion(x_start[3:7]))
+        if derived:
+            inputs, desc = hold_state(model, pose).u, f"holding inputs ({kind}) on {plat.name}"
+        elif model.params.has_motor:
             inputs, desc = model.holding_voltages(pose), f"holding voltages on {plat.name}"
         else:
             inputs, mode = model.holding_forces(pose), "force"
@@ -173,7 +211,7 @@ def _simulate(args) -> int:
     t0 = float(inputs.times[0]) if isinstance(inputs, TimeSeries) else 0.0
     res = simulate(
         model,
-        initial_state(model, args.start),
+        initial_state(model, args.start, mode),
         inputs,
         (t0, t0 + duration),
         mode=mode,

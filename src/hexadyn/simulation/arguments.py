@@ -15,8 +15,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexadyn.dynamics.model import N_STATE, QUAT
+from hexadyn.dynamics.leg_motion import rotation_from_quaternion
+from hexadyn.dynamics.model import N_STATE, POS, QUAT
 from hexadyn.errors import ParameterError, SimulationError, StateError, WorkspaceError
+from hexadyn.pose import Pose
 from hexadyn.simulation.inputs import MODES, InputSchedule, TimeSeries, as_input, six_values
 
 #: the most output samples one run may record (t_eval, n_points or fixed steps): 10^7 samples
@@ -113,18 +115,22 @@ def time_span(t_span) -> tuple[float, float]:
     return t0, t1
 
 
-def initial_state(x0: ArrayLike) -> NDArray[np.float64]:
-    """x0 (19,) as floats with its quaternion normalised; StateError if it is not a finite
-    state with a unit quaternion (to 1e-6)."""
+def initial_state(x0: ArrayLike, names: tuple[str, ...] | None = None) -> NDArray[np.float64]:
+    """x0 as floats with its quaternion normalised; StateError if it is not a finite state
+    with a unit quaternion (to 1e-6). ``names``: the state names of the run's layout (a
+    derived model's ``state_names``); None: the compiled model's 19 entries."""
+    n = N_STATE if names is None else len(names)
     try:
         x = np.array(x0, dtype=float).reshape(-1)
     except (TypeError, ValueError) as exc:
-        raise StateError(f"x0 must be a numeric state vector of {N_STATE} entries") from exc
-    if x.size != N_STATE:
-        raise StateError(
-            f"x0 must have {N_STATE} entries [t(3) | quaternion wxyz(4) | ω(3) | ṫ(3) | i(6)], "
-            f"got {x.size}"
+        raise StateError(f"x0 must be a numeric state vector of {n} entries") from exc
+    if x.size != n:
+        layout = (
+            "[t(3) | quaternion wxyz(4) | ω(3) | ṫ(3) | i(6)]"
+            if names is None
+            else f"(model.state_names: {', '.join(names[:2])}, …, {names[-1]})"
         )
+        raise StateError(f"x0 must have {n} entries {layout}, got {x.size}")
     bad = np.flatnonzero(~np.isfinite(x))
     if bad.size:
         raise StateError(f"x0[{bad[0]}] = {x[bad[0]]} is not finite")
@@ -307,7 +313,7 @@ def start_in_workspace(model, x0, *, stop_at_stroke, stop_at_singularity, cond_l
     """WorkspaceError if x0's pose violates the platform's limits (the stroke ones only when
     the run stops at them) or is near a singularity (cond K^L > cond_limit)."""
     plat = model.platform
-    pose0 = model.pose_of(x0)
+    pose0 = Pose.from_matrix(x0[POS], rotation_from_quaternion(x0[QUAT]))
     v = plat.violations(pose0)
     if stop_at_stroke is False:
         v = [e for e in v if not e.kind.startswith("stroke")]

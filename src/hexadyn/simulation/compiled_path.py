@@ -47,12 +47,17 @@ def run_compiled(
     max_step: float,
     first_step: float | None,
     fixed_step: float | None = None,
+    problem=(model_rhs, model_jacobian, status_text),
 ):
     """Integrate the segments in compiled code; returns the terminal StopEvent or None.
+    ``problem``: (rhs, jacobian, status text) of the run, default the compiled model's
+    (:mod:`hexadyn.simulation.model_problem`); a derived model's are those of
+    :mod:`hexadyn.simulation.derived_problem`.
 
     Raises RunFailure when the integrator gives up (step size too small, a kernel failure
     at an accepted state).
     """
+    rhs, jac, text = problem
     h = 1e-6 if first_step is None else float(first_step)
     if fixed_step is not None:
         rtol = atol = FIXED_NEWTON_TOL
@@ -61,7 +66,7 @@ def run_compiled(
     for (a, b), piece in zip(segments, pieces, strict=True):
         pd.set_piece(data, piece)
         r = solve_radau5(
-            model_rhs, model_jacobian, (a, b), rec.y, data,
+            rhs, jac, (a, b), rec.y, data,
             rtol=rtol, atol=atol, first_step=min(h, b - a), max_step=max_step,
             max_steps=MAX_STEPS, events=platform_events, n_events=N_EVENTS,
             direction=events.direction, terminal=events.terminal, fixed_step=fixed_step,
@@ -81,7 +86,7 @@ def run_compiled(
         if r.status not in (DONE, EVENT):
             detail = STATUS.get(r.status, str(r.status))
             if r.rhs_status:
-                detail += f": {status_text(r.rhs_status)}"
+                detail += f": {text(r.rhs_status)}"
             t = float(r.t[-1])
             raise RunFailure("solver", t, f"the compiled Radau5 stopped at t = {t:.6f} s: {detail}")
     return None

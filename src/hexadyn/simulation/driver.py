@@ -38,6 +38,7 @@ from numpy.typing import ArrayLike
 
 from hexadyn.errors import SimulationError
 from hexadyn.simulation import arguments as check
+from hexadyn.simulation import derived_problem as dp
 from hexadyn.simulation.arguments import (
     ENERGY_BALANCE_LIMIT,
     MAX_MEMORY_GIB,
@@ -48,7 +49,13 @@ from hexadyn.simulation.arguments import (
 from hexadyn.simulation.compiled_path import run_compiled
 from hexadyn.simulation.events import Events
 from hexadyn.simulation.inputs import linear_piece
-from hexadyn.simulation.model_problem import has_kernels, run_data
+from hexadyn.simulation.model_problem import (
+    has_kernels,
+    model_jacobian,
+    model_rhs,
+    run_data,
+    status_text,
+)
 from hexadyn.simulation.result import SimulationResult, StopEvent
 from hexadyn.simulation.run_record import Recorder, RunFailure
 from hexadyn.simulation.signals import build_result
@@ -212,9 +219,10 @@ def simulate(
     """
     wall0 = time.perf_counter()
     t0, t1 = check.time_span(t_span)
-    x0 = check.initial_state(x0)
+    derived = dp.derived_of(model) if dp.uses_derived(model, mode) else None
+    x0 = check.initial_state(x0, None if derived is None else derived.state_names)
     schedule = check.schedule_for(inputs, mode, t0, t1, x0)
-    if mode == "voltage" and hasattr(model.params, "require_motor"):
+    if mode == "voltage" and hasattr(model.params, "require_motor") and derived is None:
         model.params.require_motor("simulate(mode='voltage')")
     check.solver_settings(
         method, rtol, atol, max_step, first_step, fixed_step, fixed_method, t0, t1, METHODS
@@ -247,7 +255,12 @@ def simulate(
             f"here {_not_compiled_reason(model)}: use fixed_method='rk4'"
         )
     stroke = model.platform.stroke
-    data = run_data(model, mode, stroke=stroke, cond_limit=cond_limit)
+    if derived is None:
+        data = run_data(model, mode, stroke=stroke, cond_limit=cond_limit)
+        problem = (model_rhs, model_jacobian, status_text, len(x0))
+    else:
+        data = dp.pack(derived, model.platform, stroke=stroke, cond_limit=cond_limit)
+        problem = (dp.derived_rhs, dp.derived_jacobian, dp.status_text, len(x0))
     events = Events(data, stroke, stop_at_stroke, stop_at_singularity, cond_limit)
     rec = Recorder(t0, np.concatenate([x0, [0.0, 0.0]]), t_out, None)
     if fixed_step is not None:
@@ -264,9 +277,12 @@ def simulate(
     try:
         if compiled and (method == "compiled" if fixed_step is None else fixed_method == "radau5"):
             tol = {"rtol": rtol, "atol": atol, "max_step": max_step, "first_step": first_step}
-            stop = run_compiled(data, events, segments, pieces, rec, fixed_step=fixed_step, **tol)
+            stop = run_compiled(
+                data, events, segments, pieces, rec, fixed_step=fixed_step,
+                problem=problem[:3], **tol,
+            )  # fmt: skip
         else:
-            prob = AugmentedProblem(model, schedule, mode, data, kernels)
+            prob = AugmentedProblem(model, schedule, mode, data, kernels, problem)
             if fixed_step is not None:
                 stop = run_rk4(prob, events, segments, pieces, rec, h=fixed_step)
             else:
@@ -293,7 +309,7 @@ def simulate(
     res = build_result(
         model, schedule, T, Y, mode, status, message, events.found,
         method=label, counts=(rec.nfev, rec.njev, rec.nlu),
-        wall=time.perf_counter() - wall0, description=description,
+        wall=time.perf_counter() - wall0, description=description, derived=derived, data=data,
     )  # fmt: skip
     if res.status >= 0:
         _check_energy_balance(res, balance_bound)

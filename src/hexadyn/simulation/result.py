@@ -6,6 +6,11 @@ State layout (:mod:`hexadyn.dynamics.model`)::
     x (19,) = [ t (3) | quaternion q (4, scalar first w, x, y, z) | ω (3) | ṫ (3) | i (6) ]
                m        platform → base                            rad/s   m/s     A
 
+A model with another actuator (docs/actuators.md) records its own layout: the same 13
+pose and twist entries, then the actuator's states, named by ``state_names`` (e.g. the
+chamber pressures ``p_a_1, p_b_1, …`` of a cylinder); :meth:`SimulationResult.state` and
+:meth:`SimulationResult.per_leg` pick them by name.
+
 The result exports to CSV (:meth:`SimulationResult.to_csv`, reusable as an input series),
 pandas (:meth:`SimulationResult.to_pandas`) and a figure (:meth:`SimulationResult.plot`).
 """
@@ -21,6 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexadyn.dynamics.model import QUAT
+from hexadyn.dynamics.state import INPUT_NAMES, STATE_NAMES
 from hexadyn.output_files import atomic_open
 from hexadyn.rotations import angles_from_matrix, matrix_from_quat_wxyz
 from hexadyn.simulation.result_plot import plot_result
@@ -80,23 +86,31 @@ class SimulationResult:
     Attributes
     ----------
     t : (N,) s
-    x : (N, 19) states, the layout of :mod:`hexadyn.dynamics.model`; quaternions renormalised
+    x : (N, n) states in the layout ``state_names`` (19 entries for the linear motor,
+        :mod:`hexadyn.dynamics.model`); quaternions renormalised
     mode : "voltage" or "force"
-    inputs : (N, 6) the applied inputs, V (voltage mode) or N (force mode)
+    inputs : (N, 6) the applied inputs named ``input_names``: V (motor voltages), the valve
+        commands x_v (1, in [−1, 1]) of a cylinder, or N (force mode)
     pose : (N, 6) [x, y, z, A_x, A_y, A_z]: position (m) and angles (rad) in the default
         ``"xyz"`` convention (R = Rx(A_x) Ry(A_y) Rz(A_z)); :meth:`angles` for others
     twist : (N, 6) [ω (rad/s, base frame), ṫ (m/s)]
     leg_lengths : (N, 6) m; leg_rates : (N, 6) m/s
-    currents : (N, 6) A
-    voltages : (N, 6) V in voltage mode, None in force mode
-    leg_forces : (N, 6) N: motor forces Kt·i (voltage mode) or the applied forces (force mode)
-    energy : dict of (N,) arrays, J: ``kinetic``, ``potential``, ``magnetic``, ``stored``
-        (their sum), ``input`` (∫P_in dt) and ``dissipated`` (∫P_diss dt) from t[0]
-    power : dict of (N,) arrays, W: ``input``, ``resistive``, ``friction``, ``dissipation``
+    currents : (N, 6) A, the armature currents i_1 … i_6; None for an actuator without
+        them (a cylinder)
+    voltages : (N, 6) V in voltage mode of a motor, None in force mode or for a cylinder
+    leg_forces : (N, 6) N: motor forces Kt·i (voltage mode of the linear motor) or the
+        applied forces (force mode); None for the other actuators
+    energy : dict of (N,) arrays, J: ``stored``, ``input`` (∫P_in dt) and ``dissipated``
+        (∫P_diss dt) from t[0]; the linear motor's runs also ``kinetic``, ``potential``,
+        ``magnetic`` (their sum is ``stored``)
+    power : dict of (N,) arrays, W: ``input``, ``dissipation``; the linear motor's runs also
+        ``resistive`` and ``friction``
     status : 0 reached the end of t_span; 1 stopped by an event; −1 failed
     message : str, a sentence naming the stop (time, leg, limit)
     events : list of :class:`StopEvent` (non-terminal crossings too)
     nfev, njev, nlu : solver counters; wall_time : s
+    state_names, input_names : tuple of str, the names of the columns of ``x`` and
+        ``inputs`` (``model.state_names`` …)
     """
 
     t: NDArray[np.float64]
@@ -107,9 +121,9 @@ class SimulationResult:
     twist: NDArray[np.float64]
     leg_lengths: NDArray[np.float64]
     leg_rates: NDArray[np.float64]
-    currents: NDArray[np.float64]
+    currents: NDArray[np.float64] | None
     voltages: NDArray[np.float64] | None
-    leg_forces: NDArray[np.float64]
+    leg_forces: NDArray[np.float64] | None
     energy: dict[str, NDArray[np.float64]]
     power: dict[str, NDArray[np.float64]]
     status: int
@@ -122,6 +136,8 @@ class SimulationResult:
     wall_time: float = 0.0
     model: Any = None
     description: str = ""
+    state_names: tuple[str, ...] = STATE_NAMES
+    input_names: tuple[str, ...] = INPUT_NAMES
 
     @property
     def success(self) -> bool:
@@ -189,6 +205,25 @@ class SimulationResult:
             return 0.0
         return float(abs(d - e["input"][-1] + e["dissipated"][-1]) / scale)
 
+    def state(self, name: str) -> NDArray[np.float64]:
+        """(N,) the state named ``name`` (one of ``state_names``, e.g. ``"p_a_1"``), in SI
+        units."""
+        if name not in self.state_names:
+            raise KeyError(
+                f"no state {name!r} in this run; its states are {', '.join(self.state_names)}"
+            )
+        return self.x[:, self.state_names.index(name)]
+
+    def per_leg(self, base: str) -> NDArray[np.float64]:
+        """(N, 6) the states ``base``_1 … ``base``_6 (e.g. ``"p_a"``: the six cap-side
+        chamber pressures, Pa; ``"omega_m"``, ``"F_s"``, ``"i"``)."""
+        return np.column_stack([self.state(f"{base}_{i}") for i in range(1, 7)])
+
+    @property
+    def actuator_state_names(self) -> tuple[str, ...]:
+        """The names of the actuators' states (every state after pose and twist)."""
+        return self.state_names[13:]
+
     def at(self, time: float) -> int:
         """Index of the output sample nearest to ``time`` (s)."""
         return int(np.argmin(np.abs(self.t - time)))
@@ -207,24 +242,37 @@ class SimulationResult:
             cols[f"L{i + 1}"] = self.leg_lengths[:, i]
         for i in range(6):
             cols[f"Ldot{i + 1}"] = self.leg_rates[:, i]
-        for i in range(6):
-            cols[f"i{i + 1}"] = self.currents[:, i]
+        if self.state_names == STATE_NAMES:  # the linear motor's layout: i1..i6
+            for i in range(6):
+                cols[f"i{i + 1}"] = self.currents[:, i]
+        else:  # another actuator: its states by their names
+            for k, n in enumerate(self.state_names[13:], start=13):
+                cols[n] = self.x[:, k]
         if self.voltages is not None:
             for i in range(6):
                 cols[f"V{i + 1}"] = self.voltages[:, i]
-        for i in range(6):
-            cols[f"F{i + 1}"] = self.leg_forces[:, i]
+        elif self.mode == "voltage":  # the actuator's own inputs (valve commands, ...)
+            for k, n in enumerate(self.input_names):
+                cols[n] = self.inputs[:, k]
+        if self.leg_forces is not None:
+            for i in range(6):
+                cols[f"F{i + 1}"] = self.leg_forces[:, i]
         for k in ("kinetic", "potential", "magnetic", "stored", "input", "dissipated"):
-            cols[f"E_{k}"] = self.energy[k]
+            if k in self.energy:
+                cols[f"E_{k}"] = self.energy[k]
         for k in ("input", "resistive", "friction", "dissipation"):
-            cols[f"P_{k}"] = self.power[k]
+            if k in self.power:
+                cols[f"P_{k}"] = self.power[k]
         return cols
 
     def to_csv(self, path: str | Path) -> Path:
         """Write every signal (see :meth:`columns`) to a CSV file with a header row.
 
         Units: s, m, rad (angles in the default ``"xyz"`` convention), m/s, rad/s, A, V, N,
-        J, W. The voltage columns ``t, V1..V6`` make the file usable as an input series.
+        Pa, J, W. The voltage columns ``t, V1..V6`` make the file usable as an input series.
+        The linear motor's and the ball screw's currents are ``i1..i6``; other actuator
+        states and inputs are named by ``state_names`` / ``input_names`` (``p_a_1``,
+        ``omega_m_1``, ``F_s_1``, ``x_v_1``, …).
         The file is written atomically (:func:`hexadyn.output_files.atomic_open`): whole, or
         the previous file untouched.
         """
@@ -263,13 +311,21 @@ class SimulationResult:
             f"final position (m): x = {a[0]:+.6f}, y = {a[1]:+.6f}, z = {a[2]:.6f}",
             f"final angles (rad, xyz): A_x = {a[3]:+.6f}, A_y = {a[4]:+.6f}, A_z = {a[5]:+.6f}",
             "final leg lengths (m): " + " ".join(f"{v:.5f}" for v in self.leg_lengths[-1]),
-            "final currents (A):    " + " ".join(f"{v:.4f}" for v in self.currents[-1]),
+            *self._actuator_lines(),
             f"energy (J): in {self.energy['input'][-1]:.6g}, dissipated "
             f"{self.energy['dissipated'][-1]:.6g}, stored change "
             f"{self.energy['stored'][-1] - self.energy['stored'][0]:+.6g} "
             f"(relative balance error {self.energy_balance():.1e})",
         ]
         return "\n".join(lines)
+
+    def _actuator_lines(self) -> list[str]:
+        if self.currents is not None:
+            return ["final currents (A):    " + " ".join(f"{v:.4f}" for v in self.currents[-1])]
+        names = self.actuator_state_names
+        return ["final actuator states: " + ", ".join(
+            f"{n} = {v:.6g}" for n, v in zip(names, self.x[-1, 13:], strict=True)
+        )]  # fmt: skip
 
     def __repr__(self) -> str:
         return (

@@ -13,6 +13,11 @@ and return their lines. Positions are drawn as displacements from the first samp
 angles A_x, A_y, A_z in radians in a labelled convention (default ``"xyz"``; ``"paper"``
 compares with the papers' figures). Units are written in parentheses, "t (s)".
 
+A model with another actuator (docs/actuators.md) shows its own states instead of the
+currents, one panel per quantity (:data:`QUANTITIES`: motor speed, chamber pressures in MPa,
+spring force, ...; extra quantities add rows below), each line labelled by its state name,
+and its inputs by their names (valve commands x_v_1 … in [−1, 1]).
+
 Figures a reader can trust: a panel whose values are round-off keeps a fixed minimum span
 (:func:`keep_min_span`: :data:`ANGLE_MIN_SPAN` rad, :data:`LENGTH_MIN_SPAN_MM` mm) and says
 "= 0 (≤ 1e-12)" instead of magnifying 1e-15 to full height; the leg panel shades the region
@@ -34,6 +39,8 @@ __all__ = [
     "ROUND_OFF",
     "keep_min_span",
     "outside_stroke",
+    "QUANTITIES",
+    "plot_actuator_states",
     "plot_angles",
     "plot_currents",
     "plot_inputs",
@@ -50,6 +57,19 @@ ANGLE_MIN_SPAN = 2e-3
 LENGTH_MIN_SPAN_MM = 2.0
 #: values at or below this magnitude (in the panel's SI unit) are printed as zero
 ROUND_OFF = 1e-12
+#: what a state or input is, by its name without the leg number: (quantity, unit, factor
+#: from SI); names sharing (quantity, unit) share a panel
+QUANTITIES = {
+    "i": ("current", "A", 1.0),
+    "omega_m": ("motor speed", "rad/s", 1.0),
+    "F_s": ("spring force", "N", 1.0),
+    "xdot_a": ("actuator velocity", "m/s", 1.0),
+    "p_a": ("chamber pressure", "MPa", 1e-6),
+    "p_b": ("chamber pressure", "MPa", 1e-6),
+    "V": ("voltage", "V", 1.0),
+    "x_v": ("valve command", "1", 1.0),
+    "F": ("leg force", "N", 1.0),
+}
 #: the legend text of the region outside the stroke
 STROKE_LABEL = "outside the stroke: the rig cannot go there"
 
@@ -187,9 +207,64 @@ def plot_currents(result, *, ax=None) -> list:
     return lines
 
 
-def plot_inputs(result, *, ax=None) -> list:
-    """The inputs against time: voltages V1–V6 (V) or, in force mode, forces F1–F6 (N)."""
+def _base(name: str) -> str:
+    """A state or input name without its leg number ("p_a_3" → "p_a")."""
+    return name.rpartition("_")[0] or name
+
+
+def _quantity(base: str) -> tuple[str, str, float]:
+    return QUANTITIES.get(base, (base, "SI", 1.0))
+
+
+def actuator_groups(result) -> list[list[str]]:
+    """The actuator's state names grouped by quantity (one panel each), in state order."""
+    groups: dict[tuple[str, str], list[str]] = {}
+    for n in result.state_names[13:]:
+        groups.setdefault(_quantity(_base(n))[:2], []).append(n)
+    return list(groups.values())
+
+
+def plot_actuator_states(result, names: list[str], *, ax=None) -> list:
+    """The actuator states ``names`` (one quantity, e.g. every p_a_i and p_b_i) against time
+    in the unit of :data:`QUANTITIES`, labelled by their state names; the second name kind
+    of a panel (p_b after p_a) dashed. Returns the lines."""
     ax = axes_or_new(ax)
+    label, unit, factor = _quantity(_base(names[0]))
+    kinds = list(dict.fromkeys(_base(n) for n in names))
+    lines, values = [], []
+    for n in names:
+        v = factor * result.state(n)
+        values.append(v)
+        leg = int(n.rpartition("_")[2]) - 1
+        ls = "-" if kinds.index(_base(n)) == 0 else "--"
+        lines.append(ax.plot(result.t, v, color=_LEG_COLORS[leg % 6], ls=ls, label=n)[0])
+    keep_min_span(ax, np.array(values), 1e-6, relative=1e-3)
+    mark_stop(ax, result)
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel(f"{label} ({unit})")
+    ax.legend(ncols=4 if len(names) > 6 else 3, fontsize="x-small" if len(names) > 6 else "small")
+    ax.grid(True, alpha=0.3)
+    return lines
+
+
+def plot_inputs(result, *, ax=None) -> list:
+    """The inputs against time: voltages V1–V6 (V), a cylinder's valve commands x_v_1 …
+    x_v_6 (1) or, in force mode, forces F1–F6 (N)."""
+    ax = axes_or_new(ax)
+    if result.voltages is None and result.mode == "voltage":  # the actuator's own inputs
+        label, unit, _ = _quantity(_base(result.input_names[0]))
+        lines = [
+            ax.plot(result.t, result.inputs[:, i], color=_LEG_COLORS[i], label=n,
+                    ls="-" if i < 3 else "--")[0]
+            for i, n in enumerate(result.input_names)
+        ]  # fmt: skip
+        keep_min_span(ax, result.inputs, 1e-6, relative=1e-3)
+        mark_stop(ax, result)
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel(f"{label} ({unit})")
+        ax.legend(ncols=3, fontsize="small")
+        ax.grid(True, alpha=0.3)
+        return lines
     sym, unit = ("V", "V") if result.mode == "voltage" else ("F", "N")
     lines = [
         ax.plot(
@@ -235,13 +310,19 @@ def plot_result(result, *, fig=None, convention: str = "xyz", title: str | None 
     """
     from matplotlib.figure import Figure
 
+    groups = (
+        []
+        if result.state_names[13:] == tuple(f"i_{i}" for i in range(1, 7))
+        else (actuator_groups(result))
+    )
+    extra = max(len(groups) - 1, 0)  # quantities beyond the first: a full-width row each
     if fig is None:
-        fig = Figure(figsize=(11, 8), layout="constrained")
+        fig = Figure(figsize=(11, 8 + 2.4 * extra), layout="constrained")
     else:
         fig.clear()
         if fig.get_layout_engine() is None:
             fig.set_layout_engine("constrained")
-    gs = fig.add_gridspec(3, 2)
+    gs = fig.add_gridspec(3 + extra, 2)
     ax_legs = fig.add_subplot(gs[0:2, 0])
     ax_pos = fig.add_subplot(gs[0, 1], sharex=ax_legs)
     ax_ang = fig.add_subplot(gs[1, 1], sharex=ax_legs)
@@ -250,7 +331,12 @@ def plot_result(result, *, fig=None, convention: str = "xyz", title: str | None 
     plot_leg_lengths(result, ax=ax_legs)
     plot_position(result, ax=ax_pos)
     plot_angles(result, ax=ax_ang, convention=convention)
-    plot_currents(result, ax=ax_cur)
+    if groups:
+        plot_actuator_states(result, groups[0], ax=ax_cur)
+        for k, names in enumerate(groups[1:]):
+            plot_actuator_states(result, names, ax=fig.add_subplot(gs[3 + k, :], sharex=ax_legs))
+    else:
+        plot_currents(result, ax=ax_cur)
     plot_inputs(result, ax=ax_in)
     if title is None:
         title = f"{result.description or 'simulation'}\n{result.message}"

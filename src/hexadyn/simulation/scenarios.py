@@ -28,7 +28,9 @@ from numpy.typing import NDArray
 
 from hexadyn.errors import SimulationError
 from hexadyn.pose import Pose
+from hexadyn.simulation.derived_problem import uses_derived
 from hexadyn.simulation.driver import simulate
+from hexadyn.simulation.hold import hold_state
 from hexadyn.simulation.inputs import Constant
 from hexadyn.simulation.result import SimulationResult
 
@@ -120,22 +122,29 @@ def minimum_length_pose(platform) -> Pose:
     return platform.forward_kinematics(platform.stroke[:, 0].copy())
 
 
-def initial_state(model, start: str = "home") -> NDArray[np.float64]:
-    """The scenarios' start (19,): at rest with the holding currents of the start pose.
+def initial_state(model, start: str = "home", mode: str = "voltage") -> NDArray[np.float64]:
+    """The scenarios' start: at rest with the holding currents of the start pose (19,); for
+    a model with another actuator in voltage mode its holding state in the layout of
+    ``model.state_names`` (:func:`hexadyn.simulation.hold.hold_state`).
 
     Parameters
     ----------
     start : "home" (default) or "minimum" (every leg at its stroke minimum, the paper's
         probable start, docs/model.md §12)
+    mode : "voltage" (default) or "force" (the compiled model's 19 entries, whatever the
+        actuator: force mode drives the legs' ports)
     """
     if start == "minimum":
-        return model.state(minimum_length_pose(model.platform))
-    if start != "home":
+        pose = minimum_length_pose(model.platform)
+    elif start != "home":
         raise SimulationError(f"start must be one of {', '.join(START_POSES)}, got {start!r}")
-    home = model.platform.home
-    if home is None:
-        raise SimulationError("the scenarios start at home, but this platform has no home pose")
-    return model.state(home)
+    else:
+        pose = model.platform.home
+        if pose is None:
+            raise SimulationError("the scenarios start at home, but this platform has no home pose")
+    if uses_derived(model, mode):
+        return hold_state(model, pose).x
+    return model.state(pose)
 
 
 def calibrate_leg_gravity(model, pose: Pose, voltage: float = V_HOLD):

@@ -60,7 +60,8 @@ def model_powers(model, x: NDArray, u: NDArray, mode: str) -> list[float]:
 
 
 class AugmentedProblem:
-    """dy/dt (21,) and ∂(dy/dt)/∂y (21, 21) of a run, for solvers stepping from Python.
+    """dy/dt (n + 2,) and ∂(dy/dt)/∂y (n + 2, n + 2) of a run (n = 19 for the compiled
+    model, the derived model's state count else), for solvers stepping from Python.
 
     Parameters
     ----------
@@ -69,11 +70,15 @@ class AugmentedProblem:
     mode : "voltage" or "force"
     data : the run's data vector (:mod:`hexadyn.simulation.problem_data`)
     kernels : evaluate with :func:`model_rhs` / :func:`model_jacobian`
+    problem : (rhs, jacobian, status text, n_state) of the compiled functions, default the
+        compiled model's; a derived model's from :mod:`hexadyn.simulation.derived_problem`
     """
 
-    def __init__(self, model, schedule, mode: str, data: NDArray, kernels: bool):
+    def __init__(self, model, schedule, mode: str, data: NDArray, kernels: bool, problem=None):
         self.model, self.schedule, self.mode = model, schedule, mode
         self.data, self.kernels = data, kernels
+        rhs, jac, text, n = problem or (model_rhs, model_jacobian, status_text, N_STATE)
+        self._rhs, self._jac, self._text, self.n_state = rhs, jac, text, n
         self.rhs = model.rhs_force if mode == "force" else model.rhs
         self.has_jacobian = kernels or (
             callable(getattr(model, "jacobian", None)) and mode == "voltage"
@@ -93,7 +98,7 @@ class AugmentedProblem:
         """The checked input (6,) at (t, y) of a schedule evaluated from Python."""
         if t >= self.seg_end:
             t = math.nextafter(self.seg_end, -math.inf)
-        u = np.asarray(self.schedule(t, y[:N_STATE]), dtype=float)
+        u = np.asarray(self.schedule(t, y[: self.n_state]), dtype=float)
         if u.shape != (6,):
             raise RunFailure(
                 "error", t, f"input returned shape {u.shape} at t = {t:.6f} s, expected six values"
@@ -109,23 +114,23 @@ class AugmentedProblem:
         return u
 
     def _kernel_failure(self, t: float, y: NDArray, status: int) -> RunFailure:
-        bad = np.flatnonzero(~np.isfinite(y[:N_STATE]))
+        bad = np.flatnonzero(~np.isfinite(y[: self.n_state]))
         if bad.size:
             return RunFailure(
                 "non-finite", t, f"the state became non-finite (entry {bad[0]}) at t = {t:.6f} s"
             )
-        return RunFailure("error", t, f"{status_text(status)} at t = {t:.6f} s")
+        return RunFailure("error", t, f"{self._text(status)} at t = {t:.6f} s")
 
     def f(self, t: float, y: NDArray) -> NDArray:
-        """[dx/dt (19), P_in, P_diss] (21,)."""
-        out = np.empty(pd.N_AUG)
+        """[dx/dt (n), P_in, P_diss] (n + 2,)."""
+        out = np.empty(self.n_state + 2)
         if self.kernels:
             if self.piece is None:
                 pd.set_input(self.data, self.u(t, y))
             try:
-                st = model_rhs(t, y, self.data, out)
+                st = self._rhs(t, y, self.data, out)
             except TypeError:  # a strided view (a solver's finite differences)
-                st = model_rhs(t, np.ascontiguousarray(y), self.data, out)
+                st = self._rhs(t, np.ascontiguousarray(y), self.data, out)
             if st:
                 raise self._kernel_failure(t, y, st)
             return out
@@ -146,13 +151,13 @@ class AugmentedProblem:
         return out
 
     def jac(self, t: float, y: NDArray) -> NDArray:
-        """The Jacobian (21, 21): the model's 19 × 19 block; the energy rows and columns are
+        """The Jacobian (n + 2, n + 2): the model's n × n block; the energy rows and columns are
         zero (quadrature states: they feed nothing back)."""
-        J = np.zeros((pd.N_AUG, pd.N_AUG))
+        J = np.zeros((self.n_state + 2, self.n_state + 2))
         if self.kernels:
             if self.piece is None:
                 pd.set_input(self.data, self.u(t, y))
-            st = model_jacobian(t, y, self.data, J)
+            st = self._jac(t, y, self.data, J)
             if st:
                 raise self._kernel_failure(t, y, st)
             return J
