@@ -269,3 +269,59 @@ def test_convention_applies_to_the_printed_angles(tmp_path, capsys):
     assert f"A_x = {a[0]:+.6f}, A_y = {a[1]:+.6f}, A_z = {a[2]:+.6f}" in text
     assert summary_in_convention(res, "xyz") == res.summary()
     assert not np.allclose(res.angles("zyx")[-1], res.angles("xyz")[-1])
+
+
+def _header(path):
+    return path.read_text().splitlines()[0].split(",")
+
+
+def test_simulate_ballscrew_preset_holds_with_its_own_voltages(tmp_path, capsys):
+    rc = main(["simulate", "yildiz2012_ballscrew", "--duration", "0.05", "--out", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert rc == 0, out
+    assert "holding inputs (ballscrew)" in out and "final currents (A):    0.3357" in out
+    header = _header(tmp_path / "simulation.csv")
+    assert "i1" in header and "V1" in header and "E_stored" in header
+
+
+def test_simulate_hydraulic_preset_with_valve_commands(tmp_path, capsys):
+    rc = main(
+        ["simulate", "hydraulic66", "--valve", "0.01", "0.01", "0.01", "0.01", "0.01", "0.01",
+         "--duration", "0.05", "--dt", "0.01", "--out", str(tmp_path)]
+    )  # fmt: skip
+    out = capsys.readouterr().out
+    assert rc == 0, out
+    assert "constant valve commands on hydraulic66" in out
+    header = _header(tmp_path / "simulation.csv")
+    assert {"p_a_1", "p_b_6", "x_v_1", "x_v_6"} <= set(header)
+    data = np.loadtxt(tmp_path / "simulation.csv", delimiter=",", skiprows=1)
+    assert data.shape[0] == 6
+    assert np.all(np.diff(data[:, header.index("L1")]) > 0)  # the valve opens: legs extend
+
+
+def test_simulate_rig_file_with_a_hydraulic_actuator_table(tmp_path, capsys):
+    from importlib.resources import files
+
+    text = (files("hexadyn.geometry.presets") / "hydraulic66.toml").read_text()
+    rig = tmp_path / "rig.toml"
+    rig.write_text(text)
+    rc = main(["simulate", str(rig), "--duration", "0.02", "--out", str(tmp_path / "o")])
+    out = capsys.readouterr().out
+    assert rc == 0, out
+    assert "holding inputs (hydraulic)" in out and "p_a_1 =" in out
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["hydraulic66", "--voltages", *["1"] * 6], "--voltages gives motor voltages, but this"),
+        (["hydraulic66", "--scenario", "1"], "--scenario gives motor voltages"),
+        (["yildiz2012_ballscrew", "--valve", *["0.1"] * 6], "--valve gives valve commands"),
+        (["hydraulic66", "--valve", "0", "2", "0", "0", "0", "0"], "x_v_2 = 2 at t = 0"),
+    ],
+)
+def test_simulate_refuses_inputs_the_actuator_does_not_take(tmp_path, capsys, args, message):
+    rc = main(["simulate", *args, "--duration", "0.01", "--out", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert rc == 2
+    assert message in err

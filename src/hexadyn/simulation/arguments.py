@@ -163,6 +163,22 @@ def schedule_for(inputs: Any, mode: str, t0: float, t1: float, x0) -> InputSched
     return schedule
 
 
+def valve_commands(schedule: InputSchedule, names: tuple[str, ...], t0: float, t1: float, x0):
+    """StateError where a cylinder's valve command (inputs named x_v_i) leaves [−1, 1] at
+    the start or at a breakpoint of the schedule (the valve's full opening is ±1)."""
+    if not names or not names[0].startswith("x_v"):
+        return
+    times = [t0, *(b for b in schedule.breakpoints if t0 <= b <= t1)]
+    for t in times:
+        u = np.asarray(schedule(t, x0), dtype=float)
+        k = int(np.argmax(np.abs(u)))
+        if abs(u[k]) > 1.0:
+            raise StateError(
+                f"valve command {names[k]} = {u[k]:.6g} at t = {t:.6g} s is outside [-1, 1] "
+                "(±1 is the valve's full opening)"
+            )
+
+
 def solver_settings(
     method: str, rtol, atol, max_step, first_step, fixed_step, fixed_method, t0, t1, methods
 ) -> None:

@@ -17,6 +17,11 @@ Integration paths (``method``):
   method stepped from Python.
 * a :func:`scipy.integrate.solve_ivp` method by name ("Radau", "BDF", "LSODA", "RK45",
   "RK23", "DOP853"), stepped from Python (:mod:`hexadyn.simulation.stepwise`).
+* a :class:`~hexadyn.BondGraphModel` whose actuator is a ball screw, a hydraulic cylinder
+  or a series compliance (docs/actuators.md) runs in voltage mode on its derived equations
+  (:func:`hexadyn.bondgraph.derive`) in the same compiled Radau IIA
+  (:mod:`hexadyn.simulation.derived_problem`): the state layout is ``model.state_names``,
+  the inputs the actuator's own (``input_names``: motor voltages, valve commands).
 * ``fixed_step=h``: a constant step, e.g. the papers' sampling time 1e-4 s ([Y12] §2.3.3):
   ``fixed_method="radau5"`` the compiled Radau IIA at that step, ``"rk4"`` the classical
   explicit Runge–Kutta scheme.
@@ -154,12 +159,18 @@ def simulate(
         Provides ``platform``, ``rhs(t, x, u)`` / ``rhs_force(t, x, F)``, ``energy(x)``,
         ``power(x, u)`` and (optional, used by implicit solvers) ``jacobian(t, x, u)``; a
         BondGraphModel runs on its compiled kernels instead.
-    x0 : (19,) initial state (layout of :mod:`hexadyn.dynamics.model`); e.g.
-        ``model.state(pose)``, which starts at rest with the holding currents.
+    x0 : (n,) initial state in the layout ``model.state_names`` (19 entries for the linear
+        motor, :mod:`hexadyn.dynamics.model`; e.g. ``model.state(pose)``, at rest with the
+        holding currents); for another actuator in voltage mode its own layout, e.g.
+        ``hold_state(model, pose).x`` (:func:`hexadyn.simulation.hold.hold_state`); in force
+        mode always the 19 entries.
     inputs : constant (6,), an :class:`~hexadyn.simulation.inputs.InputSchedule`, a callable
-        ``u(t, x)`` or a CSV path. Volts in voltage mode, newtons in force mode.
+        ``u(t, x)`` or a CSV path. Voltage mode: the actuator's inputs (motor voltages, V;
+        a cylinder's valve commands x_v in [−1, 1]); force mode: leg forces, N.
     t_span : float or (t0, t1), s. A single number is the duration from t = 0.
-    mode : {"voltage", "force"}
+    mode : {"voltage", "force"}: "voltage" drives the actuators by their inputs; "force"
+        drives the legs' ports by forces (the actuator replaced by a force source: the
+        compiled model's force mode, whatever the actuator)
     method : "compiled" (default; the compiled Radau IIA where it applies, else scipy's
         Radau: module docstring) or a :func:`scipy.integrate.solve_ivp` method name.
     rtol, atol : tolerances (relative; absolute in state units), for the energy states too.
@@ -222,6 +233,8 @@ def simulate(
     derived = dp.derived_of(model) if dp.uses_derived(model, mode) else None
     x0 = check.initial_state(x0, None if derived is None else derived.state_names)
     schedule = check.schedule_for(inputs, mode, t0, t1, x0)
+    if derived is not None:
+        check.valve_commands(schedule, derived.input_names, t0, t1, x0)
     if mode == "voltage" and hasattr(model.params, "require_motor") and derived is None:
         model.params.require_motor("simulate(mode='voltage')")
     check.solver_settings(

@@ -212,14 +212,19 @@ class TimeSeries(InputSchedule):
 
     @classmethod
     def from_csv(cls, path: str | Path, *, kind: str | None = None, hold: bool = False):
-        """Read a CSV with a header: ``t`` and ``V1..V6`` (voltages, V) or ``F1..F6`` (forces,
-        N). ``kind`` picks one set when both are present (default: voltages)."""
+        """Read a CSV with a header: ``t`` and ``V1..V6`` (voltages, V), ``x_v_1..x_v_6`` (a
+        cylinder's valve commands, voltage mode: the actuator's inputs) or ``F1..F6``
+        (forces, N). ``kind`` picks one set when both are present (default: voltages)."""
         volts = [f"V{i}" for i in range(1, 7)]
+        valves = [f"x_v_{i}" for i in range(1, 7)]
         forces = [f"F{i}" for i in range(1, 7)]
         chosen = {}
 
         def choose(header: list[str]) -> list[str]:
             has_v, has_f = all(c in header for c in volts), all(c in header for c in forces)
+            if not has_v and all(c in header for c in valves):
+                volts[:] = valves
+                has_v = True
             k = kind if kind is not None else ("voltage" if has_v or not has_f else "force")
             cols = ["t", *(volts if _kind(k) == "voltage" else forces)]
             missing = [c for c in cols if c not in header]
