@@ -182,10 +182,12 @@ def test_result_plot_shows_the_actuator_quantities(screw_model, cylinder_model):
 def test_bad_inputs_are_refused_up_front(cylinder_model):
     x0, _ = hold_state(cylinder_model)
     with pytest.raises(StateError, match="x0 must have 25 entries"):
-        hd.simulate(cylinder_model, cylinder_model.state(cylinder_model.platform.home), [0] * 6, 0.1)
+        hd.simulate(
+            cylinder_model, cylinder_model.state(cylinder_model.platform.home), [0] * 6, 0.1
+        )
     with pytest.raises(StateError, match=r"valve command x_v_2 = 1\.5 .* outside \[-1, 1\]"):
         hd.simulate(cylinder_model, x0, [0, 1.5, 0, 0, 0, 0], 0.1)
-    with pytest.raises(StateError, match="6"):
+    with pytest.raises(StateError, match="must have six entries"):
         hd.simulate(cylinder_model, x0, [0.0] * 5, 0.1)
 
 
