@@ -89,6 +89,7 @@ from hexadyn.plotting.animation import animate
 from hexadyn.plotting.platform_view import plot_platform
 from hexadyn.pose import Pose
 from hexadyn.simulation.driver import simulate
+from hexadyn.simulation.hold import hold_state
 from hexadyn.simulation.inputs import Constant, Piecewise, Ramp, Step, TimeSeries
 from hexadyn.simulation.result import SimulationResult, StopEvent
 from hexadyn.simulation.scenarios import Scenario, run_scenario, scenario
@@ -150,6 +151,7 @@ __all__ = [
     "Step",
     "StopEvent",
     "TimeSeries",
+    "hold_state",
     "run_scenario",
     "scenario",
     "simulate",

@@ -29,7 +29,7 @@ from hexadyn.dynamics.model import QUAT
 from hexadyn.dynamics.state import INPUT_NAMES, STATE_NAMES
 from hexadyn.output_files import atomic_open
 from hexadyn.rotations import angles_from_matrix, matrix_from_quat_wxyz
-from hexadyn.simulation.result_plot import plot_result
+from hexadyn.simulation.result_plot import column_name, plot_result
 
 __all__ = ["SimulationResult", "StopEvent"]
 
@@ -245,9 +245,9 @@ class SimulationResult:
         if self.state_names == STATE_NAMES:  # the linear motor's layout: i1..i6
             for i in range(6):
                 cols[f"i{i + 1}"] = self.currents[:, i]
-        else:  # another actuator: its states by their names
+        else:  # another actuator: its states by their names (currents i1..i6)
             for k, n in enumerate(self.state_names[13:], start=13):
-                cols[n] = self.x[:, k]
+                cols[column_name(n)] = self.x[:, k]
         if self.voltages is not None:
             for i in range(6):
                 cols[f"V{i + 1}"] = self.voltages[:, i]
@@ -270,9 +270,9 @@ class SimulationResult:
 
         Units: s, m, rad (angles in the default ``"xyz"`` convention), m/s, rad/s, A, V, N,
         Pa, J, W. The voltage columns ``t, V1..V6`` make the file usable as an input series.
-        The linear motor's and the ball screw's currents are ``i1..i6``; other actuator
-        states and inputs are named by ``state_names`` / ``input_names`` (``p_a_1``,
-        ``omega_m_1``, ``F_s_1``, ``x_v_1``, …).
+        The motors' currents are ``i1..i6`` (state names i_1 … i_6) in every layout; the
+        other actuator states and inputs are named by ``state_names`` / ``input_names``
+        (``p_a_1``, ``omega_m_1``, ``F_s_1``, ``x_v_1``, …).
         The file is written atomically (:func:`hexadyn.output_files.atomic_open`): whole, or
         the previous file untouched.
         """

@@ -212,6 +212,12 @@ def _base(name: str) -> str:
     return name.rpartition("_")[0] or name
 
 
+def column_name(name: str) -> str:
+    """The CSV column and legend label of a state: the state name, except the motors'
+    currents, ``i1`` … ``i6`` in every layout (as the linear motor's files always had)."""
+    return f"i{name[2:]}" if name.startswith("i_") and name[2:].isdigit() else name
+
+
 def _quantity(base: str) -> tuple[str, str, float]:
     return QUANTITIES.get(base, (base, "SI", 1.0))
 
@@ -237,12 +243,19 @@ def plot_actuator_states(result, names: list[str], *, ax=None) -> list:
         values.append(v)
         leg = int(n.rpartition("_")[2]) - 1
         ls = "-" if kinds.index(_base(n)) == 0 else "--"
-        lines.append(ax.plot(result.t, v, color=_LEG_COLORS[leg % 6], ls=ls, label=n)[0])
+        lines.append(
+            ax.plot(result.t, v, color=_LEG_COLORS[leg % 6], ls=ls, label=column_name(n))[0]
+        )
     keep_min_span(ax, np.array(values), 1e-6, relative=1e-3)
     mark_stop(ax, result)
     ax.set_xlabel("t (s)")
     ax.set_ylabel(f"{label} ({unit})")
-    ax.legend(ncols=4 if len(names) > 6 else 3, fontsize="x-small" if len(names) > 6 else "small")
+    if len(names) > 6:  # two rows of legend above the data: headroom for them
+        lo, hi = ax.get_ylim()
+        ax.set_ylim(lo, hi + 0.45 * (hi - lo))
+        ax.legend(ncols=6, fontsize="x-small", loc="upper center")
+    else:
+        ax.legend(ncols=3, fontsize="small")
     ax.grid(True, alpha=0.3)
     return lines
 
