@@ -38,6 +38,7 @@ def _random_state(model, rng):
     return d, x
 
 
+@pytest.mark.pure_python
 @pytest.mark.parametrize("which", ["screw_model", "cylinder_model"])
 def test_compiled_problem_is_the_derived_model_and_its_jacobian_the_derivative(which, request):
     model = request.getfixturevalue(which)
@@ -52,7 +53,8 @@ def test_compiled_problem_is_the_derived_model_and_its_jacobian_the_derivative(w
     assert dp.derived_rhs(0.0, y, data, dy) == 0
     np.testing.assert_array_equal(dy[:n], d.rhs(0.0, x, u))
     _, p_src, p_diss, dEdt = d.energy_rate(x, u)
-    assert dy[n] == p_src and dy[n + 1] == p_diss
+    # (energy_rate evaluates them on the complex-step point: equal to round-off)
+    np.testing.assert_allclose(dy[n:], [p_src, p_diss], rtol=1e-14)
     assert abs(dEdt - (p_src - p_diss)) <= 1e-9 * (abs(p_src) + p_diss)
     J = np.zeros((n + 2, n + 2))
     assert dp.derived_jacobian(0.0, y, data, J) == 0
