@@ -164,3 +164,27 @@ def test_bad_arguments(model):
         closed_loop(model, x0, lambda t, x: u, 0.0, 1.0)
     with pytest.raises(SimulationError, match="controller returned"):
         closed_loop(model, x0, lambda t, x: np.zeros(5), 100.0, 0.05)
+
+
+def test_derived_models_run_in_their_own_layout():
+    import hexadyn as hd
+    from hexadyn.simulation.hold import hold_state
+
+    cyl = hd.BondGraphModel(hd.preset("hydraulic66"))
+    x0, u0 = hold_state(cyl)
+    u = np.array([0.02, -0.01, 0.015, 0.0, -0.02, 0.01])
+    r = integrate(cyl, x0, u, (0.0, 0.05), rtol=1e-10, atol=1e-10)
+    assert r.status == 0 and r.y.shape[1] == 27
+    ref = hd.simulate(cyl, x0, u, 0.05, rtol=1e-10, atol=1e-10)
+    assert np.max(np.abs(r.y[-1, :3] - ref.x[-1, :3])) < 1e-10
+    np.testing.assert_allclose(
+        r.y[-1, 25:], [ref.energy["input"][-1], ref.energy["dissipated"][-1]]
+    )
+    with pytest.raises(StateError, match="x_v_1 = 1.2"):
+        integrate(cyl, x0, [1.2, 0, 0, 0, 0, 0], (0.0, 0.01))
+    with pytest.raises(StateError, match="y0 must be 25 or 27"):
+        integrate(cyl, x0[:19], u, (0.0, 0.01))
+    # a closed loop holding the valves at the hold keeps the platform at rest
+    run = closed_loop(cyl, x0, lambda t, x: u0, 1000.0, 0.01)
+    assert run.status == 0 and run.x.shape == (11, 25)
+    assert np.max(np.abs(run.x[:, 7:13])) < 1e-9
