@@ -325,3 +325,18 @@ def test_simulate_refuses_inputs_the_actuator_does_not_take(tmp_path, capsys, ar
     err = capsys.readouterr().err
     assert rc == 2
     assert message in err
+
+
+def test_simulate_hydraulic_csv_output_drives_a_run_again(tmp_path, capsys):
+    first = tmp_path / "a"
+    argv = ["simulate", "hydraulic66", "--valve", *["0.01"] * 6, "--duration", "0.02"]
+    assert main([*argv, "--dt", "0.01", "--out", str(first)]) == 0
+    rc = main(["simulate", "hydraulic66", "--inputs", str(first / "simulation.csv"),
+               "--out", str(tmp_path / "b")])  # fmt: skip
+    out = capsys.readouterr().out
+    assert rc == 0, out
+    a = np.loadtxt(first / "simulation.csv", delimiter=",", skiprows=1)
+    b = np.loadtxt(tmp_path / "b" / "simulation.csv", delimiter=",", skiprows=1)
+    header = _header(first / "simulation.csv")
+    k = header.index("L1")
+    assert abs(a[-1, k] - b[-1, k]) < 1e-9

@@ -199,3 +199,13 @@ def test_force_mode_drives_the_ports_in_the_compiled_layout(cylinder_model):
     res = hd.simulate(cylinder_model, cylinder_model.state(home), F, 0.05, mode="force")
     assert res.success and res.x.shape[1] == 19
     assert np.max(np.abs(res.leg_rates)) < 1e-9
+
+
+def test_fixed_step_radau5_runs_the_derived_equations(screw_model):
+    x0, u0 = hold_state(screw_model)
+    u = u0 + [0.4, -0.4, 0.4, -0.4, 0.4, -0.4]
+    a = hd.simulate(screw_model, x0, u, 0.02, fixed_step=1e-4, n_points=5)
+    b = hd.simulate(screw_model, x0, u, 0.02, rtol=1e-10, atol=1e-12, n_points=5)
+    assert a.success and b.success and "fixed-step radau5" in a.method
+    assert np.max(np.abs(a.leg_lengths - b.leg_lengths)) < 1e-9
+    assert np.max(np.abs(a.currents - b.currents)) < 1e-6

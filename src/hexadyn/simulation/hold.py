@@ -64,7 +64,8 @@ def hold_state(model, pose: Pose | None = None, *, tol: float = 1e-10) -> Hold:
     Returns
     -------
     Hold
-        (x, u): for the linear motor ``model.state(pose)`` and ``model.holding_voltages``;
+        (x, u): for the linear motor ``model.state(pose)`` and ``model.holding_voltages``
+        (a model without motor constants: the holding leg forces, N, for force mode);
         else the solution of the derived equations at rest (module docstring).
 
     Raises
@@ -82,6 +83,8 @@ def hold_state(model, pose: Pose | None = None, *, tol: float = 1e-10) -> Hold:
     """
     pose = model.platform.home if pose is None else pose
     if not uses_derived(model, "voltage"):
+        if not model.params.has_motor:  # a force-driven model: the holding leg forces
+            return Hold(model.state(pose), np.asarray(model.holding_forces(pose), dtype=float))
         return Hold(model.state(pose), np.asarray(model.holding_voltages(pose), dtype=float))
     d = derived_of(model)
     x = np.zeros(d.n_state)
