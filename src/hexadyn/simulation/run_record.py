@@ -29,7 +29,7 @@ class Recorder:
 
     Parameters
     ----------
-    t0, y0 : the start (s) and the augmented start state (21,)
+    t0, y0 : the start (s) and the augmented start state (n + 2,): n states, E_in, E_diss
     t_out : (M,) the output times (s), or None for every step
     progress : a tqdm bar counting simulated ms, or None
     """
@@ -52,7 +52,7 @@ class Recorder:
 
     @property
     def y(self) -> NDArray:
-        """The last accepted state (21,)."""
+        """The last accepted state (n + 2,)."""
         return self.ys[-1]
 
     def wants(self, tb: float) -> bool:
@@ -61,7 +61,7 @@ class Recorder:
         return t_out is not None and self._next < t_out.size and t_out[self._next] <= tb
 
     def sample(self, tb: float, interp: Callable) -> None:
-        """The output times up to tb from ``interp`` (s → (21,), or (k,) → (k, 21) when
+        """The output times up to tb from ``interp`` (s → (n + 2,), or (k,) → (k, n + 2) when
         vectorised): times before or at the current step's end only."""
         if not self.wants(tb):
             return
@@ -77,7 +77,7 @@ class Recorder:
         self.ys.append(y)
 
     def steps(self, T: NDArray, Y: NDArray) -> None:
-        """Several accepted steps at once: T (m,), Y (m, 21)."""
+        """Several accepted steps at once: T (m,), Y (m, n + 2)."""
         self.ts.extend(T.tolist())
         self.ys.extend(Y)
         self.show_progress()
@@ -89,7 +89,7 @@ class Recorder:
                 self.bar.update(done - self.bar.n)
 
     def arrays(self) -> tuple[NDArray, NDArray]:
-        """(T (N,), Y (N, 21)): every step, or the output samples (with the last step if
+        """(T (N,), Y (N, n + 2)): every step, or the output samples (with the last step if
         the run stopped before the last output time)."""
         T, Y = np.array(self.ts), np.array(self.ys)
         if self.t_out is None:
