@@ -30,7 +30,7 @@ def test_ballscrew_hold_is_the_linear_motor_with_kt_km_2pi_over_lead():
     np.testing.assert_allclose(u0, lin.holding_voltages(home), rtol=1e-11)
 
 
-def test_cylinder_hold_balances_the_holding_force_about_the_mid_pressure():
+def test_cylinder_hold_balances_the_holding_force_with_equal_pressure_drops():
     model = hd.BondGraphModel(hd.preset("hydraulic66"))
     cyl = model.actuator
     home = model.platform.home
@@ -43,8 +43,7 @@ def test_cylinder_hold_balances_the_holding_force_about_the_mid_pressure():
     Aa, Ab = cyl.piston_area_a, cyl.piston_area_b
     F = model.holding_forces(home)  # the compiled model's statics
     np.testing.assert_allclose(Aa * pa - Ab * pb, F, rtol=1e-9)
-    p0 = 0.5 * (cyl.supply_pressure + cyl.return_pressure)
-    np.testing.assert_allclose((pa - p0) / Aa, -(pb - p0) / Ab, rtol=1e-9)  # minimum norm
+    np.testing.assert_allclose(cyl.supply_pressure - pa, pb - cyl.return_pressure, rtol=1e-12)
 
 
 def test_a_run_from_the_hold_stays_at_rest():

@@ -12,10 +12,11 @@ states vanish,
 
 with the pose fixed and the twist zero, over the unknowns z = (actuator states, inputs), by
 Gauss–Newton steps with the exact Jacobians (``DerivedModel.linearize``) and the
-minimum-norm least-squares step. Where rest leaves a freedom (a closed valve holds any pair
-of chamber pressures whose force balances the load) the minimum-norm step picks the hold
-nearest the start: every pressure starts at the mid pressure (p_s + p_r)/2, so the
-chambers share the load symmetrically about it.
+least-squares step. Rest leaves one freedom per cylinder: a closed, critically centred valve
+without leakage holds any pair of chamber pressures whose force balances the load. The hold
+takes equal pressure drops across the two lands, p_s − p_a = p_b − p_r (one more equation
+per leg, p_a + p_b = p_s + p_r: the valve then opens symmetrically about the hold); the
+force balance itself comes from the derived equations.
 """
 
 from __future__ import annotations
@@ -43,11 +44,11 @@ class Hold(NamedTuple):
     u: NDArray[np.float64]
 
 
-def _pressure_guess(actuator) -> float | None:
-    """(p_s + p_r)/2 of a cylinder (also behind a compliance), Pa; None for other kinds."""
+def _pressure_sum(actuator) -> float | None:
+    """p_s + p_r of a cylinder (also behind a compliance), Pa; None for other kinds."""
     while actuator is not None:
         if hasattr(actuator, "supply_pressure"):
-            return 0.5 * (actuator.supply_pressure + actuator.return_pressure)
+            return actuator.supply_pressure + actuator.return_pressure
         actuator = getattr(actuator, "actuator", None)
     return None
 
@@ -90,22 +91,36 @@ def hold_state(model, pose: Pose | None = None, *, tol: float = 1e-10) -> Hold:
     x = np.zeros(d.n_state)
     x[0:3] = pose.position
     x[3:7] = pose.quaternion(scalar_first=True)
-    p0 = _pressure_guess(model.actuator)
-    for k, name in enumerate(d.state_names[13:], start=13):
-        if p0 is not None and name.startswith(("p_a_", "p_b_")):
-            x[k] = p0
+    psum = _pressure_sum(model.actuator)
+    names = d.state_names
+    # the split rows: p_a_i + p_b_i = p_s + p_r (columns of z = x[13:], u)
+    pairs = []
+    if psum is not None:
+        pairs = [(names.index(f"p_a_{i}") - 13, names.index(f"p_b_{i}") - 13) for i in range(1, 7)]
+        for a, b in pairs:
+            x[13 + a] = x[13 + b] = 0.5 * psum
     u = np.zeros(d.n_input)
     rows = slice(7, d.n_state)  # the twist and actuator rates (the pose rates follow)
     na = d.n_state - 13
+    S = np.zeros((len(pairs), na + d.n_input))
+    for k, (a, b) in enumerate(pairs):
+        S[k, a] = S[k, b] = 1.0
     for _ in range(MAX_ITERATIONS):
         r = d.rhs(0.0, x, u)[rows]
         A, B = d.linearize(x, u)
         J = np.hstack([A[rows, 13:], B[rows]])
+        if pairs:
+            r = np.concatenate([r, S[:, :na] @ x[13:] - psum])
+            J = np.vstack([J, S])
         # each rate's scale: Σ_j |∂f_k/∂z_j| max(|z_j|, 1)
         size = np.abs(J) @ np.maximum(np.abs(np.concatenate([x[13:], u])), 1.0)
         if np.all(np.abs(r) <= tol * size):
             return Hold(x, u)
-        dz = np.linalg.lstsq(J, -r, rcond=None)[0]
+        # rows and columns scaled to unit size (pressures ~1e7 Pa beside valve commands ~1)
+        col = np.maximum(np.abs(np.concatenate([x[13:], u])), 1.0)
+        Js = J * col
+        w = 1.0 / np.maximum(np.linalg.norm(Js, axis=1), 1e-300)
+        dz = np.linalg.lstsq(Js * w[:, None], -r * w, rcond=None)[0] * col
         x[13:] += dz[:na]
         u += dz[na:]
     worst = float(np.max(np.abs(r) / np.maximum(size, 1e-300)))
