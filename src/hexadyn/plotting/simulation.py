@@ -30,6 +30,7 @@ from hexadyn.simulation.result_plot import (
     axes_or_new,
     keep_min_span,
     outside_stroke,
+    plot_actuator_states,
     plot_angles,
     plot_currents,
     plot_inputs,
@@ -39,6 +40,7 @@ from hexadyn.simulation.result_plot import (
 )
 
 __all__ = [
+    "plot_actuator_states",
     "plot_angles",
     "plot_compare",
     "plot_currents",
