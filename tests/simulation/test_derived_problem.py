@@ -148,7 +148,7 @@ def test_results_and_csv_name_the_actuator_states(cylinder_model, tmp_path):
     x0, _ = hold_state(cylinder_model)
     u = [0.01] * 6
     res = hd.simulate(cylinder_model, x0, u, 0.02, n_points=5)
-    assert res.currents is None and res.voltages is None and res.leg_forces is None
+    assert res.currents is None and res.voltages is None
     assert res.input_names == tuple(f"x_v_{i}" for i in range(1, 7))
     assert res.actuator_state_names == cylinder_model.state_names[13:]
     np.testing.assert_array_equal(res.per_leg("p_b")[:, 2], res.state("p_b_3"))
@@ -157,7 +157,7 @@ def test_results_and_csv_name_the_actuator_states(cylinder_model, tmp_path):
     path = res.to_csv(tmp_path / "run.csv")
     header = path.read_text().splitlines()[0].split(",")
     assert header[:7] == ["t", "x", "y", "z", "A_x", "A_y", "A_z"]
-    for name in (*cylinder_model.state_names[13:], *res.input_names, "E_stored", "P_input"):
+    for name in (*cylinder_model.state_names[13:], *res.input_names, "F1", "E_stored", "P_input"):
         assert name in header
     assert "i1" not in header and "E_kinetic" not in header
     data = np.loadtxt(path, delimiter=",", skiprows=1)
@@ -209,3 +209,28 @@ def test_fixed_step_radau5_runs_the_derived_equations(screw_model):
     assert a.success and b.success and "fixed-step radau5" in a.method
     assert np.max(np.abs(a.leg_lengths - b.leg_lengths)) < 1e-9
     assert np.max(np.abs(a.currents - b.currents)) < 1e-6
+
+
+def test_leg_forces_are_the_actuator_forces_on_the_legs(screw_model, cylinder_model):
+    # cylinder: F = A_a p_a − A_b p_b on the piston (the leg's m_u)
+    cyl = cylinder_model.actuator
+    x0, _ = hold_state(cylinder_model)
+    u = [0.05, -0.03, 0.02, 0.04, -0.05, 0.01]
+    res = hd.simulate(cylinder_model, x0, u, 0.05, n_points=11)
+    F = cyl.piston_area_a * res.per_leg("p_a") - cyl.piston_area_b * res.per_leg("p_b")
+    assert np.ptp(F) > 100.0  # N: the pressures moved
+    assert np.max(np.abs(res.leg_forces - F)) < 1e-8 * np.max(np.abs(F))
+    # compliant ball screw: F = F_s + c δ̇, δ̇ = ω_m/n − L̇ (the spring-damper on the leg)
+    k, c = 2e5, 20.0
+    model = screw_model.with_actuator(SeriesCompliance(k, c, SCREW))
+    x0, u0 = hold_state(model)
+    res = hd.simulate(model, x0, u0 + 0.5, 0.05, n_points=11)
+    n = 2 * math.pi / SCREW.lead
+    F = res.per_leg("F_s") + c * (res.per_leg("omega_m") / n - res.leg_rates)
+    assert np.ptp(F) > 0.01
+    assert np.max(np.abs(res.leg_forces - F)) < 1e-8 * np.max(np.abs(F))
+    # behind a compliance the linear motor carries the leg's axial mass: no port force
+    p = screw_model.params
+    soft = screw_model.with_actuator(SeriesCompliance(k, c, LinearDCMotor(p.La, p.Ra, p.Kt)))
+    x0, u0 = hold_state(soft)
+    assert hd.simulate(soft, x0, u0, 0.01, n_points=3).leg_forces is None

@@ -187,10 +187,10 @@ def derived_jacobian(t, y, data, J):
 
 
 @jit
-def derived_energy_batch(X, U, data, out):
-    """out (N, 3) = [stored energy E (J), P_sources, P_dissipated (W)] at the samples X
-    (N, n), U (N, 6); returns the first nonzero status (0: all ok, the rows after a failure
-    NaN)."""
+def derived_energy_batch(X, U, data, out, dX):
+    """out (N, 3) = [stored energy E (J), P_sources, P_dissipated (W)] and dX (N, n) = dx/dt
+    at the samples X (N, n), U (N, 6); returns the first nonzero status (0: all ok; a
+    failed sample's rows NaN)."""
     nx, prog, fpar, hdr, mdata = unpack(data)
     dx = np.empty(nx)
     o = np.empty(3)
@@ -201,8 +201,10 @@ def derived_energy_batch(X, U, data, out):
             if first == 0:
                 first = st
             out[k, 0] = out[k, 1] = out[k, 2] = np.nan
+            dX[k, :] = np.nan
         else:
             out[k, 0], out[k, 1], out[k, 2] = o[0], o[1], o[2]
+            dX[k, :] = dx
     return first
 
 

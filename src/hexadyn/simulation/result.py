@@ -98,8 +98,10 @@ class SimulationResult:
     currents : (N, 6) A, the armature currents i_1 … i_6; None for an actuator without
         them (a cylinder)
     voltages : (N, 6) V in voltage mode of a motor, None in force mode or for a cylinder
-    leg_forces : (N, 6) N: motor forces Kt·i (voltage mode of the linear motor) or the
-        applied forces (force mode); None for the other actuators
+    leg_forces : (N, 6) N: the forces the actuators apply to the legs at 1(L̇_i): Kt·i of
+        the linear motor, the applied forces in force mode, the inverse dynamics of the
+        recorded motion for the other actuators (a cylinder's A_a p_a − A_b p_b, a screw's
+        n τ); None behind a compliance whose actuator carries the leg's axial mass
     energy : dict of (N,) arrays, J: ``stored``, ``input`` (∫P_in dt) and ``dissipated``
         (∫P_diss dt) from t[0]; the linear motor's runs also ``kinetic``, ``potential``,
         ``magnetic`` (their sum is ``stored``)

@@ -11,7 +11,8 @@ compiled kernels evaluate the energies and powers of all samples in one compiled
 ``energy`` and ``power`` methods. A derived model (every actuator of docs/actuators.md,
 :mod:`hexadyn.simulation.derived_problem`) records its own state layout (``state_names``),
 the stored energy, the sources' and the dissipated power of its interpreter, its currents
-where it has them (i_1 … i_6) and its inputs by ``input_names``.
+where it has them (i_1 … i_6) and its inputs by ``input_names`` and the actuators' forces on the legs from the compiled
+inverse dynamics at the derived accelerations.
 """
 
 from __future__ import annotations
@@ -21,7 +22,9 @@ from numpy.typing import NDArray
 
 from hexadyn.dynamics.model import CURRENT, N_STATE, POS, QUAT, TWIST
 from hexadyn.dynamics.state import INPUT_NAMES, STATE_NAMES
+from hexadyn.errors import HexadynError
 from hexadyn.kinematics import ik as kin
+from hexadyn.pose import Pose
 from hexadyn.rotations import angles_from_matrix, matrix_from_quat_wxyz
 from hexadyn.simulation.derived_problem import derived_energy_batch
 from hexadyn.simulation.inputs import values_at
@@ -60,10 +63,33 @@ def _sampled_energy_power(model, X, U, mode):
 
 
 def _derived_energy_power(X, U, data):
+    """(energy, power, dX (N, n)) of the samples by the derived interpreter."""
     out = np.full((len(X), 3), np.nan)
+    dX = np.full(X.shape, np.nan)
     if np.all(np.isfinite(X)):
-        derived_energy_batch(np.ascontiguousarray(X), np.ascontiguousarray(U), data, out)
-    return {"stored": out[:, 0]}, {"input": out[:, 1], "dissipation": out[:, 2]}
+        derived_energy_batch(np.ascontiguousarray(X), np.ascontiguousarray(U), data, out, dX)
+    return {"stored": out[:, 0]}, {"input": out[:, 1], "dissipation": out[:, 2]}, dX
+
+
+def _port_forces(model, X: NDArray, dX: NDArray, R: NDArray) -> NDArray | None:
+    """(N, 6) the forces the actuators apply to the legs at 1(L̇_i), N: the compiled
+    model's inverse dynamics (its legs are the derived graph's legs) at the recorded pose,
+    twist and the derived accelerations dX[:, 7:13]. None behind a series compliance whose
+    actuator carries the leg's axial mass (the leg's m_u then sits on 1(ẋ_a,i), not at the
+    port) — the compliant ball screw keeps it."""
+    act = model.actuator
+    if act.kind == "compliance" and act.massless:
+        return None
+    F = np.full((len(X), 6), np.nan)
+    for k in range(len(X)):
+        if not np.all(np.isfinite(dX[k])):
+            continue
+        try:
+            pose = Pose.from_matrix(X[k, POS], R[k])
+            F[k] = model.inverse_dynamics(pose, X[k, TWIST], dX[k, TWIST])
+        except HexadynError:  # a singular K^L at a stop: no leg forces there
+            continue
+    return F
 
 
 def _per_leg(X: NDArray, names: tuple[str, ...], base: str) -> NDArray | None:
@@ -113,10 +139,10 @@ def build_result(
         input_names = tuple(f"F_{i}" for i in range(1, 7))
     if derived is not None:
         state_names, input_names = derived.state_names, derived.input_names
-        energy, power = _derived_energy_power(X, U, data)
+        energy, power, dX = _derived_energy_power(X, U, data)
         currents = _per_leg(X, state_names, "i")
         voltages = U if input_names == INPUT_NAMES else None
-        forces = None  # the port forces are not outputs of the derived interpreter
+        forces = _port_forces(model, X, dX, R)
     else:
         if has_kernels(model) and np.all(np.isfinite(X)):
             energy, power = _compiled_energy_power(model, X, U, mode)
