@@ -11,8 +11,8 @@ compiled kernels evaluate the energies and powers of all samples in one compiled
 ``energy`` and ``power`` methods. A derived model (every actuator of docs/actuators.md,
 :mod:`hexadyn.simulation.derived_problem`) records its own state layout (``state_names``),
 the stored energy, the sources' and the dissipated power of its interpreter, its currents
-where it has them (i_1 … i_6) and its inputs by ``input_names`` and the actuators' forces on the legs from the compiled
-inverse dynamics at the derived accelerations.
+where it has them (i_1 … i_6), its inputs by ``input_names`` and the actuators' forces on
+the legs from the compiled inverse dynamics at the derived accelerations.
 """
 
 from __future__ import annotations
