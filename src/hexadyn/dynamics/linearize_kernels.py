@@ -157,8 +157,11 @@ def state_matrix_batch(T, Rs, data, PHI, status):
 
 @jit
 def minimal_state_matrix(J, x, A):
-    """A (18, 18) over z = [δt, δφ, ω, ṫ, i] from J (19, 19) = ∂rhs/∂x at the state x (19,)
-    (its quaternion of unit norm; R = exp([δφ]×) R₀)."""
+    """A (n − 1, n − 1) over z = [δt, δφ, ω, ṫ, the rest] from J (n, n) = ∂rhs/∂x at the
+    state x (n,) = [t, quaternion, ω, ṫ, the rest] (its quaternion of unit norm;
+    R = exp([δφ]×) R₀): n = 19 for the papers' state (the rest: the currents), any n ≥ 13
+    for a derived model's state (docs/actuators.md)."""
+    n = J.shape[0]
     w, vx, vy, vz = x[3], x[4], x[5], x[6]
     # ∂q/∂δφ (4, 3) = ½ [[−vᵀ], [w E − [v]×]]
     G = np.empty((4, 3))
@@ -166,8 +169,8 @@ def minimal_state_matrix(J, x, A):
     G[1, 0], G[1, 1], G[1, 2] = 0.5 * w, 0.5 * vz, -0.5 * vy
     G[2, 0], G[2, 1], G[2, 2] = -0.5 * vz, 0.5 * w, 0.5 * vx
     G[3, 0], G[3, 1], G[3, 2] = 0.5 * vy, -0.5 * vx, 0.5 * w
-    for i in range(18):
-        for j in range(18):
+    for i in range(n - 1):
+        for j in range(n - 1):
             A[i, j] = 0.0
     for k in range(3):
         A[k, 9 + k] = 1.0  # d δt/dt = ṫ
@@ -176,7 +179,7 @@ def minimal_state_matrix(J, x, A):
     A[3, 4], A[3, 5] = -0.5 * oz, 0.5 * oy
     A[4, 3], A[4, 5] = 0.5 * oz, -0.5 * ox
     A[5, 3], A[5, 4] = -0.5 * oy, 0.5 * ox
-    for i in range(12):
+    for i in range(n - 7):
         r = 7 + i
         for j in range(3):
             A[6 + i, j] = J[r, j]
@@ -184,7 +187,7 @@ def minimal_state_matrix(J, x, A):
             for m in range(4):
                 a += J[r, 3 + m] * G[m, j]
             A[6 + i, 3 + j] = a
-        for j in range(12):
+        for j in range(n - 7):
             A[6 + i, 6 + j] = J[r, 7 + j]
 
 
