@@ -122,9 +122,7 @@ def test_hydraulic_hold_pressures():
     F = m.holding_forces(home)
     pa, pb = x[13::2], x[14::2]
     np.testing.assert_allclose(act.piston_area_a * pa - act.piston_area_b * pb, F, rtol=1e-12)
-    np.testing.assert_allclose(
-        act.supply_pressure - pa, pb - act.return_pressure, rtol=1e-9
-    )
+    np.testing.assert_allclose(act.supply_pressure - pa, pb - act.return_pressure, rtol=1e-9)
     np.testing.assert_array_equal(u, 0.0)
 
 

@@ -29,8 +29,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexadyn.dynamics.linearize import holding_linearizations
-from hexadyn.errors import KinematicsError, ParameterError
+from hexadyn.analysis.operating_point import equilibrium, linearize, uses_derived
+from hexadyn.dynamics.linearize import holding_linearizations, state_matrices
+from hexadyn.errors import HexadynError, KinematicsError, ParameterError
 from hexadyn.pose import Pose
 
 __all__ = [
@@ -120,8 +121,37 @@ def holding_linearization(
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """(A (18, 18), B (18, 6), holding currents (6,) A) of the full linearisation at the
     holding equilibrium of one pose: rest, holding currents, constant holding voltages
-    (:func:`hexadyn.dynamics.linearize.holding_linearizations`)."""
+    (:func:`hexadyn.dynamics.linearize.holding_linearizations`). For another actuator
+    (docs/actuators.md): A (n − 1, n − 1), B (n − 1, 6) at
+    :func:`~hexadyn.analysis.operating_point.equilibrium` and its actuator states
+    (n − 13,) in place of the currents."""
+    if uses_derived(model):
+        x, u = equilibrium(model, pose)
+        A, B = linearize(model, x, u)
+        return A, B, x[13:]
     return holding_linearizations(model, pose)
+
+
+def _derived_batch(model: Any, poses: Pose, offset: int) -> NDArray[np.float64]:
+    """A (N, n − 1, n − 1) at the equilibrium of each pose of a batch (derived model)."""
+    out = []
+    for k in range(len(poses)):
+        try:
+            out.append(holding_linearization(model, poses[k])[0])
+        except HexadynError as exc:
+            raise type(exc)(f"pose {offset + k} of the batch: {exc}") from exc
+    return np.array(out)
+
+
+def phi_matrices(model: Any, poses: Pose, *, offset: int = 0) -> NDArray[np.float64]:
+    """Φ (N, m, m) (or (m, m) for one pose) at rest with the pose frozen: the papers'
+    (12, 12) over [ω, ṫ, i] (:func:`hexadyn.dynamics.linearize.state_matrices`); for
+    another actuator the velocity and actuator block of the full linearisation at the
+    equilibrium (m = n − 7: [ω, ṫ, the actuator states]), which is Φ for the linear motor."""
+    if not uses_derived(model):
+        return state_matrices(model, poses, offset=offset)
+    A = _derived_batch(model, as_batch(poses), offset)[:, 6:, 6:]
+    return A if poses.is_batch else A[0]
 
 
 def full_matrices(
@@ -134,7 +164,12 @@ def full_matrices(
     (docs/model.md §11.2); inputs the six voltage deviations, V. ``offset`` is added to the
     pose index in error messages (for a chunk of a larger batch).
     """
-    A, B, _ = holding_linearizations(model, as_pose(poses), offset=offset)
+    pose = as_pose(poses)
+    if uses_derived(model):
+        A = _derived_batch(model, as_batch(pose), offset)
+        B = holding_linearization(model, as_batch(pose)[0])[1]
+        return (A if pose.is_batch else A[0]), B
+    A, B, _ = holding_linearizations(model, pose, offset=offset)
     return A, B
 
 
@@ -166,7 +201,8 @@ def sort_eigenvalues(ev: NDArray) -> tuple[NDArray, NDArray]:
 
 
 def electrical_mask(ev: NDArray) -> NDArray[np.bool_]:
-    """(..., 12) bool: the six eigenvalues of largest magnitude form the electrical cluster."""
+    """(..., m) bool: the m − 6 eigenvalues of largest magnitude form the electrical cluster
+    (the actuator cluster of another actuator; m = 12 for the papers' Φ)."""
     order = np.argsort(np.abs(ev), axis=-1)
     mask = np.zeros(ev.shape, dtype=bool)
     np.put_along_axis(mask, order[..., 6:], True, axis=-1)
@@ -249,12 +285,18 @@ class EigenAnalysis:
         [δt, δφ]).
     full_mode_labels : tuple of 18 str
     holding_currents : (6,) ndarray, A
+        For another actuator (docs/actuators.md): its states at the equilibrium (n − 13,),
+        ``model.state_names[13:]`` (currents A, pressures Pa, spring forces N, ...).
     holding_voltages : (6,) ndarray, V
+        For another actuator: its holding inputs (V, valve commands, N).
     mode_length : float
         Length (m) that converts rotations into displacements in the mode shapes: the rms
         distance of the platform joints from the COM.
     ra_over_la : float
-        Ra/La, s⁻¹ (the electrical cluster sits near −Ra/La).
+        Ra/La, s⁻¹ (the electrical cluster sits near −Ra/La); NaN for an actuator without
+        a motor.
+    actuator : str
+        The actuator's kind ("linear-dc", "ballscrew", "hydraulic", "compliance", "force").
     """
 
     pose: Pose
@@ -271,6 +313,7 @@ class EigenAnalysis:
     holding_voltages: NDArray[np.float64]
     mode_length: float
     ra_over_la: float
+    actuator: str = "linear-dc"
 
     # ---- Φ
     @property
@@ -357,16 +400,17 @@ class EigenAnalysis:
         lines = [
             f"pose t = ({_fmt_fixed(t, 4)}) m, angles ({convention}) = ({_fmt_fixed(ang, 4)}) deg",
             f"holding voltages (V): {np.array2string(self.holding_voltages, precision=4)}",
-            "Φ (12×12, pose frozen), mechanical cluster:",
+            f"Φ ({_size(self.phi)}, pose frozen), mechanical cluster:",
         ]
         for ev, lab in zip(self.mechanical_eigenvalues, self.mode_labels, strict=True):
             lines.append(f"  {format_eigenvalue(ev):>18}  {lab}")
-        lines.append(
-            "Φ electrical cluster (−Ra/La = "
-            f"{-self.ra_over_la:.2f}): "
-            + " ".join(format_eigenvalue(e) for e in self.electrical_eigenvalues)
+        cluster = (
+            f"Φ electrical cluster (−Ra/La = {-self.ra_over_la:.2f}): "
+            if np.isfinite(self.ra_over_la)
+            else "Φ actuator cluster: "
         )
-        lines.append("full linearisation (18×18), pose modes with Re λ > −1 s⁻¹:")
+        lines.append(cluster + " ".join(format_eigenvalue(e) for e in self.electrical_eigenvalues))
+        lines.append(f"full linearisation ({_size(self.full)}), pose modes with Re λ > −1 s⁻¹:")
         for ev, lab in zip(self.full_eigenvalues, self.full_mode_labels, strict=True):
             if ev.real > -1.0:
                 lines.append(f"  {format_eigenvalue(ev):>18}  {lab}")
@@ -412,8 +456,11 @@ def eigen_analysis(model: Any, pose: Pose | ArrayLike) -> EigenAnalysis:
         raise KinematicsError("eigen_analysis takes one pose; use stability_scan for a batch")
     p = params_of(model)
     ell = _mode_length(model)
-    phi = np.asarray(model.state_matrix(pose), dtype=float)
     A, _, i0 = holding_linearization(model, pose)
+    if uses_derived(model):
+        phi, (_, u0), ra_la = A[6:, 6:], equilibrium(model, pose), _ra_over_la(model.actuator)
+    else:
+        phi, u0, ra_la = np.asarray(model.state_matrix(pose), dtype=float), p.Ra * i0, p.Ra / p.La
     for nm, M in (("Φ", phi), ("full linearisation", A)):
         if not np.all(np.isfinite(M)):
             raise KinematicsError(f"{nm} has non-finite entries at this pose")
@@ -429,7 +476,7 @@ def eigen_analysis(model: Any, pose: Pose | ArrayLike) -> EigenAnalysis:
     fev, fvec = np.linalg.eig(A)
     fev, fidx = sort_eigenvalues(clean_real(fev))
     fvec = fvec[:, fidx]
-    fshapes = np.array([_shape(fvec[:6, k], ell) for k in range(18)])
+    fshapes = np.array([_shape(fvec[:6, k], ell) for k in range(fev.size)])
     return EigenAnalysis(
         pose=pose,
         phi=phi,
@@ -442,10 +489,30 @@ def eigen_analysis(model: Any, pose: Pose | ArrayLike) -> EigenAnalysis:
         full_mode_shapes=fshapes,
         full_mode_labels=tuple(_label(s) for s in fshapes),
         holding_currents=i0,
-        holding_voltages=p.Ra * i0,
+        holding_voltages=u0,
         mode_length=ell,
-        ra_over_la=p.Ra / p.La,
+        ra_over_la=ra_la,
+        actuator=getattr(model.actuator, "kind", "linear-dc"),
     )
+
+
+def _size(M: NDArray) -> str:
+    return f"{M.shape[-1]}×{M.shape[-1]}"
+
+
+def _held(res: Any) -> str:
+    """What is held constant: the holding voltages, or the actuator's inputs."""
+    kind = getattr(res, "actuator", None)
+    if kind is None:  # a scan: its model's actuator
+        kind = getattr(getattr(res, "model", None), "actuator", None)
+        kind = getattr(kind, "kind", "linear-dc")
+    return "constant holding voltages" if kind == "linear-dc" else "constant holding inputs"
+
+
+def _ra_over_la(act: Any) -> float:
+    """Ra/La (s⁻¹) of the motor of an actuator (behind a compliance too); NaN for none."""
+    act = getattr(act, "actuator", None) or act
+    return act.Ra / act.La if hasattr(act, "La") else float("nan")
 
 
 def stability_statement(res: Any) -> str:
@@ -459,14 +526,16 @@ def stability_statement(res: Any) -> str:
         n = len(res)
         ns = int(np.sum(res.stable))
         s = (
-            f"Φ (12×12, pose frozen, the papers' state matrix): stable at {ns} of {n} poses "
+            f"Φ ({_size(res.phi_eigenvalues)}, pose frozen, the papers' state matrix): stable "
+            f"at {ns} of {n} poses "
             f"(largest real part {res.max_real_part.max():+.3f} s⁻¹)."
         )
         if res.full_eigenvalues is None:
             return s + " The full linearisation was not computed (full=False)."
         nu = int(np.sum(~res.open_loop_stable))
         s += (
-            f" Full linearisation (18×18, pose free, constant holding voltages): unstable at "
+            f" Full linearisation ({_size(res.full_eigenvalues)}, pose free, {_held(res)}): "
+            "unstable at "
             f"{nu} of {n} poses (largest real part {res.full_max_real_part.max():+.3f} s⁻¹)."
         )
         if nu:
@@ -476,13 +545,13 @@ def stability_statement(res: Any) -> str:
             )
         return s
     phi_part = (
-        f"Φ (12×12, pose frozen, the papers' state matrix) is "
+        f"Φ ({_size(res.phi_eigenvalues)}, pose frozen, the papers' state matrix) is "
         f"{'stable' if res.stable else 'NOT stable'}: largest real part "
         f"{res.max_real_part:+.3f} s⁻¹."
     )
     if res.open_loop_stable:
         return (
-            phi_part + " The full linearisation (18×18, pose free, constant holding voltages) "
+            phi_part + f" The full linearisation ({_size(res.full)}, pose free, {_held(res)}) "
             f"is stable too: largest real part {res.full_max_real_part:+.3f} s⁻¹."
         )
     um = res.unstable_modes
@@ -493,6 +562,6 @@ def stability_statement(res: Any) -> str:
         else "Both are unstable."
     )
     return (
-        f"{phi_part} The full linearisation (18×18, pose free, constant holding voltages) is "
+        f"{phi_part} The full linearisation ({_size(res.full)}, pose free, {_held(res)}) is "
         f"NOT stable: {len(um)} eigenvalue(s) with Re λ ≥ 0: {modes} s⁻¹. {verdict}"
     )

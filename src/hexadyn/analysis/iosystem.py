@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from hexadyn.analysis.operating_point import derived_model, uses_derived
 from hexadyn.dynamics.state import CURRENT, POS, QUAT, STATE_NAMES
 from hexadyn.errors import ParameterError
 from hexadyn.kinematics import ik as kin
@@ -40,14 +41,15 @@ _INPUT_PREFIX = {"voltage": "V", "force": "F"}
 def _signals(platform: Any, x: NDArray[np.float64]) -> NDArray[np.float64]:
     """The 18 outputs of :data:`IOSYSTEM_OUTPUT_NAMES` at a state ``x`` (19,), with the
     rotation from q/|q| and the leg lengths of the same inverse kinematics as
-    :class:`hexadyn.SimulationResult`."""
+    :class:`hexadyn.SimulationResult`; for a derived model's state (n,) the 12 pose and
+    leg signals and then its actuator states x[13:]."""
     R = matrix_from_quat_wxyz(x[QUAT])
     st = kin.leg_state(platform.legs, platform.base_points, platform.platform_points, x[POS], R)
-    y = np.empty(len(IOSYSTEM_OUTPUT_NAMES))
+    y = np.empty(12 + x.size - 13)
     y[0:3] = x[POS]
     y[3:6] = angles_from_matrix(R, "xyz")
     y[6:12] = st.coordinates
-    y[12:18] = x[CURRENT]
+    y[12:] = x[CURRENT] if x.size == 19 else x[13:]
     return y
 
 
@@ -80,6 +82,12 @@ def to_iosystem(
     name : str
         The system's name in python-control block diagrams.
 
+    Another actuator (docs/actuators.md): the derived equations
+    (:func:`hexadyn.analysis.operating_point.derived_model`), states ``model.state_names``,
+    inputs the actuator's (V_1…, x_v_1…, F_1…), outputs the 12 pose and leg signals then
+    the actuator states under their state names (``state_outputs`` adds the other 13
+    states).
+
     Returns
     -------
     control.NonlinearIOSystem
@@ -109,12 +117,25 @@ def to_iosystem(
     """
     if inputs not in _INPUT_PREFIX:
         raise ParameterError(f"inputs must be 'voltage' or 'force', got {inputs!r}")
+    derived = uses_derived(model)
+    if derived and inputs != "voltage":
+        raise ParameterError(
+            f"to_iosystem: the inputs of a {model.actuator.kind!r} model are its actuator's "
+            f"({', '.join(derived_model(model).input_names[:2])}, …); inputs='force' is the "
+            "linear-motor model's force mode"
+        )
     try:
         import control
     except ImportError as exc:
         raise ImportError("to_iosystem needs python-control: pip install control") from exc
 
     rhs = model.rhs if inputs == "voltage" else model.rhs_force
+    states, names = list(STATE_NAMES), list(IOSYSTEM_OUTPUT_NAMES)
+    in_names = [f"{_INPUT_PREFIX[inputs]}{k}" for k in range(1, 7)]
+    if derived:  # docs/actuators.md: the derived equations, named by the model
+        d = derived_model(model)
+        rhs, states, in_names = d.rhs, list(d.state_names), list(d.input_names)
+        names = names[:12] + states[13:]
     platform = model.platform
 
     def updfcn(t, x, u, params):
@@ -124,23 +145,22 @@ def to_iosystem(
 
         def outfcn(t, x, u, params):
             x = np.asarray(x, dtype=float)
-            return np.concatenate([_signals(platform, x), x])
+            return np.concatenate([_signals(platform, x), x if not derived else x[:13]])
 
-        outputs = [*IOSYSTEM_OUTPUT_NAMES, *STATE_NAMES]
+        outputs = [*names, *(states if not derived else states[:13])]
     else:
 
         def outfcn(t, x, u, params):
             return _signals(platform, np.asarray(x, dtype=float))
 
-        outputs = list(IOSYSTEM_OUTPUT_NAMES)
+        outputs = names
 
-    prefix = _INPUT_PREFIX[inputs]
     return control.nlsys(
         updfcn,
         outfcn,
-        inputs=[f"{prefix}{k}" for k in range(1, 7)],
+        inputs=in_names,
         outputs=outputs,
-        states=list(STATE_NAMES),
+        states=states,
         dt=0,
         name=name,
     )

@@ -33,11 +33,11 @@ from hexadyn.analysis.eigen import (
     electrical_mask,
     full_matrices,
     params_of,
+    phi_matrices,
     platform_of,
     sort_eigenvalues,
     stability_statement,
 )
-from hexadyn.dynamics.linearize import state_matrices
 from hexadyn.errors import ParameterError, WorkspaceError
 from hexadyn.pose import Pose
 
@@ -64,9 +64,10 @@ class StabilityScan:
     ----------
     model : the dynamic model
     poses : Pose, batched (N)
-    phi_eigenvalues : (N, 12) complex ndarray, s⁻¹
-    full_eigenvalues : (N, 18) complex ndarray or None (``full=False``)
-    electrical : (N, 12) bool ndarray, mask of the electrical cluster
+    phi_eigenvalues : (N, 12) complex ndarray, s⁻¹ ((N, n − 7) for another actuator:
+        docs/actuators.md)
+    full_eigenvalues : (N, 18) complex ndarray or None (``full=False``; (N, n − 1))
+    electrical : (N, 12) bool ndarray, mask of the electrical (actuator) cluster
     in_workspace : (N,) bool ndarray (strokes and joint limits of the platform)
     grid : dict or None
         For grid scans (:func:`stability_grid`): the axis values {"x": (nx,), ..., "upsilon":
@@ -137,8 +138,9 @@ class StabilityScan:
 
     @property
     def electrical_eigenvalues(self) -> NDArray[np.complex128]:
-        """(N, 6) the electrical cluster, descending real part."""
-        return self.phi_eigenvalues[self.electrical].reshape(len(self), 6)
+        """(N, 6) the electrical cluster ((N, m − 6): the actuator cluster of another
+        actuator), descending real part."""
+        return self.phi_eigenvalues[self.electrical].reshape(len(self), -1)
 
     @property
     def slowest_mechanical(self) -> NDArray[np.float64]:
@@ -209,10 +211,12 @@ class StabilityScan:
         full = self.full_eigenvalues is not None
         if full:
             header += ["open_loop_stable", "full_max_real"]
-        header += [f"phi_re_{k + 1}" for k in range(12)] + [f"phi_im_{k + 1}" for k in range(12)]
+        m = self.phi_eigenvalues.shape[1]
+        header += [f"phi_re_{k + 1}" for k in range(m)] + [f"phi_im_{k + 1}" for k in range(m)]
         if full:
-            header += [f"full_re_{k + 1}" for k in range(18)]
-            header += [f"full_im_{k + 1}" for k in range(18)]
+            m = self.full_eigenvalues.shape[1]
+            header += [f"full_re_{k + 1}" for k in range(m)]
+            header += [f"full_im_{k + 1}" for k in range(m)]
         mech, el = self.mechanical_eigenvalues.real, self.electrical_eigenvalues.real
         with path.open("w", newline="", encoding="utf-8") as fh:
             w = csv.writer(fh)
@@ -297,12 +301,13 @@ def stability_scan(
         raise ParameterError(f"chunk must be >= 1, got {chunk}")
     params_of(model)
     plat = platform_of(model)
-    phi_ev = np.empty((n, 12), dtype=complex)
-    full_ev = np.empty((n, 18), dtype=complex) if full else None
+    nx = len(getattr(model, "state_names", ())) or 19  # 19: the papers' state
+    phi_ev = np.empty((n, nx - 7), dtype=complex)
+    full_ev = np.empty((n, nx - 1), dtype=complex) if full else None
 
     def work(a: int, b: int) -> None:
         sub = pose[a:b]
-        phi_ev[a:b] = np.linalg.eigvals(state_matrices(model, sub, offset=a))
+        phi_ev[a:b] = np.linalg.eigvals(phi_matrices(model, sub, offset=a))
         if full:
             A, _ = full_matrices(model, sub, offset=a)
             full_ev[a:b] = np.linalg.eigvals(A)

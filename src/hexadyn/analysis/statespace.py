@@ -12,6 +12,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexadyn.analysis.eigen import as_pose, holding_linearization, params_of, platform_of
+from hexadyn.analysis.operating_point import (
+    equilibrium,
+    input_names,
+    linear_state_names,
+    uses_derived,
+)
 from hexadyn.dynamics.linearize import MINIMAL_STATE_NAMES
 from hexadyn.errors import KinematicsError
 from hexadyn.pose import Pose
@@ -28,7 +34,11 @@ class Linearization(NamedTuple):
 
     Attributes
     ----------
-    A : (18, 18), B : (18, 6), C : (12, 18), D : (12, 6)
+    A : (18, 18), B : (18, 6), C : (12, 18), D : (12, 6); for another actuator
+        (docs/actuators.md) n − 1 states: the actuator's states after v_z
+        (:func:`hexadyn.analysis.operating_point.linear_state_names`), its inputs V_1…,
+        x_v_1… or F_1… (:func:`~hexadyn.analysis.operating_point.input_names`), x0 and u0
+        its equilibrium (:func:`~hexadyn.analysis.operating_point.equilibrium`)
     states : 18 names [dt_x, dt_y, dt_z, dphi_x, dphi_y, dphi_z, omega_x, omega_y, omega_z,
         v_x, v_y, v_z, i_1…i_6] (m, rad, rad/s, m/s, A; dphi the base-frame rotation vector;
         the names of :data:`hexadyn.dynamics.linearize.MINIMAL_STATE_NAMES`)
@@ -64,28 +74,26 @@ def linearization(model: Any, pose: Pose | ArrayLike) -> Linearization:
     p = params_of(model)
     plat = platform_of(model)
     A, B, i0 = holding_linearization(model, pose)
+    n = A.shape[0]
     K = plat.jacobian(pose)  # (6, 6) over [ω, ṫ]
-    C = np.zeros((12, 18))
+    C = np.zeros((12, n))
     C[0:3, 0:3] = np.eye(3)
     C[3:6, 3:6] = np.eye(3)
     C[6:12, 0:3] = K[:, 3:]
     C[6:12, 3:6] = K[:, :3]
     D = np.zeros((12, 6))
-    x0 = np.zeros(18)
+    x0 = np.zeros(n)
     x0[12:] = i0
     y0 = np.r_[pose.position, pose.as_rotation().as_rotvec(), plat.actuator_coordinates(pose)]
-    return Linearization(
-        A,
-        B,
-        C,
-        D,
-        list(MINIMAL_STATE_NAMES),
-        list(INPUT_NAMES),
-        list(OUTPUT_NAMES),
-        x0,
-        p.Ra * i0,
-        y0,
-    )
+    if uses_derived(model):  # docs/actuators.md: the actuator's states and inputs
+        states, inputs, u0 = (
+            linear_state_names(model),
+            input_names(model),
+            equilibrium(model, pose)[1],
+        )
+    else:
+        states, inputs, u0 = MINIMAL_STATE_NAMES, INPUT_NAMES, p.Ra * i0
+    return Linearization(A, B, C, D, list(states), list(inputs), list(OUTPUT_NAMES), x0, u0, y0)
 
 
 def to_statespace(model: Any, pose: Pose | ArrayLike, *, raw: bool | None = None):

@@ -128,17 +128,21 @@ def _motor_voltages(F, Ld, cur, Ra, Kt, kc, u):
 @_ijit
 def _lqr_voltages(t, R, v, cur, tr, Rr, vr, uff, iff, K, u):
     """LQR about the reference: u (6,) = V_ff − K dx (K (6, 18)), dx = [t − t_d,
-    rotvec(R R_dᵀ), v − v_d, i − i_ff]; V_ff, i_ff the feed-forward voltages and currents."""
-    dx = np.empty(18)
+    rotvec(R R_dᵀ), v − v_d, i − i_ff]; V_ff, i_ff the feed-forward voltages and currents.
+    Any actuator (docs/actuators.md): ``cur``, ``iff`` its m states and their reference,
+    K (6, 12 + m), u its inputs."""
+    na = cur.shape[0]
+    dx = np.empty(12 + na)
     for k in range(3):
         dx[k] = t[k] - tr[k]
     _relative_rotvec(R, Rr, dx, 3)
     for k in range(6):
         dx[6 + k] = v[k] - vr[k]
+    for k in range(na):
         dx[12 + k] = cur[k] - iff[k]
     for k in range(6):
         s = 0.0
-        for m in range(18):
+        for m in range(12 + na):
             s += K[k, m] * dx[m]
         u[k] = uff[k] - s
 
