@@ -26,6 +26,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 import hexadyn.control.closed_loop_kernels as kc
+from hexadyn.analysis.operating_point import uses_derived
+from hexadyn.control.actuated import track_actuated
 from hexadyn.control.compiled import CompiledController, builtin_controller, reference_vector
 from hexadyn.control.controllers import (
     LQR,
@@ -398,12 +400,23 @@ def track(
         Refuse a sampled run of more RK4 sub-steps (samples × sub-steps) than this (default
         1e8); None: no bound.
 
+    A model whose actuator is not the linear DC motor (ball screw, cylinder, compliance,
+    force; docs/actuators.md) runs :func:`hexadyn.control.actuated.track_actuated`: the
+    derived equations in a compiled sampled loop (``rate`` needed) with the joint laws
+    "pid" / "pd" or "lqr".
+
     Returns
     -------
     StewartTracking
         ``info["loop"]`` says which loop ran: "compiled", "python" (sampled) or "continuous".
     """
     plant = model if plant is None else plant
+    if uses_derived(model) or uses_derived(plant):  # docs/actuators.md: any actuator
+        return track_actuated(
+            model, trajectory, controller, duration=duration, x0=x0, plant=plant, rate=rate,
+            v_limit=v_limit, noise=noise, sensors=sensors, check=check, bands=bands,
+            max_memory=max_memory, max_steps=max_steps, **controller_kw,
+        )  # fmt: skip
     for m in (model, plant):  # the loop drives the motors: La, Ra, Kt must be there
         if hasattr(m.params, "require_motor"):
             m.params.require_motor("track (voltage-driven closed loop)")
