@@ -61,7 +61,7 @@ _POLISH_ITER, _POLISH_TOL = 8, 1e-13
 def uses_derived(model: Any) -> bool:
     """True where the model's actuator is not the compiled linear DC motor: its equations
     (and so its linearisation) come from :func:`derived_model`."""
-    return getattr(model.actuator, "kind", "linear-dc") != "linear-dc"
+    return getattr(getattr(model, "actuator", None), "kind", "linear-dc") != "linear-dc"
 
 
 def derived_model(model: Any) -> DerivedModel:

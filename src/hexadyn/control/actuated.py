@@ -14,9 +14,13 @@ real and imaginary axes. The hydraulic rig's oil-column modes (|λ| ≈ 265 s⁻
 drop across an open land goes to zero, which the loop does not reach in the tests' runs.
 
 Laws: joint PID on the leg lengths in leg forces with the actuator's inversion, and LQR on
-the derived linearisation at the operating pose. Computed torque needs an inverse model of
-the actuator's dynamics and is refused; so are sensors, measurement noise and continuous
-(unsampled) runs.
+the derived linearisation at the operating pose. Computed torque runs for the rigid ball
+screw: its inverse model is the equivalent linear motor (:func:`screw_as_motor`: Kt = n Km,
+m_u + J n², the same state layout; docs/actuators.md checks the equivalence to 1e-15), whose
+compiled inverse dynamics and motor inversion (force → current → voltage) the built-in
+computed-torque step evaluates. Other actuators refuse it (they need an inverse model of
+their own dynamics); sensors, measurement noise and continuous runs are refused for every
+derived model.
 """
 
 from __future__ import annotations
@@ -35,8 +39,8 @@ from hexadyn.analysis.operating_point import (
     linearize,
     uses_derived,
 )
-from hexadyn.control.compiled import CompiledController, reference_vector
-from hexadyn.control.controllers import V_LIMIT, lqr_gain
+from hexadyn.control.compiled import CompiledController, builtin_controller, reference_vector
+from hexadyn.control.controllers import V_LIMIT, ComputedTorque, lqr_gain
 from hexadyn.control.metrics import StewartTracking
 from hexadyn.control.trajectories import LABELS, UNITS, Trajectory, check_workspace
 from hexadyn.errors import ParameterError, SimulationError, SingularityError
@@ -50,16 +54,19 @@ __all__ = [
     "actuator_lqr",
     "actuator_pid",
     "rk4_substeps_derived",
+    "screw_as_motor",
     "track_actuated",
 ]
 
 #: the cylinder force loop's bandwidth, rad/s (k_F from the valve and chamber constants)
 FORCE_BANDWIDTH = 200.0
 #: Bryson's-rule scales of the LQR weights by state-name prefix (m, rad, m/s, rad/s, A,
-#: rad/s, m/s, Pa, N) and by input-name prefix (V, valve command, N)
+#: rad/s, m/s, Pa, N) and by input-name prefix (V, valve command, N); the chamber pressures
+#: barely weighted (100 MPa): moving a leg changes the oil volumes in the ratio A_a/A_b
+#: and the valve's flows in the ratio of its √Δp, so the pressures must drift to new levels
 _STATE_SCALE = {
     "dt": 1e-3, "dphi": 1e-2, "omega_m": 100.0, "omega": 1.0, "v": 0.1, "i": 1.0,
-    "xdot_a": 0.1, "p": 1e6, "F_s": 100.0,
+    "xdot_a": 0.1, "p": 1e8, "F_s": 100.0,
 }  # fmt: skip
 _INPUT_SCALE = {"V": 1.0, "x": 0.1, "F": 10.0}
 
@@ -167,7 +174,7 @@ def actuator_lqr(
     """LQR on the derived linearisation (:func:`hexadyn.analysis.operating_point.linearize`)
     at the equilibrium of ``operating_pose`` (default home): u = u_eq − K δz
     (:func:`~hexadyn.control.actuated_kernels.actuator_lqr_step`). Default weights Bryson's
-    rule: 1 mm, 10 mrad, 0.1 m/s, 1 rad/s, 1 A, 100 rad/s (ω_m), 1 MPa, 100 N (F_s); 1 V,
+    rule: 1 mm, 10 mrad, 0.1 m/s, 1 rad/s, 1 A, 100 rad/s (ω_m), 100 MPa, 100 N (F_s); 1 V,
     0.1 valve command, 10 N. Modes that neither the dynamics nor the inputs move
     (wᵀ[A B] = 0: with a leak-free valve, one pressure level per leg) are left out of the
     Riccati equation (it has no stabilising solution with them) and stay constant."""
@@ -205,10 +212,23 @@ def rk4_substeps_derived(model: Any, rate: float, u_limit: float | None) -> int:
     return max(1, int(np.ceil(rho / rate / 2.0)))
 
 
+def screw_as_motor(model: Any) -> Any:
+    """The compiled linear-motor model equivalent to a rigid ball-screw model: Kt = n Km,
+    m_u + J n², the screw's La and Ra (docs/actuators.md, "Check"); the papers' legs only."""
+    act = model.actuator
+    if act.kind != "ballscrew" or type(model.legs).__name__ != "PaperLegs":
+        raise _refuse("the equivalent linear motor", model)
+    n = act.ratio
+    return model.with_actuator(None).with_params(
+        Kt=n * act.Km, m_u=model.params.m_u + act.rotor_inertia * n**2, La=act.La, Ra=act.Ra
+    )
+
+
 def _refuse(what: str, model: Any) -> ParameterError:
     return ParameterError(
         f"{what} is not available for a {model.actuator.kind!r} actuator; use the joint "
-        "laws 'pd' / 'pid' or 'lqr' with rate (docs/actuators.md)"
+        "laws 'pd' / 'pid' or 'lqr' (and 'ctc' for a rigid ball screw) with rate "
+        "(docs/actuators.md)"
     )
 
 
@@ -242,7 +262,7 @@ def track_actuated(
             "the controller's model and the plant must have the same actuator state layout"
         )
     kind = model.actuator.kind
-    if isinstance(controller, str) and controller == "ctc":
+    if isinstance(controller, str) and controller == "ctc" and kind != "ballscrew":
         raise _refuse("computed torque (ctc), which needs the actuator's inverse dynamics,", model)
     if not rate:
         raise _refuse("a continuous (unsampled) run", model)
@@ -268,6 +288,8 @@ def track_actuated(
         ctl = actuator_pid(model, rate=rate, **kw)
     elif controller == "lqr":
         ctl = actuator_lqr(model, **controller_kw)
+    elif controller == "ctc":  # the rigid ball screw: its equivalent linear motor's law
+        ctl = builtin_controller(ComputedTorque(screw_as_motor(model), trajectory, **controller_kw))
     else:
         raise ParameterError(
             f"controller {controller!r} for a {kind!r} actuator: expected 'pid', 'pd', 'lqr' "

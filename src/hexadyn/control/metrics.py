@@ -172,8 +172,13 @@ class StewartTracking(TrackingResult):
 
     @property
     def energy_used(self) -> float:
-        """Electrical input energy ∫ Σ V_i i_i dt (J), trapezoidal over the samples."""
-        p = np.sum(self.u * self.x[:, CURRENT], axis=1)
+        """Electrical input energy ∫ Σ V_i i_i dt (J), trapezoidal over the samples (NaN
+        where the inputs are not motor voltages: valve commands, leg forces)."""
+        if self.input_unit != "V":
+            return float("nan")
+        names = self.info.get("state_names")  # a derived model's layout (docs/actuators.md)
+        cols = CURRENT if names is None else [names.index(f"i_{k}") for k in range(1, 7)]
+        p = np.sum(self.u * self.x[:, cols], axis=1)
         return float(np.sum(0.5 * (p[1:] + p[:-1]) * np.diff(self.t)))
 
     @property
@@ -197,16 +202,19 @@ class StewartTracking(TrackingResult):
         """:meth:`TrackingResult.summary` plus the voltage limit, the saturated fraction (and
         its first time) and the electrical energy used."""
         base = super().summary(t_from)
+        unit = f" {self.input_unit}" if self.input_unit != "1" else ""
+        what = "voltage" if self.input_unit == "V" else "input"
         extra = [
-            f"voltage limit: {'none' if self.v_limit is None else f'±{self.v_limit:g} V'}; "
+            f"{what} limit: {'none' if self.v_limit is None else f'±{self.v_limit:g}{unit}'}; "
             f"saturated {100 * self.saturation_fraction:.1f} % of the time"
             + (
                 f" (first at t = {self.t[np.argmax(self.saturated)]:.3g} s)"
                 if self.saturated.any()
                 else ""
             ),
-            f"electrical energy used: {self.energy_used:.4g} J",
         ]
+        if self.input_unit == "V":
+            extra.append(f"electrical energy used: {self.energy_used:.4g} J")
         return base + "\n" + "\n".join(extra)
 
 
