@@ -195,3 +195,25 @@ def test_track_move_uses_the_rig_limits(capsys):
     assert main(argv) == 0
     out = capsys.readouterr().out
     assert "leg speed limit binds" in out and "voltage limit: ±600 V; saturated 0.0 %" in out
+
+
+@pytest.mark.parametrize(
+    "preset, controller, unit",
+    [("yildiz2012_ballscrew", "ctc", "voltage"), ("hydraulic66", "pd", "input")],
+)
+def test_track_runs_other_actuators_with_joint_laws(preset, controller, unit, tmp_path, capsys):
+    """Ball screw and cylinder rigs: the derived equations at 1 kHz (docs/actuators.md)."""
+    argv = ["track", preset, "--controller", controller, "--trajectory", "step"]
+    rc = main([*argv, "--duration", "0.8", "--out", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert rc == 0, out
+    assert "zero-order hold at 1000 Hz" in out and f"{unit} limit" in out
+    header = (tmp_path / "tracking.csv").read_text().splitlines()[0].split(",")
+    assert header[-1] == ("V_6" if preset == "yildiz2012_ballscrew" else "x_v_6")
+    assert (tmp_path / "voltages.png").stat().st_size > 0
+
+
+def test_track_refuses_unsupported_actuator_combinations(capsys):
+    assert "computed torque (ctc)" in _err(["track", "hydraulic66", "--controller", "ctc"], capsys)
+    assert "--move and --ekf" in _err(["track", "hydraulic66", "--move", "0", "0", "0.01",
+                                        "0", "0", "0"], capsys)  # fmt: skip

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from hexadyn.analysis.operating_point import uses_derived
 from hexadyn.cli.common import add_force_argument, check_outputs, load_platform_arg
 from hexadyn.control.closed_loop import TRACK_BYTES_PER_SAMPLE, default_circle, track
 from hexadyn.control.estimation import kalman_controller
@@ -44,6 +45,8 @@ from hexadyn.pose import Pose
 from hexadyn.simulation.arguments import MAX_MEMORY_GIB, MAX_STEPS, check_resources
 
 TRAJECTORIES = ("circle", "sine", "step", "ellipse")
+#: the control rate of a model with another actuator when --rate is not given, Hz
+DERIVED_RATE = 1000.0
 CONTROLLERS = ("pd", "ctc", "lqr")
 
 #: the gain design of the Stewart platform's ctc and pd when --omega-n / --zeta are not
@@ -444,7 +447,18 @@ def _track_ups(plat: Platform, args, defaults: dict) -> int:
     if plat.home is None:
         raise ParameterError(f"platform {plat.name!r} has no home pose to track around")
     traj_name = args.trajectory or defaults.get("trajectory", "circle")
-    controller = args.controller or defaults.get("controller", "ctc")
+    model = BondGraphModel(plat)
+    derived = uses_derived(model)  # docs/actuators.md: joint laws at 1 kHz by default
+    controller = args.controller or ("pd" if derived else defaults.get("controller", "ctc"))
+    if derived:
+        kind = model.actuator.kind
+        if args.move is not None or args.ekf:
+            raise ParameterError(
+                f"--move and --ekf need the linear-motor model; {plat.name} has a {kind!r} "
+                "actuator (docs/actuators.md)"
+            )
+        if args.rate is None:
+            args.rate = DERIVED_RATE
     for flag, value, given in (
         ("--plant-error", args.plant_error, args.plant_error != 0.0),
         ("--perturb", args.perturb, args.perturb is not None),
@@ -454,8 +468,8 @@ def _track_ups(plat: Platform, args, defaults: dict) -> int:
                 f"{flag} {value:g} is for the 3-2-1 platform only (hexadyn track liu2012); "
                 f"the Stewart tracking of {plat.name} has no such option"
             )
-    _check_pid(args, controller)
-    model = BondGraphModel(plat)
+    if not (derived and controller == "pd"):  # a derived model's pd takes --pid
+        _check_pid(args, controller)
     scale = 1.0 if args.scale is None else float(args.scale)
     if args.move is None:
         traj = _ups_trajectory(traj_name, plat, scale, model)
@@ -465,6 +479,10 @@ def _track_ups(plat: Platform, args, defaults: dict) -> int:
         default = traj.duration + 0.2
     duration = _duration(args, default)
     kw, gains = _ups_gains(args, controller)
+    if derived and controller == "pd" and args.pid:
+        controller, gains = "pid", gains.replace("leg-space PD", "leg-space PID")
+    if derived and controller == "lqr":
+        gains = "LQR on the derived linearisation at home, weights of docs/actuators.md"
     if args.move is not None:  # saturate at the voltage the move was planned for
         v_max = plat.params.get("actuator", {}).get("voltage_max")
         v_max = args.voltage_limit if args.voltage_limit is not None else v_max

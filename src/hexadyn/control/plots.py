@@ -160,12 +160,16 @@ def _axes(result: TrackingResult, axes):
 
 
 def plot_voltages(result: StewartTracking, *, ax=None):
-    """Applied voltages V1…V6 over time with the limit drawn; returns the figure."""
+    """Applied voltages V1…V6 over time with the limit drawn; returns the figure. Another
+    actuator's inputs (valve commands x_v_1…, leg forces F_1…: docs/actuators.md) are drawn
+    under their own names and unit."""
     if ax is None:
         ax = _new_figure((7.6, 3.2)).add_subplot()
     fig = ax.figure
+    unit = "" if result.input_unit == "1" else f" {result.input_unit}"
     for j in range(result.u.shape[1]):
-        ax.plot(result.t, result.u[:, j], lw=1.0, label=f"V{j + 1}")
+        label = f"V{j + 1}" if result.input_unit == "V" else result.input_labels[j]
+        ax.plot(result.t, result.u[:, j], lw=1.0, label=label)
     if result.v_limit is not None:
         for sgn in (-1, 1):
             ax.axhline(
@@ -173,11 +177,15 @@ def plot_voltages(result: StewartTracking, *, ax=None):
                 color="k",
                 ls=":",
                 lw=0.8,
-                label=f"limit ±{result.v_limit:g} V" if sgn > 0 else None,
+                label=f"limit ±{result.v_limit:g}{unit}" if sgn > 0 else None,
             )
         ax.set_ylim(-1.2 * result.v_limit, 1.2 * result.v_limit)
     ax.set_xlabel("t (s)")
-    ax.set_ylabel("armature voltage (V)")
+    ax.set_ylabel(
+        {"V": "armature voltage (V)", "1": "valve command (1)"}.get(
+            result.input_unit, f"input ({result.input_unit})"
+        )
+    )
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))  # beside the data
     ax.grid(alpha=0.3)
     return fig
