@@ -124,3 +124,47 @@ def test_errors(model):
     with pytest.raises(SingularityError, match="cond"):
         hd.eigen_analysis(model, [0.0, 0.0, 0.032])
     assert issubclass(KinematicsError, HexadynError)
+
+
+# --------------------------------------------------------------------------- other actuators
+def _screw_rig_and_motor():
+    bs = hd.BondGraphModel(hd.preset("yildiz2012_ballscrew"))
+    act = bs.actuator
+    n = act.ratio
+    lm = hd.BondGraphModel(
+        hd.preset("yildiz2012"),
+        Kt=act.Km * n,
+        m_u=bs.params.m_u + act.rotor_inertia * n**2,
+        La=act.La,
+        Ra=act.Ra,
+    )
+    return bs, lm
+
+
+def test_ballscrew_phi_is_the_equivalent_motors_papers_phi():
+    """Φ of a derived model (A[6:, 6:] at the equilibrium) against the papers' Φ kernel of
+    the equivalent linear motor (Kt = n Km, m_u + J n²)."""
+    bs, lm = _screw_rig_and_motor()
+    pose = hd.Pose.identity([0.01, -0.02, 0.43])
+    res, ref = eigen.eigen_analysis(bs, pose), eigen.eigen_analysis(lm, pose)
+    assert res.phi.shape == (12, 12) and res.full.shape == (18, 18)
+    np.testing.assert_allclose(res.phi, lm.state_matrix(pose), rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(res.phi_eigenvalues, ref.phi_eigenvalues, rtol=1e-8)
+    np.testing.assert_allclose(res.full_eigenvalues, ref.full_eigenvalues, rtol=1e-7, atol=1e-9)
+    assert res.ra_over_la == pytest.approx(bs.actuator.Ra / bs.actuator.La)
+    with pytest.raises(ParameterError, match="ballscrew"):
+        bs.state_matrix(pose)  # the compiled Φ has no rotor inertia: refused
+
+
+def test_hydraulic_eigen_analysis_names_the_actuator_cluster():
+    m = hd.BondGraphModel(hd.preset("hydraulic66"))
+    res = eigen.eigen_analysis(m, m.platform.home)
+    assert res.phi.shape == (18, 18) and res.full.shape == (24, 24)
+    assert res.actuator == "hydraulic" and np.isnan(res.ra_over_la)
+    # valve closed: six oil-column oscillations (±iω) and twelve conserved oil volumes (0)
+    fev = res.full_eigenvalues
+    assert np.sum(np.abs(fev) < 1e-6) == 12
+    assert np.all(np.abs(fev.real) < 1e-2 * np.abs(fev).max())
+    text = res.summary()
+    assert "Φ actuator cluster" in text and "constant holding inputs" in text
+    assert "24×24" in text

@@ -174,3 +174,15 @@ def test_a_list_of_pose_objects_is_a_batch(model):
         hd.stability_scan(model, [poses[0], "home"])
     with pytest.raises(hd.KinematicsError, match="a list of Pose objects, or positions"):
         hd.stability_scan(model, {"x": 1})
+
+
+def test_scan_of_a_hydraulic_rig_writes_every_eigenvalue(tmp_path):
+    m = hd.BondGraphModel(hd.preset("hydraulic66"))
+    home = m.platform.home.position
+    res = sc.stability_scan(m, [home, home + [0.05, 0.0, 0.0], home + [0, 0, 0.1]], full=True)
+    assert res.phi_eigenvalues.shape == (3, 18) and res.full_eigenvalues.shape == (3, 24)
+    assert res.electrical_eigenvalues.shape == (3, 12)
+    np.testing.assert_allclose(res[1].full_eigenvalues, res.full_eigenvalues[1], rtol=1e-9)
+    path = res.to_csv(tmp_path / "scan.csv")
+    header = path.read_text().splitlines()[0].split(",")
+    assert header[-1] == "full_im_24" and "phi_re_18" in header

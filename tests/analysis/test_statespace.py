@@ -60,3 +60,18 @@ def test_statespace_without_control(model, monkeypatch):
     with pytest.raises(ImportError, match="python-control"):
         ss.to_statespace(model, model.platform.home, raw=False)
     assert float(np.round(lin.u0[0], 3)) == 3.357
+
+
+def test_statespace_of_a_hydraulic_rig_is_named_from_the_state():
+    m = hd.BondGraphModel(hd.preset("hydraulic66"))
+    home = m.platform.home
+    lin = ss.to_statespace(m, home, raw=True)
+    assert lin.A.shape == (24, 24) and lin.B.shape == (24, 6) and lin.C.shape == (12, 24)
+    assert lin.states[12:14] == ["p_a_1", "p_b_1"] and lin.inputs[0] == "x_v_1"
+    np.testing.assert_array_equal(lin.u0, 0.0)
+    act = m.actuator
+    F = act.piston_area_a * lin.x0[12::2] - act.piston_area_b * lin.x0[13::2]
+    np.testing.assert_allclose(F, m.holding_forces(home), rtol=1e-12)
+    # the leg-length rows of C through the kinematic rows of A: dL/dt = K^L [ω, ṫ]
+    K = m.platform.jacobian(home)
+    np.testing.assert_allclose(lin.C[6:, :6] @ lin.A[:6, 6:12], K, rtol=0, atol=1e-12)

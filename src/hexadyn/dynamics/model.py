@@ -662,6 +662,7 @@ class BondGraphModel(ActuatorMixin, BondGraphMatricesMixin):
         """The papers' Φ (12, 12) over [ω, ṫ, i] at rest at ``pose`` ([Y12] eq. 52,
         docs/model.md §11)."""
         self._params.require_motor("state_matrix")
+        self._check_native("state_matrix")
         return _lin.state_matrix(self, pose)
 
     def input_matrix(self, pose: Pose | None = None) -> NDArray[np.float64]:

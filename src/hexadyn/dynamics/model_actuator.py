@@ -72,6 +72,7 @@ class ActuatorMixin:
     def _foreign_msg(self, what: str) -> str:
         return (
             f"{what}: the compiled voltage-mode kernels model the linear DC motor; this "
-            f"model's actuator is {self._actuator.kind!r}: derive its equations with "
-            "hexadyn.bondgraph.derive(hexadyn.bondgraph.stewart_graph(model, 'full'))"
+            f"model's actuator is {self._actuator.kind!r}: use its derived equations "
+            "(hexadyn.analysis.operating_point: equilibrium, linearize, derived_model; "
+            "docs/actuators.md)"
         )
