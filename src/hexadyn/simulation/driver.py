@@ -17,6 +17,11 @@ Integration paths (``method``):
   method stepped from Python.
 * a :func:`scipy.integrate.solve_ivp` method by name ("Radau", "BDF", "LSODA", "RK45",
   "RK23", "DOP853"), stepped from Python (:mod:`hexadyn.simulation.stepwise`).
+* a :class:`~hexadyn.BondGraphModel` whose actuator is a ball screw, a hydraulic cylinder
+  or a series compliance (docs/actuators.md) runs in voltage mode on its derived equations
+  (:func:`hexadyn.bondgraph.derive`) in the same compiled Radau IIA
+  (:mod:`hexadyn.simulation.derived_problem`): the state layout is ``model.state_names``,
+  the inputs the actuator's own (``input_names``: motor voltages, valve commands).
 * ``fixed_step=h``: a constant step, e.g. the papers' sampling time 1e-4 s ([Y12] §2.3.3):
   ``fixed_method="radau5"`` the compiled Radau IIA at that step, ``"rk4"`` the classical
   explicit Runge–Kutta scheme.
@@ -38,6 +43,7 @@ from numpy.typing import ArrayLike
 
 from hexadyn.errors import SimulationError
 from hexadyn.simulation import arguments as check
+from hexadyn.simulation import derived_problem as dp
 from hexadyn.simulation.arguments import (
     ENERGY_BALANCE_LIMIT,
     MAX_MEMORY_GIB,
@@ -48,7 +54,13 @@ from hexadyn.simulation.arguments import (
 from hexadyn.simulation.compiled_path import run_compiled
 from hexadyn.simulation.events import Events
 from hexadyn.simulation.inputs import linear_piece
-from hexadyn.simulation.model_problem import has_kernels, run_data
+from hexadyn.simulation.model_problem import (
+    has_kernels,
+    model_jacobian,
+    model_rhs,
+    run_data,
+    status_text,
+)
 from hexadyn.simulation.result import SimulationResult, StopEvent
 from hexadyn.simulation.run_record import Recorder, RunFailure
 from hexadyn.simulation.signals import build_result
@@ -147,12 +159,18 @@ def simulate(
         Provides ``platform``, ``rhs(t, x, u)`` / ``rhs_force(t, x, F)``, ``energy(x)``,
         ``power(x, u)`` and (optional, used by implicit solvers) ``jacobian(t, x, u)``; a
         BondGraphModel runs on its compiled kernels instead.
-    x0 : (19,) initial state (layout of :mod:`hexadyn.dynamics.model`); e.g.
-        ``model.state(pose)``, which starts at rest with the holding currents.
+    x0 : (n,) initial state in the layout ``model.state_names`` (19 entries for the linear
+        motor, :mod:`hexadyn.dynamics.model`; e.g. ``model.state(pose)``, at rest with the
+        holding currents); for another actuator in voltage mode its own layout, e.g.
+        ``hold_state(model, pose).x`` (:func:`hexadyn.simulation.hold.hold_state`); in force
+        mode always the 19 entries.
     inputs : constant (6,), an :class:`~hexadyn.simulation.inputs.InputSchedule`, a callable
-        ``u(t, x)`` or a CSV path. Volts in voltage mode, newtons in force mode.
+        ``u(t, x)`` or a CSV path. Voltage mode: the actuator's inputs (motor voltages, V;
+        a cylinder's valve commands x_v in [−1, 1]); force mode: leg forces, N.
     t_span : float or (t0, t1), s. A single number is the duration from t = 0.
-    mode : {"voltage", "force"}
+    mode : {"voltage", "force"}: "voltage" drives the actuators by their inputs; "force"
+        drives the legs' ports by forces (the actuator replaced by a force source: the
+        compiled model's force mode, whatever the actuator)
     method : "compiled" (default; the compiled Radau IIA where it applies, else scipy's
         Radau: module docstring) or a :func:`scipy.integrate.solve_ivp` method name.
     rtol, atol : tolerances (relative; absolute in state units), for the energy states too.
@@ -212,9 +230,12 @@ def simulate(
     """
     wall0 = time.perf_counter()
     t0, t1 = check.time_span(t_span)
-    x0 = check.initial_state(x0)
+    derived = dp.derived_of(model) if dp.uses_derived(model, mode) else None
+    x0 = check.initial_state(x0, None if derived is None else derived.state_names)
     schedule = check.schedule_for(inputs, mode, t0, t1, x0)
-    if mode == "voltage" and hasattr(model.params, "require_motor"):
+    if derived is not None:
+        check.valve_commands(schedule, derived.input_names, t0, t1, x0)
+    if mode == "voltage" and hasattr(model.params, "require_motor") and derived is None:
         model.params.require_motor("simulate(mode='voltage')")
     check.solver_settings(
         method, rtol, atol, max_step, first_step, fixed_step, fixed_method, t0, t1, METHODS
@@ -247,7 +268,12 @@ def simulate(
             f"here {_not_compiled_reason(model)}: use fixed_method='rk4'"
         )
     stroke = model.platform.stroke
-    data = run_data(model, mode, stroke=stroke, cond_limit=cond_limit)
+    if derived is None:
+        data = run_data(model, mode, stroke=stroke, cond_limit=cond_limit)
+        problem = (model_rhs, model_jacobian, status_text, len(x0))
+    else:
+        data = dp.pack(derived, model.platform, stroke=stroke, cond_limit=cond_limit)
+        problem = (dp.derived_rhs, dp.derived_jacobian, dp.status_text, len(x0))
     events = Events(data, stroke, stop_at_stroke, stop_at_singularity, cond_limit)
     rec = Recorder(t0, np.concatenate([x0, [0.0, 0.0]]), t_out, None)
     if fixed_step is not None:
@@ -264,9 +290,12 @@ def simulate(
     try:
         if compiled and (method == "compiled" if fixed_step is None else fixed_method == "radau5"):
             tol = {"rtol": rtol, "atol": atol, "max_step": max_step, "first_step": first_step}
-            stop = run_compiled(data, events, segments, pieces, rec, fixed_step=fixed_step, **tol)
+            stop = run_compiled(
+                data, events, segments, pieces, rec, fixed_step=fixed_step,
+                problem=problem[:3], **tol,
+            )  # fmt: skip
         else:
-            prob = AugmentedProblem(model, schedule, mode, data, kernels)
+            prob = AugmentedProblem(model, schedule, mode, data, kernels, problem)
             if fixed_step is not None:
                 stop = run_rk4(prob, events, segments, pieces, rec, h=fixed_step)
             else:
@@ -293,7 +322,7 @@ def simulate(
     res = build_result(
         model, schedule, T, Y, mode, status, message, events.found,
         method=label, counts=(rec.nfev, rec.njev, rec.nlu),
-        wall=time.perf_counter() - wall0, description=description,
+        wall=time.perf_counter() - wall0, description=description, derived=derived, data=data,
     )  # fmt: skip
     if res.status >= 0:
         _check_energy_balance(res, balance_bound)
