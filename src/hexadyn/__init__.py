@@ -11,7 +11,7 @@ Import as ``import hexadyn as hd``. The public API:
   (checks: ``hexadyn verify``)
 * stability: :func:`eigen_analysis`, :func:`stability_scan`, :func:`stability_grid`,
   :func:`to_statespace`, :func:`table1_points`; the nonlinear model for python-control:
-  :func:`to_iosystem`; for any actuator :func:`equilibrium`, :func:`linearize`
+  :func:`to_iosystem`; for any actuator :func:`linearize` (at :func:`hold_state`)
 * simulation: :func:`simulate`, :class:`SimulationResult`, input schedules
   :class:`Constant`, :class:`Step`, :class:`Ramp`, :class:`Piecewise`, :class:`TimeSeries`;
   the papers' scenarios :func:`scenario`, :func:`run_scenario`
@@ -41,7 +41,7 @@ from hexadyn.actuators import (
 )
 from hexadyn.analysis.eigen import EigenAnalysis, eigen_analysis
 from hexadyn.analysis.iosystem import to_iosystem
-from hexadyn.analysis.operating_point import equilibrium, linearize
+from hexadyn.analysis.operating_point import linearize
 from hexadyn.analysis.scan import StabilityScan, stability_grid, stability_scan
 from hexadyn.analysis.statespace import to_statespace
 from hexadyn.analysis.table1 import table1_points
@@ -144,7 +144,6 @@ __all__ = [
     "table1_points",
     "to_statespace",
     "to_iosystem",
-    "equilibrium",
     "linearize",
     "Constant",
     "Piecewise",

@@ -142,14 +142,15 @@ def test_interconnected_lqr_holds_the_open_loop_unstable_platform(model):
 
 def test_iosystem_of_a_hydraulic_rig_uses_the_derived_equations():
     m = hd.BondGraphModel(hd.preset("hydraulic66"))
-    from hexadyn.analysis.operating_point import derived_model, equilibrium
+    from hexadyn.simulation.derived_problem import derived_of
+    from hexadyn.simulation.hold import hold_state
 
-    x, u = equilibrium(m, m.platform.home)
+    x, u = hold_state(m, m.platform.home)
     sys = to_iosystem(m)
     assert sys.nstates == 25 and sys.state_labels[13] == "p_a_1"
     assert sys.input_labels[0] == "x_v_1" and sys.output_labels[12] == "p_a_1"
     dx = sys.dynamics(0.0, x, u)
-    np.testing.assert_allclose(dx, derived_model(m).rhs(0.0, x, u), rtol=0, atol=0)
+    np.testing.assert_allclose(dx, derived_of(m).rhs(0.0, x, u), rtol=0, atol=0)
     y = sys.output(0.0, x, u)
     np.testing.assert_allclose(y[12:], x[13:])
     full = to_iosystem(m, state_outputs=True)

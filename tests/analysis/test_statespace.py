@@ -68,7 +68,8 @@ def test_statespace_of_a_hydraulic_rig_is_named_from_the_state():
     lin = ss.to_statespace(m, home, raw=True)
     assert lin.A.shape == (24, 24) and lin.B.shape == (24, 6) and lin.C.shape == (12, 24)
     assert lin.states[12:14] == ["p_a_1", "p_b_1"] and lin.inputs[0] == "x_v_1"
-    np.testing.assert_array_equal(lin.u0, 0.0)
+    np.testing.assert_allclose(lin.u0, 0.0, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(lin.B[12::2] / lin.B[12::2].max(), np.eye(6))  # one side, all
     act = m.actuator
     F = act.piston_area_a * lin.x0[12::2] - act.piston_area_b * lin.x0[13::2]
     np.testing.assert_allclose(F, m.holding_forces(home), rtol=1e-12)

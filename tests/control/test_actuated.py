@@ -11,6 +11,7 @@ from hexadyn.control.actuated import actuator_lqr, rk4_substeps_derived, screw_a
 from hexadyn.control.closed_loop import default_circle, track
 from hexadyn.control.trajectories import StepReference
 from hexadyn.errors import ParameterError
+from hexadyn.simulation.hold import hold_state
 
 SCREW = BallScrew(lead=0.005, rotor_inertia=1e-6, Km=0.0087535, Ra=10.0, La=0.0015)
 MODELS = {
@@ -57,9 +58,9 @@ def test_ballscrew_ctc_equals_the_equivalent_motor_rig():
 
 def test_lqr_closes_the_loop_stably():
     m = MODELS["hydraulic"]
-    from hexadyn.analysis.operating_point import equilibrium, linearize
+    from hexadyn.analysis.operating_point import linearize
 
-    A, B = linearize(m, *equilibrium(m, m.platform.home))
+    A, B = linearize(m, *hold_state(m, m.platform.home))
     K = actuator_lqr(m).params[1 + 6 + A.shape[0] - 12 :].reshape(6, -1)
     ev = np.linalg.eigvals(A - B @ K)
     # six pressure levels stay (zero eigenvalues); every other pole is stable

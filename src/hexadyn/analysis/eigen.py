@@ -29,10 +29,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexadyn.analysis.operating_point import equilibrium, linearize, uses_derived
+from hexadyn.analysis.operating_point import linearize
 from hexadyn.dynamics.linearize import holding_linearizations, state_matrices
 from hexadyn.errors import HexadynError, KinematicsError, ParameterError
 from hexadyn.pose import Pose
+from hexadyn.simulation.derived_problem import uses_derived
+from hexadyn.simulation.hold import hold_state
 
 __all__ = [
     "DIRECTIONS",
@@ -123,10 +125,10 @@ def holding_linearization(
     holding equilibrium of one pose: rest, holding currents, constant holding voltages
     (:func:`hexadyn.dynamics.linearize.holding_linearizations`). For another actuator
     (docs/actuators.md): A (n − 1, n − 1), B (n − 1, 6) at
-    :func:`~hexadyn.analysis.operating_point.equilibrium` and its actuator states
+    :func:`~hexadyn.simulation.hold.hold_state` and its actuator states
     (n − 13,) in place of the currents."""
-    if uses_derived(model):
-        x, u = equilibrium(model, pose)
+    if uses_derived(model, "voltage"):
+        x, u = hold_state(model, pose)
         A, B = linearize(model, x, u)
         return A, B, x[13:]
     return holding_linearizations(model, pose)
@@ -148,7 +150,7 @@ def phi_matrices(model: Any, poses: Pose, *, offset: int = 0) -> NDArray[np.floa
     (12, 12) over [ω, ṫ, i] (:func:`hexadyn.dynamics.linearize.state_matrices`); for
     another actuator the velocity and actuator block of the full linearisation at the
     equilibrium (m = n − 7: [ω, ṫ, the actuator states]), which is Φ for the linear motor."""
-    if not uses_derived(model):
+    if not uses_derived(model, "voltage"):
         return state_matrices(model, poses, offset=offset)
     A = _derived_batch(model, as_batch(poses), offset)[:, 6:, 6:]
     return A if poses.is_batch else A[0]
@@ -165,7 +167,7 @@ def full_matrices(
     pose index in error messages (for a chunk of a larger batch).
     """
     pose = as_pose(poses)
-    if uses_derived(model):
+    if uses_derived(model, "voltage"):
         A = _derived_batch(model, as_batch(pose), offset)
         B = holding_linearization(model, as_batch(pose)[0])[1]
         return (A if pose.is_batch else A[0]), B
@@ -457,8 +459,8 @@ def eigen_analysis(model: Any, pose: Pose | ArrayLike) -> EigenAnalysis:
     p = params_of(model)
     ell = _mode_length(model)
     A, _, i0 = holding_linearization(model, pose)
-    if uses_derived(model):
-        phi, (_, u0), ra_la = A[6:, 6:], equilibrium(model, pose), _ra_over_la(model.actuator)
+    if uses_derived(model, "voltage"):
+        phi, (_, u0), ra_la = A[6:, 6:], hold_state(model, pose), _ra_over_la(model.actuator)
     else:
         phi, u0, ra_la = np.asarray(model.state_matrix(pose), dtype=float), p.Ra * i0, p.Ra / p.La
     for nm, M in (("Φ", phi), ("full linearisation", A)):

@@ -14,11 +14,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hexadyn.analysis.operating_point import derived_model, uses_derived
 from hexadyn.dynamics.state import CURRENT, POS, QUAT, STATE_NAMES
 from hexadyn.errors import ParameterError
 from hexadyn.kinematics import ik as kin
 from hexadyn.rotations import angles_from_matrix, matrix_from_quat_wxyz
+from hexadyn.simulation.derived_problem import derived_of, uses_derived
 
 __all__ = ["IOSYSTEM_OUTPUT_NAMES", "to_iosystem"]
 
@@ -83,7 +83,7 @@ def to_iosystem(
         The system's name in python-control block diagrams.
 
     Another actuator (docs/actuators.md): the derived equations
-    (:func:`hexadyn.analysis.operating_point.derived_model`), states ``model.state_names``,
+    (:func:`hexadyn.simulation.derived_problem.derived_of`), states ``model.state_names``,
     inputs the actuator's (V_1…, x_v_1…, F_1…), outputs the 12 pose and leg signals then
     the actuator states under their state names (``state_outputs`` adds the other 13
     states).
@@ -117,11 +117,11 @@ def to_iosystem(
     """
     if inputs not in _INPUT_PREFIX:
         raise ParameterError(f"inputs must be 'voltage' or 'force', got {inputs!r}")
-    derived = uses_derived(model)
+    derived = uses_derived(model, "voltage")
     if derived and inputs != "voltage":
         raise ParameterError(
             f"to_iosystem: the inputs of a {model.actuator.kind!r} model are its actuator's "
-            f"({', '.join(derived_model(model).input_names[:2])}, …); inputs='force' is the "
+            f"({', '.join(derived_of(model).input_names[:2])}, …); inputs='force' is the "
             "linear-motor model's force mode"
         )
     try:
@@ -133,7 +133,7 @@ def to_iosystem(
     states, names = list(STATE_NAMES), list(IOSYSTEM_OUTPUT_NAMES)
     in_names = [f"{_INPUT_PREFIX[inputs]}{k}" for k in range(1, 7)]
     if derived:  # docs/actuators.md: the derived equations, named by the model
-        d = derived_model(model)
+        d = derived_of(model)
         rhs, states, in_names = d.rhs, list(d.state_names), list(d.input_names)
         names = names[:12] + states[13:]
     platform = model.platform

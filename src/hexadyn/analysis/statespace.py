@@ -12,15 +12,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexadyn.analysis.eigen import as_pose, holding_linearization, params_of, platform_of
-from hexadyn.analysis.operating_point import (
-    equilibrium,
-    input_names,
-    linear_state_names,
-    uses_derived,
-)
+from hexadyn.analysis.operating_point import input_names, linear_state_names
 from hexadyn.dynamics.linearize import MINIMAL_STATE_NAMES
 from hexadyn.errors import KinematicsError
 from hexadyn.pose import Pose
+from hexadyn.simulation.derived_problem import uses_derived
+from hexadyn.simulation.hold import hold_state
 
 __all__ = ["INPUT_NAMES", "OUTPUT_NAMES", "Linearization", "linearization", "to_statespace"]
 
@@ -38,7 +35,7 @@ class Linearization(NamedTuple):
         (docs/actuators.md) n − 1 states: the actuator's states after v_z
         (:func:`hexadyn.analysis.operating_point.linear_state_names`), its inputs V_1…,
         x_v_1… or F_1… (:func:`~hexadyn.analysis.operating_point.input_names`), x0 and u0
-        its equilibrium (:func:`~hexadyn.analysis.operating_point.equilibrium`)
+        its equilibrium (:func:`~hexadyn.simulation.hold.hold_state`)
     states : 18 names [dt_x, dt_y, dt_z, dphi_x, dphi_y, dphi_z, omega_x, omega_y, omega_z,
         v_x, v_y, v_z, i_1…i_6] (m, rad, rad/s, m/s, A; dphi the base-frame rotation vector;
         the names of :data:`hexadyn.dynamics.linearize.MINIMAL_STATE_NAMES`)
@@ -85,11 +82,11 @@ def linearization(model: Any, pose: Pose | ArrayLike) -> Linearization:
     x0 = np.zeros(n)
     x0[12:] = i0
     y0 = np.r_[pose.position, pose.as_rotation().as_rotvec(), plat.actuator_coordinates(pose)]
-    if uses_derived(model):  # docs/actuators.md: the actuator's states and inputs
+    if uses_derived(model, "voltage"):  # docs/actuators.md: the actuator's states and inputs
         states, inputs, u0 = (
             linear_state_names(model),
             input_names(model),
-            equilibrium(model, pose)[1],
+            hold_state(model, pose)[1],
         )
     else:
         states, inputs, u0 = MINIMAL_STATE_NAMES, INPUT_NAMES, p.Ra * i0

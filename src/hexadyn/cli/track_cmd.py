@@ -22,7 +22,6 @@ from pathlib import Path
 
 import numpy as np
 
-from hexadyn.analysis.operating_point import uses_derived
 from hexadyn.cli.common import add_force_argument, check_outputs, load_platform_arg
 from hexadyn.control.closed_loop import TRACK_BYTES_PER_SAMPLE, default_circle, track
 from hexadyn.control.estimation import kalman_controller
@@ -43,6 +42,7 @@ from hexadyn.geometry.platform import Platform
 from hexadyn.output_files import atomic_path
 from hexadyn.pose import Pose
 from hexadyn.simulation.arguments import MAX_MEMORY_GIB, MAX_STEPS, check_resources
+from hexadyn.simulation.derived_problem import uses_derived
 
 TRAJECTORIES = ("circle", "sine", "step", "ellipse")
 #: the control rate of a model with another actuator when --rate is not given, Hz
@@ -448,7 +448,7 @@ def _track_ups(plat: Platform, args, defaults: dict) -> int:
         raise ParameterError(f"platform {plat.name!r} has no home pose to track around")
     traj_name = args.trajectory or defaults.get("trajectory", "circle")
     model = BondGraphModel(plat)
-    derived = uses_derived(model)  # docs/actuators.md: joint laws at 1 kHz by default
+    derived = uses_derived(model, "voltage")  # docs/actuators.md: joint laws at 1 kHz by default
     controller = args.controller or ("pd" if derived else defaults.get("controller", "ctc"))
     if derived:
         kind = model.actuator.kind

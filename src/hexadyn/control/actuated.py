@@ -4,7 +4,7 @@
 force-driven model.
 
 The plant is the model's derived bond-graph program
-(:func:`hexadyn.analysis.operating_point.derived_model`), advanced in one compiled call by
+(:func:`hexadyn.simulation.derived_problem.derived_of`), advanced in one compiled call by
 :func:`hexadyn.control.actuated_kernels.actuated_loop` with RK4 sub-steps. The sub-step is
 set by the eigenvalues: h·ρ ≤ 2 with ρ the largest |λ| of the linearisation at the
 equilibrium of the operating pose, with the inputs held there and at full command (so a
@@ -31,14 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 import hexadyn.control.actuated_kernels as ka
-from hexadyn.analysis.operating_point import (
-    derived_model,
-    equilibrium,
-    input_names,
-    linear_state_names,
-    linearize,
-    uses_derived,
-)
+from hexadyn.analysis.operating_point import input_names, linear_state_names, linearize
 from hexadyn.control.compiled import CompiledController, builtin_controller, reference_vector
 from hexadyn.control.controllers import V_LIMIT, ComputedTorque, lqr_gain
 from hexadyn.control.metrics import StewartTracking
@@ -47,6 +40,8 @@ from hexadyn.errors import ParameterError, SimulationError, SingularityError
 from hexadyn.pose import Pose
 from hexadyn.rotations import matrix_from_quat_wxyz
 from hexadyn.simulation.arguments import MAX_MEMORY_GIB, MAX_STEPS, check_resources
+from hexadyn.simulation.derived_problem import derived_of, uses_derived
+from hexadyn.simulation.hold import hold_state
 
 __all__ = [
     "FORCE_BANDWIDTH",
@@ -179,7 +174,7 @@ def actuator_lqr(
     (wᵀ[A B] = 0: with a leak-free valve, one pressure level per leg) are left out of the
     Riccati equation (it has no stabilising solution with them) and stay constant."""
     pose = model.platform.home if operating_pose is None else operating_pose
-    x, u = equilibrium(model, pose)
+    x, u = hold_state(model, pose)
     A, B = linearize(model, x, u)
     Qd, Rd = _weights(model)
     Q = Qd if Q is None else np.asarray(Q, dtype=float)
@@ -204,7 +199,7 @@ def actuator_lqr(
 def rk4_substeps_derived(model: Any, rate: float, u_limit: float | None) -> int:
     """RK4 sub-steps per period 1/rate s: h ρ ≤ 2, ρ the largest |λ| of the derived
     linearisation at the home equilibrium with its inputs and at full command (module doc)."""
-    x, u = equilibrium(model, model.platform.home)
+    x, u = hold_state(model, model.platform.home)
     rho = 0.0
     for du in (0.0, 1.0 if u_limit is None else u_limit):
         A, _ = linearize(model, x, u + du)
@@ -257,7 +252,7 @@ def track_actuated(
     state layout. Input limit: ±``v_limit`` V for motors, ±1 for a valve command, none for
     leg forces."""
     plant = model if plant is None else plant
-    if not (uses_derived(plant) and plant.state_names == model.state_names):
+    if not (uses_derived(plant, "voltage") and plant.state_names == model.state_names):
         raise ParameterError(
             "the controller's model and the plant must have the same actuator state layout"
         )
@@ -302,8 +297,8 @@ def track_actuated(
         f"tracking {duration:g} s at {rate:g} Hz", samples=n, bytes_per_sample=8 * (40 + 2 *
         len(plant.state_names)), steps=n * substeps, max_memory=max_memory, max_steps=max_steps,
     )  # fmt: skip
-    d = derived_model(plant)
-    x0 = equilibrium(plant, plat.home)[0] if x0 is None else np.asarray(x0, dtype=float)
+    d = derived_of(plant)
+    x0 = hold_state(plant, plat.home)[0] if x0 is None else np.asarray(x0, dtype=float)
     if x0.shape != (d.n_state,):
         raise ParameterError(f"x0 must have shape ({d.n_state},), got {x0.shape}")
     T = np.arange(n) / rate

@@ -26,7 +26,6 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 import hexadyn.control.closed_loop_kernels as kc
-from hexadyn.analysis.operating_point import uses_derived
 from hexadyn.control.actuated import track_actuated
 from hexadyn.control.compiled import CompiledController, builtin_controller, reference_vector
 from hexadyn.control.controllers import (
@@ -68,6 +67,7 @@ from hexadyn.errors import (
 from hexadyn.pose import Pose
 from hexadyn.rotations import matrix_from_quat_wxyz, quat_wxyz_from_matrix
 from hexadyn.simulation.arguments import MAX_MEMORY_GIB, MAX_STEPS, check_resources
+from hexadyn.simulation.derived_problem import uses_derived
 
 #: bytes one sample of a run holds, float64: t, the reference (18), the states (19), the
 #: applied and raw voltages and the noise (6 each) of the loop, then the result's q, q_des
@@ -411,7 +411,9 @@ def track(
         ``info["loop"]`` says which loop ran: "compiled", "python" (sampled) or "continuous".
     """
     plant = model if plant is None else plant
-    if uses_derived(model) or uses_derived(plant):  # docs/actuators.md: any actuator
+    if uses_derived(model, "voltage") or uses_derived(
+        plant, "voltage"
+    ):  # docs/actuators.md: any actuator
         return track_actuated(
             model, trajectory, controller, duration=duration, x0=x0, plant=plant, rate=rate,
             v_limit=v_limit, noise=noise, sensors=sensors, check=check, bands=bands,
