@@ -86,3 +86,14 @@ def test_unsupported_combinations_are_refused(kw, match):
     m = MODELS["hydraulic"]
     with pytest.raises(ParameterError, match=match):
         track(m, _step(m, 0.01), duration=0.1, **kw)
+
+
+@pytest.mark.pure_python
+def test_ten_samples_of_each_law_run_as_plain_python_too():
+    """The loop, the steps and the inversion kernels as plain Python (NUMBA_DISABLE_JIT=1,
+    the pure_python marker): a 10 ms run of each law completes with finite states."""
+    for name, law in (("ballscrew", "pid"), ("hydraulic", "lqr"), ("ballscrew", "ctc")):
+        m = MODELS[name]
+        res = track(m, _step(m, 0.005), law, rate=1000.0, duration=0.01)
+        assert res.status == "completed" and res.t.size == 11
+        assert np.all(np.isfinite(res.x))
