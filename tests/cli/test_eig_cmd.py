@@ -125,3 +125,15 @@ def test_modes_write_different_files():
     grid = set(_planned_outputs(Namespace(pose=None, grid="x=-0.1:0.1:3,y=-0.1:0.1:3")))
     pose = set(_planned_outputs(Namespace(pose="0,0,0.4", grid=None)))
     assert not (table1 & grid) and not (table1 & pose) and not (grid & pose)
+
+
+def test_eig_of_a_hydraulic_rig_reports_the_marginal_oil_columns(tmp_path, capsys):
+    """A closed valve conserves the chambers' oil volumes: zero eigenvalues, said so
+    (docs/actuators.md); the grid's CSV holds every one of the 24."""
+    rc = main(["eig", "hydraulic66", "--grid", "z=1.55:1.65:2", "--out", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert rc == 0, out
+    assert "marginal (zero eigenvalues: conserved quantities) at 2" in out
+    assert "24×24" in out and "constant holding inputs" in out
+    header = (tmp_path / "scan.csv").read_text().splitlines()[0].split(",")
+    assert header[-1] == "full_im_24"

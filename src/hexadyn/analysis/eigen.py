@@ -47,6 +47,9 @@ __all__ = [
     "stability_statement",
 ]
 
+#: eigenvalues below this fraction of the largest |λ| are zeros (round-off): clean_real
+ZERO_RTOL = 1e-10
+
 #: pose directions in the order mode shapes are reported
 DIRECTIONS: tuple[str, ...] = ("x", "y", "z", "rx", "ry", "rz")
 
@@ -212,10 +215,14 @@ def electrical_mask(ev: NDArray) -> NDArray[np.bool_]:
 
 
 def clean_real(ev: NDArray, rtol: float = 1e-9) -> NDArray[np.complex128]:
-    """Set imaginary parts below rtol·|λ| to zero (round-off of real eigenvalues)."""
+    """Set imaginary parts below rtol·|λ| to zero (round-off of real eigenvalues), and
+    eigenvalues below 1e-10 of the largest |λ| (along the last axis) to zero (round-off of
+    a zero eigenvalue: a conserved quantity, such as a closed valve's oil volumes)."""
     ev = np.array(ev, dtype=complex)
     tiny = np.abs(ev.imag) <= rtol * np.maximum(np.abs(ev), 1e-300)
     ev.imag[tiny] = 0.0
+    if ev.ndim:
+        ev[np.abs(ev) <= ZERO_RTOL * np.abs(ev).max(axis=-1, keepdims=True)] = 0.0
     return ev
 
 
@@ -502,6 +509,13 @@ def _size(M: NDArray) -> str:
     return f"{M.shape[-1]}×{M.shape[-1]}"
 
 
+def _marginal(ev: NDArray) -> str:
+    """', marginal: k zero eigenvalues (conserved quantities), the rest Re λ < 0.'"""
+    k = int(np.sum(ev == 0.0))
+    rest = "the rest Re λ < 0" if np.all(ev[ev != 0.0].real < 0) else "others Re λ ≥ 0"
+    return f", marginal: {k} zero eigenvalue(s) (conserved quantities), {rest}."
+
+
 def _held(res: Any) -> str:
     """What is held constant: the holding voltages, or the actuator's inputs."""
     kind = getattr(res, "actuator", None)
@@ -534,13 +548,19 @@ def stability_statement(res: Any) -> str:
         )
         if res.full_eigenvalues is None:
             return s + " The full linearisation was not computed (full=False)."
-        nu = int(np.sum(~res.open_loop_stable))
+        nz = int(np.sum(res.max_real_part == 0.0))
+        if nz:
+            s = s[:-1] + f"; marginal (zero eigenvalues: conserved quantities) at {nz}."
+        fz = int(np.sum(res.full_max_real_part == 0.0))
+        nu = int(np.sum(~res.open_loop_stable)) - fz
         s += (
             f" Full linearisation ({_size(res.full_eigenvalues)}, pose free, {_held(res)}): "
             "unstable at "
             f"{nu} of {n} poses (largest real part {res.full_max_real_part.max():+.3f} s⁻¹)."
         )
-        if nu:
+        if fz:
+            s = s[:-1] + f"; marginal (zero eigenvalues: conserved quantities) at {fz}."
+        if nu and ns == n:
             s += (
                 " Φ is stable because the pose is frozen; the full system at constant voltage "
                 "is a saddle (open-loop unstable) there."
@@ -551,6 +571,14 @@ def stability_statement(res: Any) -> str:
         f"{'stable' if res.stable else 'NOT stable'}: largest real part "
         f"{res.max_real_part:+.3f} s⁻¹."
     )
+    if not res.stable and res.max_real_part == 0.0:
+        phi_part = phi_part[:-1] + _marginal(res.phi_eigenvalues)
+    if not res.open_loop_stable and res.full_max_real_part == 0.0:  # marginal, not a saddle
+        return (
+            f"{phi_part} The full linearisation ({_size(res.full)}, pose free, {_held(res)}) is "
+            f"NOT asymptotically stable: largest real part +0.000 s⁻¹"
+            f"{_marginal(res.full_eigenvalues)}"
+        )
     if res.open_loop_stable:
         return (
             phi_part + f" The full linearisation ({_size(res.full)}, pose free, {_held(res)}) "

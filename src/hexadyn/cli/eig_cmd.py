@@ -225,7 +225,8 @@ def _run(args) -> int:
         )
         print(
             f"Φ: slowest mechanical pole {sm.max():+.3f} … {sm.min():+.3f} s⁻¹; "
-            f"{int(scan.all_real.sum())} poses with 12 real eigenvalues"
+            f"{int(scan.all_real.sum())} poses with {scan.phi_eigenvalues.shape[1]} real "
+            "eigenvalues"
         )
         if full:
             fm = scan.full_max_real_part

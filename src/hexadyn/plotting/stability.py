@@ -63,6 +63,16 @@ def _roots_of(results: Any) -> tuple[NDArray, NDArray | None, NDArray]:
     return ev, None, electrical_mask(ev)
 
 
+def _cluster_name(results: Any) -> str:
+    """The fast cluster's title: the motor's electrical cluster, or another actuator's."""
+    kind = getattr(results, "actuator", None)
+    if kind is None:  # a scan (or a comparison): its model's actuator
+        model = getattr(results, "model", None)
+        kind = getattr(getattr(model, "actuator", None), "kind", "linear-dc")
+    motor = kind in ("linear-dc", "ballscrew")
+    return "electrical cluster (≈ −Ra/La)" if motor else f"actuator cluster ({kind})"
+
+
 def _real_only(phi: NDArray, fev: NDArray | None) -> bool:
     scale = max(float(np.abs(phi).max()), 1.0) if phi.size else 1.0
     ok = float(np.abs(phi.imag).max(initial=0.0)) <= 1e-9 * scale
@@ -182,7 +192,7 @@ def plot_roots(
                 ae.scatter(vals, ys if real else np.zeros_like(vals), s=60, facecolors="none",
                            edgecolors="k", linewidths=0.8, zorder=2)
             )  # fmt: skip
-    for a, name in ((am, "mechanical cluster"), (ae, "electrical cluster (≈ −Ra/La)")):
+    for a, name in ((am, "mechanical cluster"), (ae, _cluster_name(results))):
         a.set_xlabel("Re λ (1/s)")
         a.set_title(name, fontsize=10)
         a.grid(alpha=0.3)
@@ -197,6 +207,13 @@ def plot_roots(
         else:
             a.axhline(0.0, color="0.6", lw=0.6, zorder=1)
     am.axvline(0.0, color="k", lw=0.8, zorder=1)
+    mech_all = phi[~elec]
+    if mech_all.size and not np.any(mech_all):  # every slow root is exactly 0 (marginal)
+        am.set_xlim(-1.0, 1.0)
+        if not real:
+            am.set_ylim(-1.0, 1.0)
+        am.text(0.5, 0.9, "all zero: conserved quantities", transform=am.transAxes,
+                ha="center", fontsize=9)  # fmt: skip
     if real:
         if n > 1 or labels is not None:
             am.set_ylabel("pose (every root is real)" if labels is not None else "pose (index)")
@@ -387,9 +404,10 @@ def plot_workspace_maps(scan: StabilityScan, *, axes: tuple[str, str] | None = N
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.2), layout="constrained")
     m1 = plot_stability_map(scan, "slowest_mechanical", axes=axes, at=at, ax=a1)
     m2 = plot_stability_map(scan, "full_max_real_part", axes=axes, at=at, ax=a2)
+    motor = _cluster_name(scan).startswith("electrical")
     fig.suptitle(
         "Stability over the workspace: Φ (pose frozen, left) vs full linearisation at constant "
-        "holding voltages (right; > 0: open-loop unstable)",
+        f"holding {'voltages' if motor else 'inputs'} (right; > 0: open-loop unstable)",
         fontsize=9,
     )
     return fig, (m1, m2)
