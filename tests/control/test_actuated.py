@@ -97,3 +97,18 @@ def test_ten_samples_of_each_law_run_as_plain_python_too():
         res = track(m, _step(m, 0.005), law, rate=1000.0, duration=0.01)
         assert res.status == "completed" and res.t.size == 11
         assert np.all(np.isfinite(res.x))
+
+
+def test_motor_model_on_a_ballscrew_plant_runs_the_derived_plant():
+    """A robustness run: the controller designed on the papers' motor model (no rotor
+    inertia) drives the ball-screw plant; the matched model tracks better."""
+    bs = MODELS["ballscrew"]
+    lm = hd.BondGraphModel(hd.preset("yildiz2012"))
+    traj = default_circle(lm)
+    mismatched = track(lm, traj, "ctc", plant=bs, rate=1000.0, duration=1.2)
+    matched = track(bs, traj, "ctc", rate=1000.0, duration=1.2)
+    assert mismatched.info["loop"].startswith("compiled (derived")
+    late = mismatched.t > 0.9
+    e_mis = np.abs(mismatched.q - mismatched.q_des)[late, :3].max()
+    e_mat = np.abs(matched.q - matched.q_des)[late, :3].max()
+    assert e_mat < 0.2 * e_mis

@@ -257,7 +257,8 @@ def track_actuated(
             "the controller's model and the plant must have the same actuator state layout"
         )
     kind = model.actuator.kind
-    if isinstance(controller, str) and controller == "ctc" and kind != "ballscrew":
+    native = not uses_derived(model, "voltage")  # a motor model driving another plant
+    if isinstance(controller, str) and controller == "ctc" and kind != "ballscrew" and not native:
         raise _refuse("computed torque (ctc), which needs the actuator's inverse dynamics,", model)
     if not rate:
         raise _refuse("a continuous (unsampled) run", model)
@@ -283,8 +284,9 @@ def track_actuated(
         ctl = actuator_pid(model, rate=rate, **kw)
     elif controller == "lqr":
         ctl = actuator_lqr(model, **controller_kw)
-    elif controller == "ctc":  # the rigid ball screw: its equivalent linear motor's law
-        ctl = builtin_controller(ComputedTorque(screw_as_motor(model), trajectory, **controller_kw))
+    elif controller == "ctc":  # the motor model's law; a rigid ball screw: its equivalent motor
+        design = model if native else screw_as_motor(model)
+        ctl = builtin_controller(ComputedTorque(design, trajectory, **controller_kw))
     else:
         raise ParameterError(
             f"controller {controller!r} for a {kind!r} actuator: expected 'pid', 'pd', 'lqr' "
