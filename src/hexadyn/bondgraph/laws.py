@@ -194,6 +194,11 @@ def attach_actuator(g: BondGraph, actuator: Any, i: int, x0: float) -> None:
         g.connect(tail, head, effort=effort, flow=flow)
     if getattr(actuator, "kind", "") == "compliance" and actuator.massless:
         mu = f"mu_{i}"
+        if mu not in g.elements and g.meta.get("reduced"):
+            raise BondGraphError(
+                f"leg {i}: behind a massless actuator the compliance carries the leg's axial "
+                "mass m_u, which the reduced views gather into Ĩ; draw the 'full' view"
+            )
         if mu not in g.elements:
             raise BondGraphError(
                 f"leg {i}: a compliance behind a massless actuator takes the leg's axial mass "

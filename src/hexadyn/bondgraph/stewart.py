@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from hexadyn.actuators import from_table
 from hexadyn.bondgraph.graph import BondGraph, BondGraphError, Modulation
 from hexadyn.bondgraph.laws import add_two_body_legs, annotate, attach_actuator, is_two_body
 from hexadyn.legs import UPSLegs
@@ -64,7 +65,8 @@ VIEWS: dict[str, View] = {
         View(
             "leg-motor",
             "[Y08] Fig. 9 / [Y12] Fig. 9",
-            "one leg of the reduced graph with its DC motor and the gravity sources",
+            "one leg of the reduced graph with its actuator (the model's: DC motor, ball screw, "
+            "cylinder, series compliance) and the gravity sources",
             needs_motor=True,
         ),
         View(
@@ -86,7 +88,8 @@ VIEWS: dict[str, View] = {
         View(
             "motor",
             "[Y12] Fig. 8",
-            "one linear DC motor: Se:V, I:La, R:Ra on the current's 1-junction, GY:Kt",
+            "one leg's actuator at its port 1(L̇_i): the linear DC motor (Se:V, I:La, R:Ra, "
+            "GY:Kt) or the model's ball screw, cylinder, compliance or force source",
             needs_motor=True,
         ),
     )
@@ -134,6 +137,15 @@ def _params_of(source: Any) -> tuple[Any, Mapping[str, Any] | None]:
     )
 
 
+def actuator_of_source(source: Any) -> Any:
+    """The actuator a graph draws: the model's, or a Platform's ``[actuator]`` table
+    (docs/actuators.md); None for the papers' linear DC motor of the ``[model]`` table."""
+    if hasattr(source, "base_points") and hasattr(source, "legs"):
+        table = source.params.get("actuator", {})
+        return from_table(table) if "type" in table else None
+    return getattr(source, "actuator", None)
+
+
 def mechanism_graph(
     source: Any,
     *,
@@ -165,7 +177,7 @@ def mechanism_graph(
     """
     plat, P = _params_of(source)
     _check_platform(plat)
-    actuator = getattr(source, "actuator", None)
+    actuator = actuator_of_source(source)
     act_kind = getattr(actuator, "kind", "linear-dc")
     if act_kind == "force" and drive == "voltage":
         drive = "force"
@@ -557,10 +569,17 @@ def stewart_graph(source: Any, view: str = "full", *, leg: int = 1, drive: str =
         return mgy_graph(source)
     # motor: the actuation part of the leg-motor graph, with the leg's 1-junction as its port
     full = mechanism_graph(source, legs=[leg], reduced=True, drive=drive, **kw)
-    keep = [f"V_{leg}", f"1_i_{leg}", f"La_{leg}", f"Ra_{leg}", f"GY_{leg}", f"1_L_{leg}"]
-    g = full.subgraph(keep, view=view, figure=v.figure)
-    for n, (x, y) in zip(keep, ((0, 0), (2, 0), (2, 1.2), (2, -1.2), (4, 0), (6, 0)), strict=True):
-        g.elements[n].pos = (float(x), float(y))
+    port = f"1_L_{leg}"
+    keep = [n for n, el in full.elements.items() if el.group == f"motor {leg}"]
+    if not keep:  # a force source sits in the leg's group
+        keep = [n for n in (f"F_{leg}",) if n in full.elements]
+    g = full.subgraph([*keep, port], view=view, figure=v.figure)
+    if keep[:1] == [f"V_{leg}"] and f"GY_{leg}" in keep:  # the papers' Fig. 8 layout
+        at = ((0, 0), (2, 0), (2, 1.2), (2, -1.2), (4, 0), (6, 0))
+        for n, (x, y) in zip((*keep, port), at, strict=True):
+            g.elements[n].pos = (float(x), float(y))
+    else:
+        g.elements[port].pos = (float(2 * len(keep)), 0.0)
     return g
 
 
