@@ -27,6 +27,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hexadyn.bondgraph.actuator_values import (
+    actuator_bond_values,
+    actuator_state,
+    has_foreign_actuator,
+)
 from hexadyn.bondgraph.graph import BondGraph, BondGraphError
 from hexadyn.errors import ParameterError, StateError
 
@@ -64,6 +69,10 @@ class Context:
     vdot: NDArray = field(init=False)
 
     def __post_init__(self) -> None:
+        #: another actuator's bond values, its derived state, legs with m_u on its side
+        self.actuator_values: dict[str, tuple[NDArray, NDArray]] = {}
+        self.actuator_state: Any = None
+        self.mu_moved: set[int] = set()
         m = self.model
         p = m.params
         mass, com, _ = m.rigid_body
@@ -115,7 +124,12 @@ class Context:
         self.wp = self.Rp.T @ w
         self.wpdot = self.Rp.T @ self.vdot[:3]
         self.Hp = Ip * self.wp
-        self.force = self.u if self.drive == "force" else p.Kt * self.i
+        if self.drive == "force":
+            self.force = self.u
+        elif self.drive == "voltage":
+            self.force = p.Kt * self.i
+        else:  # another actuator: its force on 1(L̇_i), set by hexadyn.bondgraph.actuator_values
+            self.force = np.zeros(6)
 
 
 def _state_input(model: Any, x: ArrayLike, u: ArrayLike | None, drive: str):
@@ -143,6 +157,14 @@ def context(model: Any, x: ArrayLike, u: ArrayLike | None = None, *, drive: str 
             "the Stewart bond graph draws the papers' leg (m_u on L̇, I_b on θ̇); this model "
             f"uses {type(getattr(model, 'legs', None)).__name__}"
         )
+    if has_foreign_actuator(model):
+        st = actuator_state(model, x, u)
+        x19 = np.concatenate([st.x[:13], np.zeros(6)])
+        dx19 = np.concatenate([st.dx[:13], np.zeros(6)])
+        c = Context(model, model.pose_of(x19), x19, st.u, dx19, "actuator")
+        c.actuator_values, c.force, c.mu_moved = actuator_bond_values(st)
+        c.actuator_state = st
+        return c
     x, u, dx = _state_input(model, x, u, drive)
     return Context(model, model.pose_of(x), x, u, dx, drive)
 
@@ -161,9 +183,10 @@ def _mechanism_values(c: Context, reduced: bool) -> dict[str, tuple[NDArray, NDA
         FL = c.force[k] + c.grav_L[k] - p.R_L * Ld
         Mth = c.grav_th[k] - p.R_theta * thd
         if not reduced:
-            FL = FL - p.m_u * c.Lddot[k]
+            if k not in c.mu_moved:  # (behind a massless compliance m_u is the actuator's)
+                FL = FL - p.m_u * c.Lddot[k]
+                put(f"1_L_{i}->mu_{i}", p.m_u * c.Lddot[k], Ld)
             Mth = Mth - p.I_b * c.thdd[k]
-            put(f"1_L_{i}->mu_{i}", p.m_u * c.Lddot[k], Ld)
             put(f"1_th_{i}->Ib_{i}", p.I_b * c.thdd[k], thd)
         put(f"1_L_{i}->RL_{i}", p.R_L * Ld, Ld)
         put(f"1_th_{i}->Rth_{i}", p.R_theta * thd, thd)
@@ -179,6 +202,8 @@ def _mechanism_values(c: Context, reduced: bool) -> dict[str, tuple[NDArray, NDA
             put(f"0_th_{i}->Kth{part}_{i}", Mth, Mt @ fl)
             put(f"Kth{part}_{i}->{junction}", Mt.T @ Mth, fl)
         ii = c.i[k]
+        if c.drive == "actuator":
+            continue
         if c.drive == "force":
             put(f"F_{i}->1_L_{i}", c.u[k], Ld)
         else:
@@ -199,6 +224,7 @@ def _mechanism_values(c: Context, reduced: bool) -> dict[str, tuple[NDArray, NDA
     else:
         put("1_w->I_P", c.Iw @ c.vdot[:3], w)
         put("1_t->m_p", p.m_p * c.vdot[3:], td)
+    out.update(c.actuator_values)
     return out
 
 
@@ -325,7 +351,7 @@ class BondValues:
         """Σ element powers by role, W, and the graph's own balance residual (relative).
 
         ``supplied`` (sources: voltages/forces + gravity), ``input`` (voltage or force
-        sources only), ``gravity``, ``stored`` (I elements and the gyristor G: dT/dt +
+        sources only), ``gravity``, ``stored`` (I and C elements, the gyristor G: dT/dt +
         dE_mag/dt), ``dissipated`` (R elements), ``converters`` (TF/MTF/GY/EJS, ideally 0)
         ``boundary`` (power entering a view through the junctions it cuts; 0 for a whole
         graph) and ``residual`` = |supplied + boundary − stored − dissipated − converters| /
@@ -338,7 +364,7 @@ class BondValues:
             el = g.elements[n]
             if el.kind in ("Se", "Sf"):
                 s["gravity" if el.role == "gravity" else "input"] -= pw
-            elif el.kind == "I" or el.role == "gyristor":
+            elif el.kind in ("I", "C") or el.role == "gyristor":
                 s["stored"] += pw
             elif el.kind == "R":
                 s["dissipated"] += pw
@@ -373,16 +399,22 @@ class BondValues:
         m = c.model
         p = m.params
         s = self.power_summary()
-        if c.drive == "force":
+        if c.drive == "actuator":  # the derived equations' [E, P_sources, P_diss, dE/dt]
+            _, P_in, P_res, dE = c.actuator_state.derived.energy_rate(c.actuator_state.x, c.u)
+            fr = 0.0
+        elif c.drive == "force":
             P_in, P_res = float(c.u @ c.Ldot), 0.0
             fr = p.R_L * float(c.Ldot @ c.Ldot) + p.R_theta * float(np.sum(c.thd**2))
         else:
             pw = m.power(c.x, c.u)
             P_in, P_res, fr = pw.input, pw.resistive, pw.friction
         P_grav = float(m.generalized_gravity(c.pose) @ c.v)
-        dT = float(c.v @ c.Itilde @ c.vdot + c.v @ c.G_full @ c.v)
-        dEm = 0.0 if c.drive == "force" else float(p.La * c.i @ c.didt)
-        model = {"input": P_in, "dissipated": P_res + fr, "gravity": P_grav, "stored": dT + dEm}
+        if c.drive == "actuator":  # stored = dE/dt − dU/dt, dU/dt = −P_grav
+            stored = float(dE) + P_grav
+        else:
+            dT = float(c.v @ c.Itilde @ c.vdot + c.v @ c.G_full @ c.v)
+            stored = dT + (0.0 if c.drive == "force" else float(p.La * c.i @ c.didt))
+        model = {"input": P_in, "dissipated": P_res + fr, "gravity": P_grav, "stored": stored}
         scale = max(abs(v) for v in model.values()) or 1.0
         out = {k: abs(s[k] - model[k]) / scale for k in model}
         # the model's balance: d(T + U + E_mag)/dt = P_in − P_diss, with dU/dt = −P_grav

@@ -96,6 +96,9 @@ class DerivedModel:
         The graph's input sources (Se with law ``input``), in input order.
     independent, dependent : tuple of str
         Storage elements in integral / derivative causality.
+    bond_rows : dict
+        Bond name → its first row in the kernels' per-bond arrays (flow ``fb``, rate map
+        ``Tb``, ``cb``; the bond's ``dim`` rows from there).
     """
 
     def __init__(self, graph: BondGraph, prog: _Program, hdr: NDArray, names, inputs, causality):
@@ -108,6 +111,7 @@ class DerivedModel:
         self.input_names: tuple[str, ...] = tuple(inputs)
         self.independent = tuple(causality.integral)
         self.dependent = tuple(causality.derivative)
+        self.bond_rows: dict[str, int] = dict(prog.rows)
 
     @property
     def n_state(self) -> int:

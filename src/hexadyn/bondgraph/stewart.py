@@ -568,18 +568,28 @@ def stewart_graph(source: Any, view: str = "full", *, leg: int = 1, drive: str =
     if view == "mgy":
         return mgy_graph(source)
     # motor: the actuation part of the leg-motor graph, with the leg's 1-junction as its port
-    full = mechanism_graph(source, legs=[leg], reduced=True, drive=drive, **kw)
+    full = mechanism_graph(source, legs=[leg], drive=drive, **kw)
     port = f"1_L_{leg}"
     keep = [n for n, el in full.elements.items() if el.group == f"motor {leg}"]
     if not keep:  # a force source sits in the leg's group
         keep = [n for n in (f"F_{leg}",) if n in full.elements]
-    g = full.subgraph([*keep, port], view=view, figure=v.figure)
-    if keep[:1] == [f"V_{leg}"] and f"GY_{leg}" in keep:  # the papers' Fig. 8 layout
+    # a storage on the actuator's own junction (m_u behind a massless compliance)
+    keep += [
+        b.head
+        for n in keep
+        if full.elements[n].is_junction
+        for b in full.bonds_of(n)
+        if b.head not in keep and b.head != port and not full.elements[b.head].is_junction
+    ]
+    fig8 = [f"V_{leg}", f"1_i_{leg}", f"La_{leg}", f"Ra_{leg}", f"GY_{leg}"]
+    if sorted(keep) == sorted(fig8):  # the papers' linear motor: Fig. 8's layout
+        g = full.subgraph([*fig8, port], view=view, figure=v.figure)
         at = ((0, 0), (2, 0), (2, 1.2), (2, -1.2), (4, 0), (6, 0))
-        for n, (x, y) in zip((*keep, port), at, strict=True):
+        for n, (x, y) in zip((*fig8, port), at, strict=True):
             g.elements[n].pos = (float(x), float(y))
-    else:
-        g.elements[port].pos = (float(2 * len(keep)), 0.0)
+        return g
+    g = full.subgraph([*keep, port], view=view, figure="docs/actuators.md")
+    g.elements[port].pos = (float(2 * len(keep)), 0.0)
     return g
 
 
