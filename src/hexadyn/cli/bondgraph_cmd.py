@@ -13,8 +13,9 @@ from hexadyn.cli.common import add_force_argument, check_outputs, load_platform_
 from hexadyn.errors import StateError
 
 _STATE_HELP = (
-    "state to annotate: 'rest' (home, at rest, holding currents), 'random[:SEED]', a file "
-    "(.npy or text with 19 numbers) or 19 comma-separated numbers [t | q wxyz | ω | ṫ | i]"
+    "state to annotate: 'rest' (home, at rest, holding currents; another actuator's holding "
+    "state), 'random[:SEED]', a file (.npy or text with the model's n numbers, 19 for the "
+    "DC motor) or n comma-separated numbers [t | q wxyz | ω | ṫ | actuator states]"
 )
 
 
@@ -39,8 +40,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--input",
         default=None,
-        help="with --state: 6 comma-separated voltages (V; N with --drive force), or 'hold' "
-        "(default: the holding inputs)",
+        help="with --state: 6 comma-separated inputs (voltages V, valve commands x_v; N with "
+        "--drive force), or 'hold' (default: the holding inputs)",
     )
     p.add_argument("--leg", type=int, default=1, help="leg of the one-leg views (1…6)")
     p.add_argument("--drive", choices=["voltage", "force"], default="voltage")
@@ -64,14 +65,18 @@ def _numbers(text: str, n: int, what: str) -> np.ndarray:
 
 
 def parse_state(model, spec: str) -> np.ndarray:
-    """A 19-entry state from the ``--state`` text (see the option's help)."""
+    """A state (``model.state_names`` layout) from the ``--state`` text (see its help)."""
+    from hexadyn.bondgraph.actuator_values import has_foreign_actuator
     from hexadyn.pose import Pose
+    from hexadyn.simulation.hold import hold_state
 
     plat = model.platform
+    foreign = has_foreign_actuator(model)
+    n = len(model.state_names) if foreign else 19
     if spec == "rest":
         if plat.home is None:
             raise StateError("--state rest needs a platform with a home pose")
-        return model.state(plat.home)
+        return hold_state(model).x if foreign else model.state(plat.home)
     if spec.startswith("random"):
         _, _, seed = spec.partition(":")
         try:
@@ -83,7 +88,10 @@ def parse_state(model, spec: str) -> np.ndarray:
         pose = Pose.from_angles(
             plat.home.position + rng.uniform(-0.02, 0.02, 3), rng.uniform(-0.1, 0.1, 3)
         )
-        return model.state(pose, rng.normal(0, 0.2, 6), rng.normal(0, 0.5, 6))
+        x = model.state(pose, rng.normal(0, 0.2, 6), rng.normal(0, 0.5, 6))
+        if not foreign:
+            return x
+        return np.concatenate([x[:13], hold_state(model).x[13:]])  # the actuator at its hold
     path = Path(spec)
     if path.exists():
         try:
@@ -94,26 +102,28 @@ def parse_state(model, spec: str) -> np.ndarray:
             a = np.asarray(a, dtype=float).ravel()
         except (TypeError, ValueError) as exc:
             raise StateError(
-                f"--state file {spec!r}: expected 19 numbers, the file holds "
+                f"--state file {spec!r}: expected {n} numbers, the file holds "
                 f"{getattr(a, 'dtype', type(a).__name__)} data ({exc})"
             ) from exc
-        if a.shape != (19,) or not np.all(np.isfinite(a)):
-            raise StateError(f"--state file {spec!r}: expected 19 finite numbers, got {a.size}")
+        if a.shape != (n,) or not np.all(np.isfinite(a)):
+            raise StateError(f"--state file {spec!r}: expected {n} finite numbers, got {a.size}")
         return a
     if path.suffix.lower() in _FILE_SUFFIXES or "," not in spec:
         raise StateError(
             f"--state file {spec!r} does not exist (--state takes 'rest', 'random[:SEED]', "
-            "a .npy/text file or 19 comma-separated numbers)"
+            f"a .npy/text file or {n} comma-separated numbers)"
         )
-    return _numbers(spec, 19, "--state")
+    return _numbers(spec, n, "--state")
 
 
 def _run(args) -> int:
     from hexadyn.bondgraph import assign_causality
+    from hexadyn.bondgraph.actuator_values import has_foreign_actuator
     from hexadyn.bondgraph.bond_values import evaluate
     from hexadyn.bondgraph.drawing import render, save
     from hexadyn.bondgraph.stewart import VIEWS, stewart_graph
     from hexadyn.output_files import atomic_path
+    from hexadyn.simulation.hold import hold_state
 
     if args.input is not None and args.state is None:
         raise StateError(
@@ -137,9 +147,11 @@ def _run(args) -> int:
         model = BondGraphModel(plat)
         x = parse_state(model, args.state)
         u = None if args.input in (None, "hold") else _numbers(args.input, 6, "--input")
+        if u is None and has_foreign_actuator(model):  # the actuator's holding inputs
+            u = hold_state(model).u
         g = stewart_graph(model, args.view, leg=args.leg, drive=args.drive)
     c = g.counts()
-    print(f"{g.name}: {VIEWS[args.view].figure}")
+    print(f"{g.name}: {g.figure or VIEWS[args.view].figure}")
     print(
         f"  {c['elements']} elements, {c['junctions']} junctions, {c['bonds']} bonds "
         f"({c['scalar_bonds']} scalar); "
