@@ -133,7 +133,7 @@ def spring_layout(graph: BondGraph, *, seed: int = 0, iterations: int = 300) -> 
 def _fmt_value(a: np.ndarray) -> str:
     a = np.atleast_1d(a)
     if a.size == 1:
-        return f"{a[0]:.3g}"
+        return f"{a[0] + 0.0:.3g}"  # (+ 0.0: no "-0")
     return "‖·‖ " + f"{float(np.linalg.norm(a)):.3g}"
 
 
