@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
+import pytest
 
 from hexadyn.cli import main
 
@@ -32,3 +35,30 @@ def test_non_numeric_npy_names_the_state_option(tmp_path, capsys):
     np.save(f, np.array(["a"] * 19))
     err = _err(["--state", str(f), "--out", str(tmp_path / "g.svg")], capsys)
     assert f"--state file {str(f)!r}: expected 19 numbers, the file holds <U1 data" in err
+
+
+@pytest.mark.parametrize(
+    ("preset", "view", "parts"),
+    [
+        ("yildiz2012_ballscrew", "leg-motor", "TF 1, MTF 4, GY 1"),
+        ("yildiz2012_ballscrew", "motor", "Se 1, I 2, R 2, TF 1, GY 1"),
+        ("hydraulic66", "leg-motor", "Sf 2, I 1, C 2"),
+        ("hydraulic66", "motor", "Sf 2, C 2, TF 2"),
+    ],
+)
+def test_actuator_views_with_values(preset, view, parts, tmp_path, capsys):
+    out = tmp_path / "g.svg"
+    rc = main(["bondgraph", preset, "--view", view, "--state", "random:1", "--out", str(out)])
+    text = capsys.readouterr().out
+    assert rc == 0 and out.stat().st_size > 0
+    assert parts in text
+    worst = float(re.search(r"worst junction/two-port/power residual (\S+)", text)[1])
+    assert worst < 1e-12
+
+
+def test_actuator_state_file_needs_the_models_state_size(tmp_path, capsys):
+    f = tmp_path / "s.npy"
+    np.save(f, np.zeros(19))
+    rc = main(["bondgraph", "hydraulic66", "--state", str(f), "--out", str(tmp_path / "g.svg")])
+    err = capsys.readouterr().err
+    assert rc == 2 and f"--state file {str(f)!r}: expected 25 finite numbers, got 19" in err
