@@ -17,6 +17,10 @@ Nothing in the junction structure is solved for, so every junction law is a chec
   dT/dt + dE_mag/dt = vᵀĨv̇ + vᵀG v + La Σ i di/dt).
 
 Relative residuals divide by the largest term of the same law (a norm for vectors).
+
+A model with another actuator (ball screw, cylinder, compliance; docs/actuators.md) takes x in
+``model.state_names`` layout and u its six inputs; the twist rate and the actuator's bond
+values come from its derived equations (:mod:`hexadyn.bondgraph.actuator_values`).
 """
 
 from __future__ import annotations
@@ -450,9 +454,11 @@ def evaluate(graph: BondGraph, model: Any, x: ArrayLike, u: ArrayLike | None = N
     graph : BondGraph
         A view from :func:`hexadyn.bondgraph.stewart.stewart_graph` (any view).
     model : BondGraphModel
-        The papers' model (PaperLegs); its parameters give the numbers.
-    x : (19,) state [t | quaternion wxyz | ω | ṫ | i] (SI).
-    u : (6,) input, V (or N for a force-driven graph); default the holding input.
+        The papers' leg model (PaperLegs), any actuator; its parameters give the numbers.
+    x : (19,) state [t | quaternion wxyz | ω | ṫ | i] (SI); for another actuator (n,) in
+        ``model.state_names`` layout (e.g. ``hexadyn.hold_state(model).x``).
+    u : (6,) input, V (or N for a force-driven graph; valve commands for a cylinder);
+        default the holding input (required for another actuator).
 
     Raises
     ------
