@@ -213,6 +213,35 @@ def test_bond_graph_drawings(bond_values, view):
         assert r"$\dot{T}$" in labels["element:G"]  # Ṫ_I keeps its dot
 
 
+@pytest.mark.parametrize(
+    ("preset", "view"),
+    [
+        ("yildiz2012_ballscrew", "motor"),
+        ("yildiz2012_ballscrew", "leg-motor"),
+        ("hydraulic66", "motor"),
+        ("hydraulic66", "leg-motor"),
+    ],
+)
+def test_actuator_bond_graph_drawings(preset, view):
+    """The actuators' sub-graphs with numbers at a moving state: no overlapping or
+    clipped labels (docs/bondgraph.md, "Actuators in the views")."""
+    from hexadyn.bondgraph.bond_values import evaluate
+    from hexadyn.bondgraph.causality import assign_causality
+    from hexadyn.bondgraph.drawing import render
+    from hexadyn.bondgraph.layout import have_dot
+    from hexadyn.bondgraph.stewart import stewart_graph
+
+    if not have_dot():
+        pytest.skip("Graphviz 'dot' is not installed (apt-get install graphviz)")
+    model = hd.BondGraphModel(hd.preset(preset))
+    hold = hd.hold_state(model)
+    x = hold.x.copy()
+    x[7:13] = [0.05, -0.03, 0.02, 0.01, -0.02, 0.015]
+    g = stewart_graph(model, view)
+    assign_causality(g)
+    assert_clean(render(g, values=evaluate(g, model, x, hold.u)))
+
+
 def test_bond_graph_without_dot_falls_back(bond_values, monkeypatch):
     import hexadyn.bondgraph.drawing as drawing
     from hexadyn.bondgraph.graph import BondGraphError
