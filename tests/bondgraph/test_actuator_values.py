@@ -140,3 +140,16 @@ def test_refusals_are_one_line():
     with pytest.raises(BondGraphError, match="draws the papers' leg") as e:
         evaluate(stewart_graph(two, "full"), two, HOLDS["ballscrew"].x, HOLDS["ballscrew"].u)
     assert "\n" not in str(e.value)
+
+
+def test_force_drive_of_an_actuator_rig_is_the_force_mode():
+    """``drive="force"`` replaces the actuator by leg-force sources: the 19-entry state and
+    the model's force mode, whatever the rig's actuator."""
+    model = MODELS["hydraulic"]
+    g = stewart_graph(model, "full", drive="force")
+    assert "F_1" in g.elements and "Ca_1" not in g.elements
+    home = model.platform.home
+    x = model.state(home, twist=[0.05, -0.03, 0.02, 0.01, -0.02, 0.015])
+    vals = evaluate(g, model, x, model.holding_forces(home) + 10.0)
+    vals.check(TOL)
+    assert max(vals.model_balance().values()) <= TOL

@@ -161,7 +161,7 @@ def context(model: Any, x: ArrayLike, u: ArrayLike | None = None, *, drive: str 
             "the Stewart bond graph draws the papers' leg (m_u on L̇, I_b on θ̇); this model "
             f"uses {type(getattr(model, 'legs', None)).__name__}"
         )
-    if has_foreign_actuator(model):
+    if has_foreign_actuator(model) and drive != "force":
         st = actuator_state(model, x, u)
         x19 = np.concatenate([st.x[:13], np.zeros(6)])
         dx19 = np.concatenate([st.dx[:13], np.zeros(6)])

@@ -64,14 +64,15 @@ def _numbers(text: str, n: int, what: str) -> np.ndarray:
     return a
 
 
-def parse_state(model, spec: str) -> np.ndarray:
-    """A state (``model.state_names`` layout) from the ``--state`` text (see its help)."""
+def parse_state(model, spec: str, drive: str = "voltage") -> np.ndarray:
+    """A state (``model.state_names`` layout; 19 entries in force mode) from the
+    ``--state`` text (see its help)."""
     from hexadyn.bondgraph.actuator_values import has_foreign_actuator
     from hexadyn.pose import Pose
     from hexadyn.simulation.hold import hold_state
 
     plat = model.platform
-    foreign = has_foreign_actuator(model)
+    foreign = has_foreign_actuator(model) and drive != "force"
     n = len(model.state_names) if foreign else 19
     if spec == "rest":
         if plat.home is None:
@@ -145,9 +146,10 @@ def _run(args) -> int:
         from hexadyn.dynamics import BondGraphModel
 
         model = BondGraphModel(plat)
-        x = parse_state(model, args.state)
+        x = parse_state(model, args.state, args.drive)
         u = None if args.input in (None, "hold") else _numbers(args.input, 6, "--input")
-        if u is None and has_foreign_actuator(model):  # the actuator's holding inputs
+        if u is None and has_foreign_actuator(model) and args.drive != "force":
+            # the actuator's holding inputs
             u = hold_state(model).u
         g = stewart_graph(model, args.view, leg=args.leg, drive=args.drive)
     c = g.counts()
