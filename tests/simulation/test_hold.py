@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 import hexadyn as hd
-from hexadyn.actuators import LinearDCMotor, SeriesCompliance
+from hexadyn.actuators import IdealForce, LinearDCMotor, SeriesCompliance
 from hexadyn.simulation.derived_problem import derived_of
 from hexadyn.simulation.hold import hold_state
 
@@ -18,6 +18,16 @@ def test_linear_motor_hold_is_the_model_state_and_the_holding_voltage():
     x0, u0 = hold_state(model)
     np.testing.assert_array_equal(x0, model.state(model.platform.home))
     np.testing.assert_allclose(u0, 3.35704, atol=5e-6)
+
+
+def test_an_ideal_force_source_holds_with_the_holding_forces_and_stays_at_rest():
+    # a rig with motor constants driven by IdealForce() takes leg forces (N), not voltages
+    model = hd.BondGraphModel(hd.preset("yildiz2012_damped"), actuator=IdealForce())
+    x0, u0 = hold_state(model)
+    np.testing.assert_allclose(u0, model.holding_forces(model.platform.home), rtol=1e-12)
+    res = hd.simulate(model, x0, u0, 0.2, mode="force")
+    assert res.status == 0, res.message
+    np.testing.assert_allclose(res.leg_lengths[-1], res.leg_lengths[0], atol=1e-9)
 
 
 def test_ballscrew_hold_is_the_linear_motor_with_kt_km_2pi_over_lead():

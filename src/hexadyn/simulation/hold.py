@@ -26,6 +26,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
+from hexadyn.actuators.library import IdealForce
 from hexadyn.errors import SimulationError
 from hexadyn.pose import Pose
 from hexadyn.simulation.derived_problem import derived_of, uses_derived
@@ -66,7 +67,8 @@ def hold_state(model, pose: Pose | None = None, *, tol: float = 1e-10) -> Hold:
     -------
     Hold
         (x, u): for the linear motor ``model.state(pose)`` and ``model.holding_voltages``
-        (a model without motor constants: the holding leg forces, N, for force mode);
+        (a force-driven model — an explicit ``IdealForce()`` or one without motor constants:
+        the holding leg forces, N, for force mode);
         else the solution of the derived equations at rest (module docstring).
 
     Raises
@@ -84,7 +86,8 @@ def hold_state(model, pose: Pose | None = None, *, tol: float = 1e-10) -> Hold:
     """
     pose = model.platform.home if pose is None else pose
     if not uses_derived(model, "voltage"):
-        if not model.params.has_motor:  # a force-driven model: the holding leg forces
+        if isinstance(model.actuator, IdealForce) or not model.params.has_motor:
+            # a force-driven model: the holding leg forces
             return Hold(model.state(pose), np.asarray(model.holding_forces(pose), dtype=float))
         return Hold(model.state(pose), np.asarray(model.holding_voltages(pose), dtype=float))
     d = derived_of(model)
