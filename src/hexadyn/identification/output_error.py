@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from hexadyn._jit import jit
 from hexadyn.identification.replay import replay_segments
 from hexadyn.identification.sensitivity import replay_with_sensitivities
 from hexadyn.pose import Pose
@@ -48,6 +49,12 @@ PARAM_STEP = 1e-7
 #: rotation of the initial pose (rad)
 IK_STEP = 1e-7
 ROT_STEP = 1e-7
+#: step 2 stops when the Gauss–Newton step would lower |r|² by less than PRED_TOL σ̂²
+#: (σ̂² = |r|²/(rows − unknowns): the step then moves the estimate by a few hundredths of
+#: its standard errors), or when a step changed every parameter by less than STEP_TOL_REL
+#: relative (noise-free data)
+PRED_TOL = 1e-3
+STEP_TOL_REL = 1e-10
 #: noise floors, m and A (noise-free data)
 NOISE_FLOOR_L = 1e-9
 NOISE_FLOOR_I = 1e-9
@@ -96,7 +103,7 @@ class Segments:
 class OutputErrorEstimate:
     """Step 2's estimate: values and covariance of every parameter (NaN where not
     estimated), residual RMS per leg (m, A), the replays run (with sensitivities:
-    ``n_jacobians``) and how the iteration ended."""
+    ``n_jacobians``), how the iteration ended and the cost |r|² after each iteration."""
 
     values: NDArray[np.float64]
     covariance: NDArray[np.float64]
@@ -104,6 +111,7 @@ class OutputErrorEstimate:
     n_replays: int
     status: str
     n_jacobians: int = 0
+    history: tuple[float, ...] = ()
 
 
 def _rotate(q: NDArray, phi: NDArray) -> NDArray:
@@ -305,47 +313,76 @@ class _Problem:
         return np.concatenate([res.ravel() for res, _ in self.evaluate(x)])
 
 
+@jit
+def segment_grams(J, r, starts, G, g):
+    """Per segment s the Gram matrix G[s] = J_sᵀ J_s (n_col, n_col) and g[s] = J_sᵀ r_s of
+    the rows starts[s] ≤ k < starts[s + 1] of J (rows, width, n_col), r (rows, width)."""
+    n_col = J.shape[2]
+    for s in range(starts.shape[0] - 1):
+        for a in range(n_col):
+            g[s, a] = 0.0
+            for b in range(n_col):
+                G[s, a, b] = 0.0
+        for k in range(starts[s], starts[s + 1]):
+            for w in range(J.shape[1]):
+                for a in range(n_col):
+                    ja = J[k, w, a]
+                    if ja == 0.0:
+                        continue
+                    g[s, a] += ja * r[k, w]
+                    for b in range(a, n_col):
+                        G[s, a, b] += ja * J[k, w, b]
+        for a in range(n_col):
+            for b in range(a):
+                G[s, a, b] = G[s, b, a]
+
+
 def schur_step(blocks, p, lam):
     """The Levenberg–Marquardt step (JᵀJ + λ diag(JᵀJ)) δ = −Jᵀr for
     J = [A | blockdiag(B_s)], the segments' locals eliminated by the Schur complement.
 
     Parameters
     ----------
-    blocks : per segment (A_s (m_s, p), B_s (m_s, n_s), r_s (m_s,))
+    blocks : per segment (G_s, g_s): [A_s B_s]ᵀ[A_s B_s] (p + n_s, p + n_s) and
+        [A_s B_s]ᵀ r_s (p + n_s,)
     p : the parameter columns; lam : λ ≥ 0
 
     Returns
     -------
-    (δ_params (p,), [δ_locals_s (n_s,)], S (p, p) the Schur complement at λ = 0 of the
-    locals' blocks, g (p,) the reduced gradient)
+    (δ_params (p,), [δ_locals_s (n_s,)], S (p, p) the Schur complement of the locals'
+    blocks, the decrease of |r|² the linearised model predicts for the step (at lam = 0:
+    rᵀJ (JᵀJ)⁺ Jᵀr))
     """
     S = np.zeros((p, p))
     g = np.zeros(p)
     AtA = np.zeros((p, p))
+    pred = 0.0
     parts = []
-    for As, Bs, rs in blocks:
-        BtB = Bs.T @ Bs
+    for G, gs in blocks:
+        BtB = G[p:, p:]
         W = np.linalg.pinv(BtB + lam * np.diag(np.diag(BtB)))
-        BtA = Bs.T @ As
-        Btr = Bs.T @ rs
-        AtA += As.T @ As
-        S += As.T @ As - BtA.T @ W @ BtA
-        g += As.T @ rs - BtA.T @ W @ Btr
+        BtA = G[p:, :p]
+        Btr = gs[p:]
+        AtA += G[:p, :p]
+        S += G[:p, :p] - BtA.T @ W @ BtA
+        g += gs[:p] - BtA.T @ W @ Btr
         parts.append((W, BtA, Btr))
+        pred += float(Btr @ W @ Btr)
     dg = -np.linalg.solve(S + lam * np.diag(np.diag(AtA)), g) if p else np.zeros(0)
     dl = [-(W @ (Btr + BtA @ dg)) for W, BtA, Btr in parts]
-    return dg, dl, S, g
+    pred -= float(g @ dg)
+    return dg, dl, S, pred
 
 
 def _blocks(prob, ev):
-    """The (A_s, B_s, r_s) of every segment from :meth:`_Problem.evaluate` with jac."""
-    p = prob.p
+    """The (G_s, g_s) of every segment (:func:`schur_step`) from
+    :meth:`_Problem.evaluate` with jac."""
     out = []
     for r, (res, J) in zip(prob.runs, ev, strict=True):
-        for s in range(r.n_seg):
-            a, b = r.row_start[s], r.row_start[s + 1]
-            Js = J[a:b].reshape(-1, J.shape[2])
-            out.append((Js[:, :p], Js[:, p:], res[a:b].ravel()))
+        G = np.empty((r.n_seg, J.shape[2], J.shape[2]))
+        g = np.empty((r.n_seg, J.shape[2]))
+        segment_grams(J, res, r.row_start.astype(np.int64), G, g)
+        out += list(zip(G, g, strict=True))
     return out
 
 
@@ -398,10 +435,20 @@ def output_error(
     x = np.concatenate([phi_start[free] / prob.scale, np.zeros(prob.n_local)])
     ev = prob.evaluate(x, jac=True)
     cost = _cost(ev)
+    n_rows = sum(res.size for res, _ in ev)
+    dof = max(n_rows - p - prob.n_local, 1)
+    history = [cost]
     lam = 1e-6
     status = "the most iterations reached"
     for _ in range(max_iterations):
         blocks = _blocks(prob, ev)
+        _, _, _, pred = schur_step(blocks, p, 0.0)
+        if pred <= PRED_TOL * cost / dof:
+            status = (
+                f"converged: the Gauss–Newton step would lower |r|² by {pred:.3g}, below "
+                f"{PRED_TOL:g} σ̂² (σ̂² = |r|² per degree of freedom)"
+            )
+            break
         accepted = False
         for _try in range(8):  # raise the damping until the residual decreases
             dg, dl, _, _ = schur_step(blocks, p, lam)
@@ -417,20 +464,20 @@ def output_error(
             break
         rel = (cost - cn) / max(cost, 1e-300)
         x, ev, cost = xn, evn, cn
+        history.append(cost)
         lam = max(lam / 10.0, 1e-9)
-        if np.abs(dg).max(initial=0.0) < 1e-10 or rel < 1e-10:
+        if np.all(np.abs(dg) <= STEP_TOL_REL * np.abs(x[:p])) or rel < 1e-12:
             status = "converged: the step and the decrease of the residual are negligible"
             break
     _, _, S, _ = schur_step(_blocks(prob, ev), p, 0.0)
-    n_rows = sum(res.size for res, _ in ev)
-    dof = max(n_rows - p - prob.n_local, 1)
     cov_x = np.linalg.pinv(S) * (cost / dof)
     phi = prob.phi(x[:p])
     cov = np.full((phi.size, phi.size), np.nan)
     cov[np.ix_(free, free)] = cov_x * np.outer(prob.scale, prob.scale)
     return OutputErrorEstimate(
-        phi, cov, _rms(prob, ev), prob.n_replays, status, n_jacobians=prob.n_jacobians
-    )
+        phi, cov, _rms(prob, ev), prob.n_replays, status, n_jacobians=prob.n_jacobians,
+        history=tuple(history),
+    )  # fmt: skip
 
 
 def _rms(prob, ev):
