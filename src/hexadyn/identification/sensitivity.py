@@ -12,14 +12,17 @@ the compiled right-hand side (:func:`hexadyn.simulation.model_problem.model_rhs`
 data vector and the data vectors with one parameter changed (:meth:`ParameterSpace.kernel_data`
 — the rhs is the one source; no derivative is written out). :func:`sensitivity_kernel` runs
 the replay of :func:`hexadyn.identification.replay.replay_kernel` (the same Radau IIA calls,
-the same states) and, per sample interval [t_k, t_k+1] of length h, takes one step of the
-three-stage Radau IIA for the variational equation with J frozen at the interval's midpoint
-(on the replay's collocation polynomial), ∂f/∂φ at the three stages: the stage system of a
-linear equation, solved exactly by one transformed Newton step of radau5.f (one real and one
-complex 19 × 19 LU). Frozen J makes the sensitivities an approximation (of second order in
-h): they steer Gauss–Newton and give the covariance; the residuals, hence the estimate, come
-from the replay alone. One replay with sensitivities costs about three replays, whatever
-the number of columns; finite differences cost one replay per column.
+the same states) and, alongside each of its Radau IIA steps, takes the same step of the
+three-stage Radau IIA for the variational equation, with J frozen over the sample interval
+at its midpoint (on the replay's collocation polynomial) and ∂f/∂φ at the step's three
+stages (on the same polynomial): the stage system of a linear equation, solved exactly by
+one transformed Newton step of radau5.f (one real and one complex 19 × 19 LU per sample
+interval). The frozen J makes the sensitivities an approximation (of second order in the
+sample period; measured against finite differences of replays: below 1e-4 relative): they
+steer Gauss–Newton and give the covariance, while the residuals, hence the estimate, come
+from the replay alone. One replay with sensitivities costs about two to four replays
+(tests/identification/test_sensitivity.py; the benchmark of docs/identification.md §8),
+finite differences one replay per column.
 """
 
 from __future__ import annotations
@@ -118,41 +121,65 @@ def sensitivity_kernel(
                 MAX_STEPS_PER_SAMPLE, ev_dir, ev_term, J, have, JAC_REUSE, True, False, True,
             )  # fmt: skip
             ok = st == DONE
-            if ok:
-                # the stages and the midpoint on the replay's collocation polynomial
-                tq[0] = ta + c1 * h
-                tq[1] = ta + c2 * h
-                tq[2] = tb
-                tq[3] = ta + 0.5 * h
-                yq = tab.dense_eval(T, Y, C, A, tq)
-                for m in range(4):
-                    for i in range(nstate):
-                        ys[m, i] = yq[m, i]
+            if ok:  # J at the interval's midpoint on the replay's collocation polynomial
+                tq[0] = ta + 0.5 * h
+                yq = tab.dense_eval(T, Y, C, A, tq[:1])
                 for i in range(nstate):
+                    ys[3, i] = yq[0, i]
                     for j in range(nstate):
                         Jm[i, j] = 0.0
-                st = jac(tq[3], ys[3], data, Jm)
+                st = jac(tq[0], ys[3], data, Jm)
                 ok = st == 0
-            for m in range(3):
-                if not ok:
-                    break
-                st = fun(tq[m], ys[m], data, f0)
-                ok = st == 0
-                for q in range(n_p):
-                    if not ok:
-                        break
-                    st = fun(tq[m], ys[m], data_p[q], f1)
-                    ok = st == 0
-                    for i in range(NX):
-                        B[m, i, q] = (f1[i] - f0[i]) / steps[q]
             if ok:
+                hs = h / substeps
                 for i in range(NX):
                     for j in range(NX):
                         E1[i, j] = -Jm[i, j]
                         E2[i, j] = -Jm[i, j]
-                    E1[i, i] += g1 / h
-                    E2[i, i] += complex(al / h, be / h)
+                    E1[i, i] += g1 / hs
+                    E2[i, i] += complex(al / hs, be / hs)
                 ok = tab.lu_factor(E1, ip1) and tab.lu_factor(E2, ip2)
+            for js in range(1, T.shape[0]):  # the replay's steps in this interval
+                if not ok:
+                    break
+                t0 = T[js - 1]
+                hj = T[js] - t0
+                tq[0] = t0 + c1 * hj
+                tq[1] = t0 + c2 * hj
+                tq[2] = T[js]
+                for m in range(3):  # ∂f/∂φ at the step's stages
+                    tab.dense_point(C[js], tq[m], A[js, 0], A[js, 1], ys[m])
+                    st = fun(tq[m], ys[m], data, f0)
+                    ok = ok and st == 0
+                    for q in range(n_p):
+                        st = fun(tq[m], ys[m], data_p[q], f1)
+                        ok = ok and st == 0
+                        for i in range(NX):
+                            B[m, i, q] = (f1[i] - f0[i]) / steps[q]
+                if not ok:
+                    break
+                # the linear stage system of Ṡ = J S + B(t): W = (T⁻¹ ⊗ I) Z from
+                # (Λ/h ⊗ I − I ⊗ J) W = (T⁻¹ ⊗ I)(1 ⊗ J S + B), then Z = (T ⊗ I) W, S += Z₃
+                for i in range(NX):
+                    for c in range(n_col):
+                        acc = 0.0
+                        for j in range(NX):
+                            acc += Jm[i, j] * S[j, c]
+                        JS[i, c] = acc
+                for c in range(n_col):
+                    for i in range(NX):
+                        a1 = JS[i, c] + B[0, i, c]
+                        a2 = JS[i, c] + B[1, i, c]
+                        a3 = JS[i, c] + B[2, i, c]
+                        r1[i] = tab.TI11 * a1 + tab.TI12 * a2 + tab.TI13 * a3
+                        rc[i] = complex(
+                            tab.TI21 * a1 + tab.TI22 * a2 + tab.TI23 * a3,
+                            tab.TI31 * a1 + tab.TI32 * a2 + tab.TI33 * a3,
+                        )
+                    tab.lu_solve(E1, ip1, r1)
+                    tab.lu_solve(E2, ip2, rc)
+                    for i in range(NX):
+                        S[i, c] += tab.T31 * r1[i] + rc[i].real
             if not ok:
                 status[s] = st if st != DONE else -1
                 n_fail += 1
@@ -163,28 +190,6 @@ def sensitivity_kernel(
                         for c in range(n_col):
                             S_out[kk, i, c] = np.nan
                 break
-            # the linear stage system of Ṡ = J S + B(t): W = (T⁻¹ ⊗ I) Z from
-            # (Λ/h ⊗ I − I ⊗ J) W = (T⁻¹ ⊗ I)(1 ⊗ J S + B), then Z = (T ⊗ I) W, S += Z₃
-            for i in range(NX):
-                for c in range(n_col):
-                    acc = 0.0
-                    for j in range(NX):
-                        acc += Jm[i, j] * S[j, c]
-                    JS[i, c] = acc
-            for c in range(n_col):
-                for i in range(NX):
-                    a1 = JS[i, c] + B[0, i, c]
-                    a2 = JS[i, c] + B[1, i, c]
-                    a3 = JS[i, c] + B[2, i, c]
-                    r1[i] = tab.TI11 * a1 + tab.TI12 * a2 + tab.TI13 * a3
-                    rc[i] = complex(
-                        tab.TI21 * a1 + tab.TI22 * a2 + tab.TI23 * a3,
-                        tab.TI31 * a1 + tab.TI32 * a2 + tab.TI33 * a3,
-                    )
-                tab.lu_solve(E1, ip1, r1)
-                tab.lu_solve(E2, ip2, rc)
-                for i in range(NX):
-                    S[i, c] += tab.T31 * r1[i] + rc[i].real
             y = Y[Y.shape[0] - 1].copy()
             out[k + 1] = y
             for i in range(NX):
