@@ -3,13 +3,16 @@ on the lengths, 1 mA on the currents; a closed-loop log, inputs held between sam
 steps, wall time of ``hd.identify``; and the regressor of those 20 000 samples.
 
 Run alone: ``.venv/bin/python benchmarks/bench_identification.py``; benchmarks/run.py collects
-``run()``. Target: identify < 60 s. The log: ``yildiz2012_damped`` with changed parameters
+``run()`` (about two minutes on two free cores, most of it building the log). Target:
+identify < 60 s of CPU time (every thread of the process; the wall time, shown too, also
+counts the other jobs of a shared VM, whose load average the row shows). The log: ``yildiz2012_damped`` with changed parameters
 in a sampled P loop on the leg lengths around multisine voltages (the compiled plant of
 ``hexadyn.simulation.compiled_run.closed_loop``).
 """
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -62,9 +65,11 @@ def run() -> list[tuple]:
     if len(log) < 20001:
         return [("identify, 8 parameters, 20 s at 1 kHz", f"log stopped: {message}", "< 60 s",
                  False)]  # fmt: skip
+    load0 = os.getloadavg()[0]
     t0, c0 = time.perf_counter(), time.process_time()
     res = hd.identify(start, log, PARAMS)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    load = 0.5 * (load0 + os.getloadavg()[0])
     inside = sum(
         res.intervals[n][0] <= float(ParameterSpace(true, [n]).start()[0]) <= res.intervals[n][1]
         for n in PARAMS
@@ -76,10 +81,11 @@ def run() -> list[tuple]:
     return [
         (
             "identify, 8 parameters, 20 s at 1 kHz (steps 1 + 2)",
-            f"{wall:.1f} s wall, {cpu:.1f} s CPU ({res.step2.n_replays} replays; {inside}/8 "
-            "inside their 95 % intervals)",
-            "< 60 s",
-            wall < 60.0,
+            f"{cpu:.1f} s CPU, {wall:.1f} s wall at load {load:.1f} on {os.cpu_count()} cores "
+            f"({res.step2.n_jacobians} replays with sensitivities; {inside}/8 inside their "
+            "95 % intervals)",
+            "< 60 s CPU",
+            cpu < 60.0,
         ),
         ("model.regressor, 20 001 states (12 columns)", f"{t_reg:.2f} s", "-", None),
     ]

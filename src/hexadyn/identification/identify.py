@@ -73,10 +73,12 @@ def identify(
     validation : held-out runs, replayed with the estimates (not used in the fit)
     cutoff : Hz, the zero-phase filter's cutoff (:mod:`hexadyn.identification.filtering`)
     segment : s, the length of the replayed segments of step 2
-    fixed_step : step 2 replays with one Radau IIA step per sample (default) or adaptive
-        steps to ``rtol``
-    max_iterations : the most residual evaluations of step 2's least squares
-    workers : threads of step 2's finite differences (default: the CPU count, at most 8)
+    fixed_step : the validation replays take fixed Radau IIA steps (one per sample, four
+        with held inputs; default) or adaptive steps to ``rtol``; step 2's own replays are
+        always fixed-step (its sensitivities follow those steps)
+    max_iterations : the most Levenberg–Marquardt iterations of step 2
+    workers : threads of step 2, each replaying a group of segments (default: the CPU
+        count, at most 8)
 
     Returns
     -------

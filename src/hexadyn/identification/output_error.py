@@ -54,7 +54,7 @@ ROT_STEP = 1e-7
 #: its standard errors), or when a step changed every parameter by less than STEP_TOL_REL
 #: relative (noise-free data)
 PRED_TOL = 1e-3
-STEP_TOL_REL = 1e-10
+STEP_TOL_REL = 1e-8
 #: noise floors, m and A (noise-free data)
 NOISE_FLOOR_L = 1e-9
 NOISE_FLOOR_I = 1e-9
