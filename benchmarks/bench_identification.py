@@ -5,8 +5,8 @@ steps, wall time of ``hd.identify``; and the regressor of those 20 000 samples.
 Run alone: ``.venv/bin/python benchmarks/bench_identification.py``; benchmarks/run.py collects
 ``run()`` (about two minutes on two free cores, most of it building the log). Target:
 identify < 60 s of CPU time (every thread of the process; the wall time, shown too, also
-counts the other jobs of a shared VM, whose load average the row shows). The log: ``yildiz2012_damped`` with changed parameters
-in a sampled P loop on the leg lengths around multisine voltages (the compiled plant of
+counts the other jobs of a shared VM, whose load average the row shows). The log:
+``yildiz2012_damped`` with changed parameters in a sampled P loop on the leg lengths around multisine voltages (the compiled plant of
 ``hexadyn.simulation.compiled_run.closed_loop``).
 """
 
