@@ -6,8 +6,8 @@ Run alone: ``.venv/bin/python benchmarks/bench_identification.py``; benchmarks/r
 ``run()`` (about two minutes on two free cores, most of it building the log). Target:
 identify < 60 s of CPU time (every thread of the process; the wall time, shown too, also
 counts the other jobs of a shared VM, whose load average the row shows). The log:
-``yildiz2012_damped`` with changed parameters in a sampled P loop on the leg lengths around multisine voltages (the compiled plant of
-``hexadyn.simulation.compiled_run.closed_loop``).
+``yildiz2012_damped`` with changed parameters in a sampled P loop on the leg lengths around
+multisine voltages (the compiled plant of ``hexadyn.simulation.compiled_run.closed_loop``).
 """
 
 from __future__ import annotations
