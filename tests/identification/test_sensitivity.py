@@ -73,3 +73,36 @@ def test_sensitivities_match_central_differences_of_replays(hold):
             scale = np.nanmax(np.abs(fd[:, block]))
             err = np.nanmax(np.abs(S_c[:, block] - fd[:, block]))
             assert err <= tol * scale, (hold, c, block, err / scale)
+
+
+@pytest.mark.pure_python
+def test_a_short_replay_with_sensitivities_runs_and_matches():
+    """The same source without the JIT (make test runs this with NUMBA_DISABLE_JIT=1)."""
+    model = true_model()
+    t = np.arange(5) * 1e-3
+    V = multisine(model, t)
+    x0 = model.state(model.platform.home)[None]
+    space = ParameterSpace(model, ["m_p"])
+    phi = space.start()
+    S0 = np.zeros((1, 19, 2))
+    S0[0, 7, 1] = 1.0
+    one, last = np.array([0]), np.array([4])
+    _, S, st = replay_with_sensitivities(
+        model, t, V, one, last, x0, S0, _pack(model, space, phi),
+        _pack(model, space, phi * (1 + 1e-7))[None], 1e-7 * phi, hold="zoh",
+    )  # fmt: skip
+    assert st.tolist() == [0]
+    h = 1e-6
+    a, b = x0.copy(), x0.copy()
+    a[0, 7] += h
+    b[0, 7] -= h
+    xa = replay_segments(model, t, V, one, last, a, fixed=True, hold="zoh")[0]
+    xb = replay_segments(model, t, V, one, last, b, fixed=True, hold="zoh")[0]
+    fd = (xa - xb) / (2 * h)
+    assert np.abs(S[:, :, 1] - fd).max() <= 1e-4 * np.abs(fd).max()
+    pa = replay_segments(model, t, V, one, last, x0, fixed=True, hold="zoh",
+                         kernel_data=space.kernel_data(phi * (1 + 1e-5)))[0]  # fmt: skip
+    pb = replay_segments(model, t, V, one, last, x0, fixed=True, hold="zoh",
+                         kernel_data=space.kernel_data(phi * (1 - 1e-5)))[0]  # fmt: skip
+    fdp = (pa - pb) / (2e-5 * phi[0])
+    assert np.abs(S[:, :, 0] - fdp).max() <= 1e-4 * np.abs(fdp).max()
