@@ -421,7 +421,9 @@ def output_error(
     """Step 2 (module docstring) of the parameters ``free`` from ``phi_start``:
     Levenberg–Marquardt on the replay residuals, the Jacobian from the sensitivities,
     each step solved exactly with the segments' locals eliminated; ``max_iterations``
-    bounds the Jacobians; ``workers`` threads replay groups of segments."""
+    bounds the iterations; ``workers`` threads replay groups of segments. The replays are
+    fixed-step whatever ``fixed`` and ``rtol`` say (the sensitivities follow the fixed
+    steps; those two apply to residual-only replays, :func:`replay_residuals`)."""
     segs = [
         Segments.cut(m, max(int(round(segment / r.sample_period)), 10))
         for r, m in zip(runs, masks, strict=True)
@@ -429,8 +431,6 @@ def output_error(
     workers = workers or min(8, os.cpu_count() or 1)
     prob = _Problem(space, model, runs, filtered, segs, free, phi_start, fixed=fixed, rtol=rtol,
                     workers=workers)  # fmt: skip
-    if not fixed:  # the sensitivities follow the fixed-step replay
-        prob.fixed = True
     p = prob.p
     x = np.concatenate([phi_start[free] / prob.scale, np.zeros(prob.n_local)])
     ev = prob.evaluate(x, jac=True)
