@@ -20,7 +20,8 @@ one transformed Newton step of radau5.f (one real and one complex 19 × 19 LU pe
 interval). The frozen J makes the sensitivities an approximation (of second order in the
 sample period; measured against finite differences of replays: below 1e-4 relative): they
 steer Gauss–Newton and give the covariance, while the residuals, hence the estimate, come
-from the replay alone. One replay with sensitivities costs about two to four replays
+from the replay alone. One replay with sensitivities (eight parameters, eighteen initial-state
+columns) costs about 3.5 replays with linear inputs, 4.5 with held ones
 (tests/identification/test_sensitivity.py; the benchmark of docs/identification.md §8),
 finite differences one replay per column.
 """
