@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import tomlkit
 
 import hexadyn as hd
 from hexadyn.cli import main
-from hexadyn.geometry.files import read_toml
 from hexadyn.geometry.presets import preset_path
-from hexadyn.identification.result import toml_text
 from reference.synthetic_runs import multisine
 
 
@@ -17,10 +16,10 @@ from reference.synthetic_runs import multisine
 def log(tmp_path_factory):
     """A rig file with m_p and R_L changed, simulated by the CLI under multisine voltages."""
     d = tmp_path_factory.mktemp("rig")
-    data = read_toml(preset_path("yildiz2012_damped"))
+    data = tomlkit.parse(preset_path("yildiz2012_damped").read_text())
     data["model"]["m_p"], data["model"]["R_L"] = 1.52, 0.09
     rig = d / "true.toml"
-    rig.write_text(toml_text(data))
+    rig.write_text(tomlkit.dumps(data))
     model = hd.BondGraphModel(hd.Platform.from_toml(rig))
     t = np.arange(601) * 1e-3
     V = multisine(model, t)

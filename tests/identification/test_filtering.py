@@ -82,7 +82,15 @@ def test_short_or_uneven_runs_are_refused():
     with pytest.raises(hd.StateError, match="too few"):
         filter_run(plat, hd.Measurement(np.arange(60) * 1e-3, L, voltages=np.zeros_like(L)))
     t = np.arange(400) * 1e-3
-    t[200:] += 1e-4
-    with pytest.raises(hd.StateError, match="uniform"):
-        L = np.full((400, 6), 0.39658)
+    t[200:] += 1e-4  # one interval of 1.1 ms
+    L = np.full((400, 6), 0.39658)
+    with pytest.raises(hd.StateError, match=r"t\[200\] - t\[199\] = 0.0011 s at t = 0.199 s"):
         filter_run(plat, hd.Measurement(t, L, voltages=np.zeros_like(L)))
+
+
+def test_timestamps_rounded_to_microseconds_count_as_uniform():
+    plat = hd.preset("yildiz2012")
+    t = np.round(np.arange(400) * 1e-3 + 3e-7, 6)  # as a log printed with %.6f
+    L = np.full((400, 6), 0.39658)
+    f = filter_run(plat, hd.Measurement(t, L, voltages=np.zeros_like(L)))
+    assert f.valid.sum() == 400 - 2 * f.half_width

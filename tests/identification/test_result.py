@@ -8,7 +8,6 @@ import pytest
 import hexadyn as hd
 from hexadyn.geometry.files import read_toml
 from hexadyn.geometry.presets import preset_path
-from hexadyn.identification.result import toml_text
 from reference.synthetic_runs import start_model, synthetic_run
 
 
@@ -33,13 +32,70 @@ def test_written_rig_file_reads_back_to_the_fitted_model(result, tmp_path):
     res.write_toml(path, preset_path("yildiz2012_damped"), overwrite=True)
 
 
-def test_two_body_rig_file_keeps_its_leg_table(result, tmp_path):
+RIG_WITH_COMMENTS = """# a rig of our lab
+version = 1
+name = "lab"   # the name
+
+[geometry]
+legs = "ups"
+base_radius = 0.175          # m
+platform_radius = 0.150      # m
+base_pair_centres_deg = [0.0, 120.0, 240.0]
+base_pair_chord = 0.040
+platform_angles_deg = [300.0, 60.0, 60.0, 180.0, 180.0, 300.0]
+base_z = 0.032
+platform_z = 0.0
+
+[stroke]
+min = 0.350
+max = 0.450
+
+[home]
+position = [0.0, 0.0, 0.400]
+angles_deg = [0.0, 0.0, 0.0]
+
+[model]
+m_p = 1.387                  # kg, datasheet
+I_P = [0.01856, 0.01856, 0.00934]
+I_b = 0.00593                # kg m^2, a guess
+R_L = 0.0571
+Ra = 10.0
+Kt = 11.0
+
+[limits.extra]               # a nested table this writer does not know
+note = "kept"
+"""
+
+
+def test_only_the_estimated_values_change_comments_and_tables_are_kept(result, tmp_path):
     res, _ = result
-    src = preset_path("yildiz2012_twobody")
-    text = toml_text(read_toml(src))
-    p = tmp_path / "copy.toml"
-    p.write_text(text)
-    assert read_toml(p) == read_toml(src)
+    src = tmp_path / "lab.toml"
+    src.write_text(RIG_WITH_COMMENTS)
+    out = res.write_toml(tmp_path / "lab_identified.toml", src)
+    text = out.read_text()
+    old_lines, new_lines = RIG_WITH_COMMENTS.splitlines(), text.splitlines()
+    assert len(old_lines) == len(new_lines)
+    changed = [(a, b) for a, b in zip(old_lines, new_lines, strict=True) if a != b]
+    keys = sorted(b.split("=")[0].strip() for _, b in changed)
+    assert keys == ["I_P", "I_b", "m_p"]  # I_zz lives in I_P
+    assert "# kg, datasheet" in text and "# kg m^2, a guess" in text and "[limits.extra]" in text
+    data = read_toml(out)
+    assert data["model"]["m_p"] == res.estimates["m_p"]
+    assert data["model"]["I_P"][2] == res.estimates["I_zz"]  # still three principal values
+    assert data["limits"]["extra"] == {"note": "kept"}
+
+
+def test_the_com_goes_to_geometry_of_a_version_2_file(tmp_path):
+    truth = start_model()
+    truth = hd.BondGraphModel(truth.platform.replace(com=np.array([0.004, -0.003, 0.01])))
+    run, _ = synthetic_run(0.5, model=truth)
+    res = hd.identify(start_model(), run, ["c_x", "c_y", "c_z"], method="inverse-dynamics")
+    path = res.write_toml(tmp_path / "com.toml", preset_path("yildiz2012_damped"))
+    data = read_toml(path)
+    assert data["version"] == 2 and data["geometry"]["com"] == list(res.model.platform.com)
+    back = hd.BondGraphModel(hd.Platform.from_toml(path))
+    assert np.array_equal(back.kernel_data, res.model.kernel_data)
+    assert "# m, r_b (Table 2)" in path.read_text()
 
 
 def test_table_and_plot(result, tmp_path):

@@ -4,7 +4,7 @@
 
     hexadyn identify RIG run1.csv [run2.csv ...] --params m_p I_P R_L Ra Kt [--out DIR]
                      [--method output-error|inverse-dynamics] [--validate run3.csv ...]
-                     [--cutoff HZ] [--segment S] [--hold linear|zoh] [--adaptive] [--force]
+                     [--cutoff HZ] [--segment S] [--hold auto|linear|zoh] [--adaptive] [--force]
 
 Each CSV has the columns ``t, V1..V6 | F1..F6, L1..L6[, i1..i6]`` (the layout ``hexadyn
 simulate`` writes). Prints the estimates with their 95 % intervals, the unidentifiable
@@ -39,8 +39,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--cutoff", type=float, default=20.0, help="filter cutoff, Hz (default 20)")
     p.add_argument("--segment", type=float, default=0.5, help="replay segment length, s")
     p.add_argument(
-        "--hold", default="linear", choices=["linear", "zoh"],
-        help="inputs between samples: linear (default) or zoh (held, digital drives)",
+        "--hold", default="auto", choices=["auto", "linear", "zoh"],
+        help="inputs between samples: auto (default: told from the currents where they show "
+        "it, else linear), linear, or zoh (held, digital drives)",
     )  # fmt: skip
     p.add_argument(
         "--adaptive", action="store_true", help="adaptive replays (rtol 1e-10) instead of one "
@@ -78,10 +79,14 @@ def _identify(args) -> int:
             rtol=1e-10,
         )  # fmt: skip
     print(res.summary())
+    for r in runs:
+        print(f"{r.name}: {r.hold_note}")
     for w in caught:
         if str(w.message) not in res.flags:
             print(f"warning: {w.message}")
     out.mkdir(parents=True, exist_ok=True)
+    if res.model is not None:
+        res.write_toml(toml_out, source, overwrite=args.force)
     with atomic_path(table) as tmp:
         res.to_pandas().to_csv(tmp)
     import matplotlib
@@ -91,7 +96,6 @@ def _identify(args) -> int:
     with atomic_path(png) as tmp:
         fig.savefig(tmp, dpi=120, format="png")
     if res.model is not None:
-        res.write_toml(toml_out, source, overwrite=True)
         print(f"wrote {toml_out}, {table}, {png}")
     else:
         print(f"wrote {table}, {png} (no rig file: an estimate leaves its physical range)")

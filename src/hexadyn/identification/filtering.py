@@ -28,7 +28,14 @@ from hexadyn.errors import StateError
 from hexadyn.pose import Pose
 from hexadyn.rotations import quat_multiply_wxyz
 
-__all__ = ["FilteredRun", "POLYORDER", "filter_run", "savgol_half_width"]
+__all__ = [
+    "FilteredRun",
+    "POLYORDER",
+    "UNIFORM_TOL",
+    "check_uniform",
+    "filter_run",
+    "savgol_half_width",
+]
 
 #: the Savitzky–Golay polynomial order
 POLYORDER = 4
@@ -98,20 +105,39 @@ def _noise(raw: NDArray, m: int, dt: float) -> float:
     return float(np.sqrt(np.mean(core**2) / (1.0 - c0)))
 
 
+#: the largest deviation of a sample interval from the median period, relative, that the
+#: filter accepts (timestamps printed with six decimals at 1 kHz deviate by up to 5e-4)
+UNIFORM_TOL = 1e-3
+
+
+def check_uniform(name: str, t: NDArray[np.float64]) -> None:
+    """Raise StateError naming the worst sample interval where ``t`` is not uniform to
+    :data:`UNIFORM_TOL` of its median period (the filter's coefficients assume one period)."""
+    dts = np.diff(t)
+    dt = float(np.median(dts))
+    dev = np.abs(dts - dt)
+    k = int(np.argmax(dev))
+    if dev[k] > UNIFORM_TOL * dt:
+        raise StateError(
+            f"{name}: the filter needs uniform sampling: the interval t[{k + 1}] - t[{k}] = "
+            f"{dts[k]:.6g} s at t = {t[k]:.6g} s differs from the median period {dt:.6g} s by "
+            f"{dev[k] / dt:.3g} of it (limit {UNIFORM_TOL:g}); resample the log"
+        )
+
+
 def filter_run(platform, run, cutoff: float = DEFAULT_CUTOFF) -> FilteredRun:
     """The filtered motion and signals of a Measurement (module docstring).
 
     Raises
     ------
     StateError
-        A run shorter than the filter window or not uniformly sampled (to 1e-6 relative).
+        A run shorter than the filter window or not uniformly sampled (:func:`check_uniform`).
     KinematicsError, SingularityError
         The forward kinematics fails at a sample.
     """
     t = run.t
     dt = run.sample_period
-    if np.abs(np.diff(t) - dt).max() > 1e-6 * dt:
-        raise StateError(f"{run.name}: the filter needs uniform sampling (period {dt:g} s)")
+    check_uniform(run.name, t)
     m = savgol_half_width(1.0 / dt, cutoff)
     if len(run) < 2 * m + 1 + 2 * m:
         raise StateError(

@@ -125,7 +125,9 @@ def identify(
             intervals[n] = (float(values[k] - Z95 * std[k]), float(values[k] + Z95 * std[k]))
         else:
             intervals[n] = (-np.inf, np.inf)
-    unident = [describe_null(v, names, values) for v in null]
+    unident = [
+        describe_null(v, names, values, sv) for v, sv in zip(null, step1.null_strength, strict=True)
+    ]
     ident2, _ = identifiable_sets(null, len(names))
     unidentifiable_names = [n for n, ok in zip(names, ident2 & ident, strict=True) if not ok]
     with np.errstate(invalid="ignore", divide="ignore"):

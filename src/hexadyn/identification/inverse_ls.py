@@ -15,7 +15,12 @@ values. The problem is linear in θ, Ra, La, Kt (products only where a parameter
 another, Kt·i, m_g·c_g), solved by :func:`scipy.optimize.least_squares` with the exact
 Jacobian, each equation group and leg weighted by 1/σ, σ its residual RMS (two passes).
 Identifiability comes from the singular values of the column-normalised weighted Jacobian:
-a direction with σ_min/σ_max below :data:`RANK_TOL` is not determined by the data.
+a direction with σ_i/σ_max below :data:`RANK_TOL` is not determined by the data, one below
+:data:`WEAK_TOL` only through effects smaller than the filter's own errors (relative 1e-4 to
+1e-3 on the derivatives): both are reported as unidentifiable, never as a number with an
+interval. The case that needs the second tier: voltages without currents, where the motor
+equation with i = F/Kt fixes Ra/Kt·θ and Kt + (Ra/Kt)·R_L, and only the term (La/Kt)·R_L·L̈
+(La/Ra = 0.15 ms) separates Kt, Ra, La and R_L (relative singular value 5e-6 on a 1 s run).
 """
 
 from __future__ import annotations
@@ -28,10 +33,13 @@ from scipy.optimize import least_squares
 
 from hexadyn.errors import StateError
 
-__all__ = ["RANK_TOL", "LinearEstimate", "inverse_dynamics_ls", "null_directions"]
+__all__ = ["RANK_TOL", "WEAK_TOL", "LinearEstimate", "inverse_dynamics_ls", "null_directions"]
 
-#: relative singular value below which a parameter direction counts as unidentifiable
+#: relative singular value below which a parameter direction is not determined (round-off)
 RANK_TOL = 1e-7
+#: relative singular value below which a direction is determined only through effects below
+#: the filter's errors: reported as unidentifiable too (module docstring)
+WEAK_TOL = 1e-4
 
 
 @dataclass(frozen=True, eq=False)
@@ -43,6 +51,7 @@ class LinearEstimate:
     identifiable: NDArray[np.bool_]
     estimable: NDArray[np.bool_]
     null: list[NDArray[np.float64]]
+    null_strength: list[float]
     residual_rms: dict[str, NDArray[np.float64]]
     n_samples: int
 
@@ -61,23 +70,27 @@ def _equations(model, run, filt, mask):
     return eq
 
 
-def null_directions(J: NDArray, tol: float = RANK_TOL) -> tuple[list[NDArray], NDArray]:
+def null_directions(J: NDArray, tol: float = WEAK_TOL) -> tuple[list[NDArray], list[float]]:
     """(unit null directions in φ of the weighted Jacobian J (rows, p) after column
-    normalisation, the column norms)."""
+    normalisation, the relative singular value σ_i/σ_max of each; 0 for a parameter that does
+    not enter at all)."""
     norms = np.linalg.norm(J, axis=0)
     norms = np.where(norms > 0, norms, 1.0)
     _, s, Vt = np.linalg.svd(J / norms, full_matrices=False)
     top = s[0] if s.size and s[0] > 0 else 1.0
-    null = [
-        Vt[k] / norms / np.linalg.norm(Vt[k] / norms) for k in range(s.size) if s[k] < tol * top
-    ]
+    null, strength = [], []
+    for k in range(s.size):
+        if s[k] < tol * top:
+            null.append(Vt[k] / norms / np.linalg.norm(Vt[k] / norms))
+            strength.append(float(s[k] / top))
     absent = np.flatnonzero(np.linalg.norm(J, axis=0) == 0.0)
     for k in absent:  # a parameter that does not enter at all
         e = np.zeros(J.shape[1])
         e[k] = 1.0
         if not any(abs(v[k]) > 0.99 for v in null):
             null.append(e)
-    return null, norms
+            strength.append(0.0)
+    return null, strength
 
 
 def identifiable_sets(null: list[NDArray], p: int) -> tuple[NDArray, NDArray]:
@@ -166,32 +179,43 @@ def inverse_dynamics_ls(space, model, runs, filtered, masks) -> LinearEstimate:
             k: np.maximum(np.sqrt(np.mean(np.vstack(v) ** 2, axis=0)), 1e-14) for k, v in s.items()
         }
 
-    def solve(phi_start, sig):
+    def solve(phi_start, sig, free):
+        def full(x):
+            phi = phi_start.copy()
+            phi[free] = x * scale[free]
+            return phi
+
         def fun(x):
-            bl = blocks(x * scale)
+            bl = blocks(full(x))
             return np.concatenate([(r / sig[k]).ravel() for k, r, _ in bl])
 
         def jac(x):
-            bl = blocks(x * scale)
+            bl = blocks(full(x))
             return np.vstack(
-                [(J / sig[k][None, :, None]).reshape(-1, J.shape[-1]) * scale for k, _, J in bl]
+                [
+                    (J[..., free] / sig[k][None, :, None]).reshape(-1, int(free.sum()))
+                    * scale[free]
+                    for k, _, J in bl
+                ]
             )
 
-        sol = least_squares(fun, phi_start / scale, jac=jac, method="lm", xtol=1e-14, ftol=1e-14)
-        return sol.x * scale
+        x0 = phi_start[free] / scale[free]
+        sol = least_squares(fun, x0, jac=jac, method="lm", xtol=1e-14, ftol=1e-14)
+        return full(sol.x)
 
+    every = np.ones(phi0.size, dtype=bool)
     sig = sigmas(blocks(phi0))
-    phi = solve(phi0, sig)
+    phi = solve(phi0, sig, every)
     sig = sigmas(blocks(phi))
-    phi = solve(phi, sig)
+    phi = solve(phi, sig, every)
     bl = blocks(phi)
     J = np.vstack([(Jb / sig[k][None, :, None]).reshape(-1, Jb.shape[-1]) for k, _, Jb in bl])
-    r = np.concatenate([(rb / sig[k]).ravel() for k, rb, _ in bl])
-    null, _ = null_directions(J)
+    null, strength = null_directions(J)
     ident, est = identifiable_sets(null, phi.size)
+    r = np.concatenate([(rb / sig[k]).ravel() for k, rb, _ in bl])
     cov = covariance(J, r, est)
     rms = {}
     for kind, rb, _ in bl:
         rms.setdefault(kind, []).append(rb)
     rms = {k: np.sqrt(np.mean(np.vstack(v) ** 2, axis=0)) for k, v in rms.items()}
-    return LinearEstimate(phi, cov, ident, est, null, rms, n)
+    return LinearEstimate(phi, cov, ident, est, null, strength, rms, n)

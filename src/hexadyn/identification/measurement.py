@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexadyn.errors import StateError
+from hexadyn.identification.hold import detect_hold
 from hexadyn.output_files import atomic_open
 
 __all__ = ["Measurement", "as_measurement"]
@@ -53,8 +54,10 @@ class Measurement:
     voltages : (N, 6) V, optional; or forces : (N, 6) N (exactly one of the two)
     currents : (N, 6) A, optional (voltage mode)
     name : a label for messages and tables
-    hold : how the inputs act between two samples: "linear" (interpolated, default) or
-        "zoh" (each sample held until the next, as a digital drive's command)
+    hold : how the inputs act between two samples: "auto" (default: told from the currents'
+        response, :func:`hexadyn.identification.hold.detect_hold`; "linear" where it cannot
+        be told), "linear" (interpolated) or "zoh" (each sample held until the next, as a
+        digital drive's command). ``hold_note`` says what was decided and why.
 
     Raises
     ------
@@ -72,12 +75,11 @@ class Measurement:
         currents: ArrayLike | None = None,
         *,
         name: str = "run",
-        hold: str = "linear",
+        hold: str = "auto",
     ) -> None:
         self.name = str(name)
-        if hold not in ("linear", "zoh"):
-            raise StateError(f"hold must be 'linear' or 'zoh', got {hold!r}")
-        self.hold = hold
+        if hold not in ("auto", "linear", "zoh"):
+            raise StateError(f"hold must be 'auto', 'linear' or 'zoh', got {hold!r}")
         self.t = _array("t", t, None)
         n = self.t.size
         if n < 20:
@@ -97,6 +99,15 @@ class Measurement:
         if currents is not None and forces is not None:
             raise StateError(f"{self.name}: currents go with voltage inputs, not with leg forces")
         self.currents = None if currents is None else _array("currents", currents, n)
+        if hold == "auto":
+            found = detect_hold(self.t, self.leg_lengths, self.voltages, self.currents)
+            self.hold = found.hold or "linear"
+            self.hold_note = found.note + ("" if found.hold else "; linear assumed")
+        else:
+            self.hold = hold
+            self.hold_note = (
+                f"inputs {'held' if hold == 'zoh' else 'linear'} between samples (given)"
+            )
 
     # ------------------------------------------------------------------ properties
     @property
@@ -176,7 +187,7 @@ class Measurement:
 
     # ------------------------------------------------------------------ files
     @classmethod
-    def from_csv(cls, path: str | Path, *, hold: str = "linear") -> Measurement:
+    def from_csv(cls, path: str | Path, *, hold: str = "auto") -> Measurement:
         """Read ``t, V1..V6 | F1..F6, L1..L6[, i1..i6]`` (a header row; extra columns are
         ignored). Raises StateError naming the file and the missing columns."""
         p = Path(path)

@@ -12,17 +12,25 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexadyn.errors import ConfigError
-from hexadyn.geometry.files import read_toml
+from hexadyn.identification.inverse_ls import RANK_TOL, WEAK_TOL
 from hexadyn.identification.parameters import unit_of
+from hexadyn.identification.rig_file import updated_rig_text
 from hexadyn.output_files import atomic_open
 
-__all__ = ["IdentificationResult", "describe_null", "toml_text"]
+__all__ = ["IdentificationResult", "describe_null"]
 
 
-def describe_null(v: NDArray, names: list[str], values: NDArray) -> str:
-    """A sentence for a direction v (in parameter units) the data do not determine."""
+def describe_null(v: NDArray, names: list[str], values: NDArray, strength: float = 0.0) -> str:
+    """A sentence for a direction v (in parameter units) the data do not determine;
+    ``strength`` its relative singular value (above round-off: "nearly")."""
     members = [k for k in range(v.size) if abs(v[k]) >= 0.05]
+    nearly = strength > RANK_TOL
     if len(members) == 1:
+        if nearly:
+            return (
+                f"{names[members[0]]} (nearly: relative singular value {strength:.2g} < "
+                f"{WEAK_TOL:g})"
+            )
         return names[members[0]]
     # in relative changes δφ/φ where φ ≠ 0
     rel = [(v[k] / values[k] if values[k] != 0 else v[k]) for k in members]
@@ -31,6 +39,12 @@ def describe_null(v: NDArray, names: list[str], values: NDArray) -> str:
         f"{r / top:+.3g}·δ{names[k]}{'/' + names[k] if values[k] != 0 else ''}"
         for k, r in zip(members, rel, strict=True)
     )
+    if nearly:
+        return (
+            f"{', '.join(names[k] for k in members)} (nearly only a combination is determined: "
+            f"the data change along {terms} with relative singular value {strength:.2g} < "
+            f"{WEAK_TOL:g}, below the filter's errors)"
+        )
     return (
         f"{', '.join(names[k] for k in members)} (only a combination is determined: the data "
         f"do not change along {terms})"
@@ -180,66 +194,21 @@ class IdentificationResult:
 
     # ------------------------------------------------------------------ files
     def write_toml(self, path: str | Path, source: str | Path, *, overwrite: bool = False) -> Path:
-        """The rig file ``source`` with its ``[model]`` (and ``[two_body_legs]``) values
-        replaced by the estimates, written atomically to ``path`` (comments are not kept).
+        """A copy of the rig file ``source`` with the estimated values in place, written
+        atomically to ``path``: comments, key order and every other table are kept
+        (:func:`hexadyn.identification.rig_file.updated_rig_text`).
 
         Raises
         ------
         ConfigError
-            ``path`` exists and ``overwrite`` is False; no fitted model.
+            ``path`` exists and ``overwrite`` is False; no fitted model; ``source`` unreadable.
         """
         path = Path(path)
         if path.exists() and not overwrite:
             raise ConfigError(f"{path} exists; pass overwrite=True (CLI: --force) to replace it")
         if self.model is None:
             raise ConfigError("the estimates leave a physical range: no rig file is written")
-        data = read_toml(source)
-        p = self.model.params
-        table = dict(data.get("model", {}))
-        for name in ("m_p", "m_u", "I_b", "m_g", "c_g", "R_L", "R_theta", "La", "Ra", "Kt", "g"):
-            table[name] = float(getattr(p, name))
-        table["I_P"] = [[float(v) for v in row] for row in p.I_P]
-        data["model"] = table
-        if "two_body_legs" in data:
-            par = self.model.legs.parameters()
-            tb = dict(data["two_body_legs"])
-            for k in tb:
-                if k in par and par[k] is not None and k != "ujoint_axis":
-                    v = np.asarray(par[k], dtype=float)
-                    tb[k] = float(v[0]) if np.ptp(v) == 0 else [float(x) for x in v]
-            data["two_body_legs"] = tb
-        text = toml_text(data)
+        text = updated_rig_text(source, self.names, self.model)
         with atomic_open(path) as fh:
             fh.write(text)
         return path
-
-
-def _value(v: Any) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, (int, np.integer)):
-        return str(int(v))
-    if isinstance(v, (float, np.floating)):
-        f = float(v)
-        if not math.isfinite(f):
-            raise ConfigError(f"cannot write the non-finite value {f} to TOML")
-        return repr(f)
-    if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
-    if isinstance(v, (list, tuple, np.ndarray)):
-        return "[" + ", ".join(_value(x) for x in v) + "]"
-    raise ConfigError(f"cannot write {type(v).__name__} to TOML")
-
-
-def toml_text(data: dict[str, Any]) -> str:
-    """TOML for a mapping of scalars, arrays and one level of tables (the rig files)."""
-    lines = [f"{k} = {_value(v)}" for k, v in data.items() if not isinstance(v, dict)]
-    for k, v in data.items():
-        if isinstance(v, dict):
-            lines.append("")
-            lines.append(f"[{k}]")
-            for kk, vv in v.items():
-                if isinstance(vv, dict):
-                    raise ConfigError(f"nested table [{k}.{kk}] is not written")
-                lines.append(f"{kk} = {_value(vv)}")
-    return "\n".join(lines) + "\n"
