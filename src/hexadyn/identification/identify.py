@@ -18,10 +18,15 @@ import numpy as np
 
 from hexadyn.errors import ParameterError, StateError
 from hexadyn.identification.filtering import DEFAULT_CUTOFF, filter_run
-from hexadyn.identification.inverse_ls import identifiable_sets, inverse_dynamics_ls
+from hexadyn.identification.inverse_ls import (
+    RANK_TOL,
+    identifiable_sets,
+    inverse_dynamics_ls,
+    weak_directions,
+)
 from hexadyn.identification.measurement import Measurement, as_measurement
 from hexadyn.identification.output_error import output_error, replay_residuals
-from hexadyn.identification.parameters import ParameterSpace
+from hexadyn.identification.parameters import ParameterSpace, unit_of
 from hexadyn.identification.result import IdentificationResult, describe_null
 
 __all__ = ["identify"]
@@ -91,23 +96,38 @@ def identify(
     """
     if method not in ("output-error", "inverse-dynamics"):
         raise ParameterError(f"method must be 'output-error' or 'inverse-dynamics', got {method!r}")
+    if not (np.isfinite(segment) and segment > 0):
+        raise ParameterError(f"segment = {segment!r} s must be a positive duration")
+    space = ParameterSpace(model, params)
     runs = [as_measurement(r) for r in ([runs] if isinstance(runs, (str, Measurement)) else runs)]
     if not runs:
         raise StateError("give at least one measured run")
-    space = ParameterSpace(model, params)
+    if model.params.Kt is None or model.params.Ra is None or model.params.La is None:
+        volt = [r.name for r in runs if r.mode == "voltage"]
+        if volt:
+            raise StateError(
+                f"{volt[0]}: voltage inputs, but this rig has no DC motor constants (La, Ra, "
+                "Kt); give the leg forces (F1..F6)"
+            )
     filtered = [filter_run(model.platform, r, cutoff) for r in runs]
     masks, flags = _masks(model, runs, filtered)
     for f in flags:
         warnings.warn(f, stacklevel=2)
     step1 = inverse_dynamics_ls(space, model, runs, filtered, masks)
-    values, cov, ident, est, null = (
-        step1.values, step1.covariance, step1.identifiable, step1.estimable, step1.null,
+    values, cov, ident, est = (
+        step1.values, step1.covariance, step1.identifiable, step1.estimable,
     )  # fmt: skip
+    null, strength = list(step1.null), list(step1.null_strength)
     residuals = {"force" if k == "mech" else "voltage": v for k, v in step1.residual_rms.items()}
     step2 = None
     if method == "output-error" and est.any():
+        start = values.copy()
+        for v, sv in zip(null, strength, strict=True):
+            if sv > RANK_TOL:  # a nearly open direction: its members start from the model
+                members = np.abs(v) >= 0.05
+                start[members] = space.start()[members]
         step2 = output_error(
-            space, model, runs, filtered, masks, est, values, segment=segment,
+            space, model, runs, filtered, masks, est, start, segment=segment,
             fixed=fixed_step, rtol=rtol, max_iterations=max_iterations, workers=workers,
         )  # fmt: skip
         values, cov = step2.values, step2.covariance
@@ -116,8 +136,26 @@ def identify(
         sub = cov[np.ix_(est, est)]
         if not np.all(np.isfinite(sub)):
             ident = ident & ~est
+    # the final covariance's own test: directions nearly open there as well (step 2 can find
+    # one that step 1's noisier regressors hid)
+    for v, sv in zip(*weak_directions(cov, est), strict=True):
+        if not any(abs(float(v @ w)) > 0.99 for w in null):
+            null.append(v)
+            strength.append(max(sv, 2 * RANK_TOL))
+    ident = ident & identifiable_sets(null, len(space.names), strength)[0]
     std = np.sqrt(np.clip(np.diag(cov), 0.0, None))
     names = space.names
+    unident = [describe_null(v, names, values, sv) for v, sv in zip(null, strength, strict=True)]
+    # an interval wider than the parameter's own size: not determined, not even its sign
+    # (the linearisation behind the interval does not hold that far either)
+    size = space.scales(space.start())
+    for k, n in enumerate(names):
+        if ident[k] and np.isfinite(std[k]) and Z95 * std[k] > size[k]:
+            ident[k] = False
+            unident.append(
+                f"{n} (not determined: the 95 % half-width {Z95 * std[k]:.3g} {unit_of(n)} "
+                f"exceeds its size {size[k]:.3g} {unit_of(n)})"
+            )
     estimates = {n: float(v) for n, v in zip(names, values, strict=True)}
     intervals = {}
     for k, n in enumerate(names):
@@ -125,10 +163,7 @@ def identify(
             intervals[n] = (float(values[k] - Z95 * std[k]), float(values[k] + Z95 * std[k]))
         else:
             intervals[n] = (-np.inf, np.inf)
-    unident = [
-        describe_null(v, names, values, sv) for v, sv in zip(null, step1.null_strength, strict=True)
-    ]
-    ident2, _ = identifiable_sets(null, len(names))
+    ident2, _ = identifiable_sets(null, len(names), strength)
     unidentifiable_names = [n for n, ok in zip(names, ident2 & ident, strict=True) if not ok]
     with np.errstate(invalid="ignore", divide="ignore"):
         corr = cov / np.outer(std, std)

@@ -33,7 +33,14 @@ from scipy.optimize import least_squares
 
 from hexadyn.errors import StateError
 
-__all__ = ["RANK_TOL", "WEAK_TOL", "LinearEstimate", "inverse_dynamics_ls", "null_directions"]
+__all__ = [
+    "RANK_TOL",
+    "WEAK_TOL",
+    "LinearEstimate",
+    "inverse_dynamics_ls",
+    "null_directions",
+    "weak_directions",
+]
 
 #: relative singular value below which a parameter direction is not determined (round-off)
 RANK_TOL = 1e-7
@@ -93,22 +100,58 @@ def null_directions(J: NDArray, tol: float = WEAK_TOL) -> tuple[list[NDArray], l
     return null, strength
 
 
-def identifiable_sets(null: list[NDArray], p: int) -> tuple[NDArray, NDArray]:
+def identifiable_sets(
+    null: list[NDArray], p: int, strength: list[float] | None = None
+) -> tuple[NDArray, NDArray]:
     """(identifiable, estimable) masks: a parameter with a weight ≥ 0.05 in a null direction
-    is not identifiable; one member of each direction (its largest weight) stays estimable,
-    so that the fit keeps the combination the data determine, the others keep their values."""
+    is not identifiable. Of an exact direction (``strength`` ≤ :data:`RANK_TOL`, default)
+    one member (its largest weight) stays estimable, so that the fit keeps the combination
+    the data determine, the others keep their values; every member of a nearly null direction
+    stays estimable (fixing all but one would move the others' estimates off the valley the
+    data leave, with intervals that do not show it)."""
+    strength = [0.0] * len(null) if strength is None else strength
     ident = np.ones(p, dtype=bool)
     est = np.ones(p, dtype=bool)
-    for v in null:
+    for v, sv in zip(null, strength, strict=True):
         members = np.abs(v) >= 0.05
         ident &= ~members
-        est &= ~members
-    for v in null:
+        if sv <= RANK_TOL:
+            est &= ~members
+    for v, sv in zip(null, strength, strict=True):
+        if sv > RANK_TOL:
+            continue
         k = int(np.argmax(np.abs(v)))
         others = [w for w in null if w is not v]
         if not any(abs(w[k]) >= 0.05 for w in others) and np.count_nonzero(np.abs(v) >= 0.05) > 1:
             est[k] = True
     return ident, est
+
+
+def weak_directions(cov: NDArray, est: NDArray, tol: float = WEAK_TOL):
+    """(directions, relative singular values) of a covariance σ̂² (JᵀJ)⁻¹ on the estimable
+    parameters whose relative singular value in the column-normalised J is below ``tol``
+    (the same test as :func:`null_directions`, from the covariance alone)."""
+    idx = np.flatnonzero(est)
+    if idx.size == 0:
+        return [], []
+    C = cov[np.ix_(idx, idx)]
+    if not np.all(np.isfinite(C)):
+        return [], []
+    d = np.sqrt(np.clip(np.diag(C), 1e-300, None))
+    Sn = np.linalg.pinv(C / np.outer(d, d))  # ∝ normalised JᵀJ up to the column scales
+    g = np.sqrt(np.clip(np.diag(Sn), 1e-300, None))
+    Sn = Sn / np.outer(g, g)
+    mu, U = np.linalg.eigh(Sn)
+    top = mu[-1] if mu[-1] > 0 else 1.0
+    out, strength = [], []
+    for k in range(mu.size):
+        sv = float(np.sqrt(max(mu[k], 0.0) / top))
+        if sv < tol:
+            v = np.zeros(cov.shape[0])
+            v[idx] = U[:, k] / (g * d)  # back to parameter units (up to scale)
+            out.append(v / np.linalg.norm(v))
+            strength.append(sv)
+    return out, strength
 
 
 def covariance(J: NDArray, r: NDArray, est: NDArray) -> NDArray:
@@ -117,8 +160,12 @@ def covariance(J: NDArray, r: NDArray, est: NDArray) -> NDArray:
     cov = np.full((p, p), np.nan)
     if est.any():
         Je = J[:, est]
+        norms = np.linalg.norm(Je, axis=0)
+        norms = np.where(norms > 0, norms, 1.0)
+        Jn = Je / norms
         dof = max(r.size - int(est.sum()), 1)
-        cov[np.ix_(est, est)] = np.linalg.pinv(Je.T @ Je) * (float(r @ r) / dof)
+        inv = np.linalg.pinv(Jn.T @ Jn) / np.outer(norms, norms)
+        cov[np.ix_(est, est)] = inv * (float(r @ r) / dof)
     return cov
 
 
@@ -211,7 +258,7 @@ def inverse_dynamics_ls(space, model, runs, filtered, masks) -> LinearEstimate:
     bl = blocks(phi)
     J = np.vstack([(Jb / sig[k][None, :, None]).reshape(-1, Jb.shape[-1]) for k, _, Jb in bl])
     null, strength = null_directions(J)
-    ident, est = identifiable_sets(null, phi.size)
+    ident, est = identifiable_sets(null, phi.size, strength)
     r = np.concatenate([(rb / sig[k]).ravel() for k, rb, _ in bl])
     cov = covariance(J, r, est)
     rms = {}

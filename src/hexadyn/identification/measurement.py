@@ -192,13 +192,22 @@ class Measurement:
         ignored). Raises StateError naming the file and the missing columns."""
         p = Path(path)
         try:
-            with p.open(newline="", encoding="utf-8") as fh:
+            with p.open(newline="", encoding="utf-8-sig") as fh:
                 rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
         except OSError as exc:
             raise StateError(f"cannot read measurement file {str(path)!r}: {exc.strerror}") from exc
+        except UnicodeDecodeError as exc:
+            raise StateError(
+                f"{path}: not UTF-8 text (byte {exc.object[exc.start]:#04x} at offset {exc.start})"
+            ) from exc
+        except csv.Error as exc:
+            raise StateError(f"{path}: not a CSV table ({exc})") from exc
         if len(rows) < 2:
             raise StateError(f"{path}: needs a header row and data rows")
         header = [h.strip() for h in rows[0]]
+        twice = sorted({h for h in header if h and header.count(h) > 1})
+        if twice:
+            raise StateError(f"{path}: column(s) {', '.join(twice)} appear more than once")
         col = {h: k for k, h in enumerate(header)}
 
         def group(prefix: str) -> list[str]:

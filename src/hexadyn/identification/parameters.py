@@ -94,6 +94,11 @@ class ParameterSpace:
         allowed += list(TWO_BODY_NAMES) if self.two_body else list(_PAPER_LEG)
         if name == "g":
             raise ParameterError("g is not identified: it is known where the rig stands")
+        if name in MOTOR and getattr(self.model.params, name) is None:
+            raise ParameterError(
+                f"{name} is not identified: this rig has no DC motor constants (its legs are "
+                "driven by forces); measure the leg forces and leave La, Ra, Kt out"
+            )
         if name not in allowed:
             other = "two-body" if name in TWO_BODY_NAMES else "papers'"
             hint = (
