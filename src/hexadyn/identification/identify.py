@@ -19,9 +19,12 @@ import numpy as np
 from hexadyn.errors import ParameterError, StateError
 from hexadyn.identification.filtering import DEFAULT_CUTOFF, filter_run
 from hexadyn.identification.inverse_ls import (
+    MEMBER_WEIGHT,
     RANK_TOL,
+    canonical_exact,
     identifiable_sets,
     inverse_dynamics_ls,
+    merge_directions,
     weak_directions,
 )
 from hexadyn.identification.measurement import Measurement, as_measurement
@@ -124,7 +127,7 @@ def identify(
         start = values.copy()
         for v, sv in zip(null, strength, strict=True):
             if sv > RANK_TOL:  # a nearly open direction: its members start from the model
-                members = np.abs(v) >= 0.05
+                members = np.abs(v) >= MEMBER_WEIGHT * np.abs(v).max()
                 start[members] = space.start()[members]
         step2 = output_error(
             space, model, runs, filtered, masks, est, start, segment=segment,
@@ -138,17 +141,19 @@ def identify(
             ident = ident & ~est
     # the final covariance's own test: directions nearly open there as well (step 2 can find
     # one that step 1's noisier regressors hid)
-    for v, sv in zip(*weak_directions(cov, est), strict=True):
-        if not any(abs(float(v @ w)) > 0.99 for w in null):
-            null.append(v)
-            strength.append(max(sv, 2 * RANK_TOL))
+    rel = space.scales(space.start())
+    weak, weak_sv = weak_directions(cov / np.outer(rel, rel), est)
+    null, strength = merge_directions(null, strength, weak, [max(v, 2 * RANK_TOL) for v in weak_sv])
+    null = canonical_exact(null, strength)
     ident = ident & identifiable_sets(null, len(space.names), strength)[0]
     std = np.sqrt(np.clip(np.diag(cov), 0.0, None))
     names = space.names
-    unident = [describe_null(v, names, values, sv) for v, sv in zip(null, strength, strict=True)]
+    unident = [
+        describe_null(v, names, space.start(), sv) for v, sv in zip(null, strength, strict=True)
+    ]
     # an interval wider than the parameter's own size: not determined, not even its sign
     # (the linearisation behind the interval does not hold that far either)
-    size = space.scales(space.start())
+    size = rel
     for k, n in enumerate(names):
         if ident[k] and np.isfinite(std[k]) and Z95 * std[k] > size[k]:
             ident[k] = False

@@ -29,9 +29,10 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.linalg import qr
 from scipy.optimize import least_squares
 
-from hexadyn.errors import StateError
+from hexadyn.errors import ParameterError, StateError
 
 __all__ = [
     "RANK_TOL",
@@ -47,11 +48,16 @@ RANK_TOL = 1e-7
 #: relative singular value below which a direction is determined only through effects below
 #: the filter's errors: reported as unidentifiable too (module docstring)
 WEAK_TOL = 1e-4
+#: the weight (relative units, of the direction's largest) that makes a parameter a member of
+#: an open direction
+MEMBER_WEIGHT = 1e-3
 
 
 @dataclass(frozen=True, eq=False)
 class LinearEstimate:
-    """Step 1's estimate (φ in the order of the parameter space's names)."""
+    """Step 1's estimate (φ in the order of the parameter space's names; the open directions
+    ``null`` in relative units δφ_k / s_k, s the space's scales, so that a weight compares
+    across units; ``null_strength`` their relative singular values)."""
 
     values: NDArray[np.float64]
     covariance: NDArray[np.float64]
@@ -100,31 +106,74 @@ def null_directions(J: NDArray, tol: float = WEAK_TOL) -> tuple[list[NDArray], l
     return null, strength
 
 
+def _dependents(null: list[NDArray]) -> NDArray[np.int64]:
+    """Indices of k parameters, one per direction of the k-dimensional span of ``null``,
+    whose values fixed remove every direction (pivoted QR of the basis: the best-conditioned
+    choice)."""
+    if not null:
+        return np.zeros(0, dtype=np.int64)
+    N = np.array(null).T  # (p, k)
+    Q, _ = np.linalg.qr(N)
+    _, _, piv = qr(Q.T, pivoting=True, mode="economic")
+    return np.asarray(piv[: N.shape[1]], dtype=np.int64)
+
+
+def canonical_directions(null: list[NDArray]) -> list[NDArray]:
+    """The same span as ``null`` in a basis that is sparse where it can be: direction i has
+    weight 1 at its own dependent parameter (:func:`_dependents`) and 0 at the others', each
+    scaled to a largest weight of 1 (a basis from an SVD mixes independent directions)."""
+    if len(null) < 2:
+        return [v / np.abs(v).max() for v in null]
+    dep = _dependents(null)
+    N = np.array(null).T
+    V = N @ np.linalg.inv(N[dep, :])
+    return [V[:, i] / np.abs(V[:, i]).max() for i in range(V.shape[1])]
+
+
 def identifiable_sets(
     null: list[NDArray], p: int, strength: list[float] | None = None
 ) -> tuple[NDArray, NDArray]:
-    """(identifiable, estimable) masks: a parameter with a weight ≥ 0.05 in a null direction
-    is not identifiable. Of an exact direction (``strength`` ≤ :data:`RANK_TOL`, default)
-    one member (its largest weight) stays estimable, so that the fit keeps the combination
-    the data determine, the others keep their values; every member of a nearly null direction
-    stays estimable (fixing all but one would move the others' estimates off the valley the
-    data leave, with intervals that do not show it)."""
+    """(identifiable, estimable) masks: a parameter with a relative weight ≥
+    :data:`MEMBER_WEIGHT` of the largest in an
+    open direction is not identifiable. The exact directions (``strength`` ≤
+    :data:`RANK_TOL`, default) are removed by fixing one dependent parameter each
+    (:func:`_dependents`) at its value, so that the fit keeps the combinations the data
+    determine; every member of a nearly open direction stays estimable (fixing one would move
+    the others' estimates off the valley the data leave, with intervals that do not show it)."""
     strength = [0.0] * len(null) if strength is None else strength
     ident = np.ones(p, dtype=bool)
     est = np.ones(p, dtype=bool)
-    for v, sv in zip(null, strength, strict=True):
-        members = np.abs(v) >= 0.05
-        ident &= ~members
-        if sv <= RANK_TOL:
-            est &= ~members
-    for v, sv in zip(null, strength, strict=True):
-        if sv > RANK_TOL:
-            continue
-        k = int(np.argmax(np.abs(v)))
-        others = [w for w in null if w is not v]
-        if not any(abs(w[k]) >= 0.05 for w in others) and np.count_nonzero(np.abs(v) >= 0.05) > 1:
-            est[k] = True
+    for v in null:
+        ident &= ~(np.abs(v) >= MEMBER_WEIGHT * np.abs(v).max())
+    exact = [v for v, sv in zip(null, strength, strict=True) if sv <= RANK_TOL]
+    est[_dependents(exact)] = False
     return ident, est
+
+
+def canonical_exact(null: list[NDArray], strength: list[float]) -> list[NDArray]:
+    """:func:`canonical_directions` of the exact directions and of the near ones, apart."""
+    out = list(null)
+    for group in (
+        [k for k, sv in enumerate(strength) if sv <= RANK_TOL],
+        [k for k, sv in enumerate(strength) if sv > RANK_TOL],
+    ):
+        for k, v in zip(group, canonical_directions([null[k] for k in group]), strict=True):
+            out[k] = v
+    return out
+
+
+def merge_directions(null, strength, more, more_strength):
+    """The directions ``null`` with those of ``more`` that do not lie in their span (a
+    residual of the projection below 0.1: the same open direction found twice)."""
+    null, strength = list(null), list(strength)
+    for v, sv in zip(more, more_strength, strict=True):
+        if null:
+            Q, _ = np.linalg.qr(np.array(null).T)
+            if np.linalg.norm(v - Q @ (Q.T @ v)) < 0.1 * np.linalg.norm(v):
+                continue
+        null.append(v)
+        strength.append(sv)
+    return null, strength
 
 
 def weak_directions(cov: NDArray, est: NDArray, tol: float = WEAK_TOL):
@@ -233,7 +282,10 @@ def inverse_dynamics_ls(space, model, runs, filtered, masks) -> LinearEstimate:
             return phi
 
         def fun(x):
-            bl = blocks(full(x))
+            try:
+                bl = blocks(full(x))
+            except ParameterError:  # outside a physical range (a two-body leg's): a wall
+                return np.full(n_rows, 1e6)
             return np.concatenate([(r / sig[k]).ravel() for k, r, _ in bl])
 
         def jac(x):
@@ -250,14 +302,23 @@ def inverse_dynamics_ls(space, model, runs, filtered, masks) -> LinearEstimate:
         sol = least_squares(fun, x0, jac=jac, method="lm", xtol=1e-14, ftol=1e-14)
         return full(sol.x)
 
-    every = np.ones(phi0.size, dtype=bool)
+    # structurally open directions (θ and the motor constants do not change along them, for
+    # any data) are fixed before the fit, one member free, so that the solver does not
+    # wander along them out of the parameters' physical ranges
+    n_rows = sum(r.size for _, r, _ in blocks(phi0))
+    dth0, dm0 = space.derivatives(phi0)
+    struct, _ = null_directions(np.vstack([dth0, dm0]) * scale, RANK_TOL)
+    struct = canonical_directions(struct)
+    free = identifiable_sets(struct, phi0.size)[1]
     sig = sigmas(blocks(phi0))
-    phi = solve(phi0, sig, every)
+    phi = solve(phi0, sig, free)
     sig = sigmas(blocks(phi))
-    phi = solve(phi, sig, every)
+    phi = solve(phi, sig, free)
     bl = blocks(phi)
     J = np.vstack([(Jb / sig[k][None, :, None]).reshape(-1, Jb.shape[-1]) for k, _, Jb in bl])
-    null, strength = null_directions(J)
+    more, more_sv = null_directions(J * scale)
+    null, strength = merge_directions(struct, [0.0] * len(struct), more, more_sv)
+    null = canonical_exact(null, strength)
     ident, est = identifiable_sets(null, phi.size, strength)
     r = np.concatenate([(rb / sig[k]).ravel() for k, rb, _ in bl])
     cov = covariance(J, r, est)

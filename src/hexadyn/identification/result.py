@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexadyn.errors import ConfigError
-from hexadyn.identification.inverse_ls import RANK_TOL, WEAK_TOL
+from hexadyn.identification.inverse_ls import MEMBER_WEIGHT, RANK_TOL, WEAK_TOL
 from hexadyn.identification.parameters import unit_of
 from hexadyn.identification.rig_file import updated_rig_text
 from hexadyn.output_files import atomic_open
@@ -21,9 +21,10 @@ __all__ = ["IdentificationResult", "describe_null"]
 
 
 def describe_null(v: NDArray, names: list[str], values: NDArray, strength: float = 0.0) -> str:
-    """A sentence for a direction v (in parameter units) the data do not determine;
+    """A sentence for a direction v (relative units δφ_k/|φ_k|, a typical size where φ_k = 0)
+    the data do not determine;
     ``strength`` its relative singular value (above round-off: "nearly")."""
-    members = [k for k in range(v.size) if abs(v[k]) >= 0.05]
+    members = [k for k in range(v.size) if abs(v[k]) >= MEMBER_WEIGHT * np.abs(v).max()]
     nearly = strength > RANK_TOL
     if len(members) == 1:
         if nearly:
@@ -32,8 +33,7 @@ def describe_null(v: NDArray, names: list[str], values: NDArray, strength: float
                 f"{WEAK_TOL:g})"
             )
         return names[members[0]]
-    # in relative changes δφ/φ where φ ≠ 0
-    rel = [(v[k] / values[k] if values[k] != 0 else v[k]) for k in members]
+    rel = [v[k] for k in members]  # v is in relative units already (δφ/|φ_start|)
     top = max(abs(r) for r in rel)
     terms = " ".join(
         f"{r / top:+.3g}·δ{names[k]}{'/' + names[k] if values[k] != 0 else ''}"
