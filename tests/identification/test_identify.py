@@ -155,3 +155,102 @@ def test_noise_free_closed_loop_log_with_held_inputs():
     # the weakest (τ = La/Ra below the sample period, and damped by the loop), measured 6e-5
     for n, rel in (("m_p", 1e-5), ("R_L", 1e-5), ("La", 3e-4), ("Kt", 1e-5)):
         assert res.estimates[n] == pytest.approx(true_value(truth, n), rel=rel)
+
+
+def test_voltages_without_currents_name_the_motor_combination(short_run):
+    """With i = F/Kt only the term (La/Kt)·R_L·L̈ separates Kt, Ra and R_L, and only the
+    known gravity terms fix the scale of Ra against the inertias: both reported as nearly
+    open combinations, without intervals (the estimates stay on the valley: m_p close)."""
+    run, truth = short_run
+    bare = hd.Measurement(run.t, run.leg_lengths, voltages=run.voltages)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the free members may leave their ranges
+        res = hd.identify(start_model(), bare, PARAMS, method="inverse-dynamics")
+    text = " ".join(res.unidentifiable)
+    assert "nearly" in text and all(n in text for n in ("R_L", "Ra", "Kt"))
+    for n in ("R_L", "Ra", "Kt"):
+        assert res.intervals[n] == (-np.inf, np.inf) and not res.identifiable[n]
+    assert res.estimates["m_p"] == pytest.approx(truth.params.m_p, rel=1e-3)
+
+
+def test_platform_com_is_recovered():
+    com = np.array([0.004, -0.003, 0.01])
+    truth = hd.BondGraphModel(start_model().platform.replace(com=com))
+    run, _ = synthetic_run(0.5, model=truth)
+    res = hd.identify(start_model(), run, ["c_x", "c_y", "c_z", "m_p"])
+    got = np.array([res.estimates[n] for n in ("c_x", "c_y", "c_z")])
+    assert np.abs(got - com).max() < 1e-8  # m (measured 4e-10)
+    assert res.unidentifiable == [] and np.array_equal(res.model.platform.com, got)
+
+
+def _force_rig(**values):
+    return hd.BondGraphModel(hd.preset("hydraulic66"), actuator=hd.IdealForce(), **values)
+
+
+def test_force_driven_rig_without_motor_constants():
+    """A rig without La, Ra, Kt (hydraulic66 as a force source), logged with its leg forces."""
+    truth = _force_rig(m_p=1100.0, R_L=260.0, I_P=np.diag([800.0, 800.0, 1250.0]))
+    home = truth.platform.home
+    t = np.arange(401) * 1e-3
+    w = 2 * np.pi * np.array([1.1, 2.3, 3.7, 1.7, 2.9, 4.1])
+    F = truth.holding_forces(home) * (1 + 0.03 * np.sin(np.outer(t, w) + np.arange(6)))
+    sim = hd.simulate(truth, truth.state(home), hd.TimeSeries(t, F, kind="force"), t[-1],
+                      t_eval=t, mode="force", rtol=1e-11, atol=1e-13)  # fmt: skip
+    run = hd.Measurement(sim.t, sim.leg_lengths, forces=F)
+    names = ["m_p", "I_zz", "R_L"]
+    res = hd.identify(_force_rig(), run, names)
+    for n in names:
+        assert res.estimates[n] == pytest.approx(true_value(truth, n), rel=1e-7)
+    with pytest.raises(hd.ParameterError, match="no DC motor constants"):
+        hd.identify(_force_rig(), run, ["m_p", "La"])
+    volt = hd.Measurement(sim.t, sim.leg_lengths, voltages=F / 100.0)
+    with pytest.raises(hd.StateError, match="give the leg forces"):
+        hd.identify(_force_rig(), volt, ["m_p"])
+
+
+def _two_body(**values):
+    model = hd.BondGraphModel(hd.preset("yildiz2012_twobody"))
+    if not values:
+        return model
+    par = model.legs.parameters()
+    par.update({k: np.full(6, v) for k, v in values.items()})
+    return model.with_legs(hd.TwoBodyLegs(**par))
+
+
+def test_two_body_inertias_that_only_add_are_named_as_their_combination():
+    run, _ = synthetic_run(0.4, model=_two_body(cyl_inertia_perp=0.004))
+    res = hd.identify(
+        _two_body(), run, ["m_p", "cyl_inertia_perp", "pis_inertia_perp"],
+        method="inverse-dynamics",
+    )  # fmt: skip
+    assert len(res.unidentifiable) == 1
+    assert res.unidentifiable[0].startswith("cyl_inertia_perp, pis_inertia_perp (only")
+    assert res.identifiable["m_p"] and not res.identifiable["cyl_inertia_perp"]
+    m = res.model.legs.parameters()  # the sum, the one thing the data fix, is right
+    total = m["cyl_inertia_perp"][0] + m["pis_inertia_perp"][0]
+    assert total == pytest.approx(0.004 + 0.000705285, rel=2e-2)
+
+
+@pytest.mark.slow
+def test_two_body_leg_parameters_are_recovered_by_step_2():
+    truth = _two_body(cyl_mass=0.5, pis_com=0.11, cyl_inertia_perp=0.004).with_params(m_p=1.45)
+    run, _ = synthetic_run(0.6, model=truth)
+    names = ["m_p", "cyl_mass", "pis_com", "cyl_inertia_perp"]
+    res = hd.identify(_two_body(), run, names)
+    for n in names:  # measured: within 1e-9
+        assert res.estimates[n] == pytest.approx(true_value(truth, n), rel=1e-6)
+
+
+def test_open_directions_get_a_sparse_basis():
+    """An SVD mixes two independent open directions; the basis names each pair apart."""
+    from hexadyn.identification.inverse_ls import canonical_directions, identifiable_sets
+
+    a = np.array([1.0, -1.0, 0.0, 0.0, 0.0])  # φ0 − φ1 open
+    b = np.array([0.0, 0.0, 1.0, 0.0, -2.0])  # φ2 − 2 φ4 open
+    mixed = [(a + b) / np.sqrt(7), (a - 0.5 * b) / np.sqrt(3.5)]
+    basis = canonical_directions(mixed)
+    supports = sorted(tuple(np.flatnonzero(np.abs(v) > 1e-12)) for v in basis)
+    assert supports == [(0, 1), (2, 4)]
+    ident, est = identifiable_sets(basis, 5)
+    assert ident.tolist() == [False, False, False, True, False]
+    assert est.sum() == 3 and est[3]  # one member of each pair fixed
