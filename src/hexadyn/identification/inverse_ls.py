@@ -48,6 +48,8 @@ RANK_TOL = 1e-7
 #: relative singular value below which a direction is determined only through effects below
 #: the filter's errors: reported as unidentifiable too (module docstring)
 WEAK_TOL = 1e-4
+#: the sandwich covariance's lag window in filter half-widths M (:func:`hac_covariance`)
+HAC_LAG_FACTOR = 2
 #: the weight (relative units, of the direction's largest) that makes a parameter a member of
 #: an open direction
 MEMBER_WEIGHT = 1e-3
@@ -61,6 +63,7 @@ class LinearEstimate:
 
     values: NDArray[np.float64]
     covariance: NDArray[np.float64]
+    covariance_white: NDArray[np.float64]
     identifiable: NDArray[np.bool_]
     estimable: NDArray[np.bool_]
     null: list[NDArray[np.float64]]
@@ -218,6 +221,39 @@ def covariance(J: NDArray, r: NDArray, est: NDArray) -> NDArray:
     return cov
 
 
+def hac_covariance(
+    J: NDArray, scores: list[NDArray], lags: list[int], est: NDArray
+) -> NDArray[np.float64]:
+    """The sandwich (heteroscedasticity- and autocorrelation-consistent, Newey–West)
+    covariance A⁻¹ Ω A⁻¹ on the estimable columns (NaN elsewhere): A = J_eᵀ J_e and
+    Ω = Σ_runs Σ_|l|≤L (1 − |l|/(L + 1)) Σ_k g_k g_{k+l}ᵀ with g_k (p_e,) the score of
+    sample k (Σ over its rows of J_rowᵀ r_row, weighted). The filter correlates the residuals
+    of samples up to 2M apart (its window convolved with itself), which σ̂² (JᵀJ)⁻¹ ignores.
+
+    Parameters
+    ----------
+    J : (rows, p) weighted Jacobian; scores : per run (n_e, p_e) on the estimable columns;
+    lags : L per run (samples); est : (p,) bool
+    """
+    p = J.shape[1]
+    cov = np.full((p, p), np.nan)
+    if not est.any():
+        return cov
+    Je = J[:, est]
+    norms = np.linalg.norm(Je, axis=0)
+    norms = np.where(norms > 0, norms, 1.0)
+    omega = np.zeros((int(est.sum()),) * 2)
+    for S, L in zip(scores, lags, strict=True):
+        Sn = S / norms
+        omega += Sn.T @ Sn
+        for lag in range(1, min(L, Sn.shape[0] - 1) + 1):
+            G = Sn[lag:].T @ Sn[:-lag]
+            omega += (1.0 - lag / (L + 1.0)) * (G + G.T)
+    Ainv = np.linalg.pinv((Je / norms).T @ (Je / norms))
+    cov[np.ix_(est, est)] = (Ainv @ omega @ Ainv) / np.outer(norms, norms)
+    return cov
+
+
 def inverse_dynamics_ls(space, model, runs, filtered, masks) -> LinearEstimate:
     """Step 1 (module docstring) on the masked samples of the runs.
 
@@ -226,9 +262,10 @@ def inverse_dynamics_ls(space, model, runs, filtered, masks) -> LinearEstimate:
     StateError
         No usable sample.
     """
-    eqs = [
-        _equations(model, r, f, m) for r, f, m in zip(runs, filtered, masks, strict=True) if m.any()
-    ]
+    used = [(r, f, m) for r, f, m in zip(runs, filtered, masks, strict=True) if m.any()]
+    eqs = [_equations(model, r, f, m) for r, f, m in used]
+    #: the sandwich's lag window per run: the filter correlates samples up to 2M apart
+    lags = [HAC_LAG_FACTOR * f.half_width for _, f, _ in used]
     n = sum(e["Ld"].shape[0] for e in eqs)
     if n == 0:
         raise StateError("no usable sample: every run is too short or outside the strokes")
@@ -321,9 +358,19 @@ def inverse_dynamics_ls(space, model, runs, filtered, masks) -> LinearEstimate:
     null = canonical_exact(null, strength)
     ident, est = identifiable_sets(null, phi.size, strength)
     r = np.concatenate([(rb / sig[k]).ravel() for k, rb, _ in bl])
-    cov = covariance(J, r, est)
+    cov_white = covariance(J, r, est)
+    # per-sample scores of each run (its one or two equation blocks), for the sandwich
+    scores, b = [], 0
+    for e in eqs:
+        nb = 2 if (e["mode"] == "voltage" and "i" in e) else 1
+        S = 0.0
+        for kind, rb, Jb in bl[b : b + nb]:
+            S = S + np.einsum("nj,njp->np", rb / sig[kind], Jb[..., est] / sig[kind][None, :, None])
+        scores.append(np.asarray(S))
+        b += nb
+    cov = hac_covariance(J, scores, lags, est)
     rms = {}
     for kind, rb, _ in bl:
         rms.setdefault(kind, []).append(rb)
     rms = {k: np.sqrt(np.mean(np.vstack(v) ** 2, axis=0)) for k, v in rms.items()}
-    return LinearEstimate(phi, cov, ident, est, null, strength, rms, n)
+    return LinearEstimate(phi, cov, cov_white, ident, est, null, strength, rms, n)
