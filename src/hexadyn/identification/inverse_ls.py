@@ -224,11 +224,14 @@ def covariance(J: NDArray, r: NDArray, est: NDArray) -> NDArray:
 def hac_covariance(
     J: NDArray, scores: list[NDArray], lags: list[int], est: NDArray
 ) -> NDArray[np.float64]:
-    """The sandwich (heteroscedasticity- and autocorrelation-consistent, Newey–West)
-    covariance A⁻¹ Ω A⁻¹ on the estimable columns (NaN elsewhere): A = J_eᵀ J_e and
-    Ω = Σ_runs Σ_|l|≤L (1 − |l|/(L + 1)) Σ_k g_k g_{k+l}ᵀ with g_k (p_e,) the score of
-    sample k (Σ over its rows of J_rowᵀ r_row, weighted). The filter correlates the residuals
-    of samples up to 2M apart (its window convolved with itself), which σ̂² (JᵀJ)⁻¹ ignores.
+    """The sandwich (heteroscedasticity- and autocorrelation-consistent) covariance
+    A⁻¹ Ω A⁻¹ on the estimable columns (NaN elsewhere): A = J_eᵀ J_e and
+    Ω = Σ_runs Σ_|l|≤L Σ_k g_k g_{k+l}ᵀ with g_k (p_e,) the score of sample k (Σ over its
+    rows of J_rowᵀ r_row, weighted). The filter correlates the residuals of samples up to 2M
+    apart (its window convolved with itself), which σ̂² (JᵀJ)⁻¹ ignores; a correlation of
+    finite support is summed exactly by the truncated (flat) window L = 2M, where the
+    Bartlett window of Newey and West would weight it down (to 2/3 for a moving average);
+    negative eigenvalues of Ω (the flat window does not guarantee none) are clipped.
 
     Parameters
     ----------
@@ -248,7 +251,9 @@ def hac_covariance(
         omega += Sn.T @ Sn
         for lag in range(1, min(L, Sn.shape[0] - 1) + 1):
             G = Sn[lag:].T @ Sn[:-lag]
-            omega += (1.0 - lag / (L + 1.0)) * (G + G.T)
+            omega += G + G.T
+    mu, U = np.linalg.eigh(omega)  # the truncated window can leave it indefinite: clip
+    omega = (U * np.clip(mu, 0.0, None)) @ U.T
     Ainv = np.linalg.pinv((Je / norms).T @ (Je / norms))
     cov[np.ix_(est, est)] = (Ainv @ omega @ Ainv) / np.outer(norms, norms)
     return cov
