@@ -23,12 +23,13 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import minimize
 
+from hexadyn.control.trajectories import Trajectory
 from hexadyn.dynamics.regressor import base_parameters, linear_parameters
 from hexadyn.errors import ParameterError, StateError
 from hexadyn.pose import Pose
 from hexadyn.rotations import angle_rate_matrix
 
-__all__ = ["ExcitationTrajectory", "excitation_trajectory"]
+__all__ = ["ExcitationTrajectory", "FourierReference", "excitation_trajectory"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -42,6 +43,7 @@ class ExcitationTrajectory:
     condition_number : of the stacked base regressor over one period (start: ``start_condition``)
     coefficients : (6, K, 2) a_jk, b_jk (m, rad) in the order x, y, z, γ, ϑ, υ
     period : s; base : the base parameters (:class:`~hexadyn.dynamics.regressor.BaseParameters`)
+    home : (6,) the series' offset, the home pose's coordinates (m, rad)
     """
 
     t: NDArray[np.float64]
@@ -57,6 +59,13 @@ class ExcitationTrajectory:
     period: float
     base: object
     message: str
+    home: NDArray[np.float64]
+
+    def reference(self) -> FourierReference:
+        """The designed motion as a :class:`hexadyn.control.trajectories.Trajectory`, for
+        ``hexadyn.track`` (the platform is open-loop unstable: track it in closed loop)."""
+        return FourierReference(self.coefficients, 2 * np.pi / self.period, self.home,
+                                duration=float(self.t[-1]))  # fmt: skip
 
     def report(self) -> str:
         """One line: the condition number, the largest |V| and the stroke used."""
@@ -66,6 +75,24 @@ class ExcitationTrajectory:
             f"{np.abs(self.voltages).max():.3g} V, legs {self.leg_lengths.min():.4f}–"
             f"{self.leg_lengths.max():.4f} m; {self.message}"
         )
+
+
+class FourierReference(Trajectory):
+    """The Fourier series of the module docstring as a tracking reference: coordinates
+    (x, y, z, γ, ϑ, υ) in m and rad ("xyz" angles), coefficients (6, K, 2)."""
+
+    def __init__(self, coefficients, omega_f: float, home, duration: float | None = None):
+        self.coefficients = np.asarray(coefficients, dtype=float)
+        self.omega_f = float(omega_f)
+        self.home = np.asarray(home, dtype=float)
+        self.duration = duration
+
+    def evaluate(self, t):
+        t = np.asarray(t, dtype=float)
+        q, qd, qdd = _coordinates(self.coefficients, np.atleast_1d(t), self.omega_f, self.home)
+        if t.ndim == 0:
+            return q[0], qd[0], qdd[0]
+        return q, qd, qdd
 
 
 def _coordinates(c, t, omega_f, home):
@@ -146,11 +173,22 @@ def excitation_trajectory(
     ts = np.arange(samples_per_period) * (T / samples_per_period)
     p = model.params
 
+    last: dict = {}
+
     def evaluate(z):
+        """(pose, twist, accel, lengths, regressor or None) of the design samples; the last
+        z is remembered (the objective asks for it twice)."""
+        if last.get("z") is not None and np.array_equal(last["z"], z):
+            return last["out"]
         c = z.reshape(6, harmonics, 2)
         pose, v, a = _motion(c, ts, omega_f, home)
         L = plat.inverse_kinematics(pose).lengths
-        return pose, v, a, L
+        try:
+            Y = model.regressor(pose, v, a)
+        except Exception:  # a singular pose: the worst value
+            Y = None
+        last["z"], last["out"] = z.copy(), (pose, v, a, L, Y)
+        return last["out"]
 
     rng = np.random.default_rng(seed)
     scale = np.array([0.02, 0.02, 0.02, 0.05, 0.05, 0.05]) * amplitude * span.min() / 0.1
@@ -161,21 +199,18 @@ def excitation_trajectory(
     ind = [names.index(n) for n in bp.independent]
 
     def cond(z):
-        pose, v, a, _ = evaluate(z)
-        try:
-            Y = model.regressor(pose, v, a).reshape(-1, len(names))[:, ind]
-        except Exception:  # a singular pose: the worst value
+        Y = evaluate(z)[4]
+        if Y is None:
             return 1e12
+        Y = Y.reshape(-1, len(names))[:, ind]
         Y = Y / np.maximum(np.linalg.norm(Y, axis=0), 1e-300)
         s = np.linalg.svd(Y, compute_uv=False)
         return float(s[0] / s[-1]) if s[-1] > 0 else 1e12
 
     def constraints(z):
-        pose, v, a, L = evaluate(z)
+        pose, v, a, L, Y = evaluate(z)
         g = [(L - lo_m[None]).ravel() / span.min(), (hi_m[None] - L).ravel() / span.min()]
-        try:
-            Y = model.regressor(pose, v, a)
-        except Exception:
+        if Y is None:
             return -np.ones(2 * L.size + 6 * ts.size)
         F = Y @ linear_parameters(model)
         i = F / p.Kt
@@ -217,5 +252,5 @@ def excitation_trajectory(
     return ExcitationTrajectory(
         t=t, pose=pose, twist=v, accel=a, leg_lengths=L, leg_forces=F, voltages=V,
         condition_number=cond(z), start_condition=c0, coefficients=c, period=T, base=bp,
-        message=str(sol.message),
+        message=str(sol.message), home=home,
     )  # fmt: skip
