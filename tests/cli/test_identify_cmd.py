@@ -43,6 +43,9 @@ def test_identify_writes_the_updated_rig(log, tmp_path, capsys):
     assert model.params.m_p == pytest.approx(1.52, rel=1e-6)
     assert model.params.R_L == pytest.approx(0.09, rel=1e-5)
     assert (out / "estimates.csv").is_file() and (out / "identification.png").is_file()
+    assert "simulation: inputs linear between samples" in text  # told from the currents
+    written = (out / "yildiz2012_damped_identified.toml").read_text()
+    assert "# kg, Table 2" in written and "# ohm" in written  # the preset's comments kept
     rc = main(["identify", "yildiz2012_damped", str(log), "--params", "m_p", "--out", str(out)])
     err = capsys.readouterr().err
     assert rc == 2 and "--force" in err and len(err.strip().splitlines()) == 1
