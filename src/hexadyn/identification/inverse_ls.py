@@ -180,27 +180,30 @@ def merge_directions(null, strength, more, more_strength):
 
 
 def weak_directions(cov: NDArray, est: NDArray, tol: float = WEAK_TOL):
-    """(directions, relative singular values) of a covariance σ̂² (JᵀJ)⁻¹ on the estimable
-    parameters whose relative singular value in the column-normalised J is below ``tol``
-    (the same test as :func:`null_directions`, from the covariance alone)."""
+    """(directions, relative singular values) of a covariance on the estimable parameters
+    that are nearly open: with R the correlation matrix of the estimates (eigenvalues
+    λ_min ≤ … ≤ λ_max), a direction whose variance exceeds the best-determined one's by
+    1/tol² (sqrt(λ_min/λ_i) < ``tol``): for C = σ̂² (JᵀJ)⁻¹ the test of
+    :func:`null_directions` up to the columns' normalisation, read from the covariance alone.
+    ``cov`` in relative units (δφ/s)."""
     idx = np.flatnonzero(est)
     if idx.size == 0:
         return [], []
     C = cov[np.ix_(idx, idx)]
     if not np.all(np.isfinite(C)):
         return [], []
-    d = np.sqrt(np.clip(np.diag(C), 1e-300, None))
-    Sn = np.linalg.pinv(C / np.outer(d, d))  # ∝ normalised JᵀJ up to the column scales
-    g = np.sqrt(np.clip(np.diag(Sn), 1e-300, None))
-    Sn = Sn / np.outer(g, g)
-    mu, U = np.linalg.eigh(Sn)
-    top = mu[-1] if mu[-1] > 0 else 1.0
+    d = np.sqrt(np.diag(C))
+    if not np.all(d > 0):
+        return [], []
+    mu, U = np.linalg.eigh(C / np.outer(d, d))
+    if not mu[0] > 0:
+        return [], []
     out, strength = [], []
     for k in range(mu.size):
-        sv = float(np.sqrt(max(mu[k], 0.0) / top))
+        sv = float(np.sqrt(mu[0] / mu[k]))
         if sv < tol:
             v = np.zeros(cov.shape[0])
-            v[idx] = U[:, k] / (g * d)  # back to parameter units (up to scale)
+            v[idx] = U[:, k] * d  # back to (relative) parameter units
             out.append(v / np.linalg.norm(v))
             strength.append(sv)
     return out, strength
@@ -231,7 +234,8 @@ def hac_covariance(
     apart (its window convolved with itself), which σ̂² (JᵀJ)⁻¹ ignores; a correlation of
     finite support is summed exactly by the truncated (flat) window L = 2M, where the
     Bartlett window of Newey and West would weight it down (to 2/3 for a moving average);
-    negative eigenvalues of Ω (the flat window does not guarantee none) are clipped.
+    the flat window does not guarantee Ω ⪰ 0, so its eigenvalues are raised to at least the
+    smallest eigenvalue of the lag-0 term.
 
     Parameters
     ----------
@@ -246,14 +250,19 @@ def hac_covariance(
     norms = np.linalg.norm(Je, axis=0)
     norms = np.where(norms > 0, norms, 1.0)
     omega = np.zeros((int(est.sum()),) * 2)
+    lag0 = np.zeros_like(omega)
     for S, L in zip(scores, lags, strict=True):
         Sn = S / norms
-        omega += Sn.T @ Sn
+        lag0 += Sn.T @ Sn
         for lag in range(1, min(L, Sn.shape[0] - 1) + 1):
             G = Sn[lag:].T @ Sn[:-lag]
             omega += G + G.T
-    mu, U = np.linalg.eigh(omega)  # the truncated window can leave it indefinite: clip
-    omega = (U * np.clip(mu, 0.0, None)) @ U.T
+    omega += lag0
+    # the truncated window can leave Ω indefinite: its eigenvalues are raised to at least
+    # the smallest of the lag-0 term (no direction gets less variance than white noise gives)
+    floor = max(float(np.linalg.eigvalsh(lag0).min()), 0.0)
+    mu, U = np.linalg.eigh(omega)
+    omega = (U * np.maximum(mu, floor)) @ U.T
     Ainv = np.linalg.pinv((Je / norms).T @ (Je / norms))
     cov[np.ix_(est, est)] = (Ainv @ omega @ Ainv) / np.outer(norms, norms)
     return cov

@@ -172,11 +172,14 @@ class ParameterSpace:
         return float(prm[P.LA]), float(prm[P.RA]), float(prm[P.KT])
 
     def scales(self, values: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Typical magnitudes: |value|, or the model's typical size for a zero value."""
+        """Typical magnitudes: |value|, or for a zero value the model's typical size (an
+        inertia entry: 1e-2 of the largest principal inertia, else 1e-3 kg m²; 1e-2
+        otherwise)."""
         s = np.abs(np.asarray(values, dtype=float))
+        big = float(np.abs(np.diag(np.asarray(self.model.params.I_P, dtype=float))).max())
         for k, n in enumerate(self.names):
             if s[k] == 0.0:
-                s[k] = 1e-3 if n in INERTIA_ENTRIES else 1e-2
+                s[k] = (1e-2 * big if big > 0 else 1e-3) if n in INERTIA_ENTRIES else 1e-2
         return s
 
     def derivatives(self, values: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
