@@ -159,9 +159,12 @@ def holding_linearizations(
 
     Raises
     ------
+    ParameterError
+        The model has no motor constants (La, Ra, Kt): there is no voltage-mode equilibrium.
     SingularityError
         No holding currents (K^L singular) or a singular state, with the model's message.
     """
+    model.params.require_motor("the holding linearisation (voltage mode)")
     T, R = _batch_arrays(poses)
     Q = np.ascontiguousarray(np.reshape(poses.quaternion(scalar_first=True), (-1, 4)), dtype=float)
     n = T.shape[0]
