@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import tomlkit
 
 import hexadyn as hd
 from hexadyn.cli import main
-from hexadyn.geometry.files import read_toml
 from hexadyn.geometry.presets import preset_path
-from hexadyn.identification.result import toml_text
 from reference.synthetic_runs import multisine
 
 
@@ -17,10 +16,10 @@ from reference.synthetic_runs import multisine
 def log(tmp_path_factory):
     """A rig file with m_p and R_L changed, simulated by the CLI under multisine voltages."""
     d = tmp_path_factory.mktemp("rig")
-    data = read_toml(preset_path("yildiz2012_damped"))
+    data = tomlkit.parse(preset_path("yildiz2012_damped").read_text())
     data["model"]["m_p"], data["model"]["R_L"] = 1.52, 0.09
     rig = d / "true.toml"
-    rig.write_text(toml_text(data))
+    rig.write_text(tomlkit.dumps(data))
     model = hd.BondGraphModel(hd.Platform.from_toml(rig))
     t = np.arange(601) * 1e-3
     V = multisine(model, t)
@@ -44,6 +43,9 @@ def test_identify_writes_the_updated_rig(log, tmp_path, capsys):
     assert model.params.m_p == pytest.approx(1.52, rel=1e-6)
     assert model.params.R_L == pytest.approx(0.09, rel=1e-5)
     assert (out / "estimates.csv").is_file() and (out / "identification.png").is_file()
+    assert "simulation: inputs linear between samples" in text  # told from the currents
+    written = (out / "yildiz2012_damped_identified.toml").read_text()
+    assert "# kg, Table 2" in written and "# ohm" in written  # the preset's comments kept
     rc = main(["identify", "yildiz2012_damped", str(log), "--params", "m_p", "--out", str(out)])
     err = capsys.readouterr().err
     assert rc == 2 and "--force" in err and len(err.strip().splitlines()) == 1

@@ -94,6 +94,11 @@ class ParameterSpace:
         allowed += list(TWO_BODY_NAMES) if self.two_body else list(_PAPER_LEG)
         if name == "g":
             raise ParameterError("g is not identified: it is known where the rig stands")
+        if name in MOTOR and getattr(self.model.params, name) is None:
+            raise ParameterError(
+                f"{name} is not identified: this rig has no DC motor constants (its legs are "
+                "driven by forces); measure the leg forces and leave La, Ra, Kt out"
+            )
         if name not in allowed:
             other = "two-body" if name in TWO_BODY_NAMES else "papers'"
             hint = (
@@ -167,11 +172,14 @@ class ParameterSpace:
         return float(prm[P.LA]), float(prm[P.RA]), float(prm[P.KT])
 
     def scales(self, values: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Typical magnitudes: |value|, or the model's typical size for a zero value."""
+        """Typical magnitudes: |value|, or for a zero value the model's typical size (an
+        inertia entry: 1e-2 of the largest principal inertia, else 1e-3 kg m²; 1e-2
+        otherwise)."""
         s = np.abs(np.asarray(values, dtype=float))
+        big = float(np.abs(np.diag(np.asarray(self.model.params.I_P, dtype=float))).max())
         for k, n in enumerate(self.names):
             if s[k] == 0.0:
-                s[k] = 1e-3 if n in INERTIA_ENTRIES else 1e-2
+                s[k] = (1e-2 * big if big > 0 else 1e-3) if n in INERTIA_ENTRIES else 1e-2
         return s
 
     def derivatives(self, values: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
