@@ -66,7 +66,7 @@ def test_analyses_run(args, tmp_path, capsys):
 def test_bad_input_one_line(tmp_path, capsys):
     assert main(["design", "stiffness", "yildiz2012", "--leg-stiffness", "0"]) == 2
     err = capsys.readouterr().err.strip()
-    assert err.count("\n") == 0 and "must be finite and > 0" in err
+    assert err.count("\n") == 0 and "--leg-stiffness 0 N/m must lie in (0, 1e+13]" in err
     assert (
         main(["design", "stiffness", "yildiz2012", "--leg-stiffness", "1e6", "--pose", "1,2"]) == 2
     )
@@ -75,6 +75,51 @@ def test_bad_input_one_line(tmp_path, capsys):
     out.write_text("keep")
     assert main(["design", "workspace", "yildiz2012", "--csv", str(out)]) == 2
     assert "--force" in capsys.readouterr().err and out.read_text() == "keep"
+
+
+@pytest.mark.parametrize(
+    ("args", "words"),
+    [
+        (["stiffness", "yildiz2012", "--leg-stiffness", "1e308"], "--leg-stiffness 1e+308 N/m"),
+        (["stiffness", "yildiz2012", "--leg-stiffness", "1e6", "--pose", "0,0,0.4,0,0,1e300"],
+         "beyond |position| ≤ 1e+06 m and |angle| ≤ 1e+06 rad"),
+        (["requirements", "yildiz2012", "--circle", "0.01,1e-6"], "frequency 1e-06 Hz"),
+        (["requirements", "yildiz2012", "--circle", "0.01,1e6"], "must lie in [0.001, 50] Hz"),
+        (["load", "yildiz2012", "--circle", "0.01,0"], "frequency 0 Hz"),
+        (["requirements", "yildiz2012", "--duration", "1e5"], "must lie in (0, 1000] s"),
+    ],
+)  # fmt: skip
+def test_refused_before_any_work(args, words, capsys):
+    """Values that gave an unnamed overflow, a silently wrapped angle, or a run of 1e8
+    samples (the process killed for memory) are refused in one line."""
+    assert main(["design", *args]) == 2
+    err = capsys.readouterr().err
+    assert words in err and err.count("\n") == 1
+
+
+def test_outputs_both_or_neither(tmp_path, capsys):
+    """A --plot that cannot be written leaves no --csv either; one file for both, or a
+    --plot suffix matplotlib would not write as the file's type, is refused first."""
+    csv = tmp_path / "k.csv"
+    base = ["design", "stiffness", "yildiz2012", "--leg-stiffness", "1e6", "--csv", str(csv)]
+    assert main([*base, "--plot", str(tmp_path / "missing" / "k.png")]) == 2
+    assert "cannot write" in capsys.readouterr().err
+    assert sorted(tmp_path.iterdir()) == []
+    png = str(tmp_path / "k.png")
+    assert main([*base[:-1], png, "--plot", png]) == 2  # --csv k.png --plot k.png
+    assert "the same file" in capsys.readouterr().err
+    assert main([*base, "--plot", str(tmp_path / "k.jpg")]) == 2
+    assert "must end in .png, .pdf, .svg" in capsys.readouterr().err
+    svg = tmp_path / "k.svg"
+    assert main([*base, "--plot", str(svg)]) == 0
+    assert svg.read_text().lstrip().startswith("<?xml") and len(pd.read_csv(csv)) > 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["k.csv", "k.svg"]
+
+
+def test_pose_outside_the_workspace_is_noted(capsys):
+    argv = ["design", "stiffness", "yildiz2012", "--leg-stiffness", "1e6", "--pose", "0,0,10"]
+    assert main(argv) == 0
+    assert "note: the pose is outside the workspace" in capsys.readouterr().out
 
 
 RIGS = sorted((Path(__file__).resolve().parents[1] / "data" / "rigs").glob("*.toml"))

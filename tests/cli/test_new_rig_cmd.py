@@ -63,3 +63,22 @@ def test_info_names_what_the_dynamics_lack(tmp_path, capsys):
     assert main(["info", str(rig)]) == 0
     out = capsys.readouterr().out
     assert "dynamics: not available:" in out and "I_P (kg m^2; typical" in out
+
+
+@pytest.mark.parametrize("name", ['rig "A"', "C:\\rigs\\b", "Gough–Stewart ½"])
+def test_any_printable_name_reads_back(tmp_path, capsys, name):
+    """Quotes and backslashes in --name are escaped in the TOML (they broke the file)."""
+    import hexadyn as hd
+
+    rig = tmp_path / "r.toml"
+    assert main(["new-rig", "--layout", "3-3", *ARGS, "--name", name, "--out", str(rig)]) == 0
+    assert hd.Platform.from_toml(rig).name == name
+
+
+@pytest.mark.parametrize("name", ["two\nlines", "", "  ", "tab\there"])
+def test_a_name_that_is_not_one_printable_line_is_refused(tmp_path, capsys, name):
+    rig = tmp_path / "r.toml"
+    assert main(["new-rig", "--layout", "3-3", *ARGS, "--name", name, "--out", str(rig)]) == 2
+    err = capsys.readouterr().err
+    assert "must be one line of printable text" in err and err.count("\n") == 1
+    assert not rig.exists()

@@ -21,6 +21,7 @@ The file is read back (platform and model built) before it is returned, so a tem
 
 from __future__ import annotations
 
+import json
 import tomllib
 from dataclasses import dataclass
 
@@ -200,6 +201,8 @@ def rig_template(
             )
         seps.append(_check(f"{side} separation", sep, 0.0, 2 * r, "m") if need else 0.0)
     base_deg, plat_deg = joint_angles(layout, rb, rp, *seps)
+    if not name.isprintable() or not name.strip():
+        raise ConfigError(f"name {name!r} must be one line of printable text")
     classes = {c.name: c for c in MOTOR_CLASSES}
     if motor is not None and motor not in classes:
         raise ConfigError(f"motor class {motor!r} is not one of {', '.join(classes)}")
@@ -254,7 +257,7 @@ def rig_template(
     add("# Lines marked 'estimate' come from stated assumptions, not from the rig: replace")
     add("# them with measured or catalogue values. SI units; angles in degrees.")
     add("version = 2")
-    add(f'name = "{name}"')
+    add(f"name = {json.dumps(name, ensure_ascii=False)}")  # a TOML basic string
     add(f'description = "{layout} template: r_b {_f(rb)} m, r_p {_f(rp)} m, {_f(m_p)} kg"')
     add("")
     add("[geometry]")

@@ -20,13 +20,16 @@ bond-graph model, a 3-2-1 platform (PSS legs) the orthogonal model.
 from __future__ import annotations
 
 import argparse
+import contextlib
+from pathlib import Path
 
 import numpy as np
 
 from hexadyn.cli.common import add_force_argument, check_outputs, load_platform_arg
+from hexadyn.cli.geometry_cmds import _check_pose_rows
 from hexadyn.control.trajectories import circle
 from hexadyn.design.dexterity import dexterity_map
-from hexadyn.design.load import load_capacity
+from hexadyn.design.load import MAX_SAMPLED_DURATION, load_capacity
 from hexadyn.design.requirements import actuator_requirements
 from hexadyn.design.stiffness import stiffness
 from hexadyn.design.workspace import orientation_workspace, workspace
@@ -36,6 +39,13 @@ from hexadyn.errors import ConfigError
 from hexadyn.legs import UPSLegs
 from hexadyn.output_files import atomic_path
 from hexadyn.pose import Pose
+
+#: file types of ``--plot`` (matplotlib picks the format from the suffix)
+PLOT_SUFFIXES = (".png", ".pdf", ".svg")
+#: N/m: the largest leg stiffness taken (a 1 m² steel bar 1 m long is 2e11 N/m)
+MAX_LEG_STIFFNESS = 1e13
+#: Hz: the fastest circle; the trajectory is sampled every 0.01 s, 50 Hz is its Nyquist rate
+MAX_CIRCLE_FREQUENCY = 50.0
 
 
 def _numbers(text: str, name: str, counts: tuple[int, ...]) -> np.ndarray:
@@ -53,7 +63,7 @@ def _numbers(text: str, name: str, counts: tuple[int, ...]) -> np.ndarray:
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("platform", metavar="PRESET|FILE", help="preset name or TOML file")
     p.add_argument("--csv", metavar="FILE", help="write the result's table as CSV")
-    p.add_argument("--plot", metavar="FILE", help="write the result's figure (PNG)")
+    p.add_argument("--plot", metavar="FILE", help="write the result's figure (.png, .pdf, .svg)")
     add_force_argument(p)
 
 
@@ -144,40 +154,61 @@ def _model(plat):
 
 
 def _start(args):
+    """Check the output files (before any work) and load the platform."""
+    if args.plot and Path(args.plot).suffix.lower() not in PLOT_SUFFIXES:
+        raise ConfigError(f"--plot {args.plot!r} must end in {', '.join(PLOT_SUFFIXES)}")
+    if args.csv and args.plot and Path(args.csv).resolve() == Path(args.plot).resolve():
+        raise ConfigError(f"--csv and --plot are the same file {args.csv!r}; give two names")
     check_outputs([f for f in (args.csv, args.plot) if f], force=args.force, inputs=[args.platform])
     return load_platform_arg(args.platform)
 
 
 def _finish(args, result, text: str) -> int:
+    """Print the result, then write the CSV and the figure: both files or neither."""
     print(text)
-    if args.csv:
-        with atomic_path(args.csv) as tmp:
+    with contextlib.ExitStack() as stack:
+        if args.csv:
+            tmp = stack.enter_context(atomic_path(args.csv))
             result.to_pandas().to_csv(tmp, index=False)
-        print(f"wrote {args.csv}")
-    if args.plot:
-        import matplotlib.pyplot as plt
+        if args.plot:
+            import matplotlib.pyplot as plt
 
-        fig = result.plot()
-        with atomic_path(args.plot) as tmp:
-            fig.savefig(tmp, dpi=120, format="png")
-        plt.close(fig)
-        print(f"wrote {args.plot}")
+            tmp = stack.enter_context(atomic_path(args.plot))
+            fig = result.plot()
+            stack.callback(plt.close, fig)
+            fig.savefig(tmp, dpi=120)
+    for name in (args.csv, args.plot):
+        if name:
+            print(f"wrote {name}")
     return 0
 
 
 def _circle(model, text: str):
     r, f = _numbers(text, "--circle", (2,))
+    lo = 1.0 / MAX_SAMPLED_DURATION  # one period of the longest sampled trajectory
+    if not lo <= f <= MAX_CIRCLE_FREQUENCY:
+        raise ConfigError(
+            f"--circle {text!r}: frequency {f:g} Hz must lie in [{lo:g}, "
+            f"{MAX_CIRCLE_FREQUENCY:g}] Hz"
+        )
     home = model.platform.home
     centre = np.r_[home.position, home.angles()]
     return circle(centre, r, f)
 
 
 def _stiffness(args) -> int:
+    k = args.leg_stiffness
+    if not (np.isfinite(k) and 0 < k <= MAX_LEG_STIFFNESS):
+        raise ConfigError(f"--leg-stiffness {k:g} N/m must lie in (0, {MAX_LEG_STIFFNESS:g}] N/m")
     plat = _start(args)
     pose = None
     if args.pose:
         v = _numbers(args.pose, "--pose", (3, 6))
-        pose = Pose.from_angles(v[:3], v[3:] if v.size == 6 else np.zeros(3), degrees=True)
+        v = np.r_[v, np.zeros(6 - v.size)]
+        _check_pose_rows(v[None, :], "", degrees=True)
+        pose = Pose.from_angles(v[:3], v[3:], degrees=True)
+        for item in plat.violations(pose):
+            print(f"note: the pose is outside the workspace: {item}")
     res = stiffness(
         _model(plat), pose, args.leg_stiffness, not args.no_preload, payload=args.payload
     )
@@ -232,8 +263,10 @@ def _requirements(args) -> int:
     model = _model(plat)
     tr = _circle(model, args.circle)
     if args.duration is not None:
-        if not (np.isfinite(args.duration) and args.duration > 0):
-            raise ConfigError(f"--duration {args.duration} s must be > 0")
+        if not (np.isfinite(args.duration) and 0 < args.duration <= MAX_SAMPLED_DURATION):
+            raise ConfigError(
+                f"--duration {args.duration:g} s must lie in (0, {MAX_SAMPLED_DURATION:g}] s"
+            )
         tr.duration = args.duration
     res = actuator_requirements(
         model,

@@ -164,14 +164,24 @@ def _trajectory_forces(model, trajectory: Trajectory, times: NDArray) -> NDArray
     return np.stack([mech.inverse_dynamics(model, poses[k], V[k], A[k]) for k in range(times.size)])
 
 
+#: s: the longest trajectory sampled by default (100 001 samples every 0.01 s)
+MAX_SAMPLED_DURATION = 1000.0
+
+
 def sample_times(trajectory: Trajectory, times: ArrayLike | None, dt: float = 0.01) -> NDArray:
     """The sample times (s) of a trajectory: ``times``, else every ``dt`` s over its
     duration (ParameterError if it has none)."""
     if times is None:
         if trajectory.duration is None:
             raise ParameterError("the trajectory has no duration: give times (s)")
-        n = max(2, int(np.ceil(trajectory.duration / dt)) + 1)
-        return np.linspace(0.0, trajectory.duration, n)
+        T = float(trajectory.duration)
+        if not (np.isfinite(T) and 0 < T <= MAX_SAMPLED_DURATION):
+            raise ParameterError(
+                f"the trajectory's duration {T:g} s must lie in (0, {MAX_SAMPLED_DURATION:g}] s "
+                f"when sampled every {dt:g} s; give times (s) for a longer one"
+            )
+        n = max(2, int(np.ceil(T / dt)) + 1)
+        return np.linspace(0.0, T, n)
     t = np.asarray(times, dtype=float)
     if t.ndim != 1 or t.size < 1 or not np.all(np.isfinite(t)):
         raise ParameterError(f"times must be a finite 1-D array (s), got shape {t.shape}")
