@@ -54,3 +54,19 @@ def test_bad_input_one_line_exit_2(tmp_path, capsys, text, extra, words):
     assert main(["study", str(f), "--out", str(tmp_path / "o"), *extra]) == 2
     err = capsys.readouterr().err
     assert words in err and err.count("\n") == 1
+
+
+def test_no_results_folder_after_a_refused_start(tmp_path, capsys):
+    """The results folder is made once the cluster is up: a bad scheduler address leaves
+    none; an --out that is a file is named as such."""
+    f = tmp_path / "s.toml"
+    f.write_text(STUDY)
+    out = tmp_path / "new" / "o"
+    assert main(["study", str(f), "--out", str(out), "--scheduler", "nonsense"]) == 2
+    err = capsys.readouterr().err
+    assert "nonsense" in err and err.count("\n") == 1
+    assert not (tmp_path / "new").exists()
+    assert main(["study", str(f), "--out", str(f), "--workers", "1"]) == 2
+    err = capsys.readouterr().err
+    assert f"results folder {str(f)!r} is a file" in err and err.count("\n") == 1
+    assert f.read_text() == STUDY

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import argparse
 
-from hexadyn.cli.common import add_force_argument
+from hexadyn.cli.common import add_force_argument, add_progress_arguments, show_progress
 from hexadyn.errors import ConfigError
 from hexadyn.studies.analysis import summary_table
 from hexadyn.studies.runner import run_study
@@ -36,7 +36,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="an existing Dask scheduler, e.g. tcp://host:8786 (default: "
         "DASK_SCHEDULER_ADDRESS, else a LocalCluster)",
     )
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_progress_arguments(p)
     add_force_argument(p)
     p.set_defaults(func=_study)
 
@@ -51,7 +51,7 @@ def _study(args) -> int:
         args.scheduler,
         out=args.out,
         workers=args.workers,
-        progress=not args.no_progress,
+        progress=show_progress(args),
         force=args.force,
     )
     print(f"hexadyn study {args.file}: {len(df)} samples -> {args.out}")

@@ -194,8 +194,9 @@ def run_study(
     task_for(spec)  # checks the task before any cluster starts
     outp = Path(out) if out is not None else None
     record = None
-    if outp is not None:
-        outp.mkdir(parents=True, exist_ok=True)
+    if outp is not None:  # the folder is made once the cluster is up: none after a failure
+        if outp.exists() and not outp.is_dir():
+            raise ConfigError(f"results folder {str(outp)!r} is a file; give a folder")
         record = _prepare_out(outp, study, force)
     n = study.size
     design = study.design()
@@ -221,6 +222,7 @@ def run_study(
         if outp is not None and record is None:
             rec = {**study.to_dict(), "fingerprint": study.fingerprint, "batch_size": size,
                    "size": n}  # fmt: skip
+            outp.mkdir(parents=True, exist_ok=True)
             write_text(outp / MANIFEST, json.dumps(rec, indent=1, default=str))
             (outp / BATCH_DIR).mkdir(exist_ok=True)
         n_batches = math.ceil(n / size)
