@@ -87,11 +87,16 @@ def test_bad_input_one_line(tmp_path, capsys):
         (["requirements", "yildiz2012", "--circle", "0.01,1e6"], "must lie in [0.001, 50] Hz"),
         (["load", "yildiz2012", "--circle", "0.01,0"], "frequency 0 Hz"),
         (["requirements", "yildiz2012", "--duration", "1e5"], "must lie in (0, 1000] s"),
+        (["dexterity", "generic66", "--plane", "xz", "--resolution", "4"],
+         "none of the 4 x 4 points of the xz plane"),
+        (["dexterity", "yildiz2012", "--resolution", "5", "--bounds", "5,6,5,6"],
+         "none of the 5 x 5 points of the xy plane"),
     ],
 )  # fmt: skip
 def test_refused_before_any_work(args, words, capsys):
-    """Values that gave an unnamed overflow, a silently wrapped angle, or a run of 1e8
-    samples (the process killed for memory) are refused in one line."""
+    """Values that gave an unnamed overflow, a silently wrapped angle, a run of 1e8
+    samples (the process killed for memory), or a map with no point inside ("zero-size
+    array to reduction operation") are refused in one line naming them."""
     assert main(["design", *args]) == 2
     err = capsys.readouterr().err
     assert words in err and err.count("\n") == 1

@@ -286,6 +286,12 @@ def _dexterity(args) -> int:
     if args.bounds:
         bounds = _numbers(args.bounds, "--bounds", (4,)).reshape(2, 2)
     res = dexterity_map(plat, plane=args.plane, resolution=args.resolution, bounds=bounds)
+    if not res.inside.any():  # no statistics to print (the min of no values)
+        n = args.resolution
+        raise ConfigError(
+            f"none of the {n} x {n} points of the {args.plane} plane at {res.offset:.4g} m is "
+            "inside the workspace; raise --resolution or change --bounds"
+        )
     c = res.condition[res.inside]
     text = (
         f"dexterity of {plat.name} on the {args.plane} plane at {res.offset:.4g} m: "
