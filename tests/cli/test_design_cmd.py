@@ -48,6 +48,15 @@ def test_stiffness_prints_the_api_frequencies(tmp_path, capsys):
         ["load", "yildiz2012", "--force-limit", "200", "--resolution", "5"],
         ["requirements", "yildiz2012", "--voltage-limit", "10", "--duration", "0.5"],
         ["requirements", "liu2012", "--circle", "0.01,1", "--force-limit", "50"],
+        [
+            "load",
+            "liu2012",
+            "--resolution",
+            "5",
+            "--force-limit",
+            "200",
+            "--bounds=-.01,.01,-.01,.01,-.01,.01",
+        ],
         ["dexterity", "liu2012", "--resolution", "9"],
         ["dexterity", "liu2012", "--resolution", "9", "--bounds=-0.02,0.02,-0.02,0.02"],
         ["workspace", "liu2012", "--resolution", "9", "--bounds=-.02,.02,-.02,.02,-.02,.02"],
@@ -91,6 +100,8 @@ def test_bad_input_one_line(tmp_path, capsys):
          "none of the 4 x 4 points of the xz plane"),
         (["dexterity", "yildiz2012", "--resolution", "5", "--bounds", "5,6,5,6"],
          "none of the 5 x 5 points of the xy plane"),
+        (["load", "yildiz2012", "--resolution", "4", "--force-limit", "200"],
+         "none of the 4^3 cells at the home orientation"),
     ],
 )  # fmt: skip
 def test_refused_before_any_work(args, words, capsys):

@@ -7,6 +7,7 @@
     hexadyn design workspace    PRESET|FILE [--orientation A,B,C] [--resolution N]
                                 [--max-condition C] [--orientation-at X,Y,Z]
     hexadyn design load         PRESET|FILE [--force-limit N] [--resolution N] [--circle R,F]
+                                [--bounds XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX]
     hexadyn design requirements PRESET|FILE [--circle R,F] [--duration S] [--force-limit N]
                                 [--current-limit A] [--voltage-limit V] [--speed-limit M_PER_S]
     hexadyn design dexterity    PRESET|FILE [--plane xy|xz|yz] [--resolution N]
@@ -118,6 +119,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     ld.add_argument("--resolution", type=int, default=9, help="workspace cells per axis")
     ld.add_argument("--circle", metavar="R,F", help="also along a circle: radius m, frequency Hz")
+    ld.add_argument(
+        "--bounds",
+        metavar="XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX",
+        help="box of the workspace cells, m (needed without strokes)",
+    )
     ld.set_defaults(func=_load)
     r = dsub.add_parser("requirements", help="actuator peaks and RMS along a circle")
     _common(r)
@@ -252,8 +258,13 @@ def _load(args) -> int:
     plat = _start(args)
     model = _model(plat)
     tr = _circle(model, args.circle) if args.circle else None
+    bounds = _numbers(args.bounds, "--bounds", (6,)).reshape(3, 2) if args.bounds else None
     res = load_capacity(
-        model, force_limit=args.force_limit, resolution=args.resolution, trajectory=tr
+        model,
+        force_limit=args.force_limit,
+        resolution=args.resolution,
+        trajectory=tr,
+        bounds=bounds,
     )
     return _finish(args, res, res.summary())
 

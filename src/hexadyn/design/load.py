@@ -205,6 +205,7 @@ def load_capacity(
     times: ArrayLike | None = None,
     resolution: int = 9,
     payload: Any = None,
+    bounds: ArrayLike | None = None,
 ) -> LoadCapacityResult:
     """The largest payload and external force within the actuator force limits.
 
@@ -225,6 +226,8 @@ def load_capacity(
         The shape of the payload (COM, inertia per kg), scaled in mass with its inertia, in
         place of any payload the model has; default a point mass added at the platform COM.
         The capacities are in kg of this payload.
+    bounds : ((xmin, xmax), (ymin, ymax), (zmin, zmax)), m, optional
+        The box of the default poses' workspace (needed for a platform without strokes).
 
     Raises
     ------
@@ -241,7 +244,14 @@ def load_capacity(
             "or force_max in the rig file's [actuator] table"
         )
     if poses is None:
-        w = workspace(model.platform, model.platform.home.angles(), resolution=resolution)
+        w = workspace(
+            model.platform, model.platform.home.angles(), bounds=bounds, resolution=resolution
+        )
+        if not w.inside.any():
+            raise WorkspaceError(
+                f"none of the {resolution}^3 cells at the home orientation is inside the "
+                "workspace: raise resolution (--resolution) or change the bounds (--bounds)"
+            )
         X, Y, Z = np.meshgrid(*w.axes, indexing="ij")
         pts = np.stack([X[w.inside], Y[w.inside], Z[w.inside]], axis=1)
         poses = Pose(pts, np.broadcast_to(w.rotation, (len(pts), 3, 3)).copy())
@@ -249,6 +259,8 @@ def load_capacity(
         raise ParameterError(f"poses must be a hexadyn.Pose, got {type(poses).__name__}")
     if not poses.is_batch:
         poses = Pose(poses.position[None], poses.rotation[None])
+    if poses.position.shape[0] == 0:
+        raise ParameterError("poses is an empty batch: give at least one pose")
     if mech.is_rigid_payload(payload):
         per_unit = mech.payload_mass(payload)
         if not per_unit > 0:
