@@ -42,6 +42,9 @@ def test_cli_eig_table1(capsys, tmp_path):
 
 
 def test_cli_eig_grid_and_pose(capsys, tmp_path):
+    import matplotlib.pyplot as plt
+
+    before = plt.get_fignums()  # figures another test of this process left open
     code = main(["eig", "yildiz2012", "--grid", "x=-0.1:0.1:7,z=0.34:0.46:6", "--out",
                  str(tmp_path), "--no-progress"])  # fmt: skip
     assert code == 0
@@ -49,9 +52,7 @@ def test_cli_eig_grid_and_pose(capsys, tmp_path):
     assert "grid poses lie in the workspace" in out and "saddle" in out
     for f in ("scan.csv", "scan_roots.png", "scan_map.png"):
         assert (tmp_path / f).stat().st_size > 0
-    import matplotlib.pyplot as plt
-
-    assert plt.get_fignums() == []  # every figure closed once saved
+    assert plt.get_fignums() == before  # every figure closed once saved
     assert main(["eig", "yildiz2012", "--pose", "0.01,0,0.42,2,0,5"]) == 0
     out = capsys.readouterr().out
     assert "NOT stable" in out and "pose is frozen" in out
