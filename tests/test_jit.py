@@ -63,3 +63,46 @@ def test_a_truncated_cache_file_is_discarded_and_recompiled(tmp_path, damaged):
     third = _run(tmp_path, cache)  # the fresh entries load silently
     assert third.returncode == 0 and third.stdout.split() == ["3.0", "4.5"]
     assert "CacheRecoveredWarning" not in third.stderr
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="the cache lock uses fcntl (POSIX)")
+def test_a_new_entry_is_saved_only_under_the_cache_lock(tmp_path):
+    """Another process reading the cache folder (its shared lock, emulated by a thread's
+    own flock) lets a kernel look up its entry but keeps the freshly compiled kernel from
+    writing one until it lets go: two processes can then not pick the same data file for
+    two signatures of one kernel, nor read an index whose data file is not written yet."""
+    import fcntl
+    import importlib.util
+    import threading
+    import time
+
+    from hexadyn._jit import RecoveringCache
+
+    if os.environ.get("NUMBA_DISABLE_JIT") == "1":
+        pytest.skip("nothing is compiled without the JIT")
+    name = f"locked_kernel_{os.getpid()}"
+    (tmp_path / f"{name}.py").write_text(
+        "from hexadyn._jit import jit\n\n@jit\ndef twice(x):\n    return 2.0 * x\n"
+    )
+    spec = importlib.util.spec_from_file_location(name, tmp_path / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    disp = mod.twice
+    folder = Path(disp._cache._cache_path)
+    holder = open(folder / RecoveringCache.LOCK_NAME, "a+b")
+    fcntl.flock(holder, fcntl.LOCK_SH)  # "the other process" is reading
+    result = []
+    caller = threading.Thread(target=lambda: result.append(disp(1.5)))
+    caller.start()
+    try:
+        deadline = time.monotonic() + 120
+        while not disp.overloads and time.monotonic() < deadline:  # compiled, then saved
+            time.sleep(0.02)
+        assert disp.overloads, "the kernel did not compile"
+        time.sleep(0.3)
+        assert caller.is_alive() and not list(folder.glob(f"{name}*.nbi"))  # waits to save
+    finally:
+        holder.close()  # lets go
+    caller.join(60)
+    assert result == [3.0]
+    assert len(list(folder.glob(f"{name}*.nbi"))) == 1

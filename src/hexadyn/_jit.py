@@ -13,11 +13,16 @@ Every kernel's on-disk cache (``__pycache__/*.nbi`` index and ``*.nbc`` data fil
 under ``NUMBA_CACHE_DIR``) is read through :class:`RecoveringCache`: an entry that cannot
 be read back (a truncated or corrupt file) is discarded and the kernel recompiled, with one
 :class:`CacheRecoveredWarning` per process, instead of failing every call (docs/guarantees.md).
+Processes that share the cache (pytest-xdist workers, Dask workers) read and write entries
+under a file lock, so that two of them saving new signatures of one kernel at once cannot
+give both the same data file.
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
+import threading
 import warnings
 
 import numba as nb
@@ -35,6 +40,14 @@ class CacheRecoveredWarning(UserWarning):
 _warned = False
 
 
+class _Depth(threading.local):
+    value = 0
+
+
+#: how deep this thread is in cache-locked sections (the lock is taken once per thread)
+_lock_depth = _Depth()
+
+
 class RecoveringCache(FunctionCache):
     """numba's per-function cache, which treats an unreadable entry as a cache miss.
 
@@ -44,9 +57,43 @@ class RecoveringCache(FunctionCache):
     :class:`CacheRecoveredWarning` names the file (once per process).
     """
 
+    #: the lock file of a cache folder (one per folder, beside the index files)
+    LOCK_NAME = "hexadyn-numba-cache.lock"
+
+    @contextlib.contextmanager
+    def _locked(self, exclusive: bool):
+        """Hold the cache folder's lock: exclusive while saving an entry (numba reads the
+        index, picks the first free data-file number and writes both), shared while
+        loading one; no lock where the folder or ``fcntl`` (POSIX) is unavailable."""
+        if _lock_depth.value:  # this thread holds it already (a nested load or save)
+            yield
+            return
+        try:
+            import fcntl
+
+            fh = open(os.path.join(self._cache_path, self.LOCK_NAME), "a+b")
+        except (ImportError, OSError):
+            yield
+            return
+        with fh:
+            try:
+                fcntl.flock(fh, fcntl.LOCK_EX if exclusive else fcntl.LOCK_SH)
+            except OSError:  # a file system without locks
+                pass
+            _lock_depth.value += 1
+            try:
+                yield  # closing the file releases the lock
+            finally:
+                _lock_depth.value -= 1
+
+    def save_overload(self, sig, data):
+        with self._locked(exclusive=True):
+            return super().save_overload(sig, data)
+
     def load_overload(self, sig, target_context):
         try:
-            return super().load_overload(sig, target_context)
+            with self._locked(exclusive=False):
+                return super().load_overload(sig, target_context)
         except Exception as exc:  # any damage of the files: recompile rather than fail
             index = self._cache_file._index_path
             try:
