@@ -15,11 +15,17 @@ $(STAMP): pyproject.toml
 demo: $(STAMP)
 	$(VENV)/bin/hexadyn reproduce --out report
 
+# TEST_WORKERS=N runs the tests in N processes (pytest-xdist, one test file per worker; the
+# compiled-kernel cache is shared safely). Default 1: on 2 busy cores two workers were slower
+# (each loads its kernels and fixtures again); try it on a machine with idle cores.
+TEST_WORKERS ?= 1
+XDIST := $(if $(filter-out 1,$(TEST_WORKERS)),-n $(TEST_WORKERS) --dist loadfile)
+
 test: $(STAMP)
 	$(VENV)/bin/ruff check src tests benchmarks tools
 	$(PY) tools/check_layout.py
-	$(PY) -m pytest -q -m "not slow" src tests
-	NUMBA_DISABLE_JIT=1 $(PY) -m pytest -q -p no:cacheprovider -m pure_python tests
+	$(PY) -m pytest -q $(XDIST) -m "not slow" src tests
+	NUMBA_DISABLE_JIT=1 $(PY) -m pytest -q -p no:cacheprovider $(XDIST) -m pure_python tests
 
 # the tests, the checks marked slow (minutes each: real Dask clusters, 2 s power balances of
 # every actuator, ...), the large fuzz run, then every benchmark beside its target (pass/fail;
@@ -27,7 +33,7 @@ test: $(STAMP)
 test-all: test test-slow fuzz bench
 
 test-slow: $(STAMP)
-	$(PY) -m pytest -q -p no:cacheprovider -m slow src tests
+	$(PY) -m pytest -q -p no:cacheprovider $(XDIST) -m slow src tests
 
 # the command-line fuzzing suite (tests/fuzz, docs/guarantees.md) with a large budget:
 # 200 cases per fuzz test, 1 000 and more in all (make test runs 4 per test)
