@@ -16,8 +16,8 @@ demo: $(STAMP)
 	$(VENV)/bin/hexadyn reproduce --out report
 
 # TEST_WORKERS=N runs the tests in N processes (pytest-xdist, one test file per worker; the
-# compiled-kernel cache is shared safely). Default 1: on 2 busy cores two workers were slower
-# (each loads its kernels and fixtures again); try it on a machine with idle cores.
+# compiled-kernel cache is shared safely). Default 1: on 2 shared, loaded cores two workers
+# gained nothing (each loads its kernels and module fixtures again); try it on idle cores.
 TEST_WORKERS ?= 1
 XDIST := $(if $(filter-out 1,$(TEST_WORKERS)),-n $(TEST_WORKERS) --dist loadfile)
 
