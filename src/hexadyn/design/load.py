@@ -164,14 +164,24 @@ def _trajectory_forces(model, trajectory: Trajectory, times: NDArray) -> NDArray
     return np.stack([mech.inverse_dynamics(model, poses[k], V[k], A[k]) for k in range(times.size)])
 
 
+#: s: the longest trajectory sampled by default (100 001 samples every 0.01 s)
+MAX_SAMPLED_DURATION = 1000.0
+
+
 def sample_times(trajectory: Trajectory, times: ArrayLike | None, dt: float = 0.01) -> NDArray:
     """The sample times (s) of a trajectory: ``times``, else every ``dt`` s over its
     duration (ParameterError if it has none)."""
     if times is None:
         if trajectory.duration is None:
             raise ParameterError("the trajectory has no duration: give times (s)")
-        n = max(2, int(np.ceil(trajectory.duration / dt)) + 1)
-        return np.linspace(0.0, trajectory.duration, n)
+        T = float(trajectory.duration)
+        if not (np.isfinite(T) and 0 < T <= MAX_SAMPLED_DURATION):
+            raise ParameterError(
+                f"the trajectory's duration {T:g} s must lie in (0, {MAX_SAMPLED_DURATION:g}] s "
+                f"when sampled every {dt:g} s; give times (s) for a longer one"
+            )
+        n = max(2, int(np.ceil(T / dt)) + 1)
+        return np.linspace(0.0, T, n)
     t = np.asarray(times, dtype=float)
     if t.ndim != 1 or t.size < 1 or not np.all(np.isfinite(t)):
         raise ParameterError(f"times must be a finite 1-D array (s), got shape {t.shape}")
@@ -195,6 +205,7 @@ def load_capacity(
     times: ArrayLike | None = None,
     resolution: int = 9,
     payload: Any = None,
+    bounds: ArrayLike | None = None,
 ) -> LoadCapacityResult:
     """The largest payload and external force within the actuator force limits.
 
@@ -215,6 +226,8 @@ def load_capacity(
         The shape of the payload (COM, inertia per kg), scaled in mass with its inertia, in
         place of any payload the model has; default a point mass added at the platform COM.
         The capacities are in kg of this payload.
+    bounds : ((xmin, xmax), (ymin, ymax), (zmin, zmax)), m, optional
+        The box of the default poses' workspace (needed for a platform without strokes).
 
     Raises
     ------
@@ -231,7 +244,14 @@ def load_capacity(
             "or force_max in the rig file's [actuator] table"
         )
     if poses is None:
-        w = workspace(model.platform, model.platform.home.angles(), resolution=resolution)
+        w = workspace(
+            model.platform, model.platform.home.angles(), bounds=bounds, resolution=resolution
+        )
+        if not w.inside.any():
+            raise WorkspaceError(
+                f"none of the {resolution}^3 cells at the home orientation is inside the "
+                "workspace: raise resolution (--resolution) or change the bounds (--bounds)"
+            )
         X, Y, Z = np.meshgrid(*w.axes, indexing="ij")
         pts = np.stack([X[w.inside], Y[w.inside], Z[w.inside]], axis=1)
         poses = Pose(pts, np.broadcast_to(w.rotation, (len(pts), 3, 3)).copy())
@@ -239,6 +259,8 @@ def load_capacity(
         raise ParameterError(f"poses must be a hexadyn.Pose, got {type(poses).__name__}")
     if not poses.is_batch:
         poses = Pose(poses.position[None], poses.rotation[None])
+    if poses.position.shape[0] == 0:
+        raise ParameterError("poses is an empty batch: give at least one pose")
     if mech.is_rigid_payload(payload):
         per_unit = mech.payload_mass(payload)
         if not per_unit > 0:
