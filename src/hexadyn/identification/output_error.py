@@ -19,6 +19,13 @@ Levenberg–Marquardt with each step solved exactly in that way
 (:func:`schur_step`). Segments keep the replays short where the open-loop platform is
 unstable (the saddle of docs/model.md §11.3). The covariance of the parameters is σ̂² S⁻¹
 with S the Schur complement (the locals marginalised out).
+
+Why a Levenberg–Marquardt of our own and not :func:`scipy.optimize.least_squares` (measured,
+docs/identification.md §6): ``trf`` with ``tr_solver="lsmr"`` on the same sparse analytic
+Jacobian stopped after 30 evaluations on a noise-free 2 s run with R_L 1.25e-5 off (this
+loop: 7 Jacobians, every parameter within 4e-11); ``tr_solver="exact"`` needs the dense
+Jacobian, 1.4 GB for 20 s of logs (240 000 rows × 728 unknowns). The Schur step keeps the
+exact step at the memory of the p × p and per-segment blocks.
 """
 
 from __future__ import annotations
