@@ -355,7 +355,7 @@ def rhs_entry(x, u, data, mode, dx, ws):
 
 @_ijit
 def _leg_rates(x, R, b, p, Ld, th2):
-    """L̇_i (m/s) into Ld and |θ̇_i|² = |u̇_i|² (1/s²) into th2 at a real state."""
+    """L̇_i (m/s) into Ld and |θ̇_i|² = |u̇_i|² (1/s²) into th2 (generic dtype)."""
     for i in range(6):
         qx = R[0, 0] * p[i, 0] + R[0, 1] * p[i, 1] + R[0, 2] * p[i, 2]
         qy = R[1, 0] * p[i, 0] + R[1, 1] * p[i, 1] + R[1, 2] * p[i, 2]
@@ -368,17 +368,14 @@ def _leg_rates(x, R, b, p, Ld, th2):
         Vy = x[9] * qx - x[7] * qz + x[11]
         Vz = x[7] * qy - x[8] * qx + x[12]
         sv = Sx * Vx + Sy * Vy + Sz * Vz
-        Ld[i] = sv / math.sqrt(L2)
+        Ld[i] = sv / np.sqrt(L2)
         th2[i] = (Vx * Vx + Vy * Vy + Vz * Vz - sv * sv / L2) / L2
 
 
 @_ijit
-def _friction_power(x, b, p, prm):
-    """R_L Σ L̇² + R_θ Σ |θ̇|² (W) at a real state."""
-    R = np.empty((3, 3))
+def _friction_power(x, b, p, prm, R, Ld, th2):
+    """R_L Σ L̇² + R_θ Σ |θ̇|² (W) at x (generic dtype; R (3, 3), Ld, th2 (6,) work)."""
     _rot_from_quat(x[3:7], R)
-    Ld = np.empty(6)
-    th2 = np.empty(6)
     _leg_rates(x, R, b, p, Ld, th2)
     out = 0.0
     for i in range(6):
@@ -387,10 +384,11 @@ def _friction_power(x, b, p, prm):
 
 
 @_ijit
-def _energy_rates(x, u, b, p, prm, mode, Ld, dx):
+def _energy_rates(x, u, b, p, prm, mode, Ld, dx, R, Lw, th2):
     """dx[19] = P_in, dx[20] = P_diss (W) as :func:`hexadyn.simulate` books them: voltage
-    mode Σ V i and Ra Σ i² + friction; force mode Σ F L̇ and the friction power."""
-    fr = _friction_power(x, b, p, prm)
+    mode Σ V i and Ra Σ i² + friction; force mode Σ F L̇ and the friction power (generic
+    dtype; R (3, 3), Lw, th2 (6,) work arrays)."""
+    fr = _friction_power(x, b, p, prm, R, Lw, th2)
     pin = 0.0
     if mode == 1:
         for i in range(6):
@@ -413,7 +411,7 @@ def rhs_aug(x, u, b, p, prm, mode, dx, ws):
     st = _rhs_checked(x, u, b, p, prm, mode, dx, ws, Ld)
     if st != OK:
         return st
-    _energy_rates(x, u, b, p, prm, mode, Ld, dx)
+    _energy_rates(x, u, b, p, prm, mode, Ld, dx, np.empty((3, 3)), np.empty(6), np.empty(6))
     return OK
 
 
@@ -490,7 +488,7 @@ def power(x, u, b, p, prm, out):
         res += x[13 + k] * x[13 + k]
     out[0] = pin
     out[1] = prm[RA] * res
-    out[2] = _friction_power(x, b, p, prm)
+    out[2] = _friction_power(x, b, p, prm, np.empty((3, 3)), np.empty(6), np.empty(6))
 
 
 @_ijit
@@ -584,6 +582,32 @@ def jacobian(x, u, b, p, prm, mode, J, ws):
             J[7 + i, 13 + j] = col[i]
             J[13 + i, 13 + j] = -Ra / La if (i == j and mode == 0) else 0.0
     return OK
+
+
+@_jit
+def energy_rate_jacobian(x, u, b, p, prm, mode, J):
+    """∂(P_in, P_diss)/∂x (2, 19) into rows 19, 20 of J (21, ≥ 19), the energy rates of
+    :func:`rhs_aug`, by the complex step (exact). The simplified Newton of an implicit step
+    needs them: with zero rows the energy states lag one iteration behind the motion."""
+    X = np.empty(19, dtype=np.complex128)
+    U = np.empty(6, dtype=np.complex128)
+    for k in range(19):
+        X[k] = x[k]
+    for k in range(6):
+        U[k] = u[k]
+    D = np.empty(21, dtype=np.complex128)
+    R = np.empty((3, 3), dtype=np.complex128)
+    Ld = np.empty(6, dtype=np.complex128)
+    th2 = np.empty(6, dtype=np.complex128)
+    Lw = np.empty(6, dtype=np.complex128)
+    for j in range(19):
+        X[j] = x[j] + 1j * H_CS
+        _rot_from_quat(X[3:7], R)
+        _leg_rates(X, R, b, p, Ld, th2)
+        _energy_rates(X, U, b, p, prm, mode, Ld, D, R, Lw, th2)
+        X[j] = x[j]
+        J[19, j] = D[19].imag / H_CS
+        J[20, j] = D[20].imag / H_CS
 
 
 @_jit

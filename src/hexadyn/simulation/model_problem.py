@@ -6,7 +6,8 @@ power). :func:`model_rhs` (``RHS_SIG``) evaluates dy/dt = [ẋ, P_in, P_diss] wi
 model's compiled kernel (:func:`hexadyn.dynamics.model_kernels.rhs_aug`) at the input of
 the run's data vector (:func:`hexadyn.simulation.problem_data.input_at`);
 :func:`model_jacobian` (``JAC_SIG``) its exact 19 × 19 Jacobian
-(:func:`hexadyn.dynamics.model_kernels.jacobian`), the energy rows and columns zero (the
+(:func:`hexadyn.dynamics.model_kernels.jacobian`) and the energy rows
+(:func:`hexadyn.dynamics.model_kernels.energy_rate_jacobian`), the energy columns zero (the
 energy states are quadratures: they feed nothing back). The stop events are
 :func:`hexadyn.simulation.events.platform_events`.
 
@@ -63,11 +64,16 @@ def model_rhs(t, y, data, dydt):
 
 @jit_sig(JAC_SIG)
 def model_jacobian(t, y, data, J):
-    """∂(dy/dt)/∂y (21, 21) into J (zeroed by the caller): the model's exact 19 × 19 block."""
+    """∂(dy/dt)/∂y (21, 21) into J (zeroed by the caller): the model's exact 19 × 19 block
+    and the energy rows ∂(P_in, P_diss)/∂x (without them a fixed step's simplified Newton
+    sees the energy states' lagging corrections as divergence)."""
     u = np.empty(6)
     input_at(t, data, u)
     b, p, prm = K._unpack(data[30:])
-    return K.jacobian(y, u, b, p, prm, int(data[0]), J, np.empty(K.N_WS))
+    st = K.jacobian(y, u, b, p, prm, int(data[0]), J, np.empty(K.N_WS))
+    if st == 0:
+        K.energy_rate_jacobian(y, u, b, p, prm, int(data[0]), J)
+    return st
 
 
 def status_text(status: int) -> str:
