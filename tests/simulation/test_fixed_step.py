@@ -7,6 +7,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import hexadyn as hd
+from hexadyn.actuators import IdealForce
 from hexadyn.errors import SimulationError
 from hexadyn.simulation.driver import simulate
 from hexadyn.simulation.scenarios import initial_state
@@ -31,6 +33,23 @@ def test_fixed_step_agrees_with_adaptive(model, x0, fixed_method):
     assert np.max(np.abs(fix.leg_lengths - ref.leg_lengths)) <= 1e-11
     assert np.max(np.abs(fix.currents - ref.currents)) <= 1e-9
     assert fix.energy_balance() <= (1e-9 if fixed_method == "radau5" else 1e-7)
+
+
+def test_fixed_radau5_step_of_a_heavy_force_driven_rig_agrees_with_adaptive():
+    """hydraulic66 with IdealForce: 0.5 s at 1.001 × the holding forces (2 kN legs, 1 mm of
+    leg travel). At h = 1 ms the first Newton iteration of the energy states used to look
+    like divergence (the energy rows were missing from the Jacobian) and the run stopped
+    at t = 0; now it matches adaptive Radau at rtol 1e-11 in leg lengths to 1e-12 m."""
+    m = hd.BondGraphModel(hd.preset("hydraulic66"), actuator=IdealForce())
+    x0, f0 = hd.hold_state(m)
+    t_eval = np.linspace(0.0, 0.5, 11)
+    ref = simulate(m, x0, 1.001 * f0, 0.5, mode="force", rtol=1e-11, atol=1e-13, t_eval=t_eval)
+    for h in (1e-3, 2e-3):
+        fix = simulate(m, x0, 1.001 * f0, 0.5, mode="force", fixed_step=h, t_eval=t_eval)
+        assert fix.status == 0, fix.message
+        assert np.min(fix.leg_lengths[-1] - fix.leg_lengths[0]) > 1e-3
+        assert np.max(np.abs(fix.leg_lengths - ref.leg_lengths)) <= 1e-12
+        assert fix.energy_balance() <= 1e-10
 
 
 def test_fixed_step_records_every_step(model, x0):

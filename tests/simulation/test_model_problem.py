@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import hexadyn as hd
+from hexadyn.actuators import IdealForce
 from hexadyn.simulation import problem_data as pd
 from hexadyn.simulation.inputs import LinearPiece
 from hexadyn.simulation.model_problem import has_kernels, model_jacobian, model_rhs, run_data
@@ -48,7 +49,37 @@ def test_rhs_and_jacobian_equal_the_model(any_model, mode):
         assert model_jacobian(0.3, y, data, J) == 0
         ref = m.jacobian(0.0, y[:19], u) if mode == "voltage" else m.jacobian_force(0.0, y[:19], u)
         np.testing.assert_allclose(J[:19, :19], ref, rtol=1e-12, atol=1e-12)
-        assert not np.any(J[19:]) and not np.any(J[:, 19:])
+        np.testing.assert_allclose(J[19:], _energy_rows_fd(y, data), rtol=1e-6, atol=1e-6)
+        assert not np.any(J[:, 19:])
+
+
+def _energy_rows_fd(y, data, eps=1e-6):
+    """∂(P_in, P_diss)/∂y (2, 21) by central differences of model_rhs."""
+    out = np.zeros((2, 21))
+    for j in range(21):
+        yp, ym = y.copy(), y.copy()
+        yp[j] += eps
+        ym[j] -= eps
+        fp, fm = np.empty(21), np.empty(21)
+        assert model_rhs(0.3, yp, data, fp) == model_rhs(0.3, ym, data, fm) == 0
+        out[:, j] = (fp[19:] - fm[19:]) / (2 * eps)
+    return out
+
+
+def test_energy_rows_of_a_force_driven_rig_without_motor_constants():
+    """hydraulic66 with IdealForce (La, Ra, Kt unset): the energy rows ∂(Σ F L̇, P_fric)/∂x
+    are large (~1e4 W s/m at 2 kN leg forces) and must be in the Newton matrix."""
+    m = hd.BondGraphModel(hd.preset("hydraulic66"), actuator=IdealForce())
+    x0, f0 = hd.hold_state(m)
+    data = run_data(m, "force", stroke=None, cond_limit=1e6)
+    pd.set_input(data, 1.001 * f0)
+    y = np.r_[x0, 0.0, 0.0]
+    y[7:13] = [0.003, -0.002, 0.01, 0.001, 0.002, 0.02]
+    J = np.zeros((21, 21))
+    assert model_jacobian(0.0, y, data, J) == 0
+    fd = _energy_rows_fd(y, data)
+    assert np.max(np.abs(fd[0])) > 1e3
+    np.testing.assert_allclose(J[19:], fd, rtol=1e-7, atol=1e-5)
 
 
 def test_linear_input_piece_inside_the_rhs(model):

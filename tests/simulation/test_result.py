@@ -131,8 +131,10 @@ def test_a_run_breaking_the_energy_balance_is_reported_as_failed(model, monkeypa
     assert out.message.startswith("failed: relative energy balance error 1.07e+00 exceeds 0.001")
     assert "outcome: stopped: legs 1, 2, 3, 4, 5, 6 reached their stroke maximum" in out.message
     assert out.events[-1].kind == "energy_balance"
-    # an adaptive run is held to max(1e-6, 100·rtol); a tighter bound is the caller's
-    tight = simulate(model, x0, scenario(2).inputs, 0.2, n_points=5, energy_tolerance=1e-15)
+    # an adaptive run is held to max(1e-6, 100·rtol); a tighter bound is the caller's (at
+    # rtol 1e-5 the balance error is ~4e-12; at the default rtol it is at round-off)
+    tight = simulate(model, x0, scenario(2).inputs, 0.2, n_points=5, rtol=1e-5,
+                     energy_tolerance=1e-15)  # fmt: skip
     assert tight.status == -1 and "exceeds 1e-15" in tight.message
     assert simulate(model, x0, scenario(2).inputs, 0.2, n_points=5).status == 0
     with pytest.raises(hd.ParameterError, match="energy_tolerance"):
