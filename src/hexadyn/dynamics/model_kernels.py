@@ -589,17 +589,11 @@ def energy_rate_jacobian(x, u, b, p, prm, mode, J):
     """∂(P_in, P_diss)/∂x (2, 19) into rows 19, 20 of J (21, ≥ 19), the energy rates of
     :func:`rhs_aug`, by the complex step (exact). The simplified Newton of an implicit step
     needs them: with zero rows the energy states lag one iteration behind the motion."""
-    X = np.empty(19, dtype=np.complex128)
-    U = np.empty(6, dtype=np.complex128)
-    for k in range(19):
-        X[k] = x[k]
-    for k in range(6):
-        U[k] = u[k]
+    X = x[:19].astype(np.complex128)
+    U = u.astype(np.complex128)
     D = np.empty(21, dtype=np.complex128)
     R = np.empty((3, 3), dtype=np.complex128)
-    Ld = np.empty(6, dtype=np.complex128)
-    th2 = np.empty(6, dtype=np.complex128)
-    Lw = np.empty(6, dtype=np.complex128)
+    Ld, th2, Lw = U.copy(), U.copy(), U.copy()  # (6,) complex work
     for j in range(19):
         X[j] = x[j] + 1j * H_CS
         _rot_from_quat(X[3:7], R)
