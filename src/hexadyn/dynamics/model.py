@@ -12,7 +12,12 @@ d/dt (T + V + ½ La Σ i²) = Σ V_i i_i − Ra Σ i² − R_L Σ L̇² − R_θ
 
 Every number comes from the numba kernels of :mod:`hexadyn.dynamics.model_kernels` (one
 assembly for both leg models, :mod:`hexadyn.dynamics.leg_kernels`); the methods check their
-arguments cheaply and turn the kernels' status codes into hexadyn errors.
+arguments cheaply and turn the kernels' status codes into hexadyn errors. The methods live
+by concept: the right-hand sides and the inverse dynamics here, energies and powers in
+:mod:`~hexadyn.dynamics.model_energy`, Jacobians and linearisations in
+:mod:`~hexadyn.dynamics.model_linearization`, statics and Ĩ in
+:mod:`~hexadyn.dynamics.model_statics`, the bond-graph matrices in
+:mod:`~hexadyn.dynamics.model_matrices`, the actuator in :mod:`~hexadyn.dynamics.model_actuator`.
 """
 
 from __future__ import annotations
@@ -24,15 +29,16 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 import hexadyn.dynamics.leg_motion as bg
-import hexadyn.dynamics.linearize as _lin
 import hexadyn.dynamics.model_batch as batch
 import hexadyn.dynamics.model_kernels as K
-import hexadyn.dynamics.regressor as _regressor
 from hexadyn.actuators import Actuator, LinearDCMotor
 from hexadyn.dynamics.leg_inertia import PaperLegs
 from hexadyn.dynamics.model_actuator import ActuatorMixin, actuator_of
-from hexadyn.dynamics.model_entries import EP, raise_status
+from hexadyn.dynamics.model_energy import EnergyPowerMixin
+from hexadyn.dynamics.model_entries import EP, FORCE_ARGS, VOLTAGE_ARGS, raise_status
+from hexadyn.dynamics.model_linearization import LinearizationMixin
 from hexadyn.dynamics.model_matrices import BondGraphMatricesMixin
+from hexadyn.dynamics.model_statics import StaticsMixin
 from hexadyn.dynamics.motors import steady_voltage
 from hexadyn.dynamics.params import (
     BAD_LAYOUT,
@@ -93,13 +99,16 @@ SINGULAR_HADAMARD = K.SINGULAR_HADAMARD
 #: the leg models the kernels evaluate
 SUPPORTED_LEGS = (PaperLegs, TwoBodyLegs)
 
-_VOLTAGE_NAMES = ("state x", "input u (voltages)")
-_FORCE_NAMES = ("state x", "leg forces F")
-_ZERO6 = np.zeros(6)
 _F64 = np.dtype(np.float64)
 
 
-class BondGraphModel(ActuatorMixin, BondGraphMatricesMixin):
+class BondGraphModel(
+    ActuatorMixin,
+    BondGraphMatricesMixin,
+    EnergyPowerMixin,
+    LinearizationMixin,
+    StaticsMixin,
+):
     """The papers' bond-graph dynamic model with DC motors, friction and gravity.
 
     Parameters
@@ -440,7 +449,7 @@ class BondGraphModel(ActuatorMixin, BondGraphMatricesMixin):
                 return dx
         except (AttributeError, TypeError):  # not an ndarray: converted below
             pass
-        return self._state_call("rhs", x, u, 0, dx, _VOLTAGE_NAMES)
+        return self._state_call("rhs", x, u, 0, dx, VOLTAGE_ARGS)
 
     def rhs_force(self, t: float, x: ArrayLike, F: ArrayLike) -> NDArray[np.float64]:
         """dx/dt (19,) in force mode: leg forces ``F`` (6,), N, replace Kt·i; di/dt = 0.
@@ -453,13 +462,13 @@ class BondGraphModel(ActuatorMixin, BondGraphMatricesMixin):
                 return dx
         except (AttributeError, TypeError):
             pass
-        return self._state_call("rhs", x, F, 1, dx, _FORCE_NAMES)
+        return self._state_call("rhs", x, F, 1, dx, FORCE_ARGS)
 
     def rhs_aug(self, x: ArrayLike, u: ArrayLike, mode: int = 0) -> NDArray[np.float64]:
         """[dx/dt (19), P_in, P_diss] (21,) (W): the rhs plus the energy rates that
         :func:`hexadyn.simulate` integrates; mode 0 voltages (P_in = Σ V i, P_diss =
         Ra Σ i² + friction), 1 leg forces (P_in = Σ F L̇, P_diss = friction)."""
-        names = _FORCE_NAMES if mode else _VOLTAGE_NAMES
+        names = FORCE_ARGS if mode else VOLTAGE_ARGS
         if not mode:
             self._params.require_motor("rhs_aug (voltage mode)")
         return self._state_call("rhs_aug", x, u, int(mode), np.empty(N_STATE + 2), names)
@@ -562,115 +571,3 @@ class BondGraphModel(ActuatorMixin, BondGraphMatricesMixin):
         di = None if current_rate is None else _vector("current_rate", current_rate, 6)
         V = steady_voltage(i, Ld, p.Ra, p.Kt, p.La, di)
         return InverseDynamics(F, i, V)
-
-    # ------------------------------------------------------------------ statics
-    def regressor(self, pose: Pose, twist: ArrayLike, accel: ArrayLike) -> NDArray[np.float64]:
-        """Y (6, n_θ) or (N, 6, n_θ) with inverse_dynamics = Y θ, θ the inertial, gravity and
-        friction constants (:mod:`hexadyn.dynamics.regressor`, docs/identification.md)."""
-        return _regressor.regressor(self, pose, twist, accel)
-
-    def holding_forces(self, pose: Pose) -> NDArray[np.float64]:
-        """Leg forces (6,), N, that hold ``pose`` at rest: K^Lᵀ F = −Q_grav."""
-        return self.inverse_dynamics(pose, _ZERO6, _ZERO6)
-
-    def holding_currents(self, pose: Pose) -> NDArray[np.float64]:
-        """Currents (6,), A, that hold ``pose`` at rest: F/Kt."""
-        self._check_native("holding_currents")
-        self._params.require_motor("holding_currents")
-        return self.holding_forces(pose) / self._params.Kt
-
-    def holding_voltages(self, pose: Pose) -> NDArray[np.float64]:
-        """Static-equilibrium armature voltages (6,), V: Ra·i_hold (docs/model.md §10)."""
-        self._params.require_motor("holding_voltages")
-        return self._params.Ra * self.holding_currents(pose)
-
-    def _terms(self, pose: Pose, twist: NDArray | None = None):
-        """(Ĩ, Q_free, K^L, L̇) at a pose, single ((6, 6), (6,), ...) or batched ((N, ...))."""
-        return batch.terms(self, pose, twist)
-
-    def generalized_gravity(self, pose: Pose) -> NDArray[np.float64]:
-        """Q_grav (6,) or (N, 6) = −∇V on the twist, N·m | N (platform + legs)."""
-        return self._terms(pose)[1]
-
-    # ------------------------------------------------------------------ inertia terms
-    def virtual_inertia(self, pose: Pose) -> NDArray[np.float64]:
-        """Ĩ = T_Iᵀ I T_I (6, 6) or (N, 6, 6) for a batched pose, [Y12] eq. (17) (blockwise),
-        exactly symmetric.
-
-        Over v = [ω, ṫ]: kg·m² (ω–ω), kg·m (cross), kg (ṫ–ṫ).
-        """
-        return self._terms(pose)[0]
-
-    # ------------------------------------------------------------------ energy and power
-    def _energy_power(self, x, u, mode: int) -> tuple[NDArray, NDArray]:
-        names = _FORCE_NAMES if mode else _VOLTAGE_NAMES
-        return self._state_call("energy_power", x, u, mode, (np.empty(3), np.empty(3)), names)
-
-    def energy(self, x: ArrayLike) -> Energy:
-        """Kinetic ½vᵀĨv, potential (zero at z = 0) and magnetic ½La Σi² energy, J.
-
-        ``x`` : state, shape (19,). The potential is V = m_p g t_z + Σ_i V_leg,i
-        (docs/model.md §5, gravity from one potential); returns :class:`Energy` (floats, J).
-        """
-        E, _ = self._energy_power(x, _ZERO6, 0)
-        return Energy(float(E[0]), float(E[1]), float(E[2]))
-
-    def power(self, x: ArrayLike, u: ArrayLike) -> Power:
-        """Input Σ V·i, resistive Ra Σ i², friction R_L ΣL̇² + R_θ Σ|θ̇|², W.
-
-        ``x`` : state, shape (19,); ``u`` : voltages, shape (6,), V. Along :meth:`rhs`,
-        dE/dt = input − resistive − friction exactly (docs/model.md §9); returns
-        :class:`Power` (floats, W).
-        """
-        self._params.require_motor("power (voltage mode)")
-        _, P = self._energy_power(x, u, 0)
-        return Power(float(P[0]), float(P[1]), float(P[2]))
-
-    def power_force(self, x: ArrayLike, F: ArrayLike) -> Power:
-        """Powers in force mode (:meth:`rhs_force`), W: input = Σ F_i L̇_i (mechanical),
-        resistive = 0, friction as in :meth:`power`. Then d(kinetic + potential)/dt =
-        input − dissipation (the currents, hence the magnetic energy, stay constant)."""
-        _, P = self._energy_power(x, F, 1)
-        return Power(float(P[0]), 0.0, float(P[2]))
-
-    def energy_power_batch(
-        self, X: ArrayLike, U: ArrayLike, *, mode: str = "voltage"
-    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """(E, P), each (N, 3), of N states X (N, 19) under inputs U (N, 6) or (6,) (voltages,
-        V, or leg forces, N, with ``mode="force"``) in one compiled call (what
-        :func:`hexadyn.simulate` records at every output sample): E = kinetic, potential,
-        magnetic (J, :meth:`energy` row by row), P = input, resistive, friction (W,
-        :meth:`power` or :meth:`power_force`)."""
-        if mode == "voltage":
-            self._params.require_motor("energy_power_batch (voltage mode)")
-        return batch.energy_power(self, X, U, mode)
-
-    # ------------------------------------------------------------------ linearisation
-    def jacobian(self, t: float, x: ArrayLike, u: ArrayLike) -> NDArray[np.float64]:
-        """∂rhs/∂x (19, 19) at (x, u), exact (complex step through the kernel, the current
-        columns analytic); for stiff integrators."""
-        self._params.require_motor("jacobian (voltage mode)")
-        J = np.empty((N_STATE, N_STATE))
-        return self._state_call("jacobian", x, u, 0, J, _VOLTAGE_NAMES)
-
-    def jacobian_force(self, t: float, x: ArrayLike, F: ArrayLike) -> NDArray[np.float64]:
-        """∂rhs_force/∂x (19, 19) in force mode, exact."""
-        J = np.empty((N_STATE, N_STATE))
-        return self._state_call("jacobian", x, F, 1, J, _FORCE_NAMES)
-
-    def state_matrix(self, pose: Pose) -> NDArray[np.float64]:
-        """The papers' Φ (12, 12) over [ω, ṫ, i] at rest at ``pose`` ([Y12] eq. 52,
-        docs/model.md §11)."""
-        self._params.require_motor("state_matrix")
-        return _lin.state_matrix(self, pose)
-
-    def input_matrix(self, pose: Pose | None = None) -> NDArray[np.float64]:
-        """The voltage input matrix (12, 6) = [0; E₆/La] of Φ (docs/model.md §11)."""
-        self._params.require_motor("input_matrix")
-        return _lin.input_matrix(self, pose)
-
-    def linearize(self, x: ArrayLike, u: ArrayLike) -> tuple[NDArray, NDArray]:
-        """Full linearisation (A (18, 18), B (18, 6)) over [δt, δφ, ω, ṫ, i]
-        (docs/model.md §11)."""
-        self._params.require_motor("linearize (voltage mode)")
-        return _lin.linearize(self, x, u)

@@ -39,6 +39,11 @@ from hexadyn.dynamics.params import (
 from hexadyn.dynamics.state import N_INPUT, N_STATE
 from hexadyn.errors import HexadynError, SingularityError, StateError
 
+#: the names of the (x, u) arguments in the model's error messages, voltage and force mode
+VOLTAGE_ARGS = ("state x", "input u (voltages)")
+FORCE_ARGS = ("state x", "leg forces F")
+ZERO6 = np.zeros(6)  # a zero twist, acceleration or input (read, never written)
+
 
 def entry_point(kernel, args: tuple):
     """The compiled entry of ``kernel`` for the types of ``args`` (C-contiguous float64
