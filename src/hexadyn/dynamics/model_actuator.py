@@ -57,10 +57,18 @@ class ActuatorMixin:
 
     @property
     def state_names(self) -> tuple[str, ...]:
-        """Names of the state entries: pose, twist, then every leg's actuator flow states
-        and effort states, the layout of the actuator's equations; without an actuator
-        given, the compiled model's STATE_NAMES (19 entries, currents last)."""
-        if self._actuator is None:
+        """Names of the entries of the state x that this model's methods take.
+
+        For the actuators the compiled kernels model — the linear DC motor and the force
+        source :class:`~hexadyn.actuators.IdealForce`, given or by default — the 19 entries of
+        STATE_NAMES (pose, twist, currents last): ``state``, ``rhs``, ``rhs_force``,
+        ``jacobian`` and ``simulate`` all take them; under a force source the currents are
+        inert (di/dt = 0), and the derived force graph leaves them out (its state is
+        ``state_names[:13]``). For the other actuators, the layout of the actuator's derived
+        equations: pose, twist, then every leg's flow states and effort states
+        (docs/actuators.md, "State layout").
+        """
+        if self._native:
             return STATE_NAMES
         return STATE_NAMES[:13] + self._actuator.state_names()
 
