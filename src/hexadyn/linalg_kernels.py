@@ -1,9 +1,10 @@
 """Small numba linear-algebra kernels shared by the compiled code.
 
-:func:`chol_solve6` (symmetric positive definite, complex-analytic) serves the model
-kernels (:mod:`hexadyn.dynamics.model_kernels`: Ĩ v̇ = Q); :func:`lu_solve6` (general,
-partial pivoting) serves the inverse dynamics (K^Lᵀ F = Ĩ a − Q), the compiled forward
-kinematics and the compiled closed loop.
+:func:`chol_solve` (symmetric positive definite, n × n, complex-analytic) serves the model
+kernels (:mod:`hexadyn.dynamics.model_kernels`: Ĩ v̇ = Q, through :func:`chol_solve6`) and
+the derived bond-graph equations (:mod:`hexadyn.bondgraph.derive_kernels`: M ḟ = Q);
+:func:`lu_solve6` (general, partial pivoting) serves the inverse dynamics
+(K^Lᵀ F = Ĩ a − Q), the compiled forward kinematics and the compiled closed loop.
 """
 
 from __future__ import annotations
@@ -17,11 +18,11 @@ from hexadyn._jit import jit as _jit
 
 
 @_ijit
-def chol_solve6(M, rhs, out):
-    """Solve M out = rhs for a symmetric positive definite (6, 6) M in place of M (Cholesky,
-    no conjugation: complex-analytic). Only M's lower triangle is read; on return it holds
-    the Cholesky factor L (M = L Lᵀ). Returns False if a pivot is not positive."""
-    for j in range(6):
+def chol_factor(M, n):
+    """Cholesky factor of the symmetric positive definite leading (n, n) block of M, in
+    place (no conjugation: complex-analytic): only the lower triangle is read, and on return
+    it holds L with M = L Lᵀ. Returns False if a pivot is not positive (real part)."""
+    for j in range(n):
         d = M[j, j]
         for k in range(j):
             d -= M[j, k] * M[j, k]
@@ -29,32 +30,54 @@ def chol_solve6(M, rhs, out):
             return False
         d = np.sqrt(d)
         M[j, j] = d
-        for i in range(j + 1, 6):
+        for i in range(j + 1, n):
             a = M[i, j]
             for k in range(j):
                 a -= M[i, k] * M[j, k]
             M[i, j] = a / d
-    for i in range(6):
-        out[i] = rhs[i]
-    chol_substitute6(M, out)
     return True
 
 
 @_ijit
-def chol_substitute6(C, col):
-    """Solve C Cᵀ y = col in place, C (6, 6) the lower Cholesky factor (lower triangle read):
-    the forward and back substitutions of :func:`chol_solve6`, for a factor already made
-    (generic dtype)."""
-    for i in range(6):
+def chol_substitute(C, col, n):
+    """Solve C Cᵀ y = col in place for the first n entries, C the lower Cholesky factor of
+    :func:`chol_factor` (lower triangle read): the forward and back substitutions, for a
+    factor already made (generic dtype)."""
+    for i in range(n):
         a = col[i]
         for k in range(i):
             a -= C[i, k] * col[k]
         col[i] = a / C[i, i]
-    for i in range(5, -1, -1):
+    for i in range(n - 1, -1, -1):
         a = col[i]
-        for k in range(i + 1, 6):
+        for k in range(i + 1, n):
             a -= C[k, i] * col[k]
         col[i] = a / C[i, i]
+
+
+@_ijit
+def chol_solve(M, rhs, out, n):
+    """Solve M out = rhs for the symmetric positive definite leading (n, n) block of M, in
+    place of M (:func:`chol_factor`, then :func:`chol_substitute`; complex-analytic).
+    Returns False if M is not positive definite (out then untouched)."""
+    if not chol_factor(M, n):
+        return False
+    for i in range(n):
+        out[i] = rhs[i]
+    chol_substitute(M, out, n)
+    return True
+
+
+@_ijit
+def chol_solve6(M, rhs, out):
+    """:func:`chol_solve` of a (6, 6) M: the model's Ĩ v̇ = Q."""
+    return chol_solve(M, rhs, out, 6)
+
+
+@_ijit
+def chol_substitute6(C, col):
+    """:func:`chol_substitute` of a (6, 6) factor."""
+    chol_substitute(C, col, 6)
 
 
 @_ijit

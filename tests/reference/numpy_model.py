@@ -4,16 +4,16 @@ and the complex-step Jacobian, batched and complex-analytic.
 
 ``NumpyModel(model)`` reads the model's platform, parameters and leg model (the papers' legs
 or two-body legs, :mod:`reference.two_body_numpy`) and nothing else; the leg kinematics are
-those of :mod:`hexadyn.dynamics.leg_motion`. The tests hold the kernels to this reference.
+those of :mod:`reference.leg_kinematics_numpy` (numpy, not the kernels). The tests hold the kernels to this reference.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from hexadyn.dynamics import leg_motion as bg
 from hexadyn.dynamics.two_body import TwoBodyLegs
 from hexadyn.rotations import cross, skew
+from reference import leg_kinematics_numpy as bg
 from reference.two_body_numpy import TwoBodyNumpy
 
 H_CS = 1e-30

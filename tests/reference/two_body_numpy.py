@@ -3,14 +3,14 @@
 :class:`hexadyn.TwoBodyLegs`, batched and complex-analytic (complex step).
 
 Reads only the legs' public parameters (``parameters()``, ``ujoint_axis``, ``spin``) and
-the numpy leg kinematics (:class:`hexadyn.dynamics.leg_motion.LegKinematics`).
+the numpy leg kinematics (:class:`reference.leg_kinematics_numpy.LegKinematics`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from hexadyn.dynamics.leg_motion import cross, dot
+from reference.leg_kinematics_numpy import cross, dot
 
 SPIN_SINGULAR = 1e-6
 

@@ -25,9 +25,11 @@ reduction Ĩ = T_Iᵀ I T_I, G v = T_Iᵀ I Ṫ_I v + EJS ([Y08] eqs. 19–20). 
 their displacement states (q̇ = s f_b). The platform's configuration (t, quaternion)
 integrates the flows of its two velocity junctions.
 
-Element laws are kernels: the leg Jacobian blocks K^L_i, K^θ_i and their rates (this
-module, docs/model.md §3), the leg inertia field, gravity and Christoffel terms of
-:func:`hexadyn.dynamics.leg_kernels.leg_terms`, the rotated platform inertia R I_P Rᵀ.
+Element laws are kernels: the leg Jacobian blocks K^L_i, K^θ_i and their rates
+(:func:`hexadyn.dynamics.leg_jacobian_kernels.leg_jacobians`, docs/model.md §3; the
+solve M ḟ = Q is :func:`hexadyn.linalg_kernels.chol_solve`), the leg inertia field,
+gravity and Christoffel terms of :func:`hexadyn.dynamics.leg_kernels.leg_terms`, the
+rotated platform inertia R I_P Rᵀ.
 """
 
 from __future__ import annotations
@@ -36,6 +38,7 @@ import numpy as np
 
 from hexadyn._jit import ijit as _ijit
 from hexadyn._jit import jit as _jit
+from hexadyn.dynamics.leg_jacobian_kernels import leg_jacobians
 from hexadyn.dynamics.leg_kernels import leg_energy, leg_terms
 from hexadyn.dynamics.params import (
     BAD_INPUT,
@@ -50,6 +53,7 @@ from hexadyn.dynamics.params import (
     ZERO_LEG,
     ZERO_QUAT,
 )
+from hexadyn.linalg_kernels import chol_solve
 from hexadyn.rotations import matrix_from_quat_wxyz_kernel as _rot_from_quat
 from hexadyn.rotations import quat_multiply_wxyz_kernel as _quat_mul
 
@@ -76,59 +80,32 @@ H_CS = 1e-30
 
 
 @_ijit
-def _legs(x, f, colw, colt, R, b, p, kq, ku, kl, kad, kld, kud, kqd):
-    """Leg kinematics at the state: q_i = R p_i, u_i, L_i, the platform-joint velocity
-    ȧ_i = ω × q_i + ṫ, L̇_i = u_i·ȧ_i, u̇_i = (ȧ_i − L̇_i u_i)/L_i, q̇_i = ω × q_i (ω = f[colw:],
-    ṫ = f[colt:]). Returns False at a zero-length leg."""
-    wx, wy, wz = f[colw], f[colw + 1], f[colw + 2]
-    for i in range(6):
-        for k in range(3):
-            kq[i, k] = R[k, 0] * p[i, 0] + R[k, 1] * p[i, 1] + R[k, 2] * p[i, 2]
-        Sx = kq[i, 0] + x[0] - b[i, 0]
-        Sy = kq[i, 1] + x[1] - b[i, 1]
-        Sz = kq[i, 2] + x[2] - b[i, 2]
-        L2 = Sx * Sx + Sy * Sy + Sz * Sz
-        if L2.real == 0.0:
-            return False
-        L = np.sqrt(L2)
-        kl[i] = L
-        ku[i, 0], ku[i, 1], ku[i, 2] = Sx / L, Sy / L, Sz / L
-        qx, qy, qz = kq[i, 0], kq[i, 1], kq[i, 2]
-        kqd[i, 0] = wy * qz - wz * qy
-        kqd[i, 1] = wz * qx - wx * qz
-        kqd[i, 2] = wx * qy - wy * qx
-        for k in range(3):
-            kad[i, k] = kqd[i, k] + f[colt + k]
-        ld = ku[i, 0] * kad[i, 0] + ku[i, 1] * kad[i, 1] + ku[i, 2] * kad[i, 2]
-        kld[i] = ld
-        for k in range(3):
-            kud[i, k] = (kad[i, k] - ld * ku[i, k]) / L
-    return True
+def _legs(x, f, colw, colt, R, b, p, lg):
+    """Leg kinematics at the state into the leg block ``lg`` of :func:`_scratch`: q_i, S_i,
+    L_i, u_i, ȧ_i = ω × q_i + ṫ, L̇_i, u̇_i, q̇_i and K^L, K^θ with their rates (ω = f[colw:],
+    ṫ = f[colt:]; :func:`hexadyn.dynamics.leg_jacobian_kernels.leg_jacobians`). Returns
+    False at a zero-length leg."""
+    kq, kS, kl, ku, kad, kld, kud, kqd, KL, Kt, KLd, Ktd = lg
+    return leg_jacobians(
+        x[0:3], R, f[colw : colw + 3], f[colt : colt + 3], b, p, kq, kS, kl, ku, kad, kld,
+        kud, kqd, KL, Kt, KLd, Ktd,
+    )  # fmt: skip
 
 
 @_ijit
-def _mtf(law, i, v, out, kq, ku, kl):
-    """out = M v for the modulus M of a leg transformer (law, leg i); v (3,) the flow in."""
-    qx, qy, qz = kq[i, 0], kq[i, 1], kq[i, 2]
-    ux, uy, uz = ku[i, 0], ku[i, 1], ku[i, 2]
-    iL = 1.0 / kl[i]
-    if law == L_KLW:  # (q × u)ᵀ v
-        out[0] = (
-            (qy * uz - qz * uy) * v[0] + (qz * ux - qx * uz) * v[1] + (qx * uy - qy * ux) * v[2]
-        )
-    elif law == L_KLT:  # uᵀ v
-        out[0] = ux * v[0] + uy * v[1] + uz * v[2]
-    elif law == L_KTW:  # ((u·q) v − q (u·v))/L
-        uq = ux * qx + uy * qy + uz * qz
-        uv = ux * v[0] + uy * v[1] + uz * v[2]
-        out[0] = (uq * v[0] - qx * uv) * iL
-        out[1] = (uq * v[1] - qy * uv) * iL
-        out[2] = (uq * v[2] - qz * uv) * iL
-    elif law == L_KTT:  # (u × v)/L
-        out[0] = (uy * v[2] - uz * v[1]) * iL
-        out[1] = (uz * v[0] - ux * v[2]) * iL
-        out[2] = (ux * v[1] - uy * v[0]) * iL
+def _apply(law, i, v, out, kq, KL, Kt):
+    """out = M v for the modulus M of a leg transformer (law, leg i) from the leg Jacobian
+    blocks KL (6, 6), Kt (6, 3, 6) (or their rates, for Ṁ v); v (3,) the flow in, kq the
+    arm q_i (L_AW: −[q_i]×, or its rate −[q̇_i]× with q̇ in kq)."""
+    if law == L_KLW or law == L_KLT:  # (q × u)ᵀ v, uᵀ v: the blocks of K^L_i
+        o = 0 if law == L_KLW else 3
+        out[0] = KL[i, o] * v[0] + KL[i, o + 1] * v[1] + KL[i, o + 2] * v[2]
+    elif law == L_KTW or law == L_KTT:  # the blocks of K^θ_i
+        o = 0 if law == L_KTW else 3
+        for r in range(3):
+            out[r] = Kt[i, r, o] * v[0] + Kt[i, r, o + 1] * v[1] + Kt[i, r, o + 2] * v[2]
     elif law == L_AW:  # −q × v = v × q
+        qx, qy, qz = kq[i, 0], kq[i, 1], kq[i, 2]
         out[0] = v[1] * qz - v[2] * qy
         out[1] = v[2] * qx - v[0] * qz
         out[2] = v[0] * qy - v[1] * qx
@@ -137,39 +114,18 @@ def _mtf(law, i, v, out, kq, ku, kl):
 
 
 @_ijit
-def _mtf_rate(law, i, v, out, kq, ku, kl, kld, kud, kqd):
+def _mtf(law, i, v, out, lg):
+    """out = M v for the modulus M of a leg transformer (law, leg i); v (3,) the flow in."""
+    _apply(law, i, v, out, lg[0], lg[8], lg[9])
+
+
+@_ijit
+def _mtf_rate(law, i, v, out, lg):
     """out = Ṁ v, the rate of the modulus along the motion applied to the flow in v (3,)."""
-    qx, qy, qz = kq[i, 0], kq[i, 1], kq[i, 2]
-    ux, uy, uz = ku[i, 0], ku[i, 1], ku[i, 2]
-    dx, dy, dz = kud[i, 0], kud[i, 1], kud[i, 2]
-    px, py, pz = kqd[i, 0], kqd[i, 1], kqd[i, 2]
-    iL = 1.0 / kl[i]
-    rl = kld[i] * iL  # L̇/L
-    if law == L_KLW:  # (q̇ × u + q × u̇)ᵀ v
-        cx = py * uz - pz * uy + qy * dz - qz * dy
-        cy = pz * ux - px * uz + qz * dx - qx * dz
-        cz = px * uy - py * ux + qx * dy - qy * dx
-        out[0] = cx * v[0] + cy * v[1] + cz * v[2]
-    elif law == L_KLT:  # u̇ᵀ v
-        out[0] = dx * v[0] + dy * v[1] + dz * v[2]
-    elif law == L_KTW:  # d/dt [((u·q) v − q (u·v))/L] at fixed v
-        uq = ux * qx + uy * qy + uz * qz
-        uv = ux * v[0] + uy * v[1] + uz * v[2]
-        duq = dx * qx + dy * qy + dz * qz + ux * px + uy * py + uz * pz
-        duv = dx * v[0] + dy * v[1] + dz * v[2]
-        out[0] = ((duq * v[0] - px * uv - qx * duv) - rl * (uq * v[0] - qx * uv)) * iL
-        out[1] = ((duq * v[1] - py * uv - qy * duv) - rl * (uq * v[1] - qy * uv)) * iL
-        out[2] = ((duq * v[2] - pz * uv - qz * duv) - rl * (uq * v[2] - qz * uv)) * iL
-    elif law == L_KTT:  # d/dt [(u × v)/L] at fixed v
-        out[0] = ((dy * v[2] - dz * v[1]) - rl * (uy * v[2] - uz * v[1])) * iL
-        out[1] = ((dz * v[0] - dx * v[2]) - rl * (uz * v[0] - ux * v[2])) * iL
-        out[2] = ((dx * v[1] - dy * v[0]) - rl * (ux * v[1] - uy * v[0])) * iL
-    elif law == L_AW:  # v × q̇
-        out[0] = v[1] * pz - v[2] * py
-        out[1] = v[2] * px - v[0] * pz
-        out[2] = v[0] * py - v[1] * px
-    else:
+    if law == L_AT:
         out[0], out[1], out[2] = 0.0 * v[0], 0.0 * v[0], 0.0 * v[0]
+    else:
+        _apply(law, i, v, out, lg[7], lg[10], lg[11])
 
 
 @_ijit
@@ -216,36 +172,6 @@ def _valve(xv, p, k, ps, pr, side):
 
 
 @_ijit
-def _chol_solve(M, rhs, out, n):
-    """Solve M out = rhs, M (n, n) symmetric positive definite (lower triangle read and
-    overwritten by the factor); no conjugation (complex-analytic). False if not PD."""
-    for j in range(n):
-        d = M[j, j]
-        for k in range(j):
-            d -= M[j, k] * M[j, k]
-        if not d.real > 0.0:
-            return False
-        d = np.sqrt(d)
-        M[j, j] = d
-        for i in range(j + 1, n):
-            a = M[i, j]
-            for k in range(j):
-                a -= M[i, k] * M[j, k]
-            M[i, j] = a / d
-    for i in range(n):
-        a = rhs[i]
-        for k in range(i):
-            a -= M[i, k] * out[k]
-        out[i] = a / M[i, i]
-    for i in range(n - 1, -1, -1):
-        a = out[i]
-        for k in range(i + 1, n):
-            a -= M[k, i] * out[k]
-        out[i] = a / M[i, i]
-    return True
-
-
-@_ijit
 def _add_effort(Tb, off, dim, lo, hi, sign, e, Q):
     """Q −= sign · T_bᵀ e for the rows off … off+dim and columns lo … hi−1 of T_b."""
     for j in range(lo, hi):
@@ -257,24 +183,36 @@ def _add_effort(Tb, off, dim, lo, hi, sign, e, Q):
 
 @_ijit
 def _scratch(scr):
-    """The views of the scratch vector ``scr`` that :func:`run` fills and
-    :func:`stored_and_powers` reads back: R (3, 3), the leg blocks kq, ku, kad, kud, kqd
-    (6, 3), kl, kld (6,), 3-vectors v3, o3, e3, Ma (3, 3), M6 (6, 6), Q6 (6,)."""
+    """The views of the scratch vector ``scr`` (length :data:`N_SCR`) that :func:`run`
+    fills and :func:`stored_and_powers` reads back: R (3, 3), 3-vectors v3, o3, e3, Ma
+    (3, 3), M6 (6, 6), Q6 (6,), the leg block of :func:`_legs` (kq, kS (6, 3), kl (6,), ku,
+    kad (6, 3), kld (6,), kud, kqd (6, 3), K^L (6, 6), K^θ (6, 3, 6), K̇^L, K̇^θ) and the
+    4-vectors v4, o4 of the quaternion rate."""
+    legs = (
+        scr[69:87].reshape((6, 3)),
+        scr[87:105].reshape((6, 3)),
+        scr[105:111],
+        scr[111:129].reshape((6, 3)),
+        scr[129:147].reshape((6, 3)),
+        scr[147:153],
+        scr[153:171].reshape((6, 3)),
+        scr[171:189].reshape((6, 3)),
+        scr[189:225].reshape((6, 6)),
+        scr[225:333].reshape((6, 3, 6)),
+        scr[333:369].reshape((6, 6)),
+        scr[369:477].reshape((6, 3, 6)),
+    )
     return (
         scr[0:9].reshape((3, 3)),
-        scr[9:27].reshape((6, 3)),
-        scr[27:45].reshape((6, 3)),
-        scr[45:63].reshape((6, 3)),
-        scr[63:81].reshape((6, 3)),
-        scr[81:99].reshape((6, 3)),
-        scr[99:105],
-        scr[105:111],
-        scr[111:114],
-        scr[114:117],
-        scr[117:120],
-        scr[120:129].reshape((3, 3)),
-        scr[129:165].reshape((6, 6)),
-        scr[165:171],
+        scr[9:12],
+        scr[12:15],
+        scr[15:18],
+        scr[18:27].reshape((3, 3)),
+        scr[27:63].reshape((6, 6)),
+        scr[63:69],
+        legs,
+        scr[477:481],
+        scr[481:485],
     )
 
 
@@ -282,18 +220,20 @@ def _scratch(scr):
 def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
     """dx/dt (n_x,) of the derived equations at (x, u) into dx (generic dtype). ``Tb``
     (n_rows, n_f), ``cb``, ``fb`` (n_rows,), ``Mm`` (n_f, n_f), ``Q``, ``acc`` (n_f,) and
-    ``scr`` (≥ 120,) are scratch of x's dtype. Returns a status (hexadyn.dynamics.params)."""
+    ``scr`` (:data:`N_SCR`,) are scratch of x's dtype. Returns a status
+    (hexadyn.dynamics.params)."""
     nf, colw, colt = hdr[H_NF], hdr[H_COLW], hdr[H_COLT]
     b = data[0:DATA_PLATFORM].reshape((6, 3))
     p = data[DATA_PLATFORM:DATA_PRM].reshape((6, 3))
     prm = data[DATA_PRM:]
-    R, kq, ku, kad, kud, kqd, kl, kld, v3, o3, e3, Ma, M6, Q6 = _scratch(scr)
+    R, v3, o3, e3, Ma, M6, Q6, lg, v4, o4 = _scratch(scr)
+    ku, kl = lg[3], lg[2]
     o = hdr[H_NCFG]
     f = x[o : o + nf]
     zero = 0.0 * x[0]  # a zero of x's dtype (x is finite)
     if o > 0:
         _rot_from_quat(x[3:7], R)
-        if not _legs(x, f, colw, colt, R, b, p, kq, ku, kl, kad, kld, kud, kqd):
+        if not _legs(x, f, colw, colt, R, b, p, lg):
             return ZERO_LEG
     for j in range(nf):
         Q[j] = 0.0
@@ -344,19 +284,19 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
         elif op == F_MTF:
             for r in range(3):
                 v3[r] = fb[bo + r] if r < bd else 0.0
-            _mtf(law, leg, v3, o3, kq, ku, kl)
+            _mtf(law, leg, v3, o3, lg)
             for r in range(ad):
                 fb[ao + r] = o3[r]
-            _mtf_rate(law, leg, v3, e3, kq, ku, kl, kld, kud, kqd)
+            _mtf_rate(law, leg, v3, e3, lg)
             for r in range(3):
                 v3[r] = cb[bo + r] if r < bd else 0.0
-            _mtf(law, leg, v3, o3, kq, ku, kl)
+            _mtf(law, leg, v3, o3, lg)
             for r in range(ad):
                 cb[ao + r] = o3[r] + e3[r]
             for j in range(blo, bhi):
                 for r in range(3):
                     v3[r] = Tb[bo + r, j] if r < bd else 0.0
-                _mtf(law, leg, v3, o3, kq, ku, kl)
+                _mtf(law, leg, v3, o3, lg)
                 for r in range(ad):
                     Tb[ao + r, j] = o3[r]
         elif op == F_TF:
@@ -457,7 +397,7 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
         elif op == F_VALVE:  # orifice flow into a chamber, command u[law], pressure x[.]
             cb[ao] = 0.0  # (T = 0: no columns)
             fb[ao] = _valve(u[law], x[o + nf + leg], fpar[k], fpar[k + 1], fpar[k + 2], fpar[k + 3])
-    if not _chol_solve(Mm, Q, acc, nf):
+    if not chol_solve(Mm, Q, acc, nf):
         return NOT_PD
     for j in range(nf):
         dx[o + j] = acc[j]
@@ -466,8 +406,6 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
     # configuration: ṫ and q̇ = ½ [0; ω] ⊗ q
     for r in range(3):
         dx[r] = f[colt + r]
-    v4 = scr[171:175]
-    o4 = scr[175:179]
     v4[0] = 0.0
     for r in range(3):
         v4[1 + r] = 0.5 * f[colw + r]
@@ -477,8 +415,8 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
     return OK
 
 
-#: length of the scratch vector ``scr`` of :func:`run`
-N_SCR = 179
+#: length of the scratch vector ``scr`` of :func:`run` (:func:`_scratch`)
+N_SCR = 485
 
 
 @_ijit
@@ -558,7 +496,8 @@ def stored_and_powers(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, s
     nf, o = hdr[H_NF], hdr[H_NCFG]
     b = data[0:DATA_PLATFORM].reshape((6, 3))
     prm = data[DATA_PRM:]
-    R, _, ku, kad, _, _, kl, kld, v3, _, e3, Ma, M6, Q6 = _scratch(scr)
+    R, v3, _, e3, Ma, M6, Q6, lg, _, _ = _scratch(scr)
+    kl, ku, kad, kld = lg[2], lg[3], lg[4], lg[5]
     zero = 0.0 * x[0]
     E = zero
     Pin = zero

@@ -18,20 +18,14 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from hexadyn.dynamics.leg_motion import LegKinematics
+from hexadyn.dynamics.leg_motion import LegKinematics, papers_gyristor
 from hexadyn.errors import ParameterError
 from hexadyn.parameters import LEG_PARAMS, missing_text
 
 Array = NDArray
 
 
-def _T(a: Array) -> Array:
-    return np.swapaxes(a, -1, -2)
-
-
-def _flat(Kth: Array) -> Array:
-    """K^θ (..., 6, 3, 6) stacked as (..., 18, 6)."""
-    return Kth.reshape(Kth.shape[:-3] + (18, 6))
+_NO_PLATFORM = np.zeros((3, 3))  # the legs' share alone: a platform without inertia
 
 
 def _nonneg(name: str, v: float) -> float:
@@ -91,8 +85,7 @@ class PaperLegs:
 
     def gyristor(self, kin: LegKinematics) -> Array:
         """G_legs = Σ_i m_u K^L_iᵀ K̇^L_i + I_b K^θ_iᵀ K̇^θ_i (..., 6, 6), the legs' part of
-        [Y12] eq. (18) (``kin`` carries a twist); G_legs v is the legs' velocity-product
-        force of the equation of motion."""
-        return self.m_u * (_T(kin.KL) @ kin.KL_dot()) + self.I_b * (
-            _T(_flat(kin.Ktheta)) @ _flat(kin.Ktheta_dot())
-        )
+        [Y12] eq. (18) (``kin`` carries a twist;
+        :func:`hexadyn.dynamics.leg_jacobian_kernels.papers_gyristor` without the
+        platform); G_legs v is the legs' velocity-product force of the equation of motion."""
+        return papers_gyristor(kin, _NO_PLATFORM, m_u=self.m_u, I_b=self.I_b)

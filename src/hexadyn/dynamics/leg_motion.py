@@ -1,5 +1,7 @@
-"""The papers' bond-graph bookkeeping in numpy: leg kinematics, T_I, Ṫ_I, the 30 × 30 I and
-the platform's gyristor block (docs/model.md §3–§4).
+"""The papers' bond-graph bookkeeping at a pose: the leg kinematics bundle, T_I, Ṫ_I, the
+30 × 30 I and the gyristor G_full (docs/model.md §3–§4), as thin wrappers over the kernels
+of :mod:`hexadyn.dynamics.leg_jacobian_kernels` (K^L, K^θ from
+:mod:`hexadyn.kinematics.ik_kernels`).
 
 [Y08] eqs. (15)–(21) = [Y12] eqs. (13)–(21), as corrected in docs/model.md §13::
 
@@ -13,9 +15,9 @@ themselves (Ĩ, G v, gravity, friction) are evaluated by the numba kernels
 (:mod:`hexadyn.dynamics.model_kernels`); this module serves the bond-graph views, the
 gyristor matrix G and the leg kinematics bundle of the controllers.
 
-Every function here accepts **complex** arrays (no ``abs``, ``norm`` or in-place float
-buffers), so that complex-step differentiation through them is exact. Leading batch axes
-``...`` are supported.
+Every function here accepts **complex** arrays (the kernels are complex-analytic), so that
+complex-step differentiation through them is exact. Leading batch axes ``...`` are
+supported.
 
 Frames and signs::
 
@@ -29,12 +31,27 @@ Frames and signs::
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
 
-from hexadyn.rotations import _fill_skew, cross, skew
+import hexadyn.dynamics.leg_jacobian_kernels as LJ
+from hexadyn.errors import GeometryError
+from hexadyn.rotations import _matrices_from_quats, _rows, cross, skew
+
+__all__ = [
+    "LegKinematics",
+    "cross",
+    "dot",
+    "inertia_matrix",
+    "inertial_velocity_matrix",
+    "inertial_velocity_matrix_rate",
+    "leg_kinematics",
+    "papers_gyristor",
+    "platform_inertia_world",
+    "rotation_from_quaternion",
+    "skew",
+]
 
 Array = NDArray  # float64 or complex128
 
@@ -45,37 +62,28 @@ def dot(a: Array, b: Array) -> Array:
 
 
 def rotation_from_quaternion(q: Array) -> Array:
-    """R (..., 3, 3) from a scalar-first quaternion (w, x, y, z) (..., 4), using q/|q|.
-
-    |q| is taken as sqrt(q·q) (analytic), so complex-step derivatives pass through.
-    """
-    s = 2.0 / dot(q, q)
-    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    R = np.empty(q.shape[:-1] + (3, 3), dtype=q.dtype)
-    R[..., 0, 0] = 1 - s * (y * y + z * z)
-    R[..., 0, 1] = s * (x * y - w * z)
-    R[..., 0, 2] = s * (x * z + w * y)
-    R[..., 1, 0] = s * (x * y + w * z)
-    R[..., 1, 1] = 1 - s * (x * x + z * z)
-    R[..., 1, 2] = s * (y * z - w * x)
-    R[..., 2, 0] = s * (x * z - w * y)
-    R[..., 2, 1] = s * (y * z + w * x)
-    R[..., 2, 2] = 1 - s * (x * x + y * y)
-    return R
+    """R (..., 3, 3) from a scalar-first quaternion (w, x, y, z) (..., 4), using q/|q|
+    (:func:`hexadyn.rotations.matrix_from_quat_wxyz_kernel`; complex q for the complex
+    step: |q| is sqrt(q·q), analytic)."""
+    shape, (rows,) = _rows((q,), 4)
+    R = np.empty((rows.shape[0], 3, 3), dtype=rows.dtype)
+    _matrices_from_quats(rows, R)
+    return R.reshape(shape[:-1] + (3, 3))
 
 
 @dataclass(frozen=True, eq=False)
 class LegKinematics:
     """Positions, Jacobians and (when a twist is given) velocities of the six UPS legs.
 
-    One bundle per pose (and twist): what the bond-graph views, the gyristor matrices of the
-    leg models and the controllers read. Arrays may carry a leading batch axis and may be
-    complex (complex step).
+    One bundle per pose (and twist), filled by
+    :func:`hexadyn.dynamics.leg_jacobian_kernels.leg_kinematics_batch`: what the bond-graph
+    views, the gyristor matrices of the leg models and the controllers read. Arrays may
+    carry a leading batch axis and may be complex (complex step).
 
     Attributes
     ----------
     R : (..., 3, 3)  platform → base rotation
-    t : (..., 3)  platform COM in {B}, m
+    t : (..., 3)  platform frame origin in {B}, m
     base_points : (6, 3)  b_i in {B}, m
     platform_points : (6, 3)  p_i in {P}, m
     q : (..., 6, 3)  q_i = R p_i, m ([Y08] eq. 4)
@@ -87,7 +95,7 @@ class LegKinematics:
     v : (..., 6) or None  twist [ω, ṫ], ω in {B} (rad/s, m/s)
     Sdot : (..., 6, 3) or None  Ṡ_i = ω × q_i + ṫ, m/s ([Y08] eq. 9)
     Ldot : (..., 6) or None  L̇_i = K^L_i v, m/s
-    thetadot : (..., 6, 3) or None  θ̇_i = s_i × Ṡ_i / L_i = K^θ_i v, rad/s ([Y12] eq. 8)
+    thetadot : (..., 6, 3) or None  θ̇_i = K^θ_i v, rad/s ([Y12] eq. 8)
     """
 
     R: Array
@@ -104,6 +112,8 @@ class LegKinematics:
     Sdot: Array | None = None
     Ldot: Array | None = None
     thetadot: Array | None = None
+    #: the rates (ṡ, q̇, K̇^L, K̇^θ) of the kernel, None without a twist
+    rates: tuple[Array, Array, Array, Array] | None = None
 
     @property
     def omega(self) -> Array:
@@ -118,56 +128,35 @@ class LegKinematics:
     def sdot(self) -> Array:
         """ṡ_i = (Ṡ_i − s_i L̇_i) / L_i (..., 6, 3), 1/s."""
         self.require_twist()
-        return (self.Sdot - self.s * self.Ldot[..., None]) / self.L[..., None]
+        return self.rates[0]
 
     def qdot(self) -> Array:
         """q̇_i = ω × q_i (..., 6, 3), m/s."""
         self.require_twist()
-        return cross(self.omega[..., None, :], self.q)
+        return self.rates[1]
 
     def KL_dot(self) -> Array:
         """dK^L/dt along the motion (..., 6, 6), analytic: rows [(q̇×s + q×ṡ)ᵀ, ṡᵀ]."""
-        sd, qd = self.sdot(), self.qdot()
-        return np.concatenate([cross(qd, self.s) + cross(self.q, sd), sd], axis=-1)
+        self.require_twist()
+        return self.rates[2]
 
     def Ktheta_dot(self) -> Array:
-        """dK^θ_i/dt along the motion (..., 6, 3, 6), analytic.
-
-        With K^θ = M/L, M = [(s·q)E − q sᵀ, [s]×]: dK^θ/dt = (Ṁ − L̇ K^θ)/L,
-        Ṁ = [(ṡ·q + s·q̇)E − q̇ sᵀ − q ṡᵀ, [ṡ]×].
-        """
-        sd, qd = self.sdot(), self.qdot()
-        s, q = self.s, self.q
-        c = dot(sd, q) + dot(s, qd)
-        eye = np.eye(3)
-        M1 = (
-            c[..., None, None] * eye
-            - qd[..., :, None] * s[..., None, :]
-            - q[..., :, None] * sd[..., None, :]
-        )
-        Md = np.concatenate([M1, skew(sd)], axis=-1)
-        return (Md - self.Ldot[..., None, None] * self.Ktheta) / self.L[..., None, None]
+        """dK^θ_i/dt along the motion (..., 6, 3, 6), analytic: (Ṁ − L̇ K^θ)/L with
+        K^θ = M/L (:func:`hexadyn.dynamics.leg_jacobian_kernels.angular_jacobian_leg_rate`)."""
+        self.require_twist()
+        return self.rates[3]
 
     def KL_dot_v(self) -> Array:
-        """(dK^L/dt) v (..., 6), m/s²: ṡ·Ṡ + s·(ω × (ω × q)) = (|Ṡ|² − L̇²)/L + s·(ω×q̇)."""
-        self.require_twist()
-        a = self.centripetal()
-        return (dot(self.Sdot, self.Sdot) - self.Ldot**2) / self.L + dot(self.s, a)
+        """(dK^L/dt) v (..., 6), m/s²."""
+        return np.einsum("...ij,...j->...i", self.KL_dot(), self.v)
 
     def Ktheta_dot_v(self) -> Array:
-        """(dK^θ_i/dt) v (..., 6, 3), rad/s²: (s × (ω × (ω × q)) − 2 L̇ θ̇)/L."""
-        a = self.centripetal()
-        return (cross(self.s, a) - 2.0 * self.Ldot[..., None] * self.thetadot) / self.L[..., None]
+        """(dK^θ_i/dt) v (..., 6, 3), rad/s²."""
+        return np.einsum("...irj,...j->...ir", self.Ktheta_dot(), self.v)
 
-    @cached_property
-    def _centripetal(self) -> Array:
-        self.require_twist()
-        w = self.omega[..., None, :]
-        return w * dot(w, self.q)[..., None] - self.q * dot(w, w)[..., None]
 
-    def centripetal(self) -> Array:
-        """ω × (ω × q_i) = ω (ω·q_i) − q_i |ω|² (..., 6, 3), m/s² (computed once)."""
-        return self._centripetal
+def _dtype(*arrays) -> type:
+    return complex if any(np.iscomplexobj(a) for a in arrays if a is not None) else float
 
 
 def leg_kinematics(
@@ -186,6 +175,11 @@ def leg_kinematics(
     rotation : (..., 3, 3), platform → base
     twist : (..., 6) or None, [ω, ṫ] with ω in the base frame (rad/s, m/s)
 
+    Raises
+    ------
+    GeometryError
+        A leg of zero length (base and platform joints coincide).
+
     Examples
     --------
     >>> import hexadyn as hd
@@ -195,45 +189,72 @@ def leg_kinematics(
     >>> np.round(k.L, 5)
     array([0.39658, 0.39658, 0.39658, 0.39658, 0.39658, 0.39658])
     """
-    q = np.einsum("...ij,kj->...ki", rotation, platform_points)
-    S = q + position[..., None, :] - base_points
-    L = np.sqrt(dot(S, S))
-    s = S / L[..., None]
-    KL = np.empty(s.shape[:-1] + (6,), dtype=s.dtype)
-    KL[..., :3] = cross(q, s)
-    KL[..., 3:] = s
-    sq = dot(s, q)
-    Kth = np.zeros(s.shape[:-1] + (3, 6), dtype=s.dtype)
-    Kth[..., :3] = -q[..., :, None] * s[..., None, :]
-    for k in range(3):
-        Kth[..., k, k] += sq
-    _fill_skew(Kth[..., 3:], s)
-    Kth /= L[..., None, None]
+    dt = _dtype(position, rotation, twist)
+    position, rotation = np.asarray(position), np.asarray(rotation)
+    batch = np.broadcast_shapes(
+        position.shape[:-1],
+        rotation.shape[:-2],
+        () if twist is None else np.shape(twist)[:-1],
+    )
+    n = int(np.prod(batch))
+    T = np.ascontiguousarray(np.broadcast_to(position, batch + (3,)), dtype=dt).reshape(n, 3)
+    Rs = np.ascontiguousarray(np.broadcast_to(rotation, batch + (3, 3)), dtype=dt)
+    Rs = Rs.reshape(n, 3, 3)
+    V = np.zeros((n, 6), dt)
+    if twist is not None:
+        V[:] = np.broadcast_to(twist, batch + (6,)).reshape(n, 6)
+    b = np.ascontiguousarray(base_points, dtype=float)
+    p = np.ascontiguousarray(platform_points, dtype=float)
+    v3 = [np.empty((n, 6, 3), dt) for _ in range(6)]  # q, S, s, Sdot, sdot, qdot
+    L, Ld = np.empty((n, 6), dt), np.empty((n, 6), dt)
+    KL, KLd = np.empty((n, 6, 6), dt), np.empty((n, 6, 6), dt)
+    Kt, Ktd = np.empty((n, 6, 3, 6), dt), np.empty((n, 6, 3, 6), dt)
+    thd = np.empty((n, 6, 3), dt)
+    q, S, s, Sd, sd, qd = v3
+    bad = LJ.leg_kinematics_batch(T, Rs, V, b, p, q, S, L, s, Sd, Ld, sd, qd, KL, Kt, KLd, Ktd, thd)
+    if bad >= 0:
+        raise GeometryError(f"pose {bad}: a leg has zero length (base and platform joints meet)")
+
+    def shaped(a: Array) -> Array:
+        return a.reshape(batch + a.shape[1:])
+
+    kin = dict(q=shaped(q), S=shaped(S), L=shaped(L), s=shaped(s), KL=shaped(KL))
+    kin["Ktheta"] = shaped(Kt)
     if twist is None:
-        return LegKinematics(rotation, position, base_points, platform_points, q, S, L, s, KL, Kth)
-    w = twist[..., None, :3]
-    Sdot = cross(w, q) + twist[..., None, 3:]
-    Ldot = dot(s, Sdot)
-    thd = cross(s, Sdot) / L[..., None]
+        return LegKinematics(rotation, position, base_points, platform_points, **kin)
     return LegKinematics(
         rotation,
         position,
         base_points,
         platform_points,
-        q,
-        S,
-        L,
-        s,
-        KL,
-        Kth,
-        twist,
-        Sdot,
-        Ldot,
-        thd,
+        **kin,
+        v=shaped(V),
+        Sdot=shaped(Sd),
+        Ldot=shaped(Ld),
+        thetadot=shaped(thd),
+        rates=(shaped(sd), shaped(qd), shaped(KLd), shaped(Ktd)),
     )
 
 
 # ---------------------------------------------------------------------- the 30-entry layer
+def _rows_of(a: Array, tail: tuple[int, ...], dt) -> tuple[tuple[int, ...], Array]:
+    a = np.asarray(a)
+    batch = a.shape[: a.ndim - len(tail)]
+    return batch, np.ascontiguousarray(a, dtype=dt).reshape((-1,) + tail)
+
+
+def _velocity_matrix(K: Array, Kth: Array, arm: Array | None, identity: float) -> Array:
+    dt = _dtype(K, Kth, arm)
+    batch, KL = _rows_of(K, (6, 6), dt)
+    _, Kt = _rows_of(np.broadcast_to(Kth, batch + (6, 3, 6)), (6, 3, 6), dt)
+    r = np.zeros((KL.shape[0], 3), dt)
+    if arm is not None:
+        r[:] = np.broadcast_to(arm, batch + (3,)).reshape(-1, 3)
+    T = np.empty((KL.shape[0], 30, 6), dt)
+    LJ.inertial_velocity_matrix_batch(KL, Kt, r, identity, T)
+    return T.reshape(batch + (30, 6))
+
+
 def inertial_velocity_matrix(KL: Array, Ktheta: Array, com_arm: Array | None = None) -> Array:
     """T_I (..., 30, 6) with q̇_I = T_I v, [Y12] eqs. (13)–(16) (docs/model.md §4).
 
@@ -247,12 +268,7 @@ def inertial_velocity_matrix(KL: Array, Ktheta: Array, com_arm: Array | None = N
     com_arm : (..., 3) or None
         r = R c, the COM arm in the base frame, m (None: 0).
     """
-    legs = np.concatenate([KL[..., :, None, :], Ktheta], axis=-2)  # (..., 6, 4, 6)
-    legs = legs.reshape(legs.shape[:-3] + (24, 6))
-    plat = np.array(np.broadcast_to(np.eye(6), legs.shape[:-2] + (6, 6)), dtype=legs.dtype)
-    if com_arm is not None:
-        plat[..., 3:, :3] = -skew(np.asarray(com_arm))
-    return np.concatenate([legs, plat], axis=-2)
+    return _velocity_matrix(KL, Ktheta, com_arm, 1.0)
 
 
 def inertial_velocity_matrix_rate(
@@ -260,12 +276,7 @@ def inertial_velocity_matrix_rate(
 ) -> Array:
     """Ṫ_I (..., 30, 6), analytic (the papers differentiated T_I numerically); the COM rows
     [0, 0; −[ṙ]×, 0] with ṙ = ω × r (``com_arm_rate``, m/s; None: 0)."""
-    legs = np.concatenate([KL_dot[..., :, None, :], Ktheta_dot], axis=-2)
-    legs = legs.reshape(legs.shape[:-3] + (24, 6))
-    plat = np.zeros(legs.shape[:-2] + (6, 6), legs.dtype)
-    if com_arm_rate is not None:
-        plat[..., 3:, :3] = -skew(np.asarray(com_arm_rate))
-    return np.concatenate([legs, plat], axis=-2)
+    return _velocity_matrix(KL_dot, Ktheta_dot, com_arm_rate, 0.0)
 
 
 def platform_inertia_world(R: Array, I_P: NDArray[np.float64]) -> Array:
@@ -290,26 +301,34 @@ def inertia_matrix(R: Array, I_P: NDArray[np.float64], m_p: float, m_u: float, I
     return out
 
 
-def platform_gyristor(
-    R: Array,
+def papers_gyristor(
+    kin: LegKinematics,
     I_P: NDArray[np.float64],
-    omega: Array,
     m_p: float = 0.0,
     com: NDArray[np.float64] | None = None,
+    m_u: float = 0.0,
+    I_b: float = 0.0,
 ) -> Array:
-    """The platform's block of G_full (..., 6, 6): the MGY blockdiag([ω]× R I_P Rᵀ, 0₃) and,
-    for a COM c off the frame origin, m_p A_cᵀ Ȧ_c (A_c = [−[r]×, E₃], r = R c).
+    """G_full (..., 6, 6) = T_Iᵀ I Ṫ_I + blockdiag([ω]× R I_P Rᵀ, 0) of the papers' legs
+    (m_u, I_b) and a platform of mass m_p (kg), inertia I_P (3, 3, about the COM, kg m²) and
+    COM ``com`` (3,) (platform frame, m; None: the origin), [Y12] eqs. (18)–(21)
+    (:func:`hexadyn.dynamics.leg_jacobian_kernels.papers_gyristor`). With m_u = I_b = 0 it
+    is the platform's block alone. ``kin`` must carry a twist.
 
-    [Y12] eqs. (19)–(21) (the modulated gyrator), written as a matrix on v so that
-    G_platform v = [ω × (I_P,world ω) + m_p r × α; m_p α], α = ω × (ω × r)
-    (docs/model.md §5, §13).
+    G v = [ω × (I_P,world ω) + m_p r × α; m_p α] + the legs' velocity products,
+    α = ω × (ω × r) (docs/model.md §5, §13).
     """
-    Iw = platform_inertia_world(R, I_P)
-    out = np.zeros(Iw.shape[:-2] + (6, 6), dtype=Iw.dtype)
-    out[..., :3, :3] = skew(omega) @ Iw
-    if com is not None and np.any(com):
-        r = R @ np.asarray(com, dtype=float)
-        r_dot = np.cross(omega, r)
-        out[..., :3, :3] -= m_p * skew(r) @ skew(r_dot)
-        out[..., 3:, :3] -= m_p * skew(r_dot)
-    return out
+    kin.require_twist()
+    dt = _dtype(kin.R, kin.v)
+    batch, Rs = _rows_of(kin.R, (3, 3), dt)
+    W = np.ascontiguousarray(kin.omega, dtype=dt).reshape(-1, 3)
+    c = np.zeros(3) if com is None else np.ascontiguousarray(com, dtype=float)
+    KLd, Ktd = kin.KL_dot(), kin.Ktheta_dot()
+    args = [
+        np.ascontiguousarray(a, dtype=dt).reshape((-1,) + t)
+        for a, t in ((kin.KL, (6, 6)), (kin.Ktheta, (6, 3, 6)), (KLd, (6, 6)), (Ktd, (6, 3, 6)))
+    ]
+    G = np.empty((Rs.shape[0], 6, 6), dt)
+    I_P = np.ascontiguousarray(I_P, dtype=float)
+    LJ.papers_gyristor_batch(Rs, I_P, W, float(m_p), c, float(m_u), float(I_b), *args, G)
+    return G.reshape(batch + (6, 6))

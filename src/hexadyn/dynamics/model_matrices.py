@@ -11,6 +11,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 import hexadyn.dynamics.leg_motion as bg
+from hexadyn.dynamics.leg_inertia import PaperLegs
 from hexadyn.pose import Pose
 
 __all__ = ["BondGraphMatricesMixin"]
@@ -27,7 +28,10 @@ class BondGraphMatricesMixin:
         """
         kin = self.leg_kinematics(pose, twist)
         m, c, inertia = self._body
-        return bg.platform_gyristor(kin.R, inertia, kin.omega, m, c) + self._legs.gyristor(kin)
+        legs = self._legs
+        if isinstance(legs, PaperLegs):  # one kernel: the platform and the papers' legs
+            return bg.papers_gyristor(kin, inertia, m, c, legs.m_u, legs.I_b)
+        return bg.papers_gyristor(kin, inertia, m, c) + legs.gyristor(kin)
 
     def inertial_velocity_matrix(self, pose: Pose) -> NDArray[np.float64]:
         """T_I (30, 6) at a pose ([Y12] eqs. 13–16)."""

@@ -50,32 +50,45 @@ def legs_kernel(kind, b, p, e, c, t, R, q, P, coords, unit, grad, ok):
 
 
 @ijit
+def jacobian_row(q, grad, i, K):
+    """K[i] (6,) ← [(q_i × a_i)ᵀ, a_iᵀ], row i of the actuator Jacobian from the arms q
+    (6, 3) and gradients grad (6, 3) (UPS legs: a_i = s_i, K^L of [Y08] eq. 11)."""
+    ax, ay, az = grad[i, 0], grad[i, 1], grad[i, 2]
+    K[i, 0], K[i, 1], K[i, 2] = cross_kernel(q[i, 0], q[i, 1], q[i, 2], ax, ay, az)
+    K[i, 3], K[i, 4], K[i, 5] = ax, ay, az
+
+
+@ijit
 def jacobian_kernel(q, grad, K):
     """K (6, 6) ← rows [(q_i × a_i)ᵀ, a_iᵀ] from the arms q (6, 3) and gradients grad (6, 3)."""
     for i in range(6):
-        ax, ay, az = grad[i, 0], grad[i, 1], grad[i, 2]
-        K[i, 0], K[i, 1], K[i, 2] = cross_kernel(q[i, 0], q[i, 1], q[i, 2], ax, ay, az)
-        K[i, 3], K[i, 4], K[i, 5] = ax, ay, az
+        jacobian_row(q, grad, i, K)
+
+
+@ijit
+def angular_jacobian_leg(q, s, L, i, Kti):
+    """Kti (3, 6) ← K^θ_i = (1/L_i)[(s_i·q_i)E − q_i s_iᵀ, [s_i]×] ([Y08] eq. 12) from the
+    arms q (6, 3), unit leg vectors s (6, 3) and leg lengths L (6,) (L_i > 0)."""
+    inv = 1.0 / L[i]
+    sq = s[i, 0] * q[i, 0] + s[i, 1] * q[i, 1] + s[i, 2] * q[i, 2]
+    for r in range(3):
+        for k in range(3):
+            Kti[r, k] = -q[i, r] * s[i, k]
+        Kti[r, r] += sq
+    sx, sy, sz = s[i, 0], s[i, 1], s[i, 2]
+    Kti[0, 3], Kti[0, 4], Kti[0, 5] = 0.0, -sz, sy
+    Kti[1, 3], Kti[1, 4], Kti[1, 5] = sz, 0.0, -sx
+    Kti[2, 3], Kti[2, 4], Kti[2, 5] = -sy, sx, 0.0
+    for r in range(3):
+        for k in range(6):
+            Kti[r, k] *= inv
 
 
 @ijit
 def angular_jacobian_kernel(q, s, L, Kt):
-    """Kt (6, 3, 6) ← K^θ_i = (1/L_i)[(s_i·q_i)E − q_i s_iᵀ, [s_i]×] ([Y08] eq. 12) from the
-    arms q (6, 3), unit leg vectors s (6, 3) and leg lengths L (6,) (all L_i > 0)."""
+    """Kt (6, 3, 6) ← K^θ_i of every leg (:func:`angular_jacobian_leg`)."""
     for i in range(6):
-        inv = 1.0 / L[i]
-        sq = s[i, 0] * q[i, 0] + s[i, 1] * q[i, 1] + s[i, 2] * q[i, 2]
-        for r in range(3):
-            for k in range(3):
-                Kt[i, r, k] = -q[i, r] * s[i, k]
-            Kt[i, r, r] += sq
-        sx, sy, sz = s[i, 0], s[i, 1], s[i, 2]
-        Kt[i, 0, 3], Kt[i, 0, 4], Kt[i, 0, 5] = 0.0, -sz, sy
-        Kt[i, 1, 3], Kt[i, 1, 4], Kt[i, 1, 5] = sz, 0.0, -sx
-        Kt[i, 2, 3], Kt[i, 2, 4], Kt[i, 2, 5] = -sy, sx, 0.0
-        for r in range(3):
-            for k in range(6):
-                Kt[i, r, k] *= inv
+        angular_jacobian_leg(q, s, L, i, Kt[i])
 
 
 @jit
