@@ -342,6 +342,18 @@ def _propagate(g: BondGraph, prog: _Program, known: set[str], sel: dict[str, int
             changed = True
 
 
+def _com_coupling(g: BondGraph, prog: _Program, el: Element, b: Bond) -> None:
+    """The op of a platform whose COM lies off its frame origin: the coupling of its ω
+    port (bond b into I: I_P) with the ṫ port of ``meta["coupled"]`` and, where the graph
+    has the platform's weight (``meta["weight"]``), the weight's moment on ω."""
+    other = el.meta["coupled"]
+    if other not in g.elements:
+        raise BondGraphError(f"{el.name!r}: its COM couples it to {other!r}, which is missing")
+    (tb,) = g.bonds_of(other)
+    weight = el.meta.get("weight") in g.elements
+    prog.op(DK.E_COM, b, tb, leg=int(weight))
+
+
 def _efforts(
     g: BondGraph, prog: _Program, known: set[str], inputs: dict[int, str], cstate: dict[str, int]
 ) -> None:
@@ -363,6 +375,8 @@ def _efforts(
                 raise BondGraphError(f"storage bond {b.name!r} must point into {el.name!r}")
             k = prog.const(m["value"]) if m.get("law") == "const" else 0
             prog.op(DK.E_I, b, law=_law(el, _I_LAWS), leg=m.get("leg", 0), k=k)
+            if "coupled" in m:  # the COM off the platform's frame origin
+                _com_coupling(g, prog, el, b)
         elif el.kind == "Se":
             (b,) = bs
             law = _law(el, _SE_LAWS)

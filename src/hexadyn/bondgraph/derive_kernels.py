@@ -43,10 +43,12 @@ from hexadyn.dynamics.leg_kernels import leg_energy, leg_terms
 from hexadyn.dynamics.params import (
     BAD_INPUT,
     BAD_STATE,
+    COM,
     DATA_PLATFORM,
     DATA_PRM,
     GRAVITY,
     I_P,
+    M_P,
     NOT_PD,
     OK,
     SPIN,
@@ -68,7 +70,7 @@ N_HDR = 8
 # flow operations
 F_STATE, F_COPY, F_ZERO, F_ADD, F_MTF, F_TF, F_VALVE = range(7)
 # effort operations
-E_I, E_SE, E_R, E_GY, E_EJS, E_C, E_TFC = range(10, 17)
+E_I, E_SE, E_R, E_GY, E_EJS, E_C, E_TFC, E_COM = range(10, 18)
 
 # laws of modulated elements
 L_CONST, L_PLATFORM, L_LEGFIELD = 0, 1, 2  # I
@@ -151,6 +153,75 @@ def _leg_field(prm, i, gs, ku, kl, vel, Ma, fa, M6, Q6):
         for c in range(3):
             Ma[r, c] = M6[3 + min(r, c), 3 + max(r, c)]
     return ok
+
+
+@_ijit
+def _platform_inertia(R, prm, Ma):
+    """Ma (3, 3) ← the platform's inertia about its frame origin in the base frame,
+    R I_P Rᵀ + m_p (|r|² E − r rᵀ), r = R c (I_P about the COM c, prm slots I_P, M_P, COM;
+    the parallel-axis term vanishes for c = 0)."""
+    m = prm[M_P]
+    r0 = R[0, 0] * prm[COM] + R[0, 1] * prm[COM + 1] + R[0, 2] * prm[COM + 2]
+    r1 = R[1, 0] * prm[COM] + R[1, 1] * prm[COM + 1] + R[1, 2] * prm[COM + 2]
+    r2 = R[2, 0] * prm[COM] + R[2, 1] * prm[COM + 1] + R[2, 2] * prm[COM + 2]
+    rr = r0 * r0 + r1 * r1 + r2 * r2
+    for r in range(3):
+        rv_r = r0 if r == 0 else (r1 if r == 1 else r2)
+        for c in range(3):
+            a = 0.0 * R[0, 0]
+            for m_ in range(3):
+                for q in range(3):
+                    a += R[r, m_] * prm[I_P + 3 * m_ + q] * R[c, q]
+            rv_c = r0 if c == 0 else (r1 if c == 1 else r2)
+            Ma[r, c] = a + m * ((rr if r == c else 0.0) - rv_r * rv_c)
+    return r0, r1, r2
+
+
+@_ijit
+def _com_terms(R, prm, prog_row, Tb, cb, fb, Mm, Q, weight):
+    """The platform's COM off its frame origin (bond a: the ω port of I: I_P, bond b: the ṫ
+    port of I: m_p; docs/bondgraph.md): the inertia coupling M_ωṫ = m_p [r]× = −M_ṫωᵀ into
+    Mm (with its Tᵀ I c terms), the centripetal force m_p ω × (ω × r) on ṫ and, with
+    ``weight``, the weight's moment r × m_p γ on ω, into Q."""
+    ao, blo_a, bhi_a = prog_row[A_OFF], prog_row[A_LO], prog_row[A_HI]
+    bo, blo_b, bhi_b = prog_row[B_OFF], prog_row[B_LO], prog_row[B_HI]
+    m = prm[M_P]
+    cx, cy, cz = prm[COM], prm[COM + 1], prm[COM + 2]
+    rx = R[0, 0] * cx + R[0, 1] * cy + R[0, 2] * cz
+    ry = R[1, 0] * cx + R[1, 1] * cy + R[1, 2] * cz
+    rz = R[2, 0] * cx + R[2, 1] * cy + R[2, 2] * cz
+    # X = T_aᵀ K T_b with K = m [r]×: M += X + Xᵀ
+    for j in range(blo_b, bhi_b):
+        t0, t1, t2 = Tb[bo, j], Tb[bo + 1, j], Tb[bo + 2, j]
+        k0 = m * (ry * t2 - rz * t1)
+        k1 = m * (rz * t0 - rx * t2)
+        k2 = m * (rx * t1 - ry * t0)
+        for i in range(blo_a, bhi_a):
+            a = Tb[ao, i] * k0 + Tb[ao + 1, i] * k1 + Tb[ao + 2, i] * k2
+            Mm[i, j] += a
+            Mm[j, i] += a
+    # Q −= T_aᵀ (K c_b) + T_bᵀ (−K c_a + m ω × (ω × r)) − T_aᵀ (r × m γ)
+    wx, wy, wz = fb[ao], fb[ao + 1], fb[ao + 2]
+    c0, c1, c2 = cb[bo], cb[bo + 1], cb[bo + 2]
+    ea0 = m * (ry * c2 - rz * c1)
+    ea1 = m * (rz * c0 - rx * c2)
+    ea2 = m * (rx * c1 - ry * c0)
+    if weight:
+        gx, gy, gz = prm[GRAVITY], prm[GRAVITY + 1], prm[GRAVITY + 2]
+        ea0 -= m * (ry * gz - rz * gy)
+        ea1 -= m * (rz * gx - rx * gz)
+        ea2 -= m * (rx * gy - ry * gx)
+    c0, c1, c2 = cb[ao], cb[ao + 1], cb[ao + 2]
+    wr = wx * rx + wy * ry + wz * rz
+    w2 = wx * wx + wy * wy + wz * wz
+    eb0 = -m * (ry * c2 - rz * c1) + m * (wx * wr - rx * w2)
+    eb1 = -m * (rz * c0 - rx * c2) + m * (wy * wr - ry * w2)
+    eb2 = -m * (rx * c1 - ry * c0) + m * (wz * wr - rz * w2)
+    for j in range(blo_a, bhi_a):
+        Q[j] -= Tb[ao, j] * ea0 + Tb[ao + 1, j] * ea1 + Tb[ao + 2, j] * ea2
+    for j in range(blo_b, bhi_b):
+        Q[j] -= Tb[bo, j] * eb0 + Tb[bo + 1, j] * eb1 + Tb[bo + 2, j] * eb2
+    return rx, ry, rz
 
 
 @_ijit
@@ -315,14 +386,8 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
             if law == L_CONST:
                 for r in range(ad):
                     Ma[r, r] = fpar[k]
-            elif law == L_PLATFORM:  # R I_P Rᵀ
-                for r in range(3):
-                    for c in range(3):
-                        a = zero
-                        for m in range(3):
-                            for q in range(3):
-                                a += R[r, m] * prm[I_P + 3 * m + q] * R[c, q]
-                        Ma[r, c] = a
+            elif law == L_PLATFORM:  # R I_P Rᵀ (+ the COM's parallel-axis term)
+                _platform_inertia(R, prm, Ma)
             else:  # L_LEGFIELD: M_a and the Christoffel force C_a ȧ (gravity off)
                 for r in range(3):
                     v3[r] = fb[ao + r]
@@ -374,22 +439,17 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
             _add_effort(Tb, ao, 1, alo, ahi, sa, e3, Q)
             e3[0] = fpar[k] * fb[ao]
             _add_effort(Tb, bo, 1, blo, bhi, sb, e3, Q)
-        elif op == E_EJS:  # ω × (R I_P Rᵀ ω)
+        elif op == E_EJS:  # ω × (I_O ω), I_O the inertia about the frame origin
             wx, wy, wz = fb[ao], fb[ao + 1], fb[ao + 2]
+            _platform_inertia(R, prm, Ma)
             for r in range(3):
-                a = zero
-                for m in range(3):
-                    for q in range(3):
-                        a += (
-                            R[r, m]
-                            * prm[I_P + 3 * m + q]
-                            * (R[0, q] * wx + R[1, q] * wy + R[2, q] * wz)
-                        )
-                o3[r] = a
+                o3[r] = Ma[r, 0] * wx + Ma[r, 1] * wy + Ma[r, 2] * wz
             e3[0] = wy * o3[2] - wz * o3[1]
             e3[1] = wz * o3[0] - wx * o3[2]
             e3[2] = wx * o3[1] - wy * o3[0]
             _add_effort(Tb, ao, 3, alo, ahi, sa, e3, Q)
+        elif op == E_COM:  # the COM off the frame origin; leg = 1: with the weight
+            _com_terms(R, prm, prog[n], Tb, cb, fb, Mm, Q, leg == 1)
         elif op == E_C:  # effort state e = x[o + nf + leg]; ė = (1/C) s f, fpar[k] = 1/C
             e3[0] = x[o + nf + leg]
             _add_effort(Tb, ao, 1, alo, ahi, sa, e3, Q)
@@ -511,13 +571,7 @@ def stored_and_powers(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, s
                     E += 0.5 * fpar[k] * fb[ao + r] * fb[ao + r]
             else:
                 if law == L_PLATFORM:
-                    for r in range(3):
-                        for c in range(3):
-                            a = zero
-                            for m in range(3):
-                                for q in range(3):
-                                    a += R[r, m] * prm[I_P + 3 * m + q] * R[c, q]
-                            Ma[r, c] = a
+                    _platform_inertia(R, prm, Ma)
                 else:
                     for r in range(3):
                         v3[r] = fb[ao + r]
@@ -525,6 +579,18 @@ def stored_and_powers(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, s
                 for r in range(3):
                     for c in range(3):
                         E += 0.5 * fb[ao + r] * Ma[r, c] * fb[ao + c]
+        elif op == E_COM:  # m_p ṫ·(ω × r) and the weight's potential −m_p γ·r
+            bo = prog[n, B_OFF]
+            m = prm[M_P]
+            r0, r1, r2 = _platform_inertia(R, prm, Ma)
+            wx, wy, wz = fb[ao], fb[ao + 1], fb[ao + 2]
+            E += m * (
+                fb[bo] * (wy * r2 - wz * r1)
+                + fb[bo + 1] * (wz * r0 - wx * r2)
+                + fb[bo + 2] * (wx * r1 - wy * r0)
+            )
+            if leg == 1:
+                E -= m * (prm[GRAVITY] * r0 + prm[GRAVITY + 1] * r1 + prm[GRAVITY + 2] * r2)
         elif op == E_C:
             e = x[o + nf + leg]
             E += 0.5 * e * e / fpar[k]

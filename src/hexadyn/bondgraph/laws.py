@@ -10,6 +10,11 @@ of its constitutive relation in ``element.meta``:
   (Se: a leg's weight on L̇_i, θ̇_i or ȧ_i), the leg transformers ``"KLw"``, ``"KLt"``,
   ``"Kthw"``, ``"Ktht"`` (blocks of K^L_i, K^θ_i, docs/model.md §3), ``"Aw"``, ``"At"``
   (ȧ_i = −[q_i]× ω + ṫ);
+* ``com``, ``coupled``, ``weight`` — on I: I_P of a platform whose centre of mass c lies off
+  its frame origin: c (m, platform frame), the I element on 1(ṫ) (m_p) its inertia couples
+  to (M_ωṫ = m_p [r]×, r = R c, and the law "platform" is then the inertia about the
+  origin, R I_P Rᵀ + m_p (|r|² E − r rᵀ)) and the platform weight's Se, whose moment
+  r × m_p γ acts on 1(ω) (docs/bondgraph.md);
 * ``leg`` — the leg (0-based) of a leg law; ``states`` — names of the state variables of a
   storage element in integral causality; ``integrates`` — on the platform's velocity
   junctions, the configuration their flow integrates (``"attitude"``, ``"position"``).
@@ -108,12 +113,7 @@ def annotate(g: BondGraph, source: Any) -> None:
     if data is None or params is None or body is None:
         return
     m_p, com, _ = body
-    if np.any(np.asarray(com) != 0.0):
-        g.meta["numbers_refused"] = (
-            f"the graph puts the platform's mass on 1(ṫ) at the frame origin; this rig's centre "
-            f"of mass is offset by {np.asarray(com).tolist()} m"
-        )
-        return
+    offset = bool(np.any(np.asarray(com) != 0.0))
     g.meta["data"] = np.array(data, dtype=float)
     g.meta["leg_model"] = "two-body" if is_two_body(source) else "papers"
     legs = getattr(source, "legs", None)
@@ -137,6 +137,8 @@ def annotate(g: BondGraph, source: Any) -> None:
             m["integrates"] = "position"
         elif n == "I_P":
             m.update(law="platform", states=("omega_x", "omega_y", "omega_z"))
+            if offset:  # the COM off the frame origin couples 1(ω) and 1(ṫ)
+                m.update(com=tuple(float(c) for c in com), coupled="m_p", weight="Se_gp")
         elif n == "m_p":
             m.update(law="const", value=m_p, states=("v_x", "v_y", "v_z"))
         elif n == "EJS":
