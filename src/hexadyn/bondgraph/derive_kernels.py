@@ -25,11 +25,13 @@ reduction Ĩ = T_Iᵀ I T_I, G v = T_Iᵀ I Ṫ_I v + EJS ([Y08] eqs. 19–20). 
 their displacement states (q̇ = s f_b). The platform's configuration (t, quaternion)
 integrates the flows of its two velocity junctions.
 
-Element laws are kernels: the leg Jacobian blocks K^L_i, K^θ_i and their rates
-(:func:`hexadyn.dynamics.leg_jacobian_kernels.leg_jacobians`, docs/model.md §3; the
-solve M ḟ = Q is :func:`hexadyn.linalg_kernels.chol_solve`), the leg inertia field,
-gravity and Christoffel terms of :func:`hexadyn.dynamics.leg_kernels.leg_terms`, the
-rotated platform inertia R I_P Rᵀ.
+Element laws are the kernels of :mod:`hexadyn.bondgraph.element_law_kernels`: the leg
+Jacobian blocks K^L_i, K^θ_i and their rates
+(:func:`hexadyn.dynamics.leg_jacobian_kernels.leg_jacobians`, docs/model.md §3), the leg
+inertia field, gravity and Christoffel terms of
+:func:`hexadyn.dynamics.leg_kernels.leg_terms`, the platform inertia about its frame origin
+and the terms of a centre of mass off it (op ``E_COM``). The solve M ḟ = Q is
+:func:`hexadyn.linalg_kernels.chol_solve`.
 """
 
 from __future__ import annotations
@@ -38,16 +40,36 @@ import numpy as np
 
 from hexadyn._jit import ijit as _ijit
 from hexadyn._jit import jit as _jit
-from hexadyn.dynamics.leg_jacobian_kernels import leg_jacobians
-from hexadyn.dynamics.leg_kernels import leg_energy, leg_terms
+from hexadyn.bondgraph.element_law_kernels import (  # noqa: F401 (the law codes, for derive)
+    L_AT,
+    L_AW,
+    L_CONST,
+    L_GRAV_A,
+    L_GRAV_L,
+    L_GRAV_TH,
+    L_INPUT,
+    L_KLT,
+    L_KLW,
+    L_KTT,
+    L_KTW,
+    L_LEGFIELD,
+    L_PLATFORM,
+    L_VECTOR,
+    com_terms,
+    leg_field,
+    legs,
+    mtf,
+    mtf_rate,
+    platform_inertia,
+    valve,
+)
+from hexadyn.dynamics.leg_kernels import leg_energy
 from hexadyn.dynamics.params import (
     BAD_INPUT,
     BAD_STATE,
-    COM,
     DATA_PLATFORM,
     DATA_PRM,
     GRAVITY,
-    I_P,
     M_P,
     NOT_PD,
     OK,
@@ -72,174 +94,8 @@ F_STATE, F_COPY, F_ZERO, F_ADD, F_MTF, F_TF, F_VALVE = range(7)
 # effort operations
 E_I, E_SE, E_R, E_GY, E_EJS, E_C, E_TFC, E_COM = range(10, 18)
 
-# laws of modulated elements
-L_CONST, L_PLATFORM, L_LEGFIELD = 0, 1, 2  # I
-L_INPUT, L_VECTOR, L_GRAV_L, L_GRAV_TH, L_GRAV_A = 10, 11, 12, 13, 14  # Se
-L_KLW, L_KLT, L_KTW, L_KTT, L_AW, L_AT = 20, 21, 22, 23, 24, 25  # MTF
-
 #: complex-step size of the Jacobian
 H_CS = 1e-30
-
-
-@_ijit
-def _legs(x, f, colw, colt, R, b, p, lg):
-    """Leg kinematics at the state into the leg block ``lg`` of :func:`_scratch`: q_i, S_i,
-    L_i, u_i, ȧ_i = ω × q_i + ṫ, L̇_i, u̇_i, q̇_i and K^L, K^θ with their rates (ω = f[colw:],
-    ṫ = f[colt:]; :func:`hexadyn.dynamics.leg_jacobian_kernels.leg_jacobians`). Returns
-    False at a zero-length leg."""
-    kq, kS, kl, ku, kad, kld, kud, kqd, KL, Kt, KLd, Ktd = lg
-    return leg_jacobians(
-        x[0:3], R, f[colw : colw + 3], f[colt : colt + 3], b, p, kq, kS, kl, ku, kad, kld,
-        kud, kqd, KL, Kt, KLd, Ktd,
-    )  # fmt: skip
-
-
-@_ijit
-def _apply(law, i, v, out, kq, KL, Kt):
-    """out = M v for the modulus M of a leg transformer (law, leg i) from the leg Jacobian
-    blocks KL (6, 6), Kt (6, 3, 6) (or their rates, for Ṁ v); v (3,) the flow in, kq the
-    arm q_i (L_AW: −[q_i]×, or its rate −[q̇_i]× with q̇ in kq)."""
-    if law == L_KLW or law == L_KLT:  # (q × u)ᵀ v, uᵀ v: the blocks of K^L_i
-        o = 0 if law == L_KLW else 3
-        out[0] = KL[i, o] * v[0] + KL[i, o + 1] * v[1] + KL[i, o + 2] * v[2]
-    elif law == L_KTW or law == L_KTT:  # the blocks of K^θ_i
-        o = 0 if law == L_KTW else 3
-        for r in range(3):
-            out[r] = Kt[i, r, o] * v[0] + Kt[i, r, o + 1] * v[1] + Kt[i, r, o + 2] * v[2]
-    elif law == L_AW:  # −q × v = v × q
-        qx, qy, qz = kq[i, 0], kq[i, 1], kq[i, 2]
-        out[0] = v[1] * qz - v[2] * qy
-        out[1] = v[2] * qx - v[0] * qz
-        out[2] = v[0] * qy - v[1] * qx
-    else:  # L_AT: identity
-        out[0], out[1], out[2] = v[0], v[1], v[2]
-
-
-@_ijit
-def _mtf(law, i, v, out, lg):
-    """out = M v for the modulus M of a leg transformer (law, leg i); v (3,) the flow in."""
-    _apply(law, i, v, out, lg[0], lg[8], lg[9])
-
-
-@_ijit
-def _mtf_rate(law, i, v, out, lg):
-    """out = Ṁ v, the rate of the modulus along the motion applied to the flow in v (3,)."""
-    if law == L_AT:
-        out[0], out[1], out[2] = 0.0 * v[0], 0.0 * v[0], 0.0 * v[0]
-    else:
-        _apply(law, i, v, out, lg[7], lg[10], lg[11])
-
-
-@_ijit
-def _leg_field(prm, i, gs, ku, kl, vel, Ma, fa, M6, Q6):
-    """The leg kernel at the platform joint of leg i with the joint at the origin (q = 0) and
-    ω = 0, i.e. without the transformer's velocity-product term: its inertia field M_a
-    (3, 3) into Ma and its joint force f_a (3,) into fa for the joint velocity ``vel``,
-    with the gravity vector times gs (0 or 1) (:func:`hexadyn.dynamics.leg_kernels.leg_terms`).
-    Returns ok (spin)."""
-    for r in range(6):
-        Q6[r] = 0.0
-        for c in range(6):
-            M6[r, c] = 0.0
-    z = 0.0 * kl[i]
-    L = kl[i]
-    _, ok = leg_terms(
-        prm, i, gs * prm[GRAVITY], gs * prm[GRAVITY + 1], gs * prm[GRAVITY + 2], 0.0, 0.0,
-        z, z, z, ku[i, 0], ku[i, 1], ku[i, 2], L, 1.0 / L,
-        vel[0], vel[1], vel[2], z, z, z, M6, Q6,
-    )  # fmt: skip
-    for r in range(3):
-        fa[r] = -Q6[3 + r]
-        for c in range(3):
-            Ma[r, c] = M6[3 + min(r, c), 3 + max(r, c)]
-    return ok
-
-
-@_ijit
-def _platform_inertia(R, prm, Ma):
-    """Ma (3, 3) ← the platform's inertia about its frame origin in the base frame,
-    R I_P Rᵀ + m_p (|r|² E − r rᵀ), r = R c (I_P about the COM c, prm slots I_P, M_P, COM;
-    the parallel-axis term vanishes for c = 0)."""
-    m = prm[M_P]
-    r0 = R[0, 0] * prm[COM] + R[0, 1] * prm[COM + 1] + R[0, 2] * prm[COM + 2]
-    r1 = R[1, 0] * prm[COM] + R[1, 1] * prm[COM + 1] + R[1, 2] * prm[COM + 2]
-    r2 = R[2, 0] * prm[COM] + R[2, 1] * prm[COM + 1] + R[2, 2] * prm[COM + 2]
-    rr = r0 * r0 + r1 * r1 + r2 * r2
-    for r in range(3):
-        rv_r = r0 if r == 0 else (r1 if r == 1 else r2)
-        for c in range(3):
-            a = 0.0 * R[0, 0]
-            for m_ in range(3):
-                for q in range(3):
-                    a += R[r, m_] * prm[I_P + 3 * m_ + q] * R[c, q]
-            rv_c = r0 if c == 0 else (r1 if c == 1 else r2)
-            Ma[r, c] = a + m * ((rr if r == c else 0.0) - rv_r * rv_c)
-    return r0, r1, r2
-
-
-@_ijit
-def _com_terms(R, prm, prog_row, Tb, cb, fb, Mm, Q, weight):
-    """The platform's COM off its frame origin (bond a: the ω port of I: I_P, bond b: the ṫ
-    port of I: m_p; docs/bondgraph.md): the inertia coupling M_ωṫ = m_p [r]× = −M_ṫωᵀ into
-    Mm (with its Tᵀ I c terms), the centripetal force m_p ω × (ω × r) on ṫ and, with
-    ``weight``, the weight's moment r × m_p γ on ω, into Q."""
-    ao, blo_a, bhi_a = prog_row[A_OFF], prog_row[A_LO], prog_row[A_HI]
-    bo, blo_b, bhi_b = prog_row[B_OFF], prog_row[B_LO], prog_row[B_HI]
-    m = prm[M_P]
-    cx, cy, cz = prm[COM], prm[COM + 1], prm[COM + 2]
-    rx = R[0, 0] * cx + R[0, 1] * cy + R[0, 2] * cz
-    ry = R[1, 0] * cx + R[1, 1] * cy + R[1, 2] * cz
-    rz = R[2, 0] * cx + R[2, 1] * cy + R[2, 2] * cz
-    # X = T_aᵀ K T_b with K = m [r]×: M += X + Xᵀ
-    for j in range(blo_b, bhi_b):
-        t0, t1, t2 = Tb[bo, j], Tb[bo + 1, j], Tb[bo + 2, j]
-        k0 = m * (ry * t2 - rz * t1)
-        k1 = m * (rz * t0 - rx * t2)
-        k2 = m * (rx * t1 - ry * t0)
-        for i in range(blo_a, bhi_a):
-            a = Tb[ao, i] * k0 + Tb[ao + 1, i] * k1 + Tb[ao + 2, i] * k2
-            Mm[i, j] += a
-            Mm[j, i] += a
-    # Q −= T_aᵀ (K c_b) + T_bᵀ (−K c_a + m ω × (ω × r)) − T_aᵀ (r × m γ)
-    wx, wy, wz = fb[ao], fb[ao + 1], fb[ao + 2]
-    c0, c1, c2 = cb[bo], cb[bo + 1], cb[bo + 2]
-    ea0 = m * (ry * c2 - rz * c1)
-    ea1 = m * (rz * c0 - rx * c2)
-    ea2 = m * (rx * c1 - ry * c0)
-    if weight:
-        gx, gy, gz = prm[GRAVITY], prm[GRAVITY + 1], prm[GRAVITY + 2]
-        ea0 -= m * (ry * gz - rz * gy)
-        ea1 -= m * (rz * gx - rx * gz)
-        ea2 -= m * (rx * gy - ry * gx)
-    c0, c1, c2 = cb[ao], cb[ao + 1], cb[ao + 2]
-    wr = wx * rx + wy * ry + wz * rz
-    w2 = wx * wx + wy * wy + wz * wz
-    eb0 = -m * (ry * c2 - rz * c1) + m * (wx * wr - rx * w2)
-    eb1 = -m * (rz * c0 - rx * c2) + m * (wy * wr - ry * w2)
-    eb2 = -m * (rx * c1 - ry * c0) + m * (wz * wr - rz * w2)
-    for j in range(blo_a, bhi_a):
-        Q[j] -= Tb[ao, j] * ea0 + Tb[ao + 1, j] * ea1 + Tb[ao + 2, j] * ea2
-    for j in range(blo_b, bhi_b):
-        Q[j] -= Tb[bo, j] * eb0 + Tb[bo + 1, j] * eb1 + Tb[bo + 2, j] * eb2
-    return rx, ry, rz
-
-
-@_ijit
-def _sqrt_signed(d):
-    """sign(Δp) √|Δp| (real-part comparison; complex-analytic away from 0)."""
-    if d.real >= 0.0:
-        return np.sqrt(d)
-    return -np.sqrt(-d)
-
-
-@_ijit
-def _valve(xv, p, k, ps, pr, side):
-    """Orifice flow (m³/s) into a chamber at pressure p (Pa) for the valve command xv:
-    side +1 (chamber a) Q = k xv √(p_s − p) for xv ≥ 0, k xv √(p − p_r) else; side −1
-    (chamber b) Q = −k xv √(p − p_r) for xv ≥ 0, −k xv √(p_s − p) else."""
-    if (side > 0) == (xv.real >= 0.0):
-        return side * k * xv * _sqrt_signed(ps - p)
-    return side * k * xv * _sqrt_signed(p - pr)
 
 
 @_ijit
@@ -304,7 +160,7 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
     zero = 0.0 * x[0]  # a zero of x's dtype (x is finite)
     if o > 0:
         _rot_from_quat(x[3:7], R)
-        if not _legs(x, f, colw, colt, R, b, p, lg):
+        if not legs(x, f, colw, colt, R, b, p, lg):
             return ZERO_LEG
     for j in range(nf):
         Q[j] = 0.0
@@ -355,19 +211,19 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
         elif op == F_MTF:
             for r in range(3):
                 v3[r] = fb[bo + r] if r < bd else 0.0
-            _mtf(law, leg, v3, o3, lg)
+            mtf(law, leg, v3, o3, lg)
             for r in range(ad):
                 fb[ao + r] = o3[r]
-            _mtf_rate(law, leg, v3, e3, lg)
+            mtf_rate(law, leg, v3, e3, lg)
             for r in range(3):
                 v3[r] = cb[bo + r] if r < bd else 0.0
-            _mtf(law, leg, v3, o3, lg)
+            mtf(law, leg, v3, o3, lg)
             for r in range(ad):
                 cb[ao + r] = o3[r] + e3[r]
             for j in range(blo, bhi):
                 for r in range(3):
                     v3[r] = Tb[bo + r, j] if r < bd else 0.0
-                _mtf(law, leg, v3, o3, lg)
+                mtf(law, leg, v3, o3, lg)
                 for r in range(ad):
                     Tb[ao + r, j] = o3[r]
         elif op == F_TF:
@@ -387,11 +243,11 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
                 for r in range(ad):
                     Ma[r, r] = fpar[k]
             elif law == L_PLATFORM:  # R I_P Rᵀ (+ the COM's parallel-axis term)
-                _platform_inertia(R, prm, Ma)
+                platform_inertia(R, prm, Ma)
             else:  # L_LEGFIELD: M_a and the Christoffel force C_a ȧ (gravity off)
                 for r in range(3):
                     v3[r] = fb[ao + r]
-                if not _leg_field(prm, leg, 0.0, ku, kl, v3, Ma, e3, M6, Q6):
+                if not leg_field(prm, leg, 0.0, ku, kl, v3, Ma, e3, M6, Q6):
                     return SPIN
             for r in range(ad):
                 a = e3[r]
@@ -416,7 +272,7 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
             else:  # gravity of leg `leg` from the leg kernel: g_a = −∇_a V_a at rest
                 for r in range(3):
                     v3[r] = 0.0
-                if not _leg_field(prm, leg, 1.0, ku, kl, v3, Ma, o3, M6, Q6):
+                if not leg_field(prm, leg, 1.0, ku, kl, v3, Ma, o3, M6, Q6):
                     return SPIN
                 ux, uy, uz = ku[leg, 0], ku[leg, 1], ku[leg, 2]
                 gx, gy, gz = -o3[0], -o3[1], -o3[2]
@@ -441,7 +297,7 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
             _add_effort(Tb, bo, 1, blo, bhi, sb, e3, Q)
         elif op == E_EJS:  # ω × (I_O ω), I_O the inertia about the frame origin
             wx, wy, wz = fb[ao], fb[ao + 1], fb[ao + 2]
-            _platform_inertia(R, prm, Ma)
+            platform_inertia(R, prm, Ma)
             for r in range(3):
                 o3[r] = Ma[r, 0] * wx + Ma[r, 1] * wy + Ma[r, 2] * wz
             e3[0] = wy * o3[2] - wz * o3[1]
@@ -449,14 +305,14 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
             e3[2] = wx * o3[1] - wy * o3[0]
             _add_effort(Tb, ao, 3, alo, ahi, sa, e3, Q)
         elif op == E_COM:  # the COM off the frame origin; leg = 1: with the weight
-            _com_terms(R, prm, prog[n], Tb, cb, fb, Mm, Q, leg == 1)
+            com_terms(R, prm, ao, alo, ahi, bo, blo, bhi, Tb, cb, fb, Mm, Q, leg == 1)
         elif op == E_C:  # effort state e = x[o + nf + leg]; ė = (1/C) s f, fpar[k] = 1/C
             e3[0] = x[o + nf + leg]
             _add_effort(Tb, ao, 1, alo, ahi, sa, e3, Q)
             dx[o + nf + leg] = fpar[k] * sa * fb[ao]
         elif op == F_VALVE:  # orifice flow into a chamber, command u[law], pressure x[.]
             cb[ao] = 0.0  # (T = 0: no columns)
-            fb[ao] = _valve(u[law], x[o + nf + leg], fpar[k], fpar[k + 1], fpar[k + 2], fpar[k + 3])
+            fb[ao] = valve(u[law], x[o + nf + leg], fpar[k], fpar[k + 1], fpar[k + 2], fpar[k + 3])
     if not chol_solve(Mm, Q, acc, nf):
         return NOT_PD
     for j in range(nf):
@@ -571,18 +427,18 @@ def stored_and_powers(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, s
                     E += 0.5 * fpar[k] * fb[ao + r] * fb[ao + r]
             else:
                 if law == L_PLATFORM:
-                    _platform_inertia(R, prm, Ma)
+                    platform_inertia(R, prm, Ma)
                 else:
                     for r in range(3):
                         v3[r] = fb[ao + r]
-                    _leg_field(prm, leg, 0.0, ku, kl, v3, Ma, e3, M6, Q6)
+                    leg_field(prm, leg, 0.0, ku, kl, v3, Ma, e3, M6, Q6)
                 for r in range(3):
                     for c in range(3):
                         E += 0.5 * fb[ao + r] * Ma[r, c] * fb[ao + c]
         elif op == E_COM:  # m_p ṫ·(ω × r) and the weight's potential −m_p γ·r
             bo = prog[n, B_OFF]
             m = prm[M_P]
-            r0, r1, r2 = _platform_inertia(R, prm, Ma)
+            r0, r1, r2 = platform_inertia(R, prm, Ma)
             wx, wy, wz = fb[ao], fb[ao + 1], fb[ao + 2]
             E += m * (
                 fb[bo] * (wy * r2 - wz * r1)

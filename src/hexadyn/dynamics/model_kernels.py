@@ -65,6 +65,7 @@ from hexadyn.dynamics.params import (
 from hexadyn.kinematics.workspace import SINGULAR_CONDITION
 from hexadyn.linalg_kernels import chol_solve6 as _chol_solve
 from hexadyn.linalg_kernels import chol_substitute6
+from hexadyn.rotations import cross_kernel as _cross
 from hexadyn.rotations import matrix_from_quat_wxyz_kernel as _rot_from_quat
 
 __all__ = [
@@ -190,10 +191,8 @@ def _terms(t, R, v, b, p, prm, KL, M, Q, Ld):
         L = np.sqrt(L2)
         iL = 1.0 / L
         ux, uy, uz = Sx * iL, Sy * iL, Sz * iL
-        # K^L_i = [q × u, u]
-        KL[i, 0] = qy * uz - qz * uy
-        KL[i, 1] = qz * ux - qx * uz
-        KL[i, 2] = qx * uy - qy * ux
+        # K^L_i = [q × u, u] (the row of hexadyn.kinematics.ik_kernels.jacobian_row)
+        KL[i, 0], KL[i, 1], KL[i, 2] = _cross(qx, qy, qz, ux, uy, uz)
         KL[i, 3], KL[i, 4], KL[i, 5] = ux, uy, uz
         Vx = wy * qz - wz * qy + v[3]
         Vy = wz * qx - wx * qz + v[4]
