@@ -214,8 +214,6 @@ def derive(graph: BondGraph) -> DerivedModel:
         A graph without numbers (built from a bare Platform), a reduced graph, a causal
         conflict, a flow the independent flows do not determine, or an element without a law.
     """
-    if "numbers_refused" in graph.meta:
-        raise BondGraphError(f"derive: {graph.meta['numbers_refused']}")
     if "data" not in graph.meta:
         raise BondGraphError(
             "derive needs a graph built from a model (stewart_graph(model, 'full')): this one "
