@@ -154,7 +154,7 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
     p = data[DATA_PLATFORM:DATA_PRM].reshape((6, 3))
     prm = data[DATA_PRM:]
     R, v3, o3, e3, Ma, M6, Q6, lg, v4, o4 = _scratch(scr)
-    ku, kl = lg[3], lg[2]
+    kq, _, kl, ku, _, _, _, kqd, KL, Kt, KLd, Ktd = lg
     o = hdr[H_NCFG]
     f = x[o : o + nf]
     zero = 0.0 * x[0]  # a zero of x's dtype (x is finite)
@@ -211,19 +211,19 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
         elif op == F_MTF:
             for r in range(3):
                 v3[r] = fb[bo + r] if r < bd else 0.0
-            mtf(law, leg, v3, o3, lg)
+            mtf(law, leg, v3, o3, kq, KL, Kt)
             for r in range(ad):
                 fb[ao + r] = o3[r]
-            mtf_rate(law, leg, v3, e3, lg)
+            mtf_rate(law, leg, v3, e3, kqd, KLd, Ktd)
             for r in range(3):
                 v3[r] = cb[bo + r] if r < bd else 0.0
-            mtf(law, leg, v3, o3, lg)
+            mtf(law, leg, v3, o3, kq, KL, Kt)
             for r in range(ad):
                 cb[ao + r] = o3[r] + e3[r]
             for j in range(blo, bhi):
                 for r in range(3):
                     v3[r] = Tb[bo + r, j] if r < bd else 0.0
-                mtf(law, leg, v3, o3, lg)
+                mtf(law, leg, v3, o3, kq, KL, Kt)
                 for r in range(ad):
                     Tb[ao + r, j] = o3[r]
         elif op == F_TF:

@@ -57,18 +57,20 @@ def _apply(law, i, v, out, kq, KL, Kt):
 
 
 @_ijit
-def mtf(law, i, v, out, lg):
-    """out = M v for the modulus M of a leg transformer (law, leg i); v (3,) the flow in."""
-    _apply(law, i, v, out, lg[0], lg[8], lg[9])
+def mtf(law, i, v, out, kq, KL, Kt):
+    """out = M v for the modulus M of a leg transformer (law, leg i) from the arms kq
+    (6, 3) and K^L (6, 6), K^θ (6, 3, 6); v (3,) the flow in."""
+    _apply(law, i, v, out, kq, KL, Kt)
 
 
 @_ijit
-def mtf_rate(law, i, v, out, lg):
-    """out = Ṁ v, the rate of the modulus along the motion applied to the flow in v (3,)."""
+def mtf_rate(law, i, v, out, kqd, KLd, Ktd):
+    """out = Ṁ v, the rate of the modulus along the motion applied to the flow in v (3,),
+    from q̇ (6, 3) and K̇^L (6, 6), K̇^θ (6, 3, 6)."""
     if law == L_AT:
         out[0], out[1], out[2] = 0.0 * v[0], 0.0 * v[0], 0.0 * v[0]
     else:
-        _apply(law, i, v, out, lg[7], lg[10], lg[11])
+        _apply(law, i, v, out, kqd, KLd, Ktd)
 
 
 @_ijit

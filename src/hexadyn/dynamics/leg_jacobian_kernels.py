@@ -3,8 +3,8 @@ and twist, the time rates of the leg Jacobians K̇^L, K̇^θ, the 30-row map T_I
 Ṫ_I, and the papers' gyristor matrix G_full (docs/model.md §3–§4, [Y12] eqs. (9)–(21)).
 
 K^L_i and K^θ_i themselves are the kinematics kernels
-(:func:`hexadyn.kinematics.ik_kernels.jacobian_row`,
-:func:`~hexadyn.kinematics.ik_kernels.angular_jacobian_leg`); here their rates along the
+(:func:`hexadyn.kinematics.ik_kernels.jacobian_kernel`,
+:func:`~hexadyn.kinematics.ik_kernels.angular_jacobian_kernel`); here their rates along the
 motion, with q̇_i = ω × q_i, Ṡ_i = q̇_i + ṫ, L̇_i = s_i·Ṡ_i, ṡ_i = (Ṡ_i − L̇_i s_i)/L_i::
 
     K̇^L_i = [(q̇_i × s_i + q_i × ṡ_i)ᵀ, ṡ_iᵀ]
@@ -26,90 +26,64 @@ import numpy as np
 
 from hexadyn._jit import ijit as _ijit
 from hexadyn._jit import jit as _jit
-from hexadyn.kinematics.ik_kernels import angular_jacobian_leg, jacobian_row
-
-
-@_ijit
-def leg_velocity(i, t, R, b, p, w, td, q, S, L, s, Sd, Ld, sd, qd):
-    """Row i of the leg vectors at the pose (t (3,), R (3, 3)) and twist (ω = w (3,),
-    ṫ = td (3,)): q_i = R p_i, S_i = q_i + t − b_i, L_i = √(S_i·S_i), s_i = S_i/L_i,
-    q̇_i = ω × q_i, Ṡ_i = q̇_i + ṫ, L̇_i = s_i·Ṡ_i, ṡ_i = (Ṡ_i − L̇_i s_i)/L_i into q, S, s,
-    Sd, sd, qd (6, 3) and L, Ld (6,). Returns False at a zero-length leg (real part)."""
-    for k in range(3):
-        q[i, k] = R[k, 0] * p[i, 0] + R[k, 1] * p[i, 1] + R[k, 2] * p[i, 2]
-        S[i, k] = q[i, k] + t[k] - b[i, k]
-    L2 = S[i, 0] * S[i, 0] + S[i, 1] * S[i, 1] + S[i, 2] * S[i, 2]
-    if L2.real == 0.0:
-        return False
-    Li = np.sqrt(L2)
-    L[i] = Li
-    for k in range(3):
-        s[i, k] = S[i, k] / Li
-    qx, qy, qz = q[i, 0], q[i, 1], q[i, 2]
-    qd[i, 0] = w[1] * qz - w[2] * qy
-    qd[i, 1] = w[2] * qx - w[0] * qz
-    qd[i, 2] = w[0] * qy - w[1] * qx
-    for k in range(3):
-        Sd[i, k] = qd[i, k] + td[k]
-    ld = s[i, 0] * Sd[i, 0] + s[i, 1] * Sd[i, 1] + s[i, 2] * Sd[i, 2]
-    Ld[i] = ld
-    for k in range(3):
-        sd[i, k] = (Sd[i, k] - ld * s[i, k]) / Li
-    return True
-
-
-@_ijit
-def jacobian_row_rate(q, s, qd, sd, i, Kd):
-    """Kd[i] (6,) ← K̇^L_i = [(q̇_i × s_i + q_i × ṡ_i)ᵀ, ṡ_iᵀ] (module docstring)."""
-    qx, qy, qz = q[i, 0], q[i, 1], q[i, 2]
-    ux, uy, uz = s[i, 0], s[i, 1], s[i, 2]
-    px, py, pz = qd[i, 0], qd[i, 1], qd[i, 2]
-    dx, dy, dz = sd[i, 0], sd[i, 1], sd[i, 2]
-    Kd[i, 0] = py * uz - pz * uy + qy * dz - qz * dy
-    Kd[i, 1] = pz * ux - px * uz + qz * dx - qx * dz
-    Kd[i, 2] = px * uy - py * ux + qx * dy - qy * dx
-    Kd[i, 3], Kd[i, 4], Kd[i, 5] = dx, dy, dz
-
-
-@_ijit
-def angular_jacobian_leg_rate(q, s, L, Ld, qd, sd, i, Kti, Ktdi):
-    """Ktdi (3, 6) ← K̇^θ_i = (Ṁ_i − L̇_i K^θ_i)/L_i (module docstring), Kti (3, 6) = K^θ_i
-    (:func:`~hexadyn.kinematics.ik_kernels.angular_jacobian_leg`)."""
-    inv = 1.0 / L[i]
-    c = (
-        sd[i, 0] * q[i, 0]
-        + sd[i, 1] * q[i, 1]
-        + sd[i, 2] * q[i, 2]
-        + s[i, 0] * qd[i, 0]
-        + s[i, 1] * qd[i, 1]
-        + s[i, 2] * qd[i, 2]
-    )
-    for r in range(3):
-        for k in range(3):
-            Ktdi[r, k] = -qd[i, r] * s[i, k] - q[i, r] * sd[i, k]
-        Ktdi[r, r] += c
-    dx, dy, dz = sd[i, 0], sd[i, 1], sd[i, 2]
-    Ktdi[0, 3], Ktdi[0, 4], Ktdi[0, 5] = 0.0, -dz, dy
-    Ktdi[1, 3], Ktdi[1, 4], Ktdi[1, 5] = dz, 0.0, -dx
-    Ktdi[2, 3], Ktdi[2, 4], Ktdi[2, 5] = -dy, dx, 0.0
-    ld = Ld[i]
-    for r in range(3):
-        for k in range(6):
-            Ktdi[r, k] = (Ktdi[r, k] - ld * Kti[r, k]) * inv
+from hexadyn.kinematics.ik_kernels import angular_jacobian_kernel, jacobian_kernel
 
 
 @_ijit
 def leg_jacobians(t, R, w, td, b, p, q, S, L, s, Sd, Ld, sd, qd, KL, Kt, KLd, Ktd):
-    """Every leg's vectors and rates (:func:`leg_velocity`), K^L (6, 6), K^θ (6, 3, 6) and
-    their rates K̇^L, K̇^θ into KL, Kt, KLd, Ktd at the pose (t, R) and twist (w, td).
-    Returns False at a zero-length leg."""
+    """Every leg's vectors and rates at the pose (t (3,), R (3, 3)) and twist (ω = w (3,),
+    ṫ = td (3,)): q_i = R p_i, S_i = q_i + t − b_i, L_i = √(S_i·S_i), s_i = S_i/L_i,
+    q̇_i = ω × q_i, Ṡ_i = q̇_i + ṫ, L̇_i = s_i·Ṡ_i, ṡ_i = (Ṡ_i − L̇_i s_i)/L_i into q, S, s,
+    Sd, sd, qd (6, 3) and L, Ld (6,); K^L (6, 6) and K^θ (6, 3, 6) (the kernels of
+    :mod:`hexadyn.kinematics.ik_kernels`) and their rates K̇^L, K̇^θ (module docstring) into
+    KL, Kt, KLd, Ktd. Returns False at a zero-length leg (real part)."""
     for i in range(6):
-        if not leg_velocity(i, t, R, b, p, w, td, q, S, L, s, Sd, Ld, sd, qd):
+        for k in range(3):
+            q[i, k] = R[k, 0] * p[i, 0] + R[k, 1] * p[i, 1] + R[k, 2] * p[i, 2]
+            S[i, k] = q[i, k] + t[k] - b[i, k]
+        L2 = S[i, 0] * S[i, 0] + S[i, 1] * S[i, 1] + S[i, 2] * S[i, 2]
+        if L2.real == 0.0:
             return False
-        jacobian_row(q, s, i, KL)
-        angular_jacobian_leg(q, s, L, i, Kt[i])
-        jacobian_row_rate(q, s, qd, sd, i, KLd)
-        angular_jacobian_leg_rate(q, s, L, Ld, qd, sd, i, Kt[i], Ktd[i])
+        Li = np.sqrt(L2)
+        L[i] = Li
+        for k in range(3):
+            s[i, k] = S[i, k] / Li
+        qx, qy, qz = q[i, 0], q[i, 1], q[i, 2]
+        qd[i, 0] = w[1] * qz - w[2] * qy
+        qd[i, 1] = w[2] * qx - w[0] * qz
+        qd[i, 2] = w[0] * qy - w[1] * qx
+        for k in range(3):
+            Sd[i, k] = qd[i, k] + td[k]
+        ld = s[i, 0] * Sd[i, 0] + s[i, 1] * Sd[i, 1] + s[i, 2] * Sd[i, 2]
+        Ld[i] = ld
+        for k in range(3):
+            sd[i, k] = (Sd[i, k] - ld * s[i, k]) / Li
+    jacobian_kernel(q, s, KL)
+    angular_jacobian_kernel(q, s, L, Kt)
+    for i in range(6):
+        qx, qy, qz = q[i, 0], q[i, 1], q[i, 2]
+        ux, uy, uz = s[i, 0], s[i, 1], s[i, 2]
+        px, py, pz = qd[i, 0], qd[i, 1], qd[i, 2]
+        dx, dy, dz = sd[i, 0], sd[i, 1], sd[i, 2]
+        # K̇^L_i = [(q̇ × s + q × ṡ)ᵀ, ṡᵀ]
+        KLd[i, 0] = py * uz - pz * uy + qy * dz - qz * dy
+        KLd[i, 1] = pz * ux - px * uz + qz * dx - qx * dz
+        KLd[i, 2] = px * uy - py * ux + qx * dy - qy * dx
+        KLd[i, 3], KLd[i, 4], KLd[i, 5] = dx, dy, dz
+        # K̇^θ_i = (Ṁ − L̇ K^θ)/L, Ṁ = [(ṡ·q + s·q̇)E − q̇ sᵀ − q ṡᵀ, [ṡ]×]
+        inv = 1.0 / L[i]
+        ld = Ld[i]
+        c = dx * qx + dy * qy + dz * qz + ux * px + uy * py + uz * pz
+        for r in range(3):
+            for k in range(3):
+                Ktd[i, r, k] = -qd[i, r] * s[i, k] - q[i, r] * sd[i, k]
+            Ktd[i, r, r] += c
+        Ktd[i, 0, 3], Ktd[i, 0, 4], Ktd[i, 0, 5] = 0.0, -dz, dy
+        Ktd[i, 1, 3], Ktd[i, 1, 4], Ktd[i, 1, 5] = dz, 0.0, -dx
+        Ktd[i, 2, 3], Ktd[i, 2, 4], Ktd[i, 2, 5] = -dy, dx, 0.0
+        for r in range(3):
+            for k in range(6):
+                Ktd[i, r, k] = (Ktd[i, r, k] - ld * Kt[i, r, k]) * inv
     return True
 
 

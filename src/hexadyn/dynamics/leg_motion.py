@@ -142,7 +142,7 @@ class LegKinematics:
 
     def Ktheta_dot(self) -> Array:
         """dK^θ_i/dt along the motion (..., 6, 3, 6), analytic: (Ṁ − L̇ K^θ)/L with
-        K^θ = M/L (:func:`hexadyn.dynamics.leg_jacobian_kernels.angular_jacobian_leg_rate`)."""
+        K^θ = M/L (:func:`hexadyn.dynamics.leg_jacobian_kernels.leg_jacobians`)."""
         self.require_twist()
         return self.rates[3]
 
