@@ -25,9 +25,13 @@ reduction Ĩ = T_Iᵀ I T_I, G v = T_Iᵀ I Ṫ_I v + EJS ([Y08] eqs. 19–20). 
 their displacement states (q̇ = s f_b). The platform's configuration (t, quaternion)
 integrates the flows of its two velocity junctions.
 
-Element laws are kernels: the leg Jacobian blocks K^L_i, K^θ_i and their rates (this
-module, docs/model.md §3), the leg inertia field, gravity and Christoffel terms of
-:func:`hexadyn.dynamics.leg_kernels.leg_terms`, the rotated platform inertia R I_P Rᵀ.
+Element laws are the kernels of :mod:`hexadyn.bondgraph.element_law_kernels`: the leg
+Jacobian blocks K^L_i, K^θ_i and their rates
+(:func:`hexadyn.dynamics.leg_jacobian_kernels.leg_jacobians`, docs/model.md §3), the leg
+inertia field, gravity and Christoffel terms of
+:func:`hexadyn.dynamics.leg_kernels.leg_terms`, the platform inertia about its frame origin
+and the terms of a centre of mass off it (op ``E_COM``). The solve M ḟ = Q is
+:func:`hexadyn.linalg_kernels.chol_solve`.
 """
 
 from __future__ import annotations
@@ -36,20 +40,44 @@ import numpy as np
 
 from hexadyn._jit import ijit as _ijit
 from hexadyn._jit import jit as _jit
-from hexadyn.dynamics.leg_kernels import leg_energy, leg_terms
+from hexadyn.bondgraph.element_law_kernels import (  # noqa: F401 (the law codes, for derive)
+    L_AT,
+    L_AW,
+    L_CONST,
+    L_GRAV_A,
+    L_GRAV_L,
+    L_GRAV_TH,
+    L_INPUT,
+    L_KLT,
+    L_KLW,
+    L_KTT,
+    L_KTW,
+    L_LEGFIELD,
+    L_PLATFORM,
+    L_VECTOR,
+    com_terms,
+    leg_field,
+    legs,
+    mtf,
+    mtf_rate,
+    platform_inertia,
+    valve,
+)
+from hexadyn.dynamics.leg_kernels import leg_energy
 from hexadyn.dynamics.params import (
     BAD_INPUT,
     BAD_STATE,
     DATA_PLATFORM,
     DATA_PRM,
     GRAVITY,
-    I_P,
+    M_P,
     NOT_PD,
     OK,
     SPIN,
     ZERO_LEG,
     ZERO_QUAT,
 )
+from hexadyn.linalg_kernels import chol_solve
 from hexadyn.rotations import matrix_from_quat_wxyz_kernel as _rot_from_quat
 from hexadyn.rotations import quat_multiply_wxyz_kernel as _quat_mul
 
@@ -64,185 +92,10 @@ N_HDR = 8
 # flow operations
 F_STATE, F_COPY, F_ZERO, F_ADD, F_MTF, F_TF, F_VALVE = range(7)
 # effort operations
-E_I, E_SE, E_R, E_GY, E_EJS, E_C, E_TFC = range(10, 17)
-
-# laws of modulated elements
-L_CONST, L_PLATFORM, L_LEGFIELD = 0, 1, 2  # I
-L_INPUT, L_VECTOR, L_GRAV_L, L_GRAV_TH, L_GRAV_A = 10, 11, 12, 13, 14  # Se
-L_KLW, L_KLT, L_KTW, L_KTT, L_AW, L_AT = 20, 21, 22, 23, 24, 25  # MTF
+E_I, E_SE, E_R, E_GY, E_EJS, E_C, E_TFC, E_COM = range(10, 18)
 
 #: complex-step size of the Jacobian
 H_CS = 1e-30
-
-
-@_ijit
-def _legs(x, f, colw, colt, R, b, p, kq, ku, kl, kad, kld, kud, kqd):
-    """Leg kinematics at the state: q_i = R p_i, u_i, L_i, the platform-joint velocity
-    ȧ_i = ω × q_i + ṫ, L̇_i = u_i·ȧ_i, u̇_i = (ȧ_i − L̇_i u_i)/L_i, q̇_i = ω × q_i (ω = f[colw:],
-    ṫ = f[colt:]). Returns False at a zero-length leg."""
-    wx, wy, wz = f[colw], f[colw + 1], f[colw + 2]
-    for i in range(6):
-        for k in range(3):
-            kq[i, k] = R[k, 0] * p[i, 0] + R[k, 1] * p[i, 1] + R[k, 2] * p[i, 2]
-        Sx = kq[i, 0] + x[0] - b[i, 0]
-        Sy = kq[i, 1] + x[1] - b[i, 1]
-        Sz = kq[i, 2] + x[2] - b[i, 2]
-        L2 = Sx * Sx + Sy * Sy + Sz * Sz
-        if L2.real == 0.0:
-            return False
-        L = np.sqrt(L2)
-        kl[i] = L
-        ku[i, 0], ku[i, 1], ku[i, 2] = Sx / L, Sy / L, Sz / L
-        qx, qy, qz = kq[i, 0], kq[i, 1], kq[i, 2]
-        kqd[i, 0] = wy * qz - wz * qy
-        kqd[i, 1] = wz * qx - wx * qz
-        kqd[i, 2] = wx * qy - wy * qx
-        for k in range(3):
-            kad[i, k] = kqd[i, k] + f[colt + k]
-        ld = ku[i, 0] * kad[i, 0] + ku[i, 1] * kad[i, 1] + ku[i, 2] * kad[i, 2]
-        kld[i] = ld
-        for k in range(3):
-            kud[i, k] = (kad[i, k] - ld * ku[i, k]) / L
-    return True
-
-
-@_ijit
-def _mtf(law, i, v, out, kq, ku, kl):
-    """out = M v for the modulus M of a leg transformer (law, leg i); v (3,) the flow in."""
-    qx, qy, qz = kq[i, 0], kq[i, 1], kq[i, 2]
-    ux, uy, uz = ku[i, 0], ku[i, 1], ku[i, 2]
-    iL = 1.0 / kl[i]
-    if law == L_KLW:  # (q × u)ᵀ v
-        out[0] = (
-            (qy * uz - qz * uy) * v[0] + (qz * ux - qx * uz) * v[1] + (qx * uy - qy * ux) * v[2]
-        )
-    elif law == L_KLT:  # uᵀ v
-        out[0] = ux * v[0] + uy * v[1] + uz * v[2]
-    elif law == L_KTW:  # ((u·q) v − q (u·v))/L
-        uq = ux * qx + uy * qy + uz * qz
-        uv = ux * v[0] + uy * v[1] + uz * v[2]
-        out[0] = (uq * v[0] - qx * uv) * iL
-        out[1] = (uq * v[1] - qy * uv) * iL
-        out[2] = (uq * v[2] - qz * uv) * iL
-    elif law == L_KTT:  # (u × v)/L
-        out[0] = (uy * v[2] - uz * v[1]) * iL
-        out[1] = (uz * v[0] - ux * v[2]) * iL
-        out[2] = (ux * v[1] - uy * v[0]) * iL
-    elif law == L_AW:  # −q × v = v × q
-        out[0] = v[1] * qz - v[2] * qy
-        out[1] = v[2] * qx - v[0] * qz
-        out[2] = v[0] * qy - v[1] * qx
-    else:  # L_AT: identity
-        out[0], out[1], out[2] = v[0], v[1], v[2]
-
-
-@_ijit
-def _mtf_rate(law, i, v, out, kq, ku, kl, kld, kud, kqd):
-    """out = Ṁ v, the rate of the modulus along the motion applied to the flow in v (3,)."""
-    qx, qy, qz = kq[i, 0], kq[i, 1], kq[i, 2]
-    ux, uy, uz = ku[i, 0], ku[i, 1], ku[i, 2]
-    dx, dy, dz = kud[i, 0], kud[i, 1], kud[i, 2]
-    px, py, pz = kqd[i, 0], kqd[i, 1], kqd[i, 2]
-    iL = 1.0 / kl[i]
-    rl = kld[i] * iL  # L̇/L
-    if law == L_KLW:  # (q̇ × u + q × u̇)ᵀ v
-        cx = py * uz - pz * uy + qy * dz - qz * dy
-        cy = pz * ux - px * uz + qz * dx - qx * dz
-        cz = px * uy - py * ux + qx * dy - qy * dx
-        out[0] = cx * v[0] + cy * v[1] + cz * v[2]
-    elif law == L_KLT:  # u̇ᵀ v
-        out[0] = dx * v[0] + dy * v[1] + dz * v[2]
-    elif law == L_KTW:  # d/dt [((u·q) v − q (u·v))/L] at fixed v
-        uq = ux * qx + uy * qy + uz * qz
-        uv = ux * v[0] + uy * v[1] + uz * v[2]
-        duq = dx * qx + dy * qy + dz * qz + ux * px + uy * py + uz * pz
-        duv = dx * v[0] + dy * v[1] + dz * v[2]
-        out[0] = ((duq * v[0] - px * uv - qx * duv) - rl * (uq * v[0] - qx * uv)) * iL
-        out[1] = ((duq * v[1] - py * uv - qy * duv) - rl * (uq * v[1] - qy * uv)) * iL
-        out[2] = ((duq * v[2] - pz * uv - qz * duv) - rl * (uq * v[2] - qz * uv)) * iL
-    elif law == L_KTT:  # d/dt [(u × v)/L] at fixed v
-        out[0] = ((dy * v[2] - dz * v[1]) - rl * (uy * v[2] - uz * v[1])) * iL
-        out[1] = ((dz * v[0] - dx * v[2]) - rl * (uz * v[0] - ux * v[2])) * iL
-        out[2] = ((dx * v[1] - dy * v[0]) - rl * (ux * v[1] - uy * v[0])) * iL
-    elif law == L_AW:  # v × q̇
-        out[0] = v[1] * pz - v[2] * py
-        out[1] = v[2] * px - v[0] * pz
-        out[2] = v[0] * py - v[1] * px
-    else:
-        out[0], out[1], out[2] = 0.0 * v[0], 0.0 * v[0], 0.0 * v[0]
-
-
-@_ijit
-def _leg_field(prm, i, gs, ku, kl, vel, Ma, fa, M6, Q6):
-    """The leg kernel at the platform joint of leg i with the joint at the origin (q = 0) and
-    ω = 0, i.e. without the transformer's velocity-product term: its inertia field M_a
-    (3, 3) into Ma and its joint force f_a (3,) into fa for the joint velocity ``vel``,
-    with the gravity vector times gs (0 or 1) (:func:`hexadyn.dynamics.leg_kernels.leg_terms`).
-    Returns ok (spin)."""
-    for r in range(6):
-        Q6[r] = 0.0
-        for c in range(6):
-            M6[r, c] = 0.0
-    z = 0.0 * kl[i]
-    L = kl[i]
-    _, ok = leg_terms(
-        prm, i, gs * prm[GRAVITY], gs * prm[GRAVITY + 1], gs * prm[GRAVITY + 2], 0.0, 0.0,
-        z, z, z, ku[i, 0], ku[i, 1], ku[i, 2], L, 1.0 / L,
-        vel[0], vel[1], vel[2], z, z, z, M6, Q6,
-    )  # fmt: skip
-    for r in range(3):
-        fa[r] = -Q6[3 + r]
-        for c in range(3):
-            Ma[r, c] = M6[3 + min(r, c), 3 + max(r, c)]
-    return ok
-
-
-@_ijit
-def _sqrt_signed(d):
-    """sign(Δp) √|Δp| (real-part comparison; complex-analytic away from 0)."""
-    if d.real >= 0.0:
-        return np.sqrt(d)
-    return -np.sqrt(-d)
-
-
-@_ijit
-def _valve(xv, p, k, ps, pr, side):
-    """Orifice flow (m³/s) into a chamber at pressure p (Pa) for the valve command xv:
-    side +1 (chamber a) Q = k xv √(p_s − p) for xv ≥ 0, k xv √(p − p_r) else; side −1
-    (chamber b) Q = −k xv √(p − p_r) for xv ≥ 0, −k xv √(p_s − p) else."""
-    if (side > 0) == (xv.real >= 0.0):
-        return side * k * xv * _sqrt_signed(ps - p)
-    return side * k * xv * _sqrt_signed(p - pr)
-
-
-@_ijit
-def _chol_solve(M, rhs, out, n):
-    """Solve M out = rhs, M (n, n) symmetric positive definite (lower triangle read and
-    overwritten by the factor); no conjugation (complex-analytic). False if not PD."""
-    for j in range(n):
-        d = M[j, j]
-        for k in range(j):
-            d -= M[j, k] * M[j, k]
-        if not d.real > 0.0:
-            return False
-        d = np.sqrt(d)
-        M[j, j] = d
-        for i in range(j + 1, n):
-            a = M[i, j]
-            for k in range(j):
-                a -= M[i, k] * M[j, k]
-            M[i, j] = a / d
-    for i in range(n):
-        a = rhs[i]
-        for k in range(i):
-            a -= M[i, k] * out[k]
-        out[i] = a / M[i, i]
-    for i in range(n - 1, -1, -1):
-        a = out[i]
-        for k in range(i + 1, n):
-            a -= M[k, i] * out[k]
-        out[i] = a / M[i, i]
-    return True
 
 
 @_ijit
@@ -257,24 +110,36 @@ def _add_effort(Tb, off, dim, lo, hi, sign, e, Q):
 
 @_ijit
 def _scratch(scr):
-    """The views of the scratch vector ``scr`` that :func:`run` fills and
-    :func:`stored_and_powers` reads back: R (3, 3), the leg blocks kq, ku, kad, kud, kqd
-    (6, 3), kl, kld (6,), 3-vectors v3, o3, e3, Ma (3, 3), M6 (6, 6), Q6 (6,)."""
+    """The views of the scratch vector ``scr`` (length :data:`N_SCR`) that :func:`run`
+    fills and :func:`stored_and_powers` reads back: R (3, 3), 3-vectors v3, o3, e3, Ma
+    (3, 3), M6 (6, 6), Q6 (6,), the leg block of :func:`_legs` (kq, kS (6, 3), kl (6,), ku,
+    kad (6, 3), kld (6,), kud, kqd (6, 3), K^L (6, 6), K^θ (6, 3, 6), K̇^L, K̇^θ) and the
+    4-vectors v4, o4 of the quaternion rate."""
+    legs = (
+        scr[69:87].reshape((6, 3)),
+        scr[87:105].reshape((6, 3)),
+        scr[105:111],
+        scr[111:129].reshape((6, 3)),
+        scr[129:147].reshape((6, 3)),
+        scr[147:153],
+        scr[153:171].reshape((6, 3)),
+        scr[171:189].reshape((6, 3)),
+        scr[189:225].reshape((6, 6)),
+        scr[225:333].reshape((6, 3, 6)),
+        scr[333:369].reshape((6, 6)),
+        scr[369:477].reshape((6, 3, 6)),
+    )
     return (
         scr[0:9].reshape((3, 3)),
-        scr[9:27].reshape((6, 3)),
-        scr[27:45].reshape((6, 3)),
-        scr[45:63].reshape((6, 3)),
-        scr[63:81].reshape((6, 3)),
-        scr[81:99].reshape((6, 3)),
-        scr[99:105],
-        scr[105:111],
-        scr[111:114],
-        scr[114:117],
-        scr[117:120],
-        scr[120:129].reshape((3, 3)),
-        scr[129:165].reshape((6, 6)),
-        scr[165:171],
+        scr[9:12],
+        scr[12:15],
+        scr[15:18],
+        scr[18:27].reshape((3, 3)),
+        scr[27:63].reshape((6, 6)),
+        scr[63:69],
+        legs,
+        scr[477:481],
+        scr[481:485],
     )
 
 
@@ -282,18 +147,20 @@ def _scratch(scr):
 def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
     """dx/dt (n_x,) of the derived equations at (x, u) into dx (generic dtype). ``Tb``
     (n_rows, n_f), ``cb``, ``fb`` (n_rows,), ``Mm`` (n_f, n_f), ``Q``, ``acc`` (n_f,) and
-    ``scr`` (≥ 120,) are scratch of x's dtype. Returns a status (hexadyn.dynamics.params)."""
+    ``scr`` (:data:`N_SCR`,) are scratch of x's dtype. Returns a status
+    (hexadyn.dynamics.params)."""
     nf, colw, colt = hdr[H_NF], hdr[H_COLW], hdr[H_COLT]
     b = data[0:DATA_PLATFORM].reshape((6, 3))
     p = data[DATA_PLATFORM:DATA_PRM].reshape((6, 3))
     prm = data[DATA_PRM:]
-    R, kq, ku, kad, kud, kqd, kl, kld, v3, o3, e3, Ma, M6, Q6 = _scratch(scr)
+    R, v3, o3, e3, Ma, M6, Q6, lg, v4, o4 = _scratch(scr)
+    kq, _, kl, ku, _, _, _, kqd, KL, Kt, KLd, Ktd = lg
     o = hdr[H_NCFG]
     f = x[o : o + nf]
     zero = 0.0 * x[0]  # a zero of x's dtype (x is finite)
     if o > 0:
         _rot_from_quat(x[3:7], R)
-        if not _legs(x, f, colw, colt, R, b, p, kq, ku, kl, kad, kld, kud, kqd):
+        if not legs(x, f, colw, colt, R, b, p, lg):
             return ZERO_LEG
     for j in range(nf):
         Q[j] = 0.0
@@ -344,19 +211,19 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
         elif op == F_MTF:
             for r in range(3):
                 v3[r] = fb[bo + r] if r < bd else 0.0
-            _mtf(law, leg, v3, o3, kq, ku, kl)
+            mtf(law, leg, v3, o3, kq, KL, Kt)
             for r in range(ad):
                 fb[ao + r] = o3[r]
-            _mtf_rate(law, leg, v3, e3, kq, ku, kl, kld, kud, kqd)
+            mtf_rate(law, leg, v3, e3, kqd, KLd, Ktd)
             for r in range(3):
                 v3[r] = cb[bo + r] if r < bd else 0.0
-            _mtf(law, leg, v3, o3, kq, ku, kl)
+            mtf(law, leg, v3, o3, kq, KL, Kt)
             for r in range(ad):
                 cb[ao + r] = o3[r] + e3[r]
             for j in range(blo, bhi):
                 for r in range(3):
                     v3[r] = Tb[bo + r, j] if r < bd else 0.0
-                _mtf(law, leg, v3, o3, kq, ku, kl)
+                mtf(law, leg, v3, o3, kq, KL, Kt)
                 for r in range(ad):
                     Tb[ao + r, j] = o3[r]
         elif op == F_TF:
@@ -375,18 +242,12 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
             if law == L_CONST:
                 for r in range(ad):
                     Ma[r, r] = fpar[k]
-            elif law == L_PLATFORM:  # R I_P Rᵀ
-                for r in range(3):
-                    for c in range(3):
-                        a = zero
-                        for m in range(3):
-                            for q in range(3):
-                                a += R[r, m] * prm[I_P + 3 * m + q] * R[c, q]
-                        Ma[r, c] = a
+            elif law == L_PLATFORM:  # R I_P Rᵀ (+ the COM's parallel-axis term)
+                platform_inertia(R, prm, Ma)
             else:  # L_LEGFIELD: M_a and the Christoffel force C_a ȧ (gravity off)
                 for r in range(3):
                     v3[r] = fb[ao + r]
-                if not _leg_field(prm, leg, 0.0, ku, kl, v3, Ma, e3, M6, Q6):
+                if not leg_field(prm, leg, 0.0, ku, kl, v3, Ma, e3, M6, Q6):
                     return SPIN
             for r in range(ad):
                 a = e3[r]
@@ -411,7 +272,7 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
             else:  # gravity of leg `leg` from the leg kernel: g_a = −∇_a V_a at rest
                 for r in range(3):
                     v3[r] = 0.0
-                if not _leg_field(prm, leg, 1.0, ku, kl, v3, Ma, o3, M6, Q6):
+                if not leg_field(prm, leg, 1.0, ku, kl, v3, Ma, o3, M6, Q6):
                     return SPIN
                 ux, uy, uz = ku[leg, 0], ku[leg, 1], ku[leg, 2]
                 gx, gy, gz = -o3[0], -o3[1], -o3[2]
@@ -434,30 +295,25 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
             _add_effort(Tb, ao, 1, alo, ahi, sa, e3, Q)
             e3[0] = fpar[k] * fb[ao]
             _add_effort(Tb, bo, 1, blo, bhi, sb, e3, Q)
-        elif op == E_EJS:  # ω × (R I_P Rᵀ ω)
+        elif op == E_EJS:  # ω × (I_O ω), I_O the inertia about the frame origin
             wx, wy, wz = fb[ao], fb[ao + 1], fb[ao + 2]
+            platform_inertia(R, prm, Ma)
             for r in range(3):
-                a = zero
-                for m in range(3):
-                    for q in range(3):
-                        a += (
-                            R[r, m]
-                            * prm[I_P + 3 * m + q]
-                            * (R[0, q] * wx + R[1, q] * wy + R[2, q] * wz)
-                        )
-                o3[r] = a
+                o3[r] = Ma[r, 0] * wx + Ma[r, 1] * wy + Ma[r, 2] * wz
             e3[0] = wy * o3[2] - wz * o3[1]
             e3[1] = wz * o3[0] - wx * o3[2]
             e3[2] = wx * o3[1] - wy * o3[0]
             _add_effort(Tb, ao, 3, alo, ahi, sa, e3, Q)
+        elif op == E_COM:  # the COM off the frame origin; leg = 1: with the weight
+            com_terms(R, prm, ao, alo, ahi, bo, blo, bhi, Tb, cb, fb, Mm, Q, leg == 1)
         elif op == E_C:  # effort state e = x[o + nf + leg]; ė = (1/C) s f, fpar[k] = 1/C
             e3[0] = x[o + nf + leg]
             _add_effort(Tb, ao, 1, alo, ahi, sa, e3, Q)
             dx[o + nf + leg] = fpar[k] * sa * fb[ao]
         elif op == F_VALVE:  # orifice flow into a chamber, command u[law], pressure x[.]
             cb[ao] = 0.0  # (T = 0: no columns)
-            fb[ao] = _valve(u[law], x[o + nf + leg], fpar[k], fpar[k + 1], fpar[k + 2], fpar[k + 3])
-    if not _chol_solve(Mm, Q, acc, nf):
+            fb[ao] = valve(u[law], x[o + nf + leg], fpar[k], fpar[k + 1], fpar[k + 2], fpar[k + 3])
+    if not chol_solve(Mm, Q, acc, nf):
         return NOT_PD
     for j in range(nf):
         dx[o + j] = acc[j]
@@ -466,8 +322,6 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
     # configuration: ṫ and q̇ = ½ [0; ω] ⊗ q
     for r in range(3):
         dx[r] = f[colt + r]
-    v4 = scr[171:175]
-    o4 = scr[175:179]
     v4[0] = 0.0
     for r in range(3):
         v4[1 + r] = 0.5 * f[colw + r]
@@ -477,8 +331,8 @@ def run(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, scr):
     return OK
 
 
-#: length of the scratch vector ``scr`` of :func:`run`
-N_SCR = 179
+#: length of the scratch vector ``scr`` of :func:`run` (:func:`_scratch`)
+N_SCR = 485
 
 
 @_ijit
@@ -558,7 +412,8 @@ def stored_and_powers(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, s
     nf, o = hdr[H_NF], hdr[H_NCFG]
     b = data[0:DATA_PLATFORM].reshape((6, 3))
     prm = data[DATA_PRM:]
-    R, _, ku, kad, _, _, kl, kld, v3, _, e3, Ma, M6, Q6 = _scratch(scr)
+    R, v3, _, e3, Ma, M6, Q6, lg, _, _ = _scratch(scr)
+    kl, ku, kad, kld = lg[2], lg[3], lg[4], lg[5]
     zero = 0.0 * x[0]
     E = zero
     Pin = zero
@@ -572,20 +427,26 @@ def stored_and_powers(x, u, prog, fpar, hdr, data, dx, Tb, cb, fb, Mm, Q, acc, s
                     E += 0.5 * fpar[k] * fb[ao + r] * fb[ao + r]
             else:
                 if law == L_PLATFORM:
-                    for r in range(3):
-                        for c in range(3):
-                            a = zero
-                            for m in range(3):
-                                for q in range(3):
-                                    a += R[r, m] * prm[I_P + 3 * m + q] * R[c, q]
-                            Ma[r, c] = a
+                    platform_inertia(R, prm, Ma)
                 else:
                     for r in range(3):
                         v3[r] = fb[ao + r]
-                    _leg_field(prm, leg, 0.0, ku, kl, v3, Ma, e3, M6, Q6)
+                    leg_field(prm, leg, 0.0, ku, kl, v3, Ma, e3, M6, Q6)
                 for r in range(3):
                     for c in range(3):
                         E += 0.5 * fb[ao + r] * Ma[r, c] * fb[ao + c]
+        elif op == E_COM:  # m_p ṫ·(ω × r) and the weight's potential −m_p γ·r
+            bo = prog[n, B_OFF]
+            m = prm[M_P]
+            r0, r1, r2 = platform_inertia(R, prm, Ma)
+            wx, wy, wz = fb[ao], fb[ao + 1], fb[ao + 2]
+            E += m * (
+                fb[bo] * (wy * r2 - wz * r1)
+                + fb[bo + 1] * (wz * r0 - wx * r2)
+                + fb[bo + 2] * (wx * r1 - wy * r0)
+            )
+            if leg == 1:
+                E -= m * (prm[GRAVITY] * r0 + prm[GRAVITY + 1] * r1 + prm[GRAVITY + 2] * r2)
         elif op == E_C:
             e = x[o + nf + leg]
             E += 0.5 * e * e / fpar[k]
