@@ -58,9 +58,9 @@ def test_compiled_problem_is_the_derived_model_and_its_jacobian_the_derivative(w
     assert abs(dEdt - (p_src - p_diss)) <= 1e-9 * (abs(p_src) + p_diss)
     J = np.zeros((n + 2, n + 2))
     assert dp.derived_jacobian(0.0, y, data, J) == 0
-    assert not J[n:].any() and not J[:, n:].any()
-    # central differences, step relative to each state's size
-    fd = np.empty((n, n))
+    assert not J[:, n:].any()  # the energy states feed nothing back
+    # central differences, step relative to each state's size (the energy rows too)
+    fd = np.empty((n + 2, n))
     for j in range(n):
         h = 1e-6 * max(1.0, abs(x[j]))
         yp, ym = y.copy(), y.copy()
@@ -69,9 +69,10 @@ def test_compiled_problem_is_the_derived_model_and_its_jacobian_the_derivative(w
         fp, fm = np.empty(n + 2), np.empty(n + 2)
         dp.derived_rhs(0.0, yp, data, fp)
         dp.derived_rhs(0.0, ym, data, fm)
-        fd[:, j] = (fp[:n] - fm[:n]) / (2 * h)
-    scale = np.abs(J[:n, :n]).max(axis=1, keepdims=True) + 1e-300
-    assert np.max(np.abs(J[:n, :n] - fd) / scale) < 1e-6
+        fd[:, j] = (fp - fm) / (2 * h)
+    scale = np.abs(J[:, :n]).max(axis=1, keepdims=True) + 1e-300
+    assert np.max(np.abs(J[:, :n] - fd) / scale) < 1e-6
+    assert np.abs(J[n:, :n]).max() > 0  # the power rows are there
 
 
 def test_ballscrew_run_equals_the_equivalent_linear_motor(screw_model):
