@@ -39,10 +39,10 @@ from hexadyn.control.closed_loop_kernels import (
     DONE,
     PLANT_FAILED,
     STOPPED,
-    _inverse_dynamics,
     _legs,
     _lqr_voltages,
 )
+from hexadyn.control.joint_kernels import joint_pid_terms
 from hexadyn.dynamics.model_kernels import _rot_from_quat, _unpack
 from hexadyn.dynamics.params import OK
 from hexadyn.rotations import matrix_from_angles_xyz_kernel
@@ -86,29 +86,16 @@ def actuator_pid_step(t, x, ref, z, p, u):
     """The joint PID in leg forces with the actuator inversion (module doc); z (6,) the
     integrals ∫e dt, m·s. Returns a status of :mod:`hexadyn.dynamics.params`."""
     b, pp, prm = _unpack(p[P_DATA:])
-    R = np.empty((3, 3))
-    Rr = np.empty((3, 3))
-    _rot_from_quat(x[3:7], R)
-    matrix_from_angles_xyz_kernel(ref[3], ref[4], ref[5], Rr)
-    zero = np.zeros(6)
-    Fg = np.empty(6)
-    Ld = np.empty(6)
-    ws = np.zeros(2)
-    st = _inverse_dynamics(ref[0:3], Rr, zero, zero, b, pp, prm, Fg, Ld, ws)
-    if st != OK:
-        return st
-    L = np.empty(6)
-    Lr = np.empty(6)
-    Ldr = np.empty(6)
-    _legs(x[0:3], R, x[7:13], b, pp, L, Ld)
-    _legs(ref[0:3], Rr, ref[6:12], b, pp, Lr, Ldr)
     kp, ki, kd, fi, Ts = p[P_KP], p[P_KI], p[P_KD], p[P_FI], p[P_TS]
     zmax = fi / ki if ki > 0.0 else 0.0
     F = np.empty(6)
+    pid = np.empty(6)
+    Ld = np.empty(6)
+    st = joint_pid_terms(x, ref, z, b, pp, prm, kp, ki, kd, zmax, Ts, F, pid, Ld)
+    if st != OK:
+        return st
     for k in range(6):
-        e = Lr[k] - L[k]
-        z[k] = min(max(z[k] + Ts * e, -zmax), zmax)
-        F[k] = Fg[k] + kp * e + ki * z[k] + kd * (Ldr[k] - Ld[k])
+        F[k] += pid[k]
     _actuator_inputs(p[P_ACT:P_DATA], F, Ld, x, u)
     return OK
 

@@ -36,20 +36,20 @@ I_GAIN, I_CORNER, I_TS, N_IFF = 0, 1, 2, 3
 N_IFF_STATE = 13
 
 
-@jit_sig(CONTROLLER_SIG)
-def joint_pid_step(t, x, ref, z, p, u):
-    """The joint PID with gravity feed-forward (module doc); z (6,) the integrals, m·s.
-    Returns a status of :mod:`hexadyn.dynamics.params` (the inverse dynamics')."""
-    b, pp, prm = _unpack(p[J_DATA:])
+@jit
+def joint_pid_terms(x, ref, z, b, pp, prm, kp, ki, kd, zmax, Ts, Fg, pid, Ld):
+    """The joint PID of one sample, shared by the voltage law (:func:`joint_pid_step`) and
+    the leg-force law of other actuators (:mod:`hexadyn.control.actuated_kernels`): Fg (6,)
+    the holding leg forces at the reference pose (N), pid (6,) = k_P e + k_I z + k_D ė in
+    the gains' units, Ld (6,) the measured leg rates (m/s); z (6,) the integrals ∫e dt
+    (m·s), advanced by T_s e and clipped at ±zmax. Returns the inverse dynamics' status."""
     R = np.empty((3, 3))
     Rr = np.empty((3, 3))
     _rot_from_quat(x[3:7], R)
     matrix_from_angles_xyz_kernel(ref[3], ref[4], ref[5], Rr)
     zero = np.zeros(6)
-    F = np.empty(6)
-    Ld = np.empty(6)
     ws = np.zeros(2)
-    st = _inverse_dynamics(ref[0:3], Rr, zero, zero, b, pp, prm, F, Ld, ws)
+    st = _inverse_dynamics(ref[0:3], Rr, zero, zero, b, pp, prm, Fg, Ld, ws)
     if st != OK:
         return st
     L = np.empty(6)
@@ -57,12 +57,28 @@ def joint_pid_step(t, x, ref, z, p, u):
     Ldr = np.empty(6)
     _legs(x[0:3], R, x[7:13], b, pp, L, Ld)
     _legs(ref[0:3], Rr, ref[6:12], b, pp, Lr, Ldr)
-    kp, ki, kd, vi, Ts = p[J_KP], p[J_KI], p[J_KD], p[J_VI], p[J_TS]
-    zmax = vi / ki if ki > 0.0 else 0.0
     for k in range(6):
         e = Lr[k] - L[k]
         z[k] = min(max(z[k] + Ts * e, -zmax), zmax)
-        u[k] = prm[RA] * F[k] / prm[KT] + kp * e + ki * z[k] + kd * (Ldr[k] - Ld[k])
+        pid[k] = kp * e + ki * z[k] + kd * (Ldr[k] - Ld[k])
+    return OK
+
+
+@jit_sig(CONTROLLER_SIG)
+def joint_pid_step(t, x, ref, z, p, u):
+    """The joint PID with gravity feed-forward (module doc); z (6,) the integrals, m·s.
+    Returns a status of :mod:`hexadyn.dynamics.params` (the inverse dynamics')."""
+    b, pp, prm = _unpack(p[J_DATA:])
+    kp, ki, kd, vi, Ts = p[J_KP], p[J_KI], p[J_KD], p[J_VI], p[J_TS]
+    zmax = vi / ki if ki > 0.0 else 0.0
+    F = np.empty(6)
+    pid = np.empty(6)
+    Ld = np.empty(6)
+    st = joint_pid_terms(x, ref, z, b, pp, prm, kp, ki, kd, zmax, Ts, F, pid, Ld)
+    if st != OK:
+        return st
+    for k in range(6):
+        u[k] = prm[RA] * F[k] / prm[KT] + pid[k]
     return OK
 
 
