@@ -287,3 +287,13 @@ def test_complex_step_through_the_kernels():
     ed = 1e-6
     fd = rot.exp_so3(phi + [ed, 0, 0]) - rot.exp_so3(phi - [ed, 0, 0])
     np.testing.assert_allclose(E.imag / h, fd / (2 * ed), atol=1e-9)
+
+
+@pytest.mark.parametrize("conv", ["xyz", "paper", "zyx"])
+@pytest.mark.parametrize("middle", [np.pi / 2, -np.pi / 2])
+def test_angles_at_gimbal_lock_give_the_rotation_back_without_a_warning(conv, middle, recwarn):
+    R = rot.matrix_from_angles([0.4, middle, -0.7], conv)
+    a = rot.angles_from_matrix(R, conv)
+    assert not [w for w in recwarn if "Gimbal" in str(w.message)]
+    assert abs(abs(a[1]) - np.pi / 2) < 1e-7 and a[0 if conv == "zyx" else 2] == 0.0
+    np.testing.assert_allclose(rot.matrix_from_angles(a, conv), R, atol=1e-12)

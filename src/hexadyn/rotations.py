@@ -26,6 +26,8 @@ through them.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation
@@ -333,7 +335,10 @@ def angles_from_matrix(R: ArrayLike, convention: str = "xyz") -> NDArray[np.floa
     Returns
     -------
     ndarray, shape (3,) or (N, 3)
-        Angles in radians, ordered as the convention names them.
+        Angles in radians, ordered as the convention names them. At gimbal lock (the middle
+        angle at ±π/2) one outer angle is set to zero (the last for "xyz" and "paper", the
+        first, roll, for "zyx") and the other carries the rest, so the angles still give
+        back ``R`` exactly.
 
     Raises
     ------
@@ -345,9 +350,14 @@ def angles_from_matrix(R: ArrayLike, convention: str = "xyz") -> NDArray[np.floa
     if convention == "paper":
         R = np.swapaxes(R, -1, -2)
     rot = Rotation.from_matrix(R)
-    if convention == "zyx":
-        return rot.as_euler("ZYX")[..., ::-1]
-    return rot.as_euler("XYZ")
+    with warnings.catch_warnings():
+        # at gimbal lock (middle angle ±90°) only the sum or difference of the outer angles
+        # is defined: scipy sets the third to zero and warns; the angles are still exact
+        # for the rotation (documented above), so the warning is not passed on
+        warnings.filterwarnings("ignore", message="Gimbal lock detected")
+        if convention == "zyx":
+            return rot.as_euler("ZYX")[..., ::-1]
+        return rot.as_euler("XYZ")
 
 
 def paper_matrix(gamma: float, theta: float, upsilon: float) -> NDArray[np.float64]:

@@ -105,6 +105,8 @@ def test_bad_inputs(tmp_path, short_run):
         motion_from(bad, hd.preset("yildiz2012"))
     with pytest.raises(ConfigError, match="no such file"):
         motion_from(tmp_path / "missing.csv", hd.preset("yildiz2012"))
+    with pytest.raises(ConfigError, match="is a folder; give the run's CSV file"):
+        motion_from(tmp_path, hd.preset("yildiz2012"))
     with pytest.raises(ConfigError, match="cannot animate a int"):
         motion_from(3)
     pose = short_run.pose.copy()

@@ -236,6 +236,8 @@ def motion_from(source: Any, platform: Platform | None = None) -> Motion:
         m = _from_tracking(source, platform)
     elif isinstance(source, str | Path):
         path = Path(source)
+        if path.is_dir():
+            raise ConfigError(f"{str(path)!r} is a folder; give the run's CSV file in it")
         if not path.is_file():
             raise ConfigError(f"{str(path)!r}: no such file")
         m = _from_csv(path, platform)
