@@ -49,6 +49,10 @@ def test_trajectory_signals(stewart):
     assert list(df["passed"]) == list(res.passed)
     assert np.isnan(df["limit_speed_m_per_s"]).all()
     assert "FAIL" in res.summary()
+    # with no limit at all nothing is checked, and the table says so instead of "pass"
+    bare = type(res)(res.t, res.signals, dict.fromkeys(res.signals), res.source)
+    text = bare.summary()
+    assert "pass" not in text and "FAIL" not in text and "nothing is checked" in text
 
 
 def test_simulation_result(stewart, tmp_path):

@@ -103,6 +103,7 @@ class RequirementsResult:
     def summary(self) -> str:
         """A per-leg table of the peaks (and limits) and the verdict."""
         names = list(self.signals)
+        checked = any(self.limits.get(n) is not None for n in names)
         head = "leg " + "".join(f"{f'{n} ({QUANTITIES[n][0]})':>22}" for n in names) + "  result"
         lines = [f"actuator requirements along {self.source}", head]
         for i in range(6):
@@ -111,10 +112,15 @@ class RequirementsResult:
                 lim = self.limits.get(n)
                 txt = f"{self.peak(n)[i]:.4g}" + ("" if lim is None else f" / {lim[i]:.4g}")
                 cells.append(f"{txt:>22}")
+            verdict = ("  pass" if self.passed[i] else "  FAIL") if checked else "  -"
+            lines.append(f"{i + 1:>3} " + "".join(cells) + verdict)
+        if checked:
+            lines.append("(peak |value| / limit; no limit given where only the peak is shown)")
+        else:
             lines.append(
-                f"{i + 1:>3} " + "".join(cells) + ("  pass" if self.passed[i] else "  FAIL")
+                "(peak |value|; no limit given, so nothing is checked: give the limits in the "
+                "rig file's [actuator] table or as --force-limit, --voltage-limit, …)"
             )
-        lines.append("(peak |value| / limit; no limit given where only the peak is shown)")
         return "\n".join(lines)
 
     def plot(self, *, fig=None):
