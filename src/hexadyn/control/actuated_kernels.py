@@ -39,8 +39,8 @@ from hexadyn.control.closed_loop_kernels import (
     DONE,
     PLANT_FAILED,
     STOPPED,
-    _legs,
     _lqr_voltages,
+    _stroke_margin,
 )
 from hexadyn.control.joint_kernels import joint_pid_terms
 from hexadyn.dynamics.model_kernels import _rot_from_quat, _unpack
@@ -190,11 +190,7 @@ def actuated_loop(
         info[0] = j + 1
         if has_stroke:
             _rot_from_quat(x[3:7], R)
-            _legs(x[0:3], R, x[7:13], cb, cp, L, Ld)
-            m = np.inf
-            for k in range(6):
-                m = min(m, L[k] - stroke[k, 0], stroke[k, 1] - L[k])
-            if m < 0.0:
+            if _stroke_margin(x[0:3], R, x[7:13], cb, cp, stroke, L, Ld) < 0.0:
                 return STOPPED
         if j == nsteps:
             break

@@ -168,6 +168,18 @@ def _legs(t, R, v, b, p, L, Ld):
 
 
 @_ijit
+def _stroke_margin(t, R, v, b, p, stroke, L, Ld):
+    """Smallest distance (m) of the six leg lengths to their stroke ends at pose (t, R),
+    twist v; negative once a leg is outside ``stroke`` (6, 2) [L_min, L_max] (m). Fills
+    L, L̇ (6,) as :func:`_legs` does."""
+    _legs(t, R, v, b, p, L, Ld)
+    m = np.inf
+    for k in range(6):
+        m = min(m, L[k] - stroke[k, 0], stroke[k, 1] - L[k])
+    return m
+
+
+@_ijit
 def _inverse_dynamics(t, R, v, a, b, p, prm, F, Ld, ws):
     """Motor forces F (6,) that give v̇ = a at (t, R, v) (the model's inverse dynamics,
     :func:`hexadyn.dynamics.model_pose_kernels.inverse_dynamics_core`); the leg rates L̇ (6,)
@@ -534,11 +546,7 @@ def sampled_loop(
             X[j, k] = x[k]
         info[0] = j + 1
         if has_stroke:
-            _legs(ts, Rs, x[7:13], cb, cp, L, Ld)
-            m = np.inf
-            for k in range(6):
-                m = min(m, L[k] - stroke[k, 0], stroke[k, 1] - L[k])
-            if m < 0.0:
+            if _stroke_margin(ts, Rs, x[7:13], cb, cp, stroke, L, Ld) < 0.0:
                 return STOPPED
         if j == nsteps:
             break
