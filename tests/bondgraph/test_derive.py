@@ -9,10 +9,11 @@ import pytest
 import hexadyn as hd
 from hexadyn.bondgraph import BondGraphError, derive, stewart_graph
 from hexadyn.dynamics.state import STATE_NAMES
+from reference.derive_checks import BLOCKS, derived_pair
+from reference.derive_checks import block_rel as _rel
+from reference.derive_checks import random_states as _states
 
 TOL = 1e-12
-#: position, quaternion, ω, ṫ, currents: compared block by block, relative to the block
-BLOCKS = (slice(0, 3), slice(3, 7), slice(7, 10), slice(10, 13), slice(13, 19))
 
 
 def _models():
@@ -27,25 +28,9 @@ def _models():
 MODELS = _models()
 
 
-def _states(model, n, seed, currents=True):
-    rng = np.random.default_rng(seed)
-    home = model.platform.home
-    for _ in range(n):
-        pose = hd.Pose.from_angles(
-            home.position + rng.uniform(-0.03, 0.03, 3), rng.uniform(-0.15, 0.15, 3)
-        )
-        x = model.state(pose, rng.normal(0, 0.3, 6), rng.normal(0, 1.0, 6))
-        yield x, rng.normal(0, 5.0, 6)
-
-
-def _rel(a, b, blocks=BLOCKS):
-    return max(float(np.max(np.abs(a[s] - b[s])) / np.max(np.abs(a[s]))) for s in blocks)
-
-
 @pytest.fixture(scope="module", params=list(MODELS))
 def pair(request):
-    model = MODELS[request.param]
-    return model, derive(stewart_graph(model, view="full"))
+    return derived_pair(MODELS[request.param])
 
 
 def test_state_layout_follows_from_the_graph(pair):

@@ -10,10 +10,10 @@ import pytest
 import hexadyn as hd
 from hexadyn.bondgraph import derive, stewart_graph
 from hexadyn.dynamics.params import GRAVITY as GRAVITY_SLOT
+from reference.derive_checks import BLOCKS, derived_pair, random_states
+from reference.derive_checks import block_rel as _rel
 
 TOL = 1e-12
-#: position, quaternion, ω, ṫ, currents: compared block by block, relative to the block
-BLOCKS = (slice(0, 3), slice(3, 7), slice(7, 10), slice(10, 13), slice(13, 19))
 COM = np.array([0.012, -0.018, 0.025])  # m, platform frame
 GRAVITY = 9.81 * np.array([0.12, -0.2, -1.0]) / np.linalg.norm([0.12, -0.2, -1.0])
 
@@ -33,24 +33,12 @@ MODELS = _models()
 
 
 def _states(model, n, seed):
-    rng = np.random.default_rng(seed)
-    home = model.platform.home
-    for _ in range(n):
-        pose = hd.Pose.from_angles(
-            home.position + rng.uniform(-0.03, 0.03, 3), rng.uniform(-0.15, 0.15, 3)
-        )
-        x = model.state(pose, rng.normal(0, 0.5, 6), rng.normal(0, 1.0, 6))
-        yield x, rng.normal(0, 5.0, 6)
-
-
-def _rel(a, b, blocks=BLOCKS):
-    return max(float(np.max(np.abs(a[s] - b[s])) / np.max(np.abs(a[s]))) for s in blocks)
+    return random_states(model, n, seed, twist_std=0.5)
 
 
 @pytest.fixture(scope="module", params=list(MODELS))
 def pair(request):
-    model = MODELS[request.param]
-    return model, derive(stewart_graph(model, view="full"))
+    return derived_pair(MODELS[request.param])
 
 
 def test_the_rig_has_an_offset_centre_of_mass_and_tilted_gravity(pair):
