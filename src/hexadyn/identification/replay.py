@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from hexadyn._jit import HAVE_NUMBA, jit_sig
+from hexadyn._jit import HAVE_NUMBA, ijit, jit_sig
 from hexadyn.errors import SimulationError
 from hexadyn.simulation import problem_data as pd
 from hexadyn.simulation.compiled_path import FIXED_NEWTON_TOL, radau5f_tolerances
@@ -43,6 +43,46 @@ else:  # plain Python
     _REPLAY_SIG = None
 
 
+@ijit
+def set_sample_inputs(data, times, U, k, linear):
+    """Pack the interval [times[k], times[k + 1]] (s) and its inputs U[k], U[k + 1] (6,) into
+    ``data`` (slots 1-15 of :mod:`hexadyn.simulation.problem_data`); ``linear``: inputs
+    interpolated between the samples, else U[k] held."""
+    data[1] = times[k]
+    data[2] = times[k + 1]
+    data[3] = 1.0 if linear else 0.0
+    for j in range(6):
+        data[4 + j] = U[k, j]
+        data[10 + j] = U[k + 1, j] if linear else U[k, j]
+
+
+@ijit
+def radau_sample(fun, jac, events, y, data, rtol, atol, h, fixed, ev_dir, ev_term, J, have):
+    """One call of :func:`hexadyn.simulation.radau5.radau5` over the interval packed in
+    ``data`` by :func:`set_sample_inputs`, from state y, first step h (s), Jacobian J (used
+    when ``have``); returns radau5's tuple."""
+    ta, tb = data[1], data[2]
+    return radau5(
+        fun, jac, events, ta, tb, y, data, rtol, atol, h, tb - ta, MAX_STEPS_PER_SAMPLE,
+        ev_dir, ev_term, J, have, JAC_REUSE, True, False, fixed,
+    )  # fmt: skip
+
+
+@ijit
+def fill_nan_rows(out, start, stop):
+    """out[start:stop] = NaN (the samples after a failed interval)."""
+    for kk in range(start, stop):
+        out[kk] = np.nan
+
+
+@ijit
+def store_last_state(Y, out, row):
+    """The last state of the interval's steps Y (m, n_state), copied into out[row]."""
+    y = Y[Y.shape[0] - 1].copy()
+    out[row] = y
+    return y
+
+
 @jit_sig(_REPLAY_SIG)
 def replay_kernel(
     fun, jac, events, times, U, first, last, y0s, data, rtol, atol, fixed, substeps, linear,
@@ -66,27 +106,18 @@ def replay_kernel(
         h = 1e-6
         status[s] = DONE
         for k in range(first[s], last[s]):
+            set_sample_inputs(data, times, U, k, linear)
             ta, tb = times[k], times[k + 1]
-            data[1] = ta
-            data[2] = tb
-            data[3] = 1.0 if linear else 0.0
-            for j in range(6):
-                data[4 + j] = U[k, j]
-                data[10 + j] = U[k + 1, j] if linear else U[k, j]
             h = (tb - ta) / substeps if fixed else min(h, tb - ta)
-            st, T, Y, C, A, TE, YE, IE, counts, h_next, Jn = radau5(
-                fun, jac, events, ta, tb, y, data, rtol, atol, h, tb - ta,
-                MAX_STEPS_PER_SAMPLE, ev_dir, ev_term, J, have, JAC_REUSE, True, False, fixed,
-            )  # fmt: skip
+            st, T, Y, C, A, TE, YE, IE, counts, h_next, Jn = radau_sample(
+                fun, jac, events, y, data, rtol, atol, h, fixed, ev_dir, ev_term, J, have
+            )
             if st != DONE:
                 status[s] = st
                 n_fail += 1
-                for kk in range(k + 1, last[s] + 1):
-                    for j in range(nstate):
-                        out[kk, j] = np.nan
+                fill_nan_rows(out, k + 1, last[s] + 1)
                 break
-            y = Y[Y.shape[0] - 1].copy()
-            out[k + 1] = y
+            y = store_last_state(Y, out, k + 1)
             J = Jn
             have = True
             h = max(h_next, 1e-12)

@@ -33,12 +33,17 @@ from numpy.typing import NDArray
 
 from hexadyn._jit import HAVE_NUMBA, jit_sig
 from hexadyn.errors import SimulationError
-from hexadyn.identification.replay import JAC_REUSE, MAX_STEPS_PER_SAMPLE
+from hexadyn.identification.replay import (
+    fill_nan_rows,
+    radau_sample,
+    set_sample_inputs,
+    store_last_state,
+)
 from hexadyn.simulation import problem_data as pd
 from hexadyn.simulation import radau5_tableau as tab
 from hexadyn.simulation.compiled_path import FIXED_NEWTON_TOL
 from hexadyn.simulation.model_problem import model_jacobian, model_rhs
-from hexadyn.simulation.radau5 import DONE, EVENT_SIG, JAC_SIG, NO_EVENTS, RHS_SIG, radau5
+from hexadyn.simulation.radau5 import DONE, EVENT_SIG, JAC_SIG, NO_EVENTS, RHS_SIG
 from hexadyn.simulation.radau5_solve import as_function
 
 __all__ = ["replay_with_sensitivities", "sensitivity_kernel"]
@@ -108,18 +113,13 @@ def sensitivity_kernel(
         for k in range(first[s], last[s]):
             ta, tb = times[k], times[k + 1]
             h = tb - ta
-            data[1] = ta
-            data[2] = tb
-            data[3] = 1.0 if linear else 0.0
-            for j in range(6):
-                data[4 + j] = U[k, j]
-                data[10 + j] = U[k + 1, j] if linear else U[k, j]
+            set_sample_inputs(data, times, U, k, linear)
             for q in range(n_p):
                 for j in range(1, 16):
                     data_p[q, j] = data[j]
-            st, T, Y, C, A, TE, YE, IE, counts, h_next, Jn = radau5(
-                fun, jac, events, ta, tb, y, data, rtol, atol, h / substeps, h,
-                MAX_STEPS_PER_SAMPLE, ev_dir, ev_term, J, have, JAC_REUSE, True, False, True,
+            st, T, Y, C, A, TE, YE, IE, counts, h_next, Jn = radau_sample(
+                fun, jac, events, y, data, rtol, atol, h / substeps, True, ev_dir, ev_term, J,
+                have,
             )  # fmt: skip
             ok = st == DONE
             if ok:  # J at the interval's midpoint on the replay's collocation polynomial
@@ -184,15 +184,10 @@ def sensitivity_kernel(
             if not ok:
                 status[s] = st if st != DONE else -1
                 n_fail += 1
-                for kk in range(k + 1, last[s] + 1):
-                    for j in range(nstate):
-                        out[kk, j] = np.nan
-                    for i in range(NX):
-                        for c in range(n_col):
-                            S_out[kk, i, c] = np.nan
+                fill_nan_rows(out, k + 1, last[s] + 1)
+                fill_nan_rows(S_out, k + 1, last[s] + 1)
                 break
-            y = Y[Y.shape[0] - 1].copy()
-            out[k + 1] = y
+            y = store_last_state(Y, out, k + 1)
             for i in range(NX):
                 for c in range(n_col):
                     S_out[k + 1, i, c] = S[i, c]
