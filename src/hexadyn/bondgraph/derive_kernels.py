@@ -364,8 +364,10 @@ def rhs(x, u, prog, fpar, hdr, data, dx):
 @_jit
 def _complex_step(x, u, prog, fpar, hdr, data, out, wrt_input):
     """Exact ∂(dx/dt)/∂x (wrt_input False, out (n_x, n_x)) or ∂(dx/dt)/∂u (True, out
-    (n_x, n_u)) by the complex step through :func:`run`, column by column; returns the
-    status of the real evaluation."""
+    (n_x, n_u)) by the complex step through :func:`run`, column by column; with two more
+    rows in ``out`` (n_x + 2, ·) through :func:`stored_and_powers`, whose source and
+    dissipated powers fill rows n_x and n_x + 1. Returns the status of the real
+    evaluation."""
     n = x.shape[0]
     dx = np.empty(n)
     st = rhs(x, u, prog, fpar, hdr, data, dx)
@@ -379,12 +381,19 @@ def _complex_step(x, u, prog, fpar, hdr, data, out, wrt_input):
     Tb, cb, fb = np.empty((nr, nf), dtype=c), np.empty(nr, dtype=c), np.empty(nr, dtype=c)
     Mm, Q, acc = np.empty((nf, nf), dtype=c), np.empty(nf, dtype=c), np.empty(nf, dtype=c)
     scr = np.empty(N_SCR, dtype=c)
+    powers = out.shape[0] > n
+    oc = np.empty(3, dtype=c)
     for j in range(out.shape[1]):
         if wrt_input:
             U[j] = u[j] + 1j * H_CS
         else:
             X[j] = x[j] + 1j * H_CS
-        run(X, U, prog, fpar, hdr, data, D, Tb, cb, fb, Mm, Q, acc, scr)
+        if powers:
+            stored_and_powers(X, U, prog, fpar, hdr, data, D, Tb, cb, fb, Mm, Q, acc, scr, oc)
+            out[n, j] = oc[1].imag / H_CS
+            out[n + 1, j] = oc[2].imag / H_CS
+        else:
+            run(X, U, prog, fpar, hdr, data, D, Tb, cb, fb, Mm, Q, acc, scr)
         if wrt_input:
             U[j] = u[j]
         else:
@@ -398,6 +407,14 @@ def _complex_step(x, u, prog, fpar, hdr, data, out, wrt_input):
 def jacobian(x, u, prog, fpar, hdr, data, J):
     """Exact ∂(dx/dt)/∂x (n_x, n_x) into J by the complex step; returns the status of the
     real evaluation."""
+    return _complex_step(x, u, prog, fpar, hdr, data, J, False)
+
+
+@_jit
+def jacobian_with_powers(x, u, prog, fpar, hdr, data, J):
+    """Exact ∂(dx/dt, P_sources, P_dissipated)/∂x (n_x + 2, n_x) into J by the complex
+    step (the Newton matrix of a run that integrates the energies); returns the status of
+    the real evaluation."""
     return _complex_step(x, u, prog, fpar, hdr, data, J, False)
 
 

@@ -175,34 +175,18 @@ def derived_rhs(t, y, data, dydt):
 def derived_jacobian(t, y, data, J):
     """∂(dy/dt)/∂y (n + 2, n + 2) into J (zeroed by the caller): the derived model's exact
     n × n block and the energy rows ∂(P_sources, P_dissipated)/∂x, both by the complex step
-    through :func:`hexadyn.bondgraph.derive_kernels.stored_and_powers` (the energy columns
-    stay zero: E_in and E_diss feed nothing back). Without the energy rows the Newton
-    iteration of a fixed step sees the energy states lag the motion by one iteration and
-    judges a large power flow divergent. Returns the status of the real evaluation."""
+    (:func:`hexadyn.bondgraph.derive_kernels.jacobian_with_powers`; the energy columns stay
+    zero: E_in and E_diss feed nothing back). Without the energy rows the Newton iteration
+    of a fixed step sees the energy states lag the motion by one iteration and judges a
+    large power flow divergent. Returns the status of the real evaluation."""
     nx, prog, fpar, hdr, mdata = unpack(data)
     u = np.empty(6)
     input_at(t, data, u)
-    x = y[:nx].copy()
-    st = _state_and_powers(x, u, prog, fpar, hdr, mdata, np.empty(nx), np.empty(3))
-    if st != P.OK:
-        return st
-    nf, nr = hdr[DK.H_NF], hdr[DK.H_NROWS]
-    c = np.complex128
-    X = x.astype(c)
-    U = u.astype(c)
-    D = np.empty(nx, dtype=c)
-    out = np.empty(3, dtype=c)
-    Tb, cb, fb = np.empty((nr, nf), dtype=c), np.empty(nr, dtype=c), np.empty(nr, dtype=c)
-    Mm, Q, acc = np.empty((nf, nf), dtype=c), np.empty(nf, dtype=c), np.empty(nf, dtype=c)
-    scr = np.empty(DK.N_SCR, dtype=c)
-    for j in range(nx):
-        X[j] = x[j] + 1j * DK.H_CS
-        DK.stored_and_powers(X, U, prog, fpar, hdr, mdata, D, Tb, cb, fb, Mm, Q, acc, scr, out)
-        X[j] = x[j]
-        for i in range(nx):
-            J[i, j] = D[i].imag / DK.H_CS
-        J[nx, j] = out[1].imag / DK.H_CS
-        J[nx + 1, j] = out[2].imag / DK.H_CS
+    Jx = np.zeros((nx + 2, nx))
+    st = DK.jacobian_with_powers(y[:nx].copy(), u, prog, fpar, hdr, mdata, Jx)
+    for i in range(nx + 2):
+        for j in range(nx):
+            J[i, j] = Jx[i, j]
     return st
 
 
